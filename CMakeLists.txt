@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(tangle VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TANGLE_WERROR "Treat warnings as errors" ON)
+option(TANGLE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TANGLE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+set(TANGLE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Warnings and sanitizers are applied per target through this interface library.
+add_library(tangle_options INTERFACE)
+# GCC 12 false positives: -Wrestrict on std::string concatenation (GCC bug 105329) and
+# -Wuse-after-free inside Eigen's resize (GCC bug 104069).
+target_compile_options(tangle_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-restrict -Wno-use-after-free
+                                                $<$<BOOL:${TANGLE_WERROR}>:-Werror>)
+if(TANGLE_SANITIZE)
+  target_compile_options(tangle_options INTERFACE -fsanitize=${TANGLE_SANITIZE} -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=all)
+  target_link_options(tangle_options INTERFACE -fsanitize=${TANGLE_SANITIZE})
+endif()
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(TANGLE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TANGLE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+// The tangle command line: one subcommand per job. Errors print one line and exit non-zero.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "tangle/scene/SceneError.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"tangle: two-level manipulation planning for (dis)entangling tasks"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tangle 0.1.0");
+  tangle::app::addSceneCommands(app);
+  tangle::app::addDemoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const tangle::scene::SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return tangle::app::exitCode();
+}

@@ -1,0 +1,201 @@
+// The FCL backend of CollisionWorld: primitives map to FCL shapes, meshes to OBBRSS trees.
+#include <fcl/fcl.h>
+
+#include <stdexcept>
+#include <unordered_map>
+
+#include "tangle/collision/CollisionWorld.h"
+
+namespace tangle::collision {
+namespace {
+
+using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+Geometry makeGeometry(const Shape& shape) {
+  struct Visitor {
+    Geometry operator()(const Box& s) const { return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z()); }
+    Geometry operator()(const Sphere& s) const { return std::make_shared<fcl::Sphered>(s.radius); }
+    Geometry operator()(const Cylinder& s) const { return std::make_shared<fcl::Cylinderd>(s.radius, s.length); }
+    Geometry operator()(const Capsule& s) const { return std::make_shared<fcl::Capsuled>(s.radius, s.length); }
+    Geometry operator()(const Mesh& s) const {
+      if (!s.mesh || s.mesh->triangles.empty()) throw std::invalid_argument("mesh shape without triangles");
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> triangles;
+      triangles.reserve(s.mesh->triangles.size());
+      for (const auto& t : s.mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(s.mesh->vertices.size()));
+      model->addSubModel(s.mesh->vertices, triangles);
+      model->endModel();
+      model->computeLocalAABB();
+      return model;
+    }
+  };
+  return std::visit(Visitor{}, shape);
+}
+
+class FclCollisionWorld final : public CollisionWorld {
+ public:
+  BodyId addBody(const std::string& name, const Shape& shape, const geometry::Pose& pose) override {
+    if (by_name_.count(name) != 0) throw std::invalid_argument("duplicate collision body name '" + name + "'");
+    Body body;
+    body.name = name;
+    body.shape = shape;
+    body.geometry = makeGeometry(shape);
+    body.radius = collision::boundingRadius(shape);
+    body.object = std::make_unique<fcl::CollisionObjectd>(body.geometry);
+    const BodyId id = bodies_.size();
+    bodies_.push_back(std::move(body));
+    by_name_.emplace(name, id);
+    growAllowed();
+    setPose(id, pose);
+    return id;
+  }
+
+  void setPose(BodyId id, const geometry::Pose& pose) noexcept override {
+    Body& body = bodies_[id];
+    body.pose = pose;
+    body.object->setTransform(pose.rotation(), pose.translation());
+    body.object->computeAABB();
+  }
+
+  const geometry::Pose& pose(BodyId id) const override { return bodies_.at(id).pose; }
+  void setEnabled(BodyId id, bool on) override { bodies_.at(id).enabled = on; }
+  bool enabled(BodyId id) const override { return bodies_.at(id).enabled; }
+
+  void setAllowed(BodyId a, BodyId b, bool on) override {
+    check(a);
+    check(b);
+    allowed_[a * bodies_.size() + b] = on;
+    allowed_[b * bodies_.size() + a] = on;
+  }
+  bool allowed(BodyId a, BodyId b) const override { return allowed_[a * bodies_.size() + b] != 0; }
+
+  std::size_t size() const override { return bodies_.size(); }
+  const std::string& name(BodyId id) const override { return bodies_.at(id).name; }
+  const Shape& shape(BodyId id) const override { return bodies_.at(id).shape; }
+  double boundingRadius(BodyId id) const override { return bodies_.at(id).radius; }
+  std::optional<BodyId> find(std::string_view name) const override {
+    const auto it = by_name_.find(std::string(name));
+    if (it == by_name_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  bool collide(BodyId a, BodyId b) const override {
+    const auto& oa = *bodies_[a].object;
+    const auto& ob = *bodies_[b].object;
+    if (!oa.getAABB().overlap(ob.getAABB())) return false;  // cheap reject before the narrow phase
+    fcl::CollisionRequestd request;  // one contact, no contact details: boolean query
+    fcl::CollisionResultd result;
+    fcl::collide(&oa, &ob, request, result);
+    return result.isCollision();
+  }
+
+  std::optional<Contact> firstContact(BodyId body) const override {
+    if (!bodies_[body].enabled) return std::nullopt;
+    for (BodyId other = 0; other < bodies_.size(); ++other) {
+      if (other == body || !bodies_[other].enabled || allowed(body, other)) continue;
+      if (collide(body, other)) return Contact{body, other};
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Contact> firstContact() const override {
+    for (BodyId a = 0; a < bodies_.size(); ++a) {
+      if (!bodies_[a].enabled) continue;
+      for (BodyId b = a + 1; b < bodies_.size(); ++b) {
+        if (!bodies_[b].enabled || allowed(a, b)) continue;
+        if (collide(a, b)) return Contact{a, b};
+      }
+    }
+    return std::nullopt;
+  }
+
+  DistanceResult distance(BodyId a, BodyId b) const override {
+    fcl::DistanceRequestd request(true);
+    fcl::DistanceResultd result;
+    fcl::distance(bodies_.at(a).object.get(), bodies_.at(b).object.get(), request, result);
+    DistanceResult out;
+    out.distance = result.min_distance;
+    out.point_a = result.nearest_points[0];
+    out.point_b = result.nearest_points[1];
+    if (out.distance > 0.0 && collide(a, b)) out.distance = 0.0;  // FCL's mesh distance may miss overlap
+    return out;
+  }
+
+  std::unique_ptr<CollisionWorld> clone() const override {
+    auto copy = std::make_unique<FclCollisionWorld>();
+    for (const Body& body : bodies_) {
+      Body b;
+      b.name = body.name;
+      b.shape = body.shape;
+      b.geometry = body.geometry;  // shared, immutable
+      b.radius = body.radius;
+      b.object = std::make_unique<fcl::CollisionObjectd>(b.geometry);
+      b.enabled = body.enabled;
+      copy->bodies_.push_back(std::move(b));
+      copy->by_name_.emplace(body.name, copy->bodies_.size() - 1);
+    }
+    copy->allowed_ = allowed_;
+    for (BodyId id = 0; id < bodies_.size(); ++id) copy->setPose(id, bodies_[id].pose);
+    return copy;
+  }
+
+ private:
+  struct Body {
+    std::string name;
+    Shape shape;
+    Geometry geometry;
+    std::unique_ptr<fcl::CollisionObjectd> object;
+    geometry::Pose pose = geometry::Pose::Identity();
+    double radius = 0.0;
+    bool enabled = true;
+  };
+
+  void check(BodyId id) const {
+    if (id >= bodies_.size()) throw std::out_of_range("no collision body with id " + std::to_string(id));
+  }
+
+  void growAllowed() {
+    const std::size_t n = bodies_.size();
+    std::vector<std::uint8_t> grown(n * n, 0);
+    for (std::size_t a = 0; a + 1 < n; ++a)
+      for (std::size_t b = 0; b + 1 < n; ++b) grown[a * n + b] = allowed_[a * (n - 1) + b];
+    allowed_ = std::move(grown);
+  }
+
+  std::vector<Body> bodies_;
+  std::unordered_map<std::string, BodyId> by_name_;
+  std::vector<std::uint8_t> allowed_;  // dense n x n, symmetric
+};
+
+}  // namespace
+
+std::unique_ptr<CollisionWorld> makeFclCollisionWorld() { return std::make_unique<FclCollisionWorld>(); }
+
+void CollisionWorld::applyAllowedCollisionMatrix(const AllowedCollisionMatrix& acm) {
+  for (BodyId a = 0; a < size(); ++a)
+    for (BodyId b = a + 1; b < size(); ++b) setAllowed(a, b, acm.allowed(name(a), name(b)));
+}
+
+BodyId CollisionWorld::require(std::string_view body) const {
+  if (auto id = find(body)) return *id;
+  throw std::out_of_range("no collision body named '" + std::string(body) + "'");
+}
+
+double boundingRadius(const Shape& shape) {
+  struct Visitor {
+    double operator()(const Box& s) const { return 0.5 * s.size.norm(); }
+    double operator()(const Sphere& s) const { return s.radius; }
+    double operator()(const Cylinder& s) const { return std::hypot(s.radius, 0.5 * s.length); }
+    double operator()(const Capsule& s) const { return s.radius + 0.5 * s.length; }
+    double operator()(const Mesh& s) const { return s.mesh ? geometry::boundingRadius(*s.mesh) : 0.0; }
+  };
+  return std::visit(Visitor{}, shape);
+}
+
+const char* kindName(const Shape& shape) {
+  static constexpr const char* names[] = {"box", "sphere", "cylinder", "capsule", "mesh"};
+  return names[shape.index()];
+}
+
+}  // namespace tangle::collision

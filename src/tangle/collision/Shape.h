@@ -1,0 +1,34 @@
+#pragma once
+/// \file
+/// \brief Collision shapes. Primitives are centred at their frame's origin; cylinders and
+///        capsules run along their local z axis.
+
+#include <Eigen/Core>
+#include <memory>
+#include <variant>
+
+#include "tangle/geometry/TriangleMesh.h"
+
+namespace tangle::collision {
+
+/// \brief An axis-aligned box of the given full size [m].
+struct Box { Eigen::Vector3d size{0.1, 0.1, 0.1}; };
+/// \brief A sphere [m].
+struct Sphere { double radius = 0.05; };
+/// \brief A cylinder along z, `length` its full height [m].
+struct Cylinder { double radius = 0.05; double length = 0.1; };
+/// \brief A capsule along z: a cylinder of `length` with hemispherical caps of `radius`.
+struct Capsule { double radius = 0.05; double length = 0.1; };
+/// \brief A triangle mesh, shared and immutable.
+struct Mesh { std::shared_ptr<const geometry::TriangleMesh> mesh; };
+
+/// \brief Any collision shape.
+using Shape = std::variant<Box, Sphere, Cylinder, Capsule, Mesh>;
+
+/// \brief Radius of the smallest sphere about the shape's origin that holds the shape.
+double boundingRadius(const Shape& shape);
+
+/// \brief A short name of the shape kind ("box", "mesh", ...).
+const char* kindName(const Shape& shape);
+
+}  // namespace tangle::collision

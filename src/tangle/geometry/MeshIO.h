@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// \brief Mesh files: loading (STL, OBJ, DAE and what else assimp reads) and export (STL, OBJ).
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "tangle/geometry/TriangleMesh.h"
+
+namespace tangle::geometry {
+
+/// \brief Raised when a mesh file cannot be read or written; the message names the file.
+class MeshIOError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// \brief Loads every mesh of a file into one triangle mesh, scaled per axis, vertices welded.
+TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+
+/// \brief Writes the mesh as STL (binary) or OBJ, chosen by the extension (.stl / .obj).
+///        The file is written to a temporary name and renamed, so it is never half-written.
+void saveMesh(const TriangleMesh& mesh, const std::filesystem::path& file);
+
+}  // namespace tangle::geometry

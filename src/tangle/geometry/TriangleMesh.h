@@ -1,0 +1,44 @@
+#pragma once
+/// \file
+/// \brief An indexed triangle mesh and the checks that make it usable for collision.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tangle::geometry {
+
+/// \brief An indexed triangle mesh; triangles wound counter-clockwise seen from outside.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+
+  /// \brief Appends a triangle given by three positions (welding happens later).
+  void addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+};
+
+/// \brief Merges vertices closer than `tolerance` and drops degenerate triangles.
+void weldVertices(TriangleMesh& mesh, double tolerance = 1e-9);
+
+/// \brief Result of the topology check of a mesh.
+struct MeshCheck {
+  bool closed = false;       ///< every edge is shared by exactly two triangles
+  bool consistent = false;   ///< each shared edge is traversed once in each direction
+  std::string reason;        ///< why not, for people
+};
+
+/// \brief Checks that the mesh is closed (watertight) and consistently wound.
+MeshCheck checkMesh(const TriangleMesh& mesh);
+
+/// \brief Signed volume (positive for an outward-wound closed mesh).
+double signedVolume(const TriangleMesh& mesh);
+
+/// \brief Radius of the smallest origin-centred sphere containing all vertices.
+double boundingRadius(const TriangleMesh& mesh);
+
+/// \brief Axis-aligned bounds (min, max) of the vertices.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const TriangleMesh& mesh);
+
+}  // namespace tangle::geometry

@@ -1,0 +1,113 @@
+#pragma once
+/// \file
+/// \brief The scene and problem model: obstacles, the manipulated object, named poses,
+///        problems. Immutable once loaded; shared by the planners.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tangle/collision/CollisionWorld.h"
+#include "tangle/geometry/Pose.h"
+#include "tangle/geometry/ProceduralMeshes.h"
+
+namespace tangle::scene {
+
+/// \brief A shape as written in a file, with the collision shape built from it.
+struct ShapeSpec {
+  std::string type;                                ///< box, sphere, cylinder, capsule, mesh, ring, card
+  collision::Shape shape;                          ///< what the collision layer uses
+  std::optional<geometry::RingParams> ring;        ///< set for type ring
+  std::optional<geometry::CardParams> card;        ///< set for type card
+  std::filesystem::path mesh_file;                 ///< set for type mesh
+};
+
+/// \brief A fixed obstacle.
+struct Obstacle {
+  std::string name;
+  ShapeSpec shape;
+  geometry::Pose pose = geometry::Pose::Identity();  ///< in the world frame
+  /// Part of the object roadmap's reference geometry (the card): the roadmap is validated
+  /// against fixtures only, and other obstacles are checked lazily at query time.
+  bool fixture = false;
+};
+
+/// \brief The object the robot manipulates (the ring).
+struct ManipulatedObject {
+  std::string name;
+  ShapeSpec shape;
+  std::filesystem::path grasps_file;  ///< empty when the scene names none
+};
+
+/// \brief The robot's description files.
+struct RobotFiles {
+  std::filesystem::path urdf;
+  std::filesystem::path srdf;
+};
+
+/// \brief An object pose given in the frame of an obstacle (or the world).
+struct NamedPose {
+  std::string frame;  ///< obstacle name, or "world"
+  geometry::Pose pose = geometry::Pose::Identity();
+};
+
+/// \brief A whole scene: everything but the task.
+struct Scene {
+  std::filesystem::path file;
+  std::string name;
+  std::optional<RobotFiles> robot;
+  std::vector<Obstacle> obstacles;
+  ManipulatedObject object;
+  /// Name of the obstacle whose frame the roadmap lives in (and named poses default to);
+  /// empty: world.
+  std::string reference_frame;
+  /// Named object poses.
+  std::map<std::string, NamedPose> poses;
+
+  /// \brief World pose of the reference frame.
+  [[nodiscard]] geometry::Pose referencePose() const;
+  /// \brief World pose of an obstacle's frame; "world" or "" is the identity.
+  [[nodiscard]] geometry::Pose framePose(const std::string& frame) const;
+  /// \brief World pose of a named pose (std::out_of_range when unknown).
+  [[nodiscard]] geometry::Pose worldPose(const std::string& name) const;
+  /// \brief The obstacle called `name`, or nullptr.
+  [[nodiscard]] const Obstacle* findObstacle(const std::string& name) const;
+};
+
+/// \brief The robot's start: a named group state of the semantic file, joint values, or both
+///        (joint values override the state's).
+struct RobotStart {
+  std::string state;
+  std::map<std::string, double> joints;
+};
+
+/// \brief One planning problem: move the object from start to goal.
+struct Problem {
+  std::filesystem::path file;
+  std::string name;
+  std::shared_ptr<const Scene> scene;
+  geometry::Pose start = geometry::Pose::Identity();  ///< object pose, world frame
+  geometry::Pose goal = geometry::Pose::Identity();   ///< object pose, world frame
+  std::string start_label;                            ///< the pose's name, or "inline"
+  std::string goal_label;
+  RobotStart robot_start;
+  double time_limit = 60.0;  ///< seconds for the whole plan
+};
+
+/// \brief A collision world of the object among the scene's obstacles.
+struct ObjectWorld {
+  std::unique_ptr<collision::CollisionWorld> world;
+  collision::BodyId object = 0;
+  std::vector<collision::BodyId> obstacles;
+};
+
+/// \brief Which obstacles an object world holds.
+enum class ObstacleSet { All, FixturesOnly };
+
+/// \brief Builds the object's collision world. The object starts at the reference frame's origin.
+ObjectWorld buildObjectWorld(const Scene& scene, ObstacleSet set = ObstacleSet::All);
+
+}  // namespace tangle::scene

@@ -1,0 +1,231 @@
+#include "tangle/scene/SceneLoader.h"
+
+#include <set>
+
+#include "tangle/geometry/MeshIO.h"
+#include "tangle/scene/YamlReader.h"
+
+namespace tangle::scene {
+namespace {
+
+void checkHeader(const YamlField& root, const std::string& format, int version) {
+  const YamlField f = root.at("format");
+  if (f.string() != format) f.fail("expected '" + format + "', got '" + f.string() + "'");
+  const YamlField v = root.at("version");
+  if (v.integer() != version)
+    v.fail("this build reads version " + std::to_string(version) + ", the file has " + v.string());
+}
+
+geometry::Pose readPoseFields(const YamlField& f) {
+  const auto xyz = f.at("position").vec3();
+  std::array<double, 4> wxyz{1, 0, 0, 0};
+  if (auto o = f.find("orientation")) wxyz = o->unitQuaternion();
+  return geometry::poseFromXyzWxyz(xyz, wxyz);
+}
+
+geometry::Pose readPose(const YamlField& f) {
+  f.allowOnly({"position", "orientation"});
+  return readPoseFields(f);
+}
+
+geometry::RingParams readRing(const YamlField& f) {
+  f.allowOnly({"type", "major_radius", "minor_radius", "gap_angle", "major_segments", "minor_segments"});
+  geometry::RingParams p;
+  p.major_radius = f.at("major_radius").positive();
+  p.minor_radius = f.at("minor_radius").positive();
+  p.gap_angle = f.at("gap_angle").nonNegative();
+  if (auto s = f.find("major_segments")) p.major_segments = s->integer();
+  if (auto s = f.find("minor_segments")) p.minor_segments = s->integer();
+  try {
+    geometry::validate(p);
+  } catch (const std::invalid_argument& e) {
+    f.fail(e.what());
+  }
+  return p;
+}
+
+geometry::CardParams readCard(const YamlField& f) {
+  f.allowOnly({"type", "width", "height", "thickness", "holes", "boundary_segments"});
+  geometry::CardParams p;
+  p.width = f.at("width").positive();
+  p.height = f.at("height").positive();
+  p.thickness = f.at("thickness").positive();
+  if (auto s = f.find("boundary_segments")) p.boundary_segments = s->integer();
+  p.holes.clear();
+  if (auto holes = f.find("holes")) {
+    for (const auto& h : holes->sequence()) {
+      h.allowOnly({"center", "radius"});
+      const auto c = h.at("center").vec2();
+      p.holes.push_back({{c[0], c[1]}, h.at("radius").positive()});
+    }
+  }
+  try {
+    geometry::validate(p);
+  } catch (const std::invalid_argument& e) {
+    f.fail(e.what());
+  }
+  return p;
+}
+
+ShapeSpec readShape(const YamlField& f) {
+  f.requireMap();
+  ShapeSpec spec;
+  spec.type = f.at("type").string();
+  const std::string& t = spec.type;
+  if (t == "box") {
+    f.allowOnly({"type", "size"});
+    const auto s = f.at("size").positiveVec3();
+    spec.shape = collision::Box{{s[0], s[1], s[2]}};
+  } else if (t == "sphere") {
+    f.allowOnly({"type", "radius"});
+    spec.shape = collision::Sphere{f.at("radius").positive()};
+  } else if (t == "cylinder" || t == "capsule") {
+    f.allowOnly({"type", "radius", "length"});
+    const double r = f.at("radius").positive();
+    const double l = f.at("length").positive();
+    if (t == "cylinder") spec.shape = collision::Cylinder{r, l};
+    else spec.shape = collision::Capsule{r, l};
+  } else if (t == "mesh") {
+    f.allowOnly({"type", "file", "scale"});
+    spec.mesh_file = f.at("file").existingFile();
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+    if (auto s = f.find("scale")) {
+      const auto v = s->positiveVec3();
+      scale = {v[0], v[1], v[2]};
+    }
+    try {
+      spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::loadMesh(spec.mesh_file, scale))};
+    } catch (const geometry::MeshIOError& e) {
+      f.at("file").fail(e.what());
+    }
+  } else if (t == "ring") {
+    spec.ring = readRing(f);
+    spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(*spec.ring))};
+  } else if (t == "card") {
+    spec.card = readCard(f);
+    spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeCard(*spec.card))};
+  } else {
+    f.at("type").fail("unknown shape type '" + t + "' (expected box, sphere, cylinder, capsule, mesh, ring or card)");
+  }
+  return spec;
+}
+
+void requireName(const YamlField& f, std::set<std::string>& taken) {
+  const std::string name = f.string();
+  if (name.empty()) f.fail("name must not be empty");
+  if (!taken.insert(name).second) f.fail("name '" + name + "' is used twice");
+}
+
+}  // namespace
+
+std::shared_ptr<const Scene> loadScene(const std::filesystem::path& path) {
+  const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
+  const YamlField root = YamlField::loadFile(file);
+  root.allowOnly({"format", "version", "name", "robot", "obstacles", "object", "reference_frame", "poses"});
+  checkHeader(root, "tangle-scene", kSceneFormatVersion);
+
+  auto scene = std::make_shared<Scene>();
+  scene->file = file;
+  scene->name = root.at("name").string();
+
+  if (auto robot = root.find("robot")) {
+    robot->allowOnly({"urdf", "srdf"});
+    scene->robot = RobotFiles{robot->at("urdf").existingFile(), robot->at("srdf").existingFile()};
+  }
+
+  std::set<std::string> names;
+  if (auto obstacles = root.find("obstacles")) {
+    for (const auto& o : obstacles->sequence()) {
+      o.allowOnly({"name", "shape", "pose", "fixture"});
+      Obstacle obstacle;
+      requireName(o.at("name"), names);
+      obstacle.name = o.at("name").string();
+      obstacle.shape = readShape(o.at("shape"));
+      if (auto p = o.find("pose")) obstacle.pose = readPose(*p);
+      if (auto fx = o.find("fixture")) obstacle.fixture = fx->boolean();
+      scene->obstacles.push_back(std::move(obstacle));
+    }
+  }
+
+  const YamlField object = root.at("object");
+  object.allowOnly({"name", "shape", "grasps"});
+  requireName(object.at("name"), names);
+  scene->object.name = object.at("name").string();
+  scene->object.shape = readShape(object.at("shape"));
+  if (auto g = object.find("grasps")) scene->object.grasps_file = g->existingFile();
+
+  if (auto frame = root.find("reference_frame")) {
+    scene->reference_frame = frame->string();
+    if (scene->findObstacle(scene->reference_frame) == nullptr)
+      frame->fail("no obstacle named '" + scene->reference_frame + "'");
+  }
+
+  if (auto poses = root.find("poses")) {
+    for (const auto& [name, p] : poses->members()) {
+      p.allowOnly({"frame", "position", "orientation"});
+      NamedPose named;
+      named.frame = scene->reference_frame;
+      if (auto fr = p.find("frame")) {
+        named.frame = fr->string();
+        if (named.frame != "world" && scene->findObstacle(named.frame) == nullptr)
+          fr->fail("no obstacle named '" + named.frame + "' (a frame is an obstacle's name or 'world')");
+      }
+      named.pose = readPoseFields(p);
+      scene->poses.emplace(name, named);
+    }
+  }
+  return scene;
+}
+
+namespace {
+
+geometry::Pose readObjectPose(const YamlField& f, const Scene& scene, std::string& label) {
+  if (f.isScalar()) {
+    label = f.string();
+    if (scene.poses.count(label) == 0) f.fail("no pose named '" + label + "' in " + scene.file.string());
+    return scene.worldPose(label);
+  }
+  // Inline poses are given in the scene's reference frame, like named poses without a frame.
+  label = "inline";
+  return scene.referencePose() * readPose(f);
+}
+
+void requireFree(const YamlField& f, ObjectWorld& ow, const geometry::Pose& pose,
+                 const std::string& label) {
+  ow.world->setPose(ow.object, pose);
+  if (auto contact = ow.world->firstContact(ow.object))
+    f.fail("object pose '" + label + "' is in collision with '" + ow.world->name(contact->b) + "'");
+}
+
+}  // namespace
+
+Problem loadProblem(const std::filesystem::path& path) {
+  Problem problem;
+  problem.file = std::filesystem::absolute(path).lexically_normal();
+  const YamlField root = YamlField::loadFile(problem.file);
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "robot_start", "time_limit"});
+  checkHeader(root, "tangle-problem", kProblemFormatVersion);
+  problem.name = root.at("name").string();
+  problem.scene = loadScene(root.at("scene").existingFile());
+  const Scene& scene = *problem.scene;
+
+  const YamlField start = root.at("start");
+  const YamlField goal = root.at("goal");
+  problem.start = readObjectPose(start, scene, problem.start_label);
+  problem.goal = readObjectPose(goal, scene, problem.goal_label);
+
+  if (auto rs = root.find("robot_start")) {
+    rs->allowOnly({"state", "joints"});
+    if (auto s = rs->find("state")) problem.robot_start.state = s->string();
+    if (auto joints = rs->find("joints"))
+      for (const auto& [joint, value] : joints->members()) problem.robot_start.joints[joint] = value.number();
+  }
+  if (auto t = root.find("time_limit")) problem.time_limit = t->positive();
+
+  ObjectWorld ow = buildObjectWorld(scene);
+  requireFree(start, ow, problem.start, problem.start_label);
+  requireFree(goal, ow, problem.goal, problem.goal_label);
+  return problem;
+}
+
+}  // namespace tangle::scene

@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(tangle_tests
+  geometry/test_geometry.cpp
+  collision/test_collision_world.cpp
+  scene/test_scene.cpp
+  scene/test_bad_input.cpp
+)
+target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
+target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

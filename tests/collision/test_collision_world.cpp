@@ -1,0 +1,235 @@
+// Backend-agnostic tests of the CollisionWorld interface, run against each backend.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "tangle/collision/CollisionWorld.h"
+#include "tangle/collision/MotionCheck.h"
+#include "tangle/geometry/ProceduralMeshes.h"
+
+using namespace tangle;
+using namespace tangle::collision;
+using geometry::makePose;
+using geometry::Pose;
+
+namespace {
+
+Pose at(double x, double y, double z) { return makePose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity()); }
+Pose turned(double x, double y, double z, double angle, const Eigen::Vector3d& axis) {
+  return makePose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())));
+}
+
+Shape meshShape(geometry::TriangleMesh mesh) {
+  return Mesh{std::make_shared<const geometry::TriangleMesh>(std::move(mesh))};
+}
+
+using Factory = std::function<std::unique_ptr<CollisionWorld>()>;
+
+class CollisionWorldTest : public ::testing::TestWithParam<Factory> {
+ protected:
+  std::unique_ptr<CollisionWorld> world = GetParam()();
+};
+
+}  // namespace
+
+TEST_P(CollisionWorldTest, PrimitivePairs) {
+  const BodyId box = world->addBody("box", Box{{0.2, 0.2, 0.2}}, at(0, 0, 0));
+  const BodyId sphere = world->addBody("sphere", Sphere{0.05}, at(0.14, 0, 0));
+  const BodyId capsule = world->addBody("capsule", Capsule{0.02, 0.2}, at(0.5, 0, 0));
+  const BodyId cylinder = world->addBody("cylinder", Cylinder{0.03, 0.1}, at(0.5, 0, 0.2));
+  EXPECT_TRUE(world->collide(box, sphere));  // 0.14 - 0.05 < 0.1
+  world->setPose(sphere, at(0.16, 0, 0));
+  EXPECT_FALSE(world->collide(box, sphere));
+  EXPECT_FALSE(world->collide(capsule, cylinder));  // capsule top at 0.12, cylinder bottom at 0.15
+  world->setPose(capsule, at(0.5, 0, 0.09));           // capsule top at 0.21
+  EXPECT_TRUE(world->collide(capsule, cylinder));
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  world->setPose(capsule, turned(0.5, 0, 0.12, std::numbers::pi / 2, x));  // lying along y, z in [0.10, 0.14]
+  EXPECT_FALSE(world->collide(capsule, cylinder));
+  world->setPose(capsule, turned(0.5, 0, 0.14, std::numbers::pi / 2, x));  // z in [0.12, 0.16]
+  EXPECT_TRUE(world->collide(capsule, cylinder));
+}
+
+TEST_P(CollisionWorldTest, MeshAgainstPrimitivesAndMesh) {
+  const BodyId card = world->addBody("card", meshShape(geometry::makeCard({})), at(0, 0, 0));
+  const BodyId probe = world->addBody("probe", Sphere{0.005}, at(-0.035, 0, 0));  // in hole A's middle
+  EXPECT_FALSE(world->collide(card, probe));
+  world->setPose(probe, at(0, 0, 0));  // on the bridge
+  EXPECT_TRUE(world->collide(card, probe));
+  const BodyId ring = world->addBody("ring", meshShape(geometry::makeRing({})), at(0, 0, 0.1));
+  EXPECT_FALSE(world->collide(card, ring));
+  world->setPose(ring, at(0, 0, 0.0));  // lying in the card's plane
+  EXPECT_TRUE(world->collide(card, ring));
+}
+
+TEST_P(CollisionWorldTest, AllowedMatrixAndEnabledFlags) {
+  const BodyId a = world->addBody("a", Sphere{0.1}, at(0, 0, 0));
+  const BodyId b = world->addBody("b", Sphere{0.1}, at(0.1, 0, 0));
+  const BodyId c = world->addBody("c", Box{{0.1, 0.1, 0.1}}, at(1, 0, 0));
+  ASSERT_TRUE(world->firstContact().has_value());
+  EXPECT_EQ(world->firstContact(a)->b, b);
+  AllowedCollisionMatrix acm;
+  acm.setAllowed("a", "b");
+  world->applyAllowedCollisionMatrix(acm);
+  EXPECT_TRUE(world->allowed(a, b));
+  EXPECT_FALSE(world->firstContact().has_value());
+  EXPECT_TRUE(world->collide(a, b)) << "collide() ignores the matrix";
+  acm.setAllowed("a", "b", false);
+  world->applyAllowedCollisionMatrix(acm);
+  EXPECT_TRUE(world->firstContact().has_value());
+  world->setEnabled(b, false);
+  EXPECT_FALSE(world->firstContact().has_value());
+  world->setEnabled(b, true);
+  world->setPose(c, at(0.1, 0, 0));
+  acm.setAllowedAll("b");
+  world->applyAllowedCollisionMatrix(acm);
+  ASSERT_TRUE(world->firstContact().has_value());
+  EXPECT_EQ(world->firstContact()->b, c);  // a-c still forbidden
+}
+
+TEST_P(CollisionWorldTest, DistanceBetweenSpheresAndBoxes) {
+  const BodyId a = world->addBody("a", Sphere{0.1}, at(0, 0, 0));
+  const BodyId b = world->addBody("b", Sphere{0.2}, at(1, 0, 0));
+  EXPECT_NEAR(world->distance(a, b).distance, 0.7, 1e-6);
+  const BodyId box = world->addBody("box", Box{{0.2, 0.2, 0.2}}, at(0, 0.5, 0));
+  EXPECT_NEAR(world->distance(a, box).distance, 0.3, 1e-6);
+  const BodyId card = world->addBody("card", meshShape(geometry::makeCard({})), at(0, 0, 0.5));
+  const BodyId sphere = world->addBody("probe", Sphere{0.01}, at(0, 0, 0.5 + 0.05));
+  EXPECT_NEAR(world->distance(card, sphere).distance, 0.05 - 0.002 - 0.01, 1e-6);
+}
+
+TEST_P(CollisionWorldTest, NamesAndCloneKeepOwnPoses) {
+  const BodyId a = world->addBody("a", Sphere{0.1}, at(0, 0, 0));
+  world->addBody("b", Sphere{0.1}, at(0.15, 0, 0));
+  EXPECT_THROW(world->addBody("a", Sphere{0.1}, at(0, 0, 0)), std::invalid_argument);
+  EXPECT_EQ(world->require("b"), 1u);
+  EXPECT_THROW((void)world->require("zzz"), std::out_of_range);
+  auto copy = world->clone();
+  copy->setPose(a, at(-1, 0, 0));
+  EXPECT_TRUE(world->firstContact().has_value());
+  EXPECT_FALSE(copy->firstContact().has_value());
+  EXPECT_EQ(copy->name(1), "b");
+}
+
+TEST(MotionCheckOrder, VisitsEveryStateOnceEndFirst) {
+  for (std::size_t n : {1u, 2u, 3u, 7u, 8u, 33u, 100u}) {
+    std::vector<int> seen(n + 1, 0);
+    std::vector<double> order;
+    const auto result = checkDiscretized(n, [&](double t) {
+      ++seen[static_cast<std::size_t>(std::lround(t * static_cast<double>(n)))];
+      order.push_back(t);
+      return false;
+    });
+    EXPECT_TRUE(result.valid);
+    EXPECT_EQ(result.states_checked, n);
+    EXPECT_EQ(seen[0], 0) << "the start is not checked";
+    for (std::size_t k = 1; k <= n; ++k) EXPECT_EQ(seen[k], 1) << "n=" << n << " k=" << k;
+    EXPECT_DOUBLE_EQ(order.front(), 1.0);
+  }
+}
+
+// Thin features must not be tunnelled at the default resolution: a fast motion clean
+// through them must be reported as invalid, whatever the offset of the discretisation.
+TEST_P(CollisionWorldTest, NoTunnellingThroughFourMillimetrePlate) {
+  world->addBody("plate", Box{{0.5, 0.5, 0.004}}, at(0, 0, 0));
+  const BodyId grain = world->addBody("grain", Sphere{0.0001}, at(0, 0, 1));  // almost a point
+  const BodyId rod = world->addBody("rod", Capsule{0.0005, 0.2}, at(0, 0, 1));
+  MotionCheckSettings settings;  // default resolution
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> offset(0.0, 0.01);
+  for (int i = 0; i < 200; ++i) {
+    const double z0 = 0.3 + offset(rng), z1 = -0.3 - offset(rng);
+    const double x = offset(rng) * 10 - 0.05;
+    EXPECT_FALSE(checkMotion(*world, grain, at(x, 0, z0), at(x, 0.01, z1), settings).valid) << i;
+  }
+  // A thin rod lying almost flat, tilting while it drops through the plate: its ends move
+  // by rotation as well as translation.
+  const double flat = std::numbers::pi / 2;
+  world->setEnabled(grain, false);
+  for (int i = 0; i < 50; ++i) {
+    const double shift = offset(rng);
+    const Pose from = turned(0, 0, 0.03 + shift, flat - 0.2, Eigen::Vector3d::UnitY());
+    const Pose to = turned(0, 0, -0.03 - shift, flat + 0.2, Eigen::Vector3d::UnitY());
+    world->setPose(rod, from);
+    ASSERT_FALSE(world->firstContact(rod).has_value());
+    EXPECT_FALSE(checkMotion(*world, rod, from, to, settings).valid) << i;
+  }
+}
+
+TEST_P(CollisionWorldTest, NoTunnellingThroughFiveMillimetreWire) {
+  // The ring's wire (2.5 mm radius) as an obstacle, and a thin plate moving through it.
+  world->addBody("wire", Cylinder{0.0025, 0.5}, turned(0, 0, 0, std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+  const BodyId plate = world->addBody("plate", Box{{0.05, 0.05, 0.0002}}, at(0, 0, 0.2));
+  const BodyId grain = world->addBody("grain", Sphere{0.0001}, at(0, 0, 0.2));
+  world->setEnabled(grain, false);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> offset(-0.002, 0.002);
+  for (int i = 0; i < 200; ++i) {
+    const double x = offset(rng);
+    EXPECT_FALSE(checkMotion(*world, plate, at(x, 0, 0.2), at(x + offset(rng), 0, -0.2)).valid) << i;
+  }
+  world->setEnabled(plate, false);
+  world->setEnabled(grain, true);
+  for (int i = 0; i < 200; ++i) {
+    const double x = offset(rng) * 0.5;  // through the wire's core
+    EXPECT_FALSE(checkMotion(*world, grain, at(x, 0, 0.2 + offset(rng)), at(x, 0, -0.2)).valid) << i;
+  }
+}
+
+TEST_P(CollisionWorldTest, RingCannotTunnelThroughCard) {
+  const BodyId card = world->addBody("card", meshShape(geometry::makeCard({})), at(0, 0, 0));
+  (void)card;
+  const BodyId ring = world->addBody("ring", meshShape(geometry::makeRing({})), at(0, 0, 0.1));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int i = 0; i < 100; ++i) {
+    // The ring flat over the card's solid middle, moving straight through it, turning a little.
+    const Pose from = turned(0.01 * u(rng), 0.02 * u(rng), 0.06, 0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 5));
+    const Pose to = turned(0.01 * u(rng), 0.02 * u(rng), -0.06, 0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 5));
+    world->setPose(ring, from);
+    if (world->firstContact(ring)) continue;
+    world->setPose(ring, to);
+    if (world->firstContact(ring)) continue;
+    ++checked;
+    EXPECT_FALSE(checkMotion(*world, ring, from, to).valid) << i;
+  }
+  EXPECT_GT(checked, 80);
+}
+
+TEST_P(CollisionWorldTest, CoarseResolutionDoesTunnel) {
+  // The control experiment: the same plate motion at 5 cm resolution is missed, which is
+  // what makes the default resolution matter.
+  world->addBody("plate", Box{{0.5, 0.5, 0.004}}, at(0, 0, 0));
+  const BodyId grain = world->addBody("grain", Sphere{0.0001}, at(0, 0, 1));
+  EXPECT_TRUE(checkMotion(*world, grain, at(0, 0, 0.075), at(0, 0, -0.075), {0.05}).valid);
+  EXPECT_FALSE(checkMotion(*world, grain, at(0, 0, 0.075), at(0, 0, -0.075)).valid);
+}
+
+TEST(JointMotion, ResolutionBoundsEveryJoint) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(3), b(3);
+  b << 0.1, -0.5, 0.2;
+  double largest_step = 0;
+  Eigen::VectorXd previous = a;
+  std::vector<Eigen::VectorXd> states;
+  const auto result = checkJointMotion(a, b, 0.01, [&](const Eigen::VectorXd& q) {
+    states.push_back(q);
+    return false;
+  });
+  EXPECT_TRUE(result.valid);
+  EXPECT_EQ(states.size(), 50u);
+  std::sort(states.begin(), states.end(), [](const auto& x, const auto& y) { return x[1] > y[1]; });
+  for (const auto& q : states) {
+    largest_step = std::max(largest_step, (q - previous).cwiseAbs().maxCoeff());
+    previous = q;
+  }
+  EXPECT_LE(largest_step, 0.01 + 1e-12);
+  // An invalid band in the middle is found.
+  const auto hit = checkJointMotion(a, b, 0.01, [](const Eigen::VectorXd& q) { return q[1] < -0.24 && q[1] > -0.26; });
+  EXPECT_FALSE(hit.valid);
+  EXPECT_NEAR(hit.invalid_at, 0.5, 0.03);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fcl, CollisionWorldTest, ::testing::Values(Factory(&makeFclCollisionWorld)));

@@ -1,0 +1,166 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "tangle/geometry/MeshIO.h"
+#include "tangle/geometry/Pose.h"
+#include "tangle/geometry/ProceduralMeshes.h"
+
+using namespace tangle::geometry;
+constexpr double kPi = std::numbers::pi;
+
+namespace {
+std::filesystem::path tempDir() {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("tangle_geometry_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+}  // namespace
+
+TEST(Pose, InterpolationHitsEndpointsAndHalfway) {
+  const Pose a = poseFromXyzWxyz({0, 0, 0}, {1, 0, 0, 0});
+  const Pose b = makePose(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
+  EXPECT_TRUE(interpolate(a, b, 0).isApprox(a));
+  EXPECT_TRUE(interpolate(a, b, 1).isApprox(b));
+  const Pose m = interpolate(a, b, 0.5);
+  EXPECT_TRUE(m.translation().isApprox(Eigen::Vector3d(0.5, 1, 1.5)));
+  EXPECT_NEAR(rotationAngle(a, m), kPi / 4, 1e-12);
+  EXPECT_NEAR(maxPointDisplacement(a, b, 0.1), std::sqrt(14.0) + 0.1 * kPi / 2, 1e-12);
+}
+
+TEST(Pose, OrientationIsCanonical) {
+  const Pose p = poseFromXyzWxyz({0, 0, 0}, {-0.5, 0.5, 0.5, 0.5});  // same rotation as (0.5, -0.5, -0.5, -0.5)
+  const auto q = orientationOf(p);
+  EXPECT_GE(q.w(), 0.0);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+}
+
+TEST(Ring, ClosedConsistentWithExpectedVolume) {
+  RingParams p;
+  const TriangleMesh ring = makeRing(p);
+  const MeshCheck check = checkMesh(ring);
+  EXPECT_TRUE(check.closed) << check.reason;
+  EXPECT_TRUE(check.consistent) << check.reason;
+  // Volume of the torus part, scaled by the inscribed-polygon area of the wire section.
+  const double arc = 2 * kPi - p.gap_angle;
+  const double polygon = 0.5 * p.minor_segments * std::sin(2 * kPi / p.minor_segments) / kPi;
+  const double expected = kPi * p.minor_radius * p.minor_radius * polygon * p.major_radius * arc;
+  EXPECT_NEAR(signedVolume(ring), expected, 0.03 * expected);
+  EXPECT_NEAR(boundingRadius(ring), p.major_radius + p.minor_radius, 1e-9);
+}
+
+TEST(Ring, GapIsEmpty) {
+  RingParams p;
+  const TriangleMesh ring = makeRing(p);
+  for (const auto& v : ring.vertices) {
+    const double phi = std::atan2(v.y(), v.x());
+    EXPECT_GE(std::abs(phi), p.gap_angle / 2 - 1e-9) << "vertex inside the missing arc";
+  }
+}
+
+TEST(Ring, ZeroGapIsAClosedTorus) {
+  RingParams p;
+  p.gap_angle = 0.0;
+  const MeshCheck check = checkMesh(makeRing(p));
+  EXPECT_TRUE(check.closed && check.consistent) << check.reason;
+}
+
+TEST(Ring, RejectsBadParameters) {
+  RingParams p;
+  p.minor_radius = p.major_radius * 2;
+  EXPECT_THROW(makeRing(p), std::invalid_argument);
+  p = {};
+  p.gap_angle = -0.1;
+  EXPECT_THROW(makeRing(p), std::invalid_argument);
+}
+
+TEST(Card, ClosedConsistentWithHolesCutOut) {
+  CardParams p;
+  const TriangleMesh card = makeCard(p);
+  const MeshCheck check = checkMesh(card);
+  EXPECT_TRUE(check.closed) << check.reason;
+  EXPECT_TRUE(check.consistent) << check.reason;
+  const double expected = p.thickness * (p.width * p.height - 2 * kPi * 0.012 * 0.012);
+  EXPECT_NEAR(signedVolume(card), expected, 0.01 * expected);
+  const auto [lo, hi] = bounds(card);
+  EXPECT_TRUE(lo.isApprox(Eigen::Vector3d(-0.08, -0.04, -0.002)));
+  EXPECT_TRUE(hi.isApprox(Eigen::Vector3d(0.08, 0.04, 0.002)));
+}
+
+TEST(Card, AsymmetricHolesStayWatertight) {
+  CardParams p;
+  p.holes = {{{-0.05, 0.01}, 0.01}, {{0.0, -0.005}, 0.015}, {{0.055, 0.0}, 0.008}};
+  const MeshCheck check = checkMesh(makeCard(p));
+  EXPECT_TRUE(check.closed && check.consistent) << check.reason;
+}
+
+TEST(Card, RejectsHoleOutsideCard) {
+  CardParams p;
+  p.holes = {{{0.075, 0.0}, 0.012}};
+  EXPECT_THROW(makeCard(p), std::invalid_argument);
+}
+
+TEST(Box, ClosedConsistentVolume) {
+  const TriangleMesh box = makeBox({0.1, 0.2, 0.3});
+  const MeshCheck check = checkMesh(box);
+  EXPECT_TRUE(check.closed && check.consistent) << check.reason;
+  EXPECT_NEAR(signedVolume(box), 0.006, 1e-12);
+}
+
+TEST(MeshCheck, DetectsHoleAndFlippedTriangle) {
+  TriangleMesh box = makeBox({1, 1, 1});
+  TriangleMesh open = box;
+  open.triangles.pop_back();
+  EXPECT_FALSE(checkMesh(open).closed);
+  TriangleMesh flipped = box;
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  const MeshCheck check = checkMesh(flipped);
+  EXPECT_TRUE(check.closed);
+  EXPECT_FALSE(check.consistent);
+}
+
+TEST(MeshIO, StlAndObjRoundTrip) {
+  const auto dir = tempDir();
+  const TriangleMesh ring = makeRing({});
+  for (const char* name : {"ring.stl", "ring.obj"}) {
+    const auto file = dir / name;
+    saveMesh(ring, file);
+    const TriangleMesh back = loadMesh(file);
+    EXPECT_EQ(back.triangles.size(), ring.triangles.size()) << name;
+    const MeshCheck check = checkMesh(back);
+    EXPECT_TRUE(check.closed && check.consistent) << name << ": " << check.reason;
+    EXPECT_NEAR(signedVolume(back), signedVolume(ring), 1e-3 * signedVolume(ring)) << name;
+    EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MeshIO, LoadsColladaWithScale) {
+  const auto file = std::filesystem::path(TANGLE_TEST_DATA) / "tetrahedron.dae";
+  const TriangleMesh mesh = loadMesh(file, Eigen::Vector3d(2, 2, 2));
+  EXPECT_EQ(mesh.triangles.size(), 4u);
+  EXPECT_EQ(mesh.vertices.size(), 4u);
+  const auto [lo, hi] = bounds(mesh);
+  EXPECT_NEAR(hi.x(), 2.0, 1e-6);
+  EXPECT_TRUE(checkMesh(mesh).closed);
+}
+
+TEST(MeshIO, ErrorsNameTheFile) {
+  const auto dir = tempDir();
+  try {
+    loadMesh(dir / "missing.stl");
+    FAIL();
+  } catch (const MeshIOError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.stl"), std::string::npos);
+  }
+  const auto junk = dir / "junk.stl";
+  std::ofstream(junk) << "this is not a mesh";
+  EXPECT_THROW(loadMesh(junk), MeshIOError);
+  EXPECT_THROW(saveMesh(makeBox({1, 1, 1}), dir / "box.ply"), MeshIOError);
+  std::filesystem::remove_all(dir);
+}
