@@ -1,4 +1,85 @@
+// `tangle demo`: what the project does today on the bundled problems, printed honestly.
+#include <chrono>
+#include <cstdio>
+#include <random>
+
 #include "commands.h"
+#include "tangle/collision/MotionCheck.h"
+#include "tangle/scene/SceneLoader.h"
+
 namespace tangle::app {
-void addDemoCommand(CLI::App& app) { app.add_subcommand("demo", "Show what tangle does on the bundled problems"); }
+namespace {
+
+const char* kProblems[] = {"takeout", "flip_reinsert", "change_hole", "center_hook"};
+
+std::vector<Eigen::Vector3d> directions() {
+  std::vector<Eigen::Vector3d> dirs;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n;
+  for (int i = 0; i < 200; ++i) dirs.push_back(Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized());
+  return dirs;
+}
+
+void runDemo(const std::string& folder) {
+  std::printf("tangle demo (foundation stage): the object and robot planners are not built yet;\n"
+              "this shows the bundled scene, its four problems and the collision layer, measured now.\n\n");
+  const std::filesystem::path dir(folder);
+  const auto scene = scene::loadScene(dir / "scene.yaml");
+  std::printf("scene %s: ", scene->name.c_str());
+  for (const auto& o : scene->obstacles) std::printf("%s (%s%s) ", o.name.c_str(), o.shape.type.c_str(), o.fixture ? ", fixture" : "");
+  const auto& ring = *scene->object.shape.ring;
+  std::printf("\nobject %s: ring R = %.1f mm, r = %.1f mm, missing arc %.1f deg\n", scene->object.name.c_str(),
+              ring.major_radius * 1e3, ring.minor_radius * 1e3, ring.gap_angle * 180 / 3.14159265358979);
+
+  auto ow = scene::buildObjectWorld(*scene);
+  std::printf("\nproblems (start and goal checked collision-free on load):\n");
+  for (const char* name : kProblems) {
+    const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
+    std::printf("  %-14s %-12s -> %-20s time limit %.0f s\n", p.name.c_str(), p.start_label.c_str(),
+                p.goal_label.c_str(), p.time_limit);
+  }
+
+  std::printf("\nthe hooks are real (every straight 15 cm move out of a hooked pose collides):\n");
+  for (const char* pose : {"hooked_a", "hooked_b", "center_hook"}) {
+    const geometry::Pose start = scene->worldPose(pose);
+    int blocked = 0, total = 0;
+    for (const auto& d : directions()) {
+      const geometry::Pose out = geometry::makePose(start.translation() + 0.15 * d, geometry::orientationOf(start));
+      blocked += !collision::checkMotion(*ow.world, ow.object, start, out).valid;
+      ++total;
+    }
+    std::printf("  %-12s %d of %d straight moves collide\n", pose, blocked, total);
+  }
+
+  // Throughput of the object-level inner loop, on this machine, now.
+  auto fixtures = scene::buildObjectWorld(*scene, scene::ObstacleSet::FixturesOnly);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const geometry::Pose card = scene->referencePose();
+  constexpr int kChecks = 20000;
+  std::vector<geometry::Pose> poses;
+  for (int i = 0; i < kChecks; ++i)
+    poses.push_back(card * geometry::makePose(Eigen::Vector3d(0.08 * u(rng), 0.05 * u(rng), 0.04 * u(rng)),
+                                              Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())));
+  int hits = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& p : poses) {
+    fixtures.world->setPose(fixtures.object, p);
+    hits += fixtures.world->firstContact(fixtures.object).has_value();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("\nring-vs-card collision checks, random poses near the card: %d in %.3f s = %.0f per second "
+              "(%.0f %% in collision)\n", kChecks, s, kChecks / s, 100.0 * hits / kChecks);
+  std::printf("(the benchmark proper: build/bench/tangle_bench, see README)\n");
+}
+
+}  // namespace
+
+void addDemoCommand(CLI::App& app) {
+  auto* demo = app.add_subcommand("demo", "Show what tangle does on the bundled problems");
+  static std::string folder = std::string(TANGLE_SOURCE_DIR) + "/problems/ring_card";
+  demo->add_option("--problems", folder, "folder with scene.yaml and the four problem files")->capture_default_str();
+  demo->callback([] { runDemo(folder); });
+}
+
 }  // namespace tangle::app
