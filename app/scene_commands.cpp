@@ -32,11 +32,11 @@ void sceneInfo(const std::string& file) {
     std::printf("\n");
   }
   std::printf("object %s: %s", scene->object.name.c_str(), scene->object.shape.type.c_str());
-  if (const auto* m = std::get_if<collision::Mesh>(&scene->object.shape.shape)) {
-    const auto check = geometry::checkMesh(*m->mesh);
-    std::printf(", %zu vertices, %zu triangles, %s, volume %.3g m^3", m->mesh->vertices.size(),
-                m->mesh->triangles.size(), check.closed && check.consistent ? "closed and consistently wound" : check.reason.c_str(),
-                geometry::signedVolume(*m->mesh));
+  if (const auto* mesh = collision::meshOf(scene->object.shape.shape)) {
+    const auto check = geometry::checkMesh(*mesh);
+    std::printf(", %zu vertices, %zu triangles, %s, volume %.3g m^3", mesh->vertices.size(), mesh->triangles.size(),
+                check.closed && check.consistent ? "closed and consistently wound" : check.reason.c_str(),
+                geometry::signedVolume(*mesh));
   }
   std::printf("\n");
   auto ow = scene::buildObjectWorld(*scene);
@@ -62,10 +62,10 @@ void exportMesh(const std::string& scene_file, const std::string& body, const st
   for (const auto& o : scene->obstacles)
     if (o.name == body) spec = &o.shape;
   if (spec == nullptr) throw std::runtime_error("scene " + scene_file + " has no body named '" + body + "'");
-  const auto* mesh = std::get_if<collision::Mesh>(&spec->shape);
+  const auto* mesh = collision::meshOf(spec->shape);
   if (mesh == nullptr) throw std::runtime_error("body '" + body + "' is a " + spec->type + ", not a mesh");
-  geometry::saveMesh(*mesh->mesh, out);
-  std::printf("wrote %s (%zu triangles)\n", out.c_str(), mesh->mesh->triangles.size());
+  geometry::saveMesh(*mesh, out);
+  std::printf("wrote %s (%zu triangles)\n", out.c_str(), mesh->triangles.size());
 }
 
 void checkPose(const std::string& scene_file, const std::string& frame, const std::vector<double>& v) {

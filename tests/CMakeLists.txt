@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(tangle_tests
   geometry/test_geometry.cpp
   collision/test_collision_world.cpp
+  collision/test_ring_plate_contact.cpp
   scene/test_scene.cpp
   scene/test_bad_input.cpp
 )

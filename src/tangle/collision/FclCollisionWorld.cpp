@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "tangle/collision/CollisionWorld.h"
+#include "tangle/collision/RingPlateContact.h"
 
 namespace tangle::collision {
 namespace {
@@ -17,14 +18,17 @@ Geometry makeGeometry(const Shape& shape) {
     Geometry operator()(const Sphere& s) const { return std::make_shared<fcl::Sphered>(s.radius); }
     Geometry operator()(const Cylinder& s) const { return std::make_shared<fcl::Cylinderd>(s.radius, s.length); }
     Geometry operator()(const Capsule& s) const { return std::make_shared<fcl::Capsuled>(s.radius, s.length); }
-    Geometry operator()(const Mesh& s) const {
-      if (!s.mesh || s.mesh->triangles.empty()) throw std::invalid_argument("mesh shape without triangles");
+    Geometry operator()(const Mesh& s) const { return meshGeometry(s.mesh.get()); }
+    Geometry operator()(const SplitRing& s) const { return meshGeometry(s.mesh.get()); }
+    Geometry operator()(const HoledPlate& s) const { return meshGeometry(s.mesh.get()); }
+    static Geometry meshGeometry(const geometry::TriangleMesh* mesh) {
+      if (mesh == nullptr || mesh->triangles.empty()) throw std::invalid_argument("mesh shape without triangles");
       auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       std::vector<fcl::Triangle> triangles;
-      triangles.reserve(s.mesh->triangles.size());
-      for (const auto& t : s.mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
-      model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(s.mesh->vertices.size()));
-      model->addSubModel(s.mesh->vertices, triangles);
+      triangles.reserve(mesh->triangles.size());
+      for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh->vertices.size()));
+      model->addSubModel(mesh->vertices, triangles);
       model->endModel();
       model->computeLocalAABB();
       return model;
@@ -84,6 +88,7 @@ class FclCollisionWorld final : public CollisionWorld {
     const auto& oa = *bodies_[a].object;
     const auto& ob = *bodies_[b].object;
     if (!oa.getAABB().overlap(ob.getAABB())) return false;  // cheap reject before the narrow phase
+    if (const auto exact = exactContact(a, b); exact != ExactContact::Unknown) return exact == ExactContact::Collision;
     fcl::CollisionRequestd request;  // one contact, no contact details: boolean query
     fcl::CollisionResultd result;
     fcl::collide(&oa, &ob, request, result);
@@ -151,6 +156,19 @@ class FclCollisionWorld final : public CollisionWorld {
     bool enabled = true;
   };
 
+  // Pairs with an exact special-purpose test; Unknown sends the pair to FCL.
+  ExactContact exactContact(BodyId a, BodyId b) const noexcept {
+    const Body& ba = bodies_[a];
+    const Body& bb = bodies_[b];
+    const auto* ring_a = std::get_if<SplitRing>(&ba.shape);
+    const auto* ring_b = std::get_if<SplitRing>(&bb.shape);
+    const auto* plate_a = std::get_if<HoledPlate>(&ba.shape);
+    const auto* plate_b = std::get_if<HoledPlate>(&bb.shape);
+    if (ring_a != nullptr && plate_b != nullptr) return ringPlateContact(ring_a->params, ba.pose, plate_b->params, bb.pose);
+    if (ring_b != nullptr && plate_a != nullptr) return ringPlateContact(ring_b->params, bb.pose, plate_a->params, ba.pose);
+    return ExactContact::Unknown;
+  }
+
   void check(BodyId id) const {
     if (id >= bodies_.size()) throw std::out_of_range("no collision body with id " + std::to_string(id));
   }
@@ -189,13 +207,30 @@ double boundingRadius(const Shape& shape) {
     double operator()(const Cylinder& s) const { return std::hypot(s.radius, 0.5 * s.length); }
     double operator()(const Capsule& s) const { return s.radius + 0.5 * s.length; }
     double operator()(const Mesh& s) const { return s.mesh ? geometry::boundingRadius(*s.mesh) : 0.0; }
+    double operator()(const SplitRing& s) const { return s.params.major_radius + s.params.minor_radius; }
+    double operator()(const HoledPlate& s) const { return geometry::boundingRadius(*s.mesh); }
   };
   return std::visit(Visitor{}, shape);
 }
 
 const char* kindName(const Shape& shape) {
-  static constexpr const char* names[] = {"box", "sphere", "cylinder", "capsule", "mesh"};
+  static constexpr const char* names[] = {"box", "sphere", "cylinder", "capsule", "mesh", "ring", "card"};
   return names[shape.index()];
+}
+
+SplitRing makeSplitRing(const geometry::RingParams& params) {
+  return {params, std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(params))};
+}
+
+HoledPlate makeHoledPlate(const geometry::CardParams& params) {
+  return {params, std::make_shared<const geometry::TriangleMesh>(geometry::makeCard(params))};
+}
+
+const geometry::TriangleMesh* meshOf(const Shape& shape) {
+  if (const auto* m = std::get_if<Mesh>(&shape)) return m->mesh.get();
+  if (const auto* m = std::get_if<SplitRing>(&shape)) return m->mesh.get();
+  if (const auto* m = std::get_if<HoledPlate>(&shape)) return m->mesh.get();
+  return nullptr;
 }
 
 }  // namespace tangle::collision

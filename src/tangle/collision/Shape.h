@@ -7,6 +7,7 @@
 #include <memory>
 #include <variant>
 
+#include "tangle/geometry/ProceduralMeshes.h"
 #include "tangle/geometry/TriangleMesh.h"
 
 namespace tangle::collision {
@@ -21,9 +22,22 @@ struct Cylinder { double radius = 0.05; double length = 0.1; };
 struct Capsule { double radius = 0.05; double length = 0.1; };
 /// \brief A triangle mesh, shared and immutable.
 struct Mesh { std::shared_ptr<const geometry::TriangleMesh> mesh; };
+/// \brief A split ring (torus with a missing arc). Its mesh serves the general tests; against
+///        a HoledPlate the exact test of RingPlateContact.h is used.
+struct SplitRing { geometry::RingParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };
+/// \brief A plate with round holes (the card); mesh as for SplitRing.
+struct HoledPlate { geometry::CardParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };
 
 /// \brief Any collision shape.
-using Shape = std::variant<Box, Sphere, Cylinder, Capsule, Mesh>;
+using Shape = std::variant<Box, Sphere, Cylinder, Capsule, Mesh, SplitRing, HoledPlate>;
+
+/// \brief A split ring with its mesh built from the parameters.
+SplitRing makeSplitRing(const geometry::RingParams& params);
+/// \brief A holed plate with its mesh built from the parameters.
+HoledPlate makeHoledPlate(const geometry::CardParams& params);
+
+/// \brief The triangle mesh of a mesh-backed shape (Mesh, SplitRing, HoledPlate), else nullptr.
+const geometry::TriangleMesh* meshOf(const Shape& shape);
 
 /// \brief Radius of the smallest sphere about the shape's origin that holds the shape.
 double boundingRadius(const Shape& shape);

@@ -100,10 +100,10 @@ ShapeSpec readShape(const YamlField& f) {
     }
   } else if (t == "ring") {
     spec.ring = readRing(f);
-    spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(*spec.ring))};
+    spec.shape = collision::makeSplitRing(*spec.ring);
   } else if (t == "card") {
     spec.card = readCard(f);
-    spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeCard(*spec.card))};
+    spec.shape = collision::makeHoledPlate(*spec.card);
   } else {
     f.at("type").fail("unknown shape type '" + t + "' (expected box, sphere, cylinder, capsule, mesh, ring or card)");
   }

@@ -1,0 +1,71 @@
+#include "tangle/collision/RingPlateContact.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace tangle::collision {
+
+double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vector3d& p) noexcept {
+  // 2D: the rectangle minus its holes; exact because holes neither touch the rim nor each other.
+  const double qx = std::abs(p.x()) - plate.width / 2, qy = std::abs(p.y()) - plate.height / 2;
+  const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0);
+  double d2 = std::sqrt(ox * ox + oy * oy) + std::min(std::max(qx, qy), 0.0);
+  for (const auto& hole : plate.holes) {
+    const double hx = p.x() - hole.center.x(), hy = p.y() - hole.center.y();
+    d2 = std::max(d2, hole.radius - std::sqrt(hx * hx + hy * hy));
+  }
+  // Extrusion along z by the thickness: exact from the exact 2D distance.
+  const double dz = std::abs(p.z()) - plate.thickness / 2;
+  const double ex = std::max(d2, 0.0), ez = std::max(dz, 0.0);
+  return std::min(std::max(d2, dz), 0.0) + std::sqrt(ex * ex + ez * ez);
+}
+
+ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
+                              const geometry::CardParams& plate, const geometry::Pose& plate_pose) noexcept {
+  const double R = ring.major_radius, r = ring.minor_radius;
+  const geometry::Pose in_plate = plate_pose.inverse(Eigen::Isometry) * ring_pose;
+  const Eigen::Vector3d a = in_plate.linear().col(0), b = in_plate.linear().col(1), o = in_plate.translation();
+  const double phi0 = ring.gap_angle / 2, phi1 = 2 * std::numbers::pi - ring.gap_angle / 2;
+  // A ball of radius rho centred on the centreline spans asin(rho/R) of angle about the axis.
+  const double end_zone = std::asin(r / R);
+  constexpr double kTolerance = 1e-6;  // [m] below this the distance is taken as touching
+
+  // Distance from the centreline point at angle phi to the plate, minus the wire radius.
+  auto excess = [&](double phi) { return plateSignedDistance(plate, o + R * (std::cos(phi) * a + std::sin(phi) * b)) - r; };
+
+  struct Interval { double lo, hi; };
+  std::array<Interval, 96> stack;
+  std::size_t top = 0;
+  stack[top++] = {phi0, phi1};
+  bool unknown = false;
+  while (top > 0) {
+    const Interval iv = stack[--top];
+    const double mid = 0.5 * (iv.lo + iv.hi);
+    const double f = excess(mid);
+    const double half_length = 0.5 * R * (iv.hi - iv.lo);  // arc length bounds the chord
+    if (f - half_length > 0.0) continue;  // no centreline point of the interval is within r
+    if (f <= 0.0) {
+      // The ball B(C(mid), r) meets the plate. Away from the caps that ball lies inside the
+      // ring; near a cap, the largest ball about C(mid) that stays inside reaches the cap.
+      const double to_cap = std::min(mid - phi0, phi1 - mid);
+      if (to_cap >= end_zone) return ExactContact::Collision;
+      const double inner = R * std::sin(to_cap);
+      if (f + r <= inner) return ExactContact::Collision;
+      unknown = true;
+    } else if (half_length <= kTolerance || top + 2 > stack.size()) {
+      unknown = true;  // touching within the tolerance: let the mesh test decide
+      continue;
+    }
+    if (half_length > kTolerance && top + 2 <= stack.size()) {
+      stack[top++] = {iv.lo, mid};
+      stack[top++] = {mid, iv.hi};
+    } else {
+      unknown = true;
+    }
+  }
+  return unknown ? ExactContact::Unknown : ExactContact::Free;
+}
+
+}  // namespace tangle::collision

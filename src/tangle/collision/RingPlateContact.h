@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// \brief An exact collision test between a split ring and a plate with round holes: the
+///        object level's inner loop, which FCL's mesh-mesh traversal serves at ~15 us a
+///        check because the ring wraps around the card and the trees overlap everywhere.
+
+#include "tangle/geometry/Pose.h"
+#include "tangle/geometry/ProceduralMeshes.h"
+
+namespace tangle::collision {
+
+/// \brief Outcome of an exact test; Unknown asks the caller for the general (mesh) test.
+enum class ExactContact { Free, Collision, Unknown };
+
+/// \brief Signed distance from a point (in the plate's frame) to the plate with holes:
+///        exact for holes inside the plate and apart (what CardParams validation ensures).
+double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vector3d& p) noexcept;
+
+/// \brief Tests the true torus segment (wire radius r around an arc, flat end caps on the
+///        planes through the ring's axis) against the plate. Branch and bound along the arc
+///        with the Lipschitz bound of the distance; Unknown only when a contact within a
+///        ball of radius r of an end cap can be neither proved nor excluded.
+ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
+                              const geometry::CardParams& plate, const geometry::Pose& plate_pose) noexcept;
+
+}  // namespace tangle::collision
