@@ -21,6 +21,16 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(ompl 1.5 REQUIRED)
+# Debian's omplConfig gives variables, not a target: wrap them in one.
+if(NOT TARGET ompl::ompl)
+  add_library(ompl::ompl INTERFACE IMPORTED)
+  find_package(Boost REQUIRED COMPONENTS serialization filesystem system program_options)
+  set(_ompl_includes ${OMPL_INCLUDE_DIRS})
+  list(REMOVE_ITEM _ompl_includes /usr/include)  # a -isystem /usr/include breaks #include_next
+  set_target_properties(ompl::ompl PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_ompl_includes}"
+                                              INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES};Boost::serialization;Boost::filesystem;Boost::system")
+endif()
 
 # Warnings and sanitizers are applied per target through this interface library.
 add_library(tangle_options INTERFACE)

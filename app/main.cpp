@@ -1,5 +1,6 @@
 // The tangle command line: one subcommand per job. Errors print one line and exit non-zero.
 #include <CLI/CLI.hpp>
+#include <ompl/util/Console.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -14,7 +15,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "tangle 0.1.0");
   tangle::app::addSceneCommands(app);
+  tangle::app::addRoadmapCommands(app);
   tangle::app::addDemoCommand(app);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

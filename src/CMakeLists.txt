@@ -12,11 +12,31 @@ add_library(tangle
   tangle/scene/YamlReader.cpp
   tangle/scene/Scene.cpp
   tangle/scene/SceneLoader.cpp
+  tangle/object_planning/ObjectSpace.cpp
+  tangle/object_planning/Roadmap.cpp
+  tangle/object_planning/Planners.cpp
+  tangle/object_planning/GrowRoadmap.cpp
+  tangle/object_planning/RoadmapQuery.cpp
+  tangle/object_planning/KeyConfigurations.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(tangle
-  PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
   PRIVATE assimp::assimp tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
 target_compile_definitions(tangle PUBLIC TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Installed as an exported CMake package: find_package(tangle) gives tangle::tangle.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
+target_include_directories(tangle PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tangleConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/tangleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/tangleConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/tangleConfig.cmake ${PROJECT_BINARY_DIR}/tangleConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

@@ -21,6 +21,7 @@ name: ring_card
 # object level and the collision checks.
 
 reference_frame: card   # the object roadmap lives in the card's frame
+roadmap: roadmap.json   # grown with: tangle roadmap grow scene.yaml key_configurations.yaml -o roadmap.json
 
 obstacles:
   - name: card
@@ -37,6 +38,7 @@ obstacles:
     pose: {position: [0.55, 0.0, 0.90], orientation: [0.5, 0.5, 0.5, 0.5]}
 
   - name: post
+    fixture: true       # the card's stand: it moves with the card, and the roadmap must avoid it
     shape: {type: box, size: [0.004, 0.016, 0.14]}
     pose: {position: [0.55, 0.0, 0.79]}
 
@@ -64,10 +66,12 @@ poses:
   hooked_b_flipped: {position: [0.0350, -0.0437, 0.0], orientation: [0.70711, 0.0, -0.70711, 0.0]}
   # Through both holes around the bridge (the wire crosses the card 33 mm either side of
   # the middle), hanging from the bottoms of the holes with 0.8 mm to spare, leaning 50 deg
-  # out toward the robot; flipped: the same hang turned 180 deg about the vertical, so it
-  # leans out on the far side of the card.
+  # out toward the robot. Flipped: leaning out on the far side with the ring turned over, so
+  # it runs through the holes the other way round. (A hang merely mirrored to the far side
+  # runs the same way round, and the ring swings there in place about the line through its
+  # two crossings: no flip at all.)
   center_hook:         {position: [0.0, -0.0135, -0.00893], orientation: [0.29884, -0.64086, 0.64086, 0.29884]}
-  center_hook_flipped: {position: [0.0, -0.0135, 0.00893], orientation: [0.64086, -0.29884, -0.29884, -0.64086]}
+  center_hook_flipped: {position: [0.0, -0.0135, 0.00893], orientation: [0.29884, 0.64086, -0.64086, 0.29884]}
   # Resting free on the table, flat, the gap away from the robot.
   table_right: {frame: table, position: [-0.18, -0.20, 0.0228]}
   table_left:  {frame: table, position: [-0.18, 0.20, 0.0228]}

@@ -66,6 +66,8 @@ struct Scene {
   std::string reference_frame;
   /// Named object poses.
   std::map<std::string, NamedPose> poses;
+  /// The scene's stored object roadmap (may not exist yet); empty when the scene names none.
+  std::filesystem::path roadmap_file;
 
   /// \brief World pose of the reference frame.
   [[nodiscard]] geometry::Pose referencePose() const;

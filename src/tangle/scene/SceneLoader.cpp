@@ -121,7 +121,7 @@ void requireName(const YamlField& f, std::set<std::string>& taken) {
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
-  root.allowOnly({"format", "version", "name", "robot", "obstacles", "object", "reference_frame", "poses"});
+  root.allowOnly({"format", "version", "name", "robot", "obstacles", "object", "reference_frame", "poses", "roadmap"});
   checkHeader(root, "tangle-scene", kSceneFormatVersion);
 
   auto scene = std::make_shared<Scene>();
@@ -153,6 +153,8 @@ std::shared_ptr<const Scene> loadScene(const std::filesystem::path& path) {
   scene->object.name = object.at("name").string();
   scene->object.shape = readShape(object.at("shape"));
   if (auto g = object.find("grasps")) scene->object.grasps_file = g->existingFile();
+
+  if (auto roadmap = root.find("roadmap")) scene->roadmap_file = roadmap->filePath();
 
   if (auto frame = root.find("reference_frame")) {
     scene->reference_frame = frame->string();

@@ -1,0 +1,193 @@
+// `tangle roadmap ...`: grow, inspect, query and revalidate the stored object roadmap.
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "tangle/object_planning/GrowRoadmap.h"
+#include "tangle/object_planning/KeyConfigurations.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/scene/SceneLoader.h"
+
+namespace tangle::app {
+namespace op = object_planning;
+namespace {
+
+std::string sizesText(const std::vector<std::size_t>& sizes) {
+  std::string s = std::to_string(sizes.size()) + " component" + (sizes.size() == 1 ? "" : "s") + " [";
+  for (std::size_t i = 0; i < sizes.size() && i < 12; ++i) s += (i ? " " : "") + std::to_string(sizes[i]);
+  if (sizes.size() > 12) s += " ...";
+  return s + "]";
+}
+
+std::filesystem::path sceneRoadmap(const scene::Scene& scene) {
+  if (scene.roadmap_file.empty())
+    throw std::runtime_error("scene " + scene.file.string() + " names no roadmap: give --roadmap FILE");
+  return scene.roadmap_file;
+}
+
+struct GrowOptions {
+  std::string scene, keys, output, from;
+  op::GrowSettings grow;
+  double resolution = op::ObjectSpaceSettings{}.resolution;
+  unsigned seed = 1;
+};
+
+void grow(const GrowOptions& o) {
+  ompl::RNG::setSeed(o.seed);
+  const auto scene = scene::loadScene(o.scene);
+  const auto keys = op::loadKeyConfigurations(o.keys, *scene);
+  op::ObjectSpaceSettings ss;
+  ss.resolution = o.resolution;
+  op::ObjectSpace space(*scene, op::Obstacles::Fixtures, ss);
+  op::RoadmapProvenance prov{op::geometryFingerprint(*scene, ss.resolution), scene->reference_frame, ss.resolution,
+                             space.objectRadius()};
+  op::Roadmap roadmap(prov);
+  if (!o.from.empty()) {
+    roadmap = op::loadRoadmap(o.from);
+    if (roadmap.provenance().fingerprint != prov.fingerprint)
+      throw std::runtime_error(o.from + ": validated against other geometry; revalidate it first");
+  }
+  const std::filesystem::path out = o.output.empty() ? sceneRoadmap(*scene) : std::filesystem::path(o.output);
+  std::printf("GrowRoadmap on %s: %zu pairs from %s, r = %.3f m, planner %s for at most %.1f s\n", scene->name.c_str(),
+              keys.pairs.size(), keys.file.filename().c_str(), o.grow.radius, o.grow.planner.c_str(), o.grow.planner_time);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t step = 0;
+  for (const auto& pair : keys.pairs) {
+    const auto report = op::growRoadmap(roadmap, space, pair.start, pair.goal, o.grow, pair.start_label, pair.goal_label);
+    std::printf("%3zu %-22s -> %-22s %-9s %-9s +%zu v +%zu e %6.2f s  %s | %s\n", ++step, pair.start_label.c_str(),
+                pair.goal_label.c_str(), report.added ? "added" : "discarded", report.connected ? "linked" : "NOT LINKED",
+                report.vertices_added, report.edges_added, report.time_s, sizesText(report.components).c_str(),
+                report.note.c_str());
+    std::fflush(stdout);
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  op::saveRoadmap(roadmap, out);
+  std::printf("roadmap: %zu vertices, %zu edges, %s; grown in %.1f s; written to %s\n", roadmap.vertices().size(),
+              roadmap.edges().size(), sizesText(roadmap.componentSizes()).c_str(), total, out.c_str());
+}
+
+void info(const std::string& file, const std::string& scene_file) {
+  const auto roadmap = op::loadRoadmap(file);
+  const auto& p = roadmap.provenance();
+  std::printf("roadmap %s\n  %zu vertices, %zu edges, %s\n  frame %s, resolution %.4f m, object radius %.4f m\n  fingerprint %s\n",
+              file.c_str(), roadmap.vertices().size(), roadmap.edges().size(), sizesText(roadmap.componentSizes()).c_str(),
+              p.frame.c_str(), p.resolution, p.object_radius, p.fingerprint.c_str());
+  std::size_t labelled = 0;
+  for (const auto& v : roadmap.vertices()) labelled += !v.label.empty();
+  std::printf("  %zu vertices are key configurations placed by a person\n", labelled);
+  if (!scene_file.empty()) {
+    const auto scene = scene::loadScene(scene_file);
+    const bool match = op::geometryFingerprint(*scene, p.resolution) == p.fingerprint;
+    std::printf("  %s scene %s\n", match ? "matches" : "DOES NOT MATCH", scene->file.c_str());
+    if (!match) setExitCode(3);
+  }
+}
+
+struct QueryOptions {
+  std::string problem, roadmap;
+  bool json = false;
+  op::QuerySettings query;
+};
+
+void query(const QueryOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto problem = scene::loadProblem(o.problem);
+  const std::filesystem::path file = o.roadmap.empty() ? sceneRoadmap(*problem.scene) : std::filesystem::path(o.roadmap);
+  auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(file));
+  op::RoadmapQuery q(roadmap, *problem.scene);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
+  const auto r = q.query(to_frame * problem.start, to_frame * problem.goal, o.query);
+  if (o.json) {
+    nlohmann::json j = {{"problem", problem.name}, {"success", r.success()}, {"status", op::toString(r.status)},
+                        {"reason", r.reason}, {"time_s", r.time_s}, {"load_s", load_s}, {"length_m", r.length},
+                        {"waypoints", r.waypoints.size()}, {"dense_states", r.dense.size()},
+                        {"roadmap_vertices_used", r.roadmap_vertices_used}, {"edges_checked", r.edges_checked},
+                        {"edges_invalidated", r.edges_invalidated}, {"roadmap", file.string()}};
+    auto& wp = j["waypoints_world"] = nlohmann::json::array();  // x y z qw qx qy qz
+    for (const auto& p : r.waypoints) {
+      const geometry::Pose w = q.fullSpace().frame() * p;
+      const Eigen::Quaterniond qq = geometry::orientationOf(w);
+      wp.push_back({w.translation().x(), w.translation().y(), w.translation().z(), qq.w(), qq.x(), qq.y(), qq.z()});
+    }
+    std::printf("%s\n", j.dump().c_str());
+  } else if (r.success()) {
+    std::printf("%s: path of %zu waypoints (%zu roadmap vertices), length %.3f m, %zu dense states, %.2f ms "
+                "(%zu edges re-checked, %zu blocked)\n", problem.name.c_str(), r.waypoints.size(), r.roadmap_vertices_used,
+                r.length, r.dense.size(), r.time_s * 1e3, r.edges_checked, r.edges_invalidated);
+  } else {
+    std::fprintf(stderr, "%s: no object path (%s): %s\n", problem.name.c_str(), op::toString(r.status), r.reason.c_str());
+  }
+  if (!r.success()) setExitCode(1);
+}
+
+void revalidate(const std::string& scene_file, const std::string& file, const std::string& output) {
+  const auto scene = scene::loadScene(scene_file);
+  auto roadmap = op::loadRoadmap(file);
+  op::ObjectSpaceSettings ss;
+  ss.resolution = roadmap.provenance().resolution;
+  op::ObjectSpace space(*scene, op::Obstacles::Fixtures, ss);
+  std::vector<bool> bad_vertex(roadmap.vertices().size());
+  for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
+  const std::size_t edges_dropped = roadmap.removeEdgesIf([&](const op::RoadmapEdge& e) {
+    return bad_vertex[e.a] || bad_vertex[e.b] || !space.checkMotion(roadmap.vertices()[e.a].pose, roadmap.vertices()[e.b].pose).valid;
+  });
+  const std::size_t vertices_dropped = roadmap.removeVerticesIf([&](std::size_t v) { return bad_vertex[v]; });
+  auto prov = roadmap.provenance();
+  prov.fingerprint = op::geometryFingerprint(*scene, ss.resolution);
+  prov.frame = scene->reference_frame;
+  prov.object_radius = space.objectRadius();
+  roadmap.setProvenance(prov);
+  const std::string out = output.empty() ? file : output;
+  op::saveRoadmap(roadmap, out);
+  std::printf("revalidated against %s: dropped %zu vertices and %zu edges; %zu vertices, %zu edges, %s; written to %s\n",
+              scene->file.c_str(), vertices_dropped, edges_dropped, roadmap.vertices().size(), roadmap.edges().size(),
+              sizesText(roadmap.componentSizes()).c_str(), out.c_str());
+}
+
+}  // namespace
+
+void addRoadmapCommands(CLI::App& app) {
+  auto* cmd = app.add_subcommand("roadmap", "The stored object roadmap (level 1)");
+  cmd->require_subcommand(1);
+
+  static GrowOptions g;
+  auto* grow_cmd = cmd->add_subcommand("grow", "Grow a roadmap from a person's start/goal pairs (the paper's Algorithm 1)");
+  grow_cmd->add_option("SCENE", g.scene, "scene file")->required();
+  grow_cmd->add_option("KEYS", g.keys, "key-configuration file (start/goal pairs)")->required();
+  grow_cmd->add_option("-o,--output", g.output, "roadmap file to write (default: the scene's roadmap)");
+  grow_cmd->add_option("--from", g.from, "grow this roadmap further instead of starting empty");
+  grow_cmd->add_option("--radius", g.grow.radius, "r: neighbourhood of start and goal [m]")->capture_default_str();
+  grow_cmd->add_option("--planner", g.grow.planner, "OMPL planner of RunPlanner")->capture_default_str();
+  grow_cmd->add_option("--planner-time", g.grow.planner_time, "RunPlanner's time bound [s]")->capture_default_str();
+  grow_cmd->add_option("--resolution", g.resolution, "motion-check resolution [m]")->capture_default_str();
+  grow_cmd->add_option("--seed", g.seed, "random seed")->capture_default_str();
+  grow_cmd->callback([] { grow(g); });
+
+  static std::string info_file, info_scene;
+  auto* info_cmd = cmd->add_subcommand("info", "Print a roadmap's size, components and provenance");
+  info_cmd->add_option("ROADMAP", info_file, "roadmap file")->required();
+  info_cmd->add_option("--scene", info_scene, "also say whether it matches this scene's geometry (exit 3 if not)");
+  info_cmd->callback([] { info(info_file, info_scene); });
+
+  static QueryOptions q;
+  auto* query_cmd = cmd->add_subcommand("query", "Plan the object's path of a problem on the stored roadmap");
+  query_cmd->add_option("PROBLEM", q.problem, "problem file")->required();
+  query_cmd->add_option("--roadmap", q.roadmap, "roadmap file (default: the scene's)");
+  query_cmd->add_flag("--json", q.json, "print the result as one JSON object");
+  query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str();
+  query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices")->capture_default_str();
+  query_cmd->callback([] { query(q); });
+
+  static std::string rv_scene, rv_file, rv_out;
+  auto* rv = cmd->add_subcommand("revalidate", "Re-check a roadmap against a scene's fixtures, drop what fails");
+  rv->add_option("SCENE", rv_scene, "scene file")->required();
+  rv->add_option("ROADMAP", rv_file, "roadmap file")->required();
+  rv->add_option("-o,--output", rv_out, "write here instead of over ROADMAP");
+  rv->callback([] { revalidate(rv_scene, rv_file, rv_out); });
+}
+
+}  // namespace tangle::app

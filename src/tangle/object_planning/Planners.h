@@ -1,0 +1,34 @@
+#pragma once
+/// \file
+/// \brief OMPL's single-query planners by name, and a solved OMPL path as poses.
+
+#include <ompl/base/Planner.h>
+
+#include <string>
+#include <vector>
+
+#include "tangle/object_planning/ObjectSpace.h"
+
+namespace tangle::object_planning {
+
+/// \brief Names accepted by makePlanner().
+std::vector<std::string> plannerNames();
+
+/// \brief An OMPL geometric planner: rrtconnect, rrt, kpiece1, bitrrt, prm, lazyprm, bitstar.
+///        std::invalid_argument listing the names for anything else.
+ompl::base::PlannerPtr makePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
+
+/// \brief Outcome of one single-query planning call.
+struct SingleQueryResult {
+  bool solved = false;          ///< an exact solution was found
+  double time_s = 0.0;
+  std::vector<geometry::Pose> path;  ///< reference frame, start to goal
+  std::string status;           ///< OMPL's status text
+};
+
+/// \brief Plans from start to goal with the named planner for at most `time_limit` seconds;
+///        `simplify` shortens the path with OMPL's simplifier (validity kept).
+SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
+                                  const geometry::Pose& goal, double time_limit, bool simplify);
+
+}  // namespace tangle::object_planning

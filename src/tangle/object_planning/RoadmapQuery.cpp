@@ -1,0 +1,171 @@
+#include "tangle/object_planning/RoadmapQuery.h"
+
+#include <algorithm>
+#include <chrono>
+#include <queue>
+#include <random>
+#include <stdexcept>
+
+#include "tangle/object_planning/GrowRoadmap.h"
+
+namespace tangle::object_planning {
+
+const char* toString(QueryStatus status) {
+  switch (status) {
+    case QueryStatus::Success: return "success";
+    case QueryStatus::InvalidStart: return "invalid_start";
+    case QueryStatus::InvalidGoal: return "invalid_goal";
+    case QueryStatus::StartNotLinked: return "start_not_linked";
+    case QueryStatus::GoalNotLinked: return "goal_not_linked";
+    case QueryStatus::NoPath: return "no_path";
+    case QueryStatus::Timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene, ObjectSpaceSettings space)
+    : roadmap_(std::move(roadmap)) {
+  space.resolution = roadmap_->provenance().resolution;
+  const std::string fp = geometryFingerprint(scene, space.resolution);
+  if (fp != roadmap_->provenance().fingerprint)
+    throw std::invalid_argument("the roadmap was validated against other geometry (fingerprint " +
+                                roadmap_->provenance().fingerprint + ", this scene's fixtures give " + fp +
+                                "): revalidate it (tangle roadmap revalidate) or grow a new one");
+  full_ = std::make_unique<ObjectSpace>(scene, Obstacles::All, space);
+  others_ = std::make_unique<ObjectSpace>(scene, Obstacles::NonFixtures, space);
+  edge_known_.assign(roadmap_->edges().size(), others_->hasObstacles() ? Known::Unknown : Known::Valid);
+  vertex_known_.assign(roadmap_->vertices().size(), others_->hasObstacles() ? Known::Unknown : Known::Valid);
+}
+
+RoadmapQuery::~RoadmapQuery() = default;
+
+bool RoadmapQuery::vertexValid(std::size_t v) {
+  if (vertex_known_[v] == Known::Unknown)
+    vertex_known_[v] = others_->isValid(roadmap_->vertices()[v].pose) ? Known::Valid : Known::Invalid;
+  return vertex_known_[v] == Known::Valid;
+}
+
+bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result) {
+  if (edge_known_[e] == Known::Unknown) {
+    const auto& edge = roadmap_->edges()[e];
+    ++result.edges_checked;
+    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) &&
+                    others_->checkMotion(roadmap_->vertices()[edge.a].pose, roadmap_->vertices()[edge.b].pose).valid;
+    edge_known_[e] = ok ? Known::Valid : Known::Invalid;
+    if (!ok) ++result.edges_invalidated;
+  }
+  return edge_known_[e] == Known::Valid;
+}
+
+QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  QueryResult result;
+  auto done = [&](QueryStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    result.time_s = elapsed();
+    return result;
+  };
+  if (const auto hit = full_->contactAt(start); !hit.empty()) return done(QueryStatus::InvalidStart, "start is in collision with '" + hit + "'");
+  if (const auto hit = full_->contactAt(goal); !hit.empty()) return done(QueryStatus::InvalidGoal, "goal is in collision with '" + hit + "'");
+
+  std::vector<geometry::Pose> waypoints;
+  if (full_->checkMotion(start, goal).valid) {
+    waypoints = {start, goal};
+  } else {
+    const Roadmap& g = *roadmap_;
+    const auto link = [&](const geometry::Pose& p) {
+      std::vector<std::size_t> out;
+      for (std::size_t v : g.within(p, settings.connect_radius, settings.max_connections))
+        if (vertexValid(v) && full_->checkMotion(p, g.vertices()[v].pose).valid) out.push_back(v);
+      return out;
+    };
+    const auto from = link(start);
+    if (from.empty()) return done(QueryStatus::StartNotLinked, "no roadmap vertex within r = " + std::to_string(settings.connect_radius) + " m is reachable from the start by a straight motion");
+    const auto to = link(goal);
+    if (to.empty()) return done(QueryStatus::GoalNotLinked, "no roadmap vertex within r = " + std::to_string(settings.connect_radius) + " m is reachable from the goal by a straight motion");
+
+    // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
+    // re-checking the edges of each candidate path, as LazyPRM does.
+    const std::size_t n = g.vertices().size(), source = n, target = n + 1;
+    std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
+    for (auto v : to) goal_cost[v] = g.distance(g.vertices()[v].pose, goal);
+    auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
+    while (true) {
+      if (elapsed() > settings.time_limit) return done(QueryStatus::Timeout, "no path within the time limit");
+      std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
+      std::vector<std::size_t> parent(n + 2, SIZE_MAX), via(n + 2, SIZE_MAX);
+      using Item = std::pair<double, std::size_t>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+      cost[source] = 0;
+      open.emplace(0.0, source);
+      while (!open.empty()) {
+        const auto [f, u] = open.top();
+        open.pop();
+        if (u == target) break;
+        if (f > cost[u] + heuristic(u) + 1e-12) continue;
+        auto relax = [&](std::size_t v, double w, std::size_t edge) {
+          if (cost[u] + w < cost[v]) {
+            cost[v] = cost[u] + w;
+            parent[v] = u;
+            via[v] = edge;
+            open.emplace(cost[v] + heuristic(v), v);
+          }
+        };
+        if (u == source) {
+          for (auto v : from) relax(v, g.distance(start, g.vertices()[v].pose), SIZE_MAX);
+          continue;
+        }
+        if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
+        for (const auto& [v, e] : g.adjacent(u))
+          if (edge_known_[e] != Known::Invalid) relax(v, g.edges()[e].length, e);
+      }
+      if (parent[target] == SIZE_MAX)
+        return done(QueryStatus::NoPath, result.edges_invalidated > 0
+                                             ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles"
+                                             : "start and goal link to different connected components of the roadmap");
+      std::vector<std::size_t> route;
+      for (std::size_t v = parent[target]; v != source; v = parent[v]) route.push_back(v);
+      std::reverse(route.begin(), route.end());
+      bool all_valid = true;
+      for (std::size_t i = 1; i < route.size(); ++i)
+        if (!edgeValid(via[route[i]], result)) all_valid = false;
+      if (!all_valid) continue;  // an edge was found blocked: search again without it
+      waypoints.push_back(start);
+      for (auto v : route) waypoints.push_back(g.vertices()[v].pose);
+      waypoints.push_back(goal);
+      // A start or goal that is itself a roadmap vertex would give a zero-length segment.
+      waypoints.erase(std::unique(waypoints.begin(), waypoints.end(),
+                                  [&](const geometry::Pose& a, const geometry::Pose& b) { return full_->distance(a, b) < 1e-9; }),
+                      waypoints.end());
+      result.roadmap_vertices_used = route.size();
+      break;
+    }
+  }
+
+  if (settings.simplify && waypoints.size() > 2) {
+    // Shortcuts between random pairs of waypoints, each checked against the whole scene.
+    std::mt19937 rng(settings.seed);
+    for (std::size_t attempt = 0; attempt < settings.shortcut_attempts && waypoints.size() > 2; ++attempt) {
+      if (elapsed() > settings.time_limit) break;
+      std::uniform_int_distribution<std::size_t> pick(0, waypoints.size() - 1);
+      std::size_t i = pick(rng), j = pick(rng);
+      if (i > j) std::swap(i, j);
+      if (j < i + 2) continue;
+      if (full_->checkMotion(waypoints[i], waypoints[j]).valid)
+        waypoints.erase(waypoints.begin() + static_cast<std::ptrdiff_t>(i) + 1, waypoints.begin() + static_cast<std::ptrdiff_t>(j));
+    }
+  }
+  result.waypoints = waypoints;
+  result.dense.push_back(waypoints.front());
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    result.length += full_->distance(waypoints[i - 1], waypoints[i]);
+    const std::size_t steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(full_->distance(waypoints[i - 1], waypoints[i]) / full_->settings().resolution)));
+    for (std::size_t k = 1; k <= steps; ++k)
+      result.dense.push_back(geometry::interpolate(waypoints[i - 1], waypoints[i], static_cast<double>(k) / static_cast<double>(steps)));
+  }
+  return done(QueryStatus::Success, "");
+}
+
+}  // namespace tangle::object_planning

@@ -1,0 +1,73 @@
+#pragma once
+/// \file
+/// \brief Answering object queries from a stored roadmap: link start and goal, A* on edge
+///        length with lazy re-checking of edges against the current scene (as LazyPRM),
+///        simplification that keeps validity, and a path densified at the resolution.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tangle/object_planning/ObjectSpace.h"
+#include "tangle/object_planning/Roadmap.h"
+
+namespace tangle::object_planning {
+
+/// \brief Settings of a query.
+struct QuerySettings {
+  double connect_radius = 0.08;     ///< start and goal link to vertices this near [m of point travel]
+  std::size_t max_connections = 12; ///< nearest vertices tried for each of start and goal
+  bool simplify = true;             ///< shortcut the path (every new segment motion-checked)
+  std::size_t shortcut_attempts = 60;
+  double time_limit = 1.0;          ///< [s]
+  std::uint32_t seed = 1;           ///< for the shortcut choices
+};
+
+/// \brief How a query ended.
+enum class QueryStatus { Success, InvalidStart, InvalidGoal, StartNotLinked, GoalNotLinked, NoPath, Timeout };
+
+/// \brief A status's name ("success", "no_path", ...).
+const char* toString(QueryStatus status);
+
+/// \brief The answer of a query; poses in the reference frame.
+struct QueryResult {
+  QueryStatus status = QueryStatus::NoPath;
+  std::string reason;                   ///< for people, when not successful
+  std::vector<geometry::Pose> waypoints;  ///< start, roadmap vertices (after simplification), goal
+  std::vector<geometry::Pose> dense;      ///< waypoints interpolated at the resolution
+  double length = 0.0;                  ///< [m of point travel]
+  double time_s = 0.0;
+  std::size_t roadmap_vertices_used = 0;
+  std::size_t edges_checked = 0;        ///< lazily re-checked against non-fixture obstacles
+  std::size_t edges_invalidated = 0;
+  [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
+};
+
+/// \brief Queries on one roadmap in one scene. The roadmap was validated against the
+///        fixtures; edges are re-checked lazily against the other obstacles, and what was
+///        learnt is kept for later queries on this object.
+class RoadmapQuery {
+ public:
+  /// \brief `scene` must match the roadmap's fingerprint (std::invalid_argument otherwise).
+  RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene, ObjectSpaceSettings space = {});
+  ~RoadmapQuery();
+
+  /// \brief Plans from start to goal (reference frame).
+  QueryResult query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings = {});
+
+  [[nodiscard]] const ObjectSpace& fullSpace() const { return *full_; }
+  [[nodiscard]] const Roadmap& roadmap() const { return *roadmap_; }
+
+ private:
+  enum class Known : std::uint8_t { Unknown, Valid, Invalid };
+  bool edgeValid(std::size_t edge, QueryResult& result);
+  bool vertexValid(std::size_t vertex);
+
+  std::shared_ptr<const Roadmap> roadmap_;
+  std::unique_ptr<ObjectSpace> full_;    // everything: links of start and goal, shortcuts
+  std::unique_ptr<ObjectSpace> others_;  // non-fixtures: the lazy re-check of stored edges
+  std::vector<Known> edge_known_;
+  std::vector<Known> vertex_known_;
+};
+
+}  // namespace tangle::object_planning
