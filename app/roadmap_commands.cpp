@@ -42,12 +42,13 @@ void grow(const GrowOptions& o) {
   op::ObjectSpaceSettings ss;
   ss.resolution = o.resolution;
   op::ObjectSpace space(*scene, op::Obstacles::Fixtures, ss);
-  op::RoadmapProvenance prov{op::geometryFingerprint(*scene, ss.resolution), scene->reference_frame, ss.resolution,
-                             space.objectRadius()};
+  op::RoadmapProvenance prov{op::geometryFingerprint(*scene, ss.resolution), op::fixturePoses(*scene),
+                             scene->reference_frame, ss.resolution, space.objectRadius()};
   op::Roadmap roadmap(prov);
   if (!o.from.empty()) {
     roadmap = op::loadRoadmap(o.from);
-    if (roadmap.provenance().fingerprint != prov.fingerprint)
+    if (roadmap.provenance().fingerprint != prov.fingerprint ||
+        !op::fixtureDifference(roadmap.provenance().fixtures, prov.fixtures).empty())
       throw std::runtime_error(o.from + ": validated against other geometry; revalidate it first");
   }
   const std::filesystem::path out = o.output.empty() ? sceneRoadmap(*scene) : std::filesystem::path(o.output);
@@ -56,7 +57,7 @@ void grow(const GrowOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t step = 0;
   for (const auto& pair : keys.pairs) {
-    const auto report = op::growRoadmap(roadmap, space, pair.start, pair.goal, o.grow, pair.start_label, pair.goal_label);
+    const auto report = op::growRoadmap(roadmap, space, pair.start, pair.goal, o.grow, pair.start_label, pair.goal_label, pair.keep);
     std::printf("%3zu %-22s -> %-22s %-9s %-9s +%zu v +%zu e %6.2f s  %s | %s\n", ++step, pair.start_label.c_str(),
                 pair.goal_label.c_str(), report.added ? "added" : "discarded", report.connected ? "linked" : "NOT LINKED",
                 report.vertices_added, report.edges_added, report.time_s, sizesText(report.components).c_str(),
@@ -80,21 +81,23 @@ void info(const std::string& file, const std::string& scene_file) {
   std::printf("  %zu vertices are key configurations placed by a person\n", labelled);
   if (!scene_file.empty()) {
     const auto scene = scene::loadScene(scene_file);
-    const bool match = op::geometryFingerprint(*scene, p.resolution) == p.fingerprint;
-    std::printf("  %s scene %s\n", match ? "matches" : "DOES NOT MATCH", scene->file.c_str());
+    const std::string diff = op::fixtureDifference(p.fixtures, op::fixturePoses(*scene));
+    const bool match = op::geometryFingerprint(*scene, p.resolution) == p.fingerprint && diff.empty();
+    std::printf("  %s scene %s%s\n", match ? "matches" : "DOES NOT MATCH", scene->file.c_str(),
+                diff.empty() ? "" : (": " + diff).c_str());
     if (!match) setExitCode(3);
   }
 }
 
 struct QueryOptions {
-  std::string problem, roadmap;
+  std::string problem, roadmap, scene;
   bool json = false;
   op::QuerySettings query;
 };
 
 void query(const QueryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto problem = scene::loadProblem(o.problem);
+  const auto problem = scene::loadProblem(o.problem, o.scene);
   const std::filesystem::path file = o.roadmap.empty() ? sceneRoadmap(*problem.scene) : std::filesystem::path(o.roadmap);
   auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(file));
   op::RoadmapQuery q(roadmap, *problem.scene);
@@ -106,7 +109,8 @@ void query(const QueryOptions& o) {
                         {"reason", r.reason}, {"time_s", r.time_s}, {"load_s", load_s}, {"length_m", r.length},
                         {"waypoints", r.waypoints.size()}, {"dense_states", r.dense.size()},
                         {"roadmap_vertices_used", r.roadmap_vertices_used}, {"edges_checked", r.edges_checked},
-                        {"edges_invalidated", r.edges_invalidated}, {"roadmap", file.string()}};
+                        {"edges_invalidated", r.edges_invalidated}, {"edges_repaired", r.edges_repaired},
+                        {"roadmap", file.string()}};
     auto& wp = j["waypoints_world"] = nlohmann::json::array();  // x y z qw qx qy qz
     for (const auto& p : r.waypoints) {
       const geometry::Pose w = q.fullSpace().frame() * p;
@@ -138,6 +142,7 @@ void revalidate(const std::string& scene_file, const std::string& file, const st
   const std::size_t vertices_dropped = roadmap.removeVerticesIf([&](std::size_t v) { return bad_vertex[v]; });
   auto prov = roadmap.provenance();
   prov.fingerprint = op::geometryFingerprint(*scene, ss.resolution);
+  prov.fixtures = op::fixturePoses(*scene);
   prov.frame = scene->reference_frame;
   prov.object_radius = space.objectRadius();
   roadmap.setProvenance(prov);
@@ -177,6 +182,7 @@ void addRoadmapCommands(CLI::App& app) {
   auto* query_cmd = cmd->add_subcommand("query", "Plan the object's path of a problem on the stored roadmap");
   query_cmd->add_option("PROBLEM", q.problem, "problem file")->required();
   query_cmd->add_option("--roadmap", q.roadmap, "roadmap file (default: the scene's)");
+  query_cmd->add_option("--scene", q.scene, "pose the problem in this scene instead (a changed scene)");
   query_cmd->add_flag("--json", q.json, "print the result as one JSON object");
   query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str();
   query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices")->capture_default_str();

@@ -117,8 +117,8 @@ def place(name, pose):
     poses[name] = pose
 
 
-def chain(names):
-    pairs.extend(zip(names[:-1], names[1:]))
+def chain(names, keep=False):
+    pairs.extend((a, b, "keep") if keep else (a, b) for a, b in zip(names[:-1], names[1:]))
 
 
 # --- Hooked through one hole around the bottom edge --------------------------------------
@@ -147,6 +147,13 @@ for side, x in (("a", -0.035), ("b", 0.035)):
     chain(["hooked_%s" % side] + slide + ["%s_front" % side, "%s_front_quarter" % side, "%s_front_flipped" % side,
                                           slide_flipped[-1]])
     chain(list(reversed(slide_flipped)) + ["hooked_%s_flipped" % side])
+    # A second place to turn the ring over, further out from the middle and lower.
+    out = front.moved([0.045 if side == "b" else -0.045, -0.03, 0])
+    place("%s_out" % side, out)
+    place("%s_out_quarter" % side, out.turned_about_vertical(math.pi / 2))
+    place("%s_out_flipped" % side, out.turned_about_vertical(math.pi))
+    chain(["%s_front" % side, "%s_out" % side, "%s_out_quarter" % side, "%s_out_flipped" % side,
+           "%s_front_flipped" % side], keep=True)
 
 # Between the holes in front of the card, and down to the table.
 pairs.append(("a_front", "b_front"))
@@ -208,6 +215,10 @@ pairs.append(("ch_front_flipped", "side_a_far"))
 pairs.append(("side_a_far", "side_a_near"))
 pairs.append(("side_a_near", "ch_front"))
 pairs.append(("ch_front", "a_front"))
+# A second way from hole A's side to hole B's: behind the card (redundancy for changed scenes).
+place("side_b_far", Pose([0.13, 0.0, 0.06], Y, X))
+place("side_b_near", Pose([0.13, 0.0, -0.06], Y, X))
+chain(["b_front", "side_b_near", "side_b_far", "side_a_far"], keep=True)
 
 # Down to the table (goal poses are on the table; the roadmap reaches 3 cm above them).
 place("above_table_right", Pose([-0.18 + 0.0, -0.177 + 0.03, -0.10 - 0.0], Z, Y).moved([0, 0, 0]))
@@ -227,6 +238,6 @@ with open(OUT, "w") as f:
     for name, pose in poses.items():
         f.write("  %s: %s\n" % (name, pose.yaml()))
     f.write("pairs:\n")
-    for a, b in pairs:
-        f.write("  - [%s, %s]\n" % (a, b))
+    for pair in pairs:
+        f.write("  - [%s]\n" % ", ".join(pair))
 print("placed %d key configurations, %d pairs -> %s" % (len(poses), len(pairs), OUT))

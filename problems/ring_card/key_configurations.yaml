@@ -21,6 +21,9 @@ poses:
   a_front: {position: [-0.03500, -0.08370, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   a_front_quarter: {position: [-0.03500, -0.08370, -0.06000], orientation: [0.000000, 0.707107, 0.707107, 0.000000]}
   a_front_flipped: {position: [-0.03500, -0.08370, -0.06000], orientation: [0.500000, -0.500000, -0.500000, 0.500000]}
+  a_out: {position: [-0.08000, -0.11370, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
+  a_out_quarter: {position: [-0.08000, -0.11370, -0.06000], orientation: [0.000000, 0.707107, 0.707107, 0.000000]}
+  a_out_flipped: {position: [-0.08000, -0.11370, -0.06000], orientation: [0.500000, -0.500000, -0.500000, 0.500000]}
   b_gap_up: {position: [0.03500, -0.04370, 0.00000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   b_flipped_gap_up: {position: [0.03500, -0.04370, 0.00000], orientation: [0.500000, -0.500000, -0.500000, 0.500000]}
   b_slide_1: {position: [0.03500, -0.05170, 0.00000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
@@ -36,6 +39,9 @@ poses:
   b_front: {position: [0.03500, -0.08370, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   b_front_quarter: {position: [0.03500, -0.08370, -0.06000], orientation: [0.000000, 0.707107, 0.707107, 0.000000]}
   b_front_flipped: {position: [0.03500, -0.08370, -0.06000], orientation: [0.500000, -0.500000, -0.500000, 0.500000]}
+  b_out: {position: [0.08000, -0.11370, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
+  b_out_quarter: {position: [0.08000, -0.11370, -0.06000], orientation: [0.000000, 0.707107, 0.707107, 0.000000]}
+  b_out_flipped: {position: [0.08000, -0.11370, -0.06000], orientation: [0.500000, -0.500000, -0.500000, 0.500000]}
   ch_stand_60: {position: [0.00000, -0.01183, -0.01010], orientation: [0.353553, -0.612372, 0.612372, 0.353553]}
   ch_stand_70: {position: [0.00000, -0.00999, -0.01096], orientation: [0.405580, -0.579228, 0.579228, 0.405580]}
   ch_stand_80: {position: [0.00000, -0.00803, -0.01148], orientation: [0.454519, -0.541675, 0.541675, 0.454519]}
@@ -84,6 +90,8 @@ poses:
   ch_front_flipped: {position: [0.01278, 0.07610, 0.08162], orientation: [0.541450, 0.704044, -0.218861, -0.404047]}
   side_a_far: {position: [-0.13000, 0.00000, 0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   side_a_near: {position: [-0.13000, 0.00000, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
+  side_b_far: {position: [0.13000, 0.00000, 0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
+  side_b_near: {position: [0.13000, 0.00000, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   above_table_right: {position: [-0.18000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
   above_table_left: {position: [0.22000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
 pairs:
@@ -103,6 +111,10 @@ pairs:
   - [a_flipped_slide_2, a_flipped_slide_1]
   - [a_flipped_slide_1, a_flipped_gap_up]
   - [a_flipped_gap_up, hooked_a_flipped]
+  - [a_front, a_out, keep]
+  - [a_out, a_out_quarter, keep]
+  - [a_out_quarter, a_out_flipped, keep]
+  - [a_out_flipped, a_front_flipped, keep]
   - [hooked_b, b_gap_up]
   - [b_gap_up, b_slide_1]
   - [b_slide_1, b_slide_2]
@@ -119,6 +131,10 @@ pairs:
   - [b_flipped_slide_2, b_flipped_slide_1]
   - [b_flipped_slide_1, b_flipped_gap_up]
   - [b_flipped_gap_up, hooked_b_flipped]
+  - [b_front, b_out, keep]
+  - [b_out, b_out_quarter, keep]
+  - [b_out_quarter, b_out_flipped, keep]
+  - [b_out_flipped, b_front_flipped, keep]
   - [a_front, b_front]
   - [a_front_flipped, b_front_flipped]
   - [center_hook, ch_stand_60]
@@ -171,6 +187,9 @@ pairs:
   - [side_a_far, side_a_near]
   - [side_a_near, ch_front]
   - [ch_front, a_front]
+  - [b_front, side_b_near, keep]
+  - [side_b_near, side_b_far, keep]
+  - [side_b_far, side_a_far, keep]
   - [a_front, above_table_right]
   - [above_table_right, table_right]
   - [b_front, above_table_left]

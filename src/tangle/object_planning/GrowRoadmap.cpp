@@ -29,7 +29,8 @@ std::size_t connectVertex(Roadmap& roadmap, const ObjectSpace& space, std::size_
 }
 
 GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
-                       const GrowSettings& settings, const std::string& start_label, const std::string& goal_label) {
+                       const GrowSettings& settings, const std::string& start_label, const std::string& goal_label,
+                       bool keep) {
   const auto t0 = std::chrono::steady_clock::now();
   GrowReport report;
   auto finish = [&] {
@@ -48,7 +49,7 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
   for (auto v : goal_near) components.insert(roadmap.component(v));
   // The paper's text: a pair that links to one component is not interesting. (Algorithm 1
   // as printed would also drop a pair whose start links to nothing; we keep such pairs.)
-  if (!start_near.empty() && !goal_near.empty() && components.size() == 1) {
+  if (!keep && !start_near.empty() && !goal_near.empty() && components.size() == 1) {
     report.connected = true;
     report.note = "discarded: start and goal already link to one connected component";
     return finish();

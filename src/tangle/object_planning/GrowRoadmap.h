@@ -43,8 +43,9 @@ std::size_t connectVertex(Roadmap& roadmap, const ObjectSpace& space, std::size_
 
 /// \brief One step of Algorithm 1 on `roadmap` (reference frame, checked by `space`, which
 ///        should hold the fixtures). Start and goal must be valid (std::invalid_argument).
+///        `keep` adds the pair even when it would be discarded (an alternative route).
 GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
                        const GrowSettings& settings, const std::string& start_label = {},
-                       const std::string& goal_label = {});
+                       const std::string& goal_label = {}, bool keep = false);
 
 }  // namespace tangle::object_planning

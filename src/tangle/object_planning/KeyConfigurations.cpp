@@ -36,12 +36,17 @@ KeyConfigurations loadKeyConfigurations(const std::filesystem::path& path, const
     }
   }
   for (const auto& item : root.at("pairs").sequence()) {
-    if (!item.isSequence() || item.node().size() != 2) item.fail("expected a pair [start, goal] of pose names");
+    if (!item.isSequence() || item.node().size() < 2 || item.node().size() > 3)
+      item.fail("expected a pair [start, goal] of pose names, optionally followed by keep");
     const auto ends = item.sequence();
     KeyPair pair;
     pair.line = item.line();
     pair.start_label = ends[0].string();
     pair.goal_label = ends[1].string();
+    if (ends.size() == 3) {
+      if (ends[2].string() != "keep") ends[2].fail("the third element of a pair can only be 'keep'");
+      pair.keep = true;
+    }
     for (const auto* end : {&ends[0], &ends[1]})
       if (poses.count(end->string()) == 0) end->fail("no pose named '" + end->string() + "' in this file or the scene");
     pair.start = poses.at(pair.start_label);

@@ -18,6 +18,9 @@ struct KeyPair {
   geometry::Pose start = geometry::Pose::Identity();
   geometry::Pose goal = geometry::Pose::Identity();
   int line = 0;  ///< where the pair is written, for messages
+  /// Written [start, goal, keep]: add the pair even when both ends already link to one
+  /// component (a person's alternative route, for scenes that block the first one).
+  bool keep = false;
 };
 
 /// \brief The pairs in the order a person placed them.

@@ -231,7 +231,6 @@ std::string geometryFingerprint(const scene::Scene& scene, double resolution) {
   f.add("tangle-roadmap-geometry/1");
   f.add(resolution);
   addShape(f, scene.object.shape);
-  const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
   std::vector<const scene::Obstacle*> fixtures;
   for (const auto& o : scene.obstacles)
     if (o.fixture) fixtures.push_back(&o);
@@ -239,14 +238,32 @@ std::string geometryFingerprint(const scene::Scene& scene, double resolution) {
   for (const auto* o : fixtures) {
     f.add(o->name);
     addShape(f, o->shape);
-    const geometry::Pose rel = to_frame * o->pose;
-    const Eigen::Quaterniond q = geometry::orientationOf(rel);
-    for (int i = 0; i < 3; ++i) f.add(rel.translation()[i]);
-    f.add(q.w()); f.add(q.x()); f.add(q.y()); f.add(q.z());
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   return hex;
+}
+
+std::vector<FixturePose> fixturePoses(const scene::Scene& scene) {
+  const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
+  std::vector<FixturePose> out;
+  for (const auto& o : scene.obstacles)
+    if (o.fixture) out.push_back({o.name, to_frame * o.pose});
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+
+std::string fixtureDifference(const std::vector<FixturePose>& stored, const std::vector<FixturePose>& current) {
+  if (stored.size() != current.size()) return "the number of fixtures differs";
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    if (stored[i].name != current[i].name) return "fixture '" + stored[i].name + "' is missing";
+    const double dt = (stored[i].pose.translation() - current[i].pose.translation()).norm();
+    const double dr = geometry::rotationAngle(stored[i].pose, current[i].pose);
+    if (dt > 1e-5 || dr > 1e-4)
+      return "fixture '" + stored[i].name + "' moved against the reference frame by " + std::to_string(dt) + " m and " +
+             std::to_string(dr) + " rad";
+  }
+  return "";
 }
 
 }  // namespace tangle::object_planning

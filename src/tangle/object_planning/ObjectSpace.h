@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "tangle/collision/MotionCheck.h"
+#include "tangle/object_planning/Roadmap.h"
 #include "tangle/scene/Scene.h"
 
 namespace tangle::object_planning {
@@ -84,9 +85,16 @@ class ObjectSpace {
 
 namespace tangle::object_planning {
 
-/// \brief A fingerprint (hex) of what a roadmap is validated against: the object's shape,
-///        every fixture's shape and pose relative to the reference frame, the resolution.
-///        Moving the card with its stand keeps it; changing their geometry changes it.
+/// \brief A fingerprint (hex) of the shapes a roadmap is validated against: the object's,
+///        every fixture's (by name), and the resolution. Poses are compared apart, within a
+///        tolerance (fixturePoses, sameFixturePoses): files round numbers.
 std::string geometryFingerprint(const scene::Scene& scene, double resolution);
+
+/// \brief The fixtures' poses relative to the reference frame, sorted by name.
+std::vector<FixturePose> fixturePoses(const scene::Scene& scene);
+
+/// \brief Empty when both lists hold the same fixtures within 1e-5 m and 1e-4 rad; otherwise
+///        a sentence naming the first fixture that differs.
+std::string fixtureDifference(const std::vector<FixturePose>& stored, const std::vector<FixturePose>& current);
 
 }  // namespace tangle::object_planning

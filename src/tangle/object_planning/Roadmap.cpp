@@ -123,6 +123,13 @@ void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {
   j["resolution"] = p.resolution;
   j["object_radius"] = p.object_radius;
   j["pose_format"] = "x y z qw qx qy qz, in the frame";
+  auto poseJson = [](const geometry::Pose& pose) {
+    const Eigen::Quaterniond q = geometry::orientationOf(pose);
+    const auto& t = pose.translation();
+    return nlohmann::json{t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()};
+  };
+  auto& fx = j["fixtures"] = nlohmann::json::array();
+  for (const auto& f : p.fixtures) fx.push_back({{"name", f.name}, {"pose", poseJson(f.pose)}});
   auto& vs = j["vertices"] = nlohmann::json::array();
   for (const auto& v : roadmap.vertices()) {
     const Eigen::Quaterniond q = geometry::orientationOf(v.pose);
@@ -189,6 +196,17 @@ Roadmap loadRoadmap(const std::filesystem::path& file) {
   if (!j.contains("fingerprint") || !j["fingerprint"].is_string()) bad(file, "fingerprint", "missing");
   p.fingerprint = j["fingerprint"].get<std::string>();
   p.frame = j.value("frame", "");
+  if (!j.contains("fixtures") || !j["fixtures"].is_array()) bad(file, "fixtures", "expected a list");
+  for (std::size_t i = 0; i < j["fixtures"].size(); ++i) {
+    const auto& f = j["fixtures"][i];
+    const std::string field = "fixtures[" + std::to_string(i) + "]";
+    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("pose") || !f["pose"].is_array() ||
+        f["pose"].size() != 7)
+      bad(file, field, "expected {name, pose: [x y z qw qx qy qz]}");
+    double x[7];
+    for (int k = 0; k < 7; ++k) x[k] = finite(f["pose"][static_cast<std::size_t>(k)], file, field + ".pose");
+    p.fixtures.push_back({f["name"].get<std::string>(), geometry::poseFromXyzWxyz({x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]})});
+  }
   p.resolution = finite(j.value("resolution", nlohmann::json()), file, "resolution");
   p.object_radius = finite(j.value("object_radius", nlohmann::json()), file, "object_radius");
   if (!(p.resolution > 0) || !(p.object_radius > 0)) bad(file, "resolution", "resolution and object_radius must be positive");

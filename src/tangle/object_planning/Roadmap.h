@@ -27,9 +27,16 @@ struct RoadmapEdge {
   double length = 0.0;
 };
 
+/// \brief A fixture's pose relative to the reference frame when the roadmap was validated.
+struct FixturePose {
+  std::string name;
+  geometry::Pose pose = geometry::Pose::Identity();
+};
+
 /// \brief What the roadmap was validated against.
 struct RoadmapProvenance {
-  std::string fingerprint;   ///< of the fixtures and the object (see fingerprint())
+  std::string fingerprint;   ///< of the shapes of the fixtures and the object, and the resolution
+  std::vector<FixturePose> fixtures;  ///< compared within a tolerance, not hashed
   std::string frame;         ///< name of the reference frame
   double resolution = 0.0;   ///< motion-check resolution its edges were checked at [m]
   double object_radius = 0.0;///< weighs rotation in the metric [m]

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tangle/object_planning/GrowRoadmap.h"
+#include "tangle/object_planning/Planners.h"
 
 namespace tangle::object_planning {
 
@@ -29,8 +30,11 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
   const std::string fp = geometryFingerprint(scene, space.resolution);
   if (fp != roadmap_->provenance().fingerprint)
     throw std::invalid_argument("the roadmap was validated against other geometry (fingerprint " +
-                                roadmap_->provenance().fingerprint + ", this scene's fixtures give " + fp +
+                                roadmap_->provenance().fingerprint + ", this scene's object and fixtures give " + fp +
                                 "): revalidate it (tangle roadmap revalidate) or grow a new one");
+  if (const auto diff = fixtureDifference(roadmap_->provenance().fixtures, fixturePoses(scene)); !diff.empty())
+    throw std::invalid_argument("the roadmap is stale for this scene: " + diff +
+                                " (revalidate it with tangle roadmap revalidate, or grow a new one)");
   full_ = std::make_unique<ObjectSpace>(scene, Obstacles::All, space);
   others_ = std::make_unique<ObjectSpace>(scene, Obstacles::NonFixtures, space);
   edge_known_.assign(roadmap_->edges().size(), others_->hasObstacles() ? Known::Unknown : Known::Valid);
@@ -45,16 +49,29 @@ bool RoadmapQuery::vertexValid(std::size_t v) {
   return vertex_known_[v] == Known::Valid;
 }
 
-bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result) {
+bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySettings& settings, double time_left) {
   if (edge_known_[e] == Known::Unknown) {
     const auto& edge = roadmap_->edges()[e];
+    const geometry::Pose& a = roadmap_->vertices()[edge.a].pose;
+    const geometry::Pose& b = roadmap_->vertices()[edge.b].pose;
     ++result.edges_checked;
-    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) &&
-                    others_->checkMotion(roadmap_->vertices()[edge.a].pose, roadmap_->vertices()[edge.b].pose).valid;
+    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && others_->checkMotion(a, b).valid;
     edge_known_[e] = ok ? Known::Valid : Known::Invalid;
-    if (!ok) ++result.edges_invalidated;
+    if (!ok) {
+      ++result.edges_invalidated;
+      // Replan between the ends (when both are free): usually a short detour in open space.
+      const double budget = std::min(settings.repair_time, time_left);
+      if (budget > 0 && vertex_known_[edge.a] == Known::Valid && vertex_known_[edge.b] == Known::Valid) {
+        auto detour = planSingleQuery(*full_, "rrtconnect", a, b, budget, true);
+        if (detour.solved) {
+          detours_[e] = std::move(detour.path);
+          edge_known_[e] = Known::Repaired;
+          ++result.edges_repaired;
+        }
+      }
+    }
   }
-  return edge_known_[e] == Known::Valid;
+  return edge_known_[e] == Known::Valid || edge_known_[e] == Known::Repaired;
 }
 
 QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
@@ -75,16 +92,20 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     waypoints = {start, goal};
   } else {
     const Roadmap& g = *roadmap_;
+    double linked_radius = settings.connect_radius;
     const auto link = [&](const geometry::Pose& p) {
       std::vector<std::size_t> out;
-      for (std::size_t v : g.within(p, settings.connect_radius, settings.max_connections))
-        if (vertexValid(v) && full_->checkMotion(p, g.vertices()[v].pose).valid) out.push_back(v);
+      for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
+        linked_radius = r;
+        for (std::size_t v : g.within(p, r, settings.max_connections))
+          if (vertexValid(v) && full_->checkMotion(p, g.vertices()[v].pose).valid) out.push_back(v);
+      }
       return out;
     };
     const auto from = link(start);
-    if (from.empty()) return done(QueryStatus::StartNotLinked, "no roadmap vertex within r = " + std::to_string(settings.connect_radius) + " m is reachable from the start by a straight motion");
+    if (from.empty()) return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the start by a straight motion");
     const auto to = link(goal);
-    if (to.empty()) return done(QueryStatus::GoalNotLinked, "no roadmap vertex within r = " + std::to_string(settings.connect_radius) + " m is reachable from the goal by a straight motion");
+    if (to.empty()) return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion");
 
     // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
     // re-checking the edges of each candidate path, as LazyPRM does.
@@ -130,10 +151,19 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       std::reverse(route.begin(), route.end());
       bool all_valid = true;
       for (std::size_t i = 1; i < route.size(); ++i)
-        if (!edgeValid(via[route[i]], result)) all_valid = false;
+        if (!edgeValid(via[route[i]], result, settings, settings.time_limit - elapsed())) all_valid = false;
       if (!all_valid) continue;  // an edge was found blocked: search again without it
       waypoints.push_back(start);
-      for (auto v : route) waypoints.push_back(g.vertices()[v].pose);
+      waypoints.push_back(g.vertices()[route[0]].pose);
+      for (std::size_t i = 1; i < route.size(); ++i) {
+        const std::size_t e = via[route[i]];
+        if (edge_known_[e] == Known::Repaired) {
+          auto detour = detours_.at(e);  // stored a -> b; walk it the way the route goes
+          if (g.edges()[e].a != route[i - 1]) std::reverse(detour.begin(), detour.end());
+          waypoints.insert(waypoints.end(), detour.begin() + 1, detour.end() - 1);
+        }
+        waypoints.push_back(g.vertices()[route[i]].pose);
+      }
       waypoints.push_back(goal);
       // A start or goal that is itself a roadmap vertex would give a zero-length segment.
       waypoints.erase(std::unique(waypoints.begin(), waypoints.end(),

@@ -4,6 +4,7 @@
 ///        length with lazy re-checking of edges against the current scene (as LazyPRM),
 ///        simplification that keeps validity, and a path densified at the resolution.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,10 +17,14 @@ namespace tangle::object_planning {
 /// \brief Settings of a query.
 struct QuerySettings {
   double connect_radius = 0.08;     ///< start and goal link to vertices this near [m of point travel]
+  double max_connect_radius = 0.32; ///< doubled up to this when nothing links
   std::size_t max_connections = 12; ///< nearest vertices tried for each of start and goal
   bool simplify = true;             ///< shortcut the path (every new segment motion-checked)
   std::size_t shortcut_attempts = 60;
   double time_limit = 1.0;          ///< [s]
+  /// When the scene blocks a stored edge, plan a detour between its ends for at most this
+  /// long (the paper's replanning); 0 turns repair off.
+  double repair_time = 0.3;
   std::uint32_t seed = 1;           ///< for the shortcut choices
 };
 
@@ -40,6 +45,7 @@ struct QueryResult {
   std::size_t roadmap_vertices_used = 0;
   std::size_t edges_checked = 0;        ///< lazily re-checked against non-fixture obstacles
   std::size_t edges_invalidated = 0;
+  std::size_t edges_repaired = 0;       ///< blocked edges replaced by a planned detour
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 
@@ -59,8 +65,8 @@ class RoadmapQuery {
   [[nodiscard]] const Roadmap& roadmap() const { return *roadmap_; }
 
  private:
-  enum class Known : std::uint8_t { Unknown, Valid, Invalid };
-  bool edgeValid(std::size_t edge, QueryResult& result);
+  enum class Known : std::uint8_t { Unknown, Valid, Invalid, Repaired };
+  bool edgeValid(std::size_t edge, QueryResult& result, const QuerySettings& settings, double time_left);
   bool vertexValid(std::size_t vertex);
 
   std::shared_ptr<const Roadmap> roadmap_;
@@ -68,6 +74,7 @@ class RoadmapQuery {
   std::unique_ptr<ObjectSpace> others_;  // non-fixtures: the lazy re-check of stored edges
   std::vector<Known> edge_known_;
   std::vector<Known> vertex_known_;
+  std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
 };
 
 }  // namespace tangle::object_planning

@@ -201,14 +201,14 @@ void requireFree(const YamlField& f, ObjectWorld& ow, const geometry::Pose& pose
 
 }  // namespace
 
-Problem loadProblem(const std::filesystem::path& path) {
+Problem loadProblem(const std::filesystem::path& path, const std::filesystem::path& scene_override) {
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
   root.allowOnly({"format", "version", "name", "scene", "start", "goal", "robot_start", "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
-  problem.scene = loadScene(root.at("scene").existingFile());
+  problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
   const Scene& scene = *problem.scene;
 
   const YamlField start = root.at("start");

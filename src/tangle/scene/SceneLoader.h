@@ -18,8 +18,9 @@ inline constexpr int kProblemFormatVersion = 1;
 /// \brief Loads and validates a scene file.
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& file);
 
-/// \brief Loads a problem file and the scene it names; checks that start and goal are
-///        collision-free among the obstacles.
-Problem loadProblem(const std::filesystem::path& file);
+/// \brief Loads a problem file and the scene it names (or `scene_override`, for the same
+///        task in a changed scene: named poses resolve in that scene); checks that start and
+///        goal are collision-free among the obstacles.
+Problem loadProblem(const std::filesystem::path& file, const std::filesystem::path& scene_override = {});
 
 }  // namespace tangle::scene
