@@ -134,22 +134,11 @@ void revalidate(const std::string& scene_file, const std::string& file, const st
   op::ObjectSpaceSettings ss;
   ss.resolution = roadmap.provenance().resolution;
   op::ObjectSpace space(*scene, op::Obstacles::Fixtures, ss);
-  std::vector<bool> bad_vertex(roadmap.vertices().size());
-  for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
-  const std::size_t edges_dropped = roadmap.removeEdgesIf([&](const op::RoadmapEdge& e) {
-    return bad_vertex[e.a] || bad_vertex[e.b] || !space.checkMotion(roadmap.vertices()[e.a].pose, roadmap.vertices()[e.b].pose).valid;
-  });
-  const std::size_t vertices_dropped = roadmap.removeVerticesIf([&](std::size_t v) { return bad_vertex[v]; });
-  auto prov = roadmap.provenance();
-  prov.fingerprint = op::geometryFingerprint(*scene, ss.resolution);
-  prov.fixtures = op::fixturePoses(*scene);
-  prov.frame = scene->reference_frame;
-  prov.object_radius = space.objectRadius();
-  roadmap.setProvenance(prov);
+  const auto report = op::revalidate(roadmap, space, *scene);
   const std::string out = output.empty() ? file : output;
   op::saveRoadmap(roadmap, out);
   std::printf("revalidated against %s: dropped %zu vertices and %zu edges; %zu vertices, %zu edges, %s; written to %s\n",
-              scene->file.c_str(), vertices_dropped, edges_dropped, roadmap.vertices().size(), roadmap.edges().size(),
+              scene->file.c_str(), report.vertices_dropped, report.edges_dropped, roadmap.vertices().size(), roadmap.edges().size(),
               sizesText(roadmap.componentSizes()).c_str(), out.c_str());
 }
 

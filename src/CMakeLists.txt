@@ -18,6 +18,7 @@ add_library(tangle
   tangle/object_planning/GrowRoadmap.cpp
   tangle/object_planning/RoadmapQuery.cpp
   tangle/object_planning/KeyConfigurations.cpp
+  tangle/object_planning/PathCheck.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -92,4 +92,23 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
   return finish();
 }
 
+RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene) {
+  RevalidateReport report;
+  std::vector<bool> bad_vertex(roadmap.vertices().size());
+  for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
+  report.edges_dropped = roadmap.removeEdgesIf([&](const RoadmapEdge& e) {
+    return bad_vertex[e.a] || bad_vertex[e.b] ||
+           !space.checkMotion(roadmap.vertices()[e.a].pose, roadmap.vertices()[e.b].pose).valid;
+  });
+  report.vertices_dropped = roadmap.removeVerticesIf([&](std::size_t v) { return bad_vertex[v]; });
+  RoadmapProvenance p = roadmap.provenance();
+  p.fingerprint = geometryFingerprint(scene, space.settings().resolution);
+  p.fixtures = fixturePoses(scene);
+  p.frame = scene.reference_frame;
+  p.resolution = space.settings().resolution;
+  p.object_radius = space.objectRadius();
+  roadmap.setProvenance(p);
+  return report;
+}
+
 }  // namespace tangle::object_planning

@@ -48,4 +48,14 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
                        const GrowSettings& settings, const std::string& start_label = {},
                        const std::string& goal_label = {}, bool keep = false);
 
+/// \brief What revalidate() dropped.
+struct RevalidateReport {
+  std::size_t vertices_dropped = 0;
+  std::size_t edges_dropped = 0;
+};
+
+/// \brief Re-checks every vertex and edge against `space` (the scene's fixtures), drops what
+///        fails, and records the scene's geometry as the roadmap's new provenance.
+RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene);
+
 }  // namespace tangle::object_planning

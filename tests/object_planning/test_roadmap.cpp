@@ -1,0 +1,268 @@
+// The stored roadmap: components, files, provenance, GrowRoadmap's decisions, queries.
+#include <gtest/gtest.h>
+
+#include <ompl/util/Console.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tangle/object_planning/GrowRoadmap.h"
+#include "tangle/object_planning/KeyConfigurations.h"
+#include "tangle/object_planning/PathCheck.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/scene/SceneLoader.h"
+
+using namespace tangle;
+using namespace tangle::object_planning;
+
+namespace {
+
+// OMPL's info lines would drown the test output.
+const bool kQuietOmpl = [] {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return true;
+}();
+
+const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+const char* kProblems[] = {"takeout", "flip_reinsert", "change_hole", "center_hook"};
+
+std::filesystem::path tempFile(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "tangle_roadmap_tests";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+geometry::Pose at(double x, double y, double z) {
+  return geometry::makePose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity());
+}
+
+Roadmap twoComponents() {
+  Roadmap r(RoadmapProvenance{"abc", {{"card", geometry::Pose::Identity()}}, "card", 0.002, 0.0375});
+  for (int i = 0; i < 5; ++i) r.addVertex(at(0.01 * i, 0, 0), i == 0 ? "first" : "");
+  r.addEdge(0, 1, 0.01);
+  r.addEdge(1, 2, 0.01);
+  r.addEdge(3, 4, 0.01);
+  return r;
+}
+
+}  // namespace
+
+TEST(Roadmap, ComponentsAreKeptIncrementally) {
+  Roadmap r = twoComponents();
+  EXPECT_EQ(r.componentSizes(), (std::vector<std::size_t>{3, 2}));
+  EXPECT_TRUE(r.sameComponent(0, 2));
+  EXPECT_FALSE(r.sameComponent(0, 3));
+  EXPECT_FALSE(r.addEdge(0, 1, 0.01)) << "no duplicate edges";
+  r.addEdge(2, 3, 0.01);
+  EXPECT_EQ(r.componentSizes(), (std::vector<std::size_t>{5}));
+  r.removeEdgesIf([](const RoadmapEdge& e) { return e.a == 2 && e.b == 3; });
+  EXPECT_EQ(r.componentSizes(), (std::vector<std::size_t>{3, 2}));
+}
+
+TEST(Roadmap, StoredAndReloadedKeepsItsComponents) {
+  const Roadmap r = twoComponents();
+  const auto file = tempFile("two.json");
+  saveRoadmap(r, file);
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+  // Components are recomputed on load, never read: a file claiming one component is ignored.
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  j["components"] = {5};
+  std::ofstream(file) << j.dump();
+  const Roadmap back = loadRoadmap(file);
+  EXPECT_EQ(back.vertices().size(), 5u);
+  EXPECT_EQ(back.edges().size(), 3u);
+  EXPECT_EQ(back.componentSizes(), (std::vector<std::size_t>{3, 2}));
+  EXPECT_FALSE(back.sameComponent(0, 4));
+  EXPECT_EQ(back.vertices()[0].label, "first");
+  EXPECT_EQ(back.provenance().fixtures.size(), 1u);
+  EXPECT_TRUE(back.vertices()[4].pose.isApprox(r.vertices()[4].pose, 1e-12));
+}
+
+TEST(Roadmap, BundledRoadmapIsOneComponent) {
+  const Roadmap r = loadRoadmap(kDir / "roadmap.json");
+  ASSERT_FALSE(r.vertices().empty());
+  EXPECT_EQ(r.componentSizes().size(), 1u);
+  EXPECT_LE(r.vertices().size(), 167u) << "the paper used 167 vertices";
+}
+
+TEST(Roadmap, FailedWriteLeavesTheOldFile) {
+  const auto file = tempFile("keep.json");
+  saveRoadmap(twoComponents(), file);
+  const auto before = std::filesystem::file_size(file);
+  EXPECT_THROW(saveRoadmap(twoComponents(), tempFile("no/such/dir/x.json")), std::runtime_error);
+  EXPECT_EQ(std::filesystem::file_size(file), before);
+}
+
+TEST(Roadmap, BadFilesGiveOneClearError) {
+  const auto good = tempFile("good.json");
+  saveRoadmap(twoComponents(), good);
+  std::string text;
+  {
+    std::ifstream in(good);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  struct Case { const char* name; std::string text; const char* expect; };
+  nlohmann::json j = nlohmann::json::parse(text);
+  auto edited = [&](auto edit) {
+    nlohmann::json copy = j;
+    edit(copy);
+    return copy.dump();
+  };
+  const std::vector<Case> cases = {
+      {"truncated", text.substr(0, text.size() / 2), "not valid JSON"},
+      {"empty", "", "not valid JSON"},
+      {"wrong_format", edited([](auto& x) { x["format"] = "something"; }), "tangle-roadmap"},
+      {"wrong_version", edited([](auto& x) { x["version"] = 99; }), "reads version 1"},
+      {"dangling_edge", edited([](auto& x) { x["edges"].push_back({0, 77, 0.1}); }), "does not exist"},
+      {"bad_pose", edited([](auto& x) { x["vertices"][1]["pose"] = {1, 2}; }), "vertices[1].pose"},
+      {"not_unit", edited([](auto& x) { x["vertices"][2]["pose"][3] = 3.0; }), "norm 1"},
+      {"text_number", edited([](auto& x) { x["vertices"][0]["pose"][0] = "nan"; }), "expected a number"},
+      {"negative_length", edited([](auto& x) { x["edges"][0][2] = -1.0; }), "negative length"},
+  };
+  for (const auto& c : cases) {
+    const auto file = tempFile(std::string(c.name) + ".json");
+    std::ofstream(file) << c.text;
+    try {
+      (void)loadRoadmap(file);
+      ADD_FAILURE() << c.name << ": loaded";
+    } catch (const scene::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << c.name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << c.name;
+    }
+  }
+  EXPECT_THROW((void)loadRoadmap(tempFile("missing.json")), scene::SceneError);
+}
+
+TEST(Roadmap, StaleRoadmapIsRefused) {
+  auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  EXPECT_NO_THROW(RoadmapQuery(roadmap, *scene));
+  // Other geometry: a thicker card.
+  auto thick = std::make_shared<scene::Scene>(*scene);
+  for (auto& o : thick->obstacles)
+    if (o.name == "card") {
+      auto params = *o.shape.card;
+      params.thickness = 0.005;
+      o.shape.card = params;
+      o.shape.shape = collision::makeHoledPlate(params);
+    }
+  try {
+    RoadmapQuery q(roadmap, *thick);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("validated against other geometry"), std::string::npos) << e.what();
+  }
+  // The card moved without its stand: the fixtures no longer sit as they did.
+  auto moved = std::make_shared<scene::Scene>(*scene);
+  for (auto& o : moved->obstacles)
+    if (o.name == "card") o.pose.translation().z() += 0.01;
+  try {
+    RoadmapQuery q(roadmap, *moved);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stale"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("post"), std::string::npos) << e.what();
+  }
+  // Revalidation against the new geometry makes it usable again (what fails is dropped).
+  Roadmap copy = *roadmap;
+  ObjectSpace space(*moved, Obstacles::Fixtures);
+  const auto report = revalidate(copy, space, *moved);
+  EXPECT_LT(copy.vertices().size() + report.vertices_dropped, roadmap->vertices().size() + 1);
+  EXPECT_NO_THROW(RoadmapQuery(std::make_shared<const Roadmap>(copy), *moved));
+}
+
+TEST(GrowRoadmap, FollowsAlgorithmOne) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  GrowSettings settings;
+  settings.planner_time = 2.0;
+  const auto keys = loadKeyConfigurations(kDir / "key_configurations.yaml", *scene);
+  auto pose = [&](const std::string& name) {
+    for (const auto& p : keys.pairs) {
+      if (p.start_label == name) return p.start;
+      if (p.goal_label == name) return p.goal;
+    }
+    throw std::logic_error(name);
+  };
+  // Empty roadmap: the pair is added and linked (a straight motion joins them).
+  auto first = growRoadmap(r, space, pose("hooked_a"), pose("a_gap_up"), settings);
+  EXPECT_TRUE(first.added);
+  EXPECT_TRUE(first.connected);
+  EXPECT_EQ(first.components, (std::vector<std::size_t>{2}));
+  // A pair whose ends both link to that component: discarded, nothing added.
+  auto second = growRoadmap(r, space, pose("a_gap_up"), pose("a_slide_1"), settings);
+  EXPECT_FALSE(second.added);
+  EXPECT_EQ(second.vertices_added, 0u);
+  EXPECT_EQ(r.vertices().size(), 2u);
+  // A pair far away: added as a second component.
+  auto third = growRoadmap(r, space, pose("b_front"), pose("above_table_left"), settings);
+  EXPECT_TRUE(third.added);
+  EXPECT_EQ(third.components.size(), 2u);
+  // `keep` adds a pair that would be discarded.
+  auto kept = growRoadmap(r, space, pose("a_gap_up"), pose("a_slide_1"), settings, "", "", true);
+  EXPECT_TRUE(kept.added);
+  // A start in collision is misuse.
+  EXPECT_THROW(growRoadmap(r, space, scene->referencePose().inverse(Eigen::Isometry) * scene->worldPose("hooked_a") *
+                                         geometry::makePose(Eigen::Vector3d(0, 0.035, 0), Eigen::Quaterniond::Identity()),
+                           pose("a_gap_up"), settings),
+               std::invalid_argument);
+}
+
+class BundledQueries : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BundledQueries, EveryProblemSolvesAndThePathPassesTheIndependentCheck) {
+  const std::string scene_file = GetParam();
+  auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
+  for (const char* name : kProblems) {
+    const auto problem = scene::loadProblem(kDir / (std::string(name) + ".yaml"),
+                                            scene_file.empty() ? std::filesystem::path() : kDir / scene_file);
+    RoadmapQuery q(roadmap, *problem.scene);
+    const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
+    const auto r = q.query(to_frame * problem.start, to_frame * problem.goal);
+    ASSERT_TRUE(r.success()) << name << " in " << scene_file << ": " << r.reason;
+    EXPECT_TRUE(r.waypoints.front().isApprox(to_frame * problem.start, 1e-9));
+    EXPECT_TRUE(r.waypoints.back().isApprox(to_frame * problem.goal, 1e-9));
+    std::vector<geometry::Pose> world;
+    for (const auto& p : r.waypoints) world.push_back(q.fullSpace().frame() * p);
+    const auto check = checkObjectPath(*problem.scene, world);
+    EXPECT_TRUE(check.valid) << name << " in " << scene_file << ": " << check.reason;
+    // The dense path steps no more than the resolution.
+    for (std::size_t i = 1; i < r.dense.size(); ++i)
+      EXPECT_LE(q.fullSpace().distance(r.dense[i - 1], r.dense[i]), 0.002 + 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledQueries,
+                         ::testing::Values("", "changed/card_moved.yaml", "changed/card_turned.yaml",
+                                           "changed/extra_obstacle.yaml"));
+
+TEST(RoadmapQuery, InvalidStartIsAValueNotAnException) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  RoadmapQuery q(std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json")), *scene);
+  const auto r = q.query(geometry::Pose::Identity(), at(0, 0, -0.1));  // centred in the card
+  EXPECT_EQ(r.status, QueryStatus::InvalidStart);
+  EXPECT_NE(r.reason.find("card"), std::string::npos);
+}
+
+TEST(PathCheck, FindsACollisionTheMotionHides) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  const geometry::Pose card = scene->referencePose();
+  // Straight through the card's middle: the check names the card.
+  const auto r = checkObjectPath(*scene, {card * at(0, 0, -0.06), card * at(0, 0, 0.06)});
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.obstacle, "card");
+}
+
+TEST(KeyConfigurations, BadPairIsNamed) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  const auto file = tempFile("keys.yaml");
+  std::ofstream(file) << "format: tangle-key-configurations\nversion: 1\npairs:\n  - [hooked_a, nowhere]\n";
+  try {
+    (void)loadKeyConfigurations(file, *scene);
+    FAIL();
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("no pose named 'nowhere'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keys.yaml:4"), std::string::npos) << e.what();
+  }
+}
