@@ -9,6 +9,7 @@ namespace tangle::app {
 void addSceneCommands(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addRoadmapCommands(CLI::App& app);
+void addBenchCommands(CLI::App& app);
 
 /// Exit code the CLI returns after the chosen command's callback ran.
 int exitCode();

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tangle 0.1.0");
   tangle::app::addSceneCommands(app);
   tangle::app::addRoadmapCommands(app);
+  tangle::app::addBenchCommands(app);
   tangle::app::addDemoCommand(app);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {

@@ -1,6 +1,9 @@
 #include "tangle/object_planning/RoadmapQuery.h"
 
 #include <algorithm>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
 #include <chrono>
 #include <queue>
 #include <random>
@@ -42,6 +45,13 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
 }
 
 RoadmapQuery::~RoadmapQuery() = default;
+
+void RoadmapQuery::forget() {
+  const Known start = others_->hasObstacles() ? Known::Unknown : Known::Valid;
+  std::fill(edge_known_.begin(), edge_known_.end(), start);
+  std::fill(vertex_known_.begin(), vertex_known_.end(), start);
+  detours_.clear();
+}
 
 bool RoadmapQuery::vertexValid(std::size_t v) {
   if (vertex_known_[v] == Known::Unknown)
@@ -196,6 +206,55 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       result.dense.push_back(geometry::interpolate(waypoints[i - 1], waypoints[i], static_cast<double>(k) / static_cast<double>(steps)));
   }
   return done(QueryStatus::Success, "");
+}
+
+namespace {
+
+class RoadmapPlanner final : public ompl::base::Planner {
+ public:
+  RoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene,
+                 QuerySettings settings)
+      : ompl::base::Planner(space.spaceInformation(), "TangleRoadmap"), space_(space),
+        query_(std::move(roadmap), scene, space.settings()), settings_(settings) {}
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override {
+    checkValidity();
+    const ompl::base::State* start = pis_.nextStart();
+    const ompl::base::State* goal = pis_.nextGoal(ptc);
+    if (start == nullptr || goal == nullptr) return ompl::base::PlannerStatus::INVALID_START;
+    const auto result = query_.query(space_.toPose(start), space_.toPose(goal), settings_);
+    if (!result.success()) {
+      OMPL_INFORM("%s: %s", getName().c_str(), result.reason.c_str());
+      return result.status == QueryStatus::Timeout ? ompl::base::PlannerStatus::TIMEOUT
+                                                   : ompl::base::PlannerStatus::ABORT;
+    }
+    auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+    ompl::base::State* state = si_->allocState();
+    for (const auto& p : result.waypoints) {
+      space_.toState(p, state);
+      path->append(state);
+    }
+    si_->freeState(state);
+    pdef_->addSolutionPath(path, false, 0.0, getName());
+    return ompl::base::PlannerStatus::EXACT_SOLUTION;
+  }
+
+  void clear() override {
+    ompl::base::Planner::clear();
+    query_.forget();  // each run starts from the stored roadmap alone
+  }
+
+ private:
+  const ObjectSpace& space_;
+  RoadmapQuery query_;
+  QuerySettings settings_;
+};
+
+}  // namespace
+
+ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
+                                          const scene::Scene& scene, QuerySettings settings) {
+  return std::make_shared<RoadmapPlanner>(space, std::move(roadmap), scene, settings);
 }
 
 }  // namespace tangle::object_planning

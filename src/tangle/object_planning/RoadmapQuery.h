@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <ompl/base/Planner.h>
+
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/Roadmap.h"
 
@@ -61,6 +63,9 @@ class RoadmapQuery {
   /// \brief Plans from start to goal (reference frame).
   QueryResult query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings = {});
 
+  /// \brief Forgets what lazy checking learnt (edges found valid or blocked, repairs).
+  void forget();
+
   [[nodiscard]] const ObjectSpace& fullSpace() const { return *full_; }
   [[nodiscard]] const Roadmap& roadmap() const { return *roadmap_; }
 
@@ -76,5 +81,11 @@ class RoadmapQuery {
   std::vector<Known> vertex_known_;
   std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
 };
+
+/// \brief The stored-roadmap query as an OMPL planner ("TangleRoadmap"), so that OMPL's
+///        benchmark runs it beside OMPL's planners under the same validity checks. The space
+///        information must be an ObjectSpace's over the same scene.
+ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
+                                          const scene::Scene& scene, QuerySettings settings = {});
 
 }  // namespace tangle::object_planning

@@ -1,0 +1,171 @@
+// `tangle bench object`: the stored roadmap against OMPL's single-query planners from scratch.
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include "commands.h"
+#include "tangle/object_planning/PathCheck.h"
+#include "tangle/object_planning/Planners.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/scene/SceneLoader.h"
+
+namespace tangle::app {
+namespace op = object_planning;
+namespace {
+
+struct ObjectBenchOptions {
+  std::vector<std::string> problems;
+  std::vector<std::string> planners{"roadmap", "rrtconnect", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"};
+  int runs = 10;
+  double time_limit = 30.0;
+  std::string log = "object_benchmark.log";
+  unsigned seed = 1;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void benchObject(const ObjectBenchOptions& o) {
+  ompl::RNG::setSeed(o.seed);
+  std::vector<std::string> problems = o.problems;
+  if (problems.empty())
+    for (const char* p : {"takeout", "flip_reinsert", "change_hole", "center_hook"})
+      problems.push_back(std::string(TANGLE_SOURCE_DIR) + "/problems/ring_card/" + p + ".yaml");
+
+  struct Row { std::string problem, planner; int runs = 0, solved = 0; double median_s = 0, median_solved_s = 0; };
+  std::vector<Row> rows;
+  std::vector<std::string> logs;
+  for (const auto& file : problems) {
+    const auto problem = scene::loadProblem(file);
+    op::ObjectSpace space(*problem.scene, op::Obstacles::All);
+    const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
+    ompl::geometric::SimpleSetup ss(space.spaceInformation());
+    ompl::base::ScopedState<> start(space.spaceInformation()), goal(space.spaceInformation());
+    space.toState(to_frame * problem.start, start.get());
+    space.toState(to_frame * problem.goal, goal.get());
+    ss.setStartAndGoalStates(start, goal);
+    ompl::tools::Benchmark benchmark(ss, problem.name);
+    std::shared_ptr<const op::Roadmap> roadmap;
+    for (const auto& name : o.planners) {
+      if (name == "roadmap") {
+        if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
+        benchmark.addPlanner(op::makeRoadmapPlanner(space, roadmap, *problem.scene));
+      } else {
+        benchmark.addPlanner(op::makePlanner(name, space.spaceInformation()));
+      }
+    }
+    ompl::tools::Benchmark::Request request(o.time_limit, 4096.0, static_cast<unsigned>(o.runs), 0.5, true, false, false);
+    std::fprintf(stderr, "== %s: %zu planners x %d runs, %.0f s limit ==\n", problem.name.c_str(), o.planners.size(), o.runs,
+                 o.time_limit);
+    benchmark.benchmark(request);
+    // One OMPL log per problem (OMPL writes one experiment a file); the statistics script
+    // takes them all: ompl_benchmark_statistics LOG... -d results.db
+    std::string log = o.log;
+    const auto dot = log.rfind('.');
+    log = (dot == std::string::npos ? log : log.substr(0, dot)) + "_" + problem.name + ".log";
+    benchmark.saveResultsToFile(log.c_str());
+    logs.push_back(log);
+    const auto& exp = benchmark.getRecordedExperimentData();
+    for (const auto& planner : exp.planners) {
+      std::string name = planner.name;
+      if (name.rfind("geometric_", 0) == 0) name = name.substr(10);
+      Row row{problem.name, name};
+      std::vector<double> all, solved;
+      for (const auto& run : planner.runs) {
+        const bool ok = run.count("solved BOOLEAN") && run.at("solved BOOLEAN") == "1" &&
+                        run.count("approximate solution BOOLEAN") && run.at("approximate solution BOOLEAN") == "0";
+        const double t = std::stod(run.at("time REAL"));
+        ++row.runs;
+        row.solved += ok;
+        all.push_back(ok ? t : o.time_limit);  // a failure counts as the whole limit
+        if (ok) solved.push_back(t);
+      }
+      row.median_s = median(all);
+      row.median_solved_s = median(solved);
+      rows.push_back(row);
+    }
+  }
+  std::printf("\nObject level: stored roadmap vs OMPL single-query planners from scratch (%d runs, %.0f s limit)\n", o.runs,
+              o.time_limit);
+  std::printf("%-14s %-16s %8s %14s %18s\n", "problem", "planner", "solved", "median time", "median if solved");
+  for (const auto& r : rows)
+    std::printf("%-14s %-16s %4d/%-3d %12.4f s %16.4f s\n", r.problem.c_str(), r.planner.c_str(), r.solved, r.runs,
+                r.median_s, r.median_solved_s);
+  std::string names;
+  for (const auto& l : logs) names += " " + l;
+  std::printf("(median time counts a failure as the full limit; OMPL logs:%s; read them with ompl_benchmark_statistics)\n",
+              names.c_str());
+}
+
+struct RoadmapBenchOptions {
+  int seeds = 50;
+  std::vector<std::string> scenes{"", "changed/card_moved.yaml", "changed/card_turned.yaml", "changed/extra_obstacle.yaml"};
+};
+
+// Success of the stored roadmap over many seeds, in the bundled scene and changed ones; each
+// path re-checked by the independent object-path check.
+void benchRoadmap(const RoadmapBenchOptions& o) {
+  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+  std::printf("%-26s %-14s %9s %9s %12s %12s\n", "scene", "problem", "success", "verified", "median ms", "max ms");
+  int all = 0, all_ok = 0;
+  for (const auto& scene_file : o.scenes) {
+    for (const char* name : {"takeout", "flip_reinsert", "change_hole", "center_hook"}) {
+      const auto problem = scene::loadProblem(dir / (std::string(name) + ".yaml"), scene_file.empty() ? "" : dir / scene_file);
+      auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
+      op::RoadmapQuery query(roadmap, *problem.scene);
+      const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+      int ok = 0, verified = 0;
+      std::vector<double> times;
+      for (int seed = 1; seed <= o.seeds; ++seed) {
+        query.forget();
+        op::QuerySettings settings;
+        settings.seed = static_cast<std::uint32_t>(seed);
+        const auto r = query.query(to_frame * problem.start, to_frame * problem.goal, settings);
+        times.push_back(r.time_s * 1e3);
+        if (!r.success()) continue;
+        ++ok;
+        std::vector<geometry::Pose> world;
+        for (const auto& p : r.waypoints) world.push_back(frame * p);
+        verified += op::checkObjectPath(*problem.scene, world).valid;
+      }
+      all += o.seeds;
+      all_ok += verified;
+      std::printf("%-26s %-14s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", scene_file.empty() ? "scene.yaml" : scene_file.c_str(),
+                  name, ok, o.seeds, verified, o.seeds, median(times), *std::max_element(times.begin(), times.end()));
+      std::fflush(stdout);
+    }
+  }
+  std::printf("%d of %d queries solved with a path that passes the independent check\n", all_ok, all);
+  if (all_ok != all) setExitCode(1);
+}
+
+}  // namespace
+
+void addBenchCommands(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks");
+  bench->require_subcommand(1);
+  static ObjectBenchOptions o;
+  auto* object = bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
+  object->add_option("PROBLEM", o.problems, "problem files (default: the four bundled)");
+  object->add_option("--runs", o.runs, "runs per planner and problem")->capture_default_str();
+  object->add_option("--time", o.time_limit, "time limit per run [s]")->capture_default_str();
+  object->add_option("--planners", o.planners, "planners (roadmap = ours)")->capture_default_str();
+  object->add_option("--log", o.log, "OMPL benchmark log file")->capture_default_str();
+  object->add_option("--seed", o.seed, "OMPL's random seed")->capture_default_str();
+  object->callback([] { benchObject(o); });
+
+  static RoadmapBenchOptions r;
+  auto* roadmap = bench->add_subcommand("roadmap", "Stored-roadmap queries over many seeds, in the bundled and changed scenes");
+  roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str();
+  roadmap->callback([] { benchRoadmap(r); });
+}
+
+}  // namespace tangle::app
