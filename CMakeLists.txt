@@ -22,6 +22,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(ompl 1.5 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
 # Debian's omplConfig gives variables, not a target: wrap them in one.
 if(NOT TARGET ompl::ompl)
   add_library(ompl::ompl INTERFACE IMPORTED)

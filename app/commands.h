@@ -10,6 +10,7 @@ void addSceneCommands(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addRoadmapCommands(CLI::App& app);
 void addBenchCommands(CLI::App& app);
+void addRobotCommands(CLI::App& app);
 
 /// Exit code the CLI returns after the chosen command's callback ran.
 int exitCode();

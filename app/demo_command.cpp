@@ -1,10 +1,14 @@
 // `tangle demo`: what the project does today on the bundled problems, printed honestly.
+#include <ompl/util/Console.h>
+
 #include <chrono>
 #include <cstdio>
 #include <random>
 
 #include "commands.h"
 #include "tangle/collision/MotionCheck.h"
+#include "tangle/object_planning/PathCheck.h"
+#include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 
 namespace tangle::app {
@@ -21,8 +25,9 @@ std::vector<Eigen::Vector3d> directions() {
 }
 
 void runDemo(const std::string& folder) {
-  std::printf("tangle demo (foundation stage): the object and robot planners are not built yet;\n"
-              "this shows the bundled scene, its four problems and the collision layer, measured now.\n\n");
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  std::printf("tangle demo: the bundled ring-and-card scene, its four problems, the collision layer and\n"
+              "level 1 (object paths from the stored roadmap). Level 2 (the robot) is not built yet.\n\n");
   const std::filesystem::path dir(folder);
   const auto scene = scene::loadScene(dir / "scene.yaml");
   std::printf("scene %s: ", scene->name.c_str());
@@ -71,6 +76,31 @@ void runDemo(const std::string& folder) {
   std::printf("\nring-vs-card collision checks, random poses near the card: %d in %.3f s = %.0f per second "
               "(%.0f %% in collision)\n", kChecks, s, kChecks / s, 100.0 * hits / kChecks);
   std::printf("(the benchmark proper: build/bench/tangle_bench, see README)\n");
+
+  // Level 1: the object's path for each problem from the stored roadmap, each path
+  // re-checked independently (FCL meshes only, 0.5 mm).
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(scene->roadmap_file));
+  std::printf("\nlevel 1: object paths from the stored roadmap %s (%zu vertices, %zu components)\n",
+              scene->roadmap_file.filename().c_str(), roadmap->vertices().size(), roadmap->componentSizes().size());
+  int failures = 0;
+  for (const char* name : kProblems) {
+    const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
+    object_planning::RoadmapQuery query(roadmap, *p.scene);
+    const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+    const auto r = query.query(to_frame * p.start, to_frame * p.goal);
+    if (!r.success()) {
+      std::printf("  %-14s FAILED: %s\n", name, r.reason.c_str());
+      ++failures;
+      continue;
+    }
+    std::vector<geometry::Pose> world;
+    for (const auto& w : r.waypoints) world.push_back(frame * w);
+    const auto check = object_planning::checkObjectPath(*p.scene, world);
+    failures += !check.valid;
+    std::printf("  %-14s %6.2f ms  %2zu waypoints, %4zu dense states, %.3f m of travel, independent check: %s\n", name,
+                r.time_s * 1e3, r.waypoints.size(), r.dense.size(), r.length, check.valid ? "valid" : check.reason.c_str());
+  }
+  if (failures) setExitCode(1);
 }
 
 }  // namespace

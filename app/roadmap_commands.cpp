@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -142,6 +143,45 @@ void revalidate(const std::string& scene_file, const std::string& file, const st
               sizesText(roadmap.componentSizes()).c_str(), out.c_str());
 }
 
+struct BuildOptions {
+  std::string scene, output;
+  std::vector<std::string> problems;
+  op::AutoBuildSettings build;
+};
+
+void build(const BuildOptions& o) {
+  const auto scene = scene::loadScene(o.scene);
+  op::ObjectSpace space(*scene, op::Obstacles::Fixtures);
+  std::vector<op::ServeRequest> requests;
+  std::vector<std::string> files = o.problems;
+  if (files.empty())
+    for (const char* p : {"takeout", "flip_reinsert", "change_hole", "center_hook"})
+      files.push_back((scene->file.parent_path() / (std::string(p) + ".yaml")).string());
+  const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
+  for (const auto& f : files) {
+    const auto problem = scene::loadProblem(f, scene->file);
+    requests.push_back({problem.name, to_frame * problem.start, to_frame * problem.goal});
+  }
+  op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
+                                            scene->reference_frame, space.settings().resolution, space.objectRadius()});
+  std::printf("automatic roadmap for %s: serve %zu problems, at most %.0f s, seed %u\n", scene->name.c_str(), requests.size(),
+              o.build.time_limit, o.build.seed);
+  const auto report = op::buildRoadmapAutomatically(roadmap, space, *scene, requests, o.build, [](const op::AutoBuildReport& r) {
+    std::string apart;
+    for (const auto& n : r.unserved) apart += " " + n;
+    std::fprintf(stderr, "\r%7.1f s  %zu samples  %zu vertices  %zu edges  unserved:%s        ", r.time_s, r.samples,
+                 r.vertices, r.edges, apart.empty() ? " none" : apart.c_str());
+  });
+  std::fprintf(stderr, "\n");
+  std::printf("%s after %.1f s: %zu vertices, %zu edges, %s\n", report.served ? "served every problem" : "NOT all served",
+              report.time_s, report.vertices, report.edges, sizesText(roadmap.componentSizes()).c_str());
+  if (!o.output.empty()) {
+    op::saveRoadmap(roadmap, o.output);
+    std::printf("written to %s\n", o.output.c_str());
+  }
+  if (!report.served) setExitCode(1);
+}
+
 }  // namespace
 
 void addRoadmapCommands(CLI::App& app) {
@@ -176,6 +216,16 @@ void addRoadmapCommands(CLI::App& app) {
   query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str();
   query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices")->capture_default_str();
   query_cmd->callback([] { query(q); });
+
+  static BuildOptions b;
+  auto* build_cmd = cmd->add_subcommand("build", "Build a roadmap with no person (narrow-passage sampling) until the problems are served");
+  build_cmd->add_option("SCENE", b.scene, "scene file")->required();
+  build_cmd->add_option("-o,--output", b.output, "roadmap file to write");
+  build_cmd->add_option("--problems", b.problems, "problems to serve (default: the four beside the scene)");
+  build_cmd->add_option("--time", b.build.time_limit, "time limit [s]")->capture_default_str();
+  build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str();
+  build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
+  build_cmd->callback([] { build(b); });
 
   static std::string rv_scene, rv_file, rv_out;
   auto* rv = cmd->add_subcommand("revalidate", "Re-check a roadmap against a scene's fixtures, drop what fails");

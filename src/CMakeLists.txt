@@ -19,12 +19,15 @@ add_library(tangle
   tangle/object_planning/RoadmapQuery.cpp
   tangle/object_planning/KeyConfigurations.cpp
   tangle/object_planning/PathCheck.cpp
+  tangle/object_planning/AutoBuilder.cpp
+  tangle/robot/RobotModel.cpp
+  tangle/robot/InverseKinematics.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(tangle
   PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
-  PRIVATE assimp::assimp tangle_options)
+  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
 target_compile_definitions(tangle PUBLIC TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

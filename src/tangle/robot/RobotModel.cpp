@@ -1,0 +1,345 @@
+#include "tangle/robot/RobotModel.h"
+
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "tangle/geometry/MeshIO.h"
+#include "tangle/scene/SceneError.h"
+
+namespace tangle::robot {
+namespace {
+
+geometry::Pose toPose(const urdf::Pose& p) {
+  return geometry::makePose(Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+                            Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z));
+}
+
+[[noreturn]] void bad(const std::filesystem::path& file, const std::string& field, const std::string& why) {
+  throw scene::SceneError(file, 0, field, why);
+}
+
+std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const std::filesystem::path& urdf_file,
+                                        const std::string& where) {
+  if (!g) return std::nullopt;
+  switch (g->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*g).dim;
+      return collision::Box{{b.x, b.y, b.z}};
+    }
+    case urdf::Geometry::SPHERE: return collision::Sphere{static_cast<const urdf::Sphere&>(*g).radius};
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*g);
+      return collision::Cylinder{c.radius, c.length};
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(*g);
+      std::string name = m.filename;
+      if (name.rfind("file://", 0) == 0) name = name.substr(7);
+      if (name.rfind("package://", 0) == 0) bad(urdf_file, where, "package:// mesh paths need ROS; use a path relative to the URDF");
+      std::filesystem::path path(name);
+      if (path.is_relative()) path = urdf_file.parent_path() / path;
+      try {
+        auto mesh = geometry::loadMesh(path, Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
+        return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(std::move(mesh))};
+      } catch (const geometry::MeshIOError& e) {
+        bad(urdf_file, where, e.what());
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+  auto model = std::make_shared<RobotModel>();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(urdf_file, ec)) bad(urdf_file, "", "file not found");
+  if (!std::filesystem::is_regular_file(srdf_file, ec)) bad(srdf_file, "", "file not found");
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_file.string());
+  if (!urdf) bad(urdf_file, "", "not a valid URDF (urdfdom could not parse it)");
+  model->name_ = urdf->getName();
+  const urdf::LinkConstSharedPtr root = urdf->getRoot();
+  if (!root) bad(urdf_file, "", "the URDF has no root link");
+
+  // Depth-first from the root: parents before children.
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& l, int parent_joint) {
+    Link link;
+    link.name = l->name;
+    link.parent_joint = parent_joint;
+    for (const auto& c : l->collision_array) {
+      if (!c) continue;
+      if (auto shape = toShape(c->geometry, urdf_file, "link " + l->name + " collision")) link.collision.push_back({*shape, toPose(c->origin)});
+    }
+    const int index = static_cast<int>(model->links_.size());
+    model->links_.push_back(std::move(link));
+    for (const auto& j : l->child_joints) {
+      Joint joint;
+      joint.name = j->name;
+      joint.parent_link = index;
+      joint.origin = toPose(j->parent_to_joint_origin_transform);
+      joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+      switch (j->type) {
+        case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+        case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+        case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+        case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+        default: bad(urdf_file, "joint " + j->name, "floating, planar and unknown joints are not supported");
+      }
+      if (joint.type != JointType::Fixed) {
+        if (joint.axis.norm() < 1e-9) bad(urdf_file, "joint " + j->name, "axis has zero length");
+        joint.axis.normalize();
+      }
+      if (joint.type != JointType::Fixed && !j->mimic) {
+        Variable v;
+        v.name = j->name;
+        v.continuous = joint.type == JointType::Continuous;
+        const double inf = std::numeric_limits<double>::infinity();
+        v.lower = v.continuous ? -inf : (j->limits ? j->limits->lower : 0.0);
+        v.upper = v.continuous ? inf : (j->limits ? j->limits->upper : 0.0);
+        v.velocity = j->limits ? j->limits->velocity : 0.0;
+        if (!v.continuous && !(v.lower <= v.upper)) bad(urdf_file, "joint " + j->name, "lower limit above upper limit");
+        joint.variable = static_cast<int>(model->variables_.size());
+        model->variables_.push_back(v);
+      }
+      const int joint_index = static_cast<int>(model->joints_.size());
+      model->joints_.push_back(joint);
+      const auto child = urdf->getLink(j->child_link_name);
+      if (!child) bad(urdf_file, "joint " + j->name, "child link '" + j->child_link_name + "' does not exist");
+      model->joints_[joint_index].child_link = static_cast<int>(model->links_.size());
+      visit(child, joint_index);
+    }
+  };
+  visit(root, -1);
+  // Mimic joints follow a variable.
+  for (auto& joint : model->joints_) {
+    const auto j = urdf->getJoint(joint.name);
+    if (j && j->mimic) {
+      joint.mimic_of = model->variableIndex(j->mimic->joint_name);
+      joint.mimic_multiplier = j->mimic->multiplier;
+      joint.mimic_offset = j->mimic->offset;
+    }
+  }
+
+  // The SRDF, MoveIt's semantic file.
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(srdf_file.c_str()) != tinyxml2::XML_SUCCESS)
+    bad(srdf_file, "", std::string("not valid XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "?"));
+  const auto* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) bad(srdf_file, "", "no <robot> element");
+  auto attr = [&](const tinyxml2::XMLElement* e, const char* name) {
+    const char* v = e->Attribute(name);
+    if (v == nullptr) bad(srdf_file, std::string("line ") + std::to_string(e->GetLineNum()), std::string("<") + e->Name() + "> needs '" + name + "'");
+    return std::string(v);
+  };
+  auto link_index = [&](const std::string& name, const tinyxml2::XMLElement* e) {
+    try {
+      return model->linkIndex(name);
+    } catch (const std::out_of_range&) {
+      bad(srdf_file, "line " + std::to_string(e->GetLineNum()), "no link named '" + name + "' in " + urdf_file.filename().string());
+    }
+  };
+  for (const auto* g = robot->FirstChildElement("group"); g; g = g->NextSiblingElement("group")) {
+    Group group;
+    group.name = attr(g, "name");
+    for (const auto* c = g->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string tag = c->Name();
+      if (tag == "chain") {
+        group.base_link = attr(c, "base_link");
+        group.tip_link = attr(c, "tip_link");
+        const int base = link_index(group.base_link, c);
+        group.tip = link_index(group.tip_link, c);
+        std::vector<int> chain;
+        for (int l = group.tip; l != base; l = model->joints_[model->links_[l].parent_joint].parent_link) {
+          if (model->links_[l].parent_joint < 0)
+            bad(srdf_file, "line " + std::to_string(c->GetLineNum()), "tip '" + group.tip_link + "' is not below base '" + group.base_link + "'");
+          chain.push_back(model->links_[l].parent_joint);
+        }
+        std::reverse(chain.begin(), chain.end());
+        group.chain = chain;
+        for (int j : chain)
+          if (model->joints_[j].variable >= 0) group.variables.push_back(model->joints_[j].variable);
+      } else if (tag == "joint") {
+        const std::string name = attr(c, "name");
+        try {
+          group.variables.push_back(model->variableIndex(name));
+        } catch (const std::out_of_range&) {
+          // fixed or mimic joints carry no variable; an unknown name is an error
+          bool known = false;
+          for (const auto& j : model->joints_) known = known || j.name == name;
+          if (!known) bad(srdf_file, "line " + std::to_string(c->GetLineNum()), "no joint named '" + name + "'");
+        }
+      } else if (tag == "group") {
+        const Group& sub = model->group(attr(c, "name"));
+        group.variables.insert(group.variables.end(), sub.variables.begin(), sub.variables.end());
+      }
+    }
+    model->groups_.push_back(std::move(group));
+  }
+  for (const auto* s = robot->FirstChildElement("group_state"); s; s = s->NextSiblingElement("group_state")) {
+    GroupState state{attr(s, "name"), attr(s, "group"), {}};
+    (void)model->group(state.group);
+    for (const auto* j = s->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+      const std::string name = attr(j, "name");
+      double value = 0;
+      if (j->QueryDoubleAttribute("value", &value) != tinyxml2::XML_SUCCESS || !std::isfinite(value))
+        bad(srdf_file, "line " + std::to_string(j->GetLineNum()), "joint '" + name + "' needs a finite value");
+      const int v = model->variableIndex(name);
+      const auto& var = model->variables_[static_cast<std::size_t>(v)];
+      if (value < var.lower - 1e-9 || value > var.upper + 1e-9)
+        bad(srdf_file, "line " + std::to_string(j->GetLineNum()), "state '" + state.name + "' puts '" + name + "' outside its limits");
+      state.values[name] = value;
+    }
+    model->states_.push_back(std::move(state));
+  }
+  for (const auto* e = robot->FirstChildElement("end_effector"); e; e = e->NextSiblingElement("end_effector"))
+    model->end_effectors_.push_back({attr(e, "name"), attr(e, "parent_link"), attr(e, "group"),
+                                     e->Attribute("parent_group") ? e->Attribute("parent_group") : ""});
+  for (const auto* d = robot->FirstChildElement("disable_collisions"); d; d = d->NextSiblingElement("disable_collisions")) {
+    const std::string a = attr(d, "link1"), b = attr(d, "link2");
+    (void)link_index(a, d);
+    (void)link_index(b, d);
+    model->disabled_.emplace_back(a, b);
+  }
+  return model;
+}
+
+int RobotModel::linkIndex(const std::string& link) const {
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == link) return static_cast<int>(i);
+  throw std::out_of_range("robot " + name_ + " has no link named '" + link + "'");
+}
+
+int RobotModel::variableIndex(const std::string& variable) const {
+  for (std::size_t i = 0; i < variables_.size(); ++i)
+    if (variables_[i].name == variable) return static_cast<int>(i);
+  throw std::out_of_range("robot " + name_ + " has no joint variable named '" + variable + "'");
+}
+
+const Group& RobotModel::group(const std::string& g) const {
+  for (const auto& x : groups_)
+    if (x.name == g) return x;
+  throw std::out_of_range("robot " + name_ + " has no group named '" + g + "'");
+}
+
+Eigen::VectorXd RobotModel::neutral() const {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(variables_.size()));
+  for (std::size_t i = 0; i < variables_.size(); ++i) q[static_cast<Eigen::Index>(i)] = std::clamp(0.0, variables_[i].lower, variables_[i].upper);
+  return q;
+}
+
+Eigen::VectorXd RobotModel::withState(const std::string& state, Eigen::VectorXd q) const {
+  for (const auto& s : states_)
+    if (s.name == state) {
+      for (const auto& [joint, value] : s.values) q[variableIndex(joint)] = value;
+      return q;
+    }
+  throw std::out_of_range("robot " + name_ + " has no group state named '" + state + "'");
+}
+
+bool RobotModel::withinLimits(const Eigen::VectorXd& q, double tolerance) const {
+  for (std::size_t i = 0; i < variables_.size(); ++i) {
+    const double v = q[static_cast<Eigen::Index>(i)];
+    if (!std::isfinite(v) || v < variables_[i].lower - tolerance || v > variables_[i].upper + tolerance) return false;
+  }
+  return true;
+}
+
+namespace {
+
+inline double jointValue(const Joint& j, const Eigen::VectorXd& q) {
+  if (j.variable >= 0) return q[j.variable];
+  if (j.mimic_of >= 0) return j.mimic_multiplier * q[j.mimic_of] + j.mimic_offset;
+  return 0.0;
+}
+
+inline geometry::Pose jointMotion(const Joint& j, double value) {
+  geometry::Pose m = geometry::Pose::Identity();
+  switch (j.type) {
+    case JointType::Revolute:
+    case JointType::Continuous: m.linear() = Eigen::AngleAxisd(value, j.axis).toRotationMatrix(); break;
+    case JointType::Prismatic: m.translation() = value * j.axis; break;
+    case JointType::Fixed: break;
+  }
+  return m;
+}
+
+}  // namespace
+
+void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data) {
+  data.link_poses.resize(model.links().size());
+  data.link_poses[0] = geometry::Pose::Identity();
+  for (const auto& j : model.joints())
+    data.link_poses[static_cast<std::size_t>(j.child_link)] =
+        data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, jointValue(j, q));
+}
+
+namespace {
+// The chain's base pose in the root frame: the fixed part above the chain (no variables there
+// for the bundled robot, but computed for generality).
+geometry::Pose baseOf(const RobotModel& model, const Group& group, const Eigen::VectorXd& q) {
+  geometry::Pose base = geometry::Pose::Identity();
+  std::vector<int> above;
+  for (int l = model.joints()[static_cast<std::size_t>(group.chain.front())].parent_link; model.links()[static_cast<std::size_t>(l)].parent_joint >= 0;
+       l = model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)].parent_link)
+    above.push_back(model.links()[static_cast<std::size_t>(l)].parent_joint);
+  for (auto it = above.rbegin(); it != above.rend(); ++it) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(*it)];
+    base = base * j.origin * jointMotion(j, jointValue(j, q));
+  }
+  return base;
+}
+}  // namespace
+
+geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen::VectorXd& q) {
+  geometry::Pose t = baseOf(model, group, q);
+  for (int ji : group.chain) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
+    t = t * j.origin * jointMotion(j, jointValue(j, q));
+  }
+  return t;
+}
+
+void tipJacobian(const RobotModel& model, const Group& group, const Eigen::VectorXd& q, geometry::Pose& tip,
+                 Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian) {
+  const auto n = static_cast<Eigen::Index>(group.variables.size());
+  if (jacobian.cols() != n) jacobian.resize(6, n);
+  // Joint axes and origins in the root frame, then the tip.
+  // Stack buffers (chains up to 16 variables): no allocation in the IK loop.
+  constexpr int kMax = 16;
+  if (n > kMax) throw std::invalid_argument("tipJacobian: chains of more than 16 variables are not supported");
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMax> axes(3, n), points(3, n);
+  std::array<bool, kMax> prismatic{};
+  geometry::Pose t = baseOf(model, group, q);
+  Eigen::Index k = 0;
+  for (int ji : group.chain) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
+    t = t * j.origin;
+    if (j.variable >= 0) {
+      axes.col(k) = t.linear() * j.axis;
+      points.col(k) = t.translation();
+      prismatic[static_cast<std::size_t>(k)] = j.type == JointType::Prismatic;
+      ++k;
+    }
+    t = t * jointMotion(j, jointValue(j, q));
+  }
+  tip = t;
+  for (Eigen::Index c = 0; c < n; ++c) {
+    if (prismatic[static_cast<std::size_t>(c)]) {
+      jacobian.col(c) << axes.col(c), Eigen::Vector3d::Zero();
+    } else {
+      jacobian.col(c) << axes.col(c).cross(tip.translation() - points.col(c)), axes.col(c);
+    }
+  }
+}
+
+}  // namespace tangle::robot

@@ -1,0 +1,127 @@
+#pragma once
+/// \file
+/// \brief The robot: an immutable kinematic tree read from URDF (urdfdom) and MoveIt's SRDF
+///        (tinyxml2), shareable between threads; scratch data is the caller's (RobotData).
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tangle/collision/Shape.h"
+#include "tangle/geometry/Pose.h"
+
+namespace tangle::robot {
+
+enum class JointType { Fixed, Revolute, Continuous, Prismatic };
+
+/// \brief A joint of the tree. `variable` indexes the robot's position vector (-1: fixed or mimic).
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;
+  int child_link = -1;
+  geometry::Pose origin = geometry::Pose::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  int variable = -1;
+  int mimic_of = -1;  ///< variable this joint follows, or -1
+  double mimic_multiplier = 1.0;
+  double mimic_offset = 0.0;
+};
+
+/// \brief One collision shape of a link, posed in the link's frame.
+struct CollisionElement {
+  collision::Shape shape;
+  geometry::Pose origin = geometry::Pose::Identity();
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< -1 for the root
+  std::vector<CollisionElement> collision;
+};
+
+/// \brief A position variable (one per moving, non-mimic joint).
+struct Variable {
+  std::string name;
+  double lower = 0.0, upper = 0.0;  ///< +-inf for continuous joints
+  double velocity = 0.0;
+  bool continuous = false;
+};
+
+/// \brief A planning group: an SRDF chain (base to tip) or a list of joints.
+struct Group {
+  std::string name;
+  std::vector<int> variables;  ///< robot variables of the group, root to tip
+  std::string base_link, tip_link;
+  int tip = -1;                ///< tip link index (chains)
+  std::vector<int> chain;      ///< joints from base to tip (chains), fixed ones included
+};
+
+struct GroupState {
+  std::string name, group;
+  std::map<std::string, double> values;
+};
+
+struct EndEffector {
+  std::string name, parent_link, group, parent_group;
+};
+
+/// \brief The immutable robot model.
+class RobotModel {
+ public:
+  /// \brief Reads a URDF and its SRDF. A broken file is a scene::SceneError naming it.
+  static std::shared_ptr<const RobotModel> load(const std::filesystem::path& urdf, const std::filesystem::path& srdf);
+
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] const std::vector<Link>& links() const { return links_; }
+  [[nodiscard]] const std::vector<Joint>& joints() const { return joints_; }  ///< parents before children
+  [[nodiscard]] const std::vector<Variable>& variables() const { return variables_; }
+  [[nodiscard]] const std::vector<Group>& groups() const { return groups_; }
+  [[nodiscard]] const std::vector<GroupState>& groupStates() const { return states_; }
+  [[nodiscard]] const std::vector<EndEffector>& endEffectors() const { return end_effectors_; }
+  [[nodiscard]] const std::vector<std::pair<std::string, std::string>>& disabledCollisions() const { return disabled_; }
+
+  /// \brief Lookups; std::out_of_range naming what is missing.
+  [[nodiscard]] int linkIndex(const std::string& link) const;
+  [[nodiscard]] int variableIndex(const std::string& variable) const;
+  [[nodiscard]] const Group& group(const std::string& group) const;
+
+  /// \brief Every variable at 0, clamped into its limits.
+  [[nodiscard]] Eigen::VectorXd neutral() const;
+  /// \brief `q` with a named group state applied (std::out_of_range when unknown).
+  [[nodiscard]] Eigen::VectorXd withState(const std::string& state, Eigen::VectorXd q) const;
+  /// \brief True when every variable of `q` lies within its limits (+ tolerance).
+  [[nodiscard]] bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+
+ private:
+  std::string name_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  std::vector<Variable> variables_;
+  std::vector<Group> groups_;
+  std::vector<GroupState> states_;
+  std::vector<EndEffector> end_effectors_;
+  std::vector<std::pair<std::string, std::string>> disabled_;
+};
+
+/// \brief Caller-owned scratch of forward kinematics: the pose of every link.
+struct RobotData {
+  std::vector<geometry::Pose> link_poses;
+};
+
+/// \brief Poses of all links for positions `q` (the root link at the identity).
+void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data);
+
+/// \brief Pose of a chain group's tip for positions `q` (only the chain is computed).
+geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen::VectorXd& q);
+
+/// \brief Tip pose and the 6 x n geometric Jacobian (linear rows first) of a chain group, in
+///        the root frame, over the group's variables. Allocation-free given sized outputs.
+void tipJacobian(const RobotModel& model, const Group& group, const Eigen::VectorXd& q, geometry::Pose& tip,
+                 Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian);
+
+}  // namespace tangle::robot

@@ -1,0 +1,186 @@
+// The bundled robot: model, forward kinematics by hand, Jacobians, IK, bad files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/scene/SceneError.h"
+
+using namespace tangle;
+using namespace tangle::robot;
+
+namespace {
+
+const std::filesystem::path kRobots = std::filesystem::path(TANGLE_SOURCE_DIR) / "robots";
+std::shared_ptr<const RobotModel> model() {
+  static auto m = RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf");
+  return m;
+}
+constexpr double kShoulderZ = 0.051 + 0.739675 + 0.2;
+constexpr double kPi = std::numbers::pi;
+
+Eigen::VectorXd randomWithin(const RobotModel& m, const Group& g, std::mt19937& rng) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(g.variables.size()));
+  for (std::size_t i = 0; i < g.variables.size(); ++i) {
+    const auto& v = m.variables()[static_cast<std::size_t>(g.variables[i])];
+    const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
+    q[static_cast<Eigen::Index>(i)] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST(RobotModel, LoadsArmsGroupsStates) {
+  const auto m = model();
+  EXPECT_EQ(m->group("right_arm").variables.size(), 7u);
+  EXPECT_EQ(m->group("left_arm").variables.size(), 7u);
+  EXPECT_EQ(m->group("arms").variables.size(), 14u);
+  EXPECT_EQ(m->variables().size(), 16u);  // 14 arm joints + one finger per gripper (the other mimics)
+  const auto& pan = m->variables()[static_cast<std::size_t>(m->variableIndex("r_shoulder_pan_joint"))];
+  EXPECT_DOUBLE_EQ(pan.lower, -2.2854);
+  EXPECT_DOUBLE_EQ(pan.upper, 0.7146);
+  const auto& lpan = m->variables()[static_cast<std::size_t>(m->variableIndex("l_shoulder_pan_joint"))];
+  EXPECT_DOUBLE_EQ(lpan.lower, -0.7146);
+  EXPECT_TRUE(m->variables()[static_cast<std::size_t>(m->variableIndex("r_forearm_roll_joint"))].continuous);
+  EXPECT_TRUE(m->withinLimits(m->withState("home", m->neutral())));
+  EXPECT_TRUE(m->withinLimits(m->withState("tucked", m->neutral())));
+  EXPECT_EQ(m->endEffectors().size(), 2u);
+  EXPECT_GT(m->disabledCollisions().size(), 20u);
+  EXPECT_THROW((void)m->group("nope"), std::out_of_range);
+}
+
+TEST(ForwardKinematics, PosesComputedByHand) {
+  const auto m = model();
+  const auto& arm = m->group("right_arm");
+  Eigen::VectorXd q = m->neutral();
+  auto tool = [&] { return tipPose(*m, arm, q); };
+  // Straight out in front: 0.1 + 0.4 + 0.321 + 0.18 past the pan axis at x = -0.05.
+  EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.951, -0.188, kShoulderZ), 1e-12));
+  EXPECT_TRUE(tool().linear().isIdentity(1e-12));
+  // Pan -90 deg: the arm points to the robot's right.
+  q[m->variableIndex("r_shoulder_pan_joint")] = -kPi / 2;
+  EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(-0.05, -0.188 - 1.001, kShoulderZ), 1e-12));
+  // Elbow -90 deg: the forearm and the tool point straight up from the elbow.
+  q = m->neutral();
+  q[m->variableIndex("r_elbow_flex_joint")] = -kPi / 2;
+  EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.45, -0.188, kShoulderZ + 0.501), 1e-12));
+  // Forearm roll turns the tool about its own axis only.
+  q = m->neutral();
+  q[m->variableIndex("r_forearm_roll_joint")] = 1.0;
+  EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.951, -0.188, kShoulderZ), 1e-12));
+  EXPECT_NEAR(Eigen::AngleAxisd(tool().linear()).angle(), 1.0, 1e-12);
+  // The whole-robot pass agrees with the chain pass, and the left arm mirrors the right.
+  RobotData data;
+  forwardKinematics(*m, q, data);
+  EXPECT_TRUE(data.link_poses[static_cast<std::size_t>(m->linkIndex("r_gripper_tool_frame"))].isApprox(tool(), 1e-12));
+  EXPECT_TRUE(data.link_poses[static_cast<std::size_t>(m->linkIndex("l_gripper_tool_frame"))].translation().isApprox(
+      Eigen::Vector3d(0.951, 0.188, kShoulderZ), 1e-12));
+  // Mimic finger: the right finger follows the left one, opposite direction.
+  q[m->variableIndex("r_gripper_l_finger_joint")] = 0.03;
+  forwardKinematics(*m, q, data);
+  const auto l = data.link_poses[static_cast<std::size_t>(m->linkIndex("r_gripper_l_finger_link"))].translation();
+  const auto r = data.link_poses[static_cast<std::size_t>(m->linkIndex("r_gripper_r_finger_link"))].translation();
+  EXPECT_NEAR((l - r).norm(), 0.06, 1e-12);
+}
+
+TEST(ForwardKinematics, JacobianMatchesFiniteDifferences) {
+  const auto m = model();
+  const auto& arm = m->group("left_arm");
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q = m->neutral();
+    setGroupValues(arm, randomWithin(*m, arm, rng), q);
+    geometry::Pose tip;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 7);
+    tipJacobian(*m, arm, q, tip, J);
+    EXPECT_TRUE(tip.isApprox(tipPose(*m, arm, q), 1e-12));
+    for (int c = 0; c < 7; ++c) {
+      Eigen::VectorXd qp = q;
+      const double h = 1e-6;
+      qp[arm.variables[static_cast<std::size_t>(c)]] += h;
+      const geometry::Pose tp = tipPose(*m, arm, qp);
+      const Eigen::Vector3d dp = (tp.translation() - tip.translation()) / h;
+      const Eigen::AngleAxisd dr(tp.linear() * tip.linear().transpose());
+      EXPECT_LT((J.col(c).head<3>() - dp).norm(), 1e-5) << c;
+      EXPECT_LT((J.col(c).tail<3>() - dr.angle() / h * dr.axis()).norm(), 1e-5) << c;
+    }
+  }
+}
+
+TEST(InverseKinematics, GlobalRoundTripsWithinLimits) {
+  const auto m = model();
+  const auto& arm = m->group("right_arm");
+  std::mt19937 rng(5);
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q = m->neutral();
+    setGroupValues(arm, randomWithin(*m, arm, rng), q);
+    const geometry::Pose target = tipPose(*m, arm, q);
+    IkSettings s;
+    s.time_limit = 0.05;
+    s.seed = static_cast<std::uint32_t>(trial);
+    const auto r = solveIkGlobal(*m, arm, target, groupValues(arm, m->neutral()), s);
+    if (!r.success()) continue;
+    ++solved;
+    Eigen::VectorXd sol = m->neutral();
+    setGroupValues(arm, r.q, sol);
+    EXPECT_TRUE(m->withinLimits(sol));
+    const geometry::Pose reached = tipPose(*m, arm, sol);
+    EXPECT_LT((reached.translation() - target.translation()).norm(), 1e-5);
+    EXPECT_LT(Eigen::AngleAxisd(reached.linear() * target.linear().transpose()).angle(), 1e-4);
+  }
+  EXPECT_GE(solved, 198) << "IK solved " << solved << " of 200 reachable poses";
+}
+
+TEST(InverseKinematics, WarmStartStaysNearTheSeed) {
+  const auto m = model();
+  const auto& arm = m->group("left_arm");
+  std::mt19937 rng(9);
+  Eigen::VectorXd q = m->withState("home", m->neutral());
+  Eigen::VectorXd g = groupValues(arm, q);
+  for (int step = 0; step < 100; ++step) {
+    // A target moved 2 mm from the current tip: the solution must move only a little.
+    Eigen::VectorXd full = m->neutral();
+    setGroupValues(arm, g, full);
+    geometry::Pose target = tipPose(*m, arm, full);
+    target.translation() += 0.002 * Eigen::Vector3d(std::normal_distribution<double>()(rng), 0.5, 0.2).normalized();
+    const auto r = solveIkLocal(*m, arm, target, g);
+    ASSERT_TRUE(r.success()) << r.reason;
+    EXPECT_LT((r.q - g).cwiseAbs().maxCoeff(), 0.05) << "a jump in joint space";
+    g = r.q;
+  }
+}
+
+TEST(InverseKinematics, UnreachableSaysWhy) {
+  const auto m = model();
+  const auto& arm = m->group("right_arm");
+  geometry::Pose far = geometry::Pose::Identity();
+  far.translation() = Eigen::Vector3d(3.0, 0, 1);
+  IkSettings s;
+  s.time_limit = 0.01;
+  const auto r = solveIkGlobal(*m, arm, far, groupValues(arm, m->neutral()), s);
+  EXPECT_EQ(r.status, IkStatus::Timeout);
+  EXPECT_NE(r.reason.find("no solution"), std::string::npos);
+}
+
+TEST(RobotModel, BrokenFilesAreNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / "tangle_robot_tests";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "broken.urdf") << "<robot name='x'><link name='a'/><joint name='j' type='revolute'>";
+  std::ofstream(dir / "bad.srdf") << "<robot name='pr2_dual_arm'><group name='g'><chain base_link='torso_lift_link' tip_link='nowhere'/></group></robot>";
+  const auto srdf = kRobots / "pr2_dual_arm.srdf", urdf = kRobots / "pr2_dual_arm.urdf";
+  auto expectError = [](const auto& call, const std::string& part) {
+    try {
+      call();
+      ADD_FAILURE() << "no error, expected " << part;
+    } catch (const scene::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  expectError([&] { RobotModel::load(dir / "missing.urdf", srdf); }, "missing.urdf: file not found");
+  expectError([&] { RobotModel::load(dir / "broken.urdf", srdf); }, "broken.urdf: not a valid URDF");
+  expectError([&] { RobotModel::load(urdf, dir / "bad.srdf"); }, "no link named 'nowhere'");
+}
