@@ -28,19 +28,23 @@ std::vector<geometry::Pose> posesNearCard(const scene::Scene& scene, std::size_t
   return poses;
 }
 
-void BM_RingVsCard_RandomNearCard(benchmark::State& state) {
-  const auto scene = scene::loadScene(kScene);
-  auto ow = scene::buildObjectWorld(*scene, scene::ObstacleSet::FixturesOnly);
-  const auto poses = posesNearCard(*scene, 4096);
+// The timed loop: one pose, one first-contact query of the object (4096 poses, cycled).
+void checkPoses(benchmark::State& state, scene::ObjectWorld& ow, const std::vector<geometry::Pose>& poses) {
   std::size_t i = 0, hits = 0;
   for (auto _ : state) {
-    ow.world->setPose(ow.object, poses[i++ & 4095]);
+    ow.world->setPose(ow.object, poses[i++ % poses.size()]);
     const bool hit = ow.world->firstContact(ow.object).has_value();
     hits += hit;
     benchmark::DoNotOptimize(hit);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
   state.counters["collision_share"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+
+void BM_RingVsCard_RandomNearCard(benchmark::State& state) {
+  const auto scene = scene::loadScene(kScene);
+  auto ow = scene::buildObjectWorld(*scene, scene::ObstacleSet::FixturesOnly);
+  checkPoses(state, ow, posesNearCard(*scene, 4096));
 }
 BENCHMARK(BM_RingVsCard_RandomNearCard);
 
@@ -59,15 +63,7 @@ void BM_RingVsCard_NearContactInHook(benchmark::State& state) {
                                        Eigen::Quaterniond(hooked.rotation()) *
                                            Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * u(rng), axis))));
   }
-  std::size_t i = 0, hits = 0;
-  for (auto _ : state) {
-    ow.world->setPose(ow.object, poses[i++ & 4095]);
-    const bool hit = ow.world->firstContact(ow.object).has_value();
-    hits += hit;
-    benchmark::DoNotOptimize(hit);
-  }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
-  state.counters["collision_share"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  checkPoses(state, ow, poses);
 }
 BENCHMARK(BM_RingVsCard_NearContactInHook);
 
