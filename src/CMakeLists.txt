@@ -22,6 +22,7 @@ add_library(tangle
   tangle/object_planning/AutoBuilder.cpp
   tangle/robot/RobotModel.cpp
   tangle/robot/InverseKinematics.cpp
+  tangle/robot/RobotCollision.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

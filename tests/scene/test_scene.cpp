@@ -13,7 +13,7 @@ namespace {
 
 const std::filesystem::path kScene = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card/scene.yaml";
 
-struct Fixture : ::testing::Test {
+struct BundledScene : ::testing::Test {
   std::shared_ptr<const scene::Scene> scene = scene::loadScene(kScene);
   scene::ObjectWorld ow = scene::buildObjectWorld(*scene);
 
@@ -37,7 +37,7 @@ std::vector<Eigen::Vector3d> directions(int random_count, unsigned seed) {
 
 }  // namespace
 
-TEST_F(Fixture, BundledSceneLoads) {
+TEST_F(BundledScene, BundledSceneLoads) {
   EXPECT_EQ(scene->name, "ring_card");
   EXPECT_EQ(scene->reference_frame, "card");
   ASSERT_NE(scene->findObstacle("card"), nullptr);
@@ -48,12 +48,12 @@ TEST_F(Fixture, BundledSceneLoads) {
   EXPECT_GE(scene->poses.size(), 8u);
 }
 
-TEST_F(Fixture, EveryNamedPoseIsCollisionFree) {
+TEST_F(BundledScene, EveryNamedPoseIsCollisionFree) {
   for (const auto& [name, named] : scene->poses) EXPECT_TRUE(freeAt(scene->worldPose(name))) << name;
 }
 
 // The hooked ring is linked with the card: no straight translation takes it off.
-TEST_F(Fixture, HookedRingIsFreeAndEveryStraightMoveOutCollides) {
+TEST_F(BundledScene, HookedRingIsFreeAndEveryStraightMoveOutCollides) {
   for (const char* pose : {"hooked_a", "hooked_b", "hooked_a_flipped", "center_hook", "center_hook_flipped"}) {
     const geometry::Pose start = scene->worldPose(pose);
     ASSERT_TRUE(freeAt(start)) << pose;
@@ -65,7 +65,7 @@ TEST_F(Fixture, HookedRingIsFreeAndEveryStraightMoveOutCollides) {
   }
 }
 
-TEST_F(Fixture, HookedRingCanMoveALittle) {
+TEST_F(BundledScene, HookedRingCanMoveALittle) {
   // Not jammed: lifting the ring off the bottom of the hole is valid.
   const geometry::Pose start = scene->worldPose("hooked_a");
   const geometry::Pose up = geometry::makePose(start.translation() + Eigen::Vector3d(0, 0, 0.003),
@@ -73,7 +73,7 @@ TEST_F(Fixture, HookedRingCanMoveALittle) {
   EXPECT_TRUE(collision::checkMotion(*ow.world, ow.object, start, up).valid);
 }
 
-TEST_F(Fixture, RingThroughBothHolesIsValidAndLinked) {
+TEST_F(BundledScene, RingThroughBothHolesIsValidAndLinked) {
   const geometry::Pose p = scene->worldPose("center_hook");
   EXPECT_TRUE(freeAt(p));
   // Crossing the card's plane inside both holes: the ring's wire passes hole A and hole B.

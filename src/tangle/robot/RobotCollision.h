@@ -1,0 +1,68 @@
+#pragma once
+/// \file
+/// \brief Collision of the robot: its links against the scene, against the other arm and
+///        themselves (except the SRDF's disabled pairs), and a held object attached to a
+///        gripper (touching that gripper is allowed only while it is held). One object per
+///        thread: it owns its collision world as scratch; the model is shared.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tangle/collision/CollisionWorld.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/Scene.h"
+
+namespace tangle::robot {
+
+/// \brief A pair in contact, by name.
+struct RobotContact {
+  std::string a, b;
+};
+
+class RobotCollision {
+ public:
+  /// \brief The robot among the scene's obstacles; the scene's object starts free (not held),
+  ///        placed at `object_pose` as an obstacle, or left out when `object_pose` is empty.
+  RobotCollision(std::shared_ptr<const RobotModel> model, const scene::Scene& scene,
+                 const std::optional<geometry::Pose>& object_pose = std::nullopt);
+
+  /// \brief Moves the robot's links to positions `q` (all variables).
+  void setPositions(const Eigen::VectorXd& q);
+  /// \brief Attaches the object to `link` at `link_T_object`; touching the gripper that holds
+  ///        it (`gripper_links`) is allowed, anything else is a collision.
+  void attachObject(const std::string& link, const geometry::Pose& link_T_object, const std::vector<std::string>& gripper_links);
+  /// \brief Releases the object where it is (it becomes an obstacle again).
+  void detachObject();
+  /// \brief Places the free object (not held).
+  void setObjectPose(const geometry::Pose& pose);
+
+  /// \brief The first pair in contact for the current positions, or nothing.
+  [[nodiscard]] std::optional<RobotContact> firstContact() const;
+  /// \brief Every pair in contact (for reasons and tests; slower than firstContact()).
+  [[nodiscard]] std::vector<RobotContact> allContacts() const;
+  /// \brief setPositions(q) and no contact.
+  [[nodiscard]] bool isValid(const Eigen::VectorXd& q);
+
+  [[nodiscard]] const RobotModel& model() const { return *model_; }
+  [[nodiscard]] std::optional<geometry::Pose> objectPose() const;
+  [[nodiscard]] std::size_t checks() const { return checks_; }
+
+ private:
+  void applyAllowed();
+  std::shared_ptr<const RobotModel> model_;
+  std::unique_ptr<collision::CollisionWorld> world_;
+  std::vector<collision::BodyId> link_body_start_;  // per link: first body
+  struct LinkBody { collision::BodyId body; int link; geometry::Pose origin; };
+  std::vector<LinkBody> link_bodies_;
+  std::vector<collision::BodyId> obstacles_;
+  std::optional<collision::BodyId> object_;
+  int held_by_ = -1;  // link index
+  geometry::Pose link_T_object_ = geometry::Pose::Identity();
+  std::vector<int> gripper_links_;
+  RobotData data_;
+  mutable std::size_t checks_ = 0;
+};
+
+}  // namespace tangle::robot

@@ -1,0 +1,102 @@
+// Robot collision: the named states are free, known bad configurations are caught, and a
+// held ring may touch only the gripper that holds it.
+#include <gtest/gtest.h>
+
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/robot/RobotCollision.h"
+#include "tangle/scene/SceneLoader.h"
+
+using namespace tangle;
+using namespace tangle::robot;
+
+namespace {
+
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+
+struct RobotCollisionTest : ::testing::Test {
+  std::shared_ptr<const RobotModel> model =
+      RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  std::shared_ptr<const scene::Scene> scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  Eigen::VectorXd home = model->withState("home", model->neutral());
+
+  void set(Eigen::VectorXd& q, const std::string& joint, double v) { q[model->variableIndex(joint)] = v; }
+  static bool has(const std::vector<RobotContact>& contacts, const std::string& a, const std::string& b_prefix) {
+    for (const auto& c : contacts)
+      if ((c.a == a && c.b.rfind(b_prefix, 0) == 0) || (c.b == a && c.a.rfind(b_prefix, 0) == 0)) return true;
+    return false;
+  }
+};
+
+// The ring held at the right gripper's tool point: the wire between the closed fingers.
+geometry::Pose heldRing() {
+  geometry::Pose t = geometry::Pose::Identity();
+  t.linear().col(0) = Eigen::Vector3d::UnitZ();  // the gap away from the fingers
+  t.linear().col(1) = Eigen::Vector3d::UnitX();
+  t.linear().col(2) = Eigen::Vector3d::UnitY();
+  t.translation() = Eigen::Vector3d(0, 0, 0.035);
+  return t;
+}
+
+}  // namespace
+
+TEST_F(RobotCollisionTest, NamedStatesAreFreeWithTheRingHooked) {
+  RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
+  for (const char* state : {"home", "tucked"}) {
+    rc.setPositions(model->withState(state, model->neutral()));
+    const auto c = rc.firstContact();
+    EXPECT_FALSE(c.has_value()) << state << ": " << c->a << " touches " << c->b;
+  }
+}
+
+TEST_F(RobotCollisionTest, ArmThroughTheTableIsCaught) {
+  RobotCollision rc(model, *scene);
+  Eigen::VectorXd q = home;
+  for (const char* j : {"r_shoulder_pan_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint", "r_wrist_flex_joint"}) set(q, j, 0.0);
+  set(q, "r_shoulder_lift_joint", 0.5);  // straight out, 29 deg down: through the table top
+  rc.setPositions(q);
+  EXPECT_TRUE(has(rc.allContacts(), "table", "r_"));
+}
+
+TEST_F(RobotCollisionTest, CrossedArmsAreCaught) {
+  RobotCollision rc(model, *scene);
+  Eigen::VectorXd q = model->neutral();
+  set(q, "r_shoulder_pan_joint", 0.7);
+  set(q, "l_shoulder_pan_joint", -0.7);
+  rc.setPositions(q);
+  bool arms = false;
+  for (const auto& c : rc.allContacts()) arms = arms || (c.a.rfind("r_", 0) == 0 && c.b.rfind("l_", 0) == 0) ||
+                                                (c.a.rfind("l_", 0) == 0 && c.b.rfind("r_", 0) == 0);
+  EXPECT_TRUE(arms);
+}
+
+TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
+  RobotCollision rc(model, *scene, geometry::Pose::Identity());
+  // The right hand in the middle of the workspace, pointing down, where the left can reach.
+  const auto& right = model->group("right_arm");
+  IkSettings s;
+  s.time_limit = 0.2;
+  const auto put = solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.5, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
+                                 groupValues(right, home), s);
+  ASSERT_TRUE(put.success()) << put.reason;
+  Eigen::VectorXd q = home;
+  setGroupValues(right, put.q, q);
+  rc.setPositions(q);
+  const std::vector<std::string> right_gripper{"r_gripper_l_finger_link", "r_gripper_r_finger_link", "r_wrist_roll_link"};
+  rc.attachObject("r_gripper_tool_frame", heldRing(), right_gripper);
+  EXPECT_FALSE(rc.firstContact().has_value()) << "held: contact with its own gripper is allowed";
+  // The fingers really are on the wire: released where it is, the same contact counts.
+  rc.detachObject();
+  EXPECT_TRUE(has(rc.allContacts(), "ring", "r_gripper"));
+  rc.attachObject("r_gripper_tool_frame", heldRing(), right_gripper);
+  // Bring the left gripper's tool point onto the held wire: a collision with the other arm.
+  const geometry::Pose right_tool = tipPose(*model, right, q);
+  const geometry::Pose ring = right_tool * heldRing();
+  geometry::Pose target = ring * geometry::makePose(Eigen::Vector3d(0, 0.035, 0), Eigen::Quaterniond::Identity());
+  target.linear() = right_tool.linear();
+  const auto& left = model->group("left_arm");
+  const auto ik = solveIkGlobal(*model, left, target, groupValues(left, home), s);
+  ASSERT_TRUE(ik.success()) << ik.reason;
+  setGroupValues(left, ik.q, q);
+  rc.setPositions(q);
+  EXPECT_TRUE(has(rc.allContacts(), "ring", "l_")) << "the held ring must collide with the other arm";
+}
