@@ -23,6 +23,7 @@ add_library(tangle
   tangle/robot/RobotModel.cpp
   tangle/robot/InverseKinematics.cpp
   tangle/robot/RobotCollision.cpp
+  tangle/arm_planning/ArmPlanner.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -78,9 +78,21 @@ std::optional<geometry::Pose> RobotCollision::objectPose() const {
   return world_->pose(*object_);
 }
 
+void RobotCollision::setMovingLinks(const std::vector<int>& links) {
+  moving_.clear();
+  for (const auto& lb : link_bodies_)
+    if (std::find(links.begin(), links.end(), lb.link) != links.end()) moving_.push_back(lb.body);
+  if (!links.empty() && object_) moving_.push_back(*object_);
+}
+
 std::optional<RobotContact> RobotCollision::firstContact() const {
   ++checks_;
-  if (const auto c = world_->firstContact()) return RobotContact{world_->name(c->a), world_->name(c->b)};
+  if (moving_.empty()) {
+    if (const auto c = world_->firstContact()) return RobotContact{world_->name(c->a), world_->name(c->b)};
+    return std::nullopt;
+  }
+  for (const auto body : moving_)
+    if (const auto c = world_->firstContact(body)) return RobotContact{world_->name(c->a), world_->name(c->b)};
   return std::nullopt;
 }
 

@@ -38,6 +38,10 @@ class RobotCollision {
   /// \brief Places the free object (not held).
   void setObjectPose(const geometry::Pose& pose);
 
+  /// \brief Restricts firstContact() to pairs with a body of these links (and the held
+  ///        object): what a single-arm planner moves. Empty: every pair.
+  void setMovingLinks(const std::vector<int>& links);
+
   /// \brief The first pair in contact for the current positions, or nothing.
   [[nodiscard]] std::optional<RobotContact> firstContact() const;
   /// \brief Every pair in contact (for reasons and tests; slower than firstContact()).
@@ -61,6 +65,7 @@ class RobotCollision {
   int held_by_ = -1;  // link index
   geometry::Pose link_T_object_ = geometry::Pose::Identity();
   std::vector<int> gripper_links_;
+  std::vector<collision::BodyId> moving_;  // empty: all pairs
   RobotData data_;
   mutable std::size_t checks_ = 0;
 };

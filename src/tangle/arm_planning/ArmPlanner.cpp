@@ -1,0 +1,233 @@
+#include "tangle/arm_planning/ArmPlanner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numbers>
+
+#include "tangle/collision/MotionCheck.h"
+#include "tangle/object_planning/Planners.h"
+
+namespace tangle::arm_planning {
+namespace ob = ompl::base;
+
+const char* toString(ArmPlanStatus status) {
+  switch (status) {
+    case ArmPlanStatus::Success: return "success";
+    case ArmPlanStatus::InvalidStart: return "invalid_start";
+    case ArmPlanStatus::InvalidGoal: return "invalid_goal";
+    case ArmPlanStatus::NoPath: return "no_path";
+    case ArmPlanStatus::Timeout: return "timeout";
+    case ArmPlanStatus::IkFailed: return "ik_failed";
+    case ArmPlanStatus::Jump: return "jump";
+  }
+  return "unknown";
+}
+
+namespace {
+
+Eigen::VectorXd fromState(const ob::State* s, Eigen::Index n) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  Eigen::VectorXd q(n);
+  for (Eigen::Index i = 0; i < n; ++i) q[i] = v->values[i];
+  return q;
+}
+
+void toState(const Eigen::VectorXd& q, ob::State* s) {
+  auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  for (Eigen::Index i = 0; i < q.size(); ++i) v->values[i] = q[i];
+}
+
+class Validity final : public ob::StateValidityChecker {
+ public:
+  Validity(const ob::SpaceInformationPtr& si, const ArmPlanner& p, Eigen::Index n) : ob::StateValidityChecker(si), p_(p), n_(n) {}
+  bool isValid(const ob::State* s) const override { return p_.isValid(fromState(s, n_)); }
+
+ private:
+  const ArmPlanner& p_;
+  Eigen::Index n_;
+};
+
+class Motion final : public ob::MotionValidator {
+ public:
+  Motion(const ob::SpaceInformationPtr& si, const ArmPlanner& p, Eigen::Index n) : ob::MotionValidator(si), p_(p), n_(n) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = p_.checkMotion(fromState(a, n_), fromState(b, n_));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    const Eigen::VectorXd qa = fromState(a, n_), qb = fromState(b, n_);
+    const std::size_t steps = 64;
+    for (std::size_t k = 1; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      if (!p_.checkMotion(qa + (t - 1.0 / steps) * (qb - qa), qa + t * (qb - qa))) {
+        if (last.first != nullptr) toState(qa + (t - 1.0 / steps) * (qb - qa), last.first);
+        last.second = t - 1.0 / steps;
+        invalid_++;
+        return false;
+      }
+    }
+    valid_++;
+    return true;
+  }
+
+ private:
+  const ArmPlanner& p_;
+  Eigen::Index n_;
+};
+
+}  // namespace
+
+ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& group, const Eigen::VectorXd& rest,
+                       ArmPlanningSettings settings)
+    : collision_(collision), group_(collision.model().group(group)), full_(rest), settings_(settings) {
+  const auto& model = collision.model();
+  const auto n = static_cast<Eigen::Index>(group_.variables.size());
+  // Reach of each joint: from its axis to the tool point, plus the gripper's size.
+  robot::RobotData data;
+  robot::forwardKinematics(model, rest, data);
+  const Eigen::Vector3d tool = data.link_poses[static_cast<std::size_t>(group_.tip)].translation();
+  for (int ji : group_.chain) {
+    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
+    if (j.variable < 0) continue;
+    const Eigen::Vector3d at = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
+    reach_.push_back((tool - at).norm() + 0.1);
+  }
+  // Only the group's links (below its first joint) move: only their pairs need checking.
+  std::vector<int> moving;
+  for (int ji : group_.chain) {
+    std::vector<int> stack{model.joints()[static_cast<std::size_t>(ji)].child_link};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      if (std::find(moving.begin(), moving.end(), l) != moving.end()) continue;
+      moving.push_back(l);
+      for (const auto& j : model.joints())
+        if (j.parent_link == l) stack.push_back(j.child_link);
+    }
+  }
+  collision_.setMovingLinks(moving);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& v = model.variables()[static_cast<std::size_t>(group_.variables[static_cast<std::size_t>(i)])];
+    const double centre = rest[group_.variables[static_cast<std::size_t>(i)]];
+    bounds.setLow(static_cast<unsigned>(i), v.continuous ? centre - std::numbers::pi : v.lower);
+    bounds.setHigh(static_cast<unsigned>(i), v.continuous ? centre + std::numbers::pi : v.upper);
+  }
+  space->setBounds(bounds);
+  si_ = std::make_shared<ob::SpaceInformation>(space);
+  si_->setStateValidityChecker(std::make_shared<Validity>(si_, *this, n));
+  si_->setMotionValidator(std::make_shared<Motion>(si_, *this, n));
+  si_->setup();
+}
+
+ArmPlanner::~ArmPlanner() { collision_.setMovingLinks({}); }
+
+bool ArmPlanner::isValid(const Eigen::VectorXd& values) const {
+  robot::setGroupValues(group_, values, full_);
+  if (!collision_.model().withinLimits(full_)) return false;
+  return collision_.isValid(full_);
+}
+
+std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) const {
+  robot::setGroupValues(group_, values, full_);
+  if (!collision_.model().withinLimits(full_)) return "joint limits";
+  collision_.setPositions(full_);
+  const auto c = collision_.firstContact();
+  return c ? c->a + " with " + c->b : "";
+}
+
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  double travel = 0;  // a bound on how far any arm point moves
+  for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach_[static_cast<std::size_t>(i)];
+  const auto steps = static_cast<std::size_t>(std::ceil(travel / settings_.resolution));
+  Eigen::VectorXd q(a.size());
+  return collision::checkDiscretized(steps, [&](double t) {
+    q = a + t * (b - a);
+    return !isValid(q);
+  }).valid;
+}
+
+ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  ArmPlanResult r;
+  auto fail = [&](ArmPlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    r.time_s = elapsed();
+    return r;
+  };
+  if (auto c = contactAt(start); !c.empty()) return fail(ArmPlanStatus::InvalidStart, group_.name + " start: " + c);
+  if (auto c = contactAt(goal); !c.empty()) return fail(ArmPlanStatus::InvalidGoal, group_.name + " goal: " + c);
+  if (checkMotion(start, goal)) {
+    r.path = {start, goal};
+  } else {
+    ob::ScopedState<> s(si_), g(si_);
+    toState(start, s.get());
+    toState(goal, g.get());
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
+    pdef->setStartAndGoalStates(s, g);
+    auto planner = object_planning::makePlanner(settings_.planner, si_);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const ob::PlannerStatus status = planner->solve(std::max(0.0, settings_.time_limit - elapsed()));
+    if (status != ob::PlannerStatus::EXACT_SOLUTION)
+      return fail(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? ArmPlanStatus::Timeout
+                                                                                                             : ArmPlanStatus::NoPath,
+                  group_.name + ": " + settings_.planner + " found no path in " + std::to_string(settings_.time_limit) + " s (" +
+                      status.asString() + ")");
+    auto& path = *pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+    const auto ts = std::chrono::steady_clock::now();
+    if (settings_.simplify) {
+      ompl::geometric::PathSimplifier simplifier(si_);
+      simplifier.reduceVertices(path);
+      simplifier.shortcutPath(path);
+    }
+    r.simplify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) r.path.push_back(fromState(path.getState(i), start.size()));
+  }
+  r.status = ArmPlanStatus::Success;
+  r.time_s = elapsed();
+  return r;
+}
+
+ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ArmPlanResult r;
+  const auto& model = collision_.model();
+  robot::setGroupValues(group_, start, full_);
+  const geometry::Pose tool0 = robot::tipPose(model, group_, full_);
+  const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(distance) / settings_.straight_step)));
+  Eigen::VectorXd q = start;
+  r.path.push_back(q);
+  for (std::size_t k = 1; k <= steps; ++k) {
+    geometry::Pose target = tool0;
+    target.translation() += tool0.linear().col(0) * (distance * static_cast<double>(k) / static_cast<double>(steps));
+    const auto ik = robot::solveIkLocal(model, group_, target, q);
+    auto stop = [&](ArmPlanStatus s, std::string why) {
+      r.status = s;
+      r.reason = group_.name + " straight move stopped at " + std::to_string(std::abs(distance) * (k - 1) / steps) + " m: " + why;
+      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    };
+    if (!ik.success()) return stop(ArmPlanStatus::IkFailed, ik.reason);
+    if ((ik.q - q).cwiseAbs().maxCoeff() > settings_.max_joint_jump) return stop(ArmPlanStatus::Jump, "a joint would jump");
+    if (!checkMotion(q, ik.q)) return stop(ArmPlanStatus::NoPath, "collision: " + contactAt(ik.q));
+    q = ik.q;
+    r.path.push_back(q);
+  }
+  r.status = ArmPlanStatus::Success;
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace tangle::arm_planning
