@@ -166,6 +166,25 @@ class FclCollisionWorld final : public CollisionWorld {
     const auto* plate_b = std::get_if<HoledPlate>(&bb.shape);
     if (ring_a != nullptr && plate_b != nullptr) return ringPlateContact(ring_a->params, ba.pose, plate_b->params, bb.pose);
     if (ring_b != nullptr && plate_a != nullptr) return ringPlateContact(ring_b->params, bb.pose, plate_a->params, ba.pose);
+    // Any other shape against the plate or the ring: exact distances rule out far pairs
+    // before FCL's mesh traversal (robot links near the card are the common case).
+    auto clear = [](const Body& other, double distance_to_centre) { return distance_to_centre > other.radius; };
+    if (plate_a != nullptr || plate_b != nullptr) {
+      const Body& plate = plate_a != nullptr ? ba : bb;
+      const Body& other = plate_a != nullptr ? bb : ba;
+      const auto& params = plate_a != nullptr ? plate_a->params : plate_b->params;
+      const Eigen::Vector3d c = plate.pose.inverse(Eigen::Isometry) * other.pose.translation();
+      if (clear(other, plateSignedDistance(params, c))) return ExactContact::Free;
+    }
+    if (ring_a != nullptr || ring_b != nullptr) {
+      const Body& ring = ring_a != nullptr ? ba : bb;
+      const Body& other = ring_a != nullptr ? bb : ba;
+      const auto& params = ring_a != nullptr ? ring_a->params : ring_b->params;
+      const Eigen::Vector3d c = ring.pose.inverse(Eigen::Isometry) * other.pose.translation();
+      // Distance to the full torus: the missing arc only removes material.
+      const double torus = std::hypot(std::hypot(c.x(), c.y()) - params.major_radius, c.z()) - params.minor_radius;
+      if (clear(other, torus)) return ExactContact::Free;
+    }
     return ExactContact::Unknown;
   }
 
