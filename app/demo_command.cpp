@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "tangle/collision/MotionCheck.h"
+#include "tangle/arm_planning/ArmPlanner.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
@@ -27,7 +28,8 @@ std::vector<Eigen::Vector3d> directions() {
 void runDemo(const std::string& folder) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   std::printf("tangle demo: the bundled ring-and-card scene, its four problems, the collision layer and\n"
-              "level 1 (object paths from the stored roadmap). Level 2 (the robot) is not built yet.\n\n");
+              "level 1 (object paths from the stored roadmap) and the robot layer. Level 2 (the manipulation\n"
+              "planner that makes the arms carry the ring) is not built yet.\n\n");
   const std::filesystem::path dir(folder);
   const auto scene = scene::loadScene(dir / "scene.yaml");
   std::printf("scene %s: ", scene->name.c_str());
@@ -100,6 +102,32 @@ void runDemo(const std::string& folder) {
     std::printf("  %-14s %6.2f ms  %2zu waypoints, %4zu dense states, %.3f m of travel, independent check: %s\n", name,
                 r.time_s * 1e3, r.waypoints.size(), r.dense.size(), r.length, check.valid ? "valid" : check.reason.c_str());
   }
+
+  // The robot: named states against the scene with the ring at TakeOut's start, and one
+  // planned arm motion. (Level 2, the manipulation planner, is not built yet.)
+  const auto model = robot::RobotModel::load(std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.urdf",
+                                             std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.srdf");
+  const auto takeout = scene::loadProblem(dir / "takeout.yaml");
+  robot::RobotCollision rc(model, *takeout.scene, takeout.start);
+  std::printf("\nrobot %s: %zu joint variables, groups", model->name().c_str(), model->variables().size());
+  for (const auto& g : model->groups()) std::printf(" %s", g.name.c_str());
+  std::printf("\n");
+  for (const char* state : {"home", "tucked"}) {
+    rc.setPositions(model->withState(state, model->neutral()));
+    const auto c = rc.firstContact();
+    std::printf("  state %-7s %s\n", state, c ? ("IN COLLISION: " + c->a + " with " + c->b).c_str() : "collision-free beside the hooked ring");
+    failures += c.has_value();
+  }
+  const Eigen::VectorXd tucked = model->withState("tucked", model->neutral());
+  arm_planning::ArmPlanner planner(rc, "right_arm", tucked);
+  const auto& arm = planner.group();
+  const auto r = planner.plan(robot::groupValues(arm, tucked), robot::groupValues(arm, model->withState("home", model->neutral())));
+  if (r.success())
+    std::printf("  right arm tucked -> home: planned in %.1f ms, %zu waypoints, checked at 4 mm of arm travel\n", r.time_s * 1e3,
+                r.path.size());
+  else
+    std::printf("  right arm tucked -> home: FAILED (%s)\n", r.reason.c_str());
+  failures += !r.success();
   if (failures) setExitCode(1);
 }
 
