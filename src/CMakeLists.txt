@@ -24,6 +24,7 @@ add_library(tangle
   tangle/robot/InverseKinematics.cpp
   tangle/robot/RobotCollision.cpp
   tangle/arm_planning/ArmPlanner.cpp
+  tangle/manipulation/GraspSet.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

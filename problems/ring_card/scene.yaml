@@ -48,6 +48,7 @@ obstacles:
 
 object:
   name: ring
+  grasps: ring_grasps.yaml   # the paper's 24 grasps (scripts/make_ring_grasps.py)
   shape:
     type: ring            # ring frame: centre at the origin, ring in its x-y plane,
     major_radius: 0.035   # the missing arc centred on its +x axis

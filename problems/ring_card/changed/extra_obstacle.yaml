@@ -54,6 +54,7 @@ obstacles:
 
 object:
   name: ring
+  grasps: ../ring_grasps.yaml
   shape:
     type: ring            # ring frame: centre at the origin, ring in its x-y plane,
     major_radius: 0.035   # the missing arc centred on its +x axis

@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Writes problems/ring_card/ring_grasps.yaml: the paper's 24 grasps of the ring (Fig. 6).
+
+Six positions along the ring, away from the missing arc (centred on the ring's +x axis, 15 deg
+wide): 30, 90, ..., 330 deg. At each, the gripper is either sideways (its approach axis in the
+ring's plane, coming in from outside, the fingers closing along the ring's normal) or aligned
+(its approach axis along the ring's normal, the fingers closing across the wire), and each of
+those regular or flipped (turned 180 deg about the approach axis). A grasp is the tool frame's
+pose in the ring's frame: the tool point on the wire's centreline, tool x the approach
+direction, tool y the fingers' closing direction (PR2 convention)."""
+import math
+
+R = 0.035
+out = ["# The ring's grasps (the paper's Fig. 6), written by scripts/make_ring_grasps.py.",
+       "# Each grasp: the gripper tool frame's pose in the ring's frame (position, orientation w x y z);",
+       "# tool x is the approach direction, tool y the fingers' closing direction.",
+       "format: tangle-grasps", "version: 1", "object: ring",
+       "pre_grasp_distance: 0.08   # the approach starts this far back along tool x [m]",
+       "finger_open: 0.045         # finger joint when open [m]",
+       "finger_closed: 0.002       # finger joint when closed on the 5 mm wire: 0.5 mm of squeeze [m]",
+       "grasps:"]
+
+
+def quat(x, y, z):
+    m = [[x[i], y[i], z[i]] for i in range(3)]
+    t = m[0][0] + m[1][1] + m[2][2]
+    if t > 0:
+        s = math.sqrt(t + 1) * 2
+        q = [0.25 * s, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s]
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        s = math.sqrt(1 + m[0][0] - m[1][1] - m[2][2]) * 2
+        q = [(m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s]
+    elif m[1][1] > m[2][2]:
+        s = math.sqrt(1 + m[1][1] - m[0][0] - m[2][2]) * 2
+        q = [(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s]
+    else:
+        s = math.sqrt(1 + m[2][2] - m[0][0] - m[1][1]) * 2
+        q = [(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s]
+    n = math.sqrt(sum(v * v for v in q))
+    q = [v / n for v in q]
+    return q if q[0] >= 0 else [-v for v in q]
+
+
+def cross(a, b): return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+def neg(a): return [-v for v in a]
+
+
+for deg in (30, 90, 150, 210, 270, 330):
+    phi = math.radians(deg)
+    er, t, n = [math.cos(phi), math.sin(phi), 0.0], [-math.sin(phi), math.cos(phi), 0.0], [0.0, 0.0, 1.0]
+    p = [R * er[0], R * er[1], 0.0]
+    kinds = {"sideways": (neg(er), n), "aligned": (neg(n), er)}
+    for kind, (x, y) in kinds.items():
+        for flip in ("regular", "flipped"):
+            yy = y if flip == "regular" else neg(y)
+            z = cross(x, yy)
+            q = quat(x, yy, z)
+            out.append("  - {name: %s_%03d_%s, position: [%.9f, %.9f, %.9f], orientation: [%.9f, %.9f, %.9f, %.9f]}"
+                       % (kind, deg, flip, p[0], p[1], p[2], *q))
+with open("problems/ring_card/ring_grasps.yaml", "w") as f:
+    f.write("\n".join(out) + "\n")
+print("wrote problems/ring_card/ring_grasps.yaml (24 grasps)")

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// \brief The finite grasp set of an object (the paper's 24 grasps of the ring): tool frames
+///        in the object's frame, with the pre-grasp offset and the finger openings.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tangle/geometry/Pose.h"
+
+namespace tangle::manipulation {
+
+/// \brief One grasp: the gripper's tool frame in the object's frame (tool x approaches,
+///        tool y is the fingers' closing direction).
+struct Grasp {
+  std::string name;
+  geometry::Pose object_T_tool = geometry::Pose::Identity();
+};
+
+/// \brief A grasp set file (format: docs/grasp-format.md).
+struct GraspSet {
+  std::filesystem::path file;
+  std::string object;
+  double pre_grasp_distance = 0.08;  ///< [m] back along tool x
+  double finger_open = 0.045;        ///< finger joint value [m]
+  double finger_closed = 0.0;        ///< finger joint value when holding [m]
+  std::vector<Grasp> grasps;
+
+  /// \brief The tool frame of the pre-grasp: the grasp moved back along its approach axis.
+  [[nodiscard]] geometry::Pose preGrasp(const Grasp& grasp) const;
+};
+
+/// \brief Reads a grasp set; a bad file is a scene::SceneError naming file, field and line.
+GraspSet loadGraspSet(const std::filesystem::path& file);
+
+}  // namespace tangle::manipulation

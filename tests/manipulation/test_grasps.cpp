@@ -1,0 +1,76 @@
+// The ring's 24 grasps: the tool point on the wire, the fingers around it, the palm clear.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/robot/RobotCollision.h"
+#include "tangle/scene/SceneLoader.h"
+
+using namespace tangle;
+
+namespace {
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+}
+
+TEST(GraspSet, TheBundledSetHasThePapersTwentyFourGrasps) {
+  const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  ASSERT_FALSE(scene->object.grasps_file.empty());
+  const auto set = manipulation::loadGraspSet(scene->object.grasps_file);
+  ASSERT_EQ(set.grasps.size(), 24u);
+  const auto& ring = *scene->object.shape.ring;
+  int sideways = 0, aligned = 0;
+  for (const auto& g : set.grasps) {
+    const Eigen::Vector3d p = g.object_T_tool.translation();
+    EXPECT_NEAR(std::hypot(p.x(), p.y()), ring.major_radius, 1e-6) << g.name << ": tool point on the wire";
+    EXPECT_NEAR(p.z(), 0.0, 1e-9);
+    EXPECT_GT(std::abs(std::atan2(p.y(), p.x())), ring.gap_angle / 2 + 0.3) << g.name << ": away from the missing arc";
+    const Eigen::Vector3d tangent = Eigen::Vector3d(-p.y(), p.x(), 0).normalized();
+    const Eigen::Vector3d close = g.object_T_tool.linear().col(1), approach = g.object_T_tool.linear().col(0);
+    EXPECT_NEAR(close.dot(tangent), 0.0, 1e-6) << g.name << ": fingers close across the wire";
+    if (std::abs(approach.z()) > 0.99) ++aligned;
+    if (std::abs(approach.z()) < 1e-6) ++sideways;
+    const geometry::Pose pre = set.preGrasp(g);
+    EXPECT_NEAR((pre.translation() - (p - set.pre_grasp_distance * approach)).norm(), 0.0, 1e-12);
+  }
+  EXPECT_EQ(sideways, 12);
+  EXPECT_EQ(aligned, 12);
+}
+
+TEST(GraspSet, EveryGraspHoldsTheWireBetweenTheFingersWithThePalmClear) {
+  const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  const auto set = manipulation::loadGraspSet(scene->object.grasps_file);
+  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  Eigen::VectorXd q = model->withState("home", model->neutral());  // the right hand up in free space
+  const geometry::Pose tool = robot::tipPose(*model, model->group("right_arm"), q);
+  auto contacts = [&](double finger, const manipulation::Grasp& g) {
+    robot::RobotCollision rc(model, *scene, tool * g.object_T_tool.inverse(Eigen::Isometry));
+    q[model->variableIndex("r_gripper_l_finger_joint")] = finger;
+    rc.setPositions(q);
+    std::set<std::string> touched;
+    for (const auto& c : rc.allContacts())
+      if (c.a == "ring" || c.b == "ring") touched.insert(c.a == "ring" ? c.b : c.a);
+    return touched;
+  };
+  for (const auto& g : set.grasps) {
+    const auto closed = contacts(set.finger_closed, g);
+    EXPECT_TRUE(closed.count("r_gripper_l_finger_link") && closed.count("r_gripper_r_finger_link")) << g.name;
+    EXPECT_EQ(closed.count("r_wrist_roll_link"), 0u) << g.name << ": the palm touches the ring";
+    EXPECT_EQ(closed.size(), 2u) << g.name << ": only the fingers touch the ring";
+    EXPECT_TRUE(contacts(set.finger_open, g).empty()) << g.name << ": open fingers must clear the wire";
+  }
+}
+
+TEST(GraspSet, BadFileIsNamed) {
+  const auto file = std::filesystem::temp_directory_path() / "tangle_bad_grasps.yaml";
+  std::ofstream(file) << "format: tangle-grasps\nversion: 1\nobject: ring\ngrasps:\n  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n"
+                         "  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n";
+  try {
+    (void)manipulation::loadGraspSet(file);
+    FAIL();
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("used twice"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tangle_bad_grasps.yaml:6"), std::string::npos) << e.what();
+  }
+}
