@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/PathCheck.h"
@@ -265,4 +266,27 @@ TEST(KeyConfigurations, BadPairIsNamed) {
     EXPECT_NE(std::string(e.what()).find("no pose named 'nowhere'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("keys.yaml:4"), std::string::npos) << e.what();
   }
+}
+
+TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  // In front of the card's middle to behind it: the card is in the way.
+  const geometry::Pose front = at(0, 0, -0.06), back = at(0, 0, 0.06);
+  ASSERT_TRUE(space.isValid(front) && space.isValid(back));
+  ASSERT_FALSE(space.checkMotion(front, back).valid);
+  AutoBuildSettings settings;
+  settings.time_limit = 30;
+  settings.seed = 3;
+  const auto report = buildRoadmapAutomatically(r, space, *scene, {{"around", front, back}}, settings);
+  ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
+  EXPECT_LT(report.time_s, 30.0);
+  // The built roadmap answers the query, and the path passes the independent check.
+  RoadmapQuery q(std::make_shared<const Roadmap>(r), *scene);
+  const auto path = q.query(front, back);
+  ASSERT_TRUE(path.success()) << path.reason;
+  std::vector<geometry::Pose> world;
+  for (const auto& p : path.waypoints) world.push_back(q.fullSpace().frame() * p);
+  EXPECT_TRUE(checkObjectPath(*scene, world).valid);
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tangle/object_planning/GrowRoadmap.h"
+#include "tangle/object_planning/Planners.h"
 
 namespace tangle::object_planning {
 namespace {
@@ -172,6 +173,32 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
       const std::size_t v = roadmap.addVertex(pose);
       for (auto q : near) roadmap.addEdge(v, q, roadmap.distance(pose, roadmap.vertices()[q].pose));
       if (!near.empty() && std::find(frontier.begin(), frontier.end(), near[0]) != frontier.end()) frontier.push_back(v);
+    }
+    // Bridge each unserved request's two components with a short planner call between a
+    // random vertex of one and the nearest of the other (GrowRoadmap's RunPlanner, automated).
+    for (std::size_t i = 0; i < requests.size() && settings.bridge_time > 0 && elapsed() < settings.time_limit; ++i) {
+      if (roadmap.sameComponent(ends[i].first, ends[i].second)) continue;
+      std::vector<std::size_t> from, to;
+      for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
+        if (roadmap.sameComponent(v, ends[i].first)) from.push_back(v);
+        else if (roadmap.sameComponent(v, ends[i].second)) to.push_back(v);
+      }
+      const std::size_t a = from[std::uniform_int_distribution<std::size_t>(0, from.size() - 1)(rng)];
+      std::size_t b = to.front();
+      for (auto v : to)
+        if (roadmap.distance(roadmap.vertices()[a].pose, roadmap.vertices()[v].pose) <
+            roadmap.distance(roadmap.vertices()[a].pose, roadmap.vertices()[b].pose))
+          b = v;
+      const auto found = planSingleQuery(space, "rrtconnect", roadmap.vertices()[a].pose, roadmap.vertices()[b].pose,
+                                         std::min(settings.bridge_time, settings.time_limit - elapsed()), true);
+      if (!found.solved) continue;
+      std::size_t previous = a;
+      for (std::size_t k = 1; k + 1 < found.path.size(); ++k) {
+        const std::size_t v = roadmap.addVertex(found.path[k]);
+        roadmap.addEdge(previous, v, roadmap.distance(roadmap.vertices()[previous].pose, found.path[k]));
+        previous = v;
+      }
+      roadmap.addEdge(previous, b, roadmap.distance(roadmap.vertices()[previous].pose, roadmap.vertices()[b].pose));
     }
     report.served = served();
     refreshFrontier();

@@ -26,6 +26,7 @@ struct AutoBuildSettings {
   double sigma_angle = 0.08;      ///< [rad]
   std::uint32_t seed = 1;
   std::size_t check_every = 200;  ///< samples between checks of the problems
+  double bridge_time = 0.5;       ///< planner time to bridge an unserved problem's components per check [s]
 };
 
 /// \brief A start and goal to serve (reference frame), with a name.
