@@ -9,6 +9,11 @@ those regular or flipped (turned 180 deg about the approach axis). A grasp is th
 pose in the ring's frame: the tool point on the wire's centreline, tool x the approach
 direction, tool y the fingers' closing direction (PR2 convention)."""
 import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rotations import cross, quaternion as quat  # noqa: E402
 
 R = 0.035
 out = ["# The ring's grasps (the paper's Fig. 6), written by scripts/make_ring_grasps.py.",
@@ -21,27 +26,6 @@ out = ["# The ring's grasps (the paper's Fig. 6), written by scripts/make_ring_g
        "grasps:"]
 
 
-def quat(x, y, z):
-    m = [[x[i], y[i], z[i]] for i in range(3)]
-    t = m[0][0] + m[1][1] + m[2][2]
-    if t > 0:
-        s = math.sqrt(t + 1) * 2
-        q = [0.25 * s, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s]
-    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
-        s = math.sqrt(1 + m[0][0] - m[1][1] - m[2][2]) * 2
-        q = [(m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s]
-    elif m[1][1] > m[2][2]:
-        s = math.sqrt(1 + m[1][1] - m[0][0] - m[2][2]) * 2
-        q = [(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s]
-    else:
-        s = math.sqrt(1 + m[2][2] - m[0][0] - m[1][1]) * 2
-        q = [(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s]
-    n = math.sqrt(sum(v * v for v in q))
-    q = [v / n for v in q]
-    return q if q[0] >= 0 else [-v for v in q]
-
-
-def cross(a, b): return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 def neg(a): return [-v for v in a]
 
 

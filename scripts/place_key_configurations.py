@@ -13,8 +13,12 @@ Hole A at x = -35 mm, hole B at x = +35 mm, both 12 mm in radius, the bottom edg
 Usage: scripts/place_key_configurations.py [build/tangle]
 """
 import math
+import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rotations import cross, quaternion  # noqa: E402
 
 TANGLE = sys.argv[1] if len(sys.argv) > 1 else "build/tangle"
 SCENE = "problems/ring_card/scene.yaml"
@@ -26,33 +30,11 @@ def add(a, b): return [x + y for x, y in zip(a, b)]
 def sub(a, b): return [x - y for x, y in zip(a, b)]
 def mul(k, a): return [k * x for x in a]
 def dot(a, b): return sum(x * y for x, y in zip(a, b))
-def cross(a, b): return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 def norm(a): return math.sqrt(dot(a, a))
 def unit(a): return mul(1.0 / norm(a), a)
 
 
 X, Y, Z = [1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]
-
-
-def quaternion(xr, yr, zr):
-    """w, x, y, z of the rotation whose columns are the ring's axes."""
-    m = [[xr[i], yr[i], zr[i]] for i in range(3)]
-    t = m[0][0] + m[1][1] + m[2][2]
-    if t > 0:
-        s = math.sqrt(t + 1) * 2
-        q = [0.25 * s, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s]
-    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
-        s = math.sqrt(1 + m[0][0] - m[1][1] - m[2][2]) * 2
-        q = [(m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s]
-    elif m[1][1] > m[2][2]:
-        s = math.sqrt(1 + m[1][1] - m[0][0] - m[2][2]) * 2
-        q = [(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s]
-    else:
-        s = math.sqrt(1 + m[2][2] - m[0][0] - m[1][1]) * 2
-        q = [(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s]
-    n = math.sqrt(sum(v * v for v in q))
-    q = [v / n for v in q]
-    return q if q[0] >= 0 else [-v for v in q]
 
 
 class Pose:
