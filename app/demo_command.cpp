@@ -82,8 +82,9 @@ void runDemo(const std::string& folder) {
   // Level 1: the object's path for each problem from the stored roadmap, each path
   // re-checked independently (FCL meshes only, 0.5 mm).
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(scene->roadmap_file));
-  std::printf("\nlevel 1: object paths from the stored roadmap %s (%zu vertices, %zu components)\n",
-              scene->roadmap_file.filename().c_str(), roadmap->vertices().size(), roadmap->componentSizes().size());
+  const std::size_t components = roadmap->componentSizes().size();
+  std::printf("\nlevel 1: object paths from the stored roadmap %s (%zu vertices, %zu connected component%s)\n",
+              scene->roadmap_file.filename().c_str(), roadmap->vertices().size(), components, components == 1 ? "" : "s");
   int failures = 0;
   for (const char* name : kProblems) {
     const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
