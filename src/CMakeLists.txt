@@ -25,6 +25,7 @@ add_library(tangle
   tangle/robot/RobotCollision.cpp
   tangle/arm_planning/ArmPlanner.cpp
   tangle/manipulation/GraspSet.cpp
+  tangle/manipulation/Follow.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -11,6 +11,7 @@ add_executable(tangle_tests
   robot/test_robot_collision.cpp
   arm_planning/test_arm_planner.cpp
   manipulation/test_grasps.cpp
+  manipulation/test_follow.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

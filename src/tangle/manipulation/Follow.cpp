@@ -1,0 +1,50 @@
+#include "tangle/manipulation/Follow.h"
+
+#include <cstdio>
+
+namespace tangle::manipulation {
+
+FollowResult followPath(robot::RobotCollision& collision, const std::string& group_name, const std::vector<std::string>& gripper_links,
+                        const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
+                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings) {
+  const auto& model = collision.model();
+  const auto& group = model.group(group_name);
+  collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), gripper_links);
+  FollowResult r;
+  Eigen::VectorXd full = rest;
+  Eigen::VectorXd previous = seed;
+  char why[256];
+  for (std::size_t k = from; k < object_path.size(); ++k) {
+    const geometry::Pose target = object_path[k] * grasp.object_T_tool;
+    const auto ik = k == from ? robot::solveIkGlobal(model, group, target, previous, settings.ik)
+                              : robot::solveIkLocal(model, group, target, previous, settings.ik);
+    if (!ik.success()) {
+      std::snprintf(why, sizeof why, "state %zu is out of reach (%s)", k, ik.reason.c_str());
+      r.reason = why;
+      return r;
+    }
+    if (k != from) {
+      const double jump = (ik.q - previous).cwiseAbs().maxCoeff();
+      if (jump > settings.max_joint_jump) {
+        std::snprintf(why, sizeof why, "state %zu needs a joint jump of %.3f rad (limit %.3f)", k, jump, settings.max_joint_jump);
+        r.reason = why;
+        return r;
+      }
+    }
+    robot::setGroupValues(group, ik.q, full);
+    collision.setPositions(full);
+    if (const auto c = collision.firstContact()) {
+      std::snprintf(why, sizeof why, "state %zu: %s touches %s", k, c->a.c_str(), c->b.c_str());
+      r.reason = why;
+      return r;
+    }
+    r.arm.push_back(ik.q);
+    r.followed = r.arm.size();
+    previous = ik.q;
+  }
+  r.complete = true;
+  r.reason = "followed to the end";
+  return r;
+}
+
+}  // namespace tangle::manipulation

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// \brief Following: one arm drags the held object along the dense object path with one
+///        grasp; warm-started IK at every state, collision, reachability and a joint-jump
+///        limit; it stops at the first failure and says why. How far a grasp follows is the
+///        paper's measure for choosing grasps ("longest follow").
+
+#include <string>
+#include <vector>
+
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/robot/RobotCollision.h"
+
+namespace tangle::manipulation {
+
+/// \brief Settings of following.
+struct FollowSettings {
+  double max_joint_jump = 0.1;  ///< largest joint change between two path states [rad]
+  robot::IkSettings ik;         ///< for the first state (global) and the rest (warm)
+};
+
+/// \brief How far a grasp followed the path, and why it stopped.
+struct FollowResult {
+  std::size_t followed = 0;  ///< path states reached (0: not even the first)
+  bool complete = false;     ///< reached the last state
+  std::string reason;        ///< why it stopped, for people
+  std::vector<Eigen::VectorXd> arm;  ///< the group's values at each followed state
+};
+
+/// \brief Follows `object_path` (world poses) from `from` on, holding the object with
+///        `grasp` in `group` (a chain whose tip is the tool frame). `collision` is scratch:
+///        the object gets attached to the tool with the gripper's links allowed to touch it.
+///        `rest` holds every other variable (the other arm, the fingers). `seed` seeds the
+///        first IK (group values); later states are warm-started from the previous one.
+FollowResult followPath(robot::RobotCollision& collision, const std::string& group, const std::vector<std::string>& gripper_links,
+                        const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
+                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings = {});
+
+}  // namespace tangle::manipulation
