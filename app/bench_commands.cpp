@@ -37,8 +37,7 @@ void benchObject(const ObjectBenchOptions& o) {
   ompl::RNG::setSeed(o.seed);
   std::vector<std::string> problems = o.problems;
   if (problems.empty())
-    for (const char* p : {"takeout", "flip_reinsert", "change_hole", "center_hook"})
-      problems.push_back(std::string(TANGLE_SOURCE_DIR) + "/problems/ring_card/" + p + ".yaml");
+    for (const char* p : kBundledProblems) problems.push_back((bundledProblemDir() / (std::string(p) + ".yaml")).string());
 
   struct Row { std::string problem, planner; int runs = 0, solved = 0; double median_s = 0, median_solved_s = 0; };
   std::vector<Row> rows;
@@ -113,11 +112,11 @@ struct RoadmapBenchOptions {
 // Success of the stored roadmap over many seeds, in the bundled scene and changed ones; each
 // path re-checked by the independent object-path check.
 void benchRoadmap(const RoadmapBenchOptions& o) {
-  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+  const std::filesystem::path dir = bundledProblemDir();
   std::printf("%-26s %-14s %9s %9s %12s %12s\n", "scene", "problem", "success", "verified", "median ms", "max ms");
   int all = 0, all_ok = 0;
   for (const auto& scene_file : o.scenes) {
-    for (const char* name : {"takeout", "flip_reinsert", "change_hole", "center_hook"}) {
+    for (const char* name : kBundledProblems) {
       const auto problem = scene::loadProblem(dir / (std::string(name) + ".yaml"), scene_file.empty() ? "" : dir / scene_file);
       auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
       op::RoadmapQuery query(roadmap, *problem.scene);

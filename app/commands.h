@@ -4,7 +4,20 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
+#include <filesystem>
+
 namespace tangle::app {
+
+/// The paper's four problems, as bundled in bundledProblemDir().
+inline constexpr std::array<const char*, 4> kBundledProblems{"takeout", "flip_reinsert", "change_hole", "center_hook"};
+
+/// The folder of the bundled scene and its problems.
+inline std::filesystem::path bundledProblemDir() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card"; }
+
+/// The bundled robot's URDF and SRDF.
+inline std::filesystem::path bundledUrdf() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf"; }
+inline std::filesystem::path bundledSrdf() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf"; }
 
 void addSceneCommands(CLI::App& app);
 void addDemoCommand(CLI::App& app);

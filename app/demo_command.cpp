@@ -15,8 +15,6 @@
 namespace tangle::app {
 namespace {
 
-const char* kProblems[] = {"takeout", "flip_reinsert", "change_hole", "center_hook"};
-
 std::vector<Eigen::Vector3d> directions() {
   std::vector<Eigen::Vector3d> dirs;
   std::mt19937 rng(1);
@@ -40,7 +38,7 @@ void runDemo(const std::string& folder) {
 
   auto ow = scene::buildObjectWorld(*scene);
   std::printf("\nproblems (start and goal checked collision-free on load):\n");
-  for (const char* name : kProblems) {
+  for (const char* name : kBundledProblems) {
     const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
     std::printf("  %-14s %-12s -> %-20s time limit %.0f s\n", p.name.c_str(), p.start_label.c_str(),
                 p.goal_label.c_str(), p.time_limit);
@@ -86,7 +84,7 @@ void runDemo(const std::string& folder) {
   std::printf("\nlevel 1: object paths from the stored roadmap %s (%zu vertices, %zu connected component%s)\n",
               scene->roadmap_file.filename().c_str(), roadmap->vertices().size(), components, components == 1 ? "" : "s");
   int failures = 0;
-  for (const char* name : kProblems) {
+  for (const char* name : kBundledProblems) {
     const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
     object_planning::RoadmapQuery query(roadmap, *p.scene);
     const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
@@ -106,8 +104,7 @@ void runDemo(const std::string& folder) {
 
   // The robot: named states against the scene with the ring at TakeOut's start, and one
   // planned arm motion. (Level 2, the manipulation planner, is not built yet.)
-  const auto model = robot::RobotModel::load(std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.urdf",
-                                             std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.srdf");
+  const auto model = robot::RobotModel::load(bundledUrdf(), bundledSrdf());
   const auto takeout = scene::loadProblem(dir / "takeout.yaml");
   robot::RobotCollision rc(model, *takeout.scene, takeout.start);
   std::printf("\nrobot %s: %zu joint variables, groups", model->name().c_str(), model->variables().size());
@@ -136,7 +133,7 @@ void runDemo(const std::string& folder) {
 
 void addDemoCommand(CLI::App& app) {
   auto* demo = app.add_subcommand("demo", "Show what tangle does on the bundled problems");
-  static std::string folder = std::string(TANGLE_SOURCE_DIR) + "/problems/ring_card";
+  static std::string folder = bundledProblemDir().string();
   demo->add_option("--problems", folder, "folder with scene.yaml and the four problem files")->capture_default_str();
   demo->callback([] { runDemo(folder); });
 }

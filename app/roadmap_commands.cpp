@@ -155,7 +155,7 @@ void build(const BuildOptions& o) {
   std::vector<op::ServeRequest> requests;
   std::vector<std::string> files = o.problems;
   if (files.empty())
-    for (const char* p : {"takeout", "flip_reinsert", "change_hole", "center_hook"})
+    for (const char* p : kBundledProblems)
       files.push_back((scene->file.parent_path() / (std::string(p) + ".yaml")).string());
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   for (const auto& f : files) {

@@ -7,11 +7,9 @@
 namespace tangle::app {
 namespace {
 
-const std::string kUrdf = std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.urdf";
-const std::string kSrdf = std::string(TANGLE_SOURCE_DIR) + "/robots/pr2_dual_arm.srdf";
 
 struct RobotOptions {
-  std::string urdf = kUrdf, srdf = kSrdf, group = "right_arm", state;
+  std::string urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), group = "right_arm", state;
   std::vector<double> values, target;
 };
 
