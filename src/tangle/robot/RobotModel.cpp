@@ -166,6 +166,10 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
         }
         std::reverse(chain.begin(), chain.end());
         group.chain = chain;
+        for (int l = base; model->links_[static_cast<std::size_t>(l)].parent_joint >= 0;
+             l = model->joints_[static_cast<std::size_t>(model->links_[static_cast<std::size_t>(l)].parent_joint)].parent_link)
+          group.above.push_back(model->links_[static_cast<std::size_t>(l)].parent_joint);
+        std::reverse(group.above.begin(), group.above.end());
         for (int j : chain)
           if (model->joints_[j].variable >= 0) group.variables.push_back(model->joints_[j].variable);
       } else if (tag == "joint") {
@@ -284,16 +288,11 @@ void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotD
 }
 
 namespace {
-// The chain's base pose in the root frame: the fixed part above the chain (no variables there
-// for the bundled robot, but computed for generality).
+// The chain's base pose in the root frame: the joints above the chain, listed at load time.
 geometry::Pose baseOf(const RobotModel& model, const Group& group, const Eigen::VectorXd& q) {
   geometry::Pose base = geometry::Pose::Identity();
-  std::vector<int> above;
-  for (int l = model.joints()[static_cast<std::size_t>(group.chain.front())].parent_link; model.links()[static_cast<std::size_t>(l)].parent_joint >= 0;
-       l = model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(l)].parent_joint)].parent_link)
-    above.push_back(model.links()[static_cast<std::size_t>(l)].parent_joint);
-  for (auto it = above.rbegin(); it != above.rend(); ++it) {
-    const Joint& j = model.joints()[static_cast<std::size_t>(*it)];
+  for (int ji : group.above) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
     base = base * j.origin * jointMotion(j, jointValue(j, q));
   }
   return base;

@@ -59,6 +59,7 @@ struct Group {
   std::string base_link, tip_link;
   int tip = -1;                ///< tip link index (chains)
   std::vector<int> chain;      ///< joints from base to tip (chains), fixed ones included
+  std::vector<int> above;      ///< joints from the root down to the chain's base (chains)
 };
 
 struct GroupState {
