@@ -202,13 +202,23 @@ place("side_b_far", Pose([0.13, 0.0, 0.06], Y, X))
 place("side_b_near", Pose([0.13, 0.0, -0.06], Y, X))
 chain(["b_front", "side_b_near", "side_b_far", "side_a_far"], keep=True)
 
-# Down to the table (goal poses are on the table; the roadmap reaches 3 cm above them).
+# Down to the table (goal poses are on the table).
 place("above_table_right", Pose([-0.18 + 0.0, -0.177 + 0.03, -0.10 - 0.0], Z, Y).moved([0, 0, 0]))
 pairs.append(("a_front", "above_table_right"))
-pairs.append(("above_table_right", "table_right"))
 place("above_table_left", Pose([0.22, -0.147, -0.10], Z, Y))
 pairs.append(("b_front", "above_table_left"))
-pairs.append(("above_table_left", "table_left"))
+# Since the card was raised to 1.05 m the two poses above sit 18 cm over the table, and the
+# goals lie over the table's near edge (the wire overhangs it so that fingers can take it).
+# A slanted last motion would sweep the fingers through the table's top, so the roadmap
+# also keeps a pose 5 cm straight over each goal, turned as the goal is (gap 45 deg outward).
+TABLE_RING_Y = 0.7228 - 1.05  # the resting ring's centre height in the card's frame
+H = math.sqrt(0.5)
+place("over_table_right", Pose([-0.20, TABLE_RING_Y + 0.05, -0.185], [-H, 0, H], Y))
+pairs.append(("above_table_right", "over_table_right", "keep"))
+pairs.append(("over_table_right", "table_right", "keep"))
+place("over_table_left", Pose([0.20, TABLE_RING_Y + 0.05, -0.185], [H, 0, H], Y))
+pairs.append(("above_table_left", "over_table_left", "keep"))
+pairs.append(("over_table_left", "table_left", "keep"))
 
 with open(OUT, "w") as f:
     f.write("# Key configurations of the ring-and-card scene: the start/goal pairs a person placed to\n")

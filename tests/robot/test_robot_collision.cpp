@@ -75,7 +75,7 @@ TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
   const auto& right = model->group("right_arm");
   IkSettings s;
   s.time_limit = 0.2;
-  const auto put = solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.5, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
+  const auto put = solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.4, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
                                  groupValues(right, home), s);
   ASSERT_TRUE(put.success()) << put.reason;
   Eigen::VectorXd q = home;

@@ -11,8 +11,11 @@
 #   the ring can hook through one hole around the bottom edge and through both holes around
 #   the bridge; a 24 mm hole leaves room for the 5 mm wire crossing the card at an angle.
 # - The card stands upright, 0.55 m in front of the robot's base, its face toward the robot,
-#   its centre at 0.90 m (9 cm below the shoulders for a torso height of 0.2 m), carried by
+#   its centre at 1.05 m (6 cm above the shoulders for a torso height of 0.2 m), carried by
 #   a thin post from the table under the middle of its bottom edge (clear of the hooks).
+#   That height is measured, not taste: the hooked ring hangs 25 cm above the table, so a
+#   gripper can take it from below with its forearm clear of the table (at 0.90 m the best
+#   grasp followed TakeOut's path for 12 states of 194, elbows and wrists on the table).
 # Changed scene: the card and its stand turned 30 deg about the vertical through the card's centre.
 format: tangle-scene
 version: 1
@@ -36,12 +39,12 @@ obstacles:
         - {center: [-0.035, 0.0], radius: 0.012}   # hole A
         - {center: [0.035, 0.0], radius: 0.012}    # hole B
     # card x -> world y, card y -> world z (up), card z -> world x (away from the robot)
-    pose: {position: [0.55, 0.0, 0.90], orientation: [0.353553, 0.353553, 0.612372, 0.612372]}
+    pose: {position: [0.55, 0.0, 1.050], orientation: [0.353553, 0.353553, 0.612372, 0.612372]}
 
   - name: post
     fixture: true       # the card's stand: it moves with the card, and the roadmap must avoid it
-    shape: {type: box, size: [0.004, 0.016, 0.14]}
-    pose: {position: [0.55, 0.0, 0.79], orientation: [0.965926, 0.000000, 0.000000, 0.258819]}
+    shape: {type: box, size: [0.004, 0.016, 0.29]}
+    pose: {position: [0.55, 0.0, 0.865], orientation: [0.965926, 0.000000, 0.000000, 0.258819]}
 
   - name: table
     shape: {type: box, size: [0.60, 1.00, 0.04]}
@@ -74,6 +77,8 @@ poses:
   # two crossings: no flip at all.)
   center_hook:         {position: [0.0, -0.0135, -0.00893], orientation: [0.29884, -0.64086, 0.64086, 0.29884]}
   center_hook_flipped: {position: [0.0, -0.0135, 0.00893], orientation: [0.29884, 0.64086, -0.64086, 0.29884]}
-  # Resting free on the table, flat, the gap away from the robot.
-  table_right: {frame: table, position: [-0.18, -0.20, 0.0228]}
-  table_left:  {frame: table, position: [-0.18, 0.20, 0.0228]}
+  # Resting free on the table, flat, over its near edge (x = 0.35 m): the centre 1.5 cm
+  # inside (stable), the wire 2 cm out, where the grasps 30 deg either side of the point nearest the robot take it without the
+  # fingers touching the table. The gap points away from the robot and 45 deg outward.
+  table_right: {frame: table, position: [-0.285, -0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, -0.38268]}
+  table_left:  {frame: table, position: [-0.285, 0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, 0.38268]}

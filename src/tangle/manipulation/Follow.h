@@ -17,7 +17,17 @@ namespace tangle::manipulation {
 /// \brief Settings of following.
 struct FollowSettings {
   double max_joint_jump = 0.1;  ///< largest joint change between two path states [rad]
-  robot::IkSettings ik;         ///< for the first state (global) and the rest (warm)
+  /// For the first state (global) and the rest (warm). Looser than the IK defaults: the held
+  /// object's pose is taken from the arm's forward kinematics (0.1 mm, 1 mrad from the object
+  /// path), and every check is done at that pose; more iterations because near the edge of
+  /// the reach the damped steps converge slowly.
+  robot::IkSettings ik = [] {
+    robot::IkSettings s;
+    s.position_tolerance = 1e-4;
+    s.orientation_tolerance = 1e-3;
+    s.max_iterations = 100;
+    return s;
+  }();
 };
 
 /// \brief How far a grasp followed the path, and why it stopped.

@@ -189,7 +189,10 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     std::mt19937 rng(settings.seed);
     for (std::size_t attempt = 0; attempt < settings.shortcut_attempts && waypoints.size() > 2; ++attempt) {
       if (elapsed() > settings.time_limit) break;
-      std::uniform_int_distribution<std::size_t> pick(0, waypoints.size() - 1);
+      const std::size_t lo = settings.keep_end_vertices ? 1 : 0;
+      const std::size_t hi = waypoints.size() - 1 - lo;
+      if (hi < lo + 2) break;
+      std::uniform_int_distribution<std::size_t> pick(lo, hi);
       std::size_t i = pick(rng), j = pick(rng);
       if (i > j) std::swap(i, j);
       if (j < i + 2) continue;

@@ -23,6 +23,10 @@ struct QuerySettings {
   std::size_t max_connections = 12; ///< nearest vertices tried for each of start and goal
   bool simplify = true;             ///< shortcut the path (every new segment motion-checked)
   std::size_t shortcut_attempts = 60;
+  /// Shortcuts keep the roadmap vertices next to start and goal: that is where a person
+  /// placed the way in and out (straight down onto the table), which the object alone
+  /// would cut but the hand holding it needs.
+  bool keep_end_vertices = true;
   double time_limit = 1.0;          ///< [s]
   /// When the scene blocks a stored edge, plan a detour between its ends for at most this
   /// long (the paper's replanning); 0 turns repair off.
