@@ -24,6 +24,10 @@ void addDemoCommand(CLI::App& app);
 void addRoadmapCommands(CLI::App& app);
 void addBenchCommands(CLI::App& app);
 void addRobotCommands(CLI::App& app);
+void addPlanCommands(CLI::App& app);
+
+/// A problem file, or a bundled problem's name; throws naming the argument when neither.
+std::filesystem::path resolveProblem(const std::string& arg);
 
 /// Exit code the CLI returns after the chosen command's callback ran.
 int exitCode();

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   tangle::app::addRoadmapCommands(app);
   tangle::app::addBenchCommands(app);
   tangle::app::addRobotCommands(app);
+  tangle::app::addPlanCommands(app);
   tangle::app::addDemoCommand(app);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {

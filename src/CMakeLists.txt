@@ -26,6 +26,11 @@ add_library(tangle
   tangle/arm_planning/ArmPlanner.cpp
   tangle/manipulation/GraspSet.cpp
   tangle/manipulation/Follow.cpp
+  tangle/manipulation/Search.cpp
+  tangle/manipulation/ManipulationPlanner.cpp
+  tangle/plan/Plan.cpp
+  tangle/util/AtomicFile.cpp
+  tangle/validation/PlanValidator.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -5,7 +5,7 @@ format: tangle-grasps
 version: 1
 object: ring
 pre_grasp_distance: 0.08   # the approach starts this far back along tool x [m]
-finger_open: 0.045         # finger joint when open [m]
+finger_open: 0.015         # finger joint when open: a 30 mm opening for the 5 mm wire, narrow enough for two hands at one ring [m]
 finger_closed: 0.002       # finger joint when closed on the 5 mm wire: 0.5 mm of squeeze [m]
 grasps:
   - {name: sideways_030_regular, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.183012702, 0.183012702, -0.683012702, -0.683012702]}

@@ -119,6 +119,7 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& v = model.variables()[static_cast<std::size_t>(group_.variables[static_cast<std::size_t>(i)])];
     const double centre = rest[group_.variables[static_cast<std::size_t>(i)]];
+    continuous_.push_back(v.continuous);
     bounds.setLow(static_cast<unsigned>(i), v.continuous ? centre - std::numbers::pi : v.lower);
     bounds.setHigh(static_cast<unsigned>(i), v.continuous ? centre + std::numbers::pi : v.upper);
   }
@@ -171,6 +172,16 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
   if (checkMotion(start, goal)) {
     r.path = {start, goal};
   } else {
+    // Continuous joints: one turn either side of both ends (IK may put them anywhere).
+    auto* space = si_->getStateSpace()->as<ob::RealVectorStateSpace>();
+    ob::RealVectorBounds bounds = space->getBounds();
+    for (std::size_t i = 0; i < continuous_.size(); ++i)
+      if (continuous_[i]) {
+        const auto k = static_cast<Eigen::Index>(i);
+        bounds.setLow(static_cast<unsigned>(i), std::min(start[k], goal[k]) - std::numbers::pi);
+        bounds.setHigh(static_cast<unsigned>(i), std::max(start[k], goal[k]) + std::numbers::pi);
+      }
+    space->setBounds(bounds);
     ob::ScopedState<> s(si_), g(si_);
     toState(start, s.get());
     toState(goal, g.get());
@@ -212,7 +223,7 @@ ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance
   for (std::size_t k = 1; k <= steps; ++k) {
     geometry::Pose target = tool0;
     target.translation() += tool0.linear().col(0) * (distance * static_cast<double>(k) / static_cast<double>(steps));
-    const auto ik = robot::solveIkLocal(model, group_, target, q);
+    const auto ik = robot::solveIkLocal(model, group_, target, q, settings_.ik);
     auto stop = [&](ArmPlanStatus s, std::string why) {
       r.status = s;
       r.reason = group_.name + " straight move stopped at " + std::to_string(std::abs(distance) * (k - 1) / steps) + " m: " + why;

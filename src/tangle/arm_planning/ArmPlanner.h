@@ -21,6 +21,15 @@ struct ArmPlanningSettings {
   bool simplify = true;
   double max_joint_jump = 0.1;         ///< straight moves: largest joint change between steps [rad]
   double straight_step = 0.002;        ///< straight moves: Cartesian step [m]
+  /// Straight moves' IK: 0.1 mm, 1 mrad (as following; the damped steps are slow to
+  /// converge tighter near the edge of the reach).
+  robot::IkSettings ik = [] {
+    robot::IkSettings s;
+    s.position_tolerance = 1e-4;
+    s.orientation_tolerance = 1e-3;
+    s.max_iterations = 100;
+    return s;
+  }();
 };
 
 enum class ArmPlanStatus { Success, InvalidStart, InvalidGoal, NoPath, Timeout, IkFailed, Jump };
@@ -65,6 +74,7 @@ class ArmPlanner {
   mutable Eigen::VectorXd full_;
   ArmPlanningSettings settings_;
   std::vector<double> reach_;  // per group variable: how far a point beyond it can be [m]
+  std::vector<bool> continuous_;
   ompl::base::SpaceInformationPtr si_;
 };
 

@@ -18,6 +18,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     const geometry::Pose target = object_path[k] * grasp.object_T_tool;
     const auto ik = k == from ? robot::solveIkGlobal(model, group, target, previous, settings.ik)
                               : robot::solveIkLocal(model, group, target, previous, settings.ik);
+    ++r.ik_calls;
     if (!ik.success()) {
       std::snprintf(why, sizeof why, "state %zu is out of reach (%s)", k, ik.reason.c_str());
       r.reason = why;

@@ -36,6 +36,7 @@ struct FollowResult {
   bool complete = false;     ///< reached the last state
   std::string reason;        ///< why it stopped, for people
   std::vector<Eigen::VectorXd> arm;  ///< the group's values at each followed state
+  std::size_t ik_calls = 0;          ///< IK solves made
 };
 
 /// \brief Follows `object_path` (world poses) from `from` on, holding the object with

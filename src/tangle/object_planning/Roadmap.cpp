@@ -1,7 +1,6 @@
 #include "tangle/object_planning/Roadmap.h"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "tangle/util/AtomicFile.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,25 +143,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {
   j["components"] = sizes;  // for people; recomputed on load
 
   const std::string text = j.dump(1);
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + file.string() + ": cannot create " + tmp.string());
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n <= 0) {
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + file.string() + ": write failed");
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!synced || std::rename(tmp.c_str(), file.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + file.string() + ": rename failed");
-  }
+  util::writeFileAtomically(file, text);
 }
 
 namespace {

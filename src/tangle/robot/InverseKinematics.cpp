@@ -62,9 +62,25 @@ IkResult descend(Chain& chain, const geometry::Pose& target, Eigen::VectorXd q, 
       return r;
     }
     // dq = J^T (J J^T + lambda^2 I)^-1 e, scaled so no joint moves more than max_step.
-    Eigen::Matrix<double, 6, 6> A = J * J.transpose();
-    A.diagonal().array() += s.damping * s.damping;
-    Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
+    // A joint at a limit that the step would push further out is taken out of the
+    // Jacobian and the step solved again: the others make up for it (clamping alone stalls
+    // the descent wherever a limit is active, for example at the edge of the reach).
+    Eigen::VectorXd dq;
+    for (int pass = 0; pass < 3; ++pass) {
+      Eigen::Matrix<double, 6, 6> A = J * J.transpose();
+      A.diagonal().array() += s.damping * s.damping;
+      dq = J.transpose() * A.ldlt().solve(e);
+      bool locked = false;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const auto& v = vars[static_cast<std::size_t>(chain.group.variables[static_cast<std::size_t>(i)])];
+        if ((q[i] <= v.lower + 1e-9 && dq[i] < 0) || (q[i] >= v.upper - 1e-9 && dq[i] > 0)) {
+          if (J.col(i).isZero(0)) continue;
+          J.col(i).setZero();
+          locked = true;
+        }
+      }
+      if (!locked) break;
+    }
     const double largest = dq.cwiseAbs().maxCoeff();
     if (largest > s.max_step) dq *= s.max_step / largest;
     q += dq;

@@ -250,6 +250,11 @@ Eigen::VectorXd RobotModel::withState(const std::string& state, Eigen::VectorXd 
   throw std::out_of_range("robot " + name_ + " has no group state named '" + state + "'");
 }
 
+Eigen::VectorXd RobotModel::withValues(const std::map<std::string, double>& values, Eigen::VectorXd q) const {
+  for (const auto& [name, value] : values) q[variableIndex(name)] = value;
+  return q;
+}
+
 bool RobotModel::withinLimits(const Eigen::VectorXd& q, double tolerance) const {
   for (std::size_t i = 0; i < variables_.size(); ++i) {
     const double v = q[static_cast<Eigen::Index>(i)];
@@ -339,6 +344,29 @@ void tipJacobian(const RobotModel& model, const Group& group, const Eigen::Vecto
       jacobian.col(c) << axes.col(c).cross(tip.translation() - points.col(c)), axes.col(c);
     }
   }
+}
+
+std::vector<GripperArm> grippingArms(const RobotModel& model) {
+  std::vector<GripperArm> arms;
+  for (const auto& ee : model.endEffectors()) {
+    const auto& parent = model.group(ee.parent_group);
+    const auto& gripper = model.group(ee.group);
+    if (parent.tip_link.empty() || gripper.variables.empty()) continue;
+    GripperArm a;
+    a.group = ee.parent_group;
+    a.gripper_group = ee.group;
+    a.finger = gripper.variables.front();
+    std::vector<int> stack{model.linkIndex(ee.parent_link)};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      a.gripper_links.push_back(model.links()[static_cast<std::size_t>(l)].name);
+      for (const auto& j : model.joints())
+        if (j.parent_link == l) stack.push_back(j.child_link);
+    }
+    arms.push_back(std::move(a));
+  }
+  return arms;
 }
 
 }  // namespace tangle::robot

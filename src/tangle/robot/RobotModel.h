@@ -95,6 +95,8 @@ class RobotModel {
   [[nodiscard]] Eigen::VectorXd neutral() const;
   /// \brief `q` with a named group state applied (std::out_of_range when unknown).
   [[nodiscard]] Eigen::VectorXd withState(const std::string& state, Eigen::VectorXd q) const;
+  /// \brief `q` with named variables set (std::out_of_range naming an unknown one).
+  [[nodiscard]] Eigen::VectorXd withValues(const std::map<std::string, double>& values, Eigen::VectorXd q) const;
   /// \brief True when every variable of `q` lies within its limits (+ tolerance).
   [[nodiscard]] bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
 
@@ -110,6 +112,17 @@ class RobotModel {
 };
 
 /// \brief Caller-owned scratch of forward kinematics: the pose of every link.
+/// \brief An arm that can hold things: a chain group with an end effector (SRDF).
+struct GripperArm {
+  std::string group;                       ///< "left_arm"
+  std::string gripper_group;               ///< "left_gripper"
+  int finger = -1;                         ///< the gripper's (first) variable
+  std::vector<std::string> gripper_links;  ///< the end effector's parent link and all below it
+};
+
+/// \brief The robot's gripping arms, in the SRDF's end-effector order.
+std::vector<GripperArm> grippingArms(const RobotModel& model);
+
 struct RobotData {
   std::vector<geometry::Pose> link_poses;
 };

@@ -1,0 +1,135 @@
+// `tangle plan` (level 2 on a problem, written as a plan file) and `tangle validate` (the
+// independent validator on a plan file).
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/util/AtomicFile.h"
+#include "tangle/validation/PlanValidator.h"
+
+namespace tangle::app {
+
+std::filesystem::path resolveProblem(const std::string& arg) {
+  if (std::filesystem::exists(arg)) return arg;
+  for (const char* name : kBundledProblems)
+    if (arg == name) return bundledProblemDir() / (arg + ".yaml");
+  std::string known;
+  for (const char* name : kBundledProblems) known += std::string(known.empty() ? "" : ", ") + name;
+  throw std::runtime_error("no problem file '" + arg + "' (and not a bundled problem: " + known + ")");
+}
+
+namespace {
+
+struct PlanOptions {
+  std::string problem, output, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories;
+  std::uint32_t seed = 1;
+  double time_limit = 0.0;
+  bool quiet = false;
+};
+
+struct ValidateOptions {
+  std::string problem, plan, urdf = bundledUrdf().string(), srdf = bundledSrdf().string();
+  double resolution = 0.003;
+  bool json = false;
+};
+
+void runPlan(const PlanOptions& o) {
+  const auto strategy = manipulation::strategyFromString(o.strategy);
+  if (!strategy) throw std::runtime_error("--strategy: expected lazy or paper, got '" + o.strategy + "'");
+  ompl::RNG::setSeed(o.seed);  // before any OMPL planner exists: their random streams follow it
+  const auto problem = scene::loadProblem(resolveProblem(o.problem));
+  const auto model = robot::RobotModel::load(o.urdf, o.srdf);
+  const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  manipulation::ManipulationSettings settings;
+  settings.search.strategy = *strategy;
+  settings.seed = o.seed;
+  if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](const std::string& m) {
+    if (!o.quiet)
+      std::fprintf(stderr, "[%6.2f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
+  };
+  const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings, progress);
+  const auto& st = r.plan.stats;
+  if (!r.success()) {
+    std::fprintf(stderr, "error: %s: no plan (%s): %s [%.2f s, %zu arm planning calls, %zu backtracks]\n", problem.name.c_str(),
+                 manipulation::toString(r.status), r.reason.c_str(), st.total_time_s, st.arm_planner_calls, st.backtracks);
+    setExitCode(1);
+    return;
+  }
+  plan::savePlan(r.plan, o.output);
+  if (!o.trajectories.empty()) {
+    std::filesystem::create_directories(o.trajectories);
+    for (const auto& arm : robot::grippingArms(*model)) {
+      std::vector<std::string> joints;
+      for (int v : model->group(arm.group).variables) joints.push_back(model->variables()[static_cast<std::size_t>(v)].name);
+      joints.push_back(model->variables()[static_cast<std::size_t>(arm.finger)].name);
+      const auto file = std::filesystem::path(o.trajectories) / (problem.name + "_" + arm.group + ".json");
+      util::writeFileAtomically(file, plan::jointTrajectory(r.plan, joints).dump(1) + "\n");
+    }
+  }
+  std::printf("%s: planned in %.2f s (object %.3f s, following %.2f s, arm planning %.2f s): %zu grasps, %zu switches, %zu backtracks, "
+              "%zu arm planning calls, %zu IK calls; %zu waypoints, %.1f s of motion -> %s\n",
+              problem.name.c_str(), st.total_time_s, st.object_planning_time_s, st.following_time_s, st.arm_planning_time_s, st.grasps,
+              st.grasp_switches, st.backtracks, st.arm_planner_calls, st.ik_calls, r.plan.waypointCount(), r.plan.duration(), o.output.c_str());
+}
+
+void runValidate(const ValidateOptions& o) {
+  const auto problem = scene::loadProblem(resolveProblem(o.problem));
+  const auto model = robot::RobotModel::load(o.urdf, o.srdf);
+  const auto plan = plan::loadPlan(o.plan);
+  validation::ValidationSettings settings;
+  settings.resolution = o.resolution;
+  const auto report = validation::validatePlan(plan, problem, model, settings);
+  if (o.json) {
+    nlohmann::json j = {{"valid", report.valid()}, {"violation_count", report.violation_count}, {"states_checked", report.states_checked}};
+    auto& vs = j["violations"] = nlohmann::json::array();
+    for (const auto& v : report.violations) vs.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
+    std::printf("%s\n", j.dump(1).c_str());
+  } else if (report.valid()) {
+    std::printf("valid: %s, %zu segments, %.1f s of motion, %zu states checked\n", o.plan.c_str(), plan.segments.size(), plan.duration(),
+                report.states_checked);
+  } else {
+    std::printf("invalid: %s: %zu violations\n", o.plan.c_str(), report.violation_count);
+    for (const auto& v : report.violations) std::printf("  t = %8.3f s  %-12s %s\n", v.time, v.kind.c_str(), v.message.c_str());
+    if (report.violation_count > report.violations.size())
+      std::printf("  (%zu more not shown)\n", report.violation_count - report.violations.size());
+  }
+  setExitCode(report.valid() ? 0 : 1);
+}
+
+}  // namespace
+
+void addPlanCommands(CLI::App& app) {
+  static PlanOptions p;
+  auto* plan = app.add_subcommand("plan", "Plan a problem with both levels and write the plan file");
+  plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (takeout, ...)")->required();
+  plan->add_option("-o,--output", p.output, "plan file to write (JSON, docs/plan-format.md)")->required();
+  plan->add_option("--seed", p.seed, "random seed (IK restarts, OMPL, shortcuts)")->capture_default_str();
+  plan->add_option("--strategy", p.strategy, "lazy (follow first, plan the chosen grasp) or paper (plan every candidate first)")
+      ->capture_default_str();
+  plan->add_option("--time-limit", p.time_limit, "seconds (default: the problem's)");
+  plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
+  plan->add_option("--urdf", p.urdf, "robot URDF")->capture_default_str();
+  plan->add_option("--srdf", p.srdf, "robot SRDF")->capture_default_str();
+  plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
+  plan->callback([] { runPlan(p); });
+
+  static ValidateOptions v;
+  auto* validate = app.add_subcommand("validate", "Check a plan independently: collisions, limits, continuity, holding, start and goal");
+  validate->add_option("PROBLEM", v.problem, "problem file, or a bundled problem's name")->required();
+  validate->add_option("PLAN", v.plan, "plan file")->required();
+  validate->add_option("--resolution", v.resolution, "largest robot point travel between checked states [m]")->capture_default_str();
+  validate->add_flag("--json", v.json, "print the report as JSON");
+  validate->add_option("--urdf", v.urdf, "robot URDF")->capture_default_str();
+  validate->add_option("--srdf", v.srdf, "robot SRDF")->capture_default_str();
+  validate->callback([] { runValidate(v); });
+}
+
+}  // namespace tangle::app

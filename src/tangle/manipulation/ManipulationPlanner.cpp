@@ -1,0 +1,439 @@
+#include "tangle/manipulation/ManipulationPlanner.h"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/robot/RobotCollision.h"
+
+namespace tangle::manipulation {
+
+const char* toString(ManipulationStatus status) {
+  switch (status) {
+    case ManipulationStatus::Success: return "success";
+    case ManipulationStatus::BadInput: return "bad_input";
+    case ManipulationStatus::NoObjectPath: return "no_object_path";
+    case ManipulationStatus::NoGraspSequence: return "no_grasp_sequence";
+    case ManipulationStatus::Timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+Eigen::VectorXd startConfiguration(const robot::RobotModel& model, const scene::Problem& problem) {
+  Eigen::VectorXd q = model.neutral();
+  if (!problem.robot_start.state.empty()) q = model.withState(problem.robot_start.state, q);
+  return model.withValues(problem.robot_start.joints, q);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// The geometry behind the search: the robot, the scene and the object path.
+class HandoverSpace final : public SearchSpace {
+ public:
+  HandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem, const GraspSet& grasps,
+                std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress, plan::PlanStats& stats)
+      : model_(std::move(model)),
+        problem_(problem),
+        grasps_(grasps),
+        path_(std::move(path)),
+        settings_(settings),
+        progress_(progress),
+        stats_(stats),
+        arms_(robot::grippingArms(*model_)),
+        collision_(model_, *problem.scene, path_.front()) {
+    if (arms_.size() < 2) throw std::invalid_argument("manipulation planning needs two arms with grippers; robot " + model_->name() + " has " + std::to_string(arms_.size()));
+    start_ = startConfiguration(*model_, problem_);
+    tucked_ = model_->withState(settings_.tuck_state, start_);
+    nodes_.push_back(Node{});  // the root: the robot at its start, the object resting at the path's start
+    nodes_.back().q = start_;
+  }
+
+  [[nodiscard]] std::size_t pathStates() const override { return path_.size(); }
+  [[nodiscard]] int arms() const override { return static_cast<int>(arms_.size()); }
+  [[nodiscard]] std::size_t grasps() const override { return grasps_.grasps.size(); }
+
+  std::size_t followLength(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) override {
+    const auto key = std::make_tuple(from.id, arm, grasp, at);
+    if (const auto it = follows_.find(key); it != follows_.end()) return it->second.followed;
+    const auto t0 = Clock::now();
+    // The robot as it will be: the new arm holds, every other arm tucked with its fingers open.
+    Eigen::VectorXd rest = stateAt(from, at);
+    for (int other = 0; other < arms(); ++other) {
+      if (other == arm) continue;
+      tuck(rest, other);
+      rest[arms_[static_cast<std::size_t>(other)].finger] = grasps_.finger_open;
+    }
+    const auto& info = arms_[static_cast<std::size_t>(arm)];
+    rest[info.finger] = grasps_.finger_closed;
+    const auto& group = model_->group(info.group);
+    collision_.detachObject();
+    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest,
+                        robot::groupValues(group, rest), settings_.follow);
+    // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
+    // where it holds the object now (the follow above had it tucked).
+    if (from.arm >= 0 && f.followed > 0) {
+      Eigen::VectorXd both = stateAt(from, at);
+      robot::setGroupValues(group, f.arm.front(), both);
+      both[info.finger] = grasps_.finger_open;
+      holdWith(from);
+      collision_.setPositions(both);
+      if (const auto c = collision_.firstContact()) {
+        f.followed = 0;
+        f.arm.clear();
+        f.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+      }
+    }
+    stats_.following_time_s += since(t0);
+    stats_.ik_calls += f.ik_calls;
+    ++stats_.follow_calls;
+    const std::size_t n = f.followed;
+    follows_.emplace(key, std::move(f));
+    return n;
+  }
+
+  std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
+    const auto& f = follows_.at(std::make_tuple(from.id, c.arm, c.grasp, c.at));
+    const auto& info = arms_[static_cast<std::size_t>(c.arm)];
+    const auto& group = model_->group(info.group);
+    const Grasp& grasp = grasps_.grasps[c.grasp];
+    const bool root = from.arm < 0;
+    std::vector<plan::Segment> segments;
+    Eigen::VectorXd q = stateAt(from, c.at);
+    std::vector<plan::Hold> old_hold;
+    if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
+    const geometry::Pose resting = path_[c.at];
+    auto holdFor = [&](const std::vector<plan::Hold>& holds) {
+      collision_.detachObject();
+      if (holds.empty()) {
+        collision_.setObjectPose(resting);
+      } else {
+        const int a = armIndex(holds.front().arm);
+        collision_.attachObject(model_->group(holds.front().arm).tip_link, graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry),
+                                arms_[static_cast<std::size_t>(a)].gripper_links);
+      }
+    };
+    auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
+      report(format("  %s %s at state %zu: %s", info.group.c_str(), grasp.name.c_str(), c.at, why.c_str()));
+      return std::nullopt;
+    };
+    holdFor(old_hold);
+
+    // At the start: the other arms tuck away and every gripper opens.
+    if (root) {
+      for (int other = 0; other < arms(); ++other) {
+        if (other == c.arm) continue;
+        const auto& og = model_->group(arms_[static_cast<std::size_t>(other)].group);
+        Eigen::VectorXd goal = robot::groupValues(og, tucked_);
+        if ((robot::groupValues(og, q) - goal).cwiseAbs().maxCoeff() > 1e-9) {
+          auto r = planArm(og.name, q, robot::groupValues(og, q), goal);
+          if (!r.success()) return fail("tucking " + og.name + ": " + r.reason);
+          segments.push_back(armSegment(plan::SegmentKind::Transit, og, q, r.path, {}));
+        }
+      }
+      for (int a = 0; a < arms(); ++a) {
+        const int finger = arms_[static_cast<std::size_t>(a)].finger;
+        if (std::abs(q[finger] - grasps_.finger_open) > 1e-9)
+          segments.push_back(fingerSegment(plan::SegmentKind::Release, arms_[static_cast<std::size_t>(a)], q, grasps_.finger_open, {}));
+      }
+    } else if (std::abs(q[info.finger] - grasps_.finger_open) > 1e-9) {
+      segments.push_back(fingerSegment(plan::SegmentKind::Release, info, q, grasps_.finger_open, old_hold));
+    }
+
+    // The approach, found backwards: a straight retreat from the grasp along the tool's axis.
+    const Eigen::VectorXd grasp_q = f.arm.front();
+    Eigen::VectorXd at_grasp = q;
+    robot::setGroupValues(group, grasp_q, at_grasp);
+    arm_planning::ArmPlanResult back;
+    for (double d : backOffDistances()) {
+      back = straightArm(info.group, at_grasp, grasp_q, -d);
+      if (back.success()) break;
+    }
+    if (!back.success()) return fail("no straight approach: " + back.reason);
+    auto transit = planArm(info.group, q, robot::groupValues(group, q), back.path.back());
+    if (!transit.success()) return fail("no transit to the pre-grasp: " + transit.reason);
+    segments.push_back(armSegment(plan::SegmentKind::Transit, group, q, transit.path, old_hold));
+    std::vector<Eigen::VectorXd> approach(back.path.rbegin(), back.path.rend());
+    segments.push_back(armSegment(plan::SegmentKind::Approach, group, q, approach, old_hold));
+    segments.push_back(fingerSegment(plan::SegmentKind::Grasp, info, q, grasps_.finger_closed, old_hold));
+    const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};
+
+    // The old arm lets go, backs off along its own approach axis and tucks away.
+    if (!root) {
+      const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
+      const auto& old_group = model_->group(old_info.group);
+      segments.push_back(fingerSegment(plan::SegmentKind::Release, old_info, q, grasps_.finger_open, new_hold));
+      holdFor(new_hold);
+      arm_planning::ArmPlanResult retreat;
+      for (double d : backOffDistances()) {
+        retreat = straightArm(old_info.group, q, robot::groupValues(old_group, q), -d);
+        if (retreat.success()) break;
+      }
+      if (!retreat.success()) return fail("the old arm cannot back off: " + retreat.reason);
+      segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, new_hold));
+      auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
+      if (!away.success()) return fail("the old arm cannot tuck away: " + away.reason);
+      segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, new_hold));
+    }
+
+    Node node;
+    node.q = q;
+    node.segments = std::move(segments);
+    node.follow = &f;
+    node.arm = c.arm;
+    node.grasp = c.grasp;
+    node.at = c.at;
+    nodes_.push_back(std::move(node));
+    report(format("%s %s takes the object at state %zu and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
+                  c.at, c.reach - 1, path_.size() - 1));
+    return nodes_.size() - 1;
+  }
+
+  bool finish(const SearchNode& node) override {
+    const auto& info = arms_[static_cast<std::size_t>(node.arm)];
+    const auto& group = model_->group(info.group);
+    Eigen::VectorXd q = stateAt(node, path_.size() - 1);
+    // The object rests where the hand leaves it (the goal, within the IK tolerance).
+    collision_.detachObject();
+    collision_.setObjectPose(objectPose(q, {{info.group, grasps_.grasps[node.grasp].name}}));
+    std::vector<plan::Segment> segments;
+    segments.push_back(fingerSegment(plan::SegmentKind::Release, info, q, grasps_.finger_open, {}));
+    arm_planning::ArmPlanResult retreat;
+    for (double d : backOffDistances()) {
+      retreat = straightArm(info.group, q, robot::groupValues(group, q), -d);
+      if (retreat.success()) break;
+    }
+    if (!retreat.success()) {
+      report("  at the goal " + info.group + " cannot back off: " + retreat.reason);
+      return false;
+    }
+    segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
+    finish_[node.id] = std::move(segments);
+    return true;
+  }
+
+  // The plan along a chain of the search (root first).
+  std::vector<plan::Segment> assemble(const std::vector<SearchNode>& chain) const {
+    std::vector<plan::Segment> out;
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+      const Node& n = nodes_[chain[i].id];
+      out.insert(out.end(), n.segments.begin(), n.segments.end());
+      const std::size_t end = i + 1 < chain.size() ? chain[i + 1].at : chain[i].reach - 1;
+      plan::Segment transfer;
+      transfer.kind = plan::SegmentKind::Transfer;
+      const auto& info = arms_[static_cast<std::size_t>(n.arm)];
+      transfer.arm = info.group;
+      transfer.held_by = {{info.group, grasps_.grasps[n.grasp].name}};
+      Eigen::VectorXd q = n.q;
+      const auto& group = model_->group(info.group);
+      for (std::size_t k = n.at; k <= end; ++k) {
+        robot::setGroupValues(group, n.follow->arm[k - n.at], q);
+        transfer.waypoints.push_back({0.0, q, objectPose(q, transfer.held_by)});
+      }
+      out.push_back(std::move(transfer));
+    }
+    const auto it = finish_.find(chain.back().id);
+    if (it != finish_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    return out;
+  }
+
+ private:
+  struct Node {
+    Eigen::VectorXd q;                    // after the take-over: the new arm at its grasp
+    std::vector<plan::Segment> segments;  // the take-over
+    const FollowResult* follow = nullptr;
+    int arm = -1;
+    std::size_t grasp = 0;
+    std::size_t at = 0;
+  };
+
+  void report(const std::string& message) const {
+    if (progress_) progress_(message);
+  }
+
+  int armIndex(const std::string& group) const {
+    for (std::size_t i = 0; i < arms_.size(); ++i)
+      if (arms_[i].group == group) return static_cast<int>(i);
+    throw std::out_of_range("no arm " + group);
+  }
+
+  const Grasp& graspNamed(const std::string& name) const {
+    for (const auto& g : grasps_.grasps)
+      if (g.name == name) return g;
+    throw std::out_of_range("no grasp " + name);
+  }
+
+  // The object attached to node `n`'s arm with its grasp.
+  void holdWith(const SearchNode& n) {
+    const auto& a = arms_[static_cast<std::size_t>(n.arm)];
+    collision_.detachObject();
+    collision_.attachObject(model_->group(a.group).tip_link, grasps_.grasps[n.grasp].object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
+  }
+
+  // Approaches and retreats: the grasp file's distance, else half, else a quarter of it.
+  std::array<double, 3> backOffDistances() const {
+    return {grasps_.pre_grasp_distance, grasps_.pre_grasp_distance / 2, grasps_.pre_grasp_distance / 4};
+  }
+
+  void tuck(Eigen::VectorXd& q, int arm) const {
+    const auto& g = model_->group(arms_[static_cast<std::size_t>(arm)].group);
+    robot::setGroupValues(g, robot::groupValues(g, tucked_), q);
+  }
+
+  // The robot when node `n`'s arm has carried the object to path state `k`.
+  Eigen::VectorXd stateAt(const SearchNode& n, std::size_t k) const {
+    const Node& node = nodes_[n.id];
+    Eigen::VectorXd q = node.q;
+    if (n.arm >= 0) robot::setGroupValues(model_->group(arms_[static_cast<std::size_t>(n.arm)].group), node.follow->arm[k - node.at], q);
+    return q;
+  }
+
+  geometry::Pose objectPose(const Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) const {
+    if (holds.empty()) return resting_;
+    return robot::tipPose(*model_, model_->group(holds.front().arm), q) * graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry);
+  }
+
+  // Segments move one arm (or one gripper) from the robot state `q`, which they advance.
+  plan::Segment armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q, const std::vector<Eigen::VectorXd>& path,
+                           const std::vector<plan::Hold>& holds) {
+    plan::Segment s;
+    s.kind = kind;
+    s.arm = group.name;
+    s.held_by = holds;
+    if (holds.empty()) resting_ = collision_.objectPose().value_or(resting_);
+    for (const auto& values : path) {
+      robot::setGroupValues(group, values, q);
+      s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+    }
+    return s;
+  }
+
+  plan::Segment fingerSegment(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q, double to, const std::vector<plan::Hold>& holds) {
+    plan::Segment s;
+    s.kind = kind;
+    s.arm = arm.group;
+    s.held_by = holds;
+    if (holds.empty()) resting_ = collision_.objectPose().value_or(resting_);
+    s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+    q[arm.finger] = to;
+    s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+    return s;
+  }
+
+  arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+    const auto t0 = Clock::now();
+    arm_planning::ArmPlanner planner(collision_, group, rest, settings_.arm);
+    auto r = planner.plan(from, to);
+    ++stats_.arm_planner_calls;
+    stats_.arm_planning_time_s += since(t0);
+    return r;
+  }
+
+  arm_planning::ArmPlanResult straightArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, double distance) {
+    const auto t0 = Clock::now();
+    arm_planning::ArmPlanner planner(collision_, group, rest, settings_.arm);
+    auto r = planner.straight(from, distance);
+    ++stats_.arm_planner_calls;
+    stats_.ik_calls += r.path.size();
+    stats_.arm_planning_time_s += since(t0);
+    return r;
+  }
+
+  std::shared_ptr<const robot::RobotModel> model_;
+  const scene::Problem& problem_;
+  const GraspSet& grasps_;
+  std::vector<geometry::Pose> path_;
+  const ManipulationSettings& settings_;
+  const ProgressFn& progress_;
+  plan::PlanStats& stats_;
+  std::vector<robot::GripperArm> arms_;
+  robot::RobotCollision collision_;
+  Eigen::VectorXd start_, tucked_;
+  std::vector<Node> nodes_;
+  std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;
+  std::map<std::size_t, std::vector<plan::Segment>> finish_;
+  geometry::Pose resting_ = geometry::Pose::Identity();
+};
+
+}  // namespace
+
+ManipulationResult planManipulation(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
+                                    std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
+                                    const ProgressFn& progress) {
+  const auto t0 = Clock::now();
+  ManipulationResult result;
+  auto& plan = result.plan;
+  plan.problem = problem.name;
+  plan.robot = model->name();
+  for (const auto& v : model->variables()) plan.variables.push_back(v.name);
+  plan.strategy = toString(settings.search.strategy);
+  plan.seed = settings.seed;
+  auto done = [&](ManipulationStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    plan.stats.total_time_s = since(t0);
+    return result;
+  };
+  auto report = [&](const std::string& m) {
+    if (progress) progress(m);
+  };
+
+  // Level 1: the object's path on the stored roadmap.
+  object_planning::QuerySettings query_settings = settings.query;
+  query_settings.seed = settings.seed;
+  std::vector<geometry::Pose> path;
+  {
+    const auto tq = Clock::now();
+    object_planning::RoadmapQuery query(std::move(roadmap), *problem.scene);
+    const geometry::Pose frame = query.fullSpace().frame();
+    const auto object = query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal, query_settings);
+    plan.stats.object_planning_time_s = since(tq);
+    if (!object.success()) return done(ManipulationStatus::NoObjectPath, "object path: " + object.reason);
+    for (const auto& p : object.dense) path.push_back(frame * p);
+    report(format("object path: %zu states, %.3f m, %.1f ms", path.size(), object.length, 1e3 * plan.stats.object_planning_time_s));
+  }
+
+  // Level 2: grasps along it.
+  try {
+    const Eigen::VectorXd start = startConfiguration(*model, problem);
+    if (!model->withinLimits(start)) return done(ManipulationStatus::BadInput, "the robot's start configuration is outside its joint limits");
+    robot::RobotCollision check(model, *problem.scene, problem.start);
+    check.setPositions(start);
+    if (const auto c = check.firstContact()) return done(ManipulationStatus::BadInput, "the robot's start configuration is in collision: " + c->a + " touches " + c->b);
+  } catch (const std::out_of_range& e) {
+    return done(ManipulationStatus::BadInput, std::string("robot start: ") + e.what());
+  }
+  ManipulationSettings used = settings;
+  used.follow.ik.seed = settings.seed;
+  SearchSettings search = settings.search;
+  search.time_limit = std::max(0.0, std::min(search.time_limit, problem.time_limit) - since(t0));
+  HandoverSpace space(model, problem, grasps, path, used, progress, plan.stats);
+  const auto found = searchGrasps(space, search);
+  plan.stats.backtracks = found.backtracks;
+  if (!found.success())
+    return done(found.status == SearchStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoGraspSequence, found.reason);
+  plan.segments = space.assemble(found.chain);
+  plan.stats.grasps = found.chain.size() - 1;
+  plan.stats.grasp_switches = plan.stats.grasps - 1;
+  for (std::size_t i = 1; i < found.chain.size(); ++i)
+    plan.stats.grasp_sequence.push_back(robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
+                                        grasps.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
+  std::vector<double> velocity;
+  for (const auto& v : model->variables()) velocity.push_back(v.velocity > 0 ? v.velocity : 1.0);
+  plan::retime(plan, velocity, settings.velocity_scale);
+  return done(ManipulationStatus::Success, "");
+}
+
+}  // namespace tangle::manipulation

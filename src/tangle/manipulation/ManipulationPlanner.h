@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// \brief Level 2 of the paper: the robot's two arms drag the object along the object path
+///        of level 1, handing it from one arm to the other when a grasp can follow no further
+///        (approach, grasp, the old arm's release, retreat and tuck), chosen by the search of
+///        Search.h. The result is a plan::Plan.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "tangle/arm_planning/ArmPlanner.h"
+#include "tangle/manipulation/Follow.h"
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/manipulation/Search.h"
+#include "tangle/object_planning/Roadmap.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/plan/Plan.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/Scene.h"
+
+namespace tangle::manipulation {
+
+/// \brief Settings of manipulation planning (every level's), with defaults.
+struct ManipulationSettings {
+  SearchSettings search;
+  FollowSettings follow;
+  arm_planning::ArmPlanningSettings arm;
+  object_planning::QuerySettings query;
+  std::string tuck_state = "tucked";  ///< where a free arm waits (a group state of the arms)
+  double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
+  std::uint32_t seed = 1;             ///< IK restarts and the query's shortcuts
+};
+
+enum class ManipulationStatus { Success, BadInput, NoObjectPath, NoGraspSequence, Timeout };
+
+/// \brief "success", "bad_input", ...
+const char* toString(ManipulationStatus status);
+
+/// \brief A plan, or why there is none.
+struct ManipulationResult {
+  ManipulationStatus status = ManipulationStatus::NoGraspSequence;
+  std::string reason;
+  plan::Plan plan;  ///< complete on success; its stats also on failure
+  [[nodiscard]] bool success() const { return status == ManipulationStatus::Success; }
+};
+
+/// \brief Progress messages for people ("handover at state 56: ...").
+using ProgressFn = std::function<void(const std::string&)>;
+
+/// \brief The robot configuration a problem starts from (its group state and joints).
+Eigen::VectorXd startConfiguration(const robot::RobotModel& model, const scene::Problem& problem);
+
+/// \brief Plans `problem` with `grasps` on `roadmap` (which must match the scene's
+///        fingerprint). Outcomes are values; misuse (a model without arms) throws.
+ManipulationResult planManipulation(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                                    const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap,
+                                    const ManipulationSettings& settings = {}, const ProgressFn& progress = {});
+
+}  // namespace tangle::manipulation

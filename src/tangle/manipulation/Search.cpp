@@ -1,0 +1,134 @@
+#include "tangle/manipulation/Search.h"
+
+#include <algorithm>
+
+namespace tangle::manipulation {
+
+const char* toString(Strategy strategy) { return strategy == Strategy::Lazy ? "lazy" : "paper"; }
+
+std::optional<Strategy> strategyFromString(const std::string& name) {
+  if (name == "lazy") return Strategy::Lazy;
+  if (name == "paper") return Strategy::Paper;
+  return std::nullopt;
+}
+
+const char* toString(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::Success: return "success";
+    case SearchStatus::NoSolution: return "no_solution";
+    case SearchStatus::Timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+namespace {
+
+class Dfs {
+ public:
+  Dfs(SearchSpace& space, const SearchSettings& settings, SearchResult& result)
+      : space_(space), settings_(settings), result_(result), t0_(std::chrono::steady_clock::now()) {}
+
+  bool timedOut() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() > settings_.time_limit;
+  }
+
+  // True when a complete chain below `node` was found (result_.chain then holds it).
+  bool expand(const SearchNode& node) {
+    result_.chain.push_back(node);
+    if (node.arm >= 0 && node.reach >= space_.pathStates()) {
+      if (space_.finish(node)) return true;
+      result_.chain.pop_back();
+      return false;
+    }
+    if (result_.chain.size() > settings_.max_grasps) {
+      result_.chain.pop_back();
+      return false;
+    }
+    // Hand over at the last followed state first; earlier states of the same transfer only
+    // when nothing works there (the holding arm may be cornered at its last state).
+    std::vector<std::size_t> points;
+    if (node.arm < 0) {
+      points.push_back(0);
+    } else {
+      const std::size_t last = node.reach - 1;
+      points.push_back(last);
+      const std::size_t span = last - node.at;
+      for (std::size_t k = 1; k <= settings_.earlier_handover_points && span > 0; ++k) {
+        const std::size_t p = last - span * k / (settings_.earlier_handover_points + 1);
+        if (p > node.at && p != points.back()) points.push_back(p);
+      }
+    }
+    for (std::size_t at : points) {
+      if (timedOut()) break;
+      std::vector<Candidate> candidates;
+      for (int arm = 0; arm < space_.arms(); ++arm) {
+        if (arm == node.arm) continue;  // a handover goes to the other arm
+        for (std::size_t g = 0; g < space_.grasps(); ++g) {
+          if (timedOut()) break;
+          ++result_.follows;
+          const std::size_t length = space_.followLength(node, arm, g, at);
+          // Only progress counts: the new grasp must carry the object past the old one's reach.
+          if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
+        }
+      }
+      std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
+      if (settings_.strategy == Strategy::Paper) {
+        // Plan every candidate first, then go down the planned ones, longest first.
+        std::vector<SearchNode> planned;
+        for (const auto& c : candidates) {
+          if (timedOut()) break;
+          ++result_.take_overs;
+          if (const auto id = space_.takeOver(node, c)) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
+        }
+        for (const auto& child : planned) {
+          if (timedOut()) break;
+          if (expand(child)) return true;
+          ++result_.backtracks;
+        }
+      } else {
+        for (const auto& c : candidates) {
+          if (timedOut()) break;
+          ++result_.take_overs;
+          const auto id = space_.takeOver(node, c);
+          if (!id) continue;
+          if (expand({*id, c.arm, c.grasp, c.at, c.reach})) return true;
+          ++result_.backtracks;
+        }
+      }
+    }
+    result_.chain.pop_back();
+    return false;
+  }
+
+ private:
+  SearchSpace& space_;
+  const SearchSettings& settings_;
+  SearchResult& result_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
+
+SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
+  SearchResult result;
+  Dfs dfs(space, settings, result);
+  if (space.pathStates() == 0) {
+    result.reason = "the object path is empty";
+    return result;
+  }
+  if (dfs.expand(SearchNode{})) {
+    result.status = SearchStatus::Success;
+    return result;
+  }
+  result.chain.clear();
+  if (dfs.timedOut()) {
+    result.status = SearchStatus::Timeout;
+    result.reason = "no sequence of grasps found within " + std::to_string(settings.time_limit) + " s";
+  } else {
+    result.status = SearchStatus::NoSolution;
+    result.reason = "every sequence of grasps ends in a dead end (no grasp of the free arm can take the object and carry it further)";
+  }
+  return result;
+}
+
+}  // namespace tangle::manipulation

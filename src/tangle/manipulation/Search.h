@@ -1,0 +1,94 @@
+#pragma once
+/// \file
+/// \brief The grasp search of level 2, apart from the geometry: greedy "longest follow" with
+///        backtracking to earlier choices at dead ends (the paper's section III.B), over an
+///        abstract SearchSpace, so that the logic is tested with scripted follow and planning
+///        results (as MoveIt Task Constructor tests its containers with mock stages).
+
+#include <chrono>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tangle::manipulation {
+
+/// \brief How candidates are planned. `Paper`: plan the take-over for every candidate that
+///        can hold the object at all, then choose the longest follow among those that
+///        planned (what the paper did). `Lazy`: measure the follow first, plan only the
+///        longest, move on to the next when its planning fails.
+enum class Strategy { Lazy, Paper };
+
+/// \brief "lazy" or "paper".
+const char* toString(Strategy strategy);
+/// \brief The strategy named `name`, or nothing.
+std::optional<Strategy> strategyFromString(const std::string& name);
+
+/// \brief A node of the search: the object held since path state `at` by `arm` with `grasp`
+///        (arm < 0: the root, nobody holds it yet), followed up to `reach` (exclusive).
+struct SearchNode {
+  std::size_t id = 0;   ///< the space's handle of the robot state after the take-over
+  int arm = -1;
+  std::size_t grasp = 0;
+  std::size_t at = 0;
+  std::size_t reach = 0;
+};
+
+/// \brief A take-over to try: `arm` takes the object with `grasp` at path state `at` and can
+///        follow to `reach` (exclusive), measured before any arm motion is planned.
+struct Candidate {
+  int arm = 0;
+  std::size_t grasp = 0;
+  std::size_t at = 0;
+  std::size_t reach = 0;
+};
+
+/// \brief What the search asks of the world. Implemented by the manipulation planner on the
+///        robot and the scene, and by scripted mocks in the tests.
+class SearchSpace {
+ public:
+  virtual ~SearchSpace() = default;
+  /// \brief Number of states of the object path.
+  [[nodiscard]] virtual std::size_t pathStates() const = 0;
+  [[nodiscard]] virtual int arms() const = 0;
+  [[nodiscard]] virtual std::size_t grasps() const = 0;
+  /// \brief How many path states `arm` holding with `grasp` follows from `at` on, the robot
+  ///        as node `from` leaves it (the other arm tucked away); 0 if it cannot even hold it there.
+  virtual std::size_t followLength(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) = 0;
+  /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat); the
+  ///        new node's id, or nothing when an arm motion cannot be planned.
+  virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
+  /// \brief Plans the release at the goal and the retreat; false when it cannot.
+  virtual bool finish(const SearchNode& node) = 0;
+};
+
+/// \brief Settings of the search.
+struct SearchSettings {
+  Strategy strategy = Strategy::Lazy;
+  double time_limit = 60.0;       ///< [s] overall
+  std::size_t max_grasps = 40;    ///< deepest chain of grasps tried
+  /// When no take-over works at the last followed state, also try handing over this many
+  /// evenly spaced earlier states of the same transfer (0: only the last).
+  std::size_t earlier_handover_points = 3;
+};
+
+enum class SearchStatus { Success, NoSolution, Timeout };
+
+/// \brief "success", "no_solution", "timeout".
+const char* toString(SearchStatus status);
+
+/// \brief The chosen chain of nodes (root first) or why there is none, and counts.
+struct SearchResult {
+  SearchStatus status = SearchStatus::NoSolution;
+  std::string reason;
+  std::vector<SearchNode> chain;  ///< root, then one node per grasp
+  std::size_t backtracks = 0;     ///< dead ends left for an earlier choice
+  std::size_t take_overs = 0;     ///< take-overs planned (successful or not)
+  std::size_t follows = 0;        ///< followLength calls
+  [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
+};
+
+/// \brief Greedy longest-follow depth-first search with backtracking.
+SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings = {});
+
+}  // namespace tangle::manipulation

@@ -1,0 +1,237 @@
+#include "tangle/validation/PlanValidator.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "tangle/robot/RobotCollision.h"
+
+namespace tangle::validation {
+
+namespace {
+
+// The grasp file, read here on its own so that the validator shares no code with the planner.
+struct GraspFile {
+  double finger_closed = 0.0;
+  std::map<std::string, geometry::Pose> object_T_tool;
+};
+
+GraspFile readGrasps(const std::filesystem::path& file) {
+  GraspFile g;
+  const YAML::Node root = YAML::LoadFile(file.string());
+  g.finger_closed = root["finger_closed"].as<double>();
+  for (const auto& n : root["grasps"]) {
+    const auto p = n["position"].as<std::vector<double>>();
+    const auto q = n["orientation"].as<std::vector<double>>();
+    if (p.size() != 3 || q.size() != 4) throw std::runtime_error("grasp " + n["name"].as<std::string>() + ": bad pose");
+    g.object_T_tool[n["name"].as<std::string>()] = geometry::poseFromXyzWxyz({p[0], p[1], p[2]}, {q[0], q[1], q[2], q[3]});
+  }
+  return g;
+}
+
+std::string fmt(const char* f, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, args...);
+  return buf;
+}
+
+class Validator {
+ public:
+  Validator(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& s)
+      : plan_(plan), problem_(problem), model_(std::move(model)), s_(s), collision_(model_, *problem.scene, problem.start) {
+    for (const auto& a : robot::grippingArms(*model_)) arms_[a.group] = a;
+  }
+
+  ValidationReport run() {
+    if (!checkFormat()) return report_;
+    checkStartAndGoal();
+    checkHolding();
+    checkContinuity();
+    replay();
+    return report_;
+  }
+
+ private:
+  void add(double t, const std::string& kind, const std::string& message) {
+    ++report_.violation_count;
+    if (++per_kind_[kind] <= s_.max_reports_per_kind) report_.violations.push_back({t, kind, message});
+  }
+
+  bool closeTo(const geometry::Pose& a, const geometry::Pose& b) const {
+    return (a.translation() - b.translation()).norm() <= s_.position_tolerance && geometry::rotationAngle(a, b) <= s_.angle_tolerance;
+  }
+
+  std::string offBy(const geometry::Pose& a, const geometry::Pose& b) const {
+    return fmt("%.2f mm, %.2f deg off", 1e3 * (a.translation() - b.translation()).norm(), geometry::rotationAngle(a, b) * 180.0 / M_PI);
+  }
+
+  bool checkFormat() {
+    const auto& vars = model_->variables();
+    bool ok = plan_.variables.size() == vars.size();
+    for (std::size_t i = 0; ok && i < vars.size(); ++i) ok = plan_.variables[i] == vars[i].name;
+    if (!ok) add(0, "format", "the plan's variables are not robot " + model_->name() + "'s");
+    if (plan_.problem != problem_.name) add(0, "format", "the plan is for problem '" + plan_.problem + "', not '" + problem_.name + "'");
+    if (plan_.waypointCount() == 0) add(0, "format", "the plan has no waypoints");
+    try {
+      grasps_ = readGrasps(problem_.scene->object.grasps_file);
+    } catch (const std::exception& e) {
+      add(0, "format", "cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " + e.what());
+    }
+    for (const auto& seg : plan_.segments) {
+      const double t = seg.waypoints.front().time;
+      if (!seg.arm.empty() && !arms_.contains(seg.arm)) add(t, "format", "segment moves an unknown arm '" + seg.arm + "'");
+      for (const auto& h : seg.held_by) {
+        if (!arms_.contains(h.arm)) add(t, "format", "held by an unknown arm '" + h.arm + "'");
+        if (!grasps_.object_T_tool.contains(h.grasp)) add(t, "format", "held with a grasp the grasp file does not have: '" + h.grasp + "'");
+      }
+    }
+    return report_.valid();
+  }
+
+  void checkStartAndGoal() {
+    const auto& first = plan_.segments.front().waypoints.front();
+    Eigen::VectorXd start = model_->neutral();
+    if (!problem_.robot_start.state.empty()) start = model_->withState(problem_.robot_start.state, start);
+    start = model_->withValues(problem_.robot_start.joints, start);
+    const double off = (first.q - start).cwiseAbs().maxCoeff();
+    if (off > 1e-6) add(first.time, "start", fmt("the robot does not start where the problem says (%.4f rad off)", off));
+    if (!closeTo(first.object, problem_.start)) add(first.time, "start", "the object does not start at the problem's start (" + offBy(first.object, problem_.start) + ")");
+    const auto& last = plan_.segments.back().waypoints.back();
+    if (!closeTo(last.object, problem_.goal)) add(last.time, "goal", "the object does not end at the problem's goal (" + offBy(last.object, problem_.goal) + ")");
+    if (!plan_.segments.back().held_by.empty()) add(last.time, "goal", "the object is still held at the end");
+  }
+
+  geometry::Pose heldPose(const Eigen::VectorXd& q, const plan::Hold& h) const {
+    return robot::tipPose(*model_, model_->group(h.arm), q) * grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
+  }
+
+  void checkHolding() {
+    std::size_t first = plan_.segments.size(), last = 0;
+    for (std::size_t i = 0; i < plan_.segments.size(); ++i)
+      if (!plan_.segments[i].held_by.empty()) {
+        first = std::min(first, i);
+        last = i;
+      }
+    for (std::size_t i = 0; i < plan_.segments.size(); ++i) {
+      const auto& seg = plan_.segments[i];
+      for (const auto& w : seg.waypoints) {
+        if (seg.held_by.empty()) {
+          // Resting: only before the first grasp (at the start) and after the last release (at the goal).
+          if (first == plan_.segments.size() || (i > first && i < last)) {
+            add(w.time, "drop", fmt("the object is not held between start and goal (segment %zu, %s)", i, plan::toString(seg.kind)));
+          } else {
+            const geometry::Pose& rest = i < first ? problem_.start : problem_.goal;
+            if (!closeTo(w.object, rest))
+              add(w.time, "drop", fmt("the unheld object is away from the %s (%s)", i < first ? "start" : "goal", offBy(w.object, rest).c_str()));
+          }
+          continue;
+        }
+        for (const auto& h : seg.held_by) {
+          const double finger = w.q[arms_.at(h.arm).finger];
+          if (finger > grasps_.finger_closed + s_.finger_tolerance)
+            add(w.time, "open_gripper", fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger, grasps_.finger_closed));
+          const geometry::Pose held = heldPose(w.q, h);
+          if (!closeTo(held, w.object))
+            add(w.time, "grasp", h.arm + " with grasp " + h.grasp + " does not hold the object where the plan puts it (" + offBy(held, w.object) + ")");
+        }
+      }
+    }
+  }
+
+  void checkContinuity() {
+    const auto& vars = model_->variables();
+    const plan::Waypoint* previous = nullptr;
+    for (std::size_t i = 0; i < plan_.segments.size(); ++i) {
+      const auto& seg = plan_.segments[i];
+      for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
+        const auto& w = seg.waypoints[k];
+        if (!model_->withinLimits(w.q, 1e-6))
+          for (std::size_t v = 0; v < vars.size(); ++v) {
+            const double x = w.q[static_cast<Eigen::Index>(v)];
+            if (!std::isfinite(x) || x < vars[v].lower - 1e-6 || x > vars[v].upper + 1e-6)
+              add(w.time, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f]", vars[v].name.c_str(), x, vars[v].lower, vars[v].upper));
+          }
+        if (previous != nullptr) {
+          const double dt = w.time - previous->time;
+          if (dt < 0) add(w.time, "teleport", fmt("time runs backwards (%.4f s)", dt));
+          for (std::size_t v = 0; v < vars.size(); ++v) {
+            const double dq = std::abs(w.q[static_cast<Eigen::Index>(v)] - previous->q[static_cast<Eigen::Index>(v)]);
+            const double limit = vars[v].velocity > 0 ? vars[v].velocity : 1.0;
+            if (dq > 1e-9 && (dt <= 0 || dq / dt > limit * s_.speed_tolerance)) {
+              add(w.time, "teleport", fmt("%s moves %.4f in %.4f s (limit %.3f/s)", vars[v].name.c_str(), dq, dt, limit));
+              break;
+            }
+          }
+          if (seg.kind == plan::SegmentKind::Transfer && k > 0) {
+            const double jump = (w.q - previous->q).cwiseAbs().maxCoeff();
+            if (jump > s_.max_joint_jump) add(w.time, "jump", fmt("a joint jumps %.3f rad while following (limit %.3f)", jump, s_.max_joint_jump));
+          }
+          if (!closeTo(w.object, previous->object) && (k == 0 || seg.held_by.empty()))
+            add(w.time, "teleport", "the object jumps " + offBy(w.object, previous->object));
+        }
+        previous = &w;
+      }
+    }
+  }
+
+  // Every state between waypoints at the resolution: collision-free.
+  void replay() {
+    const auto& vars = model_->variables();
+    for (const auto& seg : plan_.segments) {
+      // Who may touch the object: the holders, and the gripper closing on it or opening from it.
+      std::vector<std::string> allowed;
+      for (const auto& h : seg.held_by) allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
+      const bool fingers = seg.kind == plan::SegmentKind::Grasp || seg.kind == plan::SegmentKind::Release;
+      if (fingers && arms_.contains(seg.arm)) allowed.insert(allowed.end(), arms_.at(seg.arm).gripper_links.begin(), arms_.at(seg.arm).gripper_links.end());
+      const std::string carrier = !seg.held_by.empty() ? seg.held_by.front().arm : (fingers ? seg.arm : std::string());
+      for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
+        const auto& b = seg.waypoints[k];
+        const auto& a = seg.waypoints[k == 0 ? 0 : k - 1];
+        double travel = 0.0;  // a bound on any robot point's travel: 1.2 m of lever per radian
+        for (std::size_t v = 0; v < vars.size(); ++v)
+          travel += std::abs(b.q[static_cast<Eigen::Index>(v)] - a.q[static_cast<Eigen::Index>(v)]) * (vars[v].continuous || vars[v].lower < -1e-9 || vars[v].upper > 0.1 ? 1.2 : 1.0);
+        const std::size_t steps = k == 0 ? 1 : std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / s_.resolution)));
+        for (std::size_t j = k == 0 ? 0 : 1; j <= steps; ++j) {
+          if (k == 0 && j == 1) break;
+          const double u = k == 0 ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
+          const Eigen::VectorXd q = a.q + u * (b.q - a.q);
+          const double t = a.time + u * (b.time - a.time);
+          collision_.detachObject();
+          collision_.setPositions(q);
+          if (!carrier.empty()) {
+            // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
+            const geometry::Pose tool = robot::tipPose(*model_, model_->group(carrier), q);
+            const geometry::Pose object = seg.held_by.empty() ? a.object : heldPose(q, seg.held_by.front());
+            collision_.attachObject(model_->group(carrier).tip_link, tool.inverse(Eigen::Isometry) * object, allowed);
+          } else {
+            collision_.setObjectPose(a.object);
+          }
+          collision_.setPositions(q);
+          ++report_.states_checked;
+          if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + plan::toString(seg.kind) + ")");
+        }
+      }
+    }
+  }
+
+  const plan::Plan& plan_;
+  const scene::Problem& problem_;
+  std::shared_ptr<const robot::RobotModel> model_;
+  const ValidationSettings& s_;
+  robot::RobotCollision collision_;
+  std::map<std::string, robot::GripperArm> arms_;
+  GraspFile grasps_;
+  std::map<std::string, std::size_t> per_kind_;
+  ValidationReport report_;
+};
+
+}  // namespace
+
+ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                              const ValidationSettings& settings) {
+  return Validator(plan, problem, std::move(model), settings).run();
+}
+
+}  // namespace tangle::validation

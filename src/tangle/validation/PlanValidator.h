@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// \brief The independent validator: replays a plan at fine resolution and checks it against
+///        the problem with the robot and collision layers only (no planner code): collisions
+///        (the object may touch only the gripper holding it, or the one closing on it or
+///        opening from it), joint limits, continuity (no teleport, speeds within limits, no
+///        jump in a transfer), the object always held by a closed gripper between start and
+///        goal at the pose its grasp says, and start and goal as the problem states them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tangle/plan/Plan.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/Scene.h"
+
+namespace tangle::validation {
+
+/// \brief Tolerances and resolution of the validator.
+struct ValidationSettings {
+  double resolution = 0.003;        ///< largest travel of any robot point between checked states [m]
+  double max_joint_jump = 0.1;      ///< transfers: largest joint change between waypoints [rad]
+  double speed_tolerance = 1.05;    ///< joint speeds may reach this multiple of their limits
+  double position_tolerance = 5e-4; ///< object pose against the grasp, start, goal [m]
+  double angle_tolerance = 5e-3;    ///< [rad]
+  double finger_tolerance = 1e-3;   ///< a holding gripper is at most this far from closed [m]
+  std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
+};
+
+/// \brief One way the plan fails, and when.
+struct Violation {
+  double time = 0.0;  ///< [s] from the plan's start
+  std::string kind;   ///< collision, joint_limits, teleport, speed, jump, grasp, open_gripper, drop, start, goal, format
+  std::string message;
+};
+
+/// \brief What the validator found.
+struct ValidationReport {
+  std::vector<Violation> violations;  ///< the first few of each kind, in time order per kind
+  std::size_t violation_count = 0;    ///< all, reported or not
+  std::size_t states_checked = 0;
+  [[nodiscard]] bool valid() const { return violation_count == 0; }
+};
+
+/// \brief Checks `plan` against `problem` (its scene, start and goal, the grasp file its
+///        scene names) and `model`.
+ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                              const ValidationSettings& settings = {});
+
+}  // namespace tangle::validation
