@@ -11,7 +11,7 @@
 #   the ring can hook through one hole around the bottom edge and through both holes around
 #   the bridge; a 24 mm hole leaves room for the 5 mm wire crossing the card at an angle.
 # - The card stands upright, 0.55 m in front of the robot's base, its face toward the robot,
-#   its centre at 1.05 m (6 cm above the shoulders for a torso height of 0.2 m), carried by
+#   its centre at 1.05 m (4 cm below the shoulders for a torso height of 0.3 m), carried by
 #   a thin post from the table under the middle of its bottom edge (clear of the hooks).
 #   That height is measured, not taste: the hooked ring hangs 25 cm above the table, so a
 #   gripper can take it from below with its forearm clear of the table (at 0.90 m the best

@@ -18,7 +18,7 @@ std::shared_ptr<const RobotModel> model() {
   static auto m = RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf");
   return m;
 }
-constexpr double kShoulderZ = 0.051 + 0.739675 + 0.2;
+constexpr double kShoulderZ = 0.051 + 0.739675 + 0.3;
 constexpr double kPi = std::numbers::pi;
 
 Eigen::VectorXd randomWithin(const RobotModel& m, const Group& g, std::mt19937& rng) {

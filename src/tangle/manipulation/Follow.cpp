@@ -21,6 +21,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     ++r.ik_calls;
     if (!ik.success()) {
       std::snprintf(why, sizeof why, "state %zu is out of reach (%s)", k, ik.reason.c_str());
+      r.stop = FollowStop::Unreachable;
       r.reason = why;
       return r;
     }
@@ -28,6 +29,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       const double jump = (ik.q - previous).cwiseAbs().maxCoeff();
       if (jump > settings.max_joint_jump) {
         std::snprintf(why, sizeof why, "state %zu needs a joint jump of %.3f rad (limit %.3f)", k, jump, settings.max_joint_jump);
+        r.stop = FollowStop::Jump;
         r.reason = why;
         return r;
       }
@@ -36,6 +38,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     collision.setPositions(full);
     if (const auto c = collision.firstContact()) {
       std::snprintf(why, sizeof why, "state %zu: %s touches %s", k, c->a.c_str(), c->b.c_str());
+      r.stop = FollowStop::Collision;
       r.reason = why;
       return r;
     }
@@ -44,6 +47,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     previous = ik.q;
   }
   r.complete = true;
+  r.stop = FollowStop::Complete;
   r.reason = "followed to the end";
   return r;
 }

@@ -30,8 +30,12 @@ struct FollowSettings {
   }();
 };
 
+/// \brief Why following stopped.
+enum class FollowStop { Complete, Unreachable, Jump, Collision };
+
 /// \brief How far a grasp followed the path, and why it stopped.
 struct FollowResult {
+  FollowStop stop = FollowStop::Unreachable;
   std::size_t followed = 0;  ///< path states reached (0: not even the first)
   bool complete = false;     ///< reached the last state
   std::string reason;        ///< why it stopped, for people

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <random>
 #include <stdexcept>
 #include <tuple>
 
@@ -79,23 +80,45 @@ class HandoverSpace final : public SearchSpace {
     const auto& info = arms_[static_cast<std::size_t>(arm)];
     rest[info.finger] = grasps_.finger_closed;
     const auto& group = model_->group(info.group);
-    collision_.detachObject();
-    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest,
-                        robot::groupValues(group, rest), settings_.follow);
-    // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
-    // where it holds the object now (the follow above had it tucked).
-    if (from.arm >= 0 && f.followed > 0) {
-      Eigen::VectorXd both = stateAt(from, at);
-      robot::setGroupValues(group, f.arm.front(), both);
-      both[info.finger] = grasps_.finger_open;
-      holdWith(from);
-      collision_.setPositions(both);
-      if (const auto c = collision_.firstContact()) {
-        f.followed = 0;
-        f.arm.clear();
-        f.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+    FollowResult f;
+    std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
+    for (std::size_t attempt = 0; attempt < std::max<std::size_t>(1, settings_.first_state_attempts); ++attempt) {
+      // The arm's own values first, then random ones within the limits: other IK branches.
+      Eigen::VectorXd seed = robot::groupValues(group, rest);
+      if (attempt > 0)
+        for (Eigen::Index i = 0; i < seed.size(); ++i) {
+          const auto& v = model_->variables()[static_cast<std::size_t>(group.variables[static_cast<std::size_t>(i)])];
+          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
+        }
+      collision_.detachObject();
+      auto g = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow);
+      f.ik_calls += g.ik_calls;
+      // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
+      // where it holds the object now (the follow above had it tucked).
+      if (from.arm >= 0 && g.followed > 0) {
+        Eigen::VectorXd both = stateAt(from, at);
+        robot::setGroupValues(group, g.arm.front(), both);
+        both[info.finger] = grasps_.finger_open;
+        holdWith(from);
+        collision_.setPositions(both);
+        if (const auto c = collision_.firstContact()) {
+          g.followed = 0;
+          g.arm.clear();
+          g.stop = FollowStop::Collision;
+          g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+        }
       }
+      const bool better = attempt == 0 || g.followed > f.followed;
+      if (better) {
+        const std::size_t calls = f.ik_calls;
+        f = std::move(g);
+        f.ik_calls = calls;
+      }
+      // Out of reach is out of reach on every branch (the global IK restarted already).
+      if (f.complete || (f.followed == 0 && f.stop == FollowStop::Unreachable)) break;
+      if (f.followed > 0 && f.stop != FollowStop::Collision) break;
     }
+    if (getenv("TANGLE_DEBUG_AT") && std::to_string(at) == getenv("TANGLE_DEBUG_AT")) report(format("    DEBUG %s %s from %zu: %zu (%s)", info.group.c_str(), grasps_.grasps[grasp].name.c_str(), at, f.followed, f.reason.c_str()));
     stats_.following_time_s += since(t0);
     stats_.ik_calls += f.ik_calls;
     ++stats_.follow_calls;
@@ -222,6 +245,11 @@ class HandoverSpace final : public SearchSpace {
     segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
     finish_[node.id] = std::move(segments);
     return true;
+  }
+
+  void noCandidates(const SearchNode& node, std::size_t at, std::size_t best) override {
+    report(format("  no grasp takes the object at state %zu and carries it past state %zu (farthest: %s)", at, node.reach - (node.reach > 0),
+                  best > 0 ? std::to_string(best - 1).c_str() : "none holds it there"));
   }
 
   // The plan along a chain of the search (root first).

@@ -28,6 +28,9 @@ struct ManipulationSettings {
   arm_planning::ArmPlanningSettings arm;
   object_planning::QuerySettings query;
   std::string tuck_state = "tucked";  ///< where a free arm waits (a group state of the arms)
+  /// IK branches tried for a grasp's first state when one collides (the arm is redundant:
+  /// another elbow position may clear the other arm or the card); the longest follow wins.
+  std::size_t first_state_attempts = 8;
   double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
   std::uint32_t seed = 1;             ///< IK restarts and the query's shortcuts
 };

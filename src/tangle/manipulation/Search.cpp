@@ -1,6 +1,8 @@
 #include "tangle/manipulation/Search.h"
 
 #include <algorithm>
+#include <set>
+#include <tuple>
 
 namespace tangle::manipulation {
 
@@ -34,6 +36,19 @@ class Dfs {
 
   // True when a complete chain below `node` was found (result_.chain then holds it).
   bool expand(const SearchNode& node) {
+    // Whatever came before, a hold (arm, grasp, from state) leaves the robot the same way (the
+    // other arm tucked), so one that ended in dead ends once will again.
+    const auto key = std::make_tuple(node.arm, node.grasp, node.at);
+    if (node.arm >= 0 && failed_.contains(key)) {
+      ++result_.pruned;
+      return false;
+    }
+    if (expandOnce(node)) return true;
+    if (node.arm >= 0 && !timedOut()) failed_.insert(key);
+    return false;
+  }
+
+  bool expandOnce(const SearchNode& node) {
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
       if (space_.finish(node)) return true;
@@ -61,16 +76,19 @@ class Dfs {
     for (std::size_t at : points) {
       if (timedOut()) break;
       std::vector<Candidate> candidates;
+      std::size_t best = 0;
       for (int arm = 0; arm < space_.arms(); ++arm) {
         if (arm == node.arm) continue;  // a handover goes to the other arm
         for (std::size_t g = 0; g < space_.grasps(); ++g) {
           if (timedOut()) break;
           ++result_.follows;
           const std::size_t length = space_.followLength(node, arm, g, at);
+          if (length > 0) best = std::max(best, at + length);
           // Only progress counts: the new grasp must carry the object past the old one's reach.
           if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
         }
       }
+      if (candidates.empty()) space_.noCandidates(node, at, best);
       std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
       if (settings_.strategy == Strategy::Paper) {
         // Plan every candidate first, then go down the planned ones, longest first.
@@ -105,6 +123,7 @@ class Dfs {
   const SearchSettings& settings_;
   SearchResult& result_;
   std::chrono::steady_clock::time_point t0_;
+  std::set<std::tuple<int, std::size_t, std::size_t>> failed_;
 };
 
 }  // namespace

@@ -60,6 +60,9 @@ class SearchSpace {
   virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
   /// \brief Plans the release at the goal and the retreat; false when it cannot.
   virtual bool finish(const SearchNode& node) = 0;
+  /// \brief Told when no grasp hands over at `at` and carries the object past `node.reach`
+  ///        (for progress reports; `best` is the farthest reach among the grasps that hold at all).
+  virtual void noCandidates(const SearchNode& /*node*/, std::size_t /*at*/, std::size_t /*best*/) {}
 };
 
 /// \brief Settings of the search.
@@ -85,6 +88,7 @@ struct SearchResult {
   std::size_t backtracks = 0;     ///< dead ends left for an earlier choice
   std::size_t take_overs = 0;     ///< take-overs planned (successful or not)
   std::size_t follows = 0;        ///< followLength calls
+  std::size_t pruned = 0;         ///< nodes not expanded again: the same hold failed before
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 
