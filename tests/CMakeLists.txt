@@ -12,6 +12,9 @@ add_executable(tangle_tests
   arm_planning/test_arm_planner.cpp
   manipulation/test_grasps.cpp
   manipulation/test_follow.cpp
+  manipulation/test_search.cpp
+  manipulation/test_plan_problems.cpp
+  validation/test_validator.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

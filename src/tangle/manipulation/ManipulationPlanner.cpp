@@ -118,7 +118,6 @@ class HandoverSpace final : public SearchSpace {
       if (f.complete || (f.followed == 0 && f.stop == FollowStop::Unreachable)) break;
       if (f.followed > 0 && f.stop != FollowStop::Collision) break;
     }
-    if (getenv("TANGLE_DEBUG_AT") && std::to_string(at) == getenv("TANGLE_DEBUG_AT")) report(format("    DEBUG %s %s from %zu: %zu (%s)", info.group.c_str(), grasps_.grasps[grasp].name.c_str(), at, f.followed, f.reason.c_str()));
     stats_.following_time_s += since(t0);
     stats_.ik_calls += f.ik_calls;
     ++stats_.follow_calls;

@@ -1,0 +1,112 @@
+// Level 2 end to end: the bundled problems plan with a fixed seed and the independent
+// validator accepts the plans; the plan file and its per-arm trajectories read back; bad
+// input is a value with a reason.
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/validation/PlanValidator.h"
+
+using namespace tangle;
+
+namespace {
+
+const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+
+std::shared_ptr<const robot::RobotModel> robotModel() {
+  static auto m = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
+                                          std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
+  return m;
+}
+
+manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
+  const manipulation::ManipulationSettings settings;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  return manipulation::planManipulation(problem, robotModel(), grasps, roadmap, settings);
+}
+
+}  // namespace
+
+class BundledProblem : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
+  const auto problem = scene::loadProblem(kDir / (GetParam() + ".yaml"));
+  const auto r = planProblem(problem);
+  ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
+  const auto report = validation::validatePlan(r.plan, problem, robotModel());
+  std::string why;
+  for (const auto& v : report.violations) why += v.kind + " at " + std::to_string(v.time) + ": " + v.message + "\n";
+  EXPECT_TRUE(report.valid()) << why;
+  const auto& st = r.plan.stats;
+  EXPECT_GE(st.grasps, 1u);
+  EXPECT_EQ(st.grasp_switches + 1, st.grasps);
+  EXPECT_EQ(st.grasp_sequence.size(), st.grasps);
+  EXPECT_GT(st.arm_planner_calls, 0u);
+  EXPECT_GT(st.ik_calls, 0u);
+  // Every segment continues where the one before ended.
+  for (std::size_t i = 1; i < r.plan.segments.size(); ++i)
+    EXPECT_LT((r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(), 1e-9) << i;
+}
+
+// CenterHook does not plan yet (see the README's status): it is left out here rather than
+// passed by a weaker check.
+INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem, ::testing::Values("takeout", "flip_reinsert", "change_hole"));
+
+TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
+  const auto problem = scene::loadProblem(kDir / "change_hole.yaml");
+  const auto r = planProblem(problem);
+  ASSERT_TRUE(r.success()) << r.reason;
+  const auto file = std::filesystem::temp_directory_path() / "tangle_test_plan.json";
+  plan::savePlan(r.plan, file);
+  const auto back = plan::loadPlan(file);
+  ASSERT_EQ(back.segments.size(), r.plan.segments.size());
+  EXPECT_EQ(back.variables, r.plan.variables);
+  EXPECT_EQ(back.stats.grasps, r.plan.stats.grasps);
+  for (std::size_t i = 0; i < back.segments.size(); ++i) {
+    EXPECT_EQ(back.segments[i].kind, r.plan.segments[i].kind);
+    ASSERT_EQ(back.segments[i].waypoints.size(), r.plan.segments[i].waypoints.size());
+    for (std::size_t k = 0; k < back.segments[i].waypoints.size(); ++k)
+      EXPECT_LT((back.segments[i].waypoints[k].q - r.plan.segments[i].waypoints[k].q).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  EXPECT_TRUE(validation::validatePlan(back, problem, robotModel()).valid());
+  std::filesystem::remove(file);
+
+  const auto traj = plan::jointTrajectory(r.plan, {"r_shoulder_pan_joint", "r_gripper_l_finger_joint"});
+  ASSERT_EQ(traj["joint_names"].size(), 2u);
+  double last = -1;
+  for (const auto& p : traj["points"]) {
+    const double t = p["time_from_start"]["sec"].template get<double>() + 1e-9 * p["time_from_start"]["nanosec"].template get<double>();
+    EXPECT_GT(t, last);
+    last = t;
+    EXPECT_EQ(p["positions"].size(), 2u);
+  }
+  EXPECT_NEAR(last, r.plan.duration(), 1e-6);
+}
+
+TEST(PlanFile, AMalformedFileIsOneErrorNamingTheField) {
+  const auto file = std::filesystem::temp_directory_path() / "tangle_bad_plan.json";
+  std::ofstream(file) << R"({"format": "tangle-plan", "version": 1, "problem": "x", "robot": "r", "variables": ["a"],
+                           "segments": [{"kind": "fly", "arm": "", "held_by": [], "waypoints": []}]})";
+  try {
+    plan::loadPlan(file);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("segments[0].kind"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(ManipulationInput, ARobotStartInCollisionIsAReasonNotACrash) {
+  auto problem = scene::loadProblem(kDir / "takeout.yaml");
+  problem.robot_start.joints = {{"r_shoulder_pan_joint", 0.7}, {"l_shoulder_pan_joint", -0.7}};
+  problem.robot_start.state.clear();
+  const auto r = planProblem(problem);
+  EXPECT_EQ(r.status, manipulation::ManipulationStatus::BadInput);
+  EXPECT_NE(r.reason.find("collision"), std::string::npos) << r.reason;
+}

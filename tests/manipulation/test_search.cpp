@@ -1,0 +1,172 @@
+// The grasp search on scripted follow and planning results (as MoveIt Task Constructor tests
+// its containers with mock stages): longest follow first, backtracking at dead ends, the two
+// strategies' planning calls, failures reported as values.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "tangle/manipulation/Search.h"
+
+using namespace tangle::manipulation;
+
+namespace {
+
+// A path of `states` states; follow lengths and take-over failures are scripted by (arm,
+// grasp, at); anything not scripted follows 0 states. Nodes are numbered as created.
+class ScriptedSpace final : public SearchSpace {
+ public:
+  explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3) : states_(states), grasps_(grasps) {}
+  void follows(int arm, std::size_t grasp, std::size_t at, std::size_t length) { lengths_[{arm, grasp, at}] = length; }
+  void failsToPlan(int arm, std::size_t grasp, std::size_t at) { failing_.insert({arm, grasp, at}); }
+
+  [[nodiscard]] std::size_t pathStates() const override { return states_; }
+  [[nodiscard]] int arms() const override { return 2; }
+  [[nodiscard]] std::size_t grasps() const override { return grasps_; }
+  std::size_t followLength(const SearchNode&, int arm, std::size_t grasp, std::size_t at) override {
+    const auto it = lengths_.find({arm, grasp, at});
+    return it == lengths_.end() ? 0 : it->second;
+  }
+  std::optional<std::size_t> takeOver(const SearchNode&, const Candidate& c) override {
+    planned.push_back({c.arm, c.grasp, c.at});
+    if (failing_.contains({c.arm, c.grasp, c.at})) return std::nullopt;
+    return ++nodes_;
+  }
+  bool finish(const SearchNode&) override {
+    ++finished;
+    return true;
+  }
+
+  std::vector<std::tuple<int, std::size_t, std::size_t>> planned;
+  int finished = 0;
+
+ private:
+  std::size_t states_, grasps_;
+  std::map<std::tuple<int, std::size_t, std::size_t>, std::size_t> lengths_;
+  std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
+  std::size_t nodes_ = 0;
+};
+
+std::vector<std::tuple<int, std::size_t, std::size_t>> holds(const SearchResult& r) {
+  std::vector<std::tuple<int, std::size_t, std::size_t>> out;
+  for (std::size_t i = 1; i < r.chain.size(); ++i) out.emplace_back(r.chain[i].arm, r.chain[i].grasp, r.chain[i].at);
+  return out;
+}
+
+SearchSettings noEarlierPoints(Strategy s = Strategy::Lazy) {
+  SearchSettings settings;
+  settings.strategy = s;
+  settings.earlier_handover_points = 0;
+  return settings;
+}
+
+}  // namespace
+
+TEST(Search, OneGraspThatFollowsToTheEndIsAPlan) {
+  ScriptedSpace space(10);
+  space.follows(1, 2, 0, 10);
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{1, 2, 0}}));
+  EXPECT_EQ(space.finished, 1);
+  EXPECT_EQ(r.backtracks, 0u);
+}
+
+TEST(Search, TriesTheLongestFollowFirstAndHandsOverAtItsLastState) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 5);
+  space.follows(0, 1, 0, 8);  // the longest: chosen first
+  space.follows(1, 0, 7, 13);  // hands over at state 7, the last one grasp 1 reached
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 1, 0}, {1, 0, 7}}));
+  EXPECT_EQ(space.planned.front(), std::make_tuple(0, std::size_t{1}, std::size_t{0}));
+}
+
+TEST(Search, BacktracksFromADeadEndToTheNextEarlierChoice) {
+  ScriptedSpace space(20);
+  space.follows(0, 1, 0, 10);  // longest, but nothing takes over at state 9: a dead end
+  space.follows(0, 0, 0, 6);   // second choice
+  space.follows(1, 2, 5, 15);  // which the other arm continues to the goal
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {1, 2, 5}}));
+  EXPECT_EQ(r.backtracks, 1u);
+}
+
+TEST(Search, AFailedTakeOverMovesOnToTheNextCandidate) {
+  ScriptedSpace space(12);
+  space.follows(0, 0, 0, 12);
+  space.follows(1, 0, 0, 12);
+  space.failsToPlan(0, 0, 0);
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{1, 0, 0}}));
+  EXPECT_EQ(r.backtracks, 0u) << "a failed plan is not a dead end below a choice";
+}
+
+TEST(Search, OnlyGraspsThatCarryPastTheOldReachAreCandidates) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 10);
+  space.follows(1, 0, 9, 1);   // reaches state 9 only: no progress, never tried
+  space.follows(1, 1, 9, 11);
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success());
+  for (const auto& p : space.planned) EXPECT_NE(p, std::make_tuple(1, std::size_t{0}, std::size_t{9}));
+}
+
+TEST(Search, HandsOverEarlierWhenNothingWorksAtTheLastState) {
+  ScriptedSpace space(30);
+  space.follows(0, 0, 0, 21);   // reaches state 20; nobody can take it there
+  space.follows(1, 1, 10, 20);  // but at state 10 the other arm can, to the goal
+  SearchSettings settings;
+  settings.earlier_handover_points = 1;  // tries state 20, then state 10
+  const auto r = searchGrasps(space, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {1, 1, 10}}));
+}
+
+TEST(Search, PaperPlansEveryCandidateLazyOnlyTheChosenOne) {
+  auto script = [](ScriptedSpace& s) {
+    for (std::size_t g = 0; g < 3; ++g) {
+      s.follows(0, g, 0, 4 + g);
+      s.follows(1, g, 0, 3 + g);
+    }
+    for (std::size_t g = 0; g < 3; ++g) s.follows(1, g, 5, 15);  // after arm 0 grasp 2 (reach 6)
+  };
+  ScriptedSpace lazy(20), paper(20);
+  script(lazy);
+  script(paper);
+  const auto rl = searchGrasps(lazy, noEarlierPoints(Strategy::Lazy));
+  const auto rp = searchGrasps(paper, noEarlierPoints(Strategy::Paper));
+  ASSERT_TRUE(rl.success());
+  ASSERT_TRUE(rp.success());
+  EXPECT_EQ(holds(rl), holds(rp)) << "both choose the longest follow";
+  EXPECT_EQ(lazy.planned.size(), 2u);
+  EXPECT_EQ(paper.planned.size(), 6u + 3u) << "all six first grasps, then all three second ones";
+}
+
+TEST(Search, NoSequenceIsAValueWithAReason) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 5);
+  const auto r = searchGrasps(space, noEarlierPoints());
+  EXPECT_EQ(r.status, SearchStatus::NoSolution);
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_TRUE(r.chain.empty());
+}
+
+TEST(Search, ATimeLimitStopsTheSearch) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 20);
+  SearchSettings settings;
+  settings.time_limit = 0.0;
+  const auto r = searchGrasps(space, settings);
+  EXPECT_EQ(r.status, SearchStatus::Timeout);
+}
+
+TEST(Search, StrategyNames) {
+  EXPECT_EQ(strategyFromString("lazy"), Strategy::Lazy);
+  EXPECT_EQ(strategyFromString("paper"), Strategy::Paper);
+  EXPECT_FALSE(strategyFromString("fast").has_value());
+}

@@ -1,0 +1,155 @@
+// The independent validator: a planned plan passes; a plan broken in each way the issue names
+// (a teleport, a drop, a collision, a joint-limit breach, a mismatched grasp) is rejected with
+// a violation of that kind at the right time.
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+#include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/validation/PlanValidator.h"
+
+using namespace tangle;
+
+namespace {
+
+const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+
+struct Planned {
+  scene::Problem problem;
+  std::shared_ptr<const robot::RobotModel> model;
+  plan::Plan plan;
+};
+
+const Planned& takeout() {
+  static const Planned p = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    Planned r;
+    r.problem = scene::loadProblem(kDir / "takeout.yaml");
+    r.model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
+                                      std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
+    const auto grasps = manipulation::loadGraspSet(r.problem.scene->object.grasps_file);
+    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(r.problem.scene->roadmap_file));
+    const manipulation::ManipulationSettings settings;
+    const auto result = manipulation::planManipulation(r.problem, r.model, grasps, roadmap, settings);
+    if (!result.success()) throw std::runtime_error("TakeOut did not plan: " + result.reason);
+    r.plan = result.plan;
+    return r;
+  }();
+  return p;
+}
+
+bool has(const validation::ValidationReport& r, const std::string& kind, double from = -1, double to = 1e9) {
+  for (const auto& v : r.violations)
+    if (v.kind == kind && v.time >= from - 1e-9 && v.time <= to + 1e-9) return true;
+  return false;
+}
+
+std::string list(const validation::ValidationReport& r) {
+  std::string s;
+  for (const auto& v : r.violations) s += v.kind + " at " + std::to_string(v.time) + ": " + v.message + "\n";
+  return s;
+}
+
+validation::ValidationReport check(const plan::Plan& plan) { return validation::validatePlan(plan, takeout().problem, takeout().model); }
+
+// The first segment of a kind (and, optionally, moving a given arm).
+plan::Segment& segment(plan::Plan& plan, plan::SegmentKind kind, std::size_t skip = 0) {
+  for (auto& s : plan.segments)
+    if (s.kind == kind && s.waypoints.size() >= 2 && skip-- == 0) return s;
+  throw std::runtime_error("no such segment");
+}
+
+}  // namespace
+
+TEST(Validator, ThePlannedPlanIsValid) {
+  const auto r = check(takeout().plan);
+  EXPECT_TRUE(r.valid()) << list(r);
+  EXPECT_GT(r.states_checked, takeout().plan.waypointCount());
+}
+
+TEST(Validator, RejectsATeleport) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transit);
+  const double t = s.waypoints.front().time;
+  for (auto& w : s.waypoints) w.time = t;  // the whole transit in no time
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "teleport", t, t)) << list(r);
+}
+
+TEST(Validator, RejectsADrop) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transfer, 1);  // the second transfer: mid-task
+  s.held_by.clear();
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "drop", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
+}
+
+TEST(Validator, RejectsACollision) {
+  plan::Plan p = takeout().plan;
+  const auto& model = *takeout().model;
+  // The free arm's transit, bent through the card: its tool frame at the card's centre.
+  auto& s = segment(p, plan::SegmentKind::Transit, 1);
+  const auto& group = model.group(s.arm);
+  robot::IkSettings ik;
+  ik.time_limit = 0.5;
+  const auto inside = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
+                                           robot::groupValues(group, s.waypoints.front().q), ik);
+  ASSERT_TRUE(inside.success()) << inside.reason;
+  const std::size_t k = s.waypoints.size() / 2;
+  robot::setGroupValues(group, inside.q, s.waypoints[k].q);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "collision", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
+}
+
+TEST(Validator, RejectsAJointLimitBreach) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transit);
+  const int elbow = takeout().model->variableIndex(s.arm.substr(0, 1) + "_elbow_flex_joint");
+  auto& w = s.waypoints.back();
+  w.q[elbow] = -2.6;  // limit -2.3213
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "joint_limits", w.time, w.time)) << list(r);
+}
+
+TEST(Validator, RejectsAMismatchedGrasp) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transfer);
+  s.held_by.front().grasp = s.held_by.front().grasp == "aligned_150_regular" ? "aligned_210_regular" : "aligned_150_regular";
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "grasp", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
+}
+
+TEST(Validator, RejectsAnOpenGripperThatHolds) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transfer);
+  const auto arms = robot::grippingArms(*takeout().model);
+  for (const auto& a : arms)
+    if (a.group == s.held_by.front().arm)
+      for (auto& w : s.waypoints) w.q[a.finger] = 0.015;
+  const auto r = check(p);
+  EXPECT_TRUE(has(r, "open_gripper", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
+}
+
+TEST(Validator, RejectsAWrongStartAndGoal) {
+  plan::Plan p = takeout().plan;
+  p.segments.front().waypoints.front().q[0] += 0.2;
+  p.segments.back().waypoints.back().object.translation().z() += 0.01;
+  const auto r = check(p);
+  EXPECT_TRUE(has(r, "start")) << list(r);
+  EXPECT_TRUE(has(r, "goal") || has(r, "drop")) << list(r);
+}
+
+TEST(Validator, RejectsAPlanForAnotherRobotOrProblem) {
+  plan::Plan p = takeout().plan;
+  p.problem = "change_hole";
+  EXPECT_TRUE(has(check(p), "format"));
+  p = takeout().plan;
+  p.variables.pop_back();
+  EXPECT_TRUE(has(check(p), "format"));
+}
