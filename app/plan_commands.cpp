@@ -26,14 +26,14 @@ std::filesystem::path resolveProblem(const std::string& arg) {
 namespace {
 
 struct PlanOptions {
-  std::string problem, output, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories;
+  std::string problem, output, scene, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
   bool quiet = false;
 };
 
 struct ValidateOptions {
-  std::string problem, plan, urdf = bundledUrdf().string(), srdf = bundledSrdf().string();
+  std::string problem, plan, scene, urdf = bundledUrdf().string(), srdf = bundledSrdf().string();
   double resolution = 0.003;
   bool json = false;
 };
@@ -42,7 +42,7 @@ void runPlan(const PlanOptions& o) {
   const auto strategy = manipulation::strategyFromString(o.strategy);
   if (!strategy) throw std::runtime_error("--strategy: expected lazy or paper, got '" + o.strategy + "'");
   ompl::RNG::setSeed(o.seed);  // before any OMPL planner exists: their random streams follow it
-  const auto problem = scene::loadProblem(resolveProblem(o.problem));
+  const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
   const auto model = robot::RobotModel::load(o.urdf, o.srdf);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
@@ -81,7 +81,7 @@ void runPlan(const PlanOptions& o) {
 }
 
 void runValidate(const ValidateOptions& o) {
-  const auto problem = scene::loadProblem(resolveProblem(o.problem));
+  const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
   const auto model = robot::RobotModel::load(o.urdf, o.srdf);
   const auto plan = plan::loadPlan(o.plan);
   validation::ValidationSettings settings;
@@ -111,6 +111,7 @@ void addPlanCommands(CLI::App& app) {
   auto* plan = app.add_subcommand("plan", "Plan a problem with both levels and write the plan file");
   plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (takeout, ...)")->required();
   plan->add_option("-o,--output", p.output, "plan file to write (JSON, docs/plan-format.md)")->required();
+  plan->add_option("--scene", p.scene, "plan in this scene instead of the problem's (a changed scene)");
   plan->add_option("--seed", p.seed, "random seed (IK restarts, OMPL, shortcuts)")->capture_default_str();
   plan->add_option("--strategy", p.strategy, "lazy (follow first, plan the chosen grasp) or paper (plan every candidate first)")
       ->capture_default_str();
@@ -125,6 +126,7 @@ void addPlanCommands(CLI::App& app) {
   auto* validate = app.add_subcommand("validate", "Check a plan independently: collisions, limits, continuity, holding, start and goal");
   validate->add_option("PROBLEM", v.problem, "problem file, or a bundled problem's name")->required();
   validate->add_option("PLAN", v.plan, "plan file")->required();
+  validate->add_option("--scene", v.scene, "the scene the plan was made in, if not the problem's");
   validate->add_option("--resolution", v.resolution, "largest robot point travel between checked states [m]")->capture_default_str();
   validate->add_flag("--json", v.json, "print the report as JSON");
   validate->add_option("--urdf", v.urdf, "robot URDF")->capture_default_str();

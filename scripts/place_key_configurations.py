@@ -212,11 +212,12 @@ pairs.append(("b_front", "above_table_left"))
 # A slanted last motion would sweep the fingers through the table's top, so the roadmap
 # also keeps a pose 5 cm straight over each goal, turned as the goal is (gap 45 deg outward).
 TABLE_RING_Y = 0.7228 - 1.05  # the resting ring's centre height in the card's frame
+TABLE_RING_Z = 0.365 - 0.50   # and its distance in front of the card (card at x = 0.50 m)
 H = math.sqrt(0.5)
-place("over_table_right", Pose([-0.20, TABLE_RING_Y + 0.05, -0.185], [-H, 0, H], Y))
+place("over_table_right", Pose([-0.20, TABLE_RING_Y + 0.05, TABLE_RING_Z], [-H, 0, H], Y))
 pairs.append(("above_table_right", "over_table_right", "keep"))
 pairs.append(("over_table_right", "table_right", "keep"))
-place("over_table_left", Pose([0.20, TABLE_RING_Y + 0.05, -0.185], [H, 0, H], Y))
+place("over_table_left", Pose([0.20, TABLE_RING_Y + 0.05, TABLE_RING_Z], [H, 0, H], Y))
 pairs.append(("above_table_left", "over_table_left", "keep"))
 pairs.append(("over_table_left", "table_left", "keep"))
 

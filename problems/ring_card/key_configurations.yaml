@@ -94,8 +94,8 @@ poses:
   side_b_near: {position: [0.13000, 0.00000, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   above_table_right: {position: [-0.18000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
   above_table_left: {position: [0.22000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
-  over_table_right: {position: [-0.20000, -0.27720, -0.18500], orientation: [0.270598, -0.270598, -0.653281, -0.653281]}
-  over_table_left: {position: [0.20000, -0.27720, -0.18500], orientation: [0.653281, -0.653281, -0.270598, -0.270598]}
+  over_table_right: {position: [-0.20000, -0.27720, -0.13500], orientation: [0.270598, -0.270598, -0.653281, -0.653281]}
+  over_table_left: {position: [0.20000, -0.27720, -0.13500], orientation: [0.653281, -0.653281, -0.270598, -0.270598]}
 pairs:
   - [hooked_a, a_gap_up]
   - [a_gap_up, a_slide_1]

@@ -54,9 +54,7 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
     EXPECT_LT((r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(), 1e-9) << i;
 }
 
-// CenterHook does not plan yet (see the README's status): it is left out here rather than
-// passed by a weaker check.
-INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem, ::testing::Values("takeout", "flip_reinsert", "change_hole"));
+INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem, ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
 
 TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
   const auto problem = scene::loadProblem(kDir / "change_hole.yaml");

@@ -10,12 +10,13 @@
 #   the strip under each hole 28 mm, both well inside the ring's 65 mm inner diameter, so
 #   the ring can hook through one hole around the bottom edge and through both holes around
 #   the bridge; a 24 mm hole leaves room for the 5 mm wire crossing the card at an angle.
-# - The card stands upright, 0.55 m in front of the robot's base, its face toward the robot,
+# - The card stands upright, 0.50 m in front of the robot's base, its face toward the robot,
 #   its centre at 1.05 m (4 cm below the shoulders for a torso height of 0.3 m), carried by
 #   a thin post from the table under the middle of its bottom edge (clear of the hooks).
 #   That height is measured, not taste: the hooked ring hangs 25 cm above the table, so a
 #   gripper can take it from below with its forearm clear of the table (at 0.90 m the best
-#   grasp followed TakeOut's path for 12 states of 194, elbows and wrists on the table).
+#   grasp followed TakeOut's path for 12 states of 194, elbows and wrists on the table). At
+#   0.55 m CenterHook's last states, on the card's far side, were out of the arms' reach.
 # Changed scene: one extra obstacle, a block in front of the card's middle where the
 # roadmap's route between the two holes passes; queries re-check the edges and go round it.
 format: tangle-scene
@@ -40,12 +41,12 @@ obstacles:
         - {center: [-0.035, 0.0], radius: 0.012}   # hole A
         - {center: [0.035, 0.0], radius: 0.012}    # hole B
     # card x -> world y, card y -> world z (up), card z -> world x (away from the robot)
-    pose: {position: [0.55, 0.0, 1.050], orientation: [0.5, 0.5, 0.5, 0.5]}
+    pose: {position: [0.50, 0.0, 1.050], orientation: [0.5, 0.5, 0.5, 0.5]}
 
   - name: post
     fixture: true       # the card's stand: it moves with the card, and the roadmap must avoid it
     shape: {type: box, size: [0.004, 0.016, 0.29]}
-    pose: {position: [0.55, 0.0, 0.865]}
+    pose: {position: [0.50, 0.0, 0.865]}
 
   - name: table
     shape: {type: box, size: [0.60, 1.00, 0.04]}
@@ -53,7 +54,7 @@ obstacles:
 
   - name: block
     shape: {type: box, size: [0.04, 0.05, 0.06]}
-    pose: {position: [0.49, 0.0, 0.970]}
+    pose: {position: [0.44, 0.0, 0.970]}
 
 object:
   name: ring

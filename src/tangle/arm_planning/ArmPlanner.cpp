@@ -217,24 +217,37 @@ ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance
   const auto& model = collision_.model();
   robot::setGroupValues(group_, start, full_);
   const geometry::Pose tool0 = robot::tipPose(model, group_, full_);
-  const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(distance) / settings_.straight_step)));
+  const double total = std::abs(distance);
   Eigen::VectorXd q = start;
   r.path.push_back(q);
-  for (std::size_t k = 1; k <= steps; ++k) {
+  double done = 0.0;
+  double step = settings_.straight_step;
+  auto stop = [&](ArmPlanStatus s, const std::string& why) {
+    r.status = s;
+    r.reason = group_.name + " straight move stopped at " + std::to_string(done) + " m: " + why;
+    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  while (done < total - 1e-12) {
+    const double next = std::min(total, done + step);
     geometry::Pose target = tool0;
-    target.translation() += tool0.linear().col(0) * (distance * static_cast<double>(k) / static_cast<double>(steps));
+    target.translation() += tool0.linear().col(0) * (distance < 0 ? -next : next);
     const auto ik = robot::solveIkLocal(model, group_, target, q, settings_.ik);
-    auto stop = [&](ArmPlanStatus s, std::string why) {
-      r.status = s;
-      r.reason = group_.name + " straight move stopped at " + std::to_string(std::abs(distance) * (k - 1) / steps) + " m: " + why;
-      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return r;
-    };
     if (!ik.success()) return stop(ArmPlanStatus::IkFailed, ik.reason);
-    if ((ik.q - q).cwiseAbs().maxCoeff() > settings_.max_joint_jump) return stop(ArmPlanStatus::Jump, "a joint would jump");
+    if ((ik.q - q).cwiseAbs().maxCoeff() > settings_.max_joint_jump) {
+      // Near a singularity the joints move fast but continuously: smaller steps shrink the
+      // change; a flip to another IK branch does not shrink, and stops the move.
+      if (step > settings_.straight_step / 8) {
+        step /= 2;
+        continue;
+      }
+      return stop(ArmPlanStatus::Jump, "a joint would jump");
+    }
     if (!checkMotion(q, ik.q)) return stop(ArmPlanStatus::NoPath, "collision: " + contactAt(ik.q));
     q = ik.q;
     r.path.push_back(q);
+    done = next;
+    step = std::min(settings_.straight_step, step * 2);
   }
   r.status = ArmPlanStatus::Success;
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

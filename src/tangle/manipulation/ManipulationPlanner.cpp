@@ -58,6 +58,7 @@ class HandoverSpace final : public SearchSpace {
     if (arms_.size() < 2) throw std::invalid_argument("manipulation planning needs two arms with grippers; robot " + model_->name() + " has " + std::to_string(arms_.size()));
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(settings_.tuck_state, start_);
+    openings_ = {grasps_.finger_open, grasps_.finger_closed + (grasps_.finger_open - grasps_.finger_closed) / 3, grasps_.finger_closed + 0.004};
     nodes_.push_back(Node{});  // the root: the robot at its start, the object resting at the path's start
     nodes_.back().q = start_;
   }
@@ -137,21 +138,11 @@ class HandoverSpace final : public SearchSpace {
     std::vector<plan::Hold> old_hold;
     if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
     const geometry::Pose resting = path_[c.at];
-    auto holdFor = [&](const std::vector<plan::Hold>& holds) {
-      collision_.detachObject();
-      if (holds.empty()) {
-        collision_.setObjectPose(resting);
-      } else {
-        const int a = armIndex(holds.front().arm);
-        collision_.attachObject(model_->group(holds.front().arm).tip_link, graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry),
-                                arms_[static_cast<std::size_t>(a)].gripper_links);
-      }
-    };
     auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
       report(format("  %s %s at state %zu: %s", info.group.c_str(), grasp.name.c_str(), c.at, why.c_str()));
       return std::nullopt;
     };
-    holdFor(old_hold);
+    setHolds(old_hold, resting);
 
     // At the start: the other arms tuck away and every gripper opens.
     if (root) {
@@ -165,13 +156,16 @@ class HandoverSpace final : public SearchSpace {
           segments.push_back(armSegment(plan::SegmentKind::Transit, og, q, r.path, {}));
         }
       }
-      for (int a = 0; a < arms(); ++a) {
-        const int finger = arms_[static_cast<std::size_t>(a)].finger;
-        if (std::abs(q[finger] - grasps_.finger_open) > 1e-9)
-          segments.push_back(fingerSegment(plan::SegmentKind::Release, arms_[static_cast<std::size_t>(a)], q, grasps_.finger_open, {}));
+      for (const auto& a : arms_) {
+        if (std::abs(q[a.finger] - grasps_.finger_open) <= 1e-9) continue;
+        auto open = fingerSegment(plan::SegmentKind::Release, a, q, {grasps_.finger_open}, {});
+        if (!open) return fail("the gripper of " + a.group + " cannot open where it starts");
+        segments.push_back(std::move(*open));
       }
     } else if (std::abs(q[info.finger] - grasps_.finger_open) > 1e-9) {
-      segments.push_back(fingerSegment(plan::SegmentKind::Release, info, q, grasps_.finger_open, old_hold));
+      auto open = fingerSegment(plan::SegmentKind::Release, info, q, {grasps_.finger_open}, old_hold);
+      if (!open) return fail("its gripper cannot open where it waits");
+      segments.push_back(std::move(*open));
     }
 
     // The approach, found backwards: a straight retreat from the grasp along the tool's axis.
@@ -189,15 +183,18 @@ class HandoverSpace final : public SearchSpace {
     segments.push_back(armSegment(plan::SegmentKind::Transit, group, q, transit.path, old_hold));
     std::vector<Eigen::VectorXd> approach(back.path.rbegin(), back.path.rend());
     segments.push_back(armSegment(plan::SegmentKind::Approach, group, q, approach, old_hold));
-    segments.push_back(fingerSegment(plan::SegmentKind::Grasp, info, q, grasps_.finger_closed, old_hold));
+    auto close = fingerSegment(plan::SegmentKind::Grasp, info, q, {grasps_.finger_closed}, old_hold);
+    if (!close) return fail("its fingers cannot close on the object without touching something else");
+    segments.push_back(std::move(*close));
     const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};
 
     // The old arm lets go, backs off along its own approach axis and tucks away.
     if (!root) {
       const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
       const auto& old_group = model_->group(old_info.group);
-      segments.push_back(fingerSegment(plan::SegmentKind::Release, old_info, q, grasps_.finger_open, new_hold));
-      holdFor(new_hold);
+      auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, new_hold);
+      if (!release) return fail("the old arm's fingers cannot open without touching something");
+      segments.push_back(std::move(*release));
       arm_planning::ArmPlanResult retreat;
       for (double d : backOffDistances()) {
         retreat = straightArm(old_info.group, q, robot::groupValues(old_group, q), -d);
@@ -231,7 +228,12 @@ class HandoverSpace final : public SearchSpace {
     collision_.detachObject();
     collision_.setObjectPose(objectPose(q, {{info.group, grasps_.grasps[node.grasp].name}}));
     std::vector<plan::Segment> segments;
-    segments.push_back(fingerSegment(plan::SegmentKind::Release, info, q, grasps_.finger_open, {}));
+    auto release = fingerSegment(plan::SegmentKind::Release, info, q, openings_, {});
+    if (!release) {
+      report("  at the goal the fingers of " + info.group + " cannot open without touching something");
+      return false;
+    }
+    segments.push_back(std::move(*release));
     arm_planning::ArmPlanResult retreat;
     for (double d : backOffDistances()) {
       retreat = straightArm(info.group, q, robot::groupValues(group, q), -d);
@@ -347,14 +349,53 @@ class HandoverSpace final : public SearchSpace {
     return s;
   }
 
-  plan::Segment fingerSegment(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q, double to, const std::vector<plan::Hold>& holds) {
+  // Puts the object in the hand of the first holder, or at `resting` when nobody holds it.
+  void setHolds(const std::vector<plan::Hold>& holds, const geometry::Pose& resting) {
+    collision_.detachObject();
+    if (holds.empty()) {
+      collision_.setObjectPose(resting);
+      return;
+    }
+    const auto& a = arms_[static_cast<std::size_t>(armIndex(holds.front().arm))];
+    collision_.attachObject(model_->group(a.group).tip_link, graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
+  }
+
+  // A gripper closes or opens to the first of `targets` it reaches without touching anything
+  // but the object (which it may touch: it takes or lets go of it); the segment, or nothing.
+  std::optional<plan::Segment> fingerSegment(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q,
+                                             const std::vector<double>& targets, const std::vector<plan::Hold>& holds) {
+    const geometry::Pose object = holds.empty() ? collision_.objectPose().value_or(resting_) : objectPose(q, holds);
+    if (holds.empty()) resting_ = object;
+    const auto& carrier = holds.empty() ? arm : arms_[static_cast<std::size_t>(armIndex(holds.front().arm))];
+    std::vector<std::string> allowed = carrier.gripper_links;
+    allowed.insert(allowed.end(), arm.gripper_links.begin(), arm.gripper_links.end());
+    const auto& tip = model_->group(carrier.group);
+    collision_.detachObject();
+    collision_.attachObject(tip.tip_link, robot::tipPose(*model_, tip, q).inverse(Eigen::Isometry) * object, allowed);
+    std::optional<double> reached;
+    for (double to : targets) {
+      const double from = q[arm.finger];
+      const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(to - from) / 0.0005)));
+      Eigen::VectorXd moving = q;
+      bool free = true;
+      for (std::size_t k = 1; k <= steps && free; ++k) {
+        moving[arm.finger] = from + (to - from) * static_cast<double>(k) / static_cast<double>(steps);
+        collision_.setPositions(moving);
+        free = !collision_.firstContact().has_value();
+      }
+      if (free) {
+        reached = to;
+        break;
+      }
+    }
+    setHolds(holds, object);
+    if (!reached) return std::nullopt;
     plan::Segment s;
     s.kind = kind;
     s.arm = arm.group;
     s.held_by = holds;
-    if (holds.empty()) resting_ = collision_.objectPose().value_or(resting_);
     s.waypoints.push_back({0.0, q, objectPose(q, holds)});
-    q[arm.finger] = to;
+    q[arm.finger] = *reached;
     s.waypoints.push_back({0.0, q, objectPose(q, holds)});
     return s;
   }
@@ -392,6 +433,7 @@ class HandoverSpace final : public SearchSpace {
   std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;
   std::map<std::size_t, std::vector<plan::Segment>> finish_;
   geometry::Pose resting_ = geometry::Pose::Identity();
+  std::vector<double> openings_;  // fully, else a third, else just clear of the wire (the card may be close)
 };
 
 }  // namespace
