@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <random>
 
 #include "commands.h"
@@ -10,7 +11,9 @@
 #include "tangle/arm_planning/ArmPlanner.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/validation/PlanValidator.h"
 
 namespace tangle::app {
 namespace {
@@ -25,9 +28,9 @@ std::vector<Eigen::Vector3d> directions() {
 
 void runDemo(const std::string& folder) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  std::printf("tangle demo: the bundled ring-and-card scene, its four problems, the collision layer and\n"
-              "level 1 (object paths from the stored roadmap) and the robot layer. Level 2 (the manipulation\n"
-              "planner that makes the arms carry the ring) is not built yet.\n\n");
+  std::printf("tangle demo: the bundled ring-and-card scene and its four problems, the collision layer, level 1\n"
+              "(object paths from the stored roadmap), the robot, and level 2: the two arms carry the ring along\n"
+              "the object path, handing it over, and the independent validator checks every plan.\n\n");
   const std::filesystem::path dir(folder);
   const auto scene = scene::loadScene(dir / "scene.yaml");
   std::printf("scene %s: ", scene->name.c_str());
@@ -103,7 +106,7 @@ void runDemo(const std::string& folder) {
   }
 
   // The robot: named states against the scene with the ring at TakeOut's start, and one
-  // planned arm motion. (Level 2, the manipulation planner, is not built yet.)
+  // planned arm motion.
   const auto model = robot::RobotModel::load(bundledUrdf(), bundledSrdf());
   const auto takeout = scene::loadProblem(dir / "takeout.yaml");
   robot::RobotCollision rc(model, *takeout.scene, takeout.start);
@@ -126,6 +129,35 @@ void runDemo(const std::string& folder) {
   else
     std::printf("  right arm tucked -> home: FAILED (%s)\n", r.reason.c_str());
   failures += !r.success();
+
+  // Level 2: each problem planned (seed 1, strategy lazy), written, and validated independently.
+  std::printf("\nlevel 2: manipulation plans (seed 1, strategy lazy), each checked by the independent validator\n");
+  std::printf("  %-14s %8s %7s %9s %10s %6s %9s  %s\n", "problem", "time s", "grasps", "switches", "arm calls", "motion", "paper s",
+              "validator");
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "tangle_demo";
+  std::filesystem::create_directories(out);
+  const auto grasps = manipulation::loadGraspSet(scene->object.grasps_file);
+  const std::map<std::string, double> paper{{"takeout", 85.6}, {"flip_reinsert", 91.2}, {"change_hole", 65.8}, {"center_hook", 182.0}};
+  for (const char* name : kBundledProblems) {
+    const auto p = scene::loadProblem(dir / (std::string(name) + ".yaml"));
+    const manipulation::ManipulationSettings settings;
+    const auto planned = manipulation::planManipulation(p, model, grasps, roadmap, settings);
+    if (!planned.success()) {
+      std::printf("  %-14s FAILED: %s\n", name, planned.reason.c_str());
+      ++failures;
+      continue;
+    }
+    const auto file = out / (std::string(name) + ".plan.json");
+    plan::savePlan(planned.plan, file);
+    const auto report = validation::validatePlan(plan::loadPlan(file), p, model);
+    failures += !report.valid();
+    const auto& st = planned.plan.stats;
+    std::printf("  %-14s %8.2f %7zu %9zu %10zu %5.0fs %9.1f  %s\n", name, st.total_time_s, st.grasps, st.grasp_switches,
+                st.arm_planner_calls, planned.plan.duration(), paper.at(name),
+                report.valid() ? ("valid (" + std::to_string(report.states_checked) + " states)").c_str()
+                               : ("INVALID: " + report.violations.front().kind + ": " + report.violations.front().message).c_str());
+  }
+  std::printf("  plans written to %s (tangle validate PROBLEM PLAN re-checks one)\n", out.c_str());
   if (failures) setExitCode(1);
 }
 
