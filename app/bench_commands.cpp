@@ -8,6 +8,10 @@
 #include <map>
 
 #include "commands.h"
+#include <nlohmann/json.hpp>
+
+#include "tangle/benchmark/PlanBenchmark.h"
+#include "tangle/util/AtomicFile.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -146,11 +150,91 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
   if (all_ok != all) setExitCode(1);
 }
 
+struct PlanBenchOptions {
+  std::vector<std::string> problems;
+  std::size_t runs = 20;
+  std::string strategy = "both", json, csv, plot;
+  double time_limit = 0.0;
+  bool quiet = false;
+};
+
+void benchPlan(const PlanBenchOptions& o) {
+  std::vector<manipulation::Strategy> strategies;
+  if (o.strategy == "both") strategies = {manipulation::Strategy::Lazy, manipulation::Strategy::Paper};
+  else if (const auto s = manipulation::strategyFromString(o.strategy)) strategies = {*s};
+  else throw std::runtime_error("--strategy: expected lazy, paper or both, got '" + o.strategy + "'");
+  if (o.runs == 0) throw std::runtime_error("--runs: at least 1");
+  std::vector<std::string> names = o.problems;
+  if (names.empty()) names.assign(kBundledProblems.begin(), kBundledProblems.end());
+  std::vector<scene::Problem> problems;
+  for (const auto& n : names) problems.push_back(scene::loadProblem(resolveProblem(n)));
+  const auto model = robot::RobotModel::load(bundledUrdf(), bundledSrdf());
+  manipulation::ManipulationSettings settings;
+  if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
+  const auto machine = benchmark::thisMachine();
+  std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
+              problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
+  std::printf("machine: %s, %u cores; build %s\n\n", machine.cpu.c_str(), machine.cores, machine.build_type.c_str());
+  std::fflush(stdout);
+  std::vector<benchmark::RunRecord> runs;
+  const std::size_t total = problems.size() * strategies.size() * o.runs;
+  for (const auto& p : problems) {
+    const auto grasps = manipulation::loadGraspSet(p.scene->object.grasps_file);
+    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
+    for (auto strategy : strategies)
+      for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
+        runs.push_back(benchmark::runOnce(p, model, grasps, roadmap, strategy, seed, settings));
+        const auto& r = runs.back();
+        if (!o.quiet) {
+          const std::size_t done = runs.size(), width = 30, filled = done * width / total;
+          std::fprintf(stderr, "\r[%s%s] %3zu/%zu %-14s %-5s seed %-3u %6.2f s %s%s", std::string(filled, '#').c_str(),
+                       std::string(width - filled, '.').c_str(), done, total, p.name.c_str(), manipulation::toString(strategy), seed, r.time_s,
+                       r.valid ? "valid" : "FAILED", done == total ? "\n" : "");
+          if (!r.valid) std::fprintf(stderr, "\n  %s seed %u: %s\n", p.name.c_str(), seed, r.reason.c_str());
+        }
+      }
+  }
+  const auto summaries = benchmark::summarize(runs);
+  std::printf("%s", benchmark::table(machine, summaries).c_str());
+  if (strategies.size() == 2) {
+    std::printf("\nlazy against paper, median planning time, same runs:\n");
+    for (const auto& p : problems) {
+      const benchmark::Summary *lazy = nullptr, *paper = nullptr;
+      for (const auto& s : summaries)
+        if (s.problem == p.name) (s.strategy == "lazy" ? lazy : paper) = &s;
+      if (lazy && paper && lazy->time_s.median > 0)
+        std::printf("  %-14s lazy %.2f s, paper %.2f s: lazy %.1fx faster; arm planning calls %.0f vs %.0f\n", p.name.c_str(),
+                    lazy->time_s.median, paper->time_s.median, paper->time_s.median / lazy->time_s.median, lazy->arm_planner_calls,
+                    paper->arm_planner_calls);
+    }
+  }
+  if (!o.json.empty()) util::writeFileAtomically(o.json, benchmark::toJson(machine, summaries, runs).dump(1) + "\n");
+  if (!o.csv.empty()) util::writeFileAtomically(o.csv, benchmark::toCsv(runs));
+  if (!o.plot.empty()) util::writeFileAtomically(o.plot, benchmark::svgPlot(machine, runs, summaries));
+  std::size_t valid = 0;
+  for (const auto& r : runs) valid += r.valid;
+  std::printf("\n%zu of %zu runs planned and validated\n", valid, runs.size());
+  if (valid != runs.size()) setExitCode(1);
+}
+
 }  // namespace
 
 void addBenchCommands(CLI::App& app) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks");
-  bench->require_subcommand(1);
+  auto* bench = app.add_subcommand("bench", "Plan each problem N times (seeds 1..N), validate every plan, compare with the paper's Table I; "
+                                            "subcommands: the object level and roadmap queries");
+  bench->require_subcommand(0, 1);
+  static PlanBenchOptions pb;
+  bench->add_option("PROBLEM", pb.problems, "problems (default: the four bundled)");
+  bench->add_option("--runs", pb.runs, "runs per problem and strategy, seeds 1..N")->capture_default_str();
+  bench->add_option("--strategy", pb.strategy, "lazy, paper or both")->capture_default_str();
+  bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)");
+  bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
+  bench->add_option("--csv", pb.csv, "write one line per run");
+  bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
+  bench->add_flag("-q,--quiet", pb.quiet, "no progress bar");
+  bench->callback([bench] {
+    if (bench->get_subcommands().empty()) benchPlan(pb);
+  });
   static ObjectBenchOptions o;
   auto* object = bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
   object->add_option("PROBLEM", o.problems, "problem files (default: the four bundled)");

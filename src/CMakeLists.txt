@@ -31,6 +31,7 @@ add_library(tangle
   tangle/plan/Plan.cpp
   tangle/util/AtomicFile.cpp
   tangle/validation/PlanValidator.cpp
+  tangle/benchmark/PlanBenchmark.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -39,6 +40,8 @@ target_link_libraries(tangle
   PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
 target_compile_definitions(tangle PUBLIC TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(tangle/benchmark/PlanBenchmark.cpp PROPERTIES
+  COMPILE_DEFINITIONS "TANGLE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TANGLE_VERSION=\"${PROJECT_VERSION}\"")
 
 # Installed as an exported CMake package: find_package(tangle) gives tangle::tangle.
 include(GNUInstallDirs)

@@ -133,7 +133,9 @@ TEST(Search, PaperPlansEveryCandidateLazyOnlyTheChosenOne) {
       s.follows(0, g, 0, 4 + g);
       s.follows(1, g, 0, 3 + g);
     }
-    for (std::size_t g = 0; g < 3; ++g) s.follows(1, g, 5, 15);  // after arm 0 grasp 2 (reach 6)
+    // After arm 0 grasp 2 (reach 6): grasps 1 and 2 carry on; grasp 0 holds but gets nowhere.
+    s.follows(1, 0, 5, 1);
+    for (std::size_t g = 1; g < 3; ++g) s.follows(1, g, 5, 15);
   };
   ScriptedSpace lazy(20), paper(20);
   script(lazy);
@@ -144,7 +146,7 @@ TEST(Search, PaperPlansEveryCandidateLazyOnlyTheChosenOne) {
   ASSERT_TRUE(rp.success());
   EXPECT_EQ(holds(rl), holds(rp)) << "both choose the longest follow";
   EXPECT_EQ(lazy.planned.size(), 2u);
-  EXPECT_EQ(paper.planned.size(), 6u + 3u) << "all six first grasps, then all three second ones";
+  EXPECT_EQ(paper.planned.size(), 6u + 3u) << "all six first grasps, then all three that hold, progress or not";
 }
 
 TEST(Search, NoSequenceIsAValueWithAReason) {

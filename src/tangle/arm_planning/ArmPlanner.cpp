@@ -90,15 +90,17 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
     : collision_(collision), group_(collision.model().group(group)), full_(rest), settings_(settings) {
   const auto& model = collision.model();
   const auto n = static_cast<Eigen::Index>(group_.variables.size());
-  // Reach of each joint: from its axis to the tool point, plus the gripper's size.
-  robot::RobotData data;
-  robot::forwardKinematics(model, rest, data);
-  const Eigen::Vector3d tool = data.link_poses[static_cast<std::size_t>(group_.tip)].translation();
-  for (int ji : group_.chain) {
-    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
+  // Reach of each joint: the lengths of the links after it down to the tool point, plus the
+  // gripper's size. It bounds how far any point below the joint moves per radian in every
+  // configuration (measured in one configuration, a folded arm would under-sample an
+  // extended one).
+  for (std::size_t c = 0; c < group_.chain.size(); ++c) {
+    const auto& j = model.joints()[static_cast<std::size_t>(group_.chain[c])];
     if (j.variable < 0) continue;
-    const Eigen::Vector3d at = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
-    reach_.push_back((tool - at).norm() + 0.1);
+    double length = 0.1;
+    for (std::size_t d = c + 1; d < group_.chain.size(); ++d)
+      length += model.joints()[static_cast<std::size_t>(group_.chain[d])].origin.translation().norm();
+    reach_.push_back(length);
   }
   // Only the group's links (below its first joint) move: only their pairs need checking.
   std::vector<int> moving;

@@ -20,12 +20,15 @@ struct FollowSettings {
   /// For the first state (global) and the rest (warm). Looser than the IK defaults: the held
   /// object's pose is taken from the arm's forward kinematics (0.1 mm, 1 mrad from the object
   /// path), and every check is done at that pose; more iterations because near the edge of
-  /// the reach the damped steps converge slowly.
+  /// the reach the damped steps converge slowly; a short global budget (see below).
   robot::IkSettings ik = [] {
     robot::IkSettings s;
     s.position_tolerance = 1e-4;
     s.orientation_tolerance = 1e-3;
     s.max_iterations = 100;
+    // The first state's global IK: reachable targets converge in ~0.1 ms (bench_robot);
+    // most grasps tried at a handover are out of reach, and each would spend the whole budget.
+    s.time_limit = 0.0015;
     return s;
   }();
 };

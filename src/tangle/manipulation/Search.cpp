@@ -75,7 +75,7 @@ class Dfs {
     }
     for (std::size_t at : points) {
       if (timedOut()) break;
-      std::vector<Candidate> candidates;
+      std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
       std::size_t best = 0;
       for (int arm = 0; arm < space_.arms(); ++arm) {
         if (arm == node.arm) continue;  // a handover goes to the other arm
@@ -84,6 +84,7 @@ class Dfs {
           ++result_.follows;
           const std::size_t length = space_.followLength(node, arm, g, at);
           if (length > 0) best = std::max(best, at + length);
+          if (length > 0) holding.push_back({arm, g, at, at + length});
           // Only progress counts: the new grasp must carry the object past the old one's reach.
           if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
         }
@@ -91,12 +92,15 @@ class Dfs {
       if (candidates.empty()) space_.noCandidates(node, at, best);
       std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
       if (settings_.strategy == Strategy::Paper) {
-        // Plan every candidate first, then go down the planned ones, longest first.
+        // As the paper: plan the take-over for every grasp that can hold the object here, then
+        // follow the planned ones and go down them, longest first (and only those that progress).
+        std::stable_sort(holding.begin(), holding.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
         std::vector<SearchNode> planned;
-        for (const auto& c : candidates) {
+        for (const auto& c : holding) {
           if (timedOut()) break;
           ++result_.take_overs;
-          if (const auto id = space_.takeOver(node, c)) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
+          const auto id = space_.takeOver(node, c);
+          if (id && c.reach > node.reach) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
         }
         for (const auto& child : planned) {
           if (timedOut()) break;

@@ -13,9 +13,9 @@
 
 namespace tangle::manipulation {
 
-/// \brief How candidates are planned. `Paper`: plan the take-over for every candidate that
-///        can hold the object at all, then choose the longest follow among those that
-///        planned (what the paper did). `Lazy`: measure the follow first, plan only the
+/// \brief How candidates are planned. `Paper`: plan the take-over for every grasp that can
+///        hold the object at the handover state at all, then choose the longest follow among
+///        those that planned (what the paper did). `Lazy`: measure the follow first, plan only the
 ///        longest, move on to the next when its planning fails.
 enum class Strategy { Lazy, Paper };
 
