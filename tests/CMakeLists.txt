@@ -15,6 +15,7 @@ add_executable(tangle_tests
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
   validation/test_validator.cpp
+  benchmark/test_bench_report.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

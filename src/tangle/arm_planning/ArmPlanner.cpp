@@ -103,19 +103,7 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
     reach_.push_back(length);
   }
   // Only the group's links (below its first joint) move: only their pairs need checking.
-  std::vector<int> moving;
-  for (int ji : group_.chain) {
-    std::vector<int> stack{model.joints()[static_cast<std::size_t>(ji)].child_link};
-    while (!stack.empty()) {
-      const int l = stack.back();
-      stack.pop_back();
-      if (std::find(moving.begin(), moving.end(), l) != moving.end()) continue;
-      moving.push_back(l);
-      for (const auto& j : model.joints())
-        if (j.parent_link == l) stack.push_back(j.child_link);
-    }
-  }
-  collision_.setMovingLinks(moving);
+  collision_.setMovingLinks(robot::linksMovedBy(model, group_));
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
   ob::RealVectorBounds bounds(static_cast<unsigned>(n));
   for (Eigen::Index i = 0; i < n; ++i) {

@@ -10,6 +10,13 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   const auto& model = collision.model();
   const auto& group = model.group(group_name);
   collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), gripper_links);
+  // Only the arm and the object it carries move: the pairs among the rest were valid before
+  // (the other arm waits where it was planned to), so only pairs with a moving body are checked.
+  collision.setMovingLinks(robot::linksMovedBy(model, group));
+  struct Reset {
+    robot::RobotCollision& c;
+    ~Reset() { c.setMovingLinks({}); }
+  } reset{collision};
   FollowResult r;
   Eigen::VectorXd full = rest;
   Eigen::VectorXd previous = seed;

@@ -369,4 +369,20 @@ std::vector<GripperArm> grippingArms(const RobotModel& model) {
   return arms;
 }
 
+std::vector<int> linksMovedBy(const RobotModel& model, const Group& group) {
+  std::vector<int> moving;
+  for (int ji : group.chain) {
+    std::vector<int> stack{model.joints()[static_cast<std::size_t>(ji)].child_link};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      if (std::find(moving.begin(), moving.end(), l) != moving.end()) continue;
+      moving.push_back(l);
+      for (const auto& j : model.joints())
+        if (j.parent_link == l) stack.push_back(j.child_link);
+    }
+  }
+  return moving;
+}
+
 }  // namespace tangle::robot

@@ -123,6 +123,9 @@ struct GripperArm {
 /// \brief The robot's gripping arms, in the SRDF's end-effector order.
 std::vector<GripperArm> grippingArms(const RobotModel& model);
 
+/// \brief The links a chain group's joints move: everything below its first joint.
+std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);
+
 struct RobotData {
   std::vector<geometry::Pose> link_poses;
 };
