@@ -232,7 +232,7 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
 }
 
 std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, const std::vector<Summary>& summaries) {
-  // Left: planning time per problem and strategy on a log axis (0.1 s .. 1000 s), box = quartiles,
+  // Left: planning time per problem and strategy on a log axis (0.01 s .. 1000 s), box = quartiles,
   // whiskers = min/max, line = median; the paper's mean as a red diamond. Right: grasps used.
   const double W = 980, H = 460, top = 50, bottom = 380, left = 70, mid = 600, right_left = 660, right_right = 960;
   std::vector<std::string> problems, strategies;
@@ -242,7 +242,7 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
   }
   const char* colours[] = {"#3b7dd8", "#e08a1e", "#4caf50", "#9c27b0"};
   auto ylog = [&](double t) {
-    const double lo = std::log10(0.1), hi = std::log10(1000.0);
+    const double lo = std::log10(0.01), hi = std::log10(1000.0);
     const double v = std::clamp(std::log10(std::max(t, 1e-3)), lo, hi);
     return bottom - (v - lo) / (hi - lo) * (bottom - top);
   };
@@ -252,10 +252,10 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
   o << "<text x='" << left << "' y='22' font-size='15'>tangle bench: planning time per problem (log scale) and grasps used</text>\n";
   o << "<text x='" << left << "' y='40' fill='#555'>" << machine.cpu << ", " << machine.cores << " cores, " << machine.build_type << ", "
     << machine.date << "; red diamonds: the paper's Table I</text>\n";
-  for (double t : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
-    const double y = ylog(t);
+  for (const char* t : {"0.01", "0.1", "1", "10", "100", "1000"}) {
+    const double y = ylog(std::stod(t));
     o << "<line x1='" << left << "' x2='" << mid << "' y1='" << y << "' y2='" << y << "' stroke='#ddd'/>\n";
-    o << "<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>" << (t < 1 ? "0.1" : std::to_string(static_cast<int>(t))) << " s</text>\n";
+    o << "<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>" << t << " s</text>\n";
   }
   const double slot = (mid - left) / static_cast<double>(std::max<std::size_t>(1, problems.size()));
   const double box = slot / static_cast<double>(strategies.size() + 1) * 0.7;

@@ -28,7 +28,9 @@ struct FollowSettings {
     s.max_iterations = 100;
     // The first state's global IK: reachable targets converge in ~0.1 ms (bench_robot);
     // most grasps tried at a handover are out of reach, and each would spend the whole budget.
-    s.time_limit = 0.0015;
+    // Bounded by restarts, not time, so that a slow machine plans as a fast one does.
+    s.max_restarts = 15;
+    s.time_limit = 0.1;
     return s;
   }();
 };

@@ -114,6 +114,11 @@ IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geomet
   std::mt19937 rng(settings.seed);
   int restarts = 0;
   while (!best.success()) {
+    if (settings.max_restarts > 0 && restarts >= settings.max_restarts) {
+      best.status = IkStatus::NotConverged;
+      best.reason = "no solution in " + std::to_string(restarts) + " restarts (best position error " + std::to_string(best.position_error) + " m)";
+      break;
+    }
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings.time_limit) {
       best.status = IkStatus::Timeout;
       best.reason = "no solution within " + std::to_string(settings.time_limit) + " s (" + std::to_string(restarts) +

@@ -20,6 +20,9 @@ struct IkSettings {
   double damping = 0.005;               ///< of the least-squares step (larger stalls near the solution)
   double max_step = 0.5;                ///< largest joint change per iteration [rad]
   double time_limit = 0.005;            ///< the global solver's budget [s]
+  /// The global solver's restarts; 0: as many as time_limit allows. A count makes the result
+  /// the same on a slow machine (or a sanitizer build) as on a fast one.
+  int max_restarts = 0;
   std::uint32_t seed = 1;               ///< the global solver's restarts
 };
 
