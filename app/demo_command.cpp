@@ -124,7 +124,7 @@ void runDemo(const std::string& folder) {
   const auto& arm = planner.group();
   const auto r = planner.plan(robot::groupValues(arm, tucked), robot::groupValues(arm, model->withState("home", model->neutral())));
   if (r.success())
-    std::printf("  right arm tucked -> home: planned in %.1f ms, %zu waypoints, checked at 3 mm of arm travel\n", r.time_s * 1e3,
+    std::printf("  right arm tucked -> home: planned in %.1f ms, %zu waypoints, checked at 2 mm of arm travel\n", r.time_s * 1e3,
                 r.path.size());
   else
     std::printf("  right arm tucked -> home: FAILED (%s)\n", r.reason.c_str());

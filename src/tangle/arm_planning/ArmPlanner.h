@@ -17,7 +17,7 @@ namespace tangle::arm_planning {
 struct ArmPlanningSettings {
   std::string planner = "rrtconnect";  ///< any name of object_planning::plannerNames()
   double time_limit = 1.0;             ///< per call [s]
-  double resolution = 0.003;           ///< largest travel of any arm point between checked states [m] (as the validator)
+  double resolution = 0.002;           ///< largest travel of any arm point between checked states [m] (the validator: 3 mm)
   bool simplify = true;
   double max_joint_jump = 0.1;         ///< straight moves: largest joint change between steps [rad]
   double straight_step = 0.002;        ///< straight moves: Cartesian step [m]
