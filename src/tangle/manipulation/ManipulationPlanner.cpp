@@ -100,7 +100,7 @@ class HandoverSpace final : public SearchSpace {
         Eigen::VectorXd both = stateAt(from, at);
         robot::setGroupValues(group, g.arm.front(), both);
         both[info.finger] = grasps_.finger_open;
-        holdWith(from);
+        setHolds({{arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name}}, path_[at]);
         collision_.setPositions(both);
         if (const auto c = collision_.firstContact()) {
           g.followed = 0;
@@ -302,13 +302,6 @@ class HandoverSpace final : public SearchSpace {
     for (const auto& g : grasps_.grasps)
       if (g.name == name) return g;
     throw std::out_of_range("no grasp " + name);
-  }
-
-  // The object attached to node `n`'s arm with its grasp.
-  void holdWith(const SearchNode& n) {
-    const auto& a = arms_[static_cast<std::size_t>(n.arm)];
-    collision_.detachObject();
-    collision_.attachObject(model_->group(a.group).tip_link, grasps_.grasps[n.grasp].object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
   }
 
   // Approaches and retreats: the grasp file's distance, else half, else a quarter of it.
