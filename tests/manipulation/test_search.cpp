@@ -20,17 +20,21 @@ class ScriptedSpace final : public SearchSpace {
   explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3) : states_(states), grasps_(grasps) {}
   void follows(int arm, std::size_t grasp, std::size_t at, std::size_t length) { lengths_[{arm, grasp, at}] = length; }
   void failsToPlan(int arm, std::size_t grasp, std::size_t at) { failing_.insert({arm, grasp, at}); }
+  void cannotLetGoAt(std::size_t at) { stuck_.insert(at); }
 
   [[nodiscard]] std::size_t pathStates() const override { return states_; }
   [[nodiscard]] int arms() const override { return 2; }
   [[nodiscard]] std::size_t grasps() const override { return grasps_; }
   std::size_t followLength(const SearchNode&, int arm, std::size_t grasp, std::size_t at) override {
+    followed.insert(at);
     const auto it = lengths_.find({arm, grasp, at});
     return it == lengths_.end() ? 0 : it->second;
   }
-  std::optional<std::size_t> takeOver(const SearchNode&, const Candidate& c) override {
+  bool canLetGo(const SearchNode&, std::size_t at) override { return !stuck_.contains(at); }
+  std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     planned.push_back({c.arm, c.grasp, c.at});
     if (failing_.contains({c.arm, c.grasp, c.at})) return std::nullopt;
+    if (from.arm >= 0 && stuck_.contains(c.at)) return std::nullopt;  // the old arm cannot let go
     return ++nodes_;
   }
   bool finish(const SearchNode&) override {
@@ -39,12 +43,14 @@ class ScriptedSpace final : public SearchSpace {
   }
 
   std::vector<std::tuple<int, std::size_t, std::size_t>> planned;
+  std::set<std::size_t> followed;  // states where a follow was measured
   int finished = 0;
 
  private:
   std::size_t states_, grasps_;
   std::map<std::tuple<int, std::size_t, std::size_t>, std::size_t> lengths_;
   std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
+  std::set<std::size_t> stuck_;
   std::size_t nodes_ = 0;
 };
 
@@ -147,6 +153,35 @@ TEST(Search, PaperPlansEveryCandidateLazyOnlyTheChosenOne) {
   EXPECT_EQ(holds(rl), holds(rp)) << "both choose the longest follow";
   EXPECT_EQ(lazy.planned.size(), 2u);
   EXPECT_EQ(paper.planned.size(), 6u + 3u) << "all six first grasps, then all three that hold, progress or not";
+}
+
+TEST(Search, LazySkipsAHandoverStateWhereTheHoldingArmCannotLetGo) {
+  // Arm 0 carries to state 9; at 9 it cannot let go, at 6 (an earlier point) it can.
+  auto script = [](ScriptedSpace& s) {
+    s.follows(0, 0, 0, 10);
+    for (std::size_t g = 0; g < 3; ++g) s.follows(1, g, 9, 11);
+    s.follows(1, 1, 6, 14);
+    s.cannotLetGoAt(9);
+  };
+  SearchSettings settings;
+  settings.earlier_handover_points = 2;  // 9, then 6 and 3
+  ScriptedSpace lazy(20), paper(20);
+  script(lazy);
+  script(paper);
+  settings.strategy = Strategy::Lazy;
+  const auto rl = searchGrasps(lazy, settings);
+  settings.strategy = Strategy::Paper;
+  const auto rp = searchGrasps(paper, settings);
+  ASSERT_TRUE(rl.success()) << rl.reason;
+  ASSERT_TRUE(rp.success()) << rp.reason;
+  const std::vector<std::tuple<int, std::size_t, std::size_t>> expected{{0, 0, 0}, {1, 1, 6}};
+  EXPECT_EQ(holds(rl), expected);
+  EXPECT_EQ(holds(rp), expected);
+  EXPECT_EQ(rl.no_let_go, 1u);
+  EXPECT_FALSE(lazy.followed.contains(9)) << "lazy follows no grasp where the old arm is stuck";
+  EXPECT_TRUE(paper.followed.contains(9));
+  EXPECT_EQ(lazy.planned.size(), 1u + 1u) << "the first grasp, then the one at 6";
+  EXPECT_EQ(paper.planned.size(), 1u + 3u + 1u) << "paper also plans the three at 9 that fail";
 }
 
 TEST(Search, NoSequenceIsAValueWithAReason) {

@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
@@ -91,8 +92,7 @@ class HandoverSpace final : public SearchSpace {
           const auto& v = model_->variables()[static_cast<std::size_t>(group.variables[static_cast<std::size_t>(i)])];
           seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
         }
-      collision_.detachObject();
-      auto g = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow);
+      auto g = followFrom(arm, grasp, at, attempt, rest, seed);
       f.ik_calls += g.ik_calls;
       // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
       // where it holds the object now (the follow above had it tucked).
@@ -125,6 +125,23 @@ class HandoverSpace final : public SearchSpace {
     const std::size_t n = f.followed;
     follows_.emplace(key, std::move(f));
     return n;
+  }
+
+  // Following depends only on the robot's rest state (the other arms tucked: the same at every
+  // node but the root), the hold, the state and the IK seed: measured once, whatever node asks.
+  FollowResult followFrom(int arm, std::size_t grasp, std::size_t at, std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
+    auto& known = raw_follows_[std::make_tuple(arm, grasp, at, attempt)];
+    for (const auto& [r, f] : known)
+      if (r == rest) {
+        FollowResult copy = f;
+        copy.ik_calls = 0;
+        return copy;
+      }
+    const auto& info = arms_[static_cast<std::size_t>(arm)];
+    collision_.detachObject();
+    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow);
+    known.emplace_back(rest, f);
+    return f;
   }
 
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
@@ -246,6 +263,30 @@ class HandoverSpace final : public SearchSpace {
     segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
     finish_[node.id] = std::move(segments);
     return true;
+  }
+
+  bool canLetGo(const SearchNode& node, std::size_t at) override {
+    const auto key = std::make_pair(node.id, at);
+    if (const auto it = let_go_.find(key); it != let_go_.end()) return it->second;
+    // The object stays where it is (the new hand will hold it there); the old hand opens to one
+    // of its openings and backs off with the other arms tucked. The new hand, once there, only
+    // adds obstacles, so when this fails every take-over at `at` fails.
+    const auto& info = arms_[static_cast<std::size_t>(node.arm)];
+    const auto& group = model_->group(info.group);
+    const geometry::Pose saved = resting_;
+    bool can = false;
+    for (double opening : openings_) {
+      Eigen::VectorXd q = stateAt(node, at);
+      setHolds({}, path_[at]);
+      if (!fingerSegment(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
+      for (double d : backOffDistances())
+        if ((can = straightArm(info.group, q, robot::groupValues(group, q), -d).success())) break;
+      if (can) break;
+    }
+    resting_ = saved;
+    if (!can) report(format("  %s cannot let go and back off at state %zu: no handover there", info.group.c_str(), at));
+    let_go_.emplace(key, can);
+    return can;
   }
 
   void noCandidates(const SearchNode& node, std::size_t at, std::size_t best) override {
@@ -425,6 +466,8 @@ class HandoverSpace final : public SearchSpace {
   std::vector<Node> nodes_;
   std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;
   std::map<std::size_t, std::vector<plan::Segment>> finish_;
+  std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
+  std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (node, state) -> canLetGo
   geometry::Pose resting_ = geometry::Pose::Identity();
   std::vector<double> openings_;  // fully, else a third, else just clear of the wire (the card may be close)
 };

@@ -75,6 +75,12 @@ class Dfs {
     }
     for (std::size_t at : points) {
       if (timedOut()) break;
+      // Lazy: a state where the holding arm cannot let go hands over to no grasp; the paper
+      // strategy finds that out per grasp, after planning its approach.
+      if (settings_.strategy == Strategy::Lazy && node.arm >= 0 && !space_.canLetGo(node, at)) {
+        ++result_.no_let_go;
+        continue;
+      }
       std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
       std::size_t best = 0;
       for (int arm = 0; arm < space_.arms(); ++arm) {

@@ -16,7 +16,8 @@ namespace tangle::manipulation {
 /// \brief How candidates are planned. `Paper`: plan the take-over for every grasp that can
 ///        hold the object at the handover state at all, then choose the longest follow among
 ///        those that planned (what the paper did). `Lazy`: measure the follow first, plan only the
-///        longest, move on to the next when its planning fails.
+///        longest, move on to the next when its planning fails; and before it follows any grasp at
+///        a handover state, check that the holding arm can let go there at all.
 enum class Strategy { Lazy, Paper };
 
 /// \brief "lazy" or "paper".
@@ -60,6 +61,10 @@ class SearchSpace {
   virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
   /// \brief Plans the release at the goal and the retreat; false when it cannot.
   virtual bool finish(const SearchNode& node) = 0;
+  /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
+  ///        the other arms tucked away (a necessary condition of every take-over there, and a
+  ///        cheap one). The lazy strategy asks it before following any grasp there.
+  virtual bool canLetGo(const SearchNode& /*node*/, std::size_t /*at*/) { return true; }
   /// \brief Told when no grasp hands over at `at` and carries the object past `node.reach`
   ///        (for progress reports; `best` is the farthest reach among the grasps that hold at all).
   virtual void noCandidates(const SearchNode& /*node*/, std::size_t /*at*/, std::size_t /*best*/) {}
@@ -89,6 +94,7 @@ struct SearchResult {
   std::size_t take_overs = 0;     ///< take-overs planned (successful or not)
   std::size_t follows = 0;        ///< followLength calls
   std::size_t pruned = 0;         ///< nodes not expanded again: the same hold failed before
+  std::size_t no_let_go = 0;      ///< handover states skipped (lazy): the holding arm cannot let go there
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 
