@@ -24,6 +24,10 @@ find_package(spdlog REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
+# Debian ships cpp-httplib compiled, with a pkg-config file and no CMake package; its flags
+# (OpenSSL, zlib, brotli support) must match wherever httplib.h is included.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 # Debian's omplConfig gives variables, not a target: wrap them in one.
 if(NOT TARGET ompl::ompl)
   add_library(ompl::ompl INTERFACE IMPORTED)

@@ -16,7 +16,9 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The tests include the viewer in a real browser: the set-up also installs Chromium.
 test: build
+	@scripts/setup.sh --browser
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
@@ -24,6 +26,7 @@ demo: build
 
 # The whole suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (Debug, -O1).
 asan-test: setup
+	@scripts/setup.sh --browser
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" \
 	  -DTANGLE_SANITIZE=address,undefined -DTANGLE_BUILD_BENCH=OFF > /dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS)

@@ -25,6 +25,7 @@ void addRoadmapCommands(CLI::App& app);
 void addBenchCommands(CLI::App& app);
 void addRobotCommands(CLI::App& app);
 void addPlanCommands(CLI::App& app);
+void addServeCommand(CLI::App& app);
 
 /// A problem file, or a bundled problem's name; throws naming the argument when neither.
 std::filesystem::path resolveProblem(const std::string& arg);

@@ -14,6 +14,7 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
+#include "tangle/viewer/ViewerData.h"
 
 namespace tangle::app {
 namespace {
@@ -150,6 +151,7 @@ void runDemo(const std::string& folder) {
     const auto file = out / (std::string(name) + ".plan.json");
     plan::savePlan(planned.plan, file);
     const auto report = validation::validatePlan(plan::loadPlan(file), p, model);
+    viewer::writePlanReport(out / (std::string(name) + ".html"), planned.plan, p, *model, roadmap.get());
     failures += !report.valid();
     const auto& st = planned.plan.stats;
     std::printf("  %-14s %8.2f %7zu %9zu %10zu %5.0fs %9.1f  %s\n", name, st.total_time_s, st.grasps, st.grasp_switches,
@@ -157,7 +159,8 @@ void runDemo(const std::string& folder) {
                 report.valid() ? ("valid (" + std::to_string(report.states_checked) + " states)").c_str()
                                : ("INVALID: " + report.violations.front().kind + ": " + report.violations.front().message).c_str());
   }
-  std::printf("  plans written to %s (tangle validate PROBLEM PLAN re-checks one)\n", out.c_str());
+  std::printf("  plans written to %s (tangle validate PROBLEM PLAN re-checks one);\n"
+              "  open %s/PROBLEM.html in a browser to watch one (no server needed), or run tangle serve\n", out.c_str(), out.c_str());
   if (failures) setExitCode(1);
 }
 

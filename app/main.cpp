@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   tangle::app::addRobotCommands(app);
   tangle::app::addPlanCommands(app);
   tangle::app::addDemoCommand(app);
+  tangle::app::addServeCommand(app);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {
     app.parse(argc, argv);

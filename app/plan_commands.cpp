@@ -11,6 +11,7 @@
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/util/AtomicFile.h"
 #include "tangle/validation/PlanValidator.h"
+#include "tangle/viewer/ViewerData.h"
 
 namespace tangle::app {
 
@@ -26,7 +27,7 @@ std::filesystem::path resolveProblem(const std::string& arg) {
 namespace {
 
 struct PlanOptions {
-  std::string problem, output, scene, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories;
+  std::string problem, output, scene, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories, html;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
   bool quiet = false;
@@ -74,6 +75,7 @@ void runPlan(const PlanOptions& o) {
       util::writeFileAtomically(file, plan::jointTrajectory(r.plan, joints).dump(1) + "\n");
     }
   }
+  if (!o.html.empty()) viewer::writePlanReport(o.html, r.plan, problem, *model, roadmap.get());
   std::printf("%s: planned in %.2f s (object %.3f s, following %.2f s, arm planning %.2f s): %zu grasps, %zu switches, %zu backtracks, "
               "%zu arm planning calls, %zu IK calls; %zu waypoints, %.1f s of motion -> %s\n",
               problem.name.c_str(), st.total_time_s, st.object_planning_time_s, st.following_time_s, st.arm_planning_time_s, st.grasps,
@@ -117,6 +119,7 @@ void addPlanCommands(CLI::App& app) {
       ->capture_default_str();
   plan->add_option("--time-limit", p.time_limit, "seconds (default: the problem's)");
   plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
+  plan->add_option("--html", p.html, "also write a self-contained HTML file that plays the plan in a browser (no server)");
   plan->add_option("--urdf", p.urdf, "robot URDF")->capture_default_str();
   plan->add_option("--srdf", p.srdf, "robot SRDF")->capture_default_str();
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package that tangle's build and tests need.
+# Installs every Debian package that tangle's build and tests need, and builds the viewer
+# (web/: three.js, esbuild and playwright-core from npm, pinned by web/package-lock.json).
 # Idempotent: when everything is present it only checks (a second or two).
 # Usage: scripts/setup.sh [--browser]   (--browser also installs Chromium for the viewer tests)
 set -euo pipefail
@@ -15,8 +16,12 @@ packages=(
   libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 if [[ "${1:-}" == "--browser" ]]; then
-  packages+=(chromium nodejs npm)
+  packages+=(chromium)
 fi
+# Node.js builds the viewer. A machine may have it from elsewhere (NodeSource's nodejs
+# bundles npm): only ask Debian for what is missing.
+command -v node > /dev/null || packages+=(nodejs)
+command -v npm > /dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -27,13 +32,22 @@ done
 
 if ((${#missing[@]} == 0)); then
   echo "setup: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  echo "setup: packages done"
 fi
 
-echo "setup: installing ${missing[*]}"
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "setup: done"
+# The viewer: npm packages as locked, then the bundle when a source is newer than it.
+web="$(cd "$(dirname "${BASH_SOURCE[0]}")/../web" && pwd)"
+if [[ ! -f "$web/node_modules/.package-lock.json" || "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]]; then
+  echo "setup: installing the viewer's npm packages"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+fi
+if [[ ! -f "$web/dist/viewer.js" ]] || [[ -n "$(find "$web/src" "$web/index.html" "$web/build.mjs" "$web/package-lock.json" -newer "$web/dist/viewer.js" 2> /dev/null)" ]]; then
+  (cd "$web" && npm run --silent build)
+fi

@@ -32,12 +32,14 @@ add_library(tangle
   tangle/util/AtomicFile.cpp
   tangle/validation/PlanValidator.cpp
   tangle/benchmark/PlanBenchmark.cpp
+  tangle/viewer/ViewerData.cpp
+  tangle/viewer/ViewerServer.cpp
 )
 add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(tangle
   PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
-  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 tangle_options)
+  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::httplib tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
 target_compile_definitions(tangle PUBLIC TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(tangle/benchmark/PlanBenchmark.cpp PROPERTIES

@@ -16,7 +16,18 @@ add_executable(tangle_tests
   manipulation/test_plan_problems.cpp
   validation/test_validator.cpp
   benchmark/test_bench_report.cpp
+  viewer/test_viewer.cpp
 )
-target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
+target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# The viewer in a real browser (Chromium + playwright-core, installed by scripts/setup.sh
+# --browser; the Makefile's test target runs it). Screenshots land in tests/browser/.
+find_program(TANGLE_NODE node)
+if(TANGLE_NODE)
+  add_test(NAME viewer_browser
+           COMMAND ${TANGLE_NODE} tests/browser.test.mjs --tangle $<TARGET_FILE:tangle_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/browser
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 900)
+endif()

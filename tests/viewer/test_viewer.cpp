@@ -1,0 +1,209 @@
+// The viewer's data and server: poses parsed strictly, the scene and a plan's playback shaped
+// as the page reads them, the offline report safe to inline, and the API answering bad
+// requests with a 4xx and a message while it keeps serving. (The page itself is tested in a
+// real browser: web/tests/browser.test.mjs.)
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+#include <fstream>
+#include <thread>
+
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/viewer/ViewerData.h"
+#include "tangle/viewer/ViewerServer.h"
+
+// Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers included after it.
+#include <httplib.h>
+
+using namespace tangle;
+using nlohmann::json;
+
+namespace {
+
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+
+std::shared_ptr<const robot::RobotModel> robotModel() {
+  static auto m = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  return m;
+}
+
+// A folder with a stand-in for the built viewer.
+std::filesystem::path fakeWebDir(const std::string& script) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tangle_web_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "index.html") << "<html><body><p>viewer</p>\n<script src=\"viewer.js\"></script>\n</body></html>\n";
+  std::ofstream(dir / "viewer.js") << script;
+  return dir;
+}
+
+// Two segments: the left arm's first joint turns while the ring rests, then it holds the ring.
+plan::Plan twoSegmentPlan(const robot::RobotModel& model) {
+  plan::Plan p;
+  p.problem = "synthetic";
+  p.robot = model.name();
+  for (const auto& v : model.variables()) p.variables.push_back(v.name);
+  const Eigen::VectorXd q0 = model.withState("home", model.neutral());
+  Eigen::VectorXd q1 = q0;
+  q1[model.group("left_arm").variables.front()] += 0.5;
+  const geometry::Pose ring = geometry::makePose({0.5, 0.2, 1.0}, Eigen::Quaterniond::Identity());
+  plan::Segment transit;
+  transit.kind = plan::SegmentKind::Transit;
+  transit.arm = "left_arm";
+  transit.waypoints = {{0.0, q0, ring}, {1.0, q1, ring}};
+  plan::Segment grasp;
+  grasp.kind = plan::SegmentKind::Grasp;
+  grasp.arm = "left_arm";
+  grasp.held_by = {{"left_arm", "g"}};
+  grasp.waypoints = {{1.0, q1, ring}, {1.5, q1, ring}};
+  p.segments = {transit, grasp};
+  return p;
+}
+
+}  // namespace
+
+TEST(ViewerData, PosesAreSevenFiniteNumbersWithAUnitQuaternion) {
+  const geometry::Pose p = geometry::makePose({0.1, -0.2, 1.3}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
+  const auto back = viewer::poseFromJson(viewer::poseJson(p), "pose");
+  EXPECT_LT((back.translation() - p.translation()).norm(), 1e-5);
+  EXPECT_LT(Eigen::AngleAxisd(back.rotation().transpose() * p.rotation()).angle(), 1e-4);
+  for (const char* bad : {R"([1, 2, 3])", R"("pose")", R"([0, 0, 0, 1, 0, 0, "x"])", R"([0, 0, 0, 2, 0, 0, 0])", R"([0, 0, 1e999, 1, 0, 0, 0])"}) {
+    const json j = json::parse(bad, nullptr, false);
+    EXPECT_THROW(viewer::poseFromJson(j, "start"), std::invalid_argument) << bad;
+  }
+  try {
+    viewer::poseFromJson(json::parse("[0, 0, 0, 1, 0, 0]"), "goal");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goal"), std::string::npos) << "the message names the field";
+  }
+}
+
+TEST(ViewerData, TheSceneHasEveryObstacleTheObjectAndTheRobotsLinks) {
+  const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  const auto model = robotModel();
+  const auto j = viewer::sceneJson(*scene, *model, model->neutral());
+  ASSERT_EQ(j["obstacles"].size(), scene->obstacles.size());
+  bool card = false;
+  for (const auto& o : j["obstacles"]) {
+    EXPECT_EQ(o["pose"].size(), 7u);
+    if (o["name"] == "card") {
+      card = true;
+      EXPECT_EQ(o["shape"]["type"], "mesh");
+      EXPECT_EQ(o["shape"]["positions"].size() % 3, 0u);
+      EXPECT_GT(o["shape"]["indices"].size(), 100u);
+    }
+  }
+  EXPECT_TRUE(card);
+  EXPECT_EQ(j["object"]["shape"]["type"], "mesh");
+  std::size_t with_shapes = 0;
+  for (const auto& l : model->links()) with_shapes += !l.collision.empty();
+  EXPECT_EQ(j["robot"]["links"].size(), with_shapes);
+  EXPECT_TRUE(j["poses"].contains("hooked_a"));
+}
+
+TEST(ViewerData, PlaybackSamplesLinksObjectAndHolderEveryStep) {
+  const auto model = robotModel();
+  const auto plan = twoSegmentPlan(*model);
+  const auto j = viewer::playbackJson(plan, *model, 0.1);
+  const auto& f = j["frames"];
+  ASSERT_EQ(f["time"].size(), 16u) << "0 .. 1.5 s every 0.1 s";
+  const std::size_t links = j["links"].size();
+  for (const auto& l : f["links"]) EXPECT_EQ(l.size(), 7 * links);
+  EXPECT_EQ(f["holder"][0], -1) << "the ring rests during the transit";
+  EXPECT_EQ(f["holder"][15], 0);
+  EXPECT_EQ(j["arms"][0], "left_arm");
+  // A link below the turning joint moves between the first and the tenth frame.
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < 7 * links; i += 7)
+    moved += std::abs(f["links"][0][i].get<double>() - f["links"][10][i].get<double>()) > 1e-3;
+  EXPECT_GT(moved, 0u);
+  ASSERT_EQ(j["events"].size(), 1u);
+  EXPECT_EQ(j["events"][0]["kind"], "grasp");
+  EXPECT_DOUBLE_EQ(j["events"][0]["time"].get<double>(), 1.0);
+
+  auto other = plan;
+  other.variables.front() = "no_such_joint";
+  EXPECT_THROW(viewer::playbackJson(other, *model), std::invalid_argument);
+}
+
+TEST(ViewerData, TheOfflineReportInlinesDataAndScriptSafely) {
+  const auto dir = fakeWebDir("var s = '</script>'; window.x = 1;");
+  const json data = {{"note", "</script><script>alert(1)</script>"}};
+  const std::string html = viewer::offlineHtml(data, dir);
+  EXPECT_EQ(html.find("src=\"viewer.js\""), std::string::npos) << "the script is inlined";
+  EXPECT_NE(html.find("window.TANGLE_DATA = "), std::string::npos);
+  // Only the two inline scripts' own closing tags remain.
+  std::size_t closing = 0;
+  for (std::size_t p = html.find("</script>"); p != std::string::npos; p = html.find("</script>", p + 1)) ++closing;
+  EXPECT_EQ(closing, 2u);
+  EXPECT_THROW(viewer::offlineHtml(data, dir / "missing"), std::runtime_error);
+}
+
+TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  viewer::ServerContext ctx;
+  auto problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
+  ctx.scene = problem.scene;
+  ctx.model = robotModel();
+  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
+  ctx.roadmap = object_planning::loadRoadmap(ctx.scene->roadmap_file);
+  ctx.problems.emplace("takeout", problem);
+  viewer::ServerSettings settings;
+  settings.port = 0;
+  settings.max_body_bytes = 1 << 20;
+  settings.web_dir = fakeWebDir("window.x = 1;");
+  settings.roadmap_file = std::filesystem::temp_directory_path() / ("tangle_server_roadmap_" + std::to_string(::getpid()) + ".json");
+  viewer::ViewerServer server(std::move(ctx), settings);
+  std::string error;
+  ASSERT_TRUE(server.bind(error)) << error;
+  std::thread serving([&] { server.run(); });
+  httplib::Client client("127.0.0.1", server.port());
+  client.set_read_timeout(30, 0);
+
+  auto index = client.Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  auto sceneRes = client.Get("/api/scene");
+  ASSERT_TRUE(sceneRes);
+  EXPECT_EQ(sceneRes->status, 200);
+  EXPECT_TRUE(json::parse(sceneRes->body).contains("robot"));
+
+  const auto hooked = viewer::poseJson(problem.start).dump();
+  auto ok = client.Post("/api/check", R"({"pose": )" + hooked + "}", "application/json");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  EXPECT_TRUE(json::parse(ok->body)["valid"].get<bool>()) << ok->body;
+
+  for (const std::string bad : {"{\"pose\": [0.5,", "[1, 2]", "{\"pose\": \"here\"}", "{\"pose\": [1, 2, 3]}"}) {
+    auto r = client.Post("/api/check", bad, "application/json");
+    ASSERT_TRUE(r) << bad;
+    EXPECT_GE(r->status, 400) << bad;
+    EXPECT_LT(r->status, 500) << bad;
+    EXPECT_TRUE(json::parse(r->body).contains("error")) << r->body;
+  }
+  auto unknown = client.Post("/api/plan", R"({"problem": "nope"})", "application/json");
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->status, 404);
+  auto huge = client.Post("/api/check", std::string(2 << 20, 'x'), "application/json");
+  if (huge) {  // else the connection was closed mid-upload, also a refusal
+    EXPECT_EQ(huge->status, 413);
+  }
+  auto traversal = client.Get("/../../../../etc/passwd");
+  ASSERT_TRUE(traversal);
+  EXPECT_GE(traversal->status, 400);
+  EXPECT_EQ(traversal->body.find("root:"), std::string::npos);
+
+  // Save writes the roadmap (atomically) where the server was told.
+  auto saved = client.Post("/api/save", "{}", "application/json");
+  ASSERT_TRUE(saved);
+  EXPECT_EQ(saved->status, 200) << saved->body;
+  EXPECT_EQ(object_planning::loadRoadmap(settings.roadmap_file).vertices().size(), json::parse(saved->body)["vertices"].get<std::size_t>());
+
+  auto still = client.Get("/api/roadmap");
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->status, 200);
+  server.stop();
+  serving.join();
+  std::filesystem::remove(settings.roadmap_file);
+}

@@ -1,0 +1,454 @@
+// The tangle viewer: the scene, the robot and the ring; plan playback; the roadmap editor
+// (start and goal handles, Grow, Save, Plan). Online it talks to `tangle serve`'s JSON API
+// (docs/viewer.md); offline (`tangle plan --html`) it plays the data inlined as TANGLE_DATA.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
+
+const offline = window.TANGLE_DATA || null;
+const $ = (id) => document.getElementById(id);
+const HOLDER_COLORS = { left_arm: 0x2f6fd6, right_arm: 0x21a366 };
+const FREE_COLOR = 0xe0462b;
+const COMPONENT_COLORS = [0x7b3fe4, 0xf29d0b, 0x0aa5a5, 0xd6336c, 0x5c940d, 0x1864ab, 0x862e9c, 0xe8590c];
+
+// ---------------------------------------------------------------- status and API
+function status(text, isError = false) {
+  const el = $('status');
+  el.textContent = text;
+  el.classList.toggle('error', isError);
+  if (isError) console.warn(text);  // not console.error: a refused request is not a page fault
+}
+
+async function api(path, body) {
+  const init = body === undefined ? {} : { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) };
+  const res = await fetch(path, init);
+  const json = await res.json();
+  if (!res.ok) throw new Error(json.error || `${res.status} ${res.statusText}`);
+  return json;
+}
+
+// ---------------------------------------------------------------- three.js set-up (z up)
+THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
+const view = $('view');
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+view.appendChild(renderer.domElement);
+const scene3 = new THREE.Scene();
+scene3.background = new THREE.Color(0xeef1f4);
+const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 50);
+camera.up.set(0, 0, 1);
+camera.position.set(1.3, -0.85, 1.45);
+const orbit = new OrbitControls(camera, renderer.domElement);
+orbit.target.set(0.42, 0.02, 1.0);
+orbit.update();
+scene3.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
+const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+sun.position.set(2, -1, 4);
+scene3.add(sun);
+const grid = new THREE.GridHelper(4, 40, 0xaab4c0, 0xcfd6de);
+grid.rotation.x = Math.PI / 2;
+scene3.add(grid);
+
+function resize() {
+  const w = view.clientWidth, h = view.clientHeight;
+  renderer.setSize(w, h, false);
+  renderer.domElement.style.width = w + 'px';
+  renderer.domElement.style.height = h + 'px';
+  camera.aspect = w / Math.max(1, h);
+  camera.updateProjectionMatrix();
+}
+window.addEventListener('resize', resize);
+resize();
+
+function setPose(object, p, offset = 0) {
+  object.position.set(p[offset], p[offset + 1], p[offset + 2]);
+  object.quaternion.set(p[offset + 4], p[offset + 5], p[offset + 6], p[offset + 3]);
+}
+function poseOf(object) {
+  const q = object.quaternion;
+  return [object.position.x, object.position.y, object.position.z, q.w, q.x, q.y, q.z];
+}
+
+function geometryOf(shape) {
+  switch (shape.type) {
+    case 'box': return new THREE.BoxGeometry(...shape.size);
+    case 'sphere': return new THREE.SphereGeometry(shape.radius, 24, 16);
+    case 'cylinder': return new THREE.CylinderGeometry(shape.radius, shape.radius, shape.length, 24).rotateX(Math.PI / 2);
+    case 'capsule': return new THREE.CapsuleGeometry(shape.radius, shape.length, 6, 16).rotateX(Math.PI / 2);
+    case 'mesh': {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute(shape.positions, 3));
+      g.setIndex(shape.indices);
+      g.computeVertexNormals();
+      return g;
+    }
+    default: throw new Error('unknown shape type ' + shape.type);
+  }
+}
+
+// ---------------------------------------------------------------- the scene
+let sceneData = null;
+const robotLinks = new Map();  // link name -> Object3D
+let ring = null, ringMaterial = null;
+
+function obstacleColor(name) {
+  if (/card/.test(name)) return 0xd9b26f;
+  if (/table/.test(name)) return 0x9a7b5a;
+  return 0x8f99a3;
+}
+
+function buildScene(data) {
+  sceneData = data;
+  $('title').textContent = data.name;
+  for (const o of data.obstacles) {
+    const m = new THREE.Mesh(geometryOf(o.shape), new THREE.MeshStandardMaterial({ color: obstacleColor(o.name), flatShading: true, roughness: 0.8 }));
+    m.name = 'obstacle:' + o.name;
+    setPose(m, o.pose);
+    scene3.add(m);
+  }
+  const robotMaterial = new THREE.MeshStandardMaterial({ color: 0xb8c0c8, roughness: 0.6, metalness: 0.1 });
+  for (const link of data.robot.links) {
+    const group = new THREE.Group();
+    group.name = 'link:' + link.name;
+    for (const s of link.shapes) {
+      const m = new THREE.Mesh(geometryOf(s.shape), robotMaterial);
+      setPose(m, s.origin);
+      group.add(m);
+    }
+    setPose(group, link.pose);
+    robotLinks.set(link.name, group);
+    scene3.add(group);
+  }
+  const ringGeometry = geometryOf(data.object.shape);
+  ringMaterial = new THREE.MeshStandardMaterial({ color: FREE_COLOR, roughness: 0.4, metalness: 0.3 });
+  ring = new THREE.Mesh(ringGeometry, ringMaterial);
+  ring.name = 'object:' + data.object.name;
+  ring.visible = false;
+  scene3.add(ring);
+  return ringGeometry;
+}
+
+// ---------------------------------------------------------------- the roadmap
+let roadmapGroup = null, roadmapData = null;
+function drawRoadmap(data) {
+  roadmapData = data;
+  if (roadmapGroup) scene3.remove(roadmapGroup);
+  roadmapGroup = new THREE.Group();
+  roadmapGroup.name = 'roadmap';
+  const colorOf = (c) => new THREE.Color(COMPONENT_COLORS[c % COMPONENT_COLORS.length]);
+  const pts = [], ptColors = [];
+  data.vertices.forEach((p, i) => {
+    pts.push(p[0], p[1], p[2]);
+    const c = colorOf(data.component[i]);
+    ptColors.push(c.r, c.g, c.b);
+  });
+  const pg = new THREE.BufferGeometry();
+  pg.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+  pg.setAttribute('color', new THREE.Float32BufferAttribute(ptColors, 3));
+  roadmapGroup.add(new THREE.Points(pg, new THREE.PointsMaterial({ size: 7, sizeAttenuation: false, vertexColors: true })));
+  const seg = [], segColors = [];
+  for (const [a, b] of data.edges) {
+    const pa = data.vertices[a], pb = data.vertices[b];
+    seg.push(pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]);
+    const c = colorOf(data.component[a]);
+    segColors.push(c.r, c.g, c.b, c.r, c.g, c.b);
+  }
+  const eg = new THREE.BufferGeometry();
+  eg.setAttribute('position', new THREE.Float32BufferAttribute(seg, 3));
+  eg.setAttribute('color', new THREE.Float32BufferAttribute(segColors, 3));
+  roadmapGroup.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.55 })));
+  roadmapGroup.visible = $('show-roadmap').checked;
+  scene3.add(roadmapGroup);
+}
+$('show-roadmap').addEventListener('change', (e) => { if (roadmapGroup) roadmapGroup.visible = e.target.checked; });
+
+function componentsText(sizes) {
+  return `${sizes.length} component${sizes.length === 1 ? '' : 's'} [${sizes.slice(0, 10).join(' ')}${sizes.length > 10 ? ' ...' : ''}]`;
+}
+
+// ---------------------------------------------------------------- playback
+let playback = null, pathLine = null, playing = false, time = 0;
+const linkOrder = [];
+
+function loadPlayback(p) {
+  playback = p;
+  linkOrder.length = 0;
+  for (const name of p.links) linkOrder.push(robotLinks.get(name) || null);
+  if (pathLine) scene3.remove(pathLine);
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(p.path.flat(), 3));
+  pathLine = new THREE.Line(g, new THREE.LineBasicMaterial({ color: 0x222222 }));
+  pathLine.name = 'object-path';
+  pathLine.visible = $('show-path').checked;
+  scene3.add(pathLine);
+  // The timeline: who holds the ring (coloured bands) and the grasp / release events.
+  const holders = $('holders'), marks = $('marks');
+  holders.innerHTML = '';
+  marks.innerHTML = '';
+  const n = p.frames.time.length, d = Math.max(p.duration, 1e-9);
+  let startFrame = 0;
+  for (let f = 1; f <= n; ++f) {
+    if (f < n && p.frames.holder[f] === p.frames.holder[startFrame]) continue;
+    const h = p.frames.holder[startFrame];
+    const band = document.createElement('div');
+    band.style.left = (100 * p.frames.time[startFrame] / d) + '%';
+    band.style.width = (100 * ((f < n ? p.frames.time[f] : d) - p.frames.time[startFrame]) / d) + '%';
+    band.style.background = '#' + (h < 0 ? FREE_COLOR : HOLDER_COLORS[p.arms[h]] ?? 0x888888).toString(16).padStart(6, '0');
+    band.title = h < 0 ? 'nobody holds the ring' : p.arms[h] + ' holds the ring';
+    holders.appendChild(band);
+    startFrame = f;
+  }
+  for (const e of p.events) {
+    const m = document.createElement('div');
+    m.className = e.kind;
+    m.style.left = (100 * e.time / d) + '%';
+    m.title = `${e.time.toFixed(2)} s: ${e.arm} ${e.kind === 'grasp' ? 'grasps' : 'releases'}`;
+    marks.appendChild(m);
+  }
+  ring.visible = true;
+  setTime(0);
+  status(`plan ${p.problem} (${p.strategy}, seed ${p.seed}): ${p.duration.toFixed(1)} s of motion, ` +
+         `${p.stats.grasps} grasps, ${p.stats.grasp_switches} switches; planned in ${p.stats.total_time_s.toFixed(2)} s`);
+}
+$('show-path').addEventListener('change', (e) => { if (pathLine) pathLine.visible = e.target.checked; });
+
+const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
+function lerpPose(object, fa, fb, offset, u) {
+  object.position.set(fa[offset] + (fb[offset] - fa[offset]) * u, fa[offset + 1] + (fb[offset + 1] - fa[offset + 1]) * u,
+                      fa[offset + 2] + (fb[offset + 2] - fa[offset + 2]) * u);
+  qa.set(fa[offset + 4], fa[offset + 5], fa[offset + 6], fa[offset + 3]);
+  qb.set(fb[offset + 4], fb[offset + 5], fb[offset + 6], fb[offset + 3]);
+  object.quaternion.slerpQuaternions(qa, qb, u);
+}
+
+function setTime(t) {
+  if (!playback) return;
+  const fr = playback.frames, n = fr.time.length;
+  time = Math.min(Math.max(t, 0), playback.duration);
+  const x = playback.duration > 0 ? time / playback.dt : 0;
+  const a = Math.min(Math.floor(x), n - 1), b = Math.min(a + 1, n - 1);
+  const u = b > a ? Math.min(Math.max((time - fr.time[a]) / (fr.time[b] - fr.time[a]), 0), 1) : 0;
+  linkOrder.forEach((link, i) => { if (link) lerpPose(link, fr.links[a], fr.links[b], 7 * i, u); });
+  lerpPose(ring, fr.object[a], fr.object[b], 0, u);
+  const h = fr.holder[u > 0 ? b : a];
+  const arm = h >= 0 ? playback.arms[h] : null;
+  ringMaterial.color.setHex(arm ? HOLDER_COLORS[arm] ?? 0x888888 : FREE_COLOR);
+  $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
+  $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
+  $('scrub').value = String(Math.round(1000 * time / Math.max(playback.duration, 1e-9)));
+}
+
+function setPlaying(on) {
+  playing = on && !!playback;
+  if (playing && time >= playback.duration) setTime(0);
+  $('play').textContent = playing ? 'pause' : 'play';
+}
+$('play').addEventListener('click', () => setPlaying(!playing));
+$('scrub').addEventListener('input', (e) => {
+  setPlaying(false);
+  if (playback) setTime(playback.duration * Number(e.target.value) / 1000);
+});
+
+// ---------------------------------------------------------------- handles (online)
+let transforms = [], handles = [], checkTimer = null;
+function makeHandles(ringGeometry) {
+  for (const [name, color] of [['start', 0x2bb673], ['goal', 0x3b82f6]]) {
+    const material = new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.55 });
+    const m = new THREE.Mesh(ringGeometry, material);
+    m.name = 'handle:' + name;
+    m.userData = { color, valid: true, label: name };
+    scene3.add(m);
+    const tc = new TransformControls(camera, renderer.domElement);
+    tc.setSize(0.6);
+    tc.attach(m);
+    tc.addEventListener('dragging-changed', (e) => { orbit.enabled = !e.value; });
+    tc.addEventListener('objectChange', () => scheduleCheck());
+    scene3.add(tc.getHelper ? tc.getHelper() : tc);
+    transforms.push(tc);
+    handles.push(m);
+  }
+}
+function scheduleCheck() {
+  clearTimeout(checkTimer);
+  checkTimer = setTimeout(checkHandles, 80);
+}
+async function checkHandles() {
+  for (const h of handles) {
+    try {
+      const r = await api('/api/check', { pose: poseOf(h) });
+      h.userData.valid = r.valid;
+      h.userData.contact = r.contact;
+      h.material.color.setHex(r.valid ? h.userData.color : 0xff1a1a);
+    } catch (e) { status('check: ' + e.message, true); }
+  }
+  const bad = handles.filter((h) => !h.userData.valid);
+  if (bad.length) status(bad.map((h) => `${h.userData.label} collides with ${h.userData.contact}`).join('\n'), true);
+}
+function setHandles(start, goal) {
+  setPose(handles[0], start);
+  setPose(handles[1], goal);
+  return checkHandles();
+}
+function setMode(mode) { for (const tc of transforms) tc.setMode(mode); }
+$('mode-translate').addEventListener('click', () => setMode('translate'));
+$('mode-rotate').addEventListener('click', () => setMode('rotate'));
+window.addEventListener('keydown', (e) => {
+  if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
+  if (e.key === 't') setMode('translate');
+  if (e.key === 'r') setMode('rotate');
+  if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
+});
+$('show-handles').addEventListener('change', (e) => {
+  for (const h of handles) h.visible = e.target.checked;
+  for (const tc of transforms) { tc.enabled = e.target.checked; (tc.getHelper ? tc.getHelper() : tc).visible = e.target.checked; }
+});
+
+let problems = [], handlesMoved = false;
+function chosenProblem() { return problems.find((p) => p.name === $('problem').value); }
+
+async function busy(button, what, fn) {
+  const buttons = ['grow', 'save', 'plan'].map($);
+  buttons.forEach((b) => { b.disabled = true; });
+  status(what + '...');
+  try { await fn(); } catch (e) { status(`${what}: ${e.message}`, true); } finally { buttons.forEach((b) => { b.disabled = false; }); }
+}
+
+$('grow').addEventListener('click', () => busy($('grow'), 'growing the roadmap', async () => {
+  const r = await api('/api/grow', { start: poseOf(handles[0]), goal: poseOf(handles[1]) });
+  drawRoadmap(r.roadmap);
+  window.tangle.lastGrow = r;
+  status(`grow: ${r.added ? 'added' : 'discarded'} (+${r.vertices_added} vertices, +${r.edges_added} edges, ${r.time_s.toFixed(2)} s); ` +
+         `${r.connected ? 'start and goal linked' : 'NOT linked'}; ${componentsText(r.components)}${r.note ? '\n' + r.note : ''}`);
+}));
+$('save').addEventListener('click', () => busy($('save'), 'saving the roadmap', async () => {
+  const r = await api('/api/save', {});
+  status(`saved ${r.vertices} vertices, ${r.edges} edges, ${componentsText(r.components)} to ${r.file}`);
+}));
+$('plan').addEventListener('click', () => busy($('plan'), 'planning', async () => {
+  const p = chosenProblem();
+  const body = !handlesMoved && p ? { problem: p.name } : { start: poseOf(handles[0]), goal: poseOf(handles[1]) };
+  const r = await api('/api/plan', body);
+  if (r.status !== 'success') throw new Error(`${r.status}: ${r.reason}`);
+  loadPlayback(r.playback);
+  window.tangle.lastPlan = r.plan;
+  if (!r.valid) status(`the validator REJECTS this plan: ${r.violations.map((v) => v.kind + ' at ' + v.time.toFixed(2) + ' s: ' + v.message).join('; ')}`, true);
+  setPlaying(true);
+}));
+$('open').addEventListener('change', async (e) => {
+  const file = e.target.files[0];
+  if (!file) return;
+  await busy($('plan'), 'opening ' + file.name, async () => {
+    let plan;
+    try { plan = JSON.parse(await file.text()); } catch { throw new Error('not a JSON file'); }
+    loadPlayback(await api('/api/playback', plan));
+    setPlaying(true);
+  });
+});
+
+// ---------------------------------------------------------------- the loop
+let last = performance.now(), frameCount = 0;
+function loop(now) {
+  const dt = (now - last) / 1000;
+  last = now;
+  if (playing && playback) {
+    setTime(time + dt * Number($('speed').value));
+    if (time >= playback.duration) setPlaying(false);
+  }
+  orbit.update();
+  renderer.render(scene3, camera);
+  ++frameCount;
+  requestAnimationFrame(loop);
+}
+
+// ---------------------------------------------------------------- hooks for tests and people
+const projected = new THREE.Vector3();
+window.tangle = {
+  ready: false,
+  lastGrow: null,
+  lastPlan: null,
+  get frameCount() { return frameCount; },
+  state() {
+    return {
+      time, playing, duration: playback ? playback.duration : 0,
+      object: ring && ring.visible ? poseOf(ring) : null,
+      holder: $('holder').textContent,
+      roadmap: roadmapData ? { vertices: roadmapData.vertices.length, edges: roadmapData.edges.length, components: roadmapData.component_sizes } : null,
+      handles: handles.map((h) => ({ pose: poseOf(h), valid: h.userData.valid })),
+      status: $('status').textContent,
+    };
+  },
+  setTime(t) { setPlaying(false); setTime(t); },
+  play() { setPlaying(true); },
+  pause() { setPlaying(false); },
+  setHandles(start, goal) { handlesMoved = true; return setHandles(start, goal); },
+  // Where a world point lands on the canvas, in CSS pixels.
+  project(x, y, z) {
+    projected.set(x, y, z).project(camera);
+    const r = renderer.domElement.getBoundingClientRect();
+    return { x: r.left + (projected.x + 1) / 2 * r.width, y: r.top + (1 - projected.y) / 2 * r.height };
+  },
+  // The rendered colour at a world point, [r, g, b] in 0..255.
+  pixelAt(x, y, z) {
+    renderer.render(scene3, camera);
+    projected.set(x, y, z).project(camera);
+    const gl = renderer.getContext(), w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = Math.round((projected.x + 1) / 2 * w), py = Math.round((projected.y + 1) / 2 * h);
+    const out = new Uint8Array(4);
+    gl.readPixels(px, py, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, out);
+    return [out[0], out[1], out[2]];
+  },
+  // The rendered colour at a point of the canvas given as fractions of its width and height
+  // from the top left.
+  pixelAtScreen(u, v) {
+    renderer.render(scene3, camera);
+    const gl = renderer.getContext(), out = new Uint8Array(4);
+    gl.readPixels(Math.round(u * (gl.drawingBufferWidth - 1)), Math.round((1 - v) * (gl.drawingBufferHeight - 1)), 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, out);
+    return [out[0], out[1], out[2]];
+  },
+  // A point given in an obstacle's (or a robot link's) frame, in the world.
+  worldPoint(name, x, y, z) {
+    const o = scene3.getObjectByName('obstacle:' + name) || scene3.getObjectByName('link:' + name);
+    if (!o) return null;
+    o.updateMatrixWorld(true);
+    const p = o.localToWorld(new THREE.Vector3(x, y, z));
+    return [p.x, p.y, p.z];
+  },
+  background: [0xee, 0xf1, 0xf4],
+};
+
+async function start() {
+  requestAnimationFrame(loop);
+  if (offline) {
+    for (const el of document.querySelectorAll('.online-only')) el.classList.add('hidden');
+    buildScene(offline.scene);
+    if (offline.roadmap) drawRoadmap(offline.roadmap);
+    else $('show-roadmap').parentElement.style.display = 'none';
+    if (offline.playback) loadPlayback(offline.playback);
+    window.tangle.ready = true;
+    return;
+  }
+  const [sceneJson, roadmap, list] = await Promise.all([api('/api/scene'), api('/api/roadmap'), api('/api/problems')]);
+  const ringGeometry = buildScene(sceneJson);
+  drawRoadmap(roadmap);
+  makeHandles(ringGeometry);
+  problems = list;
+  for (const p of problems) {
+    const o = document.createElement('option');
+    o.value = o.textContent = p.name;
+    $('problem').appendChild(o);
+  }
+  const choose = async () => {
+    const p = chosenProblem();
+    if (!p) return;
+    await setHandles(p.start, p.goal);
+    handlesMoved = false;
+  };
+  $('problem').addEventListener('change', choose);
+  for (const tc of transforms) tc.addEventListener('mouseDown', () => { handlesMoved = true; });
+  await choose();
+  status(`scene ${sceneJson.name}: roadmap ${roadmap.vertices.length} vertices, ${roadmap.edges.length} edges, ` +
+         `${componentsText(roadmap.component_sizes)}. Drag the start (green) and goal (blue) rings; Grow, Save, Plan.`);
+  window.tangle.ready = true;
+}
+
+start().catch((e) => { status('could not load: ' + e.message, true); console.error(e); });

@@ -1,0 +1,191 @@
+// The viewer in a real browser (Debian's Chromium, driven by playwright-core) against a real
+// `tangle serve`: the page loads with no console errors, the scene renders (pixels where the
+// card and the robot are differ from the background), a plan plays (the ring moves between two
+// screenshots), Grow changes the roadmap, Save writes it; the API answers bad requests with a
+// 4xx and a message and keeps serving. Screenshots go to --out.
+//
+// node tests/browser.test.mjs --tangle build/tangle --out build/tests/browser [--chromium /usr/bin/chromium]
+import { execFileSync, spawn } from 'node:child_process';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => (a.startsWith('--') ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
+const tangle = resolve(args.tangle ?? '../build/tangle');
+const out = resolve(args.out ?? 'test-output');
+const browserPath = args.chromium ?? '/usr/bin/chromium';
+const source = resolve(new URL('../..', import.meta.url).pathname);
+mkdirSync(out, { recursive: true });
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) ++failures;
+}
+
+// A copy of the bundled roadmap, so that Save does not touch the source tree.
+const work = mkdtempSync(join(tmpdir(), 'tangle-browser-'));
+const roadmapFile = join(work, 'roadmap.json');
+copyFileSync(join(source, 'problems/ring_card/roadmap.json'), roadmapFile);
+
+const server = spawn(tangle, ['serve', '--port', '0', '--roadmap', roadmapFile, '--grow-time', '3'], { stdio: ['ignore', 'pipe', 'inherit'] });
+const base = await new Promise((ok, fail) => {
+  let text = '';
+  const timer = setTimeout(() => fail(new Error('tangle serve printed no address within 60 s')), 60000);
+  server.stdout.on('data', (d) => {
+    text += d;
+    const m = text.match(/http:\/\/[\d.]+:(\d+)\//);
+    if (m) { clearTimeout(timer); ok(m[0]); }
+  });
+  server.on('exit', (code) => fail(new Error('tangle serve exited with ' + code)));
+});
+console.log('server at ' + base);
+
+const browser = await chromium.launch({
+  executablePath: browserPath,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
+});
+const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+const consoleErrors = [];
+page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+page.on('pageerror', (e) => consoleErrors.push(String(e)));
+
+try {
+  await page.goto(base);
+  await page.waitForFunction(() => window.tangle && window.tangle.ready, null, { timeout: 60000 });
+  await page.waitForFunction(() => window.tangle.frameCount > 3);
+  const st0 = await page.evaluate(() => window.tangle.state());
+  check(st0.roadmap && st0.roadmap.vertices > 0, `the roadmap is drawn (${st0.roadmap?.vertices} vertices, components ${st0.roadmap?.components})`);
+  check(st0.handles.length === 2 && st0.handles.every((h) => h.valid), 'start and goal handles placed at the first problem, both free');
+
+  // The scene renders: with the roadmap and the handles hidden, the card and the robot's torso
+  // are drawn where they are (not the background colour).
+  await page.uncheck('#show-roadmap');
+  await page.uncheck('#show-handles');
+  const differs = (c, bg) => Math.abs(c[0] - bg[0]) + Math.abs(c[1] - bg[1]) + Math.abs(c[2] - bg[2]) > 30;
+  const probe = await page.evaluate(() => {
+    const t = window.tangle;
+    const card = t.worldPoint('card', -0.06, 0.03, 0.0);       // a solid corner of the card
+    const torso = t.worldPoint('torso_lift_link', 0, 0, 0.0);
+    // The card and the torso must lie in view for their pixels to mean anything.
+    const inView = [card, torso].every((p) => { const s = t.project(...p); return s.x > 0 && s.y > 0 && s.x < innerWidth && s.y < innerHeight; });
+    return { inView, card: t.pixelAt(...card), torso: t.pixelAt(...torso), sky: t.pixelAtScreen(0.97, 0.04), bg: t.background };
+  });
+  check(probe.inView, 'the card and the torso are in view');
+  check(differs(probe.card, probe.bg), `the card is drawn (pixel ${probe.card} vs background ${probe.bg})`);
+  check(differs(probe.torso, probe.bg), `the robot is drawn (pixel ${probe.torso})`);
+  check(!differs(probe.sky, probe.bg), `empty space (the top right corner) shows the background (pixel ${probe.sky})`);
+  await page.screenshot({ path: join(out, 'scene.png') });
+
+  // Roadmap view.
+  await page.check('#show-roadmap');
+  await page.screenshot({ path: join(out, 'roadmap.png') });
+
+  // Plan TakeOut from the page and watch it.
+  await page.selectOption('#problem', 'takeout');
+  await page.waitForTimeout(300);
+  await page.click('#plan');
+  await page.waitForFunction(() => window.tangle.state().duration > 0 || /planning: /.test(window.tangle.state().status), null, { timeout: 300000 });
+  const planned = await page.evaluate(() => window.tangle.state());
+  check(planned.duration > 0, `Plan: ${planned.status.split('\n')[0]}`);
+  if (planned.duration > 0) {
+    check(!/REJECTS/.test(planned.status), 'the validator accepts the plan');
+    await page.waitForTimeout(700);
+    const moving = await page.evaluate(() => window.tangle.state());
+    check(moving.time > 0, `it plays (t = ${moving.time.toFixed(2)} s after 0.7 s)`);
+    await page.evaluate((d) => window.tangle.setTime(0.5 * d), planned.duration);
+    const a = await page.evaluate(() => window.tangle.state());
+    const shotA = await page.screenshot({ path: join(out, 'plan-half.png') });
+    await page.evaluate((d) => window.tangle.setTime(0.85 * d), planned.duration);
+    const b = await page.evaluate(() => window.tangle.state());
+    const shotB = await page.screenshot({ path: join(out, 'plan-later.png') });
+    const moved = Math.hypot(a.object[0] - b.object[0], a.object[1] - b.object[1], a.object[2] - b.object[2]);
+    check(moved > 0.01, `the ring moves between the two screenshots (${(moved * 100).toFixed(1)} cm)`);
+    check(!shotA.equals(shotB), 'the two screenshots differ');
+    check(/held by|resting/.test(a.holder), `the holder is shown ("${a.holder}")`);
+    const marks = await page.locator('#marks div').count();
+    check(marks >= 2, `grasp and release events marked on the timeline (${marks})`);
+  }
+
+  // Grow: a start and a goal in free space, far from every vertex: Algorithm 1 adds them as a
+  // new component.
+  await page.check('#show-handles');
+  const before = await page.evaluate(() => window.tangle.state().roadmap);
+  await page.evaluate(() => window.tangle.setHandles([0.40, 0.22, 1.2, 1, 0, 0, 0], [0.40, -0.22, 1.2, 1, 0, 0, 0]));
+  const placed = await page.evaluate(() => window.tangle.state().handles);
+  check(placed.every((h) => h.valid), 'the two free handle poses check free');
+  await page.click('#grow');
+  await page.waitForFunction(() => window.tangle.lastGrow !== null || /growing the roadmap: /.test(window.tangle.state().status), null, { timeout: 120000 });
+  const grown = await page.evaluate(() => window.tangle.state());
+  check(grown.roadmap.vertices > before.vertices, `Grow adds vertices (${before.vertices} -> ${grown.roadmap.vertices}): ${grown.status.split('\n')[0]}`);
+  check(JSON.stringify(grown.roadmap.components) !== JSON.stringify(before.components), `the components change (${before.components} -> ${grown.roadmap.components})`);
+  await page.screenshot({ path: join(out, 'roadmap-grown.png') });
+
+  // A colliding handle turns red (the ring lying inside the table top).
+  await page.evaluate(() => {
+    const table = window.tangle.worldPoint('table', 0, 0, 0);
+    return window.tangle.setHandles([table[0], table[1], table[2], 1, 0, 0, 0], [0.40, -0.22, 1.2, 1, 0, 0, 0]);
+  });
+  const red = await page.evaluate(() => window.tangle.state());
+  check(!red.handles[0].valid && /start collides with table/.test(red.status), `a start inside the table is shown as colliding ("${red.status.split('\n')[0]}")`);
+  await page.screenshot({ path: join(out, 'handle-colliding.png') });
+
+  // Save writes the grown roadmap atomically to the file the server was given.
+  await page.click('#save');
+  await page.waitForFunction(() => /^saved|saving the roadmap: /.test(window.tangle.state().status), null, { timeout: 30000 });
+  const saved = JSON.parse(readFileSync(roadmapFile, 'utf8'));
+  check(saved.vertices.length === grown.roadmap.vertices, `Save wrote ${saved.vertices.length} vertices to the roadmap file`);
+
+  // The API and bad requests.
+  const post = (path, body, type = 'application/json') => fetch(base + path.replace(/^\//, ''), { method: 'POST', headers: { 'Content-Type': type }, body });
+  for (const [what, path, body] of [
+    ['malformed JSON', '/api/check', '{"pose": [0.5, '],
+    ['a wrong type', '/api/check', '{"pose": "here"}'],
+    ['a short pose', '/api/check', '{"pose": [1, 2, 3]}'],
+    ['a non-unit quaternion', '/api/check', '{"pose": [0.5, 0, 1, 2, 0, 0, 0]}'],
+    ['a missing field', '/api/grow', '{"start": [0.5, 0.3, 1.3, 1, 0, 0, 0]}'],
+    ['an unknown problem', '/api/plan', '{"problem": "nope"}'],
+    ['a plan of another shape', '/api/playback', '{"format": "something else"}'],
+  ]) {
+    const r = await post(path, body);
+    const j = await r.json().catch(() => ({}));
+    check(r.status >= 400 && r.status < 500 && typeof j.error === 'string', `${what} -> ${r.status} "${j.error}"`);
+  }
+  const huge = await post('/api/check', 'x'.repeat(40 << 20)).catch((e) => ({ status: 'connection closed: ' + e.message }));
+  check(huge.status === 413 || String(huge.status).startsWith('connection closed'), `a 40 MB body is refused (${huge.status})`);
+  const traversal = await fetch(base + '..%2f..%2f..%2fetc%2fpasswd');
+  const traversalText = await traversal.text();
+  check(traversal.status >= 400 && !/root:/.test(traversalText), `a path out of the web folder is refused (${traversal.status})`);
+  const still = await fetch(base + 'api/scene');
+  check(still.status === 200, 'the server still serves after the bad requests');
+
+  // The offline report: one HTML file from `tangle plan --html`, played from file:// with no server.
+  const html = join(work, 'takeout.html');
+  execFileSync(tangle, ['plan', 'takeout', '-o', join(work, 'takeout.plan.json'), '--html', html, '-q'], { stdio: 'inherit' });
+  const offline = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+  const offlineErrors = [];
+  offline.on('console', (m) => { if (m.type() === 'error') offlineErrors.push(m.text()); });
+  offline.on('pageerror', (e) => offlineErrors.push(String(e)));
+  offline.on('request', (r) => { if (!r.url().startsWith('file:') && !r.url().startsWith('data:')) offlineErrors.push('fetched ' + r.url()); });
+  await offline.goto('file://' + html);
+  await offline.waitForFunction(() => window.tangle && window.tangle.ready, null, { timeout: 60000 });
+  const o1 = await offline.evaluate(() => { window.tangle.setTime(0.3 * window.tangle.state().duration); return window.tangle.state(); });
+  await offline.screenshot({ path: join(out, 'offline-report.png') });
+  const o2 = await offline.evaluate(() => { window.tangle.setTime(0.9 * window.tangle.state().duration); return window.tangle.state(); });
+  check(o1.duration > 0 && Math.hypot(o1.object[0] - o2.object[0], o1.object[1] - o2.object[1], o1.object[2] - o2.object[2]) > 0.01,
+        `the offline report plays TakeOut (${o1.duration.toFixed(1)} s of motion) and the ring moves`);
+  check(o1.roadmap && o1.roadmap.vertices > 0, 'the offline report draws the roadmap');
+  check(await offline.isHidden('#grow') && await offline.isHidden('#problem'), 'the offline report hides the editor (it has no server)');
+  check(offlineErrors.length === 0, `the offline report loads nothing from a server and logs no errors${offlineErrors.length ? ': ' + offlineErrors.join(' | ') : ''}`);
+
+  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
+} catch (e) {
+  check(false, 'the browser test ran to the end: ' + (e.stack || e));
+} finally {
+  await browser.close();
+  server.kill('SIGTERM');
+}
+writeFileSync(join(out, 'result.txt'), failures ? `${failures} failures\n` : 'passed\n');
+console.log(failures ? `${failures} checks failed; screenshots in ${out}` : `all checks passed; screenshots in ${out}`);
+process.exit(failures ? 1 : 0);
