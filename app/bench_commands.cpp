@@ -26,7 +26,7 @@ struct ObjectBenchOptions {
   std::vector<std::string> planners{"roadmap", "rrtconnect", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"};
   int runs = 10;
   double time_limit = 30.0;
-  std::string log = "object_benchmark.log";
+  std::string log = "object_benchmark.log", json;
   unsigned seed = 1;
 };
 
@@ -37,17 +37,16 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void benchObject(const ObjectBenchOptions& o) {
-  ompl::RNG::setSeed(o.seed);
+// Runs OMPL's benchmark per problem (our roadmap wrapped as an OMPL planner beside OMPL's
+// planners from scratch) and writes one OMPL log per problem (OMPL writes one experiment a
+// file); the statistics script takes them all: ompl_benchmark_statistics LOG... -d results.db
+std::vector<benchmark::ObjectRecord> runObjectBenchmark(const ObjectBenchOptions& o, std::vector<std::string>& logs) {
   std::vector<std::string> problems = o.problems;
   if (problems.empty())
     for (const char* p : kBundledProblems) problems.push_back((bundledProblemDir() / (std::string(p) + ".yaml")).string());
-
-  struct Row { std::string problem, planner; int runs = 0, solved = 0; double median_s = 0, median_solved_s = 0; };
-  std::vector<Row> rows;
-  std::vector<std::string> logs;
+  std::vector<benchmark::ObjectRecord> rows;
   for (const auto& file : problems) {
-    const auto problem = scene::loadProblem(file);
+    const auto problem = scene::loadProblem(resolveProblem(file));
     op::ObjectSpace space(*problem.scene, op::Obstacles::All);
     const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
     ompl::geometric::SimpleSetup ss(space.spaceInformation());
@@ -66,21 +65,19 @@ void benchObject(const ObjectBenchOptions& o) {
       }
     }
     ompl::tools::Benchmark::Request request(o.time_limit, 4096.0, static_cast<unsigned>(o.runs), 0.5, true, false, false);
-    std::fprintf(stderr, "== %s: %zu planners x %d runs, %.0f s limit ==\n", problem.name.c_str(), o.planners.size(), o.runs,
+    std::fprintf(stderr, "== object level, %s: %zu planners x %d runs, %.0f s limit ==\n", problem.name.c_str(), o.planners.size(), o.runs,
                  o.time_limit);
     benchmark.benchmark(request);
-    // One OMPL log per problem (OMPL writes one experiment a file); the statistics script
-    // takes them all: ompl_benchmark_statistics LOG... -d results.db
     std::string log = o.log;
     const auto dot = log.rfind('.');
     log = (dot == std::string::npos ? log : log.substr(0, dot)) + "_" + problem.name + ".log";
     benchmark.saveResultsToFile(log.c_str());
     logs.push_back(log);
-    const auto& exp = benchmark.getRecordedExperimentData();
-    for (const auto& planner : exp.planners) {
+    for (const auto& planner : benchmark.getRecordedExperimentData().planners) {
       std::string name = planner.name;
       if (name.rfind("geometric_", 0) == 0) name = name.substr(10);
-      Row row{problem.name, name};
+      benchmark::ObjectRecord row{problem.name, name};
+      row.time_limit_s = o.time_limit;
       std::vector<double> all, solved;
       for (const auto& run : planner.runs) {
         const bool ok = run.count("solved BOOLEAN") && run.at("solved BOOLEAN") == "1" &&
@@ -96,16 +93,31 @@ void benchObject(const ObjectBenchOptions& o) {
       rows.push_back(row);
     }
   }
-  std::printf("\nObject level: stored roadmap vs OMPL single-query planners from scratch (%d runs, %.0f s limit)\n", o.runs,
-              o.time_limit);
-  std::printf("%-14s %-16s %8s %14s %18s\n", "problem", "planner", "solved", "median time", "median if solved");
-  for (const auto& r : rows)
-    std::printf("%-14s %-16s %4d/%-3d %12.4f s %16.4f s\n", r.problem.c_str(), r.planner.c_str(), r.solved, r.runs,
-                r.median_s, r.median_solved_s);
+  return rows;
+}
+
+std::string logList(const std::vector<std::string>& logs) {
   std::string names;
   for (const auto& l : logs) names += " " + l;
+  return names;
+}
+
+void benchObject(const ObjectBenchOptions& o) {
+  ompl::RNG::setSeed(o.seed);
+  std::vector<std::string> logs;
+  const auto rows = runObjectBenchmark(o, logs);
+  std::printf("\nObject level: stored roadmap vs OMPL single-query planners from scratch (%d runs, %.0f s limit)\n", o.runs, o.time_limit);
+  std::printf("%-14s %-16s %8s %14s %18s\n", "problem", "planner", "solved", "median time", "median if solved");
+  for (const auto& r : rows)
+    std::printf("%-14s %-16s %4zu/%-3zu %12.4f s %16.4f s\n", r.problem.c_str(), r.planner.c_str(), r.solved, r.runs, r.median_s,
+                r.median_solved_s);
   std::printf("(median time counts a failure as the full limit; OMPL logs:%s; read them with ompl_benchmark_statistics)\n",
-              names.c_str());
+              logList(logs).c_str());
+  if (!o.json.empty()) {
+    nlohmann::json j = {{"format", "tangle-bench"}, {"version", 1}, {"machine", benchmark::toJson(benchmark::thisMachine(), {}, {})["machine"]},
+                        {"results", nlohmann::json::array()}, {"runs", nlohmann::json::array()}, {"object_results", benchmark::objectJson(rows)}};
+    util::writeFileAtomically(o.json, j.dump(1) + "\n");
+  }
 }
 
 struct RoadmapBenchOptions {
@@ -156,6 +168,8 @@ struct PlanBenchOptions {
   std::string strategy = "both", json, csv, plot;
   double time_limit = 0.0;
   bool quiet = false;
+  int object_runs = 0;         // > 0: the object level joins the report
+  double object_time = 30.0;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -196,6 +210,18 @@ void benchPlan(const PlanBenchOptions& o) {
   }
   const auto summaries = benchmark::summarize(runs);
   std::printf("%s", benchmark::table(machine, summaries).c_str());
+  // The object level in the same report: the stored roadmap against OMPL from scratch.
+  std::vector<benchmark::ObjectRecord> object_rows;
+  std::vector<std::string> logs;
+  if (o.object_runs > 0) {
+    ObjectBenchOptions ob;
+    ob.problems = names;
+    ob.runs = o.object_runs;
+    ob.time_limit = o.object_time;
+    object_rows = runObjectBenchmark(ob, logs);
+    std::printf("\n%s(%d runs a planner, %.0f s limit; OMPL logs:%s)\n", benchmark::objectTable(object_rows).c_str(), o.object_runs, o.object_time,
+                logList(logs).c_str());
+  }
   if (strategies.size() == 2) {
     std::printf("\nlazy against paper, median planning time, same runs:\n");
     for (const auto& p : problems) {
@@ -208,7 +234,11 @@ void benchPlan(const PlanBenchOptions& o) {
                     paper->arm_planner_calls);
     }
   }
-  if (!o.json.empty()) util::writeFileAtomically(o.json, benchmark::toJson(machine, summaries, runs).dump(1) + "\n");
+  if (!o.json.empty()) {
+    auto j = benchmark::toJson(machine, summaries, runs);
+    if (!object_rows.empty()) j["object_results"] = benchmark::objectJson(object_rows);
+    util::writeFileAtomically(o.json, j.dump(1) + "\n");
+  }
   if (!o.csv.empty()) util::writeFileAtomically(o.csv, benchmark::toCsv(runs));
   if (!o.plot.empty()) util::writeFileAtomically(o.plot, benchmark::svgPlot(machine, runs, summaries));
   std::size_t valid = 0;
@@ -232,6 +262,9 @@ void addBenchCommands(CLI::App& app) {
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
   bench->add_flag("-q,--quiet", pb.quiet, "no progress bar");
+  bench->add_option("--object-runs", pb.object_runs, "also run the object level (stored roadmap vs OMPL from scratch) this many times")
+      ->capture_default_str();
+  bench->add_option("--object-time", pb.object_time, "time limit of an object-level run [s]")->capture_default_str();
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) benchPlan(pb);
   });
@@ -243,6 +276,7 @@ void addBenchCommands(CLI::App& app) {
   object->add_option("--planners", o.planners, "planners (roadmap = ours)")->capture_default_str();
   object->add_option("--log", o.log, "OMPL benchmark log file")->capture_default_str();
   object->add_option("--seed", o.seed, "OMPL's random seed")->capture_default_str();
+  object->add_option("--json", o.json, "write the report as JSON (the tangle bench format, object_results only)");
   object->callback([] { benchObject(o); });
 
   static RoadmapBenchOptions r;

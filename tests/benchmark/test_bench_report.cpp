@@ -103,3 +103,17 @@ TEST(BenchReport, ARealRunIsValidAndATooShortLimitIsAFailure) {
   EXPECT_FALSE(late.valid);
   EXPECT_NE(late.reason.find("timeout"), std::string::npos) << late.reason;
 }
+
+TEST(BenchReport, ObjectLevelRecordsJoinTheReport) {
+  std::vector<benchmark::ObjectRecord> records{{"takeout", "TangleRoadmap", 3, 3, 0.0015, 0.0015, 30.0},
+                                               {"takeout", "RRTConnect", 3, 0, 30.0, 0.0, 30.0}};
+  const auto j = benchmark::objectJson(records);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[1]["planner"], "RRTConnect");
+  EXPECT_EQ(j[1]["solved"], 0u);
+  EXPECT_DOUBLE_EQ(j[1]["time_s"]["median"].get<double>(), 30.0) << "a failure counts as the whole limit";
+  EXPECT_DOUBLE_EQ(j[0]["time_s"]["median_solved"].get<double>(), 0.0015);
+  const auto table = benchmark::objectTable(records);
+  EXPECT_NE(table.find("3/3"), std::string::npos) << table;
+  EXPECT_NE(table.find("0/3"), std::string::npos) << table;
+}

@@ -327,4 +327,42 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
   return o.str();
 }
 
+nlohmann::json objectJson(const std::vector<ObjectRecord>& records) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : records)
+    out.push_back({{"problem", r.problem}, {"planner", r.planner}, {"runs", r.runs}, {"solved", r.solved},
+                   {"time_s", {{"median", r.median_s}, {"median_solved", r.median_solved_s}}}, {"time_limit_s", r.time_limit_s}});
+  return out;
+}
+
+std::string objectTable(const std::vector<ObjectRecord>& records) {
+  std::vector<std::string> problems, planners;
+  for (const auto& r : records) {
+    if (std::find(problems.begin(), problems.end(), r.problem) == problems.end()) problems.push_back(r.problem);
+    if (std::find(planners.begin(), planners.end(), r.planner) == planners.end()) planners.push_back(r.planner);
+  }
+  std::string out = "object level: solved runs, median time (a failure counts as the limit)\n";
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%-14s", "problem");
+  out += buf;
+  for (const auto& p : planners) {
+    std::snprintf(buf, sizeof buf, " %18s", p.c_str());
+    out += buf;
+  }
+  out += "\n";
+  for (const auto& problem : problems) {
+    std::snprintf(buf, sizeof buf, "%-14s", problem.c_str());
+    out += buf;
+    for (const auto& planner : planners) {
+      const auto it = std::find_if(records.begin(), records.end(), [&](const auto& r) { return r.problem == problem && r.planner == planner; });
+      if (it == records.end()) std::snprintf(buf, sizeof buf, " %18s", "-");
+      else if (it->median_s < 1.0) std::snprintf(buf, sizeof buf, " %6zu/%-3zu %5.1f ms", it->solved, it->runs, it->median_s * 1e3);
+      else std::snprintf(buf, sizeof buf, " %6zu/%-3zu %6.1f s", it->solved, it->runs, it->median_s);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
 }  // namespace tangle::benchmark

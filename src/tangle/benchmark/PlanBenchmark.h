@@ -80,4 +80,19 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
 /// \brief Box plots of planning time (log scale) per problem and strategy, grasps beside.
 std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, const std::vector<Summary>& summaries);
 
+/// \brief The object level of one problem for one planner (`tangle bench object`, or
+///        `tangle bench --object-runs N`): the stored roadmap or an OMPL planner from scratch.
+struct ObjectRecord {
+  std::string problem, planner;
+  std::size_t runs = 0, solved = 0;
+  double median_s = 0.0;         ///< a failure counts as the whole time limit
+  double median_solved_s = 0.0;  ///< over solved runs (0 when none)
+  double time_limit_s = 0.0;
+};
+
+/// \brief The records as the report's "object_results" array (docs/benchmark-format.md).
+nlohmann::json objectJson(const std::vector<ObjectRecord>& records);
+/// \brief The records as a table: one line per problem, one column per planner.
+std::string objectTable(const std::vector<ObjectRecord>& records);
+
 }  // namespace tangle::benchmark

@@ -474,6 +474,13 @@ class HandoverSpace final : public SearchSpace {
 
 }  // namespace
 
+std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem,
+                                               const GraspSet& grasps, std::vector<geometry::Pose> path,
+                                               const ManipulationSettings& settings, plan::PlanStats& stats) {
+  static const ProgressFn quiet;
+  return std::make_unique<HandoverSpace>(std::move(model), problem, grasps, std::move(path), settings, quiet, stats);
+}
+
 ManipulationResult planManipulation(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
                                     std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                                     const ProgressFn& progress) {

@@ -35,6 +35,14 @@ struct ManipulationSettings {
   std::uint32_t seed = 1;             ///< IK restarts and the query's shortcuts
 };
 
+/// \brief The geometry behind level 2's search as a SearchSpace (the robot, the scene and the
+///        object path, world poses): what planManipulation searches. For tools and
+///        benchmarks that drive single steps (a follow, one handover). `problem`, `grasps`,
+///        `settings` and `stats` must outlive it.
+std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem,
+                                               const GraspSet& grasps, std::vector<geometry::Pose> path,
+                                               const ManipulationSettings& settings, plan::PlanStats& stats);
+
 enum class ManipulationStatus { Success, BadInput, NoObjectPath, NoGraspSequence, Timeout };
 
 /// \brief "success", "bad_input", ...
