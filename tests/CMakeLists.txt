@@ -14,12 +14,14 @@ add_executable(tangle_tests
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
+  manipulation/test_determinism.cpp
   validation/test_validator.cpp
   benchmark/test_bench_report.cpp
   viewer/test_viewer.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib tangle_options)
-target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
+add_dependencies(tangle_tests tangle_cli)  # the determinism test runs the command line
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # The viewer in a real browser (Chromium + playwright-core, installed by scripts/setup.sh

@@ -188,7 +188,7 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
                       status.asString() + ")");
     auto& path = *pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     const auto ts = std::chrono::steady_clock::now();
-    if (settings_.simplify) {
+    if (settings_.simplify && elapsed() < settings_.time_limit) {  // out of time: the path as found
       ompl::geometric::PathSimplifier simplifier(si_);
       simplifier.reduceVertices(path);
       simplifier.shortcutPath(path);

@@ -64,6 +64,9 @@ class HandoverSpace final : public SearchSpace {
     nodes_.back().q = start_;
   }
 
+  /// Arm motions planned after this get no more time than is left until it.
+  void setDeadline(Clock::time_point deadline) { deadline_ = deadline; }
+
   [[nodiscard]] std::size_t pathStates() const override { return path_.size(); }
   [[nodiscard]] int arms() const override { return static_cast<int>(arms_.size()); }
   [[nodiscard]] std::size_t grasps() const override { return grasps_.grasps.size(); }
@@ -85,6 +88,7 @@ class HandoverSpace final : public SearchSpace {
     FollowResult f;
     std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
     for (std::size_t attempt = 0; attempt < std::max<std::size_t>(1, settings_.first_state_attempts); ++attempt) {
+      if (attempt > 0 && Clock::now() > deadline_) break;  // the search is out of time: no more IK branches
       // The arm's own values first, then random ones within the limits: other IK branches.
       Eigen::VectorXd seed = robot::groupValues(group, rest);
       if (attempt > 0)
@@ -434,9 +438,27 @@ class HandoverSpace final : public SearchSpace {
     return s;
   }
 
+  // The arm planner's settings with no more time than the search has left.
+  std::optional<arm_planning::ArmPlanningSettings> armSettingsNow() const {
+    const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    if (left <= 0) return std::nullopt;
+    auto s = settings_.arm;
+    s.time_limit = std::min(s.time_limit, left);
+    return s;
+  }
+
+  static arm_planning::ArmPlanResult outOfTime() {
+    arm_planning::ArmPlanResult r;
+    r.status = arm_planning::ArmPlanStatus::Timeout;
+    r.reason = "the search's time is up";
+    return r;
+  }
+
   arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+    const auto arm_settings = armSettingsNow();
+    if (!arm_settings) return outOfTime();
     const auto t0 = Clock::now();
-    arm_planning::ArmPlanner planner(collision_, group, rest, settings_.arm);
+    arm_planning::ArmPlanner planner(collision_, group, rest, *arm_settings);
     auto r = planner.plan(from, to);
     ++stats_.arm_planner_calls;
     stats_.arm_planning_time_s += since(t0);
@@ -444,8 +466,10 @@ class HandoverSpace final : public SearchSpace {
   }
 
   arm_planning::ArmPlanResult straightArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, double distance) {
+    const auto arm_settings = armSettingsNow();
+    if (!arm_settings) return outOfTime();
     const auto t0 = Clock::now();
-    arm_planning::ArmPlanner planner(collision_, group, rest, settings_.arm);
+    arm_planning::ArmPlanner planner(collision_, group, rest, *arm_settings);
     auto r = planner.straight(from, distance);
     ++stats_.arm_planner_calls;
     stats_.ik_calls += r.path.size();
@@ -469,6 +493,7 @@ class HandoverSpace final : public SearchSpace {
   std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (node, state) -> canLetGo
   geometry::Pose resting_ = geometry::Pose::Identity();
+  Clock::time_point deadline_ = Clock::time_point::max();
   std::vector<double> openings_;  // fully, else a third, else just clear of the wire (the card may be close)
 };
 
@@ -505,6 +530,8 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   // Level 1: the object's path on the stored roadmap.
   object_planning::QuerySettings query_settings = settings.query;
   query_settings.seed = settings.seed;
+  const double overall = std::min(settings.search.time_limit, problem.time_limit);
+  query_settings.time_limit = std::min(query_settings.time_limit, overall);
   std::vector<geometry::Pose> path;
   {
     const auto tq = Clock::now();
@@ -512,7 +539,9 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     const geometry::Pose frame = query.fullSpace().frame();
     const auto object = query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal, query_settings);
     plan.stats.object_planning_time_s = since(tq);
-    if (!object.success()) return done(ManipulationStatus::NoObjectPath, "object path: " + object.reason);
+    if (!object.success())
+      return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
+                  "object path: " + object.reason);
     for (const auto& p : object.dense) path.push_back(frame * p);
     report(format("object path: %zu states, %.3f m, %.1f ms", path.size(), object.length, 1e3 * plan.stats.object_planning_time_s));
   }
@@ -530,8 +559,11 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   ManipulationSettings used = settings;
   used.follow.ik.seed = settings.seed;
   SearchSettings search = settings.search;
-  search.time_limit = std::max(0.0, std::min(search.time_limit, problem.time_limit) - since(t0));
   HandoverSpace space(model, problem, grasps, path, used, progress, plan.stats);
+  search.time_limit = std::max(0.0, overall - since(t0));  // after the space's set-up, which takes a few ms
+  // A hair after the search's own deadline, so that the search, not an arm motion cut short,
+  // is what notices the time is up (and says Timeout rather than "no sequence").
+  space.setDeadline(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall + 0.002)));
   const auto found = searchGrasps(space, search);
   plan.stats.backtracks = found.backtracks;
   if (!found.success())

@@ -1,6 +1,7 @@
 #include "tangle/manipulation/Search.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 #include <tuple>
 
@@ -49,6 +50,7 @@ class Dfs {
   }
 
   bool expandOnce(const SearchNode& node) {
+    if (node.arm >= 0) result_.farthest = std::max(result_.farthest, node.reach - 1);
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
       if (space_.finish(node)) return true;
@@ -152,7 +154,10 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
   result.chain.clear();
   if (dfs.timedOut()) {
     result.status = SearchStatus::Timeout;
-    result.reason = "no sequence of grasps found within " + std::to_string(settings.time_limit) + " s";
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "no sequence of grasps found within %.3f s (the farthest a chain of grasps carried the object: state %zu of %zu)",
+                  settings.time_limit, result.farthest, space.pathStates() - 1);
+    result.reason = buf;
   } else {
     result.status = SearchStatus::NoSolution;
     result.reason = "every sequence of grasps ends in a dead end (no grasp of the free arm can take the object and carry it further)";

@@ -95,6 +95,7 @@ struct SearchResult {
   std::size_t follows = 0;        ///< followLength calls
   std::size_t pruned = 0;         ///< nodes not expanded again: the same hold failed before
   std::size_t no_let_go = 0;      ///< handover states skipped (lazy): the holding arm cannot let go there
+  std::size_t farthest = 0;       ///< the farthest path state any chain carried the object to (partial progress)
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 
