@@ -21,7 +21,7 @@ std::filesystem::path resolveProblem(const std::string& arg) {
     if (arg == name) return bundledProblemDir() / (arg + ".yaml");
   std::string known;
   for (const char* name : kBundledProblems) known += std::string(known.empty() ? "" : ", ") + name;
-  throw std::runtime_error("no problem file '" + arg + "' (and not a bundled problem: " + known + ")");
+  throw scene::SceneError(arg, 0, "", "file not found (and not a bundled problem: " + known + ")");
 }
 
 namespace {

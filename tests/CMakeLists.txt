@@ -6,6 +6,7 @@ add_executable(tangle_tests
   collision/test_ring_plate_contact.cpp
   scene/test_scene.cpp
   scene/test_bad_input.cpp
+  scene/test_bad_files.cpp
   object_planning/test_roadmap.cpp
   robot/test_robot.cpp
   robot/test_robot_collision.cpp

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "tangle/scene/SceneError.h"
 #include "tangle/util/AtomicFile.h"
 
 namespace tangle::plan {
@@ -21,7 +22,7 @@ nlohmann::json poseJson(const geometry::Pose& p) {
 }
 
 [[noreturn]] void bad(const std::string& source, const std::string& field, const std::string& why) {
-  throw std::runtime_error(source + ": " + field + ": " + why);
+  throw scene::SceneError(source, 0, field, why);
 }
 
 const nlohmann::json& member(const nlohmann::json& j, const char* key, const std::string& source, const std::string& where) {
@@ -198,12 +199,12 @@ void savePlan(const Plan& plan, const std::filesystem::path& file) { util::write
 
 Plan loadPlan(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read the plan file");
+  if (!in) throw scene::SceneError(file, 0, "", "cannot read the plan file");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(file.string() + ": not JSON (" + e.what() + ")");
+    throw scene::SceneError(file, 0, "", std::string("not JSON (") + e.what() + ")");
   }
   return planFromJson(j, file.string());
 }

@@ -80,12 +80,12 @@ struct Plan {
 
 /// \brief JSON of a plan (docs/plan-format.md).
 nlohmann::json toJson(const Plan& plan);
-/// \brief A plan from JSON; a malformed one throws std::runtime_error naming `source` and the field.
+/// \brief A plan from JSON; a malformed one throws scene::SceneError (a std::runtime_error) naming `source` and the field.
 Plan planFromJson(const nlohmann::json& json, const std::string& source);
 
 /// \brief Writes the plan atomically.
 void savePlan(const Plan& plan, const std::filesystem::path& file);
-/// \brief Reads a plan; a missing or malformed file throws std::runtime_error naming it.
+/// \brief Reads a plan; a missing or malformed file throws scene::SceneError naming it (the CLI's exit code 2).
 Plan loadPlan(const std::filesystem::path& file);
 
 /// \brief Times the waypoints: each step takes as long as its slowest joint needs at

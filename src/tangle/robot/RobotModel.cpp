@@ -7,6 +7,8 @@
 #include <array>
 #include <stdexcept>
 #include <cmath>
+
+#include <console_bridge/console.h>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -27,17 +29,40 @@ geometry::Pose toPose(const urdf::Pose& p) {
   throw scene::SceneError(file, 0, field, why);
 }
 
+// urdfdom reads "nan" and "inf" as numbers: refuse them here, naming where.
+geometry::Pose checkedPose(const urdf::Pose& p, const std::filesystem::path& file, const std::string& field) {
+  for (double v : {p.position.x, p.position.y, p.position.z, p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z})
+    if (!std::isfinite(v)) bad(file, field + " origin", "not a finite number");
+  return toPose(p);
+}
+
+void checkFinite(double v, const std::filesystem::path& file, const std::string& field) {
+  if (!std::isfinite(v)) bad(file, field, "not a finite number");
+}
+
+void positive(double v, const std::filesystem::path& file, const std::string& field) {
+  checkFinite(v, file, field);
+  if (!(v > 0)) bad(file, field, "must be positive, got " + std::to_string(v));
+}
+
 std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const std::filesystem::path& urdf_file,
                                         const std::string& where) {
   if (!g) return std::nullopt;
   switch (g->type) {
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(*g).dim;
+      for (double v : {b.x, b.y, b.z}) positive(v, urdf_file, where + " box size");
       return collision::Box{{b.x, b.y, b.z}};
     }
-    case urdf::Geometry::SPHERE: return collision::Sphere{static_cast<const urdf::Sphere&>(*g).radius};
+    case urdf::Geometry::SPHERE: {
+      const double r = static_cast<const urdf::Sphere&>(*g).radius;
+      positive(r, urdf_file, where + " sphere radius");
+      return collision::Sphere{r};
+    }
     case urdf::Geometry::CYLINDER: {
       const auto& c = static_cast<const urdf::Cylinder&>(*g);
+      positive(c.radius, urdf_file, where + " cylinder radius");
+      positive(c.length, urdf_file, where + " cylinder length");
       return collision::Cylinder{c.radius, c.length};
     }
     case urdf::Geometry::MESH: {
@@ -65,7 +90,24 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(urdf_file, ec)) bad(urdf_file, "", "file not found");
   if (!std::filesystem::is_regular_file(srdf_file, ec)) bad(srdf_file, "", "file not found");
+  // urdfdom logs what it cannot read through console_bridge and may go on without it (a
+  // collision element with a bad number is dropped): every error it logs is ours to refuse.
+  struct Errors final : console_bridge::OutputHandler {
+    std::vector<std::string> texts;
+    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+      if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) texts.push_back(text);
+    }
+  } errors;
+  console_bridge::useOutputHandler(&errors);
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_file.string());
+  console_bridge::restorePreviousOutputHandler();
+  if (!errors.texts.empty()) {
+    std::string text = errors.texts.front();
+    for (std::size_t i = 1; i < errors.texts.size() && i < 3; ++i) text += "; " + errors.texts[i];
+    for (auto& c : text)
+      if (c == '\n') c = ' ';
+    bad(urdf_file, "", "not a valid URDF: " + text);
+  }
   if (!urdf) bad(urdf_file, "", "not a valid URDF (urdfdom could not parse it)");
   model->name_ = urdf->getName();
   const urdf::LinkConstSharedPtr root = urdf->getRoot();
@@ -78,7 +120,7 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
     link.parent_joint = parent_joint;
     for (const auto& c : l->collision_array) {
       if (!c) continue;
-      if (auto shape = toShape(c->geometry, urdf_file, "link " + l->name + " collision")) link.collision.push_back({*shape, toPose(c->origin)});
+      if (auto shape = toShape(c->geometry, urdf_file, "link " + l->name + " collision")) link.collision.push_back({*shape, checkedPose(c->origin, urdf_file, "link " + l->name + " collision")});
     }
     const int index = static_cast<int>(model->links_.size());
     model->links_.push_back(std::move(link));
@@ -86,8 +128,14 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
       Joint joint;
       joint.name = j->name;
       joint.parent_link = index;
-      joint.origin = toPose(j->parent_to_joint_origin_transform);
+      joint.origin = checkedPose(j->parent_to_joint_origin_transform, urdf_file, "joint " + j->name);
       joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+      if (!joint.axis.allFinite()) bad(urdf_file, "joint " + j->name + " axis", "not a finite number");
+      if (j->limits) {
+        checkFinite(j->limits->lower, urdf_file, "joint " + j->name + " limit lower");
+        checkFinite(j->limits->upper, urdf_file, "joint " + j->name + " limit upper");
+        checkFinite(j->limits->velocity, urdf_file, "joint " + j->name + " limit velocity");
+      }
       switch (j->type) {
         case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
         case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;

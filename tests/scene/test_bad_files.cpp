@@ -1,0 +1,161 @@
+// Bad input beyond the scene and problem files (those are test_bad_input.cpp): plan files,
+// grasp files and robot descriptions that are truncated, malformed, of another version or
+// hold NaN; each is one scene::SceneError naming the file. Through the command line: exit 2,
+// one line, and no output file written. The cases are the table in docs/robustness.md.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/plan/Plan.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/SceneError.h"
+
+using namespace tangle;
+
+namespace {
+
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+
+std::filesystem::path scratch() {
+  const auto dir = std::filesystem::temp_directory_path() / ("tangle_bad_files_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path write(const std::string& name, const std::string& text) {
+  const auto file = scratch() / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+// A small valid plan file's text: two waypoints of the bundled robot.
+std::string validPlanText() {
+  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  plan::Plan p;
+  p.problem = "takeout";
+  p.robot = model->name();
+  for (const auto& v : model->variables()) p.variables.push_back(v.name);
+  plan::Segment s;
+  s.kind = plan::SegmentKind::Transit;
+  s.arm = "left_arm";
+  s.waypoints = {{0.0, model->neutral(), geometry::Pose::Identity()}, {1.0, model->neutral(), geometry::Pose::Identity()}};
+  p.segments = {s};
+  return plan::toJson(p).dump(1);
+}
+
+struct Case {
+  std::string name, text, says;
+};
+
+// Replaces the first occurrence of `from` in `text`.
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+template <class Load>
+void expectOneError(const Case& c, const std::string& ext, Load load) {
+  const auto file = write(c.name + ext, c.text);
+  try {
+    load(file);
+    ADD_FAILURE() << c.name << ": loaded";
+  } catch (const scene::SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.filename().string()), std::string::npos) << c.name << ": the message names the file: " << what;
+    EXPECT_NE(what.find(c.says), std::string::npos) << c.name << ": expected '" << c.says << "' in: " << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << c.name << ": one line: " << what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << c.name << ": not a SceneError: " << e.what();
+  }
+}
+
+int run(const std::string& args) {
+  const int status = std::system((std::string(TANGLE_CLI) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(BadFiles, PlanFiles) {
+  const std::string good = validPlanText();
+  EXPECT_NO_THROW(plan::planFromJson(nlohmann::json::parse(good), "good"));
+  for (const auto& c : std::vector<Case>{
+           {"truncated", good.substr(0, good.size() / 2), "not JSON"},
+           {"empty", "", "not JSON"},
+           {"not_json", "segments: []", "not JSON"},
+           {"wrong_format", edited(good, "\"tangle-plan\"", "\"tangle-scene\""), "format"},
+           {"wrong_version", edited(good, "\"version\": 1", "\"version\": 7"), "version"},
+           {"unknown_kind", edited(good, "\"transit\"", "\"teleport\""), "unknown kind 'teleport'"},
+           {"short_waypoint", edited(good, "\"q\": [", "\"q\": [0.0, "), "q: expected"},
+           {"text_for_a_number", edited(good, "\"time\": 1.0", "\"time\": \"soon\""), "time"},
+       })
+    expectOneError(c, ".json", [](const auto& f) { plan::loadPlan(f); });
+  EXPECT_THROW(plan::loadPlan(scratch() / "no_such_plan.json"), scene::SceneError);
+}
+
+TEST(BadFiles, GraspFiles) {
+  const std::string good = read(kSource / "problems/ring_card/ring_grasps.yaml");
+  EXPECT_NO_THROW(manipulation::loadGraspSet(write("good.yaml", good)));
+  for (const auto& c : std::vector<Case>{
+           {"truncated", good.substr(0, good.find("grasps:") + 40), ""},
+           {"wrong_format", edited(good, "format: tangle-grasps", "format: tangle-scene"), "format"},
+           {"wrong_version", edited(good, "version: 1", "version: 3"), "version"},
+           {"nan", edited(good, "pre_grasp_distance: 0.08", "pre_grasp_distance: .nan"), "finite"},
+           {"negative_opening", edited(good, "finger_open: 0.015", "finger_open: -0.015"), "finger_open"},
+       })
+    expectOneError(c, ".yaml", [](const auto& f) { manipulation::loadGraspSet(f); });
+  EXPECT_THROW(manipulation::loadGraspSet(scratch() / "no_such_grasps.yaml"), scene::SceneError);
+}
+
+TEST(BadFiles, RobotDescriptions) {
+  const std::string urdf = read(kSource / "robots/pr2_dual_arm.urdf");
+  const auto srdf = kSource / "robots/pr2_dual_arm.srdf";
+  for (const auto& c : std::vector<Case>{
+           {"truncated", urdf.substr(0, urdf.size() / 2), ""},
+           {"not_xml", "robot: pr2", ""},
+           {"missing_parent_link", edited(urdf, "<parent link=\"base_link\"/>", "<parent link=\"no_such_link\"/>"), ""},
+           {"nan_origin", edited(urdf, "<origin xyz=\"0 0 0.1\"", "<origin xyz=\"0 nan 0.1\""), "nan"},
+           {"zero_box", edited(urdf, "<box size=\"0.67 0.67 0.3\"/>", "<box size=\"0.67 0 0.3\"/>"), "must be positive"},
+       })
+    expectOneError(c, ".urdf", [&](const auto& f) { robot::RobotModel::load(f, srdf); });
+  const std::string semantic = read(srdf);
+  const auto pos = semantic.find("<group name=");
+  ASSERT_NE(pos, std::string::npos);
+  const Case unknown_link{"srdf_unknown_link", edited(semantic, "<chain base_link=\"", "<chain base_link=\"no_such_"), ""};
+  expectOneError(unknown_link, ".srdf", [&](const auto& f) { robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", f); });
+}
+
+TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
+  const auto out = scratch() / "never_written.json";
+  std::filesystem::remove(out);
+  // A problem file that does not exist, a truncated plan, a roadmap of another geometry.
+  EXPECT_EQ(run("plan " + (scratch() / "no_such_problem.yaml").string() + " -o " + out.string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto truncated = write("cli_truncated.json", validPlanText().substr(0, 500));
+  EXPECT_EQ(run("validate takeout " + truncated.string()), 2);
+  EXPECT_EQ(run("roadmap info " + truncated.string()), 2);
+  // A problem whose scene's grasp file is broken.
+  const auto dir = scratch() / "broken_scene";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(kSource / "problems/ring_card", dir, std::filesystem::copy_options::recursive);
+  std::ofstream(dir / "ring_grasps.yaml") << "format: tangle-grasps\nversion: 1\nobject: ring\npre_grasp_distance: [";
+  EXPECT_EQ(run("plan " + (dir / "takeout.yaml").string() + " -o " + out.string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Nothing half-written next to the output either.
+  for (const auto& e : std::filesystem::directory_iterator(scratch()))
+    EXPECT_EQ(e.path().filename().string().find("never_written"), std::string::npos) << e.path();
+}
