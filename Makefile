@@ -3,7 +3,10 @@ BUILD_DIR ?= build
 ASAN_DIR  ?= build-asan
 JOBS      ?= $(shell nproc)
 
-.PHONY: all setup configure build test demo asan-test bench clean
+FUZZ_DIR  ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: all setup configure build test demo asan-test bench fuzz clean
 
 all: build
 
@@ -35,5 +38,22 @@ asan-test: setup
 bench: build
 	@$(BUILD_DIR)/bench/tangle_bench --benchmark_min_time=0.5
 
+# libFuzzer (clang): the scene/problem parser, the roadmap loader and the plan loader, each for
+# FUZZ_SECONDS on its corpus (fuzz/corpus/, grown in $(FUZZ_DIR)/corpus/). A crash stops with
+# the input saved as $(FUZZ_DIR)/crash-*; fixed ones are kept in fuzz/regressions/ and
+# replayed by the test suite.
+fuzz:
+	@scripts/setup.sh --fuzz
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" \
+	  -DTANGLE_SANITIZE=address,undefined,fuzzer-no-link -DTANGLE_WERROR=OFF -DTANGLE_BUILD_TESTS=OFF \
+	  -DTANGLE_BUILD_BENCH=OFF -DTANGLE_BUILD_FUZZ=ON > /dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scene fuzz_roadmap fuzz_plan
+	@for t in scene roadmap plan; do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
+	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s ==" && \
+	  (cd $(FUZZ_DIR) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
+	     -print_final_stats=1 corpus/$$t ../fuzz/corpus/$$t 2>&1 | grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|ERROR|SUMMARY|crash-" ) || exit 1; \
+	done
+
 clean:
-	rm -rf $(BUILD_DIR) $(ASAN_DIR)
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(FUZZ_DIR)

@@ -2,7 +2,8 @@
 # Installs every Debian package that tangle's build and tests need, and builds the viewer
 # (web/: three.js, esbuild and playwright-core from npm, pinned by web/package-lock.json).
 # Idempotent: when everything is present it only checks (a second or two).
-# Usage: scripts/setup.sh [--browser]   (--browser also installs Chromium for the viewer tests)
+# Usage: scripts/setup.sh [--browser | --fuzz]   (--browser also installs Chromium for the viewer
+# tests, --fuzz clang and libFuzzer)
 set -euo pipefail
 
 packages=(
@@ -15,9 +16,10 @@ packages=(
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
-if [[ "${1:-}" == "--browser" ]]; then
-  packages+=(chromium)
-fi
+case "${1:-}" in
+  --browser) packages+=(chromium) ;;
+  --fuzz) packages+=(clang libclang-rt-14-dev) ;;  # libFuzzer's runtime
+esac
 # Node.js builds the viewer. A machine may have it from elsewhere (NodeSource's nodejs
 # bundles npm): only ask Debian for what is missing.
 command -v node > /dev/null || packages+=(nodejs)

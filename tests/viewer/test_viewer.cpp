@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include <atomic>
 #include <fstream>
 #include <thread>
 
@@ -199,6 +200,35 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   ASSERT_TRUE(saved);
   EXPECT_EQ(saved->status, 200) << saved->body;
   EXPECT_EQ(object_planning::loadRoadmap(settings.roadmap_file).vertices().size(), json::parse(saved->body)["vertices"].get<std::size_t>());
+
+  // 1,000 bad requests from 8 clients at once while another asks good questions: every bad one
+  // gets a 4xx, every good one a 200.
+  std::atomic<int> bad_4xx{0}, good_200{0}, good_asked{0};
+  std::atomic<bool> flooding{true};
+  std::vector<std::thread> clients;
+  for (int t = 0; t < 8; ++t)
+    clients.emplace_back([&, t] {
+      httplib::Client c("127.0.0.1", server.port());
+      for (int i = 0; i < 125; ++i) {
+        auto r = (i + t) % 3 == 0   ? c.Post("/api/check", "{\"pose\": [", "application/json")
+                 : (i + t) % 3 == 1 ? c.Post("/api/grow", "[]", "application/json")
+                                    : c.Get("/../secret");
+        if (r && r->status >= 400 && r->status < 500) ++bad_4xx;
+      }
+    });
+  std::thread good([&] {
+    httplib::Client c("127.0.0.1", server.port());
+    while (flooding) {
+      ++good_asked;
+      if (auto r = c.Post("/api/check", R"({"pose": )" + hooked + "}", "application/json"); r && r->status == 200) ++good_200;
+    }
+  });
+  for (auto& c : clients) c.join();
+  flooding = false;
+  good.join();
+  EXPECT_EQ(bad_4xx.load(), 1000);
+  EXPECT_GT(good_asked.load(), 0);
+  EXPECT_EQ(good_200.load(), good_asked.load());
 
   auto still = client.Get("/api/roadmap");
   ASSERT_TRUE(still);

@@ -132,7 +132,8 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       cost[source] = 0;
       open.emplace(0.0, source);
       while (!open.empty()) {
-        const auto [f, u] = open.top();
+        const double f = open.top().first;
+        const std::size_t u = open.top().second;  // not a structured binding: clang 14 cannot capture those
         open.pop();
         if (u == target) break;
         if (f > cost[u] + heuristic(u) + 1e-12) continue;

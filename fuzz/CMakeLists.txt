@@ -1,0 +1,7 @@
+# libFuzzer targets (clang only): configured by `make fuzz`, which builds the library with
+# clang, ASan, UBSan and coverage, then runs each target for FUZZ_SECONDS on its corpus.
+foreach(target scene roadmap plan)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE tangle::tangle tangle_options)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
