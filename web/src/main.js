@@ -381,6 +381,8 @@ window.tangle = {
   play() { setPlaying(true); },
   pause() { setPlaying(false); },
   setHandles(start, goal) { handlesMoved = true; return setHandles(start, goal); },
+  // The axis of handle i's gizmo under the pointer ('X', 'Y', 'Z', ... or null).
+  hoveredAxis(i) { return transforms[i] ? transforms[i].axis : null; },
   // Where a world point lands on the canvas, in CSS pixels.
   project(x, y, z) {
     projected.set(x, y, z).project(camera);

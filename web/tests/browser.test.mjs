@@ -122,6 +122,30 @@ try {
   check(JSON.stringify(grown.roadmap.components) !== JSON.stringify(before.components), `the components change (${before.components} -> ${grown.roadmap.components})`);
   await page.screenshot({ path: join(out, 'roadmap-grown.png') });
 
+  // Drag the goal handle with the mouse along its x arrow (TransformControls, as a person does):
+  // find the arrow on screen by hovering along the projected x axis, then drag.
+  const before_drag = (await page.evaluate(() => window.tangle.state())).handles[1].pose;
+  const origin = await page.evaluate((p) => window.tangle.project(p[0], p[1], p[2]), before_drag);
+  const tip = await page.evaluate((p) => window.tangle.project(p[0] + 0.05, p[1], p[2]), before_drag);
+  const len = Math.hypot(tip.x - origin.x, tip.y - origin.y), ux = (tip.x - origin.x) / len, uy = (tip.y - origin.y) / len;
+  let grab = null;
+  for (let d = 12; d < 160 && !grab; d += 6) {
+    await page.mouse.move(origin.x + ux * d, origin.y + uy * d);
+    if ((await page.evaluate(() => window.tangle.hoveredAxis(1))) === 'X') grab = { x: origin.x + ux * d, y: origin.y + uy * d };
+  }
+  check(grab !== null, 'the goal handle\'s x arrow is found under the mouse');
+  if (grab) {
+    await page.mouse.down();
+    for (let k = 1; k <= 10; ++k) await page.mouse.move(grab.x + ux * 6 * k, grab.y + uy * 6 * k);
+    await page.mouse.up();
+    await page.waitForTimeout(400);  // the collision check after a drag
+    const after_drag = (await page.evaluate(() => window.tangle.state())).handles[1].pose;
+    const dx = after_drag[0] - before_drag[0];
+    check(dx > 0.005 && Math.abs(after_drag[1] - before_drag[1]) < 1e-6 && Math.abs(after_drag[2] - before_drag[2]) < 1e-6,
+          `dragging the x arrow moves the goal along x only (${(dx * 100).toFixed(1)} cm)`);
+    await page.screenshot({ path: join(out, 'handle-dragged.png') });
+  }
+
   // A colliding handle turns red (the ring lying inside the table top).
   await page.evaluate(() => {
     const table = window.tangle.worldPoint('table', 0, 0, 0);
