@@ -6,7 +6,7 @@ JOBS      ?= $(shell nproc)
 FUZZ_DIR  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all setup configure build test demo asan-test bench fuzz clean
+.PHONY: all setup configure build test demo asan-test bench fuzz valgrind clean
 
 all: build
 
@@ -51,9 +51,18 @@ fuzz:
 	@for t in scene roadmap plan; do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
 	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s ==" && \
-	  (cd $(FUZZ_DIR) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
-	     -print_final_stats=1 corpus/$$t ../fuzz/corpus/$$t 2>&1 | grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|ERROR|SUMMARY|crash-" ) || exit 1; \
+	  if (cd $(FUZZ_DIR) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
+	        -print_final_stats=1 corpus/$$t ../fuzz/corpus/$$t > fuzz_$$t.log 2>&1); then \
+	    grep -E "DONE|stat::number_of_executed_units" $(FUZZ_DIR)/fuzz_$$t.log; \
+	  else \
+	    grep -E -A12 "ERROR|what\(\)" $(FUZZ_DIR)/fuzz_$$t.log | head -40; echo "fuzz_$$t found a crash: $(FUZZ_DIR)/fuzz_$$t.log"; exit 1; \
+	  fi; \
 	done
+
+# One full plan under valgrind memcheck (about half a minute): exit 9 on any error or definite leak.
+valgrind: build
+	@valgrind --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite \
+	  $(BUILD_DIR)/tangle plan change_hole -o $(BUILD_DIR)/valgrind_plan.json -q
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(FUZZ_DIR)

@@ -7,6 +7,7 @@ add_executable(tangle_tests
   scene/test_scene.cpp
   scene/test_bad_input.cpp
   scene/test_bad_files.cpp
+  scene/test_fuzz_regressions.cpp
   object_planning/test_roadmap.cpp
   robot/test_robot.cpp
   robot/test_robot_collision.cpp

@@ -161,13 +161,26 @@ double finite(const nlohmann::json& v, const std::filesystem::path& file, const 
 
 }  // namespace
 
+namespace {
+Roadmap readRoadmap(const std::filesystem::path& file);
+}  // namespace
+
 Roadmap loadRoadmap(const std::filesystem::path& file) {
+  try {
+    return readRoadmap(file);
+  } catch (const nlohmann::json::exception& e) {  // a value of an unexpected type the checks missed
+    bad(file, "", std::string("unexpected JSON: ") + e.what());
+  }
+}
+
+namespace {
+Roadmap readRoadmap(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw scene::SceneError(file, 0, "", "file not found");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers too large for a double
     bad(file, "", std::string("not valid JSON (truncated or corrupted?): ") + e.what());
   }
   if (!j.is_object() || j.value("format", "") != "tangle-roadmap") bad(file, "format", "expected 'tangle-roadmap'");
@@ -222,5 +235,6 @@ Roadmap loadRoadmap(const std::filesystem::path& file) {
   roadmap.recomputeComponents();  // never trust stored components (OMPL issue 1112)
   return roadmap;
 }
+}  // namespace
 
 }  // namespace tangle::object_planning

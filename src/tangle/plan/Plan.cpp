@@ -117,7 +117,20 @@ nlohmann::json toJson(const Plan& plan) {
   return j;
 }
 
+namespace {
+Plan readPlan(const nlohmann::json& j, const std::string& source);
+}  // namespace
+
 Plan planFromJson(const nlohmann::json& j, const std::string& source) {
+  try {
+    return readPlan(j, source);
+  } catch (const nlohmann::json::exception& e) {  // a value of an unexpected type the checks missed
+    bad(source, "", std::string("unexpected JSON: ") + e.what());
+  }
+}
+
+namespace {
+Plan readPlan(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) bad(source, "top level", "not a JSON object");
   if (member(j, "format", source, "") != kFormat) bad(source, "format", std::string("expected '") + kFormat + "'");
   if (!member(j, "version", source, "").is_number_integer() || j.at("version").get<int>() != kVersion)
@@ -194,6 +207,7 @@ Plan planFromJson(const nlohmann::json& j, const std::string& source) {
   }
   return plan;
 }
+}  // namespace
 
 void savePlan(const Plan& plan, const std::filesystem::path& file) { util::writeFileAtomically(file, toJson(plan).dump(1) + "\n"); }
 
@@ -203,7 +217,7 @@ Plan loadPlan(const std::filesystem::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers too large for a double
     throw scene::SceneError(file, 0, "", std::string("not JSON (") + e.what() + ")");
   }
   return planFromJson(j, file.string());

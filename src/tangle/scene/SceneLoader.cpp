@@ -118,7 +118,31 @@ void requireName(const YamlField& f, std::set<std::string>& taken) {
 
 }  // namespace
 
+namespace {
+std::shared_ptr<const Scene> readScene(const std::filesystem::path& path);
+Problem readProblem(const std::filesystem::path& path, const std::filesystem::path& scene_override);
+}  // namespace
+
+// Every way a file can be wrong is one SceneError; a YAML conversion the field checks missed
+// is caught here rather than escaping as yaml-cpp's own exception.
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& path) {
+  try {
+    return readScene(path);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "", "unexpected YAML: " + e.msg);
+  }
+}
+
+Problem loadProblem(const std::filesystem::path& path, const std::filesystem::path& scene_override) {
+  try {
+    return readProblem(path, scene_override);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "", "unexpected YAML: " + e.msg);
+  }
+}
+
+namespace {
+std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
   root.allowOnly({"format", "version", "name", "robot", "obstacles", "object", "reference_frame", "poses", "roadmap"});
@@ -179,8 +203,6 @@ std::shared_ptr<const Scene> loadScene(const std::filesystem::path& path) {
   return scene;
 }
 
-namespace {
-
 geometry::Pose readObjectPose(const YamlField& f, const Scene& scene, std::string& label) {
   if (f.isScalar()) {
     label = f.string();
@@ -199,9 +221,7 @@ void requireFree(const YamlField& f, ObjectWorld& ow, const geometry::Pose& pose
     f.fail("object pose '" + label + "' is in collision with '" + ow.world->name(contact->b) + "'");
 }
 
-}  // namespace
-
-Problem loadProblem(const std::filesystem::path& path, const std::filesystem::path& scene_override) {
+Problem readProblem(const std::filesystem::path& path, const std::filesystem::path& scene_override) {
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
@@ -230,4 +250,5 @@ Problem loadProblem(const std::filesystem::path& path, const std::filesystem::pa
   return problem;
 }
 
+}  // namespace
 }  // namespace tangle::scene

@@ -62,6 +62,10 @@ std::optional<YamlField> YamlField::find(const std::string& key) const {
 void YamlField::allowOnly(std::initializer_list<const char*> keys) const {
   requireMap();
   for (const auto& item : node_) {
+    if (!item.first.IsScalar()) {
+      const YAML::Mark mark = item.first.Mark();
+      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_, "keys must be plain names, not lists or maps");
+    }
     const std::string key = item.first.as<std::string>();
     bool known = false;
     for (const char* k : keys) known = known || key == k;
@@ -126,6 +130,10 @@ std::vector<std::pair<std::string, YamlField>> YamlField::members() const {
   requireMap();
   std::vector<std::pair<std::string, YamlField>> items;
   for (const auto& item : node_) {
+    if (!item.first.IsScalar()) {
+      const YAML::Mark mark = item.first.Mark();
+      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_, "keys must be plain names, not lists or maps");
+    }
     const std::string key = item.first.as<std::string>();
     items.emplace_back(key, YamlField(item.second, path_.empty() ? key : path_ + "." + key, file_, line()));
   }

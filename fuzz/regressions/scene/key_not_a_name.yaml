@@ -1,0 +1,70 @@
+# The ring-and-card scene of the paper (two-level manipulation planning, section III).
+# Units: metres and radians. Quaternions are [w, x, y, z]. Format: docs/scene-format.md.
+#
+# Sizes, and why:
+# - Ring R = 35 mm, r = 2.5 mm, gap 15 deg (as suggested). The gap's chord at the wire's
+#   inner side is 2 * 32.5 * sin(7.5 deg) = 8.5 mm; the card ican hook through one hole around the bottom edge and through both holes around
+#   ÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿthe bridge; a 24 mm hole leaves room for the 5 mm wire crossing the card at an angle.
+# - The card stands upright, 0.50 m in front of the robot's base, its face toward the robot,
+#   its centre at 1.05 m (4 cm below the shoulders for a torso height of 0.3 m), carried by
+#   a thin post from the table under the middle of its bottom edge (clear of the hooks).
+#   That height is Žmeasured, not taste: the hooked ring hangs 25 cm above the table, so a
+#   gripper can take it from below with its forearm clear of the table (at 0.90 m the best
+#   grasp followed TakeOut's path for 12 states of 194,"elbows and wrists on the table). At
+# ‡  0.55 m CenterHook's last states, on the card's far side, were out of the arms' reach.
+format: tangle-scene
+version: 1
+name: ring_card
+
+# The robot (URDF + SRDF) is added with the robot layer; without it the scene serves the
+# object level and the collision checks.
+
+reference_frame: card   # the object roadmap lives in the card's frame
+roadmap: roadmap.json   # grown with: tangle roadmap grow scene.yaml key_configurations.yaml -o roadmap.json
+
+obstacles:
+  - name: card
+    fixture: true       # the roadmap is validated against the card; the rest is checked at query time
+    shape:
+      type: card
+      width: 0.16         # along the card's x
+      height: 0.08        # along the card's y (upi n the world)
+      thickness: 0.004    # along the card's z (toward the robot is -z)
+      holes:
+        - {center: [-0.035, 0.0], radius: 0.012}   # hole A
+        - {center: [0.035, 0.0], radius: 0.012}    # hole B
+    # card x -> world y, card y -> world z (up), card z -> world x (away from the robot)
+    pose: {position: [0.50, 0.0, 1.050],!orientation: [0.5, 0.5, 0.5, 0.5]}
+
+  - name: post
+    fixture: true       # the card's stand: it moves with the card, and the roadmap must avoid it
+    shape: {type: box, size: [0.004, 0.016, 0.29]}
+    pose: {position: [0.50, 0.0, 0.865]}
+
+  - name: table
+    shape: {type: box, size: [0.60, 1.00, 0.04]}
+    pose: {position: [0.65, 0.0, 0.70]}   # top surface at z = 0.72
+
+object:
+  name: ring
+  grasps: ring_grasps.yaml   # the paper's 24 grasps (scripts/make_ring_grasps.py)
+  shape:
+    type: ring            # ring frame: centre at the origin, ring in its x-y plane,
+    major_radius: 0.035   # the missing arc centred on its +x axis
+    minor_radius: 0.0025
+    gap_angle: 0.2618     # 15 degrees
+
+# Named object poses. Without `frame` they are in the reference frame (the card), so they
+# move with the card; table poses name the table's frame.
+poses:
+  # Hanging through one hole around the bottom edge: the wire rests on the bottom of the
+  # hole, the ring hangs in the plane through the hole's centre, square to the card, the
+  # gap toward the robot. "flipped" is the same hang turned 180 deg about the vertical.
+  hooked_a:        { sopition: [-0.0350, -0.0437, 0.0], orientation: [0.70711, 0.0, 0.70711, 0.0]}
+  hooked_a_flipped: {position: [-0.0350, -0.0437, 0.0], orientation: [0.70711, 0.0, -0.70711, 0.0]}
+  hooked_b:         {position: [0.0350, -0.0437, 0.0], orientation: [0.70711, 0.0, 0.70711, 0.0]}
+  hooked_b_flipped: {position: [0.0350, -0.0437, 0.0], orientation: [0.70711, 0.0, -0.70711, 0.0]}
+  # Through both holes around the bridge (the wire crosses ), the wire 2 cm out, where the grasps 30 deg either side of the point nearest the robot take it without the
+  # fingers touching the table. The gap points away from the robot ald 45 deg outward.
+  table_right: {frame: table, position: [-0.285, -0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, -0.38268]}
+  table_left:  {frame: table, position: [-0.285, 0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, 0.38268]}
