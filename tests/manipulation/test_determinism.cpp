@@ -65,7 +65,8 @@ TEST_P(TinyTimeLimit, IsATimeoutWithinTheLimit) {
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, manipulation::ManipulationStatus::Timeout) << manipulation::toString(r.status) << ": " << r.reason;
   EXPECT_LE(took, limit + std::max(0.1 * limit, 0.05)) << "returned after " << took << " s";
-  EXPECT_NE(r.reason.find("farthest"), std::string::npos) << "the partial progress: " << r.reason;
+  // The partial progress: how far the grasps got, or that the object level itself ran out.
+  EXPECT_TRUE(r.reason.find("farthest") != std::string::npos || r.reason.find("object path") == 0) << r.reason;
   EXPECT_GT(r.plan.stats.total_time_s, 0.0);
 }
 

@@ -6,7 +6,8 @@ namespace tangle::manipulation {
 
 FollowResult followPath(robot::RobotCollision& collision, const std::string& group_name, const std::vector<std::string>& gripper_links,
                         const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
-                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings) {
+                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings,
+                        std::chrono::steady_clock::time_point deadline) {
   const auto& model = collision.model();
   const auto& group = model.group(group_name);
   collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), gripper_links);
@@ -22,6 +23,12 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   Eigen::VectorXd previous = seed;
   char why[256];
   for (std::size_t k = from; k < object_path.size(); ++k) {
+    if ((k - from) % 16 == 15 && std::chrono::steady_clock::now() > deadline) {
+      std::snprintf(why, sizeof why, "state %zu: out of time", k);
+      r.stop = FollowStop::OutOfTime;
+      r.reason = why;
+      return r;
+    }
     const geometry::Pose target = object_path[k] * grasp.object_T_tool;
     const auto ik = k == from ? robot::solveIkGlobal(model, group, target, previous, settings.ik)
                               : robot::solveIkLocal(model, group, target, previous, settings.ik);

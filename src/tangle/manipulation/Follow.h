@@ -5,6 +5,7 @@
 ///        limit; it stops at the first failure and says why. How far a grasp follows is the
 ///        paper's measure for choosing grasps ("longest follow").
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -28,15 +29,17 @@ struct FollowSettings {
     s.max_iterations = 100;
     // The first state's global IK: reachable targets converge in ~0.1 ms (bench_robot);
     // most grasps tried at a handover are out of reach, and each would spend the whole budget.
-    // Bounded by restarts, not time, so that a slow machine plans as a fast one does.
+    // Bounded by restarts, not time, so that a slow machine plans as a fast one does (and the
+    // same seed gives the same plan: under ASan 15 restarts took close to a 0.1 s cap, and a
+    // loaded machine then planned differently). The time is only a safety net.
     s.max_restarts = 15;
-    s.time_limit = 0.1;
+    s.time_limit = 2.0;
     return s;
   }();
 };
 
 /// \brief Why following stopped.
-enum class FollowStop { Complete, Unreachable, Jump, Collision };
+enum class FollowStop { Complete, Unreachable, Jump, Collision, OutOfTime };
 
 /// \brief How far a grasp followed the path, and why it stopped.
 struct FollowResult {
@@ -52,9 +55,11 @@ struct FollowResult {
 ///        `grasp` in `group` (a chain whose tip is the tool frame). `collision` is scratch:
 ///        the object gets attached to the tool with the gripper's links allowed to touch it.
 ///        `rest` holds every other variable (the other arm, the fingers). `seed` seeds the
-///        first IK (group values); later states are warm-started from the previous one.
+///        first IK (group values); later states are warm-started from the previous one. Past
+///        `deadline` it stops (FollowStop::OutOfTime) with what it followed so far.
 FollowResult followPath(robot::RobotCollision& collision, const std::string& group, const std::vector<std::string>& gripper_links,
                         const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
-                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings = {});
+                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings = {},
+                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 }  // namespace tangle::manipulation

@@ -143,7 +143,7 @@ class HandoverSpace final : public SearchSpace {
       }
     const auto& info = arms_[static_cast<std::size_t>(arm)];
     collision_.detachObject();
-    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow);
+    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow, deadline_);
     known.emplace_back(rest, f);
     return f;
   }
