@@ -180,15 +180,23 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
     auto planner = object_planning::makePlanner(settings_.planner, si_);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const ob::PlannerStatus status = planner->solve(std::max(0.0, settings_.time_limit - elapsed()));
+    // Bounded by iterations, so that a slower machine or build plans the same motions; the time
+    // is a safety net (and the search's deadline). RRTConnect asks the condition once an iteration.
+    std::size_t iterations = 0;
+    const double budget = std::max(0.0, settings_.time_limit - elapsed());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(budget));
+    const ob::PlannerTerminationCondition ptc([&] {
+      return (settings_.max_iterations > 0 && ++iterations > settings_.max_iterations) || std::chrono::steady_clock::now() > deadline;
+    });
+    const ob::PlannerStatus status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION)
       return fail(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? ArmPlanStatus::Timeout
                                                                                                              : ArmPlanStatus::NoPath,
-                  group_.name + ": " + settings_.planner + " found no path in " + std::to_string(settings_.time_limit) + " s (" +
-                      status.asString() + ")");
+                  group_.name + ": " + settings_.planner + " found no path in " + std::to_string(std::min(iterations, settings_.max_iterations)) +
+                      " iterations, " + std::to_string(elapsed()) + " s (" + status.asString() + ")");
     auto& path = *pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     const auto ts = std::chrono::steady_clock::now();
-    if (settings_.simplify && elapsed() < settings_.time_limit) {  // out of time: the path as found
+    if (settings_.simplify && std::chrono::steady_clock::now() < deadline) {  // out of time: the path as found
       ompl::geometric::PathSimplifier simplifier(si_);
       simplifier.reduceVertices(path);
       simplifier.shortcutPath(path);

@@ -16,7 +16,11 @@ namespace tangle::arm_planning {
 /// \brief Settings of arm planning.
 struct ArmPlanningSettings {
   std::string planner = "rrtconnect";  ///< any name of object_planning::plannerNames()
-  double time_limit = 1.0;             ///< per call [s]
+  /// Iterations of the planner per call (0: no bound). The primary bound: 400 RRTConnect
+  /// iterations with 2 mm motion checks take about 0.5 s here; successful calls needed at most
+  /// about 150. A count, not a time, so that a slower machine or build plans the same motions.
+  std::size_t max_iterations = 400;
+  double time_limit = 10.0;            ///< per call [s]: a safety net behind max_iterations
   double resolution = 0.002;           ///< largest travel of any arm point between checked states [m] (the validator: 3 mm)
   bool simplify = true;
   double max_joint_jump = 0.1;         ///< straight moves: largest joint change between steps [rad]
