@@ -163,16 +163,6 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
   if (all_ok != all) setExitCode(1);
 }
 
-// OMPL draws every planner's seed from one process-wide generator; reseeding it per run makes a
-// run the same as a fresh `tangle plan --seed N`. OMPL logs an error when it is reseeded after
-// use (its point: the sampling is then not the first stream); here that is the intent.
-void seedOmpl(std::uint32_t seed) {
-  const auto level = ompl::msg::getLogLevel();
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  ompl::RNG::setSeed(seed);
-  ompl::msg::setLogLevel(level);
-}
-
 struct PlanBenchOptions {
   std::vector<std::string> problems;
   std::size_t runs = 20;
@@ -208,7 +198,7 @@ void benchPlan(const PlanBenchOptions& o) {
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
-        seedOmpl(seed);  // each run as `tangle plan --seed N` would plan it
+        op::seedOmpl(seed);  // each run as `tangle plan --seed N` would plan it
         runs.push_back(benchmark::runOnce(p, model, grasps, roadmap, strategy, seed, settings));
         const auto& r = runs.back();
         if (!o.quiet) {

@@ -4,6 +4,8 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
@@ -18,6 +20,13 @@
 namespace tangle::object_planning {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+
+void seedOmpl(std::uint32_t seed) {
+  const auto level = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(seed);
+  ompl::msg::setLogLevel(level);
+}
 
 std::vector<std::string> plannerNames() { return {"rrtconnect", "rrt", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"}; }
 

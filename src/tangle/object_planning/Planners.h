@@ -4,6 +4,7 @@
 
 #include <ompl/base/Planner.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,12 @@ namespace tangle::object_planning {
 
 /// \brief Names accepted by makePlanner().
 std::vector<std::string> plannerNames();
+
+/// \brief Seeds OMPL's process-wide seed generator, from which every planner, sampler and
+///        simplifier made afterwards takes its seed: the same seed then gives the same
+///        sequence of plans. Callable again (per run, per request); OMPL's complaint that
+///        reseeding after use is not its first stream is silenced, as that is the intent.
+void seedOmpl(std::uint32_t seed);
 
 /// \brief An OMPL geometric planner: rrtconnect, rrt, kpiece1, bitrrt, prm, lazyprm, bitstar.
 ///        std::invalid_argument listing the names for anything else.

@@ -1,15 +1,13 @@
 #include "tangle/viewer/ViewerServer.h"
 
 
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
-
 #include <mutex>
 #include <stdexcept>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/ObjectSpace.h"
+#include "tangle/object_planning/Planners.h"
 #include "tangle/validation/PlanValidator.h"
 #include "tangle/viewer/ViewerData.h"
 
@@ -195,14 +193,7 @@ struct ViewerServer::Impl {
     ms.search.strategy = *strategy;
     problem.time_limit = std::min(problem.time_limit, settings.plan_time_limit);
     std::lock_guard lock(mutex);
-    {
-      // The request's seed drives OMPL too, as `tangle plan --seed` (OMPL logs reseeding after
-      // use as an error; here it is the intent).
-      const auto level = ompl::msg::getLogLevel();
-      ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-      ompl::RNG::setSeed(ms.seed);
-      ompl::msg::setLogLevel(level);
-    }
+    object_planning::seedOmpl(ms.seed);  // the request's seed drives OMPL too, as `tangle plan --seed`
     auto roadmap = std::make_shared<const object_planning::Roadmap>(ctx.roadmap);
     const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms);
     json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s}};
