@@ -193,11 +193,7 @@ class HandoverSpace final : public SearchSpace {
     const Eigen::VectorXd grasp_q = f.arm.front();
     Eigen::VectorXd at_grasp = q;
     robot::setGroupValues(group, grasp_q, at_grasp);
-    arm_planning::ArmPlanResult back;
-    for (double d : backOffDistances()) {
-      back = straightArm(info.group, at_grasp, grasp_q, -d);
-      if (back.success()) break;
-    }
+    const auto back = backOff(info.group, at_grasp, grasp_q);
     if (!back.success()) return fail("no straight approach: " + back.reason);
     auto transit = planArm(info.group, q, robot::groupValues(group, q), back.path.back());
     if (!transit.success()) return fail("no transit to the pre-grasp: " + transit.reason);
@@ -216,11 +212,7 @@ class HandoverSpace final : public SearchSpace {
       auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, new_hold);
       if (!release) return fail("the old arm's fingers cannot open without touching something");
       segments.push_back(std::move(*release));
-      arm_planning::ArmPlanResult retreat;
-      for (double d : backOffDistances()) {
-        retreat = straightArm(old_info.group, q, robot::groupValues(old_group, q), -d);
-        if (retreat.success()) break;
-      }
+      const auto retreat = backOff(old_info.group, q, robot::groupValues(old_group, q));
       if (!retreat.success()) return fail("the old arm cannot back off: " + retreat.reason);
       segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, new_hold));
       auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
@@ -255,11 +247,7 @@ class HandoverSpace final : public SearchSpace {
       return false;
     }
     segments.push_back(std::move(*release));
-    arm_planning::ArmPlanResult retreat;
-    for (double d : backOffDistances()) {
-      retreat = straightArm(info.group, q, robot::groupValues(group, q), -d);
-      if (retreat.success()) break;
-    }
+    const auto retreat = backOff(info.group, q, robot::groupValues(group, q));
     if (!retreat.success()) {
       report("  at the goal " + info.group + " cannot back off: " + retreat.reason);
       return false;
@@ -283,9 +271,7 @@ class HandoverSpace final : public SearchSpace {
       Eigen::VectorXd q = stateAt(node, at);
       setHolds({}, path_[at]);
       if (!fingerSegment(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
-      for (double d : backOffDistances())
-        if ((can = straightArm(info.group, q, robot::groupValues(group, q), -d).success())) break;
-      if (can) break;
+      if ((can = backOff(info.group, q, robot::groupValues(group, q)).success())) break;
     }
     resting_ = saved;
     if (!can) report(format("  %s cannot let go and back off at state %zu: no handover there", info.group.c_str(), at));
@@ -349,9 +335,15 @@ class HandoverSpace final : public SearchSpace {
     throw std::out_of_range("no grasp " + name);
   }
 
-  // Approaches and retreats: the grasp file's distance, else half, else a quarter of it.
-  std::array<double, 3> backOffDistances() const {
-    return {grasps_.pre_grasp_distance, grasps_.pre_grasp_distance / 2, grasps_.pre_grasp_distance / 4};
+  // A straight back-off along the tool's axis (approaches are found as back-offs from the
+  // grasp): the grasp file's distance, else half, else a quarter of it; the first that works.
+  arm_planning::ArmPlanResult backOff(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from) {
+    arm_planning::ArmPlanResult r;
+    for (double d : {grasps_.pre_grasp_distance, grasps_.pre_grasp_distance / 2, grasps_.pre_grasp_distance / 4}) {
+      r = straightArm(group, rest, from, -d);
+      if (r.success()) break;
+    }
+    return r;
   }
 
   void tuck(Eigen::VectorXd& q, int arm) const {
@@ -491,7 +483,7 @@ class HandoverSpace final : public SearchSpace {
   std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;
   std::map<std::size_t, std::vector<plan::Segment>> finish_;
   std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
-  std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (node, state) -> canLetGo
+  std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   geometry::Pose resting_ = geometry::Pose::Identity();
   Clock::time_point deadline_ = Clock::time_point::max();
   std::vector<double> openings_;  // fully, else a third, else just clear of the wire (the card may be close)
