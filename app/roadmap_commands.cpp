@@ -225,6 +225,10 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--time", b.build.time_limit, "time limit [s]")->capture_default_str();
   build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str();
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
+  build_cmd->add_option("--straddle-share", b.build.straddle_share, "share of samples with the gap across a fixture's surface")->capture_default_str();
+  build_cmd->add_option("--crossing-share", b.build.crossing_share, "share of samples drawn by where the ring crosses the card")->capture_default_str();
+  build_cmd->add_option("--perturb-share", b.build.perturb_share, "share of Gaussian or rolling moves of a vertex")->capture_default_str();
+  build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str();
   build_cmd->callback([] { build(b); });
 
   static std::string rv_scene, rv_file, rv_out;

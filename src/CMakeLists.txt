@@ -20,6 +20,7 @@ add_library(tangle
   tangle/object_planning/KeyConfigurations.cpp
   tangle/object_planning/PathCheck.cpp
   tangle/object_planning/AutoBuilder.cpp
+  tangle/object_planning/RingThreading.cpp
   tangle/robot/RobotModel.cpp
   tangle/robot/InverseKinematics.cpp
   tangle/robot/RobotCollision.cpp

@@ -9,6 +9,7 @@ add_executable(tangle_tests
   scene/test_bad_files.cpp
   scene/test_fuzz_regressions.cpp
   object_planning/test_roadmap.cpp
+  object_planning/test_ring_threading.cpp
   robot/test_robot.cpp
   robot/test_robot_collision.cpp
   arm_planning/test_arm_planner.cpp

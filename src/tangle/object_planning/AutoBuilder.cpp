@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/Planners.h"
+#include "tangle/object_planning/RingThreading.h"
 
 namespace tangle::object_planning {
 namespace {
@@ -72,6 +75,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const SurfaceSampler surface(scene);
+  const RingThreading crossings(scene, ring->params);
   const auto& bounds = space.spaceInformation()->getStateSpace()->as<ompl::base::SE3StateSpace>()->getBounds();
 
   // The problems' own starts and goals are the seeds: no person's key configurations.
@@ -117,28 +121,51 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
   // Near a vertex: a Gaussian step, or a roll about the ring's own axis (its symmetry: the
   // ring then takes almost the same space, so threaded configurations stay threaded).
   // Vertices of the components that hold an unserved start or goal: growing from the ends.
+  // Each such component gets the same share, however large (the end trapped in a small
+  // component is where the way out must be found, not the open space the other end may have
+  // joined), and within it a vertex gets weight 1 / (1 + its edges), PRM's expansion step
+  // (Kavraki et al. 1996): the few vertices inside a passage, not the many in open space.
   std::vector<std::size_t> frontier;
+  std::vector<double> frontier_weight;  // cumulative
+  std::map<std::size_t, double> component_scale;  // root -> 1 / (sum of its vertices' weights)
+  auto addToFrontier = [&](std::size_t v, double scale) {
+    frontier.push_back(v);
+    frontier_weight.push_back((frontier_weight.empty() ? 0.0 : frontier_weight.back()) +
+                              scale / (1.0 + static_cast<double>(roadmap.adjacent(v).size())));
+  };
   auto refreshFrontier = [&] {
     frontier.clear();
-    std::vector<std::size_t> roots;
+    frontier_weight.clear();
+    component_scale.clear();
     for (std::size_t i = 0; i < requests.size(); ++i)
       if (!roadmap.sameComponent(ends[i].first, ends[i].second)) {
-        roots.push_back(roadmap.component(ends[i].first));
-        roots.push_back(roadmap.component(ends[i].second));
+        component_scale[roadmap.component(ends[i].first)] = 0.0;
+        component_scale[roadmap.component(ends[i].second)] = 0.0;
       }
+    std::vector<std::size_t> members;
     for (std::size_t v = 0; v < roadmap.vertices().size(); ++v)
-      if (std::find(roots.begin(), roots.end(), roadmap.component(v)) != roots.end()) frontier.push_back(v);
+      if (auto it = component_scale.find(roadmap.component(v)); it != component_scale.end()) {
+        it->second += 1.0 / (1.0 + static_cast<double>(roadmap.adjacent(v).size()));
+        members.push_back(v);
+      }
+    for (auto& [root, sum] : component_scale) sum = 1.0 / sum;
+    for (auto v : members) addToFrontier(v, component_scale.at(roadmap.component(v)));
+  };
+  // The share of a new vertex linked to `v`: its component's, if that is on the frontier.
+  auto frontierScale = [&](std::size_t v) {
+    const auto it = component_scale.find(roadmap.component(v));
+    return it == component_scale.end() ? 0.0 : it->second;
+  };
+  auto pickBase = [&] {
+    if (!frontier.empty() && u(rng) < settings.frontier_share) {
+      const double pick = u(rng) * frontier_weight.back();
+      return frontier[static_cast<std::size_t>(std::lower_bound(frontier_weight.begin(), frontier_weight.end(), pick) -
+                                               frontier_weight.begin())];
+    }
+    return std::uniform_int_distribution<std::size_t>(0, roadmap.vertices().size() - 1)(rng);
   };
   auto perturbedPose = [&] {
-    std::size_t base_vertex;
-    if (!frontier.empty() && u(rng) < settings.frontier_share) {
-      std::uniform_int_distribution<std::size_t> pick(0, frontier.size() - 1);
-      base_vertex = frontier[pick(rng)];
-    } else {
-      std::uniform_int_distribution<std::size_t> pick(0, roadmap.vertices().size() - 1);
-      base_vertex = pick(rng);
-    }
-    const geometry::Pose base = roadmap.vertices()[base_vertex].pose;
+    const geometry::Pose base = roadmap.vertices()[pickBase()].pose;
     if (u(rng) < 0.5) {
       const Eigen::Vector3d axis = base.linear().col(2);
       geometry::Pose rolled = base;
@@ -151,7 +178,74 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     geometry::Pose moved = base;
     moved.translation() += scale * settings.sigma_position * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
     moved.linear() = Eigen::AngleAxisd(scale * settings.sigma_angle * w.norm(), w.normalized()) * base.linear();
-    return moved;
+    return crossings.empty() ? moved : crossings.keepGapOnCrossing(base, moved);
+  };
+
+  // A walk from a vertex (the random-bounce walk of PRM's expansion step, but straight): one
+  // small step, drawn once, taken again and again while the object stays free, so the walk
+  // goes as far as the passage lets it instead of diffusing about its start. A step is either
+  // a Gaussian twist, with the gap kept on its crossing of the card (so a walk slides the gap
+  // along the card), or a roll about the ring's own axis, which moves only the gap (how the
+  // gap gets from one crossing to the other, CenterHook's way out). A vertex is placed where
+  // the straight motion from the last placed one stops being free, and at the walk's end.
+  auto walk = [&] {
+    std::size_t anchor = pickBase();
+    const double scale = frontierScale(anchor);
+    geometry::Pose current = roadmap.vertices()[anchor].pose;
+    const bool roll = u(rng) < settings.walk_roll_share;
+    const double roll_angle = (u(rng) < 0.5 ? 1 : -1) * settings.walk_roll_step;
+    const double sp = settings.walk_step * settings.sigma_position, sa = settings.walk_step * settings.sigma_angle;
+    const Eigen::Vector3d dp = sp * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    const Eigen::Vector3d w = sa * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    // A threaded ring walks in its crossings' numbers (each crossing slides over the plate,
+    // the plane tilts, the gap stays on its crossing or moves along the ring): the passages
+    // are wide there and narrow in SE(3)'s own coordinates.
+    auto threaded = crossings.empty() ? std::nullopt : crossings.threading(current);
+    const int gap_at = threaded ? crossings.gapAt(*threaded) : -1;
+    const double gap_offset = !threaded         ? 0.0
+                              : gap_at == 1     ? threaded->gap_from_a - ringAngleBetween(threaded->a, threaded->b, ring->params.major_radius)
+                                                : threaded->gap_from_a;
+    const Eigen::Vector2d da = sp * Eigen::Vector2d(gauss(rng), gauss(rng)), db = sp * Eigen::Vector2d(gauss(rng), gauss(rng));
+    const double dtilt = sa * gauss(rng), dgap = sa * gauss(rng);
+    auto step = [&](const geometry::Pose& from) -> std::optional<geometry::Pose> {
+      geometry::Pose to = from;
+      if (roll) {
+        to.linear() = Eigen::AngleAxisd(roll_angle, from.linear().col(2)) * from.linear();
+        return to;
+      }
+      if (threaded) {
+        auto& t = *threaded;
+        t.a += da;
+        t.b += db;
+        t.tilt += dtilt;
+        const double c = (t.b - t.a).norm();
+        if (c < 1e-3 || c > 2 * R) return std::nullopt;
+        t.gap_from_a = gap_at == 0 ? gap_offset : gap_at == 1 ? ringAngleBetween(t.a, t.b, R) + gap_offset : t.gap_from_a + dgap;
+        return crossings.pose(t);
+      }
+      to.translation() += dp;
+      to.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()) * from.linear();
+      return to;
+    };
+    auto place = [&](const geometry::Pose& pose) {
+      const auto near = linkableVertices(roadmap, space, pose, settings.radius, settings.max_neighbors);
+      const std::size_t v = roadmap.addVertex(pose);
+      roadmap.addEdge(anchor, v, roadmap.distance(roadmap.vertices()[anchor].pose, pose));
+      for (auto q : near)
+        if (q != anchor) roadmap.addEdge(v, q, roadmap.distance(pose, roadmap.vertices()[q].pose));
+      if (scale > 0) addToFrontier(v, scale);
+      anchor = v;
+    };
+    bool moved = false;
+    for (std::size_t k = 0; k < settings.walk_steps; ++k) {
+      const auto next = step(current);
+      ++report.samples;
+      if (!next || !space.inBounds(*next) || !space.isValid(*next) || !space.checkMotion(current, *next).valid) break;
+      if (moved && !space.checkMotion(roadmap.vertices()[anchor].pose, *next).valid) place(current);
+      current = *next;
+      moved = true;
+    }
+    if (moved) place(current);
   };
 
   report.served = served();
@@ -159,20 +253,30 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
   while (!report.served && elapsed() < settings.time_limit) {
     for (std::size_t k = 0; k < settings.check_every && elapsed() < settings.time_limit; ++k) {
       const double which = u(rng);
-      const geometry::Pose pose = which < settings.straddle_share && !surface.empty() ? straddlePose()
-                                  : which < settings.straddle_share + settings.perturb_share ? perturbedPose()
-                                                                                              : uniformPose();
+      if (which < settings.walk_share) {
+        walk();
+        continue;
+      }
+      const double straddle = surface.empty() ? 0.0 : settings.straddle_share;
+      const double crossing = crossings.empty() ? 0.0 : settings.crossing_share;
+      const double at = which - settings.walk_share;
+      const geometry::Pose pose = at < straddle                                     ? straddlePose()
+                                  : at < straddle + crossing                        ? crossings.sample(rng)
+                                  : at < straddle + crossing + settings.perturb_share ? perturbedPose()
+                                                                                      : uniformPose();
       if (!space.inBounds(pose) || !space.isValid(pose)) continue;
-      // Keep a sample only when it links to something or opens a new region (sparse roadmap).
+      // Keep a sample when it opens a new region, joins components, or links to only a few
+      // vertices (it extends a passage); in open space keep one in ten (sparse roadmap).
       const auto near = linkableVertices(roadmap, space, pose, settings.radius, settings.max_neighbors);
       ++report.samples;
       bool joins_components = near.empty();
       for (std::size_t i = 1; i < near.size() && !joins_components; ++i)
         joins_components = !roadmap.sameComponent(near[0], near[i]);
-      if (!joins_components && !near.empty() && u(rng) > 0.1) continue;
+      if (!joins_components && near.size() > settings.passage_links && u(rng) > 0.1) continue;
+      const double scale = near.empty() ? 0.0 : frontierScale(near[0]);
       const std::size_t v = roadmap.addVertex(pose);
       for (auto q : near) roadmap.addEdge(v, q, roadmap.distance(pose, roadmap.vertices()[q].pose));
-      if (!near.empty() && std::find(frontier.begin(), frontier.end(), near[0]) != frontier.end()) frontier.push_back(v);
+      if (scale > 0) addToFrontier(v, scale);
     }
     // Bridge each unserved request's two components with a short planner call between a
     // random vertex of one and the nearest of the other (GrowRoadmap's RunPlanner, automated).

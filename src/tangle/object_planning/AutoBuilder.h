@@ -19,8 +19,15 @@ struct AutoBuildSettings {
   double time_limit = 300.0;      ///< [s]
   double radius = 0.06;           ///< connection radius [m of point travel]
   std::size_t max_neighbors = 12;
-  double straddle_share = 0.4;    ///< samples with the gap across a fixture's surface
-  double perturb_share = 0.4;     ///< Gaussian or rolling moves of a roadmap vertex
+  std::size_t passage_links = 2;  ///< a sample linking to at most this many vertices is kept (it extends a passage)
+  double straddle_share = 0.15;   ///< samples with the gap across a fixture's surface
+  double crossing_share = 0.25;   ///< samples drawn by where the ring crosses a plate fixture (the card)
+  double perturb_share = 0.25;    ///< Gaussian or rolling moves of a roadmap vertex
+  double walk_share = 0.25;       ///< walks: one small step from a vertex, repeated while free
+  double walk_roll_share = 0.3;   ///< of those, walks that roll the ring about its own axis
+  double walk_step = 0.5;         ///< a walk's twist step, in sigma_position and sigma_angle
+  double walk_roll_step = 0.1;    ///< [rad] a rolling walk's step
+  std::size_t walk_steps = 30;    ///< longest walk
   double frontier_share = 0.8;    ///< of those, moves of a vertex in an unserved end's component
   double sigma_position = 0.004;  ///< [m]
   double sigma_angle = 0.08;      ///< [rad]
