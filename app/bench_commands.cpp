@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 
+#include "auto_build.h"
 #include "commands.h"
 #include <nlohmann/json.hpp>
 
@@ -163,6 +164,68 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
   if (all_ok != all) setExitCode(1);
 }
 
+struct BuildBenchOptions {
+  int runs = 5;
+  std::string scene = (bundledProblemDir() / "scene.yaml").string(), json;
+  op::AutoBuildSettings build;
+};
+
+// The automatic builder from empty, seeds 1..N: how long until one component serves every
+// problem, and whether the built roadmap then answers each problem in the whole scene (the
+// builder checks against the fixtures only) with a path that passes the independent check.
+void benchBuild(const BuildBenchOptions& o) {
+  std::printf("automatic builder, %d runs (seeds 1..%d), at most %.0f s each\n", o.runs, o.runs, o.build.time_limit);
+  std::printf("%5s %8s %9s %9s %9s %10s %9s %11s\n", "seed", "served", "time s", "vertices", "edges", "largest", "queries", "median ms");
+  std::vector<double> times;
+  int served = 0, answered_all = 0;
+  nlohmann::json rows = nlohmann::json::array();
+  for (int seed = 1; seed <= o.runs; ++seed) {
+    auto settings = o.build;
+    settings.seed = static_cast<std::uint32_t>(seed);
+    const auto built = runAutoBuild(o.scene, {}, settings, true);
+    times.push_back(built.report.time_s);
+    served += built.report.served;
+    int answered = 0;
+    std::vector<double> query_ms;
+    if (built.report.served) {
+      auto roadmap = std::make_shared<const op::Roadmap>(built.roadmap);
+      for (const char* name : kBundledProblems) {
+        const auto problem = scene::loadProblem(built.scene->file.parent_path() / (std::string(name) + ".yaml"), built.scene->file);
+        op::RoadmapQuery query(roadmap, *problem.scene);
+        const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+        const auto r = query.query(to_frame * problem.start, to_frame * problem.goal);
+        query_ms.push_back(r.time_s * 1e3);
+        if (!r.success()) {
+          std::fprintf(stderr, "seed %d, %s: no path (%s): %s\n", seed, name, op::toString(r.status), r.reason.c_str());
+          continue;
+        }
+        std::vector<geometry::Pose> world;
+        for (const auto& w : r.waypoints) world.push_back(frame * w);
+        const auto check = op::checkObjectPath(*problem.scene, world);
+        if (!check.valid) std::fprintf(stderr, "seed %d, %s: the path fails the independent check: %s\n", seed, name, check.reason.c_str());
+        answered += check.valid;
+      }
+    }
+    answered_all += answered == static_cast<int>(kBundledProblems.size());
+    const auto sizes = built.roadmap.componentSizes();
+    std::printf("%5d %8s %9.1f %9zu %9zu %10zu %7d/%zu %11.2f\n", seed, built.report.served ? "yes" : "NO", built.report.time_s,
+                built.report.vertices, built.report.edges, sizes.empty() ? 0 : sizes.front(), answered, kBundledProblems.size(),
+                median(query_ms));
+    std::fflush(stdout);
+    rows.push_back({{"seed", seed}, {"served", built.report.served}, {"time_s", built.report.time_s},
+                    {"vertices", built.report.vertices}, {"edges", built.report.edges},
+                    {"largest_component", sizes.empty() ? 0 : sizes.front()}, {"components", sizes.size()},
+                    {"unserved", built.report.unserved}, {"queries_answered", answered}, {"query_median_ms", median(query_ms)}});
+  }
+  std::printf("served %d of %d within %.0f s; median time %.1f s (an unserved run counts as the limit); "
+              "%d of %d roadmaps answered all four problems with checked paths\n",
+              served, o.runs, o.build.time_limit, median(times), answered_all, o.runs);
+  if (!o.json.empty())
+    util::writeFileAtomically(o.json, nlohmann::json{{"format", "tangle-build-benchmark"}, {"version", 1},
+                                                    {"time_limit_s", o.build.time_limit}, {"runs", rows}}.dump(1) + "\n");
+  if (answered_all != o.runs) setExitCode(1);
+}
+
 struct PlanBenchOptions {
   std::vector<std::string> problems;
   std::size_t runs = 20;
@@ -285,6 +348,14 @@ void addBenchCommands(CLI::App& app) {
   auto* roadmap = bench->add_subcommand("roadmap", "Stored-roadmap queries over many seeds, in the bundled and changed scenes");
   roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str();
   roadmap->callback([] { benchRoadmap(r); });
+
+  static BuildBenchOptions b;
+  auto* build = bench->add_subcommand("build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");
+  build->add_option("--runs", b.runs, "runs, seeds 1..N")->capture_default_str();
+  build->add_option("--time", b.build.time_limit, "time limit per run [s]")->capture_default_str();
+  build->add_option("--scene", b.scene, "scene file (its four problems beside it)")->capture_default_str();
+  build->add_option("--json", b.json, "write one record per run as JSON");
+  build->callback([] { benchBuild(b); });
 }
 
 }  // namespace tangle::app

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "auto_build.h"
 #include "commands.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
+#include "tangle/object_planning/Planners.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -150,13 +152,32 @@ struct BuildOptions {
 };
 
 void build(const BuildOptions& o) {
-  const auto scene = scene::loadScene(o.scene);
-  op::ObjectSpace space(*scene, op::Obstacles::Fixtures);
+  std::printf("automatic roadmap for %s: at most %.0f s, seed %u\n", o.scene.c_str(), o.build.time_limit, o.build.seed);
+  const auto built = runAutoBuild(o.scene, o.problems, o.build, false);
+  const auto& report = built.report;
+  std::printf("%s after %.1f s: %zu vertices, %zu edges, %s\n", report.served ? "served every problem" : "NOT all served",
+              report.time_s, report.vertices, report.edges, sizesText(built.roadmap.componentSizes()).c_str());
+  if (!o.output.empty()) {
+    op::saveRoadmap(built.roadmap, o.output);
+    std::printf("written to %s\n", o.output.c_str());
+  }
+  if (!report.served) setExitCode(1);
+}
+
+}  // namespace
+
+AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::string>& problems,
+                       const op::AutoBuildSettings& settings, bool quiet) {
+  auto scene = scene::loadScene(scene_file);
+  // Against the whole scene: the goals rest on the table, and a roadmap checked against the
+  // card alone can reach them only through the table (the queries then find every route
+  // blocked). The stored edges are then valid in the fixtures' geometry too (a subset), and
+  // a moved card re-checks them against the table lazily as for any roadmap.
+  op::ObjectSpace space(*scene, op::Obstacles::All);
   std::vector<op::ServeRequest> requests;
-  std::vector<std::string> files = o.problems;
+  std::vector<std::string> files = problems;
   if (files.empty())
-    for (const char* p : kBundledProblems)
-      files.push_back((scene->file.parent_path() / (std::string(p) + ".yaml")).string());
+    for (const char* p : kBundledProblems) files.push_back((scene->file.parent_path() / (std::string(p) + ".yaml")).string());
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   for (const auto& f : files) {
     const auto problem = scene::loadProblem(f, scene->file);
@@ -164,25 +185,17 @@ void build(const BuildOptions& o) {
   }
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});
-  std::printf("automatic roadmap for %s: serve %zu problems, at most %.0f s, seed %u\n", scene->name.c_str(), requests.size(),
-              o.build.time_limit, o.build.seed);
-  const auto report = op::buildRoadmapAutomatically(roadmap, space, *scene, requests, o.build, [](const op::AutoBuildReport& r) {
+  op::seedOmpl(settings.seed);  // the builder's planner bridges
+  auto report = op::buildRoadmapAutomatically(roadmap, space, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
+    if (quiet) return;
     std::string apart;
     for (const auto& n : r.unserved) apart += " " + n;
     std::fprintf(stderr, "\r%7.1f s  %zu samples  %zu vertices  %zu edges  unserved:%s        ", r.time_s, r.samples,
                  r.vertices, r.edges, apart.empty() ? " none" : apart.c_str());
   });
-  std::fprintf(stderr, "\n");
-  std::printf("%s after %.1f s: %zu vertices, %zu edges, %s\n", report.served ? "served every problem" : "NOT all served",
-              report.time_s, report.vertices, report.edges, sizesText(roadmap.componentSizes()).c_str());
-  if (!o.output.empty()) {
-    op::saveRoadmap(roadmap, o.output);
-    std::printf("written to %s\n", o.output.c_str());
-  }
-  if (!report.served) setExitCode(1);
+  if (!quiet) std::fprintf(stderr, "\n");
+  return {std::move(scene), std::move(roadmap), std::move(report)};
 }
-
-}  // namespace
 
 void addRoadmapCommands(CLI::App& app) {
   auto* cmd = app.add_subcommand("roadmap", "The stored object roadmap (level 1)");
@@ -227,6 +240,7 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
   build_cmd->add_option("--straddle-share", b.build.straddle_share, "share of samples with the gap across a fixture's surface")->capture_default_str();
   build_cmd->add_option("--crossing-share", b.build.crossing_share, "share of samples drawn by where the ring crosses the card")->capture_default_str();
+  build_cmd->add_option("--walk-share", b.build.walk_share, "share of walks (a small step from a vertex, repeated while free)")->capture_default_str();
   build_cmd->add_option("--perturb-share", b.build.perturb_share, "share of Gaussian or rolling moves of a vertex")->capture_default_str();
   build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str();
   build_cmd->callback([] { build(b); });

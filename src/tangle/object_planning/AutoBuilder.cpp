@@ -78,19 +78,35 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
   const RingThreading crossings(scene, ring->params);
   const auto& bounds = space.spaceInformation()->getStateSpace()->as<ompl::base::SE3StateSpace>()->getBounds();
 
+  AutoBuildReport report;
+  // Every edge kept is certified at a finer resolution than the search's: a discrete check
+  // at 2 mm can step over a graze of the 4 mm card (found: an edge through 0.8 mm of card
+  // that the 2 mm check passed and the independent check at 0.5 mm did not), and a builder
+  // that keeps thousands of edges in the passages meets such grazes.
+  auto link = [&](std::size_t a, std::size_t b) {
+    const auto& pa = roadmap.vertices()[a].pose;
+    const auto& pb = roadmap.vertices()[b].pose;
+    if (!space.checkMotion(pa, pb, settings.certify_resolution).valid) {
+      ++report.edges_refused;
+      return false;
+    }
+    return roadmap.addEdge(a, b, roadmap.distance(pa, pb));
+  };
+
   // The problems' own starts and goals are the seeds: no person's key configurations.
   std::vector<std::pair<std::size_t, std::size_t>> ends;
   for (const auto& r : requests) {
     if (!space.isValid(r.start) || !space.isValid(r.goal))
       throw std::invalid_argument("automatic builder: request '" + r.name + "' has an end in collision with a fixture");
     const std::size_t s = roadmap.addVertex(r.start, r.name + ":start");
-    connectVertex(roadmap, space, s, settings.radius, settings.max_neighbors);
+    for (auto q : linkableVertices(roadmap, space, r.start, settings.radius, settings.max_neighbors))
+      if (q != s) link(s, q);
     const std::size_t g = roadmap.addVertex(r.goal, r.name + ":goal");
-    connectVertex(roadmap, space, g, settings.radius, settings.max_neighbors);
+    for (auto q : linkableVertices(roadmap, space, r.goal, settings.radius, settings.max_neighbors))
+      if (q != g) link(g, q);
     ends.emplace_back(s, g);
   }
 
-  AutoBuildReport report;
   auto served = [&] {
     report.unserved.clear();
     for (std::size_t i = 0; i < requests.size(); ++i)
@@ -230,9 +246,9 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     auto place = [&](const geometry::Pose& pose) {
       const auto near = linkableVertices(roadmap, space, pose, settings.radius, settings.max_neighbors);
       const std::size_t v = roadmap.addVertex(pose);
-      roadmap.addEdge(anchor, v, roadmap.distance(roadmap.vertices()[anchor].pose, pose));
+      link(anchor, v);
       for (auto q : near)
-        if (q != anchor) roadmap.addEdge(v, q, roadmap.distance(pose, roadmap.vertices()[q].pose));
+        if (q != anchor) link(v, q);
       if (scale > 0) addToFrontier(v, scale);
       anchor = v;
     };
@@ -275,7 +291,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
       if (!joins_components && near.size() > settings.passage_links && u(rng) > 0.1) continue;
       const double scale = near.empty() ? 0.0 : frontierScale(near[0]);
       const std::size_t v = roadmap.addVertex(pose);
-      for (auto q : near) roadmap.addEdge(v, q, roadmap.distance(pose, roadmap.vertices()[q].pose));
+      for (auto q : near) link(v, q);
       if (scale > 0) addToFrontier(v, scale);
     }
     // Bridge each unserved request's two components with a short planner call between a
@@ -299,10 +315,10 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
       std::size_t previous = a;
       for (std::size_t k = 1; k + 1 < found.path.size(); ++k) {
         const std::size_t v = roadmap.addVertex(found.path[k]);
-        roadmap.addEdge(previous, v, roadmap.distance(roadmap.vertices()[previous].pose, found.path[k]));
+        link(previous, v);
         previous = v;
       }
-      roadmap.addEdge(previous, b, roadmap.distance(roadmap.vertices()[previous].pose, roadmap.vertices()[b].pose));
+      link(previous, b);
     }
     report.served = served();
     refreshFrontier();

@@ -32,6 +32,7 @@ struct AutoBuildSettings {
   double sigma_position = 0.004;  ///< [m]
   double sigma_angle = 0.08;      ///< [rad]
   std::uint32_t seed = 1;
+  double certify_resolution = 0.0005;  ///< every kept edge is re-checked this finely [m] (the independent check's)
   std::size_t check_every = 200;  ///< samples between checks of the problems
   double bridge_time = 0.5;       ///< planner time to bridge an unserved problem's components per check [s]
 };
@@ -50,6 +51,7 @@ struct AutoBuildReport {
   std::size_t samples = 0;        ///< valid samples tried as vertices
   std::size_t vertices = 0;
   std::size_t edges = 0;
+  std::size_t edges_refused = 0;  ///< edges the search's check passed and the certifying one did not
   std::vector<std::string> unserved;  ///< names of the requests still apart at the end
 };
 

@@ -1,5 +1,6 @@
 #include "tangle/object_planning/ObjectSpace.h"
 
+#include <stdexcept>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
@@ -138,6 +139,11 @@ std::string ObjectSpace::contactAt(const geometry::Pose& pose) const {
 }
 
 collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b) const {
+  return checkMotion(a, b, settings_.resolution);
+}
+
+collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution) const {
+  if (!(resolution > 0)) throw std::invalid_argument("ObjectSpace::checkMotion: the resolution must be positive");
   if (geometry::rotationAngle(a, b) > settings_.max_rotation) {
     collision::MotionCheckResult too_far;
     too_far.valid = false;
@@ -146,7 +152,7 @@ collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, c
   }
   if (obstacle_count_ == 0) return {};
   collision::MotionCheckSettings s;
-  s.resolution = settings_.resolution;
+  s.resolution = resolution;
   auto result = collision::checkMotion(*world_, object_, a, b, s);
   state_checks_ += result.states_checked;
   return result;
