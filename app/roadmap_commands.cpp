@@ -186,7 +186,9 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});
   op::seedOmpl(settings.seed);  // the builder's planner bridges
-  auto report = op::buildRoadmapAutomatically(roadmap, space, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
+  const scene::Scene padded = op::withPaddedRing(*scene, settings.certify_padding);
+  const op::ObjectSpace certify(padded, op::Obstacles::All);
+  auto report = op::buildRoadmapAutomatically(roadmap, space, certify, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
     if (quiet) return;
     std::string apart;
     for (const auto& n : r.unserved) apart += " " + n;

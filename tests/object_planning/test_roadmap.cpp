@@ -86,6 +86,25 @@ TEST(Roadmap, BundledRoadmapIsOneComponent) {
   EXPECT_LE(r.vertices().size(), 167u) << "the paper used 167 vertices";
 }
 
+// The stored edges were checked at 2 mm by the exact test; each must also pass the
+// independent check (FCL meshes at 0.5 mm) in the fixtures' geometry they were grown in.
+TEST(Roadmap, EveryBundledEdgePassesTheIndependentCheck) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  const Roadmap r = loadRoadmap(kDir / "roadmap.json");
+  auto fixtures_only = std::make_shared<scene::Scene>(*scene);
+  std::erase_if(fixtures_only->obstacles, [](const scene::Obstacle& o) { return !o.fixture; });
+  const geometry::Pose frame = scene->referencePose();
+  std::size_t failed = 0;
+  for (const auto& e : r.edges()) {
+    const auto check = checkObjectPath(*fixtures_only, {frame * r.vertices()[e.a].pose, frame * r.vertices()[e.b].pose});
+    if (!check.valid) {
+      ++failed;
+      ADD_FAILURE() << "edge " << e.a << " - " << e.b << ": " << check.reason;
+    }
+  }
+  EXPECT_EQ(failed, 0u) << "of " << r.edges().size();
+}
+
 TEST(Roadmap, FailedWriteLeavesTheOldFile) {
   const auto file = tempFile("keep.json");
   saveRoadmap(twoComponents(), file);
@@ -279,7 +298,9 @@ TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   AutoBuildSettings settings;
   settings.time_limit = 30;
   settings.seed = 3;
-  const auto report = buildRoadmapAutomatically(r, space, *scene, {{"around", front, back}}, settings);
+  const scene::Scene padded = withPaddedRing(*scene, settings.certify_padding);
+  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  const auto report = buildRoadmapAutomatically(r, space, certify, *scene, {{"around", front, back}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
   EXPECT_LT(report.time_s, 30.0);
   // The built roadmap answers the query in the geometry it was built for (the fixtures: the
@@ -296,4 +317,39 @@ TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   std::vector<geometry::Pose> world;
   for (const auto& p : path.waypoints) world.push_back(q.fullSpace().frame() * p);
   EXPECT_TRUE(checkObjectPath(*fixtures_only, world).valid);
+}
+
+// A real problem from nothing but its start and goal (TakeOut: hooked on hole A -> on the
+// table), in the whole scene; then every edge the builder kept passes the independent check
+// (FCL meshes at 0.5 mm, not the exact test the builder uses), and the query answers.
+TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
+  const auto problem = scene::loadProblem(kDir / "takeout.yaml");
+  const auto& scene = *problem.scene;
+  ObjectSpace space(scene, Obstacles::All);
+  const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
+  Roadmap r(RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002, space.objectRadius()});
+  AutoBuildSettings settings;
+  settings.time_limit = 240;  // ~10 s in Release; room for the sanitizers
+  settings.seed = 2;
+  const scene::Scene padded = withPaddedRing(scene, settings.certify_padding);
+  const ObjectSpace certify(padded, Obstacles::All);
+  const auto report = buildRoadmapAutomatically(r, space, certify, scene, {{"takeout", to_frame * problem.start, to_frame * problem.goal}}, settings);
+  ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
+  ASSERT_GT(r.edges().size(), 10u);
+  std::size_t failed = 0;
+  for (const auto& e : r.edges()) {
+    const std::vector<geometry::Pose> segment{space.frame() * r.vertices()[e.a].pose, space.frame() * r.vertices()[e.b].pose};
+    const auto check = checkObjectPath(scene, segment);
+    if (!check.valid) {
+      ++failed;
+      ADD_FAILURE() << "edge " << e.a << " - " << e.b << " (" << e.length << " m): " << check.reason;
+    }
+  }
+  EXPECT_EQ(failed, 0u) << "of " << r.edges().size() << " edges";
+  RoadmapQuery q(std::make_shared<const Roadmap>(r), scene);
+  const auto path = q.query(to_frame * problem.start, to_frame * problem.goal);
+  ASSERT_TRUE(path.success()) << path.reason;
+  std::vector<geometry::Pose> world;
+  for (const auto& p : path.waypoints) world.push_back(q.fullSpace().frame() * p);
+  EXPECT_TRUE(checkObjectPath(scene, world).valid);
 }

@@ -63,8 +63,20 @@ Eigen::Vector3d unitAround(const Eigen::Vector3d& axis, double angle) {
 
 }  // namespace
 
-AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene,
-                                          const std::vector<ServeRequest>& requests, const AutoBuildSettings& settings,
+scene::Scene withPaddedRing(const scene::Scene& scene, double padding) {
+  const auto* ring = std::get_if<collision::SplitRing>(&scene.object.shape.shape);
+  if (ring == nullptr) throw std::invalid_argument("withPaddedRing: the object is not a split ring");
+  scene::Scene padded = scene;
+  geometry::RingParams params = ring->params;
+  params.minor_radius += padding;
+  padded.object.shape.shape = collision::makeSplitRing(params);
+  padded.object.shape.ring = params;
+  return padded;
+}
+
+AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const ObjectSpace& certify,
+                                          const scene::Scene& scene, const std::vector<ServeRequest>& requests,
+                                          const AutoBuildSettings& settings,
                                           const std::function<void(const AutoBuildReport&)>& progress) {
   const auto* ring = std::get_if<collision::SplitRing>(&scene.object.shape.shape);
   if (ring == nullptr) throw std::invalid_argument("the automatic builder needs a split ring as the object");
@@ -79,14 +91,16 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
   const auto& bounds = space.spaceInformation()->getStateSpace()->as<ompl::base::SE3StateSpace>()->getBounds();
 
   AutoBuildReport report;
-  // Every edge kept is certified at a finer resolution than the search's: a discrete check
-  // at 2 mm can step over a graze of the 4 mm card (found: an edge through 0.8 mm of card
-  // that the 2 mm check passed and the independent check at 0.5 mm did not), and a builder
-  // that keeps thousands of edges in the passages meets such grazes.
+  // Every edge kept is certified at a finer resolution than the search's, with the ring a
+  // little thicker: a discrete check at 2 mm can step over a graze of the 4 mm card (found:
+  // an edge through 0.8 mm of card that the 2 mm check passed and the independent check at
+  // 0.5 mm did not), and the exact test and the independent check's meshes disagree about
+  // poses within ~0.015 mm of touching (found: a vertex). A builder that keeps thousands of
+  // edges in the passages meets both.
   auto link = [&](std::size_t a, std::size_t b) {
     const auto& pa = roadmap.vertices()[a].pose;
     const auto& pb = roadmap.vertices()[b].pose;
-    if (!space.checkMotion(pa, pb, settings.certify_resolution).valid) {
+    if (!certify.isValid(pa) || !certify.checkMotion(pa, pb, settings.certify_resolution).valid) {
       ++report.edges_refused;
       return false;
     }

@@ -33,6 +33,7 @@ struct AutoBuildSettings {
   double sigma_angle = 0.08;      ///< [rad]
   std::uint32_t seed = 1;
   double certify_resolution = 0.0005;  ///< every kept edge is re-checked this finely [m] (the independent check's)
+  double certify_padding = 0.00005;    ///< ... with the ring's wire this much thicker [m] (withPaddedRing)
   std::size_t check_every = 200;  ///< samples between checks of the problems
   double bridge_time = 0.5;       ///< planner time to bridge an unserved problem's components per check [s]
 };
@@ -55,11 +56,21 @@ struct AutoBuildReport {
   std::vector<std::string> unserved;  ///< names of the requests still apart at the end
 };
 
+/// \brief A copy of `scene` whose split ring is `padding` [m] thicker (its wire radius).
+///        The builder certifies what it keeps against it: the exact ring-card test and the
+///        meshes of the independent check differ by up to ~0.015 mm (the polygonal holes), and
+///        a pose the builder keeps must be free for both. std::invalid_argument if the object
+///        is not a split ring.
+scene::Scene withPaddedRing(const scene::Scene& scene, double padding);
+
 /// \brief Grows `roadmap` (which may hold a person's work already) until the requests are
 ///        served or the time is up. `space` should hold the fixtures. The object must be a
 ///        split ring (its gap and axis drive two of the samplers); std::invalid_argument otherwise.
-AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene,
-                                          const std::vector<ServeRequest>& requests, const AutoBuildSettings& settings,
+///        Every vertex and edge it keeps is certified in `certify` (the same obstacles with the
+///        ring padded, withPaddedRing) at `settings.certify_resolution`.
+AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const ObjectSpace& certify,
+                                          const scene::Scene& scene, const std::vector<ServeRequest>& requests,
+                                          const AutoBuildSettings& settings,
                                           const std::function<void(const AutoBuildReport&)>& progress = {});
 
 }  // namespace tangle::object_planning

@@ -59,13 +59,26 @@ bool RoadmapQuery::vertexValid(std::size_t v) {
   return vertex_known_[v] == Known::Valid;
 }
 
+namespace {
+
+// A motion the query adds or trusts: checked at the roadmap's resolution (which finds most
+// collisions early) and, when that passes, again at the certifying one, so that a graze the
+// coarse steps would step over never reaches a path.
+bool certified(const ObjectSpace& space, const geometry::Pose& a, const geometry::Pose& b, const QuerySettings& settings) {
+  if (!space.checkMotion(a, b).valid) return false;
+  return settings.certify_resolution <= 0 || settings.certify_resolution >= space.settings().resolution ||
+         space.checkMotion(a, b, settings.certify_resolution).valid;
+}
+
+}  // namespace
+
 bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySettings& settings, double time_left) {
   if (edge_known_[e] == Known::Unknown) {
     const auto& edge = roadmap_->edges()[e];
     const geometry::Pose& a = roadmap_->vertices()[edge.a].pose;
     const geometry::Pose& b = roadmap_->vertices()[edge.b].pose;
     ++result.edges_checked;
-    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && others_->checkMotion(a, b).valid;
+    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && certified(*others_, a, b, settings);
     edge_known_[e] = ok ? Known::Valid : Known::Invalid;
     if (!ok) {
       ++result.edges_invalidated;
@@ -98,7 +111,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
   if (const auto hit = full_->contactAt(goal); !hit.empty()) return done(QueryStatus::InvalidGoal, "goal is in collision with '" + hit + "'");
 
   std::vector<geometry::Pose> waypoints;
-  if (full_->checkMotion(start, goal).valid) {
+  if (certified(*full_, start, goal, settings)) {
     waypoints = {start, goal};
   } else {
     const Roadmap& g = *roadmap_;
@@ -108,7 +121,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
         linked_radius = r;
         for (std::size_t v : g.within(p, r, settings.max_connections))
-          if (vertexValid(v) && full_->checkMotion(p, g.vertices()[v].pose).valid) out.push_back(v);
+          if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
       }
       return out;
     };
@@ -197,7 +210,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       std::size_t i = pick(rng), j = pick(rng);
       if (i > j) std::swap(i, j);
       if (j < i + 2) continue;
-      if (full_->checkMotion(waypoints[i], waypoints[j]).valid)
+      if (certified(*full_, waypoints[i], waypoints[j], settings))
         waypoints.erase(waypoints.begin() + static_cast<std::ptrdiff_t>(i) + 1, waypoints.begin() + static_cast<std::ptrdiff_t>(j));
     }
   }

@@ -32,6 +32,10 @@ struct QuerySettings {
   /// long (the paper's replanning); 0 turns repair off.
   double repair_time = 0.3;
   std::uint32_t seed = 1;           ///< for the shortcut choices
+  /// Every motion the query adds (start and goal links, shortcuts) or re-checks (stored edges
+  /// against the scene's other obstacles) is checked again this finely when the roadmap's
+  /// resolution passes it [m]; 0 turns it off. The independent check's resolution.
+  double certify_resolution = 0.0005;
 };
 
 /// \brief How a query ended.
