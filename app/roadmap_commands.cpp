@@ -155,8 +155,9 @@ void build(const BuildOptions& o) {
   std::printf("automatic roadmap for %s: at most %.0f s, seed %u\n", o.scene.c_str(), o.build.time_limit, o.build.seed);
   const auto built = runAutoBuild(o.scene, o.problems, o.build, false);
   const auto& report = built.report;
-  std::printf("%s after %.1f s: %zu vertices, %zu edges, %s\n", report.served ? "served every problem" : "NOT all served",
-              report.time_s, report.vertices, report.edges, sizesText(built.roadmap.componentSizes()).c_str());
+  std::printf("%s after %.1f s: %zu vertices, %zu edges (%zu more refused by the certifying check), %s\n",
+              report.served ? "served every problem" : "NOT all served", report.time_s, report.vertices, report.edges,
+              report.edges_refused, sizesText(built.roadmap.componentSizes()).c_str());
   if (!o.output.empty()) {
     op::saveRoadmap(built.roadmap, o.output);
     std::printf("written to %s\n", o.output.c_str());
