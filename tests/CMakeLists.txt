@@ -17,7 +17,6 @@ add_executable(tangle_tests
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
-  manipulation/test_determinism.cpp
   validation/test_validator.cpp
   benchmark/test_bench_report.cpp
   viewer/test_viewer.cpp
@@ -26,6 +25,16 @@ target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgC
 target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
 add_dependencies(tangle_tests tangle_cli)  # the determinism test runs the command line
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# Same seed, same plan: each test plans twice through the command line and compares the files.
+# Run alone: under the sanitizers and beside the browser test a plan once crossed one of the
+# planners' time-based safety nets, and a run that reaches a time limit may differ.
+add_executable(tangle_determinism_tests manipulation/test_determinism.cpp)
+target_link_libraries(tangle_determinism_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
+target_compile_definitions(tangle_determinism_tests PRIVATE TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
+add_dependencies(tangle_determinism_tests tangle_cli)
+gtest_discover_tests(tangle_determinism_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     PROPERTIES RUN_SERIAL TRUE)
 
 # The viewer in a real browser (Chromium + playwright-core, installed by scripts/setup.sh
 # --browser; the Makefile's test target runs it). Screenshots land in tests/browser/.

@@ -1,5 +1,6 @@
 // Determinism and time limits. The same problem, seed and build give the same plan: `tangle
-// plan` run twice writes the same file, byte for byte, once the measured planning times (the
+// plan` run twice (with the overall time limit far away: a run that reaches a limit may differ)
+// writes the same file, byte for byte, once the measured planning times (the
 // only fields that cannot repeat) are left out. A tiny time limit is a Timeout value, returned
 // within the limit plus 10 % or 50 ms, with the partial progress in the reason.
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ std::string withoutTimes(const std::filesystem::path& file) {
 
 std::string plannedFile(const std::string& problem, int run) {
   const auto file = std::filesystem::temp_directory_path() / ("tangle_determinism_" + problem + "_" + std::to_string(run) + ".json");
-  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " --seed 7 -q -o " + file.string() + " > /dev/null";
+  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " --seed 7 --time-limit 600 -q -o " + file.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return file.string();
 }

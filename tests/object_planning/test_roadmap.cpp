@@ -319,6 +319,22 @@ TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   EXPECT_TRUE(checkObjectPath(*fixtures_only, world).valid);
 }
 
+TEST(AutoBuilder, AnEndInCollisionIsNamed) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  AutoBuildSettings settings;
+  const scene::Scene padded = withPaddedRing(*scene, settings.certify_padding);
+  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  try {
+    (void)buildRoadmapAutomatically(r, space, certify, *scene, {{"bad", at(0, 0, -0.06), at(0, 0, 0)}}, settings);
+    FAIL() << "a goal in the card was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the goal of 'bad' is in collision with 'card'"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(r.vertices().empty()) << "nothing added before the check";
+}
+
 // A real problem from nothing but its start and goal (TakeOut: hooked on hole A -> on the
 // table), in the whole scene; then every edge the builder kept passes the independent check
 // (FCL meshes at 0.5 mm, not the exact test the builder uses), and the query answers.

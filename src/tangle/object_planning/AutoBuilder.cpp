@@ -109,7 +109,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
 
   // The problems' own starts and goals are the seeds: no person's key configurations.
   std::vector<std::pair<std::size_t, std::size_t>> ends;
-  for (const auto& r : requests) {
+  for (const auto& r : requests)
     for (const auto* end : {&r.start, &r.goal}) {
       const char* which = end == &r.start ? "start" : "goal";
       if (const auto hit = space.contactAt(*end); !hit.empty())
@@ -118,6 +118,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
         throw std::invalid_argument("automatic builder: the " + std::string(which) + " of '" + r.name + "' is within the certifying padding (" +
                                     std::to_string(settings.certify_padding * 1e3) + " mm) of '" + hit + "': nothing linked to it could be certified");
     }
+  for (const auto& r : requests) {
     const std::size_t s = roadmap.addVertex(r.start, r.name + ":start");
     for (auto q : linkableVertices(roadmap, space, r.start, settings.radius, settings.max_neighbors))
       if (q != s) link(s, q);
