@@ -261,7 +261,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
         return crossings.pose(t);
       }
       to.translation() += dp;
-      to.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()) * from.linear();
+      if (w.norm() > 0) to.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()) * from.linear();
       return to;
     };
     auto place = [&](const geometry::Pose& pose) {
