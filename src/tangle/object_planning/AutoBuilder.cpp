@@ -240,7 +240,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     auto threaded = crossings.empty() ? std::nullopt : crossings.threading(current);
     const int gap_at = threaded ? crossings.gapAt(*threaded) : -1;
     const double gap_offset = !threaded         ? 0.0
-                              : gap_at == 1     ? threaded->gap_from_a - ringAngleBetween(threaded->a, threaded->b, ring->params.major_radius)
+                              : gap_at == 1     ? threaded->gap_from_a - ringAngleBetween(threaded->a, threaded->b, R)
                                                 : threaded->gap_from_a;
     const Eigen::Vector2d da = sp * Eigen::Vector2d(gauss(rng), gauss(rng)), db = sp * Eigen::Vector2d(gauss(rng), gauss(rng));
     const double dtilt = sa * gauss(rng), dgap = sa * gauss(rng);

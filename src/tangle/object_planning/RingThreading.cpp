@@ -81,9 +81,13 @@ geometry::Pose RingThreading::keepGapOnCrossing(const geometry::Pose& base, cons
   for (const auto& plate : plates_) {
     const auto before = crossingAngles(plate, base);
     if (!before) continue;
+    // The crossing the gap sits on (its angle in the ring's frame is within the gap), if any.
     const double half = 0.5 * ring_.gap_angle;
-    const double at = std::abs(before->first) < half ? before->first : std::abs(before->second) < half ? before->second : 99.0;
-    if (at == 99.0) continue;
+    std::optional<double> gap_crossing;
+    if (std::abs(before->first) < half) gap_crossing = before->first;
+    else if (std::abs(before->second) < half) gap_crossing = before->second;
+    if (!gap_crossing) continue;
+    const double at = *gap_crossing;
     const auto after = crossingAngles(plate, moved);
     if (!after) return moved;
     const double now = std::abs(wrap(after->first - at)) < std::abs(wrap(after->second - at)) ? after->first : after->second;
