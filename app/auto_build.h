@@ -17,8 +17,8 @@ struct AutoBuild {
   object_planning::AutoBuildReport report;
 };
 
-/// Builds a roadmap for `scene_file` from empty until the problems (default: the four beside
-/// the scene) are served; OMPL is seeded with the builder's seed. Progress on stderr unless quiet.
+/// Builds a roadmap for `scene_file` from empty until the problems (default: those of the
+/// scene's class manifest) are served; OMPL is seeded with the builder's seed. Progress on stderr unless quiet.
 AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::string>& problems,
                        const object_planning::AutoBuildSettings& settings, bool quiet);
 

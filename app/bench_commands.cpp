@@ -45,7 +45,7 @@ double median(std::vector<double> v) {
 std::vector<benchmark::ObjectRecord> runObjectBenchmark(const ObjectBenchOptions& o, std::vector<std::string>& logs) {
   std::vector<std::string> problems = o.problems;
   if (problems.empty())
-    for (const char* p : kBundledProblems) problems.push_back((bundledProblemDir() / (std::string(p) + ".yaml")).string());
+    for (const auto& p : bundledProblemFiles()) problems.push_back(p.string());
   std::vector<benchmark::ObjectRecord> rows;
   for (const auto& file : problems) {
     const auto problem = scene::loadProblem(resolveProblem(file));
@@ -124,49 +124,54 @@ void benchObject(const ObjectBenchOptions& o) {
 
 struct RoadmapBenchOptions {
   int seeds = 50;
-  std::vector<std::string> scenes{"", "changed/card_moved.yaml", "changed/card_turned.yaml", "changed/extra_obstacle.yaml"};
+  std::string only_class;
 };
 
-// Success of the stored roadmap over many seeds, in the bundled scene and changed ones; each
-// path re-checked by the independent object-path check.
+// Success of the stored roadmap over many seeds, in each class's scene and the changed scenes
+// its manifest lists; each path re-checked by the independent object-path check.
 void benchRoadmap(const RoadmapBenchOptions& o) {
-  const std::filesystem::path dir = bundledProblemDir();
-  std::printf("%-26s %-14s %9s %9s %12s %12s\n", "scene", "problem", "success", "verified", "median ms", "max ms");
+  std::printf("%-12s %-26s %-20s %9s %9s %12s %12s\n", "class", "scene", "problem", "success", "verified", "median ms", "max ms");
   int all = 0, all_ok = 0;
-  for (const auto& scene_file : o.scenes) {
-    for (const char* name : kBundledProblems) {
-      const auto problem = scene::loadProblem(dir / (std::string(name) + ".yaml"), scene_file.empty() ? "" : dir / scene_file);
-      auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
-      op::RoadmapQuery query(roadmap, *problem.scene);
-      const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
-      int ok = 0, verified = 0;
-      std::vector<double> times;
-      for (int seed = 1; seed <= o.seeds; ++seed) {
-        query.forget();
-        op::QuerySettings settings;
-        settings.seed = static_cast<std::uint32_t>(seed);
-        const auto r = query.query(to_frame * problem.start, to_frame * problem.goal, settings);
-        times.push_back(r.time_s * 1e3);
-        if (!r.success()) continue;
-        ++ok;
-        std::vector<geometry::Pose> world;
-        for (const auto& p : r.waypoints) world.push_back(frame * p);
-        verified += op::checkObjectPath(*problem.scene, world).valid;
+  for (const auto& c : problemClasses()) {
+    if (!o.only_class.empty() && c.name != o.only_class) continue;
+    std::vector<std::filesystem::path> scenes{std::filesystem::path()};
+    scenes.insert(scenes.end(), c.changed_scenes.begin(), c.changed_scenes.end());
+    for (const auto& scene_file : scenes) {
+      for (const auto& entry : c.problems) {
+        const auto problem = scene::loadProblem(entry.file, scene_file);
+        auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
+        op::RoadmapQuery query(roadmap, *problem.scene);
+        const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+        int ok = 0, verified = 0;
+        std::vector<double> times;
+        for (int seed = 1; seed <= o.seeds; ++seed) {
+          query.forget();
+          op::QuerySettings settings;
+          settings.seed = static_cast<std::uint32_t>(seed);
+          const auto r = query.query(to_frame * problem.start, to_frame * problem.goal, settings);
+          times.push_back(r.time_s * 1e3);
+          if (!r.success()) continue;
+          ++ok;
+          std::vector<geometry::Pose> world;
+          for (const auto& p : r.waypoints) world.push_back(frame * p);
+          verified += op::checkObjectPath(*problem.scene, world).valid;
+        }
+        all += o.seeds;
+        all_ok += verified;
+        const std::string label = scene_file.empty() ? c.scene_file.filename().string() : std::filesystem::relative(scene_file, c.folder).string();
+        std::printf("%-12s %-26s %-20s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", c.name.c_str(), label.c_str(), entry.name.c_str(), ok, o.seeds,
+                    verified, o.seeds, median(times), *std::max_element(times.begin(), times.end()));
+        std::fflush(stdout);
       }
-      all += o.seeds;
-      all_ok += verified;
-      std::printf("%-26s %-14s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", scene_file.empty() ? "scene.yaml" : scene_file.c_str(),
-                  name, ok, o.seeds, verified, o.seeds, median(times), *std::max_element(times.begin(), times.end()));
-      std::fflush(stdout);
     }
   }
   std::printf("%d of %d queries solved with a path that passes the independent check\n", all_ok, all);
-  if (all_ok != all) setExitCode(1);
+  if (all_ok != all || all == 0) setExitCode(1);
 }
 
 struct BuildBenchOptions {
   int runs = 5;
-  std::string scene = (bundledProblemDir() / "scene.yaml").string(), json;
+  std::string scene, json;
   op::AutoBuildSettings build;
 };
 
@@ -174,6 +179,12 @@ struct BuildBenchOptions {
 // problem, and whether the built roadmap then answers each problem in the whole scene (the
 // builder checks against the fixtures only) with a path that passes the independent check.
 void benchBuild(const BuildBenchOptions& o) {
+  std::string scene_file = o.scene;
+  if (scene_file.empty()) {
+    if (problemClasses().empty()) throw scene::SceneError("--scene", 0, "", "no scene given and no bundled problem class found");
+    scene_file = problemClasses().front().scene_file.string();
+  }
+  const auto problem_files = problemsOfScene(scene_file, "a class folder with a manifest.yaml");
   std::printf("automatic builder, %d runs (seeds 1..%d), at most %.0f s each\n", o.runs, o.runs, o.build.time_limit);
   std::printf("%5s %8s %9s %9s %9s %10s %9s %11s\n", "seed", "served", "time s", "vertices", "edges", "largest", "queries", "median ms");
   std::vector<double> times;
@@ -182,15 +193,16 @@ void benchBuild(const BuildBenchOptions& o) {
   for (int seed = 1; seed <= o.runs; ++seed) {
     auto settings = o.build;
     settings.seed = static_cast<std::uint32_t>(seed);
-    const auto built = runAutoBuild(o.scene, {}, settings, true);
+    const auto built = runAutoBuild(scene_file, {}, settings, true);
     times.push_back(built.report.time_s);
     served += built.report.served;
     int answered = 0;
     std::vector<double> query_ms;
     if (built.report.served) {
       auto roadmap = std::make_shared<const op::Roadmap>(built.roadmap);
-      for (const char* name : kBundledProblems) {
-        const auto problem = scene::loadProblem(built.scene->file.parent_path() / (std::string(name) + ".yaml"), built.scene->file);
+      for (const auto& file : problem_files) {
+        const auto problem = scene::loadProblem(file, built.scene->file);
+        const char* name = problem.name.c_str();
         op::RoadmapQuery query(roadmap, *problem.scene);
         const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
         const auto r = query.query(to_frame * problem.start, to_frame * problem.goal);
@@ -206,10 +218,10 @@ void benchBuild(const BuildBenchOptions& o) {
         answered += check.valid;
       }
     }
-    answered_all += answered == static_cast<int>(kBundledProblems.size());
+    answered_all += answered == static_cast<int>(problem_files.size());
     const auto sizes = built.roadmap.componentSizes();
     std::printf("%5d %8s %9.1f %9zu %9zu %10zu %7d/%zu %11.2f\n", seed, built.report.served ? "yes" : "NO", built.report.time_s,
-                built.report.vertices, built.report.edges, sizes.empty() ? 0 : sizes.front(), answered, kBundledProblems.size(),
+                built.report.vertices, built.report.edges, sizes.empty() ? 0 : sizes.front(), answered, problem_files.size(),
                 median(query_ms));
     std::fflush(stdout);
     rows.push_back({{"seed", seed}, {"served", built.report.served}, {"time_s", built.report.time_s},
@@ -218,8 +230,8 @@ void benchBuild(const BuildBenchOptions& o) {
                     {"unserved", built.report.unserved}, {"queries_answered", answered}, {"query_median_ms", median(query_ms)}});
   }
   std::printf("served %d of %d within %.0f s; median time %.1f s (an unserved run counts as the limit); "
-              "%d of %d roadmaps answered all four problems with checked paths\n",
-              served, o.runs, o.build.time_limit, median(times), answered_all, o.runs);
+              "%d of %d roadmaps answered all %zu problems with checked paths\n",
+              served, o.runs, o.build.time_limit, median(times), answered_all, o.runs, problem_files.size());
   if (!o.json.empty())
     util::writeFileAtomically(o.json, nlohmann::json{{"format", "tangle-build-benchmark"}, {"version", 1},
                                                     {"time_limit_s", o.build.time_limit}, {"runs", rows}}.dump(1) + "\n");
@@ -234,6 +246,7 @@ struct PlanBenchOptions {
   bool quiet = false;
   int object_runs = 0;         // > 0: the object level joins the report
   double object_time = 30.0;
+  RobotChoice robot;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -243,10 +256,13 @@ void benchPlan(const PlanBenchOptions& o) {
   else throw std::runtime_error("--strategy: expected lazy, paper or both, got '" + o.strategy + "'");
   if (o.runs == 0) throw std::runtime_error("--runs: at least 1");
   std::vector<std::string> names = o.problems;
-  if (names.empty()) names.assign(kBundledProblems.begin(), kBundledProblems.end());
+  if (names.empty())
+    for (const auto& f : bundledProblemFiles()) names.push_back(f.string());
   std::vector<scene::Problem> problems;
-  for (const auto& n : names) problems.push_back(scene::loadProblem(resolveProblem(n)));
-  const auto model = robot::RobotModel::load(bundledUrdf(), bundledSrdf());
+  for (const auto& n : names) {
+    problems.push_back(scene::loadProblem(resolveProblem(n)));
+    if (o.time_limit > 0) problems.back().time_limit = o.time_limit;
+  }
   manipulation::ManipulationSettings settings;
   if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
   const auto machine = benchmark::thisMachine();
@@ -257,6 +273,8 @@ void benchPlan(const PlanBenchOptions& o) {
   std::vector<benchmark::RunRecord> runs;
   const std::size_t total = problems.size() * strategies.size() * o.runs;
   for (const auto& p : problems) {
+    const auto robot_files = o.robot.filesFor(p);
+    const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
     const auto grasps = manipulation::loadGraspSet(p.scene->object.grasps_file);
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
@@ -319,10 +337,11 @@ void addBenchCommands(CLI::App& app) {
                                             "subcommands: the object level and roadmap queries");
   bench->require_subcommand(0, 1);
   static PlanBenchOptions pb;
-  bench->add_option("PROBLEM", pb.problems, "problems (default: the four bundled)");
-  bench->add_option("--runs", pb.runs, "runs per problem and strategy, seeds 1..N")->capture_default_str();
+  bench->add_option("PROBLEM", pb.problems, "problems (default: every bundled one, tangle problems)");
+  bench->add_option("--runs", pb.runs, "runs per problem and strategy, seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   bench->add_option("--strategy", pb.strategy, "lazy, paper or both")->capture_default_str();
-  bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)");
+  bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  pb.robot.addOptions(bench);
   bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
@@ -335,7 +354,7 @@ void addBenchCommands(CLI::App& app) {
   });
   static ObjectBenchOptions o;
   auto* object = bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
-  object->add_option("PROBLEM", o.problems, "problem files (default: the four bundled)");
+  object->add_option("PROBLEM", o.problems, "problem files or names (default: every bundled one)");
   object->add_option("--runs", o.runs, "runs per planner and problem")->capture_default_str();
   object->add_option("--time", o.time_limit, "time limit per run [s]")->capture_default_str();
   object->add_option("--planners", o.planners, "planners (roadmap = ours)")->capture_default_str();
@@ -346,14 +365,15 @@ void addBenchCommands(CLI::App& app) {
 
   static RoadmapBenchOptions r;
   auto* roadmap = bench->add_subcommand("roadmap", "Stored-roadmap queries over many seeds, in the bundled and changed scenes");
-  roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str();
+  roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str()->check(CLI::Range(1, 100000));
+  roadmap->add_option("--class", r.only_class, "only this problem class");
   roadmap->callback([] { benchRoadmap(r); });
 
   static BuildBenchOptions b;
   auto* build = bench->add_subcommand("build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");
   build->add_option("--runs", b.runs, "runs, seeds 1..N")->capture_default_str();
   build->add_option("--time", b.build.time_limit, "time limit per run [s]")->capture_default_str();
-  build->add_option("--scene", b.scene, "scene file (its four problems beside it)")->capture_default_str();
+  build->add_option("--scene", b.scene, "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
   build->add_option("--json", b.json, "write one record per run as JSON");
   build->callback([] { benchBuild(b); });
 }

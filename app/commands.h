@@ -4,20 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include <array>
 #include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tangle/scene/ProblemCatalog.h"
 
 namespace tangle::app {
-
-/// The paper's four problems, as bundled in bundledProblemDir().
-inline constexpr std::array<const char*, 4> kBundledProblems{"takeout", "flip_reinsert", "change_hole", "center_hook"};
-
-/// The folder of the bundled scene and its problems.
-inline std::filesystem::path bundledProblemDir() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card"; }
-
-/// The bundled robot's URDF and SRDF.
-inline std::filesystem::path bundledUrdf() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf"; }
-inline std::filesystem::path bundledSrdf() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf"; }
 
 void addSceneCommands(CLI::App& app);
 void addDemoCommand(CLI::App& app);
@@ -26,9 +19,35 @@ void addBenchCommands(CLI::App& app);
 void addRobotCommands(CLI::App& app);
 void addPlanCommands(CLI::App& app);
 void addServeCommand(CLI::App& app);
+void addProblemsCommand(CLI::App& app);
+
+/// The problem classes found under the data folder's problems/ (read once).
+const std::vector<scene::ProblemClass>& problemClasses();
+
+/// Every bundled problem file, class by class.
+std::vector<std::filesystem::path> bundledProblemFiles();
+
+/// The problems of the class whose folder holds `scene_file` (its manifest); a SceneError
+/// naming `flag` (the option that lists problems instead) when the scene is in no class.
+std::vector<std::filesystem::path> problemsOfScene(const std::filesystem::path& scene_file, const std::string& flag);
 
 /// A problem file, or a bundled problem's name; throws naming the argument when neither.
 std::filesystem::path resolveProblem(const std::string& arg);
+
+/// How a command was told which robot to use: --robot NAME, or --urdf and --srdf.
+struct RobotChoice {
+  std::string name, urdf, srdf;
+  /// Registers --robot, --urdf and --srdf on `command`.
+  void addOptions(CLI::App* command);
+  /// The files: the flags when given, else the problem's robot (then its scene's, then the default).
+  [[nodiscard]] scene::RobotFiles filesFor(const scene::Problem& problem) const;
+  /// The files without a problem: the flags, else `scene`'s robot (when given), else the default.
+  [[nodiscard]] scene::RobotFiles files(const scene::Scene* scene = nullptr) const;
+};
+
+/// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own
+/// ranges let NaN through (every comparison with it is false).
+CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);
 
 /// Exit code the CLI returns after the chosen command's callback ran.
 int exitCode();

@@ -21,11 +21,14 @@ int main(int argc, char** argv) {
   tangle::app::addPlanCommands(app);
   tangle::app::addDemoCommand(app);
   tangle::app::addServeCommand(app);
+  tangle::app::addProblemsCommand(app);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are CLI11 "errors" that exit 0; every other one is bad input.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const tangle::scene::SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

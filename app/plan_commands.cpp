@@ -1,7 +1,5 @@
 // `tangle plan` (level 2 on a problem, written as a plan file) and `tangle validate` (the
 // independent validator on a plan file).
-#include <ompl/util/RandomNumbers.h>
-
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -15,42 +13,63 @@
 
 namespace tangle::app {
 
-std::filesystem::path resolveProblem(const std::string& arg) {
-  if (std::filesystem::exists(arg)) return arg;
-  for (const char* name : kBundledProblems)
-    if (arg == name) return bundledProblemDir() / (arg + ".yaml");
-  std::string known;
-  for (const char* name : kBundledProblems) known += std::string(known.empty() ? "" : ", ") + name;
-  throw scene::SceneError(arg, 0, "", "file not found (and not a bundled problem: " + known + ")");
-}
-
 namespace {
 
 struct PlanOptions {
-  std::string problem, output, scene, strategy = "lazy", urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), trajectories, html;
+  std::string problem, output, scene, strategy = "lazy", trajectories, html;
+  RobotChoice robot;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
   bool quiet = false;
 };
 
 struct ValidateOptions {
-  std::string problem, plan, scene, urdf = bundledUrdf().string(), srdf = bundledSrdf().string();
+  std::string problem, plan, scene;
+  RobotChoice robot;
   double resolution = 0.003;
   bool json = false;
 };
 
+// Outputs are checked before any planning: none may be an input or another output, and each
+// must be writable where it is named.
+void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
+  std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
+  if (!o.html.empty()) outputs.emplace_back("--html", o.html);
+  const std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file, problem.scene->object.grasps_file};
+  auto same = [](const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (a.empty() || b.empty()) return false;
+    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) return std::filesystem::equivalent(a, b, ec);
+    return std::filesystem::absolute(a).lexically_normal() == std::filesystem::absolute(b).lexically_normal();
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [flag, file] = outputs[i];
+    for (const auto& in : inputs)
+      if (same(file, in)) throw scene::SceneError(file, 0, flag, "would overwrite an input of the problem (" + in.string() + ")");
+    for (std::size_t j = 0; j < i; ++j)
+      if (same(file, outputs[j].second)) throw scene::SceneError(file, 0, flag, "is also the file of " + outputs[j].first);
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec)) throw scene::SceneError(file, 0, flag, "is a folder, not a file");
+    const auto parent = std::filesystem::absolute(file).parent_path();
+    if (!std::filesystem::is_directory(parent, ec)) throw scene::SceneError(file, 0, flag, "no such folder: " + parent.string());
+  }
+}
+
 void runPlan(const PlanOptions& o) {
   const auto strategy = manipulation::strategyFromString(o.strategy);
-  if (!strategy) throw std::runtime_error("--strategy: expected lazy or paper, got '" + o.strategy + "'");
-  ompl::RNG::setSeed(o.seed);  // before any OMPL planner exists: their random streams follow it
-  const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
-  const auto model = robot::RobotModel::load(o.urdf, o.srdf);
+  if (!strategy) throw scene::SceneError("--strategy", 0, "", "expected lazy or paper, got '" + o.strategy + "'");
+  auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
+  checkOutputs(o, problem);
+  if (o.time_limit > 0) problem.time_limit = o.time_limit;  // the flag replaces the problem's limit, up or down
+  const auto robot_files = o.robot.filesFor(problem);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+  robot::requireTwoGrippingArms(*model, problem.rest_state);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.search.strategy = *strategy;
   settings.seed = o.seed;
-  if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
+  settings.search.time_limit = problem.time_limit;
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -84,7 +103,8 @@ void runPlan(const PlanOptions& o) {
 
 void runValidate(const ValidateOptions& o) {
   const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
-  const auto model = robot::RobotModel::load(o.urdf, o.srdf);
+  const auto robot_files = o.robot.filesFor(problem);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   const auto plan = plan::loadPlan(o.plan);
   validation::ValidationSettings settings;
   settings.resolution = o.resolution;
@@ -111,17 +131,16 @@ void runValidate(const ValidateOptions& o) {
 void addPlanCommands(CLI::App& app) {
   static PlanOptions p;
   auto* plan = app.add_subcommand("plan", "Plan a problem with both levels and write the plan file");
-  plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (takeout, ...)")->required();
+  plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (tangle problems lists them)")->required();
   plan->add_option("-o,--output", p.output, "plan file to write (JSON, docs/plan-format.md)")->required();
   plan->add_option("--scene", p.scene, "plan in this scene instead of the problem's (a changed scene)");
   plan->add_option("--seed", p.seed, "random seed (IK restarts, OMPL, shortcuts)")->capture_default_str();
   plan->add_option("--strategy", p.strategy, "lazy (follow first, plan the chosen grasp) or paper (plan every candidate first)")
       ->capture_default_str();
-  plan->add_option("--time-limit", p.time_limit, "seconds (default: the problem's)");
+  plan->add_option("--time-limit", p.time_limit, "seconds for the whole plan (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
   plan->add_option("--html", p.html, "also write a self-contained HTML file that plays the plan in a browser (no server)");
-  plan->add_option("--urdf", p.urdf, "robot URDF")->capture_default_str();
-  plan->add_option("--srdf", p.srdf, "robot SRDF")->capture_default_str();
+  p.robot.addOptions(plan);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->callback([] { runPlan(p); });
 
@@ -130,10 +149,11 @@ void addPlanCommands(CLI::App& app) {
   validate->add_option("PROBLEM", v.problem, "problem file, or a bundled problem's name")->required();
   validate->add_option("PLAN", v.plan, "plan file")->required();
   validate->add_option("--scene", v.scene, "the scene the plan was made in, if not the problem's");
-  validate->add_option("--resolution", v.resolution, "largest robot point travel between checked states [m]")->capture_default_str();
+  validate->add_option("--resolution", v.resolution, "largest robot point travel between checked states [m]")
+      ->capture_default_str()
+      ->check(finiteIn(1e-4, 0.05));
   validate->add_flag("--json", v.json, "print the report as JSON");
-  validate->add_option("--urdf", v.urdf, "robot URDF")->capture_default_str();
-  validate->add_option("--srdf", v.srdf, "robot SRDF")->capture_default_str();
+  v.robot.addOptions(validate);
   validate->callback([] { runValidate(v); });
 }
 

@@ -31,8 +31,16 @@ std::filesystem::path sceneRoadmap(const scene::Scene& scene) {
   return scene.roadmap_file;
 }
 
+// An existing roadmap is replaced only when asked: it is a person's work (Save writes it too).
+void refuseOverwrite(const std::filesystem::path& file, bool force, const std::string& what) {
+  std::error_code ec;
+  if (!force && std::filesystem::exists(file, ec))
+    throw scene::SceneError(file, 0, what, "exists: add --force to replace it, or name another file with -o");
+}
+
 struct GrowOptions {
   std::string scene, keys, output, from;
+  bool force = false;
   op::GrowSettings grow;
   double resolution = op::ObjectSpaceSettings{}.resolution;
   unsigned seed = 1;
@@ -55,6 +63,7 @@ void grow(const GrowOptions& o) {
       throw std::runtime_error(o.from + ": validated against other geometry; revalidate it first");
   }
   const std::filesystem::path out = o.output.empty() ? sceneRoadmap(*scene) : std::filesystem::path(o.output);
+  refuseOverwrite(out, o.force, o.output.empty() ? "the scene's roadmap (no -o given)" : "-o");
   std::printf("GrowRoadmap on %s: %zu pairs from %s, r = %.3f m, planner %s for at most %.1f s\n", scene->name.c_str(),
               keys.pairs.size(), keys.file.filename().c_str(), o.grow.radius, o.grow.planner.c_str(), o.grow.planner_time);
   const auto t0 = std::chrono::steady_clock::now();
@@ -149,9 +158,11 @@ struct BuildOptions {
   std::string scene, output;
   std::vector<std::string> problems;
   op::AutoBuildSettings build;
+  bool force = false;
 };
 
 void build(const BuildOptions& o) {
+  if (!o.output.empty()) refuseOverwrite(o.output, o.force, "-o");
   std::printf("automatic roadmap for %s: at most %.0f s, seed %u\n", o.scene.c_str(), o.build.time_limit, o.build.seed);
   const auto built = runAutoBuild(o.scene, o.problems, o.build, false);
   const auto& report = built.report;
@@ -178,7 +189,7 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   std::vector<op::ServeRequest> requests;
   std::vector<std::string> files = problems;
   if (files.empty())
-    for (const char* p : kBundledProblems) files.push_back((scene->file.parent_path() / (std::string(p) + ".yaml")).string());
+    for (const auto& p : problemsOfScene(scene->file, "--problems")) files.push_back(p.string());
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   for (const auto& f : files) {
     const auto problem = scene::loadProblem(f, scene->file);
@@ -210,10 +221,11 @@ void addRoadmapCommands(CLI::App& app) {
   grow_cmd->add_option("KEYS", g.keys, "key-configuration file (start/goal pairs)")->required();
   grow_cmd->add_option("-o,--output", g.output, "roadmap file to write (default: the scene's roadmap)");
   grow_cmd->add_option("--from", g.from, "grow this roadmap further instead of starting empty");
-  grow_cmd->add_option("--radius", g.grow.radius, "r: neighbourhood of start and goal [m]")->capture_default_str();
+  grow_cmd->add_option("--radius", g.grow.radius, "r: neighbourhood of start and goal [m]")->capture_default_str()->check(finiteIn(0, 10, true));
+  grow_cmd->add_flag("--force", g.force, "replace the output roadmap if it exists");
   grow_cmd->add_option("--planner", g.grow.planner, "OMPL planner of RunPlanner")->capture_default_str();
-  grow_cmd->add_option("--planner-time", g.grow.planner_time, "RunPlanner's time bound [s]")->capture_default_str();
-  grow_cmd->add_option("--resolution", g.resolution, "motion-check resolution [m]")->capture_default_str();
+  grow_cmd->add_option("--planner-time", g.grow.planner_time, "RunPlanner's time bound [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit));
+  grow_cmd->add_option("--resolution", g.resolution, "motion-check resolution [m]")->capture_default_str()->check(finiteIn(1e-4, 0.05));
   grow_cmd->add_option("--seed", g.seed, "random seed")->capture_default_str();
   grow_cmd->callback([] { grow(g); });
 
@@ -229,7 +241,7 @@ void addRoadmapCommands(CLI::App& app) {
   query_cmd->add_option("--roadmap", q.roadmap, "roadmap file (default: the scene's)");
   query_cmd->add_option("--scene", q.scene, "pose the problem in this scene instead (a changed scene)");
   query_cmd->add_flag("--json", q.json, "print the result as one JSON object");
-  query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str();
+  query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str()->check(finiteIn(0, 10, true));
   query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices")->capture_default_str();
   query_cmd->callback([] { query(q); });
 
@@ -237,15 +249,16 @@ void addRoadmapCommands(CLI::App& app) {
   auto* build_cmd = cmd->add_subcommand("build", "Build a roadmap with no person (narrow-passage sampling) until the problems are served");
   build_cmd->add_option("SCENE", b.scene, "scene file")->required();
   build_cmd->add_option("-o,--output", b.output, "roadmap file to write");
-  build_cmd->add_option("--problems", b.problems, "problems to serve (default: the four beside the scene)");
-  build_cmd->add_option("--time", b.build.time_limit, "time limit [s]")->capture_default_str();
-  build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str();
+  build_cmd->add_option("--problems", b.problems, "problems to serve (default: those of the scene's class manifest)");
+  build_cmd->add_option("--time", b.build.time_limit, "time limit [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str()->check(finiteIn(0, 10, true));
+  build_cmd->add_flag("--force", b.force, "replace the output roadmap if it exists");
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
-  build_cmd->add_option("--straddle-share", b.build.straddle_share, "share of samples with the gap across a fixture's surface")->capture_default_str();
-  build_cmd->add_option("--crossing-share", b.build.crossing_share, "share of samples drawn by where the ring crosses the card")->capture_default_str();
-  build_cmd->add_option("--walk-share", b.build.walk_share, "share of walks (a small step from a vertex, repeated while free)")->capture_default_str();
-  build_cmd->add_option("--perturb-share", b.build.perturb_share, "share of Gaussian or rolling moves of a vertex")->capture_default_str();
-  build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str();
+  build_cmd->add_option("--straddle-share", b.build.straddle_share, "share of samples with the gap across a fixture's surface")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--crossing-share", b.build.crossing_share, "share of samples drawn by where the ring crosses the card")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--walk-share", b.build.walk_share, "share of walks (a small step from a vertex, repeated while free)")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--perturb-share", b.build.perturb_share, "share of Gaussian or rolling moves of a vertex")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit));
   build_cmd->callback([] { build(b); });
 
   static std::string rv_scene, rv_file, rv_out;

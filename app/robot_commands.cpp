@@ -1,4 +1,5 @@
 // `tangle robot ...`: the robot model, forward and inverse kinematics by hand.
+#include <cmath>
 #include <cstdio>
 
 #include "commands.h"
@@ -9,18 +10,62 @@ namespace {
 
 
 struct RobotOptions {
-  std::string urdf = bundledUrdf().string(), srdf = bundledSrdf().string(), group = "right_arm", state;
+  RobotChoice robot;
+  std::string group, state;
   std::vector<double> values, target;
+
+  [[nodiscard]] std::shared_ptr<const robot::RobotModel> load() const {
+    const auto files = robot.files();
+    return robot::RobotModel::load(files.urdf, files.srdf);
+  }
+  // The group named, else the first arm with a gripper.
+  [[nodiscard]] const robot::Group& chain(const robot::RobotModel& m) const {
+    if (!group.empty()) {
+      try {
+        return m.group(group);
+      } catch (const std::out_of_range&) {
+        throw scene::SceneError("--group", 0, "", "robot " + m.name() + " has no group '" + group + "'");
+      }
+    }
+    const auto arms = robot::grippingArms(m);
+    if (arms.empty()) throw scene::SceneError("--group", 0, "", "robot " + m.name() + " has no arm with a gripper: name a chain group");
+    return m.group(arms.front().group);
+  }
 };
+
+void requireFinite(const std::vector<double>& values, const char* what) {
+  for (double v : values)
+    if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");
+}
+
+void list() {
+  const auto robots = scene::bundledRobots();
+  for (const auto& r : robots) {
+    try {
+      const auto m = robot::RobotModel::load(r.files.urdf, r.files.srdf);
+      std::printf("%-16s %2zu joint variables, %zu arm(s) with a gripper  %s\n", r.name.c_str(), m->variables().size(),
+                  robot::grippingArms(*m).size(), r.files.urdf.c_str());
+    } catch (const scene::SceneError& e) {
+      std::printf("%-16s cannot load: %s\n", r.name.c_str(), e.what());
+    }
+  }
+  if (robots.empty()) std::printf("no bundled robots found\n");
+}
 
 Eigen::VectorXd startPositions(const robot::RobotModel& m, const RobotOptions& o) {
   Eigen::VectorXd q = m.neutral();
-  if (!o.state.empty()) q = m.withState(o.state, q);
+  if (!o.state.empty()) {
+    try {
+      q = m.withState(o.state, q);
+    } catch (const std::out_of_range&) {
+      throw scene::SceneError("--state", 0, "", "robot " + m.name() + " has no group state '" + o.state + "'");
+    }
+  }
   return q;
 }
 
 void info(const RobotOptions& o) {
-  const auto m = robot::RobotModel::load(o.urdf, o.srdf);
+  const auto m = o.load();
   std::printf("robot %s: %zu links, %zu joints, %zu variables\n", m->name().c_str(), m->links().size(), m->joints().size(),
               m->variables().size());
   for (const auto& v : m->variables())
@@ -43,12 +88,13 @@ void printPose(const char* what, const geometry::Pose& p) {
 }
 
 void fk(const RobotOptions& o) {
-  const auto m = robot::RobotModel::load(o.urdf, o.srdf);
-  const auto& g = m->group(o.group);
+  requireFinite(o.values, "VALUES");
+  const auto m = o.load();
+  const auto& g = o.chain(*m);
   Eigen::VectorXd q = startPositions(*m, o);
   if (!o.values.empty()) {
     if (o.values.size() != g.variables.size())
-      throw std::runtime_error("group " + g.name + " has " + std::to_string(g.variables.size()) + " variables, got " +
+      throw scene::SceneError("VALUES", 0, "", "group " + g.name + " has " + std::to_string(g.variables.size()) + " variables, got " +
                                std::to_string(o.values.size()) + " values");
     robot::setGroupValues(g, Eigen::Map<const Eigen::VectorXd>(o.values.data(), static_cast<Eigen::Index>(o.values.size())), q);
   }
@@ -57,9 +103,13 @@ void fk(const RobotOptions& o) {
 }
 
 void ik(const RobotOptions& o) {
-  const auto m = robot::RobotModel::load(o.urdf, o.srdf);
-  const auto& g = m->group(o.group);
-  if (o.target.size() != 7) throw std::runtime_error("a target is 7 numbers: x y z qw qx qy qz");
+  if (o.target.size() != 7) throw scene::SceneError("TARGET", 0, "", "a target is 7 numbers: x y z qw qx qy qz");
+  requireFinite(o.target, "TARGET");
+  const double norm = std::sqrt(o.target[3] * o.target[3] + o.target[4] * o.target[4] + o.target[5] * o.target[5] + o.target[6] * o.target[6]);
+  if (std::abs(norm - 1.0) > 1e-3)
+    throw scene::SceneError("TARGET", 0, "", "the quaternion (qw qx qy qz) must have norm 1, got " + std::to_string(norm));
+  const auto m = o.load();
+  const auto& g = o.chain(*m);
   const geometry::Pose target = geometry::poseFromXyzWxyz({o.target[0], o.target[1], o.target[2]},
                                                           {o.target[3], o.target[4], o.target[5], o.target[6]});
   const Eigen::VectorXd q = startPositions(*m, o);
@@ -83,22 +133,21 @@ void addRobotCommands(CLI::App& app) {
   auto* cmd = app.add_subcommand("robot", "The robot model: joints, groups, forward and inverse kinematics");
   cmd->require_subcommand(1);
   static RobotOptions o;
-  auto common = [](CLI::App* c) {
-    c->add_option("--urdf", o.urdf, "URDF file")->capture_default_str();
-    c->add_option("--srdf", o.srdf, "SRDF file")->capture_default_str();
-  };
+  auto common = [](CLI::App* c) { o.robot.addOptions(c); };
+  auto* list_cmd = cmd->add_subcommand("list", "The bundled robots (robots/NAME.urdf with NAME.srdf)");
+  list_cmd->callback([] { list(); });
   auto* info_cmd = cmd->add_subcommand("info", "Joints, limits, groups, states");
   common(info_cmd);
   info_cmd->callback([] { info(o); });
   auto* fk_cmd = cmd->add_subcommand("fk", "Tip pose of a group for joint values (default: all zero)");
   common(fk_cmd);
-  fk_cmd->add_option("--group", o.group, "chain group")->capture_default_str();
+  fk_cmd->add_option("--group", o.group, "chain group (default: the first arm with a gripper)");
   fk_cmd->add_option("--state", o.state, "start from a named group state");
   fk_cmd->add_option("VALUES", o.values, "the group's joint values, root to tip");
   fk_cmd->callback([] { fk(o); });
   auto* ik_cmd = cmd->add_subcommand("ik", "Joint values that put a group's tip at a pose");
   common(ik_cmd);
-  ik_cmd->add_option("--group", o.group, "chain group")->capture_default_str();
+  ik_cmd->add_option("--group", o.group, "chain group (default: the first arm with a gripper)");
   ik_cmd->add_option("--state", o.state, "seed from a named group state");
   ik_cmd->add_option("TARGET", o.target, "x y z qw qx qy qz (root frame)")->required()->expected(7);
   ik_cmd->callback([] { ik(o); });

@@ -13,7 +13,8 @@ namespace tangle::app {
 namespace {
 
 struct ServeOptions {
-  std::string scene = (bundledProblemDir() / "scene.yaml").string(), roadmap, web, urdf = bundledUrdf().string(), srdf = bundledSrdf().string();
+  std::string scene, roadmap, web;
+  RobotChoice robot;
   viewer::ServerSettings server;
   unsigned seed = 1;
 };
@@ -25,26 +26,31 @@ void onSignal(int) {
 
 void serve(const ServeOptions& o) {
   ompl::RNG::setSeed(o.seed);
+  // The scene: the one given, else the first bundled class's.
+  std::filesystem::path scene_file = o.scene;
+  if (scene_file.empty()) {
+    if (problemClasses().empty()) throw scene::SceneError("--scene", 0, "", "no scene given and no bundled problem class found");
+    scene_file = problemClasses().front().scene_file;
+  }
   viewer::ServerContext ctx;
-  ctx.scene = scene::loadScene(o.scene);
-  ctx.model = robot::RobotModel::load(o.urdf, o.srdf);
+  ctx.scene = scene::loadScene(scene_file);
+  ctx.model = robot::RobotModel::load(o.robot.files(ctx.scene.get()).urdf, o.robot.files(ctx.scene.get()).srdf);
   ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
   viewer::ServerSettings settings = o.server;
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);
   if (!o.web.empty()) settings.web_dir = o.web;
   ctx.roadmap = object_planning::loadRoadmap(settings.roadmap_file);
-  // The bundled problems when serving the bundled scene; the page offers them.
-  for (const char* name : kBundledProblems) {
-    auto p = scene::loadProblem(bundledProblemDir() / (std::string(name) + ".yaml"), o.scene);
-    ctx.problems.emplace(name, std::move(p));
-  }
+  // The problems of the class the scene belongs to (its folder's manifest), planned in this
+  // scene; a scene of no class offers none, and the page places start and goal by hand.
+  if (const auto c = scene::classOfScene(scene_file, problemClasses()))
+    for (const auto& entry : c->problems) ctx.problems.emplace(entry.name, scene::loadProblem(entry.file, scene_file));
   viewer::ViewerServer server(std::move(ctx), settings);
   std::string error;
   if (!server.bind(error)) throw std::runtime_error(error);
   running = &server;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  std::printf("tangle serve: http://%s:%d/ (scene %s, roadmap %s); Ctrl-C stops\n", settings.host.c_str(), server.port(), o.scene.c_str(),
+  std::printf("tangle serve: http://%s:%d/ (scene %s, roadmap %s); Ctrl-C stops\n", settings.host.c_str(), server.port(), scene_file.c_str(),
               settings.roadmap_file.c_str());
   std::fflush(stdout);
   server.run();
@@ -57,17 +63,16 @@ void serve(const ServeOptions& o) {
 void addServeCommand(CLI::App& app) {
   static ServeOptions o;
   auto* cmd = app.add_subcommand("serve", "Serve the viewer and roadmap editor (open the printed address in a browser)");
-  cmd->add_option("--port", o.server.port, "TCP port (0: any free one, printed)")->capture_default_str();
+  cmd->add_option("--port", o.server.port, "TCP port (0: any free one, printed)")->capture_default_str()->check(CLI::Range(0, 65535));
   cmd->add_option("--host", o.server.host, "address to listen on (loopback by default; 0.0.0.0 exposes it)")->capture_default_str();
-  cmd->add_option("--scene", o.scene, "scene file")->capture_default_str();
+  cmd->add_option("--scene", o.scene, "scene file (default: the first bundled class's); its class's problems are offered");
   cmd->add_option("--roadmap", o.roadmap, "roadmap file to load and Save to (default: the scene's)");
   cmd->add_option("--web", o.web, "folder of the built viewer (default: web/dist of the source tree)");
-  cmd->add_option("--plan-time-limit", o.server.plan_time_limit, "seconds per Plan request")->capture_default_str();
-  cmd->add_option("--grow-time", o.server.grow_planner_time, "seconds of RunPlanner per Grow request")->capture_default_str();
-  cmd->add_option("--max-body", o.server.max_body_bytes, "largest request body [bytes]")->capture_default_str();
+  cmd->add_option("--plan-time-limit", o.server.plan_time_limit, "seconds per Plan request")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  cmd->add_option("--grow-time", o.server.grow_planner_time, "seconds of RunPlanner per Grow request")->capture_default_str()->check(finiteIn(0, 3600, true));
+  cmd->add_option("--max-body", o.server.max_body_bytes, "largest request body [bytes]")->capture_default_str()->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
   cmd->add_option("--seed", o.seed, "random seed (OMPL)")->capture_default_str();
-  cmd->add_option("--urdf", o.urdf, "robot URDF")->capture_default_str();
-  cmd->add_option("--srdf", o.srdf, "robot SRDF")->capture_default_str();
+  o.robot.addOptions(cmd);
   cmd->callback([] { serve(o); });
 }
 

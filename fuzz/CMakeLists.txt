@@ -3,5 +3,6 @@
 foreach(target scene roadmap plan)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE tangle::tangle tangle_options)
+  target_compile_definitions(fuzz_${target} PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -12,6 +12,7 @@ add_library(tangle
   tangle/scene/YamlReader.cpp
   tangle/scene/Scene.cpp
   tangle/scene/SceneLoader.cpp
+  tangle/scene/ProblemCatalog.cpp
   tangle/object_planning/ObjectSpace.cpp
   tangle/object_planning/Roadmap.cpp
   tangle/object_planning/Planners.cpp
@@ -31,6 +32,7 @@ add_library(tangle
   tangle/manipulation/ManipulationPlanner.cpp
   tangle/plan/Plan.cpp
   tangle/util/AtomicFile.cpp
+  tangle/util/DataPaths.cpp
   tangle/validation/PlanValidator.cpp
   tangle/benchmark/PlanBenchmark.cpp
   tangle/viewer/ViewerData.cpp
@@ -42,7 +44,9 @@ target_link_libraries(tangle
   PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
   PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::httplib tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
-target_compile_definitions(tangle PUBLIC TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The data folder when neither $TANGLE_DATA_DIR nor an installed share/tangle is found: the
+# source tree (problems/, robots/, web/dist/). Private: nothing outside the library sees it.
+set_source_files_properties(tangle/util/DataPaths.cpp PROPERTIES COMPILE_DEFINITIONS "TANGLE_DEFAULT_DATA_DIR=\"${PROJECT_SOURCE_DIR}\"")
 set_source_files_properties(tangle/benchmark/PlanBenchmark.cpp PROPERTIES
   COMPILE_DEFINITIONS "TANGLE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TANGLE_VERSION=\"${PROJECT_VERSION}\"")
 

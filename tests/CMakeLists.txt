@@ -8,6 +8,7 @@ add_executable(tangle_tests
   scene/test_bad_input.cpp
   scene/test_bad_files.cpp
   scene/test_fuzz_regressions.cpp
+  scene/test_catalog.cpp
   object_planning/test_roadmap.cpp
   object_planning/test_ring_threading.cpp
   robot/test_robot.cpp
@@ -22,7 +23,7 @@ add_executable(tangle_tests
   viewer/test_viewer.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib tangle_options)
-target_compile_definitions(tangle_tests PRIVATE TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
+target_compile_definitions(tangle_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
 add_dependencies(tangle_tests tangle_cli)  # the determinism test runs the command line
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
@@ -31,7 +32,7 @@ gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOV
 # planners' time-based safety nets, and a run that reaches a time limit may differ.
 add_executable(tangle_determinism_tests manipulation/test_determinism.cpp)
 target_link_libraries(tangle_determinism_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
-target_compile_definitions(tangle_determinism_tests PRIVATE TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
+target_compile_definitions(tangle_determinism_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
 add_dependencies(tangle_determinism_tests tangle_cli)
 gtest_discover_tests(tangle_determinism_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES RUN_SERIAL TRUE)

@@ -7,6 +7,9 @@ object: ring
 pre_grasp_distance: 0.08   # the approach starts this far back along tool x [m]
 finger_open: 0.015         # finger joint when open: a 30 mm opening for the 5 mm wire, narrow enough for two hands at one ring [m]
 finger_closed: 0.002       # finger joint when closed on the 5 mm wire: 0.5 mm of squeeze [m]
+# Openings tried for an approach or a release, widest first: fully open; a third of the way
+# down; just clear of the wire (4 mm past closed), for when the card leaves no more room.
+finger_openings: [0.015, 0.006333333333333333, 0.006]
 grasps:
   - {name: sideways_030_regular, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.183012702, 0.183012702, -0.683012702, -0.683012702]}
   - {name: sideways_030_flipped, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.183012702, -0.183012702, 0.683012702, -0.683012702]}

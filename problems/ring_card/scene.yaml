@@ -21,8 +21,7 @@ format: tangle-scene
 version: 1
 name: ring_card
 
-# The robot (URDF + SRDF) is added with the robot layer; without it the scene serves the
-# object level and the collision checks.
+robot: pr2_dual_arm     # a bundled robot (robots/pr2_dual_arm.urdf + .srdf); `tangle plan --robot` overrides it
 
 reference_frame: card   # the object roadmap lives in the card's frame
 roadmap: roadmap.json   # grown with: tangle roadmap grow scene.yaml key_configurations.yaml -o roadmap.json

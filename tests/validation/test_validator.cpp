@@ -153,3 +153,42 @@ TEST(Validator, RejectsAPlanForAnotherRobotOrProblem) {
   p.variables.pop_back();
   EXPECT_TRUE(has(check(p), "format"));
 }
+
+// A segment starts where the one before ended: deleting a transit (the times kept, so no speed
+// is exceeded) leaves a seam that is reported, and the move across it is replayed too.
+TEST(Validator, RejectsADeletedSegment) {
+  plan::Plan p = takeout().plan;
+  std::size_t index = 0;
+  while (index < p.segments.size() && !(p.segments[index].kind == plan::SegmentKind::Transit && index > 0 && p.segments[index].waypoints.size() > 2 &&
+                                        (p.segments[index].waypoints.front().q - p.segments[index].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
+    ++index;
+  ASSERT_LT(index, p.segments.size()) << "no transit that moves far";
+  const double t = p.segments[index + 1].waypoints.front().time;
+  p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(index));
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "seam", t, t)) << list(r);
+  EXPECT_GT(r.states_checked, check(takeout().plan).states_checked / 2);
+}
+
+// Two segments swapped: seams on both sides.
+TEST(Validator, RejectsSwappedSegments) {
+  plan::Plan p = takeout().plan;
+  ASSERT_GT(p.segments.size(), 4u);
+  std::swap(p.segments[1], p.segments[2]);
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "seam") || has(r, "teleport")) << list(r);
+}
+
+// A joint value of 1e6 is a joint-limit breach, and the replay refuses the move rather than
+// stepping through it at 3 mm (it used to hang).
+TEST(Validator, AHugeJointValueIsRefusedNotReplayed) {
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transit);
+  s.waypoints[1].q[0] = 1e6;
+  const auto r = check(p);
+  EXPECT_FALSE(r.valid());
+  EXPECT_TRUE(has(r, "joint_limits")) << list(r);
+  EXPECT_TRUE(has(r, "format")) << list(r);
+}

@@ -128,6 +128,23 @@ TEST(ViewerData, PlaybackSamplesLinksObjectAndHolderEveryStep) {
   EXPECT_THROW(viewer::playbackJson(other, *model), std::invalid_argument);
 }
 
+// The frame count comes from the plan's times: a plan claiming to last 2000 s or 1e15 s plays
+// in at most kMaxPlaybackFrames frames; a negative or infinite time is refused, not allocated.
+TEST(ViewerData, PlaybackIsBoundedWhateverThePlanSaysItsTimesAre) {
+  const auto model = robotModel();
+  for (const double last : {2000.0, 1e15}) {
+    auto plan = twoSegmentPlan(*model);
+    plan.segments.back().waypoints.back().time = last;
+    const auto j = viewer::playbackJson(plan, *model);
+    EXPECT_LE(j["frames"]["time"].size(), viewer::kMaxPlaybackFrames) << last;
+    EXPECT_GT(j["frames"]["time"].size(), 1000u) << last;
+  }
+  auto negative = twoSegmentPlan(*model);
+  for (auto& s : negative.segments)
+    for (auto& w : s.waypoints) w.time = -5;
+  EXPECT_THROW(viewer::playbackJson(negative, *model), std::invalid_argument);
+}
+
 TEST(ViewerData, TheOfflineReportInlinesDataAndScriptSafely) {
   const auto dir = fakeWebDir("var s = '</script>'; window.x = 1;");
   const json data = {{"note", "</script><script>alert(1)</script>"}};
@@ -161,6 +178,49 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   std::thread serving([&] { server.run(); });
   httplib::Client client("127.0.0.1", server.port());
   client.set_read_timeout(30, 0);
+  const httplib::Headers with_token{{"X-Tangle-Token", server.token()}};
+  client.set_default_headers(with_token);
+
+  // What no other site's page may do: name another Host (DNS rebinding), come from another
+  // Origin, post without the page's token, post anything but JSON, ask for many ranges.
+  {
+    httplib::Client bare("127.0.0.1", server.port());
+    auto session = bare.Get("/api/session");
+    ASSERT_TRUE(session);
+    EXPECT_EQ(json::parse(session->body)["token"].get<std::string>(), server.token());
+    auto rebound = bare.Get("/api/scene", {{"Host", "evil.example:" + std::to_string(server.port())}});
+    ASSERT_TRUE(rebound);
+    EXPECT_EQ(rebound->status, 403);
+    auto other_port = bare.Get("/api/scene", {{"Host", "127.0.0.1:1"}});
+    ASSERT_TRUE(other_port);
+    EXPECT_EQ(other_port->status, 403);
+    auto origin = bare.Post("/api/save", {{"Origin", "http://evil.example"}, {"X-Tangle-Token", server.token()}}, "{}", "application/json");
+    ASSERT_TRUE(origin);
+    EXPECT_EQ(origin->status, 403);
+    auto same_origin = bare.Get("/api/scene", {{"Origin", "http://127.0.0.1:" + std::to_string(server.port())}});
+    ASSERT_TRUE(same_origin);
+    EXPECT_EQ(same_origin->status, 200);
+    auto no_token = bare.Post("/api/save", "{}", "application/json");
+    ASSERT_TRUE(no_token);
+    EXPECT_EQ(no_token->status, 403);
+    auto text = bare.Post("/api/save", with_token, "{}", "text/plain");
+    ASSERT_TRUE(text);
+    EXPECT_EQ(text->status, 415);
+    auto form = bare.Post("/api/save", with_token, "a=1", "application/x-www-form-urlencoded");
+    ASSERT_TRUE(form);
+    EXPECT_EQ(form->status, 415);
+    auto ranges = bare.Get("/", {{"Range", "bytes=0-,0-,0-,0-"}});
+    ASSERT_TRUE(ranges);
+    EXPECT_EQ(ranges->status, 416);
+    auto chunked = bare.Post("/api/check", {{"X-Tangle-Token", server.token()}, {"Transfer-Encoding", "chunked"}}, "5\r\n{}   \r\n0\r\n\r\n",
+                             "application/json");
+    if (chunked) {  // else the connection was closed: also a refusal
+      EXPECT_EQ(chunked->status, 411);
+    }
+    auto put = bare.Put("/api/save", with_token, "{}", "application/json");
+    ASSERT_TRUE(put);
+    EXPECT_GE(put->status, 400);
+  }
 
   auto index = client.Get("/");
   ASSERT_TRUE(index);
@@ -209,6 +269,7 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   for (int t = 0; t < 8; ++t)
     clients.emplace_back([&, t] {
       httplib::Client c("127.0.0.1", server.port());
+      c.set_default_headers(with_token);
       for (int i = 0; i < 125; ++i) {
         auto r = (i + t) % 3 == 0   ? c.Post("/api/check", "{\"pose\": [", "application/json")
                  : (i + t) % 3 == 1 ? c.Post("/api/grow", "[]", "application/json")
@@ -218,6 +279,7 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
     });
   std::thread good([&] {
     httplib::Client c("127.0.0.1", server.port());
+    c.set_default_headers(with_token);
     while (flooding) {
       ++good_asked;
       if (auto r = c.Post("/api/check", R"({"pose": )" + hooked + "}", "application/json"); r && r->status == 200) ++good_200;

@@ -19,8 +19,20 @@ function status(text, isError = false) {
   if (isError) console.warn(text);  // not console.error: a refused request is not a page fault
 }
 
+// The server refuses POSTs without this page's token (so no other site's page can drive it).
+let sessionToken = null;
+async function token() {
+  if (sessionToken === null) {
+    const res = await fetch('api/session');
+    if (!res.ok) throw new Error(`cannot start a session with the server: ${res.status} ${res.statusText}`);
+    sessionToken = (await res.json()).token;
+  }
+  return sessionToken;
+}
+
 async function api(path, body) {
-  const init = body === undefined ? {} : { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) };
+  const init = body === undefined ? {}
+    : { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Tangle-Token': await token() }, body: JSON.stringify(body) };
   const res = await fetch(path, init);
   const json = await res.json();
   if (!res.ok) throw new Error(json.error || `${res.status} ${res.statusText}`);

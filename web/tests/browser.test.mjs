@@ -42,10 +42,12 @@ const base = await new Promise((ok, fail) => {
 });
 console.log('server at ' + base);
 
+// Whatever goes wrong from here on, the server does not outlive the test (it holds CTest's pipe).
+process.on('exit', () => server.kill('SIGKILL'));
 const browser = await chromium.launch({
   executablePath: browserPath,
   args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-});
+}).catch((e) => { console.log('FAIL cannot start Chromium: ' + e.message); process.exit(1); });
 const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
 const consoleErrors = [];
 page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
@@ -161,8 +163,53 @@ try {
   const saved = JSON.parse(readFileSync(roadmapFile, 'utf8'));
   check(saved.vertices.length === grown.roadmap.vertices, `Save wrote ${saved.vertices.length} vertices to the roadmap file`);
 
-  // The API and bad requests.
-  const post = (path, body, type = 'application/json') => fetch(base + path.replace(/^\//, ''), { method: 'POST', headers: { 'Content-Type': type }, body });
+  // The API and bad requests (with the page's token: these test what the handlers refuse).
+  const session = await (await fetch(base + 'api/session')).json();
+  const post = (path, body, type = 'application/json', token = session.token) =>
+    fetch(base + path.replace(/^\//, ''), { method: 'POST', headers: { 'Content-Type': type, 'X-Tangle-Token': token }, body });
+  const noToken = await post('/api/save', '{}', 'application/json', 'wrong');
+  check(noToken.status === 403, `a POST without the page's token is refused (${noToken.status})`);
+  const formSave = await post('/api/save', 'a=1', 'application/x-www-form-urlencoded');
+  check(formSave.status === 415, `a form-encoded POST is refused (${formSave.status})`);
+  const { request } = await import('node:http');
+  const rebound = await new Promise((ok) => {
+    const r = request(base + 'api/scene', { headers: { Host: 'evil.example:' + new URL(base).port } }, (res) => { res.resume(); ok(res.statusCode); });
+    r.on('error', (e) => ok('error ' + e.message));
+    r.end();
+  });
+  check(rebound === 403, `a request naming another Host (DNS rebinding) is refused (${rebound})`);
+
+  // A page of another origin tries what a malicious site would: Grow three times, then Save,
+  // as "simple" no-cors requests (text/plain, no custom header: no preflight). The roadmap file
+  // must not change. The attacker's page is served from another port, so its origin differs.
+  const roadmapBefore = readFileSync(roadmapFile, "utf8");
+  const { createServer } = await import('node:http');
+  const evil = createServer((req, res) => {
+    res.writeHead(200, { 'Content-Type': 'text/html' });
+    res.end(`<html><body><script>
+      const target = ${JSON.stringify(base)};
+      const pose = [0.5, 0.3, 1.3, 1, 0, 0, 0];
+      const body = JSON.stringify({ start: pose, goal: [0.5, -0.3, 1.3, 1, 0, 0, 0], keep: true });
+      (async () => {
+        for (let i = 0; i < 3; ++i)
+          await fetch(target + 'api/grow', { method: 'POST', mode: 'no-cors', headers: { 'Content-Type': 'text/plain' }, body }).catch(() => {});
+        await fetch(target + 'api/save', { method: 'POST', mode: 'no-cors', headers: { 'Content-Type': 'text/plain' }, body: '{}' }).catch(() => {});
+        await fetch(target + 'api/save', { method: 'POST', mode: 'no-cors', body: new URLSearchParams({ a: '1' }) }).catch(() => {});
+        let read = 'unread';
+        try { read = await (await fetch(target + 'api/session')).text(); } catch (e) { read = 'blocked'; }
+        document.title = 'done:' + read;
+      })();
+    </script></body></html>`);
+  });
+  await new Promise((ok) => evil.listen(0, '127.0.0.1', ok));
+  const attacker = await browser.newPage();
+  await attacker.goto(`http://127.0.0.1:${evil.address().port}/`);
+  await attacker.waitForFunction(() => document.title.startsWith('done:'), null, { timeout: 30000 });
+  const stolen = await attacker.title();
+  await attacker.close();
+  evil.close();
+  check(readFileSync(roadmapFile, "utf8") === roadmapBefore, 'a cross-origin page\'s Grow and Save leave the roadmap file unchanged');
+  check(!stolen.includes(session.token), `a cross-origin page cannot read the session token (${stolen.slice(0, 40)})`);
   for (const [what, path, body] of [
     ['malformed JSON', '/api/check', '{"pose": [0.5, '],
     ['a wrong type', '/api/check', '{"pose": "here"}'],

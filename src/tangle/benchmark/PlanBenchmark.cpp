@@ -1,5 +1,7 @@
 #include "tangle/benchmark/PlanBenchmark.h"
 
+#include "tangle/scene/ProblemCatalog.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,11 +42,18 @@ Stats statsOf(std::vector<double> v) {
 }
 
 std::optional<PaperRow> paperRow(const std::string& problem) {
-  // Table I of the paper: average and standard deviation of planning time, average grasp count.
-  static const std::map<std::string, PaperRow> rows{{"takeout", {85.6, 16.2, 4}},
-                                                    {"flip_reinsert", {91.2, 26.9, 7}},
-                                                    {"change_hole", {65.8, 29.2, 3}},
-                                                    {"center_hook", {182.0, 27.5, 19}}};
+  // The reference results are data of the problem classes (their manifests), read once.
+  static const std::map<std::string, PaperRow> rows = [] {
+    std::map<std::string, PaperRow> out;
+    try {
+      for (const auto& c : tangle::scene::bundledProblemClasses())
+        for (const auto& p : c.problems)
+          if (p.reference) out[p.name] = {p.reference->time_mean_s, p.reference->time_std_s, p.reference->grasp_count};
+    } catch (const tangle::scene::SceneError&) {
+      // A broken manifest is reported where problems are resolved; the report goes without references.
+    }
+    return out;
+  }();
   const auto it = rows.find(problem);
   if (it == rows.end()) return std::nullopt;
   return it->second;
@@ -134,8 +143,13 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
   rec.backtracks = st.backtracks;
   rec.arm_planner_calls = st.arm_planner_calls;
   rec.ik_calls = st.ik_calls;
+  rec.validation_s = st.validation_time_s;
   if (!r.success()) {
     rec.reason = std::string(manipulation::toString(r.status)) + ": " + r.reason;
+    return rec;
+  }
+  if (settings.validate) {  // the planner ran the validator already: a success passed it
+    rec.valid = true;
     return rec;
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -16,7 +16,7 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
   GraspSet set;
   set.file = std::filesystem::absolute(path).lexically_normal();
   const auto root = scene::YamlField::loadFile(set.file);
-  root.allowOnly({"format", "version", "object", "pre_grasp_distance", "finger_open", "finger_closed", "grasps"});
+  root.allowOnly({"format", "version", "object", "pre_grasp_distance", "finger_open", "finger_closed", "finger_openings", "grasps"});
   const auto format = root.at("format");
   if (format.string() != "tangle-grasps") format.fail("expected 'tangle-grasps'");
   const auto version = root.at("version");
@@ -26,6 +26,19 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
   if (auto f = root.find("finger_open")) set.finger_open = f->nonNegative();
   if (auto f = root.find("finger_closed")) set.finger_closed = f->nonNegative();
   if (set.finger_closed > set.finger_open) root.at("finger_closed").fail("must not exceed finger_open");
+  if (auto list = root.find("finger_openings")) {
+    for (const auto& v : list->sequence()) {
+      const double o = v.number();
+      if (o <= set.finger_closed || o > set.finger_open)
+        v.fail("an opening must lie above finger_closed (" + std::to_string(set.finger_closed) + ") and at most finger_open (" +
+               std::to_string(set.finger_open) + ")");
+      if (!set.finger_openings.empty() && o >= set.finger_openings.back()) v.fail("openings are listed widest first, each narrower");
+      set.finger_openings.push_back(o);
+    }
+    if (set.finger_openings.empty()) list->fail("list at least one opening");
+  } else {
+    set.finger_openings = {set.finger_open, set.finger_closed + (set.finger_open - set.finger_closed) / 3};
+  }
   std::set<std::string> names;
   for (const auto& g : root.at("grasps").sequence()) {
     g.allowOnly({"name", "position", "orientation"});

@@ -25,6 +25,9 @@ struct GraspSet {
   double pre_grasp_distance = 0.08;  ///< [m] back along tool x
   double finger_open = 0.045;        ///< finger joint value [m]
   double finger_closed = 0.0;        ///< finger joint value when holding [m]
+  /// Openings tried, widest first, where an open hand must fit beside the object (an
+  /// approach, a release): from the file, else finger_open and a third of the way down.
+  std::vector<double> finger_openings;
   std::vector<Grasp> grasps;
 
   /// \brief The tool frame of the pre-grasp: the grasp moved back along its approach axis.

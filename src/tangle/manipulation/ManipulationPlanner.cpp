@@ -9,8 +9,10 @@
 #include <tuple>
 #include <utility>
 
+#include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
 
@@ -21,6 +23,7 @@ const char* toString(ManipulationStatus status) {
     case ManipulationStatus::NoObjectPath: return "no_object_path";
     case ManipulationStatus::NoGraspSequence: return "no_grasp_sequence";
     case ManipulationStatus::Timeout: return "timeout";
+    case ManipulationStatus::InvalidPlan: return "invalid_plan";
   }
   return "unknown";
 }
@@ -58,8 +61,8 @@ class HandoverSpace final : public SearchSpace {
         collision_(model_, *problem.scene, path_.front()) {
     if (arms_.size() < 2) throw std::invalid_argument("manipulation planning needs two arms with grippers; robot " + model_->name() + " has " + std::to_string(arms_.size()));
     start_ = startConfiguration(*model_, problem_);
-    tucked_ = model_->withState(settings_.tuck_state, start_);
-    openings_ = {grasps_.finger_open, grasps_.finger_closed + (grasps_.finger_open - grasps_.finger_closed) / 3, grasps_.finger_closed + 0.004};
+    tucked_ = model_->withState(problem_.rest_state, start_);
+    openings_ = grasps_.finger_openings;
     nodes_.push_back(Node{});  // the root: the robot at its start, the object resting at the path's start
     nodes_.back().q = start_;
   }
@@ -486,7 +489,7 @@ class HandoverSpace final : public SearchSpace {
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   geometry::Pose resting_ = geometry::Pose::Identity();
   Clock::time_point deadline_ = Clock::time_point::max();
-  std::vector<double> openings_;  // fully, else a third, else just clear of the wire (the card may be close)
+  std::vector<double> openings_;  // the grasp file's, widest first: a fixture near the object may leave room for a narrow one only
 };
 
 }  // namespace
@@ -501,7 +504,11 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
 ManipulationResult planManipulation(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
                                     std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                                     const ProgressFn& progress) {
+  robot::requireTwoGrippingArms(*model, problem.rest_state);
   const auto t0 = Clock::now();
+  // OMPL's planners draw their seeds from its process-wide generator when they are made: reset
+  // here, every planner of this call follows the call's seed (concurrent calls would share it).
+  object_planning::seedOmpl(settings.seed);
   ManipulationResult result;
   auto& plan = result.plan;
   plan.problem = problem.name;
@@ -569,7 +576,20 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   std::vector<double> velocity;
   for (const auto& v : model->variables()) velocity.push_back(v.velocity > 0 ? v.velocity : 1.0);
   plan::retime(plan, velocity, settings.velocity_scale);
-  return done(ManipulationStatus::Success, "");
+  auto result_ok = done(ManipulationStatus::Success, "");
+  if (!settings.validate) return result_ok;
+  // A success is a plan the independent validator accepts; one it rejects is a planner bug,
+  // reported as such with what the validator found, never as a success.
+  const auto tv = Clock::now();
+  result_ok.validation = validation::validatePlan(result_ok.plan, problem, model, settings.validation);
+  result_ok.plan.stats.validation_time_s = since(tv);
+  if (const auto& verdict = result_ok.validation; !verdict.valid()) {
+    const auto& v = verdict.violations.front();
+    result_ok.status = ManipulationStatus::InvalidPlan;
+    result_ok.reason = format("the planned plan fails the independent validator (a planner bug): %zu violations, the first at t = %.3f s: %s: %s",
+                              verdict.violation_count, v.time, v.kind.c_str(), v.message.c_str());
+  }
+  return result_ok;
 }
 
 }  // namespace tangle::manipulation

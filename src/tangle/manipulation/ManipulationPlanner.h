@@ -18,6 +18,7 @@
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/Scene.h"
+#include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
 
@@ -27,12 +28,15 @@ struct ManipulationSettings {
   FollowSettings follow;
   arm_planning::ArmPlanningSettings arm;
   object_planning::QuerySettings query;
-  std::string tuck_state = "tucked";  ///< where a free arm waits (a group state of the arms)
   /// IK branches tried for a grasp's first state when one collides (the arm is redundant:
   /// another elbow position may clear the other arm or the card); the longest follow wins.
   std::size_t first_state_attempts = 8;
   double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
-  std::uint32_t seed = 1;             ///< IK restarts and the query's shortcuts
+  std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
+  /// Check the plan with the independent validator before reporting success (its time is
+  /// stats.validation_time_s, not part of total_time_s).
+  bool validate = true;
+  validation::ValidationSettings validation;
 };
 
 /// \brief The geometry behind level 2's search as a SearchSpace (the robot, the scene and the
@@ -43,7 +47,9 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
                                                const GraspSet& grasps, std::vector<geometry::Pose> path,
                                                const ManipulationSettings& settings, plan::PlanStats& stats);
 
-enum class ManipulationStatus { Success, BadInput, NoObjectPath, NoGraspSequence, Timeout };
+/// InvalidPlan: the search found a plan that the independent validator rejects (a planner bug;
+/// the plan is kept in the result for inspection, the reason holds the first violation).
+enum class ManipulationStatus { Success, BadInput, NoObjectPath, NoGraspSequence, Timeout, InvalidPlan };
 
 /// \brief "success", "bad_input", ...
 const char* toString(ManipulationStatus status);
@@ -52,7 +58,8 @@ const char* toString(ManipulationStatus status);
 struct ManipulationResult {
   ManipulationStatus status = ManipulationStatus::NoGraspSequence;
   std::string reason;
-  plan::Plan plan;  ///< complete on success; its stats also on failure
+  plan::Plan plan;  ///< complete on success (and for InvalidPlan); its stats also on failure
+  validation::ValidationReport validation;  ///< the validator's verdict, when settings.validate and a plan was found
   [[nodiscard]] bool success() const { return status == ManipulationStatus::Success; }
 };
 

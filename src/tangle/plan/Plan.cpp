@@ -106,6 +106,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"object_planning_time_s", st.object_planning_time_s},
                 {"following_time_s", st.following_time_s},
                 {"arm_planning_time_s", st.arm_planning_time_s},
+                {"validation_time_s", st.validation_time_s},
                 {"grasps", st.grasps},
                 {"grasp_switches", st.grasp_switches},
                 {"backtracks", st.backtracks},
@@ -195,6 +196,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     num("object_planning_time_s", plan.stats.object_planning_time_s);
     num("following_time_s", plan.stats.following_time_s);
     num("arm_planning_time_s", plan.stats.arm_planning_time_s);
+    num("validation_time_s", plan.stats.validation_time_s);
     count("grasps", plan.stats.grasps);
     count("grasp_switches", plan.stats.grasp_switches);
     count("backtracks", plan.stats.backtracks);

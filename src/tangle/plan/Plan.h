@@ -53,6 +53,7 @@ struct PlanStats {
   double object_planning_time_s = 0.0;
   double following_time_s = 0.0;
   double arm_planning_time_s = 0.0;
+  double validation_time_s = 0.0;  ///< the planner's own check of the plan, after total_time_s
   std::size_t grasps = 0;          ///< grasps used, the first included
   std::size_t grasp_switches = 0;  ///< handovers
   std::size_t backtracks = 0;

@@ -16,6 +16,7 @@
 
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/util/DataPaths.h"
 
 namespace tangle::robot {
 namespace {
@@ -69,8 +70,17 @@ std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const 
       const auto& m = static_cast<const urdf::Mesh&>(*g);
       std::string name = m.filename;
       if (name.rfind("file://", 0) == 0) name = name.substr(7);
-      if (name.rfind("package://", 0) == 0) bad(urdf_file, where, "package:// mesh paths need ROS; use a path relative to the URDF");
       std::filesystem::path path(name);
+      if (name.rfind("package://", 0) == 0) {
+        auto search = util::packageSearchPath();
+        search.insert(search.begin(), urdf_file.parent_path());
+        path = util::resolvePackageUri(name, search);
+        if (path.empty()) {
+          std::string where_looked;
+          for (const auto& d : search) where_looked += (where_looked.empty() ? "" : ":") + d.string();
+          bad(urdf_file, where, "cannot resolve " + name + " (searched " + where_looked + "; set TANGLE_PACKAGE_PATH)");
+        }
+      }
       if (path.is_relative()) path = urdf_file.parent_path() / path;
       try {
         auto mesh = geometry::loadMesh(path, Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
@@ -110,6 +120,8 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
   }
   if (!urdf) bad(urdf_file, "", "not a valid URDF (urdfdom could not parse it)");
   model->name_ = urdf->getName();
+  model->urdf_file_ = urdf_file;
+  model->srdf_file_ = srdf_file;
   const urdf::LinkConstSharedPtr root = urdf->getRoot();
   if (!root) bad(urdf_file, "", "the URDF has no root link");
 
@@ -392,6 +404,31 @@ void tipJacobian(const RobotModel& model, const Group& group, const Eigen::Vecto
       jacobian.col(c) << axes.col(c).cross(tip.translation() - points.col(c)), axes.col(c);
     }
   }
+}
+
+void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_state) {
+  const auto arms = grippingArms(model);
+  if (arms.size() < 2) {
+    bad(model.srdfFile(), "end_effector",
+        "robot '" + model.name() + "' has " + std::to_string(arms.size()) +
+            " arm(s) with an end effector and a gripper joint; two-armed manipulation needs two (an <end_effector> whose "
+            "parent_group is a chain and whose group has a joint)");
+  }
+  const GroupState* state = nullptr;
+  for (const auto& s : model.groupStates())
+    if (s.name == rest_state) state = &s;
+  if (state == nullptr) {
+    std::string known;
+    for (const auto& s : model.groupStates()) known += (known.empty() ? "" : ", ") + s.name;
+    bad(model.srdfFile(), "group_state", "no group state '" + rest_state + "' for the free arm to rest in (the problem's rest_state; known: " +
+                                             (known.empty() ? std::string("none") : known) + ")");
+  }
+  for (const auto& arm : arms)
+    for (int v : model.group(arm.group).variables) {
+      const auto& name = model.variables()[static_cast<std::size_t>(v)].name;
+      if (state->values.count(name) == 0)
+        bad(model.srdfFile(), "group_state " + rest_state, "does not set '" + name + "' of arm '" + arm.group + "': a rest state must set every arm joint");
+    }
 }
 
 std::vector<GripperArm> grippingArms(const RobotModel& model) {

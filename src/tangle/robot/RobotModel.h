@@ -78,6 +78,8 @@ class RobotModel {
   static std::shared_ptr<const RobotModel> load(const std::filesystem::path& urdf, const std::filesystem::path& srdf);
 
   [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] const std::filesystem::path& urdfFile() const { return urdf_file_; }
+  [[nodiscard]] const std::filesystem::path& srdfFile() const { return srdf_file_; }
   [[nodiscard]] const std::vector<Link>& links() const { return links_; }
   [[nodiscard]] const std::vector<Joint>& joints() const { return joints_; }  ///< parents before children
   [[nodiscard]] const std::vector<Variable>& variables() const { return variables_; }
@@ -102,6 +104,7 @@ class RobotModel {
 
  private:
   std::string name_;
+  std::filesystem::path urdf_file_, srdf_file_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<Variable> variables_;
@@ -122,6 +125,11 @@ struct GripperArm {
 
 /// \brief The robot's gripping arms, in the SRDF's end-effector order.
 std::vector<GripperArm> grippingArms(const RobotModel& model);
+
+/// \brief Refuses (scene::SceneError naming the SRDF) a robot that lacks what two-armed
+///        manipulation needs: two arms with an end effector and a gripper joint each, and
+///        `rest_state`, a group state that sets every joint of every such arm.
+void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_state);
 
 /// \brief The links a chain group's joints move: everything below its first joint.
 std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);

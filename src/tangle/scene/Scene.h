@@ -86,6 +86,9 @@ struct RobotStart {
   std::map<std::string, double> joints;
 };
 
+/// \brief The longest time limit a problem may ask for (a day): beyond it a number is a typo.
+inline constexpr double kMaxTimeLimit = 86400.0;
+
 /// \brief One planning problem: move the object from start to goal.
 struct Problem {
   std::filesystem::path file;
@@ -95,7 +98,10 @@ struct Problem {
   geometry::Pose goal = geometry::Pose::Identity();   ///< object pose, world frame
   std::string start_label;                            ///< the pose's name, or "inline"
   std::string goal_label;
+  std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
   RobotStart robot_start;
+  /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).
+  std::string rest_state = "tucked";
   double time_limit = 60.0;  ///< seconds for the whole plan
 };
 

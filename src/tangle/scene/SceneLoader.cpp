@@ -3,6 +3,7 @@
 #include <set>
 
 #include "tangle/geometry/MeshIO.h"
+#include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/YamlReader.h"
 
 namespace tangle::scene {
@@ -110,6 +111,19 @@ ShapeSpec readShape(const YamlField& f) {
   return spec;
 }
 
+// `robot: NAME` (a bundled robot) or `robot: {urdf: FILE, srdf: FILE}`.
+RobotFiles readRobot(const YamlField& f) {
+  if (f.isScalar()) {
+    try {
+      return bundledRobot(f.string(), f.file());
+    } catch (const SceneError& e) {
+      f.fail(e.message());
+    }
+  }
+  f.allowOnly({"urdf", "srdf"});
+  return RobotFiles{f.at("urdf").existingFile(), f.at("srdf").existingFile()};
+}
+
 void requireName(const YamlField& f, std::set<std::string>& taken) {
   const std::string name = f.string();
   if (name.empty()) f.fail("name must not be empty");
@@ -152,10 +166,7 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   scene->file = file;
   scene->name = root.at("name").string();
 
-  if (auto robot = root.find("robot")) {
-    robot->allowOnly({"urdf", "srdf"});
-    scene->robot = RobotFiles{robot->at("urdf").existingFile(), robot->at("srdf").existingFile()};
-  }
+  if (auto robot = root.find("robot")) scene->robot = readRobot(*robot);
 
   std::set<std::string> names;
   if (auto obstacles = root.find("obstacles")) {
@@ -225,7 +236,7 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
-  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "robot_start", "time_limit"});
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "robot", "robot_start", "rest_state", "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
   problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
@@ -242,7 +253,15 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
     if (auto joints = rs->find("joints"))
       for (const auto& [joint, value] : joints->members()) problem.robot_start.joints[joint] = value.number();
   }
-  if (auto t = root.find("time_limit")) problem.time_limit = t->positive();
+  if (auto r = root.find("robot")) problem.robot = readRobot(*r);
+  if (auto r = root.find("rest_state")) {
+    problem.rest_state = r->string();
+    if (problem.rest_state.empty()) r->fail("must name a group state of the robot's SRDF");
+  }
+  if (auto t = root.find("time_limit")) {
+    problem.time_limit = t->positive();
+    if (problem.time_limit > kMaxTimeLimit) t->fail("at most " + std::to_string(static_cast<int>(kMaxTimeLimit)) + " s");
+  }
 
   ObjectWorld ow = buildObjectWorld(scene);
   requireFree(start, ow, problem.start, problem.start_label);

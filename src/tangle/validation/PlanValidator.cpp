@@ -170,6 +170,14 @@ class Validator {
           }
           if (!closeTo(w.object, previous->object) && (k == 0 || seg.held_by.empty()))
             add(w.time, "teleport", "the object jumps " + offBy(w.object, previous->object));
+          // A segment starts where the one before it ended: the plan format joins segments
+          // without a motion between them, so any difference is a move no one planned.
+          if (k == 0) {
+            const double seam = (w.q - previous->q).cwiseAbs().maxCoeff();
+            if (!(seam <= s_.seam_tolerance))
+              add(w.time, "seam", fmt("segment %zu (%s) does not start where segment %zu ended: a joint differs by %.4f rad", i,
+                                      plan::toString(seg.kind), i - 1, seam));
+          }
         }
         previous = &w;
       }
@@ -179,6 +187,7 @@ class Validator {
   // Every state between waypoints at the resolution: collision-free.
   void replay() {
     const auto& vars = model_->variables();
+    const plan::Waypoint* before = nullptr;  // the previous segment's last waypoint
     for (const auto& seg : plan_.segments) {
       // Who may touch the object: the holders, and the gripper closing on it or opening from it.
       std::vector<std::string> allowed;
@@ -188,14 +197,22 @@ class Validator {
       const std::string carrier = !seg.held_by.empty() ? seg.held_by.front().arm : (fingers ? seg.arm : std::string());
       for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
         const auto& b = seg.waypoints[k];
-        const auto& a = seg.waypoints[k == 0 ? 0 : k - 1];
+        // The first waypoint is reached from the segment before: replayed like any move, so
+        // that a seam the continuity check reports is also checked for what it hits.
+        const auto& a = k > 0 ? seg.waypoints[k - 1] : (before != nullptr ? *before : b);
         double travel = 0.0;  // a bound on any robot point's travel: 1.2 m of lever per radian
         for (std::size_t v = 0; v < vars.size(); ++v)
           travel += std::abs(b.q[static_cast<Eigen::Index>(v)] - a.q[static_cast<Eigen::Index>(v)]) * (vars[v].continuous || vars[v].lower < -1e-9 || vars[v].upper > 0.1 ? 1.2 : 1.0);
-        const std::size_t steps = k == 0 ? 1 : std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / s_.resolution)));
-        for (std::size_t j = k == 0 ? 0 : 1; j <= steps; ++j) {
-          if (k == 0 && j == 1) break;
-          const double u = k == 0 ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
+        const double stepped = std::ceil(travel / s_.resolution);
+        if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
+          add(b.time, "format", fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)", travel,
+                                    s_.resolution, s_.max_states_per_move));
+          continue;
+        }
+        const bool first = k == 0 && before == nullptr;
+        const std::size_t steps = first ? 0 : std::max<std::size_t>(1, static_cast<std::size_t>(stepped));
+        for (std::size_t j = first ? 0 : 1; j <= steps; ++j) {
+          const double u = first ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
           const Eigen::VectorXd q = a.q + u * (b.q - a.q);
           const double t = a.time + u * (b.time - a.time);
           collision_.detachObject();
@@ -213,6 +230,7 @@ class Validator {
           if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + plan::toString(seg.kind) + ")");
         }
       }
+      before = &seg.waypoints.back();
     }
   }
 

@@ -25,13 +25,15 @@ struct ValidationSettings {
   double position_tolerance = 5e-4; ///< object pose against the grasp, start, goal [m]
   double angle_tolerance = 5e-3;    ///< [rad]
   double finger_tolerance = 1e-3;   ///< a holding gripper is at most this far from closed [m]
+  double seam_tolerance = 1e-6;     ///< a segment starts this close to where the one before ended [rad or m]
+  std::size_t max_states_per_move = 1000000;  ///< a move needing more states at `resolution` is refused as malformed
   std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
 };
 
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, teleport, speed, jump, grasp, open_gripper, drop, start, goal, format
+  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, open_gripper, drop, start, goal, format
   std::string message;
 };
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tangle/util/AtomicFile.h"
+#include "tangle/util/DataPaths.h"
 
 namespace tangle::viewer {
 
@@ -165,6 +166,12 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& mod
   robot::RobotData data;
   Eigen::VectorXd q = model.neutral();
   std::size_t k = 0;
+  // The frame count comes from the plan's times, which come from a file: bounded before use.
+  if (!std::isfinite(duration) || duration < 0)
+    throw std::invalid_argument("the plan's last time is " + std::to_string(duration) + " s: not a finite, non-negative time");
+  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("playback step must be positive, got " + std::to_string(dt));
+  // A long plan plays in coarser steps rather than in an answer of unbounded size.
+  dt = std::max(dt, duration / static_cast<double>(kMaxPlaybackFrames - 1));
   const auto frames = flat.empty() ? 0 : static_cast<std::size_t>(std::ceil(duration / dt)) + 1;
   for (std::size_t f = 0; f < frames; ++f) {
     const double t = std::min(duration, static_cast<double>(f) * dt);
@@ -207,7 +214,7 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& mod
           {"stats", {{"total_time_s", st.total_time_s}, {"grasps", st.grasps}, {"grasp_switches", st.grasp_switches}, {"backtracks", st.backtracks}}}};
 }
 
-std::filesystem::path defaultWebDir() { return std::filesystem::path(TANGLE_SOURCE_DIR) / "web/dist"; }
+std::filesystem::path defaultWebDir() { return util::dataDirectory() / "web/dist"; }
 
 std::string offlineHtml(const nlohmann::json& data, const std::filesystem::path& web_dir) {
   std::string page = readFile(web_dir / "index.html");

@@ -38,6 +38,10 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
 ///        edges, each vertex's connected component (0 = the largest) and the component sizes.
 nlohmann::json roadmapJson(const object_planning::Roadmap& roadmap, const geometry::Pose& frame);
 
+/// \brief The most frames a playback holds (ten minutes of motion at 0.05 s): a longer plan is
+///        sampled more coarsely, so the answer's size is bounded whatever the plan's times say.
+inline constexpr std::size_t kMaxPlaybackFrames = 12000;
+
 /// \brief A plan sampled every `dt` seconds of motion for playback: per frame the poses of the
 ///        links that have shapes (the order of sceneJson's robot links), the object's pose and
 ///        who holds it; the grasp and release events; the object's path; the plan's stats.

@@ -1,14 +1,17 @@
 #include "tangle/viewer/ViewerServer.h"
 
 
+#include <atomic>
+#include <cctype>
+#include <cstdio>
 #include <mutex>
+#include <random>
 #include <stdexcept>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/Planners.h"
-#include "tangle/validation/PlanValidator.h"
 #include "tangle/viewer/ViewerData.h"
 
 // Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers included after it.
@@ -58,17 +61,37 @@ void reply(httplib::Response& res, int status, const json& j) {
   res.set_content(j.dump(), "application/json");
 }
 
+// 128 random bits as hex: the page's proof that it came from this server.
+std::string newToken() {
+  std::random_device device;
+  std::string token;
+  for (int i = 0; i < 4; ++i) {
+    char part[9];
+    std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(device()));
+    token += part;
+  }
+  return token;
+}
+
+std::string lowercase(std::string text) {
+  for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 }  // namespace
 
 struct ViewerServer::Impl {
   ServerContext ctx;
   ServerSettings settings;
   httplib::Server http;
-  std::mutex mutex;  // the roadmap, the object spaces (scratch) and planning
+  std::mutex mutex;       // the roadmap and the object spaces (their scratch)
+  std::mutex plan_mutex;  // one plan at a time
+  std::atomic<int> plans_waiting{0};
   object_planning::ObjectSpace all, fixtures;
   geometry::Pose frame;
   json scene_json;
   int port = -1;
+  const std::string token = newToken();
 
   Impl(ServerContext c, ServerSettings s)
       : ctx(std::move(c)),
@@ -76,12 +99,11 @@ struct ViewerServer::Impl {
         all(*ctx.scene, object_planning::Obstacles::All),
         fixtures(*ctx.scene, object_planning::Obstacles::Fixtures),
         frame(all.frame()) {
-    if (ctx.problems.empty()) throw std::invalid_argument("serve: no problem to take the robot's start from");
     if (settings.web_dir.empty()) settings.web_dir = defaultWebDir();
     if (settings.roadmap_file.empty()) settings.roadmap_file = ctx.scene->roadmap_file;
     if (!std::filesystem::exists(settings.web_dir / "index.html"))
       throw std::runtime_error("the viewer is not built (no " + (settings.web_dir / "index.html").string() + "): run scripts/setup.sh");
-    scene_json = sceneJson(*ctx.scene, *ctx.model, manipulation::startConfiguration(*ctx.model, ctx.problems.begin()->second));
+    scene_json = sceneJson(*ctx.scene, *ctx.model, manipulation::startConfiguration(*ctx.model, templateProblem()));
     routes();
   }
 
@@ -106,17 +128,94 @@ struct ViewerServer::Impl {
 
   json roadmapNow() const { return roadmapJson(ctx.roadmap, frame); }
 
+  // The first problem, or (a scene of no class) a problem of the scene with the robot's defaults.
+  [[nodiscard]] scene::Problem templateProblem() const {
+    if (!ctx.problems.empty()) return ctx.problems.begin()->second;
+    scene::Problem p;
+    p.scene = ctx.scene;
+    p.file = ctx.scene->file;
+    return p;
+  }
+
+  // Host names this server answers to: loopback names and the address it listens on. Any
+  // other Host is a DNS-rebinding page's (its own name resolved to us), and is refused.
+  [[nodiscard]] bool knownHost(const std::string& host_header) const {
+    const std::string host = lowercase(host_header);
+    const std::string suffix = ":" + std::to_string(port);
+    if (host.size() <= suffix.size() || host.compare(host.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+    const std::string name = host.substr(0, host.size() - suffix.size());
+    return name == "127.0.0.1" || name == "localhost" || name == "[::1]" || name == lowercase(settings.host);
+  }
+
+  // Before any route: the Host must be ours; a browser's Origin, when sent, must be ours too;
+  // a request that changes or computes anything must be JSON and carry the page's token (a
+  // custom header no other site's page can send without a CORS preflight we never grant).
+  httplib::Server::HandlerResponse screen(const httplib::Request& req, httplib::Response& res) const {
+    using R = httplib::Server::HandlerResponse;
+    if (!knownHost(req.get_header_value("Host"))) {
+      reply(res, 403, {{"error", "unknown Host '" + req.get_header_value("Host") + "': open the address tangle serve printed"}});
+      return R::Handled;
+    }
+    if (req.has_header("Origin")) {
+      const std::string origin = lowercase(req.get_header_value("Origin"));
+      if (origin.rfind("http://", 0) != 0 || !knownHost(origin.substr(7))) {
+        reply(res, 403, {{"error", "requests from another site's page are refused (Origin " + req.get_header_value("Origin") + ")"}});
+        return R::Handled;
+      }
+    }
+    if (req.get_header_value("Range").find(',') != std::string::npos) {
+      reply(res, 416, {{"error", "multi-range requests are not served"}});
+      return R::Handled;
+    }
+    if (req.method == "POST") {
+      const std::string type = lowercase(req.get_header_value("Content-Type"));
+      if (type.rfind("application/json", 0) != 0) {
+        reply(res, 415, {{"error", "POST bodies must be Content-Type: application/json"}});
+        return R::Handled;
+      }
+      // A chunked body has no length to check against the limit before it is read: refused
+      // (this runs before any body is read).
+      if (req.has_header("Transfer-Encoding") && lowercase(req.get_header_value("Transfer-Encoding")) != "identity") {
+        reply(res, 411, {{"error", "chunked request bodies are not accepted: send a Content-Length"}});
+        return R::Handled;
+      }
+      if (settings.require_token && req.get_header_value("X-Tangle-Token") != token) {
+        reply(res, 403, {{"error", "missing or wrong X-Tangle-Token: the page gets it from GET /api/session"}});
+        return R::Handled;
+      }
+    } else if (req.method != "GET" && req.method != "HEAD") {
+      reply(res, 405, {{"error", "method " + req.method + " is not served"}});
+      return R::Handled;
+    }
+    return R::Unhandled;
+  }
+
   void routes() {
     http.set_payload_max_length(settings.max_body_bytes);
-    http.set_read_timeout(10, 0);
+    http.set_read_timeout(5, 0);
     http.set_write_timeout(30, 0);
+    // Enough workers that a few slow or planning clients leave room for the page's requests.
+    http.new_task_queue = [n = settings.worker_threads] { return new httplib::ThreadPool(n); };
+    // SO_REUSEADDR only: httplib's default also sets SO_REUSEPORT, which lets a second server
+    // bind the same port and take half the requests (Grow on one, Save on the other).
+    http.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
+    });
     if (!http.set_mount_point("/", settings.web_dir.string())) throw std::runtime_error("cannot serve " + settings.web_dir.string());
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) { return screen(req, res); });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (!res.body.empty()) return;
       const char* what = res.status == 413 ? "request body too large" : res.status == 404 ? "no such path" : "bad request";
       reply(res, res.status, {{"error", what}});
     });
 
+    // The token for this page: readable only by a page of this origin (no CORS headers are sent,
+    // and the Host check keeps rebound names out).
+    http.Get("/api/session", guarded([this](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      reply(res, 200, {{"token", token}});
+    }));
     http.Get("/api/scene", guarded([this](const httplib::Request&, httplib::Response& res) { reply(res, 200, scene_json); }));
     http.Get("/api/problems", guarded([this](const httplib::Request&, httplib::Response& res) {
       json out = json::array();
@@ -173,7 +272,7 @@ struct ViewerServer::Impl {
   }
 
   void plan(const json& body, httplib::Response& res) {
-    scene::Problem problem = ctx.problems.begin()->second;
+    scene::Problem problem = templateProblem();
     if (body.contains("problem")) {
       const auto name = optionalField<std::string>(body, "problem", "");
       const auto it = ctx.problems.find(name);
@@ -192,16 +291,29 @@ struct ViewerServer::Impl {
     if (!strategy) throw BadRequest(400, "field 'strategy': expected lazy or paper");
     ms.search.strategy = *strategy;
     problem.time_limit = std::min(problem.time_limit, settings.plan_time_limit);
-    std::lock_guard lock(mutex);
-    object_planning::seedOmpl(ms.seed);  // the request's seed drives OMPL too, as `tangle plan --seed`
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(ctx.roadmap);
+    // Plans wait for each other (OMPL's seed generator is one per process) in a bounded queue;
+    // beyond it the answer is 503 at once. They never hold the roadmap's lock while planning,
+    // so checks, Grow and Save from the page go on meanwhile.
+    struct Ticket {
+      std::atomic<int>& n;
+      explicit Ticket(std::atomic<int>& count) : n(count) { ++n; }
+      ~Ticket() { --n; }
+    } ticket(plans_waiting);
+    if (plans_waiting.load() > static_cast<int>(settings.max_queued_plans))
+      throw BadRequest(503, "the server is busy planning (" + std::to_string(plans_waiting.load() - 1) + " plans ahead): try again later");
+    std::shared_ptr<const object_planning::Roadmap> roadmap;
+    {
+      std::lock_guard lock(mutex);
+      roadmap = std::make_shared<const object_planning::Roadmap>(ctx.roadmap);
+    }
+    std::lock_guard planning(plan_mutex);
     const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms);
-    json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s}};
-    if (r.success()) {
-      const auto report = validation::validatePlan(r.plan, problem, ctx.model);
-      out["valid"] = report.valid();
+    json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s},
+                {"validation_time_s", r.plan.stats.validation_time_s}};
+    if (r.success() || r.status == manipulation::ManipulationStatus::InvalidPlan) {
+      out["valid"] = r.validation.valid();
       json violations = json::array();
-      for (const auto& v : report.violations) violations.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
+      for (const auto& v : r.validation.violations) violations.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
       out["violations"] = std::move(violations);
       out["playback"] = playbackJson(r.plan, *ctx.model);
       out["plan"] = plan::toJson(r.plan);
@@ -230,6 +342,7 @@ bool ViewerServer::bind(std::string& error) {
 }
 
 int ViewerServer::port() const { return impl_->port; }
+const std::string& ViewerServer::token() const { return impl_->token; }
 void ViewerServer::run() { impl_->http.listen_after_bind(); }
 void ViewerServer::stop() { impl_->http.stop(); }
 

@@ -27,9 +27,14 @@ struct ServerSettings {
   double grow_planner_time = 5.0;       ///< [s] RunPlanner's bound per grow request
   std::filesystem::path web_dir;        ///< the built viewer (defaultWebDir() when empty)
   std::filesystem::path roadmap_file;   ///< what Save writes (the scene's roadmap when empty)
+  /// POSTs must carry the page's X-Tangle-Token (GET /api/session): no other site's page can.
+  bool require_token = true;
+  std::size_t max_queued_plans = 2;     ///< plan requests waiting beyond the running one get 503
+  std::size_t worker_threads = 32;      ///< HTTP worker threads
 };
 
-/// \brief What the server works on. The problems list the bundled tasks the page offers.
+/// \brief What the server works on. The problems list the tasks the page offers (may be none:
+///        the page then places start and goal by hand).
 struct ServerContext {
   std::shared_ptr<const scene::Scene> scene;
   std::shared_ptr<const robot::RobotModel> model;
@@ -50,6 +55,8 @@ class ViewerServer {
   bool bind(std::string& error);
   /// \brief The bound port (after bind()).
   [[nodiscard]] int port() const;
+  /// \brief The token POST requests must carry as X-Tangle-Token (also GET /api/session).
+  [[nodiscard]] const std::string& token() const;
   /// \brief Serves until stop() (blocks).
   void run();
   /// \brief Makes run() return; callable from another thread.

@@ -1,0 +1,135 @@
+// `tangle problems`: the bundled problem classes and their problems, found from their
+// folders; and the helpers every command uses to resolve a problem or a robot.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/util/DataPaths.h"
+
+namespace tangle::app {
+
+const std::vector<scene::ProblemClass>& problemClasses() {
+  static const std::vector<scene::ProblemClass> classes = scene::bundledProblemClasses();
+  return classes;
+}
+
+std::vector<std::filesystem::path> bundledProblemFiles() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& c : problemClasses())
+    for (const auto& p : c.problems) files.push_back(p.file);
+  return files;
+}
+
+std::vector<std::filesystem::path> problemsOfScene(const std::filesystem::path& scene_file, const std::string& flag) {
+  std::vector<scene::ProblemClass> classes = problemClasses();
+  // A class folder outside the data folder (a user's own) counts too.
+  const auto folder = std::filesystem::absolute(scene_file).parent_path();
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(folder / "manifest.yaml", ec)) classes.push_back(scene::loadProblemClass(folder));
+  const auto c = scene::classOfScene(scene_file, classes);
+  if (!c) throw scene::SceneError(scene_file, 0, "", "this scene's folder has no manifest.yaml naming its problems: list them with " + flag);
+  std::vector<std::filesystem::path> files;
+  for (const auto& p : c->problems) files.push_back(p.file);
+  return files;
+}
+
+std::filesystem::path resolveProblem(const std::string& arg) { return scene::resolveProblemFile(arg, problemClasses()); }
+
+void RobotChoice::addOptions(CLI::App* command) {
+  command->add_option("--robot", name, "a bundled robot by name (tangle robot list); default: the problem's or scene's robot");
+  auto* u = command->add_option("--urdf", urdf, "robot URDF (with --srdf), instead of a bundled robot");
+  auto* s = command->add_option("--srdf", srdf, "robot SRDF (with --urdf)");
+  u->needs(s);
+  s->needs(u);
+  u->excludes("--robot");
+  s->excludes("--robot");
+}
+
+scene::RobotFiles RobotChoice::filesFor(const scene::Problem& problem) const {
+  if (!urdf.empty()) return {urdf, srdf};
+  return scene::robotFor(problem, name);
+}
+
+scene::RobotFiles RobotChoice::files(const scene::Scene* scene) const {
+  if (!urdf.empty()) return {urdf, srdf};
+  if (!name.empty()) return scene::bundledRobot(name, "--robot");
+  if (scene != nullptr && scene->robot) return *scene->robot;
+  return scene::bundledRobot(scene::kDefaultRobot);
+}
+
+CLI::Validator finiteIn(double lo, double hi, bool lo_open) {
+  char desc[96];
+  std::snprintf(desc, sizeof desc, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "expected a number, got '" + text + "'";
+        }
+        if (used != text.size()) return "expected a number, got '" + text + "'";
+        if (!std::isfinite(v)) return "expected a finite number, got '" + text + "'";
+        if (v < lo || v > hi || (lo_open && v == lo)) return "must lie in " + std::string(desc) + ", got " + text;
+        return {};
+      },
+      desc);
+}
+
+namespace {
+
+std::string robotName(const scene::CatalogProblem& p) {
+  // Cheap: the scene names its robot by file; the bundled name is the file's stem.
+  try {
+    const auto problem = scene::loadProblem(p.file);
+    return scene::robotFor(problem).urdf.stem().string();
+  } catch (const scene::SceneError& e) {
+    return std::string("(cannot load: ") + e.what() + ")";
+  }
+}
+
+void runProblems(bool json) {
+  const auto& classes = problemClasses();
+  if (json) {
+    nlohmann::json out = {{"data_directory", util::dataDirectory().string()}, {"classes", nlohmann::json::array()}};
+    for (const auto& c : classes) {
+      nlohmann::json jc = {{"name", c.name}, {"description", c.description}, {"folder", c.folder.string()},
+                           {"scene", c.scene_file.string()}, {"problems", nlohmann::json::array()}};
+      for (const auto& p : c.problems) {
+        nlohmann::json jp = {{"name", p.name}, {"class", c.name}, {"file", p.file.string()}, {"scene", p.scene_file.string()}, {"robot", robotName(p)}};
+        if (p.reference)
+          jp["reference"] = {{"source", p.reference->source}, {"time_mean_s", p.reference->time_mean_s},
+                             {"time_std_s", p.reference->time_std_s}, {"grasp_count", p.reference->grasp_count}};
+        jc["problems"].push_back(jp);
+      }
+      jc["changed_scenes"] = nlohmann::json::array();
+      for (const auto& s : c.changed_scenes) jc["changed_scenes"].push_back(s.string());
+      out["classes"].push_back(jc);
+    }
+    std::printf("%s\n", out.dump(1).c_str());
+    return;
+  }
+  std::size_t n = 0;
+  for (const auto& c : classes) {
+    std::printf("%s: %s\n  scene %s\n", c.name.c_str(), c.description.c_str(), c.scene_file.c_str());
+    for (const auto& p : c.problems) {
+      std::printf("  %-20s robot %-16s %s\n", p.name.c_str(), robotName(p).c_str(), p.file.c_str());
+      ++n;
+    }
+  }
+  std::printf("%zu problems in %zu classes under %s\n", n, classes.size(), (util::dataDirectory() / "problems").c_str());
+}
+
+}  // namespace
+
+void addProblemsCommand(CLI::App& app) {
+  static bool json = false;
+  auto* cmd = app.add_subcommand("problems", "List the bundled problem classes and problems (each a folder under problems/ with a manifest.yaml)");
+  cmd->add_flag("--json", json, "print them as JSON");
+  cmd->callback([] { runProblems(json); });
+}
+
+}  // namespace tangle::app

@@ -1,0 +1,67 @@
+#include "tangle/util/DataPaths.h"
+
+#include <cstdlib>
+#include <string>
+#include <system_error>
+
+namespace tangle::util {
+namespace {
+
+bool holdsData(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir / "problems", ec) || std::filesystem::is_directory(dir / "robots", ec);
+}
+
+void appendPathList(const char* value, std::vector<std::filesystem::path>& out) {
+  if (value == nullptr) return;
+  const std::string list(value);
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t end = std::min(list.find(':', begin), list.size());
+    if (end > begin) out.emplace_back(list.substr(begin, end - begin));
+    begin = end + 1;
+  }
+}
+
+}  // namespace
+
+std::filesystem::path dataDirectory() {
+  if (const char* env = std::getenv("TANGLE_DATA_DIR"); env != nullptr && *env != '\0') return std::filesystem::path(env);
+  // An installed program: <prefix>/bin/tangle beside <prefix>/share/tangle.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share/tangle";
+    if (holdsData(installed)) return installed;
+  }
+  return std::filesystem::path(TANGLE_DEFAULT_DATA_DIR);
+}
+
+std::vector<std::filesystem::path> packageSearchPath() {
+  std::vector<std::filesystem::path> out;
+  appendPathList(std::getenv("TANGLE_PACKAGE_PATH"), out);
+  appendPathList(std::getenv("ROS_PACKAGE_PATH"), out);
+  out.push_back(dataDirectory());
+  return out;
+}
+
+std::filesystem::path resolvePackageUri(const std::string& uri, const std::vector<std::filesystem::path>& search) {
+  constexpr std::string_view scheme = "package://";
+  if (uri.rfind(scheme, 0) != 0) return {};
+  const std::string rest = uri.substr(scheme.size());
+  const auto slash = rest.find('/');
+  if (slash == std::string::npos || slash == 0) return {};
+  const std::string package = rest.substr(0, slash), inside = rest.substr(slash + 1);
+  if (package == "." || package == ".." || inside.empty()) return {};
+  std::error_code ec;
+  for (const auto& dir : search) {
+    for (const auto& root : {dir / package, dir}) {
+      if (root == dir && dir.filename() != package) continue;
+      const auto file = root / inside;
+      if (std::filesystem::is_regular_file(file, ec)) return file;
+    }
+  }
+  return {};
+}
+
+}  // namespace tangle::util

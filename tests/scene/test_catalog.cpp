@@ -1,0 +1,197 @@
+// Problems and robots found from their folders: the bundled class manifest, names and paths
+// resolved, a user's own class folder, robots named in scenes and problems, package:// URIs,
+// and the robot requirements of level 2 refused at load with one line naming the file.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "../TempDir.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/ProblemCatalog.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/util/AtomicFile.h"
+#include "tangle/util/DataPaths.h"
+
+using namespace tangle;
+
+namespace {
+
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+
+void write(const std::filesystem::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+std::string errorOf(auto&& f) {
+  try {
+    f();
+  } catch (const scene::SceneError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A class folder with a copy of the bundled scene (its files by absolute path) and two problems.
+void writeClass(const std::filesystem::path& folder, const std::string& name, const std::string& problem_name) {
+  std::filesystem::create_directories(folder);
+  const auto ring = kSource / "problems/ring_card";
+  write(folder / "scene.yaml", "format: tangle-scene\nversion: 1\nname: copy\nrobot: pr2_dual_arm\nreference_frame: card\nroadmap: " +
+                                   (ring / "roadmap.json").string() +
+                                   "\nobstacles:\n  - name: card\n    fixture: true\n    shape: {type: card, width: 0.16, height: 0.08, thickness: 0.004,"
+                                   " holes: [{center: [-0.035, 0.0], radius: 0.012}, {center: [0.035, 0.0], radius: 0.012}]}\n"
+                                   "    pose: {position: [0.50, 0.0, 1.050], orientation: [0.5, 0.5, 0.5, 0.5]}\n"
+                                   "object:\n  name: ring\n  grasps: " + (ring / "ring_grasps.yaml").string() +
+                                   "\n  shape: {type: ring, major_radius: 0.035, minor_radius: 0.0025, gap_angle: 0.2618}\n");
+  write(folder / "a.yaml", "format: tangle-problem\nversion: 1\nname: " + problem_name +
+                               "\nscene: scene.yaml\nstart: {position: [0, 0, 0.1]}\ngoal: {position: [0, 0, 0.2]}\n");
+  write(folder / "manifest.yaml", "format: tangle-problem-class\nversion: 1\nname: " + name + "\nscene: scene.yaml\nproblems: [a.yaml]\n");
+}
+
+}  // namespace
+
+TEST(Catalog, TheBundledClassesListTheirProblems) {
+  const auto classes = scene::discoverProblemClasses(kSource / "problems");
+  ASSERT_FALSE(classes.empty());
+  std::size_t problems = 0;
+  for (const auto& c : classes) {
+    EXPECT_FALSE(c.problems.empty()) << c.name;
+    for (const auto& p : c.problems) {
+      EXPECT_TRUE(std::filesystem::exists(p.file)) << p.file;
+      EXPECT_EQ(p.problem_class, c.name);
+      EXPECT_NO_THROW((void)scene::loadProblem(p.file)) << p.file;
+      ++problems;
+    }
+  }
+  EXPECT_GE(problems, 4u);
+  const auto ring = std::find_if(classes.begin(), classes.end(), [](const auto& c) { return c.name == "ring_card"; });
+  ASSERT_NE(ring, classes.end());
+  ASSERT_EQ(ring->problems.size(), 4u);
+  ASSERT_TRUE(ring->problems[0].reference.has_value());
+  EXPECT_DOUBLE_EQ(ring->problems[0].reference->time_mean_s, 85.6);
+  EXPECT_EQ(ring->changed_scenes.size(), 3u);
+}
+
+TEST(Catalog, ResolvesNamesQualifiedNamesAndPaths) {
+  const auto classes = scene::discoverProblemClasses(kSource / "problems");
+  const auto takeout = kSource / "problems/ring_card/takeout.yaml";
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile("takeout", classes), takeout));
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile("ring_card/takeout", classes), takeout));
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile(takeout.string(), classes), takeout));
+  const auto e = errorOf([&] { (void)scene::resolveProblemFile("nowhere", classes); });
+  EXPECT_NE(e.find("nowhere"), std::string::npos) << e;
+  EXPECT_NE(e.find("takeout"), std::string::npos) << e;  // the known ones are listed
+}
+
+TEST(Catalog, AUsersOwnClassFolderAndAnAmbiguousName) {
+  test::TempDir dir("tangle_catalog");
+  writeClass(dir / "first", "first", "same");
+  writeClass(dir / "second", "second", "same");
+  const auto classes = scene::discoverProblemClasses(dir.path());
+  ASSERT_EQ(classes.size(), 2u);
+  EXPECT_EQ(classes[0].name, "first");
+  const auto e = errorOf([&] { (void)scene::resolveProblemFile("same", classes); });
+  EXPECT_NE(e.find("first/same"), std::string::npos) << e;
+  EXPECT_NE(e.find("second/same"), std::string::npos) << e;
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile("second/same", classes), dir / "second/a.yaml"));
+  const auto c = scene::classOfScene(dir / "second/scene.yaml", classes);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->name, "second");
+}
+
+TEST(Catalog, ABadManifestNamesItsFile) {
+  test::TempDir dir("tangle_catalog");
+  writeClass(dir / "c", "c", "p");
+  write(dir / "c/manifest.yaml", "format: tangle-problem-class\nversion: 1\nname: c\nscene: scene.yaml\nproblems: [missing.yaml]\n");
+  const auto e = errorOf([&] { (void)scene::discoverProblemClasses(dir.path()); });
+  EXPECT_NE(e.find("manifest.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing.yaml"), std::string::npos) << e;
+}
+
+TEST(Robots, BundledRobotsAreFoundAndNamedInScenesAndProblems) {
+  const auto robots = scene::discoverRobots(kSource / "robots");
+  ASSERT_FALSE(robots.empty());
+  EXPECT_EQ(robots.front().name, "pr2_dual_arm");
+  test::TempDir dir("tangle_catalog");
+  writeClass(dir / "c", "c", "p");
+  const auto problem = scene::loadProblem(dir / "c/a.yaml");
+  ASSERT_TRUE(problem.scene->robot.has_value());
+  EXPECT_EQ(problem.scene->robot->urdf.filename(), "pr2_dual_arm.urdf");
+  EXPECT_EQ(scene::robotFor(problem).urdf.filename(), "pr2_dual_arm.urdf");
+  // An unknown robot, in the scene or as the override, is one error naming it.
+  std::string text;
+  {
+    std::ifstream in(dir / "c/scene.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("robot: pr2_dual_arm"), 19, "robot: no_such_bot");
+  write(dir / "c/scene.yaml", text);
+  const auto e = errorOf([&] { (void)scene::loadProblem(dir / "c/a.yaml"); });
+  EXPECT_NE(e.find("scene.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("no_such_bot"), std::string::npos) << e;
+  EXPECT_NE(e.find("pr2_dual_arm"), std::string::npos) << e;  // the known ones
+  const auto bundled = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
+  const auto e2 = errorOf([&] { (void)scene::robotFor(bundled, "no_such_bot"); });
+  EXPECT_NE(e2.find("--robot"), std::string::npos) << e2;
+}
+
+TEST(Robots, PackageUrisResolveAgainstTheSearchPath) {
+  test::TempDir dir("tangle_package");
+  std::filesystem::create_directories(dir / "my_robot/meshes");
+  std::filesystem::copy_file(std::filesystem::path(TANGLE_TEST_DATA) / "tetrahedron.dae", dir / "my_robot/meshes/tetra.dae");
+  const std::vector<std::filesystem::path> search{dir.path()};
+  EXPECT_EQ(util::resolvePackageUri("package://my_robot/meshes/tetra.dae", search), dir / "my_robot/meshes/tetra.dae");
+  EXPECT_TRUE(util::resolvePackageUri("package://other/meshes/tetra.dae", search).empty());
+  EXPECT_TRUE(util::resolvePackageUri("package://my_robot/", search).empty());
+  EXPECT_TRUE(util::resolvePackageUri("file:///etc/hosts", search).empty());
+  // Through the robot loader: a URDF whose link mesh is a package:// URI, found by TANGLE_PACKAGE_PATH.
+  std::filesystem::create_directories(dir / "description");  // not beside the package: only the search path finds it
+  write(dir / "description/r.urdf", R"(<robot name="r"><link name="base"><collision><geometry><mesh filename="package://my_robot/meshes/tetra.dae"/></geometry></collision></link></robot>)");
+  write(dir / "description/r.srdf", R"(<robot name="r"></robot>)");
+  ::setenv("TANGLE_PACKAGE_PATH", dir.path().c_str(), 1);
+  const auto model = robot::RobotModel::load(dir / "description/r.urdf", dir / "description/r.srdf");
+  ::unsetenv("TANGLE_PACKAGE_PATH");
+  ASSERT_EQ(model->links().size(), 1u);
+  EXPECT_EQ(model->links()[0].collision.size(), 1u);
+  const auto e = errorOf([&] { (void)robot::RobotModel::load(dir / "description/r.urdf", dir / "description/r.srdf"); });
+  EXPECT_NE(e.find("package://my_robot"), std::string::npos) << e;
+  EXPECT_NE(e.find("TANGLE_PACKAGE_PATH"), std::string::npos) << e;
+}
+
+TEST(Robots, LevelTwoNeedsTwoGrippingArmsAndARestState) {
+  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  EXPECT_NO_THROW(robot::requireTwoGrippingArms(*model, "tucked"));
+  auto e = errorOf([&] { robot::requireTwoGrippingArms(*model, "folded"); });
+  EXPECT_NE(e.find("pr2_dual_arm.srdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("folded"), std::string::npos) << e;
+  EXPECT_NE(e.find("tucked"), std::string::npos) << e;  // the known states
+  e = errorOf([&] { robot::requireTwoGrippingArms(*model, "open"); });  // a gripper's state: sets no arm joint
+  EXPECT_NE(e.find("every arm joint"), std::string::npos) << e;
+  // One end effector only: refused naming the SRDF.
+  test::TempDir dir("tangle_robot");
+  std::ifstream in(kSource / "robots/pr2_dual_arm.srdf");
+  std::string srdf((std::istreambuf_iterator<char>(in)), {});
+  const auto at = srdf.find("  <end_effector name=\"left_hand\"");
+  srdf.erase(at, srdf.find('\n', at) - at);
+  write(dir / "one_arm.srdf", srdf);
+  const auto one = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", dir / "one_arm.srdf");
+  e = errorOf([&] { robot::requireTwoGrippingArms(*one, "tucked"); });
+  EXPECT_NE(e.find("one_arm.srdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("1 arm"), std::string::npos) << e;
+}
+
+TEST(AtomicFile, APlantedSymlinkIsNeverFollowedAndNothingIsLeftOnError) {
+  test::TempDir dir("tangle_atomic");
+  write(dir / "victim", "precious");
+  std::filesystem::create_symlink(dir / "victim", dir / "out.json.tmp");  // the old fixed temporary name
+  util::writeFileAtomically(dir / "out.json", "new");
+  std::ifstream victim(dir / "victim");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(victim)), {}), "precious");
+  EXPECT_FALSE(std::filesystem::is_symlink(dir / "out.json"));
+  std::ifstream out(dir / "out.json");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(out)), {}), "new");
+  // A file in a folder that does not exist: an error, and no temporary file anywhere.
+  EXPECT_THROW(util::writeFileAtomically(dir / "no/such/out.json", "x"), std::runtime_error);
+  EXPECT_THROW(util::writeFileAtomically(dir.path(), "x"), std::runtime_error);  // a folder
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 3u);  // victim, the symlink, out.json
+}
