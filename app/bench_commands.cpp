@@ -275,7 +275,7 @@ void benchPlan(const PlanBenchOptions& o) {
   for (const auto& p : problems) {
     const auto robot_files = o.robot.filesFor(p);
     const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
-    const auto grasps = manipulation::loadGraspSet(p.scene->object.grasps_file);
+    const auto grasps = manipulation::loadGraspSetFor(*p.scene);
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {

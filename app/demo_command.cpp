@@ -138,7 +138,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
   std::printf("\nlevel 2: manipulation plans (seed 1, strategy lazy), each checked by the independent validator\n");
   std::printf("  %-20s %8s %7s %9s %10s %6s %10s  %s\n", "problem", "time s", "grasps", "switches", "arm calls", "motion", "reference s",
               "validator");
-  const auto grasps = manipulation::loadGraspSet(scene->object.grasps_file);
+  const auto grasps = manipulation::loadGraspSetFor(*scene);
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const auto& p = problems[i];
     const auto& entry = c.problems[i];

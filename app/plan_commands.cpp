@@ -64,7 +64,7 @@ void runPlan(const PlanOptions& o) {
   const auto robot_files = o.robot.filesFor(problem);
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   robot::requireTwoGrippingArms(*model, problem.rest_state);
-  const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
+  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.search.strategy = *strategy;

@@ -35,7 +35,7 @@ void serve(const ServeOptions& o) {
   viewer::ServerContext ctx;
   ctx.scene = scene::loadScene(scene_file);
   ctx.model = robot::RobotModel::load(o.robot.files(ctx.scene.get()).urdf, o.robot.files(ctx.scene.get()).srdf);
-  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
+  ctx.grasps = manipulation::loadGraspSetFor(*ctx.scene);
   viewer::ServerSettings settings = o.server;
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);
   if (!o.web.empty()) settings.web_dir = o.web;
@@ -55,6 +55,9 @@ void serve(const ServeOptions& o) {
   std::fflush(stdout);
   server.run();
   running = nullptr;
+  if (const auto lost = server.unsavedVertices(); lost > 0)
+    std::fprintf(stderr, "tangle serve: warning: %zu roadmap vertices grown since the last Save were not saved to %s\n", lost,
+                 server.roadmapFile().c_str());
   std::printf("tangle serve: stopped\n");
 }
 

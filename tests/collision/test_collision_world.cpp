@@ -89,6 +89,31 @@ TEST_P(CollisionWorldTest, AllowedMatrixAndEnabledFlags) {
   EXPECT_EQ(world->firstContact()->b, c);  // a-c still forbidden
 }
 
+// Static bodies (obstacles) are never checked against each other, but against every moving
+// body; 10,000 overlapping static boxes and one moving sphere: the one contact is the sphere's.
+TEST_P(CollisionWorldTest, StaticBodiesMeetOnlyMovingOnes) {
+  std::vector<BodyId> boxes;
+  for (int i = 0; i < 10000; ++i) {
+    boxes.push_back(world->addBody("box" + std::to_string(i), Box{{0.02, 0.02, 0.02}}, at(0.01 * (i % 100), 0.01 * (i / 100), 0)));
+    world->setStatic(boxes.back(), true);
+  }
+  EXPECT_TRUE(world->allowed(boxes[0], boxes[1]));
+  EXPECT_FALSE(world->firstContact().has_value()) << "overlapping static boxes are no contact";
+  const BodyId probe = world->addBody("probe", Sphere{0.005}, at(0.5, 0.5, 0.5));
+  EXPECT_FALSE(world->firstContact().has_value());
+  world->setPose(probe, at(0.505, 0.505, 0));
+  ASSERT_TRUE(world->firstContact().has_value());
+  EXPECT_EQ(world->firstContact()->b, probe);
+  EXPECT_TRUE(world->firstContact(probe).has_value());
+  const auto copy = world->clone();
+  EXPECT_TRUE(copy->allowed(boxes[0], boxes[1]));
+  ASSERT_TRUE(copy->firstContact().has_value());
+  EXPECT_EQ(copy->firstContact()->b, probe);
+  world->setStatic(boxes[0], false);  // moving again: it meets its static neighbours
+  EXPECT_FALSE(world->allowed(boxes[0], boxes[1]));
+  EXPECT_EQ(world->firstContact()->a, boxes[0]);
+}
+
 TEST_P(CollisionWorldTest, DistanceBetweenSpheresAndBoxes) {
   const BodyId a = world->addBody("a", Sphere{0.1}, at(0, 0, 0));
   const BodyId b = world->addBody("b", Sphere{0.2}, at(1, 0, 0));

@@ -74,3 +74,39 @@ TEST(GraspSet, BadFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("tangle_bad_grasps.yaml:6"), std::string::npos) << e.what();
   }
 }
+
+// Signed distances that the fit check rests on: exact for primitives, by the triangles (and a
+// ray's parity for inside) for meshes.
+TEST(GraspFit, SignedDistancesOfShapes) {
+  EXPECT_NEAR(collision::signedDistance(collision::Box{{0.2, 0.1, 0.1}}, {0.15, 0, 0}), 0.05, 1e-12);
+  EXPECT_NEAR(collision::signedDistance(collision::Box{{0.2, 0.1, 0.1}}, {0, 0, 0}), -0.05, 1e-12);
+  EXPECT_NEAR(collision::signedDistance(collision::Sphere{0.1}, {0, 0.3, 0}), 0.2, 1e-12);
+  EXPECT_NEAR(collision::signedDistance(collision::Cylinder{0.05, 0.2}, {0, 0, 0.15}), 0.05, 1e-12);
+  EXPECT_NEAR(collision::signedDistance(collision::Capsule{0.05, 0.2}, {0, 0, 0.2}), 0.05, 1e-12);
+  const auto ring = collision::makeSplitRing({0.035, 0.0025, 0.2618});
+  EXPECT_LT(collision::signedDistance(ring, {0, 0.035, 0}), -0.002) << "the wire's centre is inside";
+  EXPECT_NEAR(collision::signedDistance(ring, {0, 0.040, 0}), 0.0025, 2e-4) << "5 mm off the centreline: 2.5 mm outside";
+  EXPECT_GT(collision::signedDistance(ring, {0, 0, 0}), 0.03) << "the ring's centre is empty";
+  EXPECT_GT(collision::signedDistance(ring, {0.035, 0, 0}), 0.001) << "the missing arc holds no wire";
+}
+
+// Grasps written for a 35 mm ring, used with a 40 mm one: refused when the scene's grasps are
+// loaded, naming the file and the grasp (they used to plan and validate, holding nothing).
+TEST(GraspFit, GraspsOfAnotherRingAreRefused) {
+  const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  EXPECT_NO_THROW((void)manipulation::loadGraspSetFor(*scene));
+  auto bigger = *scene;
+  bigger.object.shape.ring->major_radius = 0.040;
+  bigger.object.shape.shape = collision::makeSplitRing(*bigger.object.shape.ring);
+  try {
+    (void)manipulation::loadGraspSetFor(bigger);
+    FAIL() << "a 40 mm ring took the 35 mm grasps";
+  } catch (const scene::SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ring_grasps.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("mm outside"), std::string::npos) << m;
+  }
+  auto renamed = *scene;
+  renamed.object.name = "key";
+  EXPECT_THROW((void)manipulation::loadGraspSetFor(renamed), scene::SceneError);
+}

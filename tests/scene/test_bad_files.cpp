@@ -135,8 +135,20 @@ TEST(BadFiles, RobotDescriptions) {
   const std::string semantic = read(srdf);
   const auto pos = semantic.find("<group name=");
   ASSERT_NE(pos, std::string::npos);
-  const Case unknown_link{"srdf_unknown_link", edited(semantic, "<chain base_link=\"", "<chain base_link=\"no_such_"), ""};
-  expectOneError(unknown_link, ".srdf", [&](const auto& f) { robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", f); });
+  for (const auto& c : std::vector<Case>{
+           {"srdf_unknown_link", edited(semantic, "<chain base_link=\"", "<chain base_link=\"no_such_"), ""},
+           {"srdf_state_of_unknown_group", edited(semantic, "<group_state name=\"home\" group=\"arms\">", "<group_state name=\"home\" group=\"legs\">"), "legs"},
+           {"srdf_state_of_unknown_joint", edited(semantic, "<joint name=\"r_shoulder_pan_joint\" value=\"-0.4\"/>", "<joint name=\"r_knee\" value=\"-0.4\"/>"), "r_knee"},
+           {"srdf_unknown_subgroup", edited(semantic, "<group name=\"arms\"><group name=\"right_arm\"/>", "<group name=\"arms\"><group name=\"tail\"/>"), "tail"},
+           {"srdf_end_effector_of_unknown_group", edited(semantic, "group=\"right_gripper\" parent_group=\"right_arm\"", "group=\"claw\" parent_group=\"right_arm\""), "claw"},
+       })
+    expectOneError(c, ".srdf", [&](const auto& f) { robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", f); });
+  // A mimic joint that follows no joint: the URDF is named (it escaped as std::out_of_range).
+  const auto mimic = urdf.find("<mimic joint=\"");
+  ASSERT_NE(mimic, std::string::npos);
+  std::string bad_mimic = urdf;
+  bad_mimic.replace(mimic, 14, "<mimic joint=\"no_such_finger_");
+  expectOneError({"mimic_unknown_joint", bad_mimic, "no_such_finger_"}, ".urdf", [&](const auto& f) { robot::RobotModel::load(f, srdf); });
 }
 
 TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {

@@ -220,19 +220,24 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
   std::snprintf(line, sizeof line, "machine: %s, %u cores; build %s; tangle %s; %s\n", machine.cpu.c_str(), machine.cores,
                 machine.build_type.c_str(), machine.version.c_str(), machine.date.c_str());
   o << line;
-  o << "                          ---------------- tangle ----------------   ------- paper (Table I) -------\n";
-  std::snprintf(line, sizeof line, "%-14s %-7s %7s %8s %7s %8s %7s   %8s %7s %7s %9s\n", "problem", "strategy", "success", "mean s", "std s",
-                "median s", "grasps", "mean s", "std s", "grasps", "speedup");
+  o << "                          ------------------- tangle -------------------   ----- reference (paper, Table I) -----\n";
+  std::snprintf(line, sizeof line, "%-14s %-7s %7s %8s %7s %8s %7s %8s   %8s %7s %11s %7s\n", "problem", "strategy", "success", "mean s", "std s",
+                "median s", "grasps", "switches", "mean s", "std s", "grasp count", "ratio");
   o << line;
   for (const auto& s : summaries) {
     const auto p = paperRow(s.problem);
     char success[32];
     std::snprintf(success, sizeof success, "%zu/%zu", s.valid, s.runs);
-    std::snprintf(line, sizeof line, "%-14s %-7s %7s %8.2f %7.2f %8.2f %7.1f   %8.1f %7.1f %7.0f %8.0fx\n", s.problem.c_str(),
-                  s.strategy.c_str(), success, s.time_s.mean, s.time_s.std, s.time_s.median, s.grasps.mean, p ? p->time_mean_s : 0.0,
-                  p ? p->time_std_s : 0.0, p ? p->grasps : 0.0, p && s.time_s.mean > 0 ? p->time_mean_s / s.time_s.mean : 0.0);
+    std::snprintf(line, sizeof line, "%-14s %-7s %7s %8.2f %7.2f %8.2f %7.2f %8.2f   %8.1f %7.1f %11.0f %6.0fx\n", s.problem.c_str(),
+                  s.strategy.c_str(), success, s.time_s.mean, s.time_s.std, s.time_s.median, s.grasps.mean, s.grasp_switches.mean,
+                  p ? p->time_mean_s : 0.0, p ? p->time_std_s : 0.0, p ? p->grasps : 0.0,
+                  p && s.time_s.mean > 0 ? p->time_mean_s / s.time_s.mean : 0.0);
     o << line;
   }
+  o << "grasps: grasps used, the first included; switches: handovers. The paper's column is headed \"Avg grasp count\" and its\n"
+       "caption says \"number of grasp switches\"; it does not say which it counts. The ratio (reference mean / our mean) mixes\n"
+       "hardware, implementation and collision models (a 2013 MoveIt stack against ours); like with like is lazy against\n"
+       "paper strategy in this run.\n";
   o << "\nwhere the time goes (means per run, seconds; calls per run)\n";
   std::snprintf(line, sizeof line, "%-14s %-7s %8s %10s %9s %11s %10s %9s %10s\n", "problem", "strategy", "object", "following", "arm plan",
                 "validation", "arm calls", "IK calls", "backtracks");

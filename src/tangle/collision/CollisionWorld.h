@@ -50,6 +50,10 @@ class CollisionWorld {
   /// \brief Allows or forbids contact between two bodies.
   virtual void setAllowed(BodyId a, BodyId b, bool allowed) = 0;
   [[nodiscard]] virtual bool allowed(BodyId a, BodyId b) const = 0;
+  /// \brief Marks a body static (fixed in the world, like every obstacle): two static bodies
+  ///        are never checked against each other. O(1), where allowing every obstacle pair is
+  ///        O(n^2) (10,000 obstacles).
+  virtual void setStatic(BodyId body, bool is_static) = 0;
 
   [[nodiscard]] virtual std::size_t size() const = 0;
   [[nodiscard]] virtual const std::string& name(BodyId body) const = 0;

@@ -1,6 +1,7 @@
 // The FCL backend of CollisionWorld: primitives map to FCL shapes, meshes to OBBRSS trees.
 #include <fcl/fcl.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -51,6 +52,7 @@ class FclCollisionWorld final : public CollisionWorld {
     bodies_.push_back(std::move(body));
     by_name_.emplace(name, id);
     growAllowed();
+    moving_.push_back(id);  // ids grow, so the list stays sorted
     setPose(id, pose);
     return id;
   }
@@ -69,10 +71,23 @@ class FclCollisionWorld final : public CollisionWorld {
   void setAllowed(BodyId a, BodyId b, bool on) override {
     check(a);
     check(b);
-    allowed_[a * bodies_.size() + b] = on;
-    allowed_[b * bodies_.size() + a] = on;
+    setPartner(a, b, on);
+    setPartner(b, a, on);
   }
-  bool allowed(BodyId a, BodyId b) const override { return allowed_[a * bodies_.size() + b] != 0; }
+  bool allowed(BodyId a, BodyId b) const override {
+    if (bodies_[a].is_static && bodies_[b].is_static) return true;
+    const auto& partners = allowed_[a];
+    return std::binary_search(partners.begin(), partners.end(), b);
+  }
+
+  void setStatic(BodyId id, bool is_static) override {
+    check(id);
+    bodies_[id].is_static = is_static;
+    const auto it = std::lower_bound(moving_.begin(), moving_.end(), id);
+    const bool listed = it != moving_.end() && *it == id;
+    if (is_static && listed) moving_.erase(it);
+    if (!is_static && !listed) moving_.insert(it, id);
+  }
 
   std::size_t size() const override { return bodies_.size(); }
   const std::string& name(BodyId id) const override { return bodies_.at(id).name; }
@@ -104,12 +119,18 @@ class FclCollisionWorld final : public CollisionWorld {
     return std::nullopt;
   }
 
+  // Pairs in the order (a, b), a < b, as a plain double loop would visit them; a static body
+  // is paired only with the moving ones after it.
   std::optional<Contact> firstContact() const override {
     for (BodyId a = 0; a < bodies_.size(); ++a) {
       if (!bodies_[a].enabled) continue;
-      for (BodyId b = a + 1; b < bodies_.size(); ++b) {
-        if (!bodies_[b].enabled || allowed(a, b)) continue;
-        if (collide(a, b)) return Contact{a, b};
+      auto test = [&](BodyId b) { return bodies_[b].enabled && !allowed(a, b) && collide(a, b); };
+      if (bodies_[a].is_static) {
+        for (auto it = std::upper_bound(moving_.begin(), moving_.end(), a); it != moving_.end(); ++it)
+          if (test(*it)) return Contact{a, *it};
+      } else {
+        for (BodyId b = a + 1; b < bodies_.size(); ++b)
+          if (test(b)) return Contact{a, b};
       }
     }
     return std::nullopt;
@@ -137,10 +158,12 @@ class FclCollisionWorld final : public CollisionWorld {
       b.radius = body.radius;
       b.object = std::make_unique<fcl::CollisionObjectd>(b.geometry);
       b.enabled = body.enabled;
+      b.is_static = body.is_static;
       copy->bodies_.push_back(std::move(b));
       copy->by_name_.emplace(body.name, copy->bodies_.size() - 1);
     }
     copy->allowed_ = allowed_;
+    copy->moving_ = moving_;
     for (BodyId id = 0; id < bodies_.size(); ++id) copy->setPose(id, bodies_[id].pose);
     return copy;
   }
@@ -154,6 +177,7 @@ class FclCollisionWorld final : public CollisionWorld {
     geometry::Pose pose = geometry::Pose::Identity();
     double radius = 0.0;
     bool enabled = true;
+    bool is_static = false;
   };
 
   // Pairs with an exact special-purpose test; Unknown sends the pair to FCL.
@@ -192,17 +216,22 @@ class FclCollisionWorld final : public CollisionWorld {
     if (id >= bodies_.size()) throw std::out_of_range("no collision body with id " + std::to_string(id));
   }
 
-  void growAllowed() {
-    const std::size_t n = bodies_.size();
-    std::vector<std::uint8_t> grown(n * n, 0);
-    for (std::size_t a = 0; a + 1 < n; ++a)
-      for (std::size_t b = 0; b + 1 < n; ++b) grown[a * n + b] = allowed_[a * (n - 1) + b];
-    allowed_ = std::move(grown);
+  void growAllowed() { allowed_.emplace_back(); }
+
+  void setPartner(BodyId a, BodyId b, bool on) {
+    auto& partners = allowed_[a];
+    const auto it = std::lower_bound(partners.begin(), partners.end(), b);
+    const bool present = it != partners.end() && *it == b;
+    if (on && !present) partners.insert(it, b);
+    if (!on && present) partners.erase(it);
   }
 
   std::vector<Body> bodies_;
   std::unordered_map<std::string, BodyId> by_name_;
-  std::vector<std::uint8_t> allowed_;  // dense n x n, symmetric
+  // Per body, the sorted ids it may touch: adding a body costs O(1), not a copy of an n x n
+  // table (10,000 obstacles took minutes); a lookup is a binary search in a short list.
+  std::vector<std::vector<BodyId>> allowed_;
+  std::vector<BodyId> moving_;  // the bodies not static, sorted
 };
 
 }  // namespace
@@ -235,6 +264,29 @@ double boundingRadius(const Shape& shape) {
 const char* kindName(const Shape& shape) {
   static constexpr const char* names[] = {"box", "sphere", "cylinder", "capsule", "mesh", "ring", "card"};
   return names[shape.index()];
+}
+
+double signedDistance(const Shape& shape, const Eigen::Vector3d& p) {
+  struct Visitor {
+    const Eigen::Vector3d& p;
+    double operator()(const Box& b) const {
+      const Eigen::Vector3d q = p.cwiseAbs() - b.size / 2;
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    double operator()(const Sphere& s) const { return p.norm() - s.radius; }
+    double operator()(const Cylinder& c) const {
+      const Eigen::Vector2d d(Eigen::Vector2d(p.x(), p.y()).norm() - c.radius, std::abs(p.z()) - c.length / 2);
+      return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
+    }
+    double operator()(const Capsule& c) const {
+      const double z = std::clamp(p.z(), -c.length / 2, c.length / 2);
+      return (p - Eigen::Vector3d(0, 0, z)).norm() - c.radius;
+    }
+    double operator()(const Mesh& m) const { return geometry::signedDistance(*m.mesh, p); }
+    double operator()(const SplitRing& s) const { return geometry::signedDistance(*s.mesh, p); }
+    double operator()(const HoledPlate& s) const { return geometry::signedDistance(*s.mesh, p); }
+  };
+  return std::visit(Visitor{p}, shape);
 }
 
 SplitRing makeSplitRing(const geometry::RingParams& params) {

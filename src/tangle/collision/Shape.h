@@ -42,6 +42,10 @@ const geometry::TriangleMesh* meshOf(const Shape& shape);
 /// \brief Radius of the smallest sphere about the shape's origin that holds the shape.
 double boundingRadius(const Shape& shape);
 
+/// \brief Signed distance from `point` (in the shape's frame) to the shape's surface: negative
+///        inside. Exact for primitives, over the triangles for mesh-backed shapes.
+double signedDistance(const Shape& shape, const Eigen::Vector3d& point);
+
 /// \brief A short name of the shape kind ("box", "mesh", ...).
 const char* kindName(const Shape& shape);
 

@@ -1,5 +1,8 @@
 #include "tangle/geometry/TriangleMesh.h"
 
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -102,6 +105,63 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const TriangleMesh& mesh) {
     hi = hi.cwiseMax(v);
   }
   return {lo, hi};
+}
+
+}  // namespace tangle::geometry
+
+namespace tangle::geometry {
+namespace {
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Whether the ray p + t d (t > 0) crosses triangle abc (Moeller-Trumbore).
+bool rayCrosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-15) return false;
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot(h) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  const double v = d.dot(q) / det;
+  if (v < 0 || u + v > 1) return false;
+  return e2.dot(q) / det > 0;
+}
+
+}  // namespace
+
+double signedDistance(const TriangleMesh& mesh, const Eigen::Vector3d& point) {
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t crossings = 0;
+  // A direction no mesh of ours is aligned with, so the ray meets edges and vertices only by chance.
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773, 0.6217, 0.5298).normalized();
+  for (const auto& t : mesh.triangles) {
+    const auto& a = mesh.vertices[t[0]];
+    const auto& b = mesh.vertices[t[1]];
+    const auto& c = mesh.vertices[t[2]];
+    best = std::min(best, (closestOnTriangle(point, a, b, c) - point).norm());
+    crossings += rayCrosses(point, dir, a, b, c);
+  }
+  return crossings % 2 == 1 ? -best : best;
 }
 
 }  // namespace tangle::geometry

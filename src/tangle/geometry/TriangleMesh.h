@@ -38,6 +38,11 @@ double signedVolume(const TriangleMesh& mesh);
 /// \brief Radius of the smallest origin-centred sphere containing all vertices.
 double boundingRadius(const TriangleMesh& mesh);
 
+/// \brief Signed distance from `point` to the surface of a closed mesh: negative inside
+///        (by the parity of a ray's crossings), positive outside. Brute force over triangles:
+///        for checks at load time, not for planning.
+double signedDistance(const TriangleMesh& mesh, const Eigen::Vector3d& point);
+
 /// \brief Axis-aligned bounds (min, max) of the vertices.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const TriangleMesh& mesh);
 

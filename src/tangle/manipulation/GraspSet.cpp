@@ -1,4 +1,7 @@
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/collision/Shape.h"
+
+#include <cstdio>
 
 #include <set>
 
@@ -16,7 +19,7 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
   GraspSet set;
   set.file = std::filesystem::absolute(path).lexically_normal();
   const auto root = scene::YamlField::loadFile(set.file);
-  root.allowOnly({"format", "version", "object", "pre_grasp_distance", "finger_open", "finger_closed", "finger_openings", "grasps"});
+  root.allowOnly({"format", "version", "object", "pre_grasp_distance", "finger_open", "finger_closed", "finger_openings", "fit_tolerance", "grasps"});
   const auto format = root.at("format");
   if (format.string() != "tangle-grasps") format.fail("expected 'tangle-grasps'");
   const auto version = root.at("version");
@@ -39,6 +42,7 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
   } else {
     set.finger_openings = {set.finger_open, set.finger_closed + (set.finger_open - set.finger_closed) / 3};
   }
+  if (auto t = root.find("fit_tolerance")) set.fit_tolerance = t->nonNegative();
   std::set<std::string> names;
   for (const auto& g : root.at("grasps").sequence()) {
     g.allowOnly({"name", "position", "orientation"});
@@ -49,6 +53,28 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
     set.grasps.push_back(grasp);
   }
   if (set.grasps.empty()) root.at("grasps").fail("no grasps");
+  return set;
+}
+
+void requireGraspsFit(const GraspSet& grasps, const scene::ManipulatedObject& object) {
+  if (grasps.object != object.name)
+    throw scene::SceneError(grasps.file, 0, "object", "the grasps are for '" + grasps.object + "', the scene's object is '" + object.name + "'");
+  for (const auto& g : grasps.grasps) {
+    const double d = collision::signedDistance(object.shape.shape, g.object_T_tool.translation());
+    if (d > grasps.fit_tolerance) {
+      char text[256];
+      std::snprintf(text, sizeof text, "grasp '%s': its tool point lies %.1f mm outside the %s '%s' (at most %.1f mm: fit_tolerance)", g.name.c_str(),
+                    1e3 * d, object.shape.type.c_str(), object.name.c_str(), 1e3 * grasps.fit_tolerance);
+      throw scene::SceneError(grasps.file, 0, "grasps", text);
+    }
+  }
+}
+
+GraspSet loadGraspSetFor(const scene::Scene& scene) {
+  if (scene.object.grasps_file.empty())
+    throw scene::SceneError(scene.file, 0, "object.grasps", "the object names no grasp file (level 2 needs one)");
+  auto set = loadGraspSet(scene.object.grasps_file);
+  requireGraspsFit(set, scene.object);
   return set;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tangle/geometry/Pose.h"
+#include "tangle/scene/Scene.h"
 
 namespace tangle::manipulation {
 
@@ -28,6 +29,9 @@ struct GraspSet {
   /// Openings tried, widest first, where an open hand must fit beside the object (an
   /// approach, a release): from the file, else finger_open and a third of the way down.
   std::vector<double> finger_openings;
+  /// How far outside the object's surface a grasp's tool point may lie [m] (it should be on
+  /// or in what the fingers close on).
+  double fit_tolerance = 0.001;
   std::vector<Grasp> grasps;
 
   /// \brief The tool frame of the pre-grasp: the grasp moved back along its approach axis.
@@ -36,5 +40,13 @@ struct GraspSet {
 
 /// \brief Reads a grasp set; a bad file is a scene::SceneError naming file, field and line.
 GraspSet loadGraspSet(const std::filesystem::path& file);
+
+/// \brief Refuses (scene::SceneError naming the grasp file and the grasp) a set that does not fit
+///        `object`: another object's name, or a tool point farther than fit_tolerance outside
+///        the object's surface (a grasp that would close on air).
+void requireGraspsFit(const GraspSet& grasps, const scene::ManipulatedObject& object);
+
+/// \brief The grasp file a scene's object names, read and checked against the object.
+GraspSet loadGraspSetFor(const scene::Scene& scene);
 
 }  // namespace tangle::manipulation

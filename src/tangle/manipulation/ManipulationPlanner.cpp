@@ -505,6 +505,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
                                     std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                                     const ProgressFn& progress) {
   robot::requireTwoGrippingArms(*model, problem.rest_state);
+  requireGraspsFit(grasps, problem.scene->object);
   const auto t0 = Clock::now();
   // OMPL's planners draw their seeds from its process-wide generator when they are made: reset
   // here, every planner of this call follows the call's seed (concurrent calls would share it).

@@ -91,8 +91,7 @@ ObjectSpace::ObjectSpace(const scene::Scene& scene, Obstacles obstacles, ObjectS
     ++obstacle_count_;
   }
   object_ = world_->addBody(scene.object.name, scene.object.shape.shape, geometry::Pose::Identity());
-  for (collision::BodyId a = 0; a < object_; ++a)
-    for (collision::BodyId b = a + 1; b < object_; ++b) world_->setAllowed(a, b, true);
+  for (collision::BodyId a = 0; a < object_; ++a) world_->setStatic(a, true);  // the obstacles: only the object's contacts matter
   radius_ = world_->boundingRadius(object_);
   for (const auto& [name, named] : scene.poses) {
     const Eigen::Vector3d p = (to_frame * scene.worldPose(name)).translation();

@@ -34,8 +34,7 @@ void RobotCollision::applyAllowed() {
   for (std::size_t i = 0; i < link_bodies_.size(); ++i)
     for (std::size_t j = i + 1; j < link_bodies_.size(); ++j)
       world_->setAllowed(link_bodies_[i].body, link_bodies_[j].body, allowedLinks(link_bodies_[i].link, link_bodies_[j].link));
-  for (std::size_t i = 0; i < obstacles_.size(); ++i)
-    for (std::size_t j = i + 1; j < obstacles_.size(); ++j) world_->setAllowed(obstacles_[i], obstacles_[j], true);
+  for (const auto id : obstacles_) world_->setStatic(id, true);  // obstacles never meet each other
   if (object_) {
     for (const auto& lb : link_bodies_) {
       const bool gripper = held_by_ >= 0 && std::find(gripper_links_.begin(), gripper_links_.end(), lb.link) != gripper_links_.end();

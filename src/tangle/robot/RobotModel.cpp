@@ -184,12 +184,31 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
   for (auto& joint : model->joints_) {
     const auto j = urdf->getJoint(joint.name);
     if (j && j->mimic) {
-      joint.mimic_of = model->variableIndex(j->mimic->joint_name);
+      try {
+        joint.mimic_of = model->variableIndex(j->mimic->joint_name);
+      } catch (const std::out_of_range&) {
+        bad(urdf_file, "joint " + joint.name + " mimic", "follows '" + j->mimic->joint_name + "', which is no moving joint of the robot");
+      }
       joint.mimic_multiplier = j->mimic->multiplier;
       joint.mimic_offset = j->mimic->offset;
     }
   }
 
+  readSrdf(*model, urdf_file, srdf_file);
+  return model;
+}
+
+void RobotModel::readSrdf(RobotModel& m, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+  // A lookup the checks below missed (an unknown group, joint or link) still names the file.
+  try {
+    readSrdfElements(m, urdf_file, srdf_file);
+  } catch (const std::out_of_range& e) {
+    bad(srdf_file, "", e.what());
+  }
+}
+
+void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+  RobotModel* model = &m;
   // The SRDF, MoveIt's semantic file.
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(srdf_file.c_str()) != tinyxml2::XML_SUCCESS)
@@ -265,16 +284,24 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
     }
     model->states_.push_back(std::move(state));
   }
-  for (const auto* e = robot->FirstChildElement("end_effector"); e; e = e->NextSiblingElement("end_effector"))
-    model->end_effectors_.push_back({attr(e, "name"), attr(e, "parent_link"), attr(e, "group"),
-                                     e->Attribute("parent_group") ? e->Attribute("parent_group") : ""});
+  for (const auto* e = robot->FirstChildElement("end_effector"); e; e = e->NextSiblingElement("end_effector")) {
+    EndEffector ee{attr(e, "name"), attr(e, "parent_link"), attr(e, "group"), e->Attribute("parent_group") ? e->Attribute("parent_group") : ""};
+    const std::string where = "line " + std::to_string(e->GetLineNum());
+    (void)link_index(ee.parent_link, e);
+    auto known = [&](const std::string& g) {
+      return std::any_of(model->groups_.begin(), model->groups_.end(), [&](const Group& x) { return x.name == g; });
+    };
+    if (!known(ee.group)) bad(srdf_file, where, "end effector '" + ee.name + "' names an unknown group '" + ee.group + "'");
+    if (!ee.parent_group.empty() && !known(ee.parent_group))
+      bad(srdf_file, where, "end effector '" + ee.name + "' names an unknown parent_group '" + ee.parent_group + "'");
+    model->end_effectors_.push_back(std::move(ee));
+  }
   for (const auto* d = robot->FirstChildElement("disable_collisions"); d; d = d->NextSiblingElement("disable_collisions")) {
     const std::string a = attr(d, "link1"), b = attr(d, "link2");
     (void)link_index(a, d);
     (void)link_index(b, d);
     model->disabled_.emplace_back(a, b);
   }
-  return model;
 }
 
 int RobotModel::linkIndex(const std::string& link) const {

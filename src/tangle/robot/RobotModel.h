@@ -103,6 +103,9 @@ class RobotModel {
   [[nodiscard]] bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
 
  private:
+  static void readSrdf(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
+  static void readSrdfElements(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
+
   std::string name_;
   std::filesystem::path urdf_file_, srdf_file_;
   std::vector<Link> links_;

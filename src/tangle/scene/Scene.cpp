@@ -34,9 +34,7 @@ ObjectWorld buildObjectWorld(const Scene& scene, ObstacleSet set) {
   }
   out.object = out.world->addBody(scene.object.name, scene.object.shape.shape, scene.referencePose());
   // Obstacles never move against each other: only object contacts matter.
-  for (std::size_t i = 0; i < out.obstacles.size(); ++i)
-    for (std::size_t j = i + 1; j < out.obstacles.size(); ++j)
-      out.world->setAllowed(out.obstacles[i], out.obstacles[j], true);
+  for (const auto id : out.obstacles) out.world->setStatic(id, true);
   return out;
 }
 

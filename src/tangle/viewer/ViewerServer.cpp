@@ -87,6 +87,7 @@ struct ViewerServer::Impl {
   std::mutex mutex;       // the roadmap and the object spaces (their scratch)
   std::mutex plan_mutex;  // one plan at a time
   std::atomic<int> plans_waiting{0};
+  std::size_t unsaved_vertices = 0;  // added by Grow since the last Save (under `mutex`)
   object_planning::ObjectSpace all, fixtures;
   geometry::Pose frame;
   json scene_json;
@@ -246,6 +247,7 @@ struct ViewerServer::Impl {
         if (const auto c = fixtures.inBounds(p) ? fixtures.contactAt(p) : "the roadmap's bounds"; !c.empty())
           throw BadRequest(422, std::string("the ") + name + " pose is not free: the object touches " + c);
       const auto r = object_planning::growRoadmap(ctx.roadmap, fixtures, a, b, grow, "viewer_start", "viewer_goal", keep);
+      unsaved_vertices += r.vertices_added;
       reply(res, 200, {{"added", r.added}, {"connected", r.connected}, {"planner_ran", r.planner_ran}, {"planner_solved", r.planner_solved},
                        {"vertices_added", r.vertices_added}, {"edges_added", r.edges_added}, {"time_s", r.time_s}, {"components", r.components},
                        {"note", r.note}, {"roadmap", roadmapNow()}});
@@ -255,6 +257,7 @@ struct ViewerServer::Impl {
       std::lock_guard lock(mutex);
       if (settings.roadmap_file.empty()) throw BadRequest(409, "the scene names no roadmap file: start tangle serve with --roadmap FILE");
       object_planning::saveRoadmap(ctx.roadmap, settings.roadmap_file);
+      unsaved_vertices = 0;
       reply(res, 200, {{"file", settings.roadmap_file.string()}, {"vertices", ctx.roadmap.vertices().size()},
                        {"edges", ctx.roadmap.edges().size()}, {"components", ctx.roadmap.componentSizes()}});
     }));
@@ -343,6 +346,11 @@ bool ViewerServer::bind(std::string& error) {
 
 int ViewerServer::port() const { return impl_->port; }
 const std::string& ViewerServer::token() const { return impl_->token; }
+std::size_t ViewerServer::unsavedVertices() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->unsaved_vertices;
+}
+const std::filesystem::path& ViewerServer::roadmapFile() const { return impl_->settings.roadmap_file; }
 void ViewerServer::run() { impl_->http.listen_after_bind(); }
 void ViewerServer::stop() { impl_->http.stop(); }
 

@@ -57,6 +57,10 @@ class ViewerServer {
   [[nodiscard]] int port() const;
   /// \brief The token POST requests must carry as X-Tangle-Token (also GET /api/session).
   [[nodiscard]] const std::string& token() const;
+  /// \brief Vertices Grow added since the last Save (what stopping now would lose).
+  [[nodiscard]] std::size_t unsavedVertices() const;
+  /// \brief The file Save writes.
+  [[nodiscard]] const std::filesystem::path& roadmapFile() const;
   /// \brief Serves until stop() (blocks).
   void run();
   /// \brief Makes run() return; callable from another thread.
