@@ -10,6 +10,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TANGLE_WERROR "Treat warnings as errors" ON)
+option(BUILD_SHARED_LIBS "Build the tangle library as a shared library" OFF)
+# Position-independent everywhere: a shared library or a Python module can link the static one.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(TANGLE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TANGLE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(TANGLE_BUILD_FUZZ "Build the libFuzzer targets (clang; see make fuzz)" OFF)
@@ -29,15 +32,9 @@ find_package(tinyxml2 REQUIRED)
 # (OpenSSL, zlib, brotli support) must match wherever httplib.h is included.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
-# Debian's omplConfig gives variables, not a target: wrap them in one.
-if(NOT TARGET ompl::ompl)
-  add_library(ompl::ompl INTERFACE IMPORTED)
-  find_package(Boost REQUIRED COMPONENTS serialization filesystem system program_options)
-  set(_ompl_includes ${OMPL_INCLUDE_DIRS})
-  list(REMOVE_ITEM _ompl_includes /usr/include)  # a -isystem /usr/include breaks #include_next
-  set_target_properties(ompl::ompl PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_ompl_includes}"
-                                              INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES};Boost::serialization;Boost::filesystem;Boost::system")
-endif()
+# Debian's omplConfig gives variables, not a target: wrap them in one (the installed package
+# config does the same with this file).
+include(${PROJECT_SOURCE_DIR}/cmake/tangleOmplTarget.cmake)
 
 # Warnings and sanitizers are applied per target through this interface library.
 add_library(tangle_options INTERFACE)
@@ -53,6 +50,11 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(app)
+
+# The data the programs find at run time (util/DataPaths.h): <prefix>/share/tangle.
+include(GNUInstallDirs)
+install(DIRECTORY problems robots DESTINATION ${CMAKE_INSTALL_DATADIR}/tangle)
+install(DIRECTORY web/dist DESTINATION ${CMAKE_INSTALL_DATADIR}/tangle/web OPTIONAL)
 
 if(TANGLE_BUILD_TESTS)
   enable_testing()

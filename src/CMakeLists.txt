@@ -46,7 +46,9 @@ target_link_libraries(tangle
 # Eigen + FCL headers trigger warnings we do not own.
 # The data folder when neither $TANGLE_DATA_DIR nor an installed share/tangle is found: the
 # source tree (problems/, robots/, web/dist/). Private: nothing outside the library sees it.
-set_source_files_properties(tangle/util/DataPaths.cpp PROPERTIES COMPILE_DEFINITIONS "TANGLE_DEFAULT_DATA_DIR=\"${PROJECT_SOURCE_DIR}\"")
+include(GNUInstallDirs)
+set_source_files_properties(tangle/util/DataPaths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TANGLE_DEFAULT_DATA_DIR=\"${PROJECT_SOURCE_DIR}\";TANGLE_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/tangle\"")
 set_source_files_properties(tangle/benchmark/PlanBenchmark.cpp PROPERTIES
   COMPILE_DEFINITIONS "TANGLE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TANGLE_VERSION=\"${PROJECT_VERSION}\"")
 
@@ -55,11 +57,12 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
 target_include_directories(tangle PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-install(TARGETS tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE)
 install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tangleConfig.cmake.in
   ${PROJECT_BINARY_DIR}/tangleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/tangleConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/tangleConfig.cmake ${PROJECT_BINARY_DIR}/tangleConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
+  ${PROJECT_SOURCE_DIR}/cmake/tangleOmplTarget.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

@@ -2,6 +2,9 @@
 // (a teleport, a drop, a collision, a joint-limit breach, a mismatched grasp) is rejected with
 // a violation of that kind at the right time.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
 #include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
@@ -191,4 +194,47 @@ TEST(Validator, AHugeJointValueIsRefusedNotReplayed) {
   EXPECT_FALSE(r.valid());
   EXPECT_TRUE(has(r, "joint_limits")) << list(r);
   EXPECT_TRUE(has(r, "format")) << list(r);
+}
+
+// The broken plans of the trust issue, each rejected with the kind that says what is wrong.
+TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
+  const auto& model = *takeout().model;
+  struct Broken {
+    std::string what, kind;
+    std::function<void(plan::Plan&)> edit;
+  };
+  auto transfer = [](plan::Plan& p) -> plan::Segment& { return segment(p, plan::SegmentKind::Transfer); };
+  const std::vector<Broken> cases{
+      {"the object moved 5 mm in a held segment", "grasp",
+       [&](plan::Plan& p) { transfer(p).waypoints[1].object.translation().x() += 0.005; }},
+      {"a holding arm's joint changed 0.2 rad", "grasp",
+       [&](plan::Plan& p) {
+         auto& s = transfer(p);
+         s.waypoints[1].q[model.group(s.held_by.front().arm).variables.front()] += 0.2;
+       }},
+      {"a joint past its limit", "joint_limits",
+       [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints.back().q[model.variableIndex("r_elbow_flex_joint")] = 0.3; }},
+      {"the object let go in mid-air", "drop", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transfer, 1).held_by.clear(); }},
+      {"a segment deleted and the times shifted", "seam",
+       [&](plan::Plan& p) {
+         std::size_t i = 1;
+         while (!(p.segments[i].kind == plan::SegmentKind::Transit &&
+                  (p.segments[i].waypoints.front().q - p.segments[i].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
+           ++i;
+         const double gap = p.segments[i].waypoints.back().time - p.segments[i].waypoints.front().time;
+         p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(i));
+         for (std::size_t k = i; k < p.segments.size(); ++k)
+           for (auto& w : p.segments[k].waypoints) w.time -= gap;
+       }},
+      {"the final pose moved 2 cm", "goal", [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
+      {"a NaN joint value", "joint_limits", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
+      {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
+  };
+  for (const auto& c : cases) {
+    plan::Plan p = takeout().plan;
+    c.edit(p);
+    const auto r = check(p);
+    EXPECT_FALSE(r.valid()) << c.what;
+    EXPECT_TRUE(has(r, c.kind, -1e9)) << c.what << ": expected a '" << c.kind << "' violation, got:\n" << list(r);
+  }
 }

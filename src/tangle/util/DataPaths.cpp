@@ -34,6 +34,8 @@ std::filesystem::path dataDirectory() {
     const auto installed = exe.parent_path().parent_path() / "share/tangle";
     if (holdsData(installed)) return installed;
   }
+  // A program linking an installed library: the data installed with it.
+  if (holdsData(TANGLE_INSTALL_DATA_DIR)) return std::filesystem::path(TANGLE_INSTALL_DATA_DIR);
   return std::filesystem::path(TANGLE_DEFAULT_DATA_DIR);
 }
 

@@ -2,7 +2,8 @@
 /// \file
 /// \brief Where tangle's data (bundled problems, robots, the viewer's page) is found at run
 ///        time, without the source tree: $TANGLE_DATA_DIR, else `share/tangle` beside the
-///        running program's prefix, else the source tree the library was built from.
+///        running program's prefix (`<prefix>/bin/tangle`), else the install prefix's
+///        `share/tangle` when installed there, else the source tree the library was built from.
 
 #include <filesystem>
 #include <vector>
