@@ -34,7 +34,8 @@ void serve(const ServeOptions& o) {
   }
   viewer::ServerContext ctx;
   ctx.scene = scene::loadScene(scene_file);
-  ctx.model = robot::RobotModel::load(o.robot.files(ctx.scene.get()).urdf, o.robot.files(ctx.scene.get()).srdf);
+  const auto robot_files = o.robot.files(ctx.scene.get());
+  ctx.model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   ctx.grasps = manipulation::loadGraspSetFor(*ctx.scene);
   viewer::ServerSettings settings = o.server;
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);

@@ -207,3 +207,17 @@ TEST(Search, StrategyNames) {
   EXPECT_EQ(strategyFromString("paper"), Strategy::Paper);
   EXPECT_FALSE(strategyFromString("fast").has_value());
 }
+
+// A cancel flag stops the search as its time limit would, and says it was cancelled.
+TEST(Search, ACancelFlagStopsTheSearch) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 20);
+  std::atomic<bool> cancel{true};
+  SearchSettings settings;
+  settings.cancel = &cancel;
+  const auto r = searchGrasps(space, settings);
+  EXPECT_EQ(r.status, SearchStatus::Timeout);
+  EXPECT_NE(r.reason.find("cancelled"), std::string::npos) << r.reason;
+  cancel = false;
+  EXPECT_TRUE(searchGrasps(space, settings).success());
+}

@@ -32,8 +32,10 @@ class Dfs {
       : space_(space), settings_(settings), result_(result), t0_(std::chrono::steady_clock::now()) {}
 
   bool timedOut() const {
+    if (settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed)) return true;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() > settings_.time_limit;
   }
+  bool cancelled() const { return settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed); }
 
   // True when a complete chain below `node` was found (result_.chain then holds it).
   bool expand(const SearchNode& node) {
@@ -152,7 +154,10 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
     return result;
   }
   result.chain.clear();
-  if (dfs.timedOut()) {
+  if (dfs.cancelled()) {
+    result.status = SearchStatus::Timeout;
+    result.reason = "cancelled (the farthest a chain of grasps carried the object: state " + std::to_string(result.farthest) + ")";
+  } else if (dfs.timedOut()) {
     result.status = SearchStatus::Timeout;
     char buf[160];
     std::snprintf(buf, sizeof buf, "no sequence of grasps found within %.3f s (the farthest a chain of grasps carried the object: state %zu of %zu)",

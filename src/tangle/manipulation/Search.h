@@ -5,6 +5,7 @@
 ///        abstract SearchSpace, so that the logic is tested with scripted follow and planning
 ///        results (as MoveIt Task Constructor tests its containers with mock stages).
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <optional>
@@ -78,6 +79,9 @@ struct SearchSettings {
   /// When no take-over works at the last followed state, also try handing over this many
   /// evenly spaced earlier states of the same transfer (0: only the last).
   std::size_t earlier_handover_points = 3;
+  /// When set and true, the search stops as at its time limit (a person pressed Cancel, the
+  /// server is shutting down); read, never written, by the search. Owned by the caller.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 enum class SearchStatus { Success, NoSolution, Timeout };

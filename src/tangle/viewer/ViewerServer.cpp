@@ -12,6 +12,7 @@
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/Planners.h"
+#include "tangle/scene/SceneError.h"
 #include "tangle/viewer/ViewerData.h"
 
 // Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers included after it.
@@ -87,6 +88,7 @@ struct ViewerServer::Impl {
   std::mutex mutex;       // the roadmap and the object spaces (their scratch)
   std::mutex plan_mutex;  // one plan at a time
   std::atomic<int> plans_waiting{0};
+  std::atomic<bool> stopping{false};
   std::size_t unsaved_vertices = 0;  // added by Grow since the last Save (under `mutex`)
   object_planning::ObjectSpace all, fixtures;
   geometry::Pose frame;
@@ -120,6 +122,8 @@ struct ViewerServer::Impl {
       } catch (const json::exception& e) {
         reply(res, 400, {{"error", std::string("bad JSON: ") + e.what()}});
       } catch (const std::invalid_argument& e) {
+        reply(res, 422, {{"error", e.what()}});
+      } catch (const scene::SceneError& e) {  // the problem, robot or grasp files cannot do what was asked
         reply(res, 422, {{"error", e.what()}});
       } catch (const std::exception& e) {
         reply(res, 500, {{"error", e.what()}});
@@ -310,6 +314,8 @@ struct ViewerServer::Impl {
       roadmap = std::make_shared<const object_planning::Roadmap>(ctx.roadmap);
     }
     std::lock_guard planning(plan_mutex);
+    if (stopping) throw BadRequest(503, "the server is shutting down");
+    ms.search.cancel = &stopping;  // stop() cancels a running plan instead of waiting for it
     const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms);
     json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s},
                 {"validation_time_s", r.plan.stats.validation_time_s}};
@@ -352,6 +358,9 @@ std::size_t ViewerServer::unsavedVertices() const {
 }
 const std::filesystem::path& ViewerServer::roadmapFile() const { return impl_->settings.roadmap_file; }
 void ViewerServer::run() { impl_->http.listen_after_bind(); }
-void ViewerServer::stop() { impl_->http.stop(); }
+void ViewerServer::stop() {
+  impl_->stopping = true;
+  impl_->http.stop();
+}
 
 }  // namespace tangle::viewer
