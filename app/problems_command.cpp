@@ -35,7 +35,12 @@ std::vector<std::filesystem::path> problemsOfScene(const std::filesystem::path& 
   return files;
 }
 
-std::filesystem::path resolveProblem(const std::string& arg) { return scene::resolveProblemFile(arg, problemClasses()); }
+std::filesystem::path resolveProblem(const std::string& arg) {
+  // A file first: a broken bundled manifest must not stop a user's own problem.
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(arg, ec)) return arg;
+  return scene::resolveProblemFile(arg, problemClasses());
+}
 
 void RobotChoice::addOptions(CLI::App* command) {
   command->add_option("--robot", name, "a bundled robot by name (tangle robot list); default: the problem's or scene's robot");

@@ -149,7 +149,12 @@ struct ViewerServer::Impl {
     const std::string suffix = ":" + std::to_string(port);
     if (host.size() <= suffix.size() || host.compare(host.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
     const std::string name = host.substr(0, host.size() - suffix.size());
-    return name == "127.0.0.1" || name == "localhost" || name == "[::1]" || name == lowercase(settings.host);
+    if (name == "127.0.0.1" || name == "localhost" || name == "[::1]" || name == lowercase(settings.host)) return true;
+    // Listening on every address (--host 0.0.0.0): any address literal of this machine is
+    // ours; a name is not (a rebound name is what the check is for).
+    const bool wildcard = settings.host == "0.0.0.0" || settings.host == "::";
+    const bool literal = !name.empty() && (name.front() == '[' || name.find_first_not_of("0123456789.") == std::string::npos);
+    return wildcard && literal;
   }
 
   // Before any route: the Host must be ours; a browser's Origin, when sent, must be ours too;
