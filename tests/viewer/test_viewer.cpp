@@ -136,8 +136,9 @@ TEST(ViewerData, PlaybackIsBoundedWhateverThePlanSaysItsTimesAre) {
     auto plan = twoSegmentPlan(*model);
     plan.segments.back().waypoints.back().time = last;
     const auto j = viewer::playbackJson(plan, *model);
-    EXPECT_LE(j["frames"]["time"].size(), viewer::kMaxPlaybackFrames) << last;
-    EXPECT_GT(j["frames"]["time"].size(), 1000u) << last;
+    const std::size_t frames = j["frames"]["holder"].size();
+    EXPECT_LE(frames, viewer::kMaxPlaybackFrames) << last;
+    EXPECT_GT(frames, 1000u) << last;
   }
   auto negative = twoSegmentPlan(*model);
   for (auto& s : negative.segments)
