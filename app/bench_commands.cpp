@@ -279,7 +279,6 @@ void benchPlan(const PlanBenchOptions& o) {
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
-        op::seedOmpl(seed);  // each run as `tangle plan --seed N` would plan it
         runs.push_back(benchmark::runOnce(p, model, grasps, roadmap, strategy, seed, settings));
         const auto& r = runs.back();
         if (!o.quiet) {

@@ -49,6 +49,12 @@ struct RobotChoice {
 /// ranges let NaN through (every comparison with it is false).
 CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);
 
+/// Refuses (SceneError naming `what`) values that are not all finite.
+void requireFinite(const std::vector<double>& values, const char* what);
+
+/// A pose given as 7 numbers x y z qw qx qy qz on the command line: finite, a unit quaternion.
+void requirePoseNumbers(const std::vector<double>& values, const char* what);
+
 /// Exit code the CLI returns after the chosen command's callback ran.
 int exitCode();
 void setExitCode(int code);

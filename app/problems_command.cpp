@@ -64,6 +64,19 @@ scene::RobotFiles RobotChoice::files(const scene::Scene* scene) const {
   return scene::bundledRobot(scene::kDefaultRobot);
 }
 
+void requireFinite(const std::vector<double>& values, const char* what) {
+  for (double v : values)
+    if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");
+}
+
+void requirePoseNumbers(const std::vector<double>& v, const char* what) {
+  if (v.size() != 7) throw scene::SceneError(what, 0, "", "a pose is 7 numbers: x y z qw qx qy qz");
+  requireFinite(v, what);
+  const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+  if (std::abs(norm - 1.0) > 1e-3)
+    throw scene::SceneError(what, 0, "", "the quaternion (qw qx qy qz) must have norm 1, got " + std::to_string(norm));
+}
+
 CLI::Validator finiteIn(double lo, double hi, bool lo_open) {
   char desc[96];
   std::snprintf(desc, sizeof desc, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);

@@ -33,11 +33,6 @@ struct RobotOptions {
   }
 };
 
-void requireFinite(const std::vector<double>& values, const char* what) {
-  for (double v : values)
-    if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");
-}
-
 void list() {
   const auto robots = scene::bundledRobots();
   for (const auto& r : robots) {
@@ -103,11 +98,7 @@ void fk(const RobotOptions& o) {
 }
 
 void ik(const RobotOptions& o) {
-  if (o.target.size() != 7) throw scene::SceneError("TARGET", 0, "", "a target is 7 numbers: x y z qw qx qy qz");
-  requireFinite(o.target, "TARGET");
-  const double norm = std::sqrt(o.target[3] * o.target[3] + o.target[4] * o.target[4] + o.target[5] * o.target[5] + o.target[6] * o.target[6]);
-  if (std::abs(norm - 1.0) > 1e-3)
-    throw scene::SceneError("TARGET", 0, "", "the quaternion (qw qx qy qz) must have norm 1, got " + std::to_string(norm));
+  requirePoseNumbers(o.target, "TARGET");
   const auto m = o.load();
   const auto& g = o.chain(*m);
   const geometry::Pose target = geometry::poseFromXyzWxyz({o.target[0], o.target[1], o.target[2]},

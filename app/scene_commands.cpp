@@ -69,11 +69,7 @@ void exportMesh(const std::string& scene_file, const std::string& body, const st
 }
 
 void checkPose(const std::string& scene_file, const std::string& frame, const std::vector<double>& v) {
-  if (v.size() != 7) throw scene::SceneError("POSE", 0, "", "a pose is 7 numbers: x y z qw qx qy qz");
-  for (double x : v)
-    if (!std::isfinite(x)) throw scene::SceneError("POSE", 0, "", "expected finite numbers");
-  const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-  if (std::abs(norm - 1.0) > 1e-3) throw scene::SceneError("POSE", 0, "", "the quaternion (qw qx qy qz) must have norm 1, got " + std::to_string(norm));
+  requirePoseNumbers(v, "POSE");
   const auto scene = scene::loadScene(scene_file);
   const geometry::Pose pose = scene->framePose(frame.empty() ? scene->reference_frame : frame) *
                               geometry::poseFromXyzWxyz(std::array<double, 3>{v[0], v[1], v[2]}, std::array<double, 4>{v[3], v[4], v[5], v[6]});
