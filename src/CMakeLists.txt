@@ -7,6 +7,7 @@ add_library(tangle
   tangle/collision/AllowedCollisionMatrix.cpp
   tangle/collision/FclCollisionWorld.cpp
   tangle/collision/MotionCheck.cpp
+  tangle/collision/ContactTests.cpp
   tangle/collision/RingPlateContact.cpp
   tangle/scene/SceneError.cpp
   tangle/scene/YamlReader.cpp

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "tangle/collision/CollisionWorld.h"
+#include "tangle/collision/ContactTests.h"
 #include "tangle/collision/MotionCheck.h"
 #include "tangle/geometry/ProceduralMeshes.h"
 
@@ -257,4 +258,57 @@ TEST(JointMotion, ResolutionBoundsEveryJoint) {
   EXPECT_NEAR(hit.invalid_at, 0.5, 0.03);
 }
 
-INSTANTIATE_TEST_SUITE_P(Fcl, CollisionWorldTest, ::testing::Values(Factory(&makeFclCollisionWorld)));
+INSTANTIATE_TEST_SUITE_P(Fcl, CollisionWorldTest, ::testing::Values(Factory([] { return makeFclCollisionWorld(); }),
+                                                           Factory([] { return makeFclCollisionWorld(std::make_shared<ContactTests>()); })));
+
+namespace {
+ExactContact alwaysTouching(const Shape&, const geometry::Pose&, const Shape&, const geometry::Pose&) noexcept {
+  return ExactContact::Collision;
+}
+double farAway(const Shape&, const Eigen::Vector3d&) noexcept { return 1e9; }
+}  // namespace
+
+// The table decides the pairs it has an entry for, in either order of the bodies; the
+// others go to FCL. Two spheres 1 mm apart whose boxes overlap: FCL says free.
+TEST(ContactTests, ARegisteredPairTestDecidesThePairInBothOrders) {
+  auto tests = std::make_shared<ContactTests>();
+  tests->addPairTest(shapeKind<Sphere>(), shapeKind<Box>(), alwaysTouching);
+  auto world = makeFclCollisionWorld(tests);
+  const BodyId s = world->addBody("s", Sphere{0.05}, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));
+  const BodyId t = world->addBody("t", Sphere{0.05}, makePose({0.101, 0, 0}, Eigen::Quaterniond::Identity()));
+  const BodyId b = world->addBody("b", Box{{0.1, 0.1, 0.1}}, makePose({0.0, 0.0, 0.09}, Eigen::Quaterniond::Identity()));
+  EXPECT_FALSE(world->collide(s, t));  // no entry: FCL
+  EXPECT_TRUE(world->collide(s, b));   // the entry, sphere first
+  EXPECT_TRUE(world->collide(b, s));   // the entry, box first
+  EXPECT_TRUE(world->clone()->collide(b, s));  // clones share the table
+  // A distance bound that proves every body far away makes every pair free.
+  auto far = std::make_shared<ContactTests>();
+  far->addDistanceBound(shapeKind<Box>(), farAway);
+  auto free_world = makeFclCollisionWorld(far);
+  const BodyId fs = free_world->addBody("s", Sphere{0.05}, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));
+  const BodyId fb = free_world->addBody("b", Box{{0.1, 0.1, 0.1}}, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));
+  EXPECT_FALSE(free_world->collide(fs, fb));
+  EXPECT_THROW(makeFclCollisionWorld(nullptr), std::invalid_argument);
+  EXPECT_THROW(tests->addPairTest(kShapeKinds, 0, alwaysTouching), std::invalid_argument);
+}
+
+// The bundled table holds the ring-plate test: the ring through a hole is free by the exact
+// test and by FCL's meshes alike, and the table changes no answer there.
+TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
+  const geometry::RingParams ring;
+  const geometry::CardParams card;
+  const geometry::Pose through = makePose({card.holes[0].center.x() - ring.major_radius, 0, 0},
+                                          Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
+  for (const auto& tests : {defaultContactTests(), std::shared_ptr<const ContactTests>(std::make_shared<ContactTests>())}) {
+    auto world = makeFclCollisionWorld(tests);
+    const BodyId r = world->addBody("ring", makeSplitRing(ring), through);
+    const BodyId c = world->addBody("card", makeHoledPlate(card), geometry::Pose::Identity());
+    EXPECT_FALSE(world->collide(r, c));
+    world->setPose(r, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));  // the ring's wire through the card's bridge
+    EXPECT_TRUE(world->collide(r, c));
+  }
+  const auto ring_shape = makeSplitRing(ring);
+  const auto card_shape = makeHoledPlate(card);
+  EXPECT_NE(defaultContactTests()->test(ring_shape, through, 0.04, card_shape, geometry::Pose::Identity(), 0.1),
+            ExactContact::Unknown);
+}

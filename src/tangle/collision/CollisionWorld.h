@@ -81,7 +81,12 @@ class CollisionWorld {
   [[nodiscard]] BodyId require(std::string_view name) const;
 };
 
-/// \brief The FCL backend (meshes as OBBRSS bounding-volume hierarchies).
-std::unique_ptr<CollisionWorld> makeFclCollisionWorld();
+class ContactTests;
+/// \brief The table of special-purpose tests tangle registers (ContactTests.h).
+std::shared_ptr<const ContactTests> defaultContactTests();
+
+/// \brief The FCL backend (meshes as OBBRSS bounding-volume hierarchies); pairs the `tests`
+///        table decides never reach FCL.
+std::unique_ptr<CollisionWorld> makeFclCollisionWorld(std::shared_ptr<const ContactTests> tests = defaultContactTests());
 
 }  // namespace tangle::collision

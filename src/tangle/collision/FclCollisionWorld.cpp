@@ -6,7 +6,7 @@
 #include <unordered_map>
 
 #include "tangle/collision/CollisionWorld.h"
-#include "tangle/collision/RingPlateContact.h"
+#include "tangle/collision/ContactTests.h"
 
 namespace tangle::collision {
 namespace {
@@ -40,6 +40,10 @@ Geometry makeGeometry(const Shape& shape) {
 
 class FclCollisionWorld final : public CollisionWorld {
  public:
+  explicit FclCollisionWorld(std::shared_ptr<const ContactTests> tests) : tests_(std::move(tests)) {
+    if (!tests_) throw std::invalid_argument("makeFclCollisionWorld: no contact-test table");
+  }
+
   BodyId addBody(const std::string& name, const Shape& shape, const geometry::Pose& pose) override {
     if (by_name_.count(name) != 0) throw std::invalid_argument("duplicate collision body name '" + name + "'");
     Body body;
@@ -149,7 +153,7 @@ class FclCollisionWorld final : public CollisionWorld {
   }
 
   std::unique_ptr<CollisionWorld> clone() const override {
-    auto copy = std::make_unique<FclCollisionWorld>();
+    auto copy = std::make_unique<FclCollisionWorld>(tests_);
     for (const Body& body : bodies_) {
       Body b;
       b.name = body.name;
@@ -180,36 +184,10 @@ class FclCollisionWorld final : public CollisionWorld {
     bool is_static = false;
   };
 
-  // Pairs with an exact special-purpose test; Unknown sends the pair to FCL.
   ExactContact exactContact(BodyId a, BodyId b) const noexcept {
     const Body& ba = bodies_[a];
     const Body& bb = bodies_[b];
-    const auto* ring_a = std::get_if<SplitRing>(&ba.shape);
-    const auto* ring_b = std::get_if<SplitRing>(&bb.shape);
-    const auto* plate_a = std::get_if<HoledPlate>(&ba.shape);
-    const auto* plate_b = std::get_if<HoledPlate>(&bb.shape);
-    if (ring_a != nullptr && plate_b != nullptr) return ringPlateContact(ring_a->params, ba.pose, plate_b->params, bb.pose);
-    if (ring_b != nullptr && plate_a != nullptr) return ringPlateContact(ring_b->params, bb.pose, plate_a->params, ba.pose);
-    // Any other shape against the plate or the ring: exact distances rule out far pairs
-    // before FCL's mesh traversal (robot links near the card are the common case).
-    auto clear = [](const Body& other, double distance_to_centre) { return distance_to_centre > other.radius; };
-    if (plate_a != nullptr || plate_b != nullptr) {
-      const Body& plate = plate_a != nullptr ? ba : bb;
-      const Body& other = plate_a != nullptr ? bb : ba;
-      const auto& params = plate_a != nullptr ? plate_a->params : plate_b->params;
-      const Eigen::Vector3d c = plate.pose.inverse(Eigen::Isometry) * other.pose.translation();
-      if (clear(other, plateSignedDistance(params, c))) return ExactContact::Free;
-    }
-    if (ring_a != nullptr || ring_b != nullptr) {
-      const Body& ring = ring_a != nullptr ? ba : bb;
-      const Body& other = ring_a != nullptr ? bb : ba;
-      const auto& params = ring_a != nullptr ? ring_a->params : ring_b->params;
-      const Eigen::Vector3d c = ring.pose.inverse(Eigen::Isometry) * other.pose.translation();
-      // Distance to the full torus: the missing arc only removes material.
-      const double torus = std::hypot(std::hypot(c.x(), c.y()) - params.major_radius, c.z()) - params.minor_radius;
-      if (clear(other, torus)) return ExactContact::Free;
-    }
-    return ExactContact::Unknown;
+    return tests_->test(ba.shape, ba.pose, ba.radius, bb.shape, bb.pose, bb.radius);
   }
 
   void check(BodyId id) const {
@@ -226,6 +204,7 @@ class FclCollisionWorld final : public CollisionWorld {
     if (!on && present) partners.erase(it);
   }
 
+  std::shared_ptr<const ContactTests> tests_;
   std::vector<Body> bodies_;
   std::unordered_map<std::string, BodyId> by_name_;
   // Per body, the sorted ids it may touch: adding a body costs O(1), not a copy of an n x n
@@ -236,7 +215,9 @@ class FclCollisionWorld final : public CollisionWorld {
 
 }  // namespace
 
-std::unique_ptr<CollisionWorld> makeFclCollisionWorld() { return std::make_unique<FclCollisionWorld>(); }
+std::unique_ptr<CollisionWorld> makeFclCollisionWorld(std::shared_ptr<const ContactTests> tests) {
+  return std::make_unique<FclCollisionWorld>(std::move(tests));
+}
 
 void CollisionWorld::applyAllowedCollisionMatrix(const AllowedCollisionMatrix& acm) {
   for (BodyId a = 0; a < size(); ++a)

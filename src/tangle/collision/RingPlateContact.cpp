@@ -68,4 +68,26 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
   return unknown ? ExactContact::Unknown : ExactContact::Free;
 }
 
+namespace {
+
+ExactContact ringPlatePair(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose) noexcept {
+  return ringPlateContact(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose);
+}
+
+double plateBound(const Shape& s, const Eigen::Vector3d& p) noexcept { return plateSignedDistance(std::get<HoledPlate>(s).params, p); }
+
+// Distance to the full torus: the missing arc only removes material.
+double ringBound(const Shape& s, const Eigen::Vector3d& p) noexcept {
+  const auto& ring = std::get<SplitRing>(s).params;
+  return std::hypot(std::hypot(p.x(), p.y()) - ring.major_radius, p.z()) - ring.minor_radius;
+}
+
+}  // namespace
+
+void addRingPlateTests(ContactTests& tests) {
+  tests.addPairTest(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlatePair);
+  tests.addDistanceBound(shapeKind<HoledPlate>(), plateBound);
+  tests.addDistanceBound(shapeKind<SplitRing>(), ringBound);
+}
+
 }  // namespace tangle::collision

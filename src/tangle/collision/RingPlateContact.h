@@ -4,13 +4,11 @@
 ///        object level's inner loop, which FCL's mesh-mesh traversal serves at ~15 us a
 ///        check because the ring wraps around the card and the trees overlap everywhere.
 
+#include "tangle/collision/ContactTests.h"
 #include "tangle/geometry/Pose.h"
 #include "tangle/geometry/ProceduralMeshes.h"
 
 namespace tangle::collision {
-
-/// \brief Outcome of an exact test; Unknown asks the caller for the general (mesh) test.
-enum class ExactContact { Free, Collision, Unknown };
 
 /// \brief Signed distance from a point (in the plate's frame) to the plate with holes:
 ///        exact for holes inside the plate and apart (what CardParams validation ensures).
@@ -22,5 +20,9 @@ double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vecto
 ///        ball of radius r of an end cap can be neither proved nor excluded.
 ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
                               const geometry::CardParams& plate, const geometry::Pose& plate_pose) noexcept;
+
+/// \brief Registers the ring-plate test and the distance bounds of both shapes (the plate's
+///        exact, the ring's to its full torus) in `tests`.
+void addRingPlateTests(ContactTests& tests);
 
 }  // namespace tangle::collision

@@ -22,8 +22,8 @@ struct Cylinder { double radius = 0.05; double length = 0.1; };
 struct Capsule { double radius = 0.05; double length = 0.1; };
 /// \brief A triangle mesh, shared and immutable.
 struct Mesh { std::shared_ptr<const geometry::TriangleMesh> mesh; };
-/// \brief A split ring (torus with a missing arc). Its mesh serves the general tests; against
-///        a HoledPlate the exact test of RingPlateContact.h is used.
+/// \brief A split ring (torus with a missing arc). Its mesh serves the general tests; the
+///        exact test against a HoledPlate is registered in ContactTests (RingPlateContact.h).
 struct SplitRing { geometry::RingParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };
 /// \brief A plate with round holes (the card); mesh as for SplitRing.
 struct HoledPlate { geometry::CardParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };

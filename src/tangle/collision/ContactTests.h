@@ -1,0 +1,77 @@
+#pragma once
+/// \file
+/// \brief Special-purpose contact tests by pair of shape kinds. A collision world asks the
+///        table before its general (FCL) test: an exact pair test may decide the pair, and a
+///        distance bound of either shape may prove a far pair free. Problem-specific tests
+///        (the split ring against the holed plate) are entries, registered like any other.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <type_traits>
+#include <variant>
+
+#include "tangle/collision/Shape.h"
+#include "tangle/geometry/Pose.h"
+
+namespace tangle::collision {
+
+/// \brief Outcome of an exact test; Unknown asks the caller for the general (mesh) test.
+enum class ExactContact { Free, Collision, Unknown };
+
+/// \brief Decides contact of two posed shapes, or answers Unknown.
+using PairContactTest = ExactContact (*)(const Shape& a, const geometry::Pose& a_pose, const Shape& b,
+                                         const geometry::Pose& b_pose) noexcept;
+/// \brief A lower bound of the distance from `point` (in the shape's frame) to the shape
+///        (exact is best; negative inside).
+using DistanceBound = double (*)(const Shape& shape, const Eigen::Vector3d& point) noexcept;
+
+/// \brief The index of shape type T in Shape (its kind).
+template <class T, class Variant = Shape>
+struct ShapeKind;
+template <class T, class... Ts>
+struct ShapeKind<T, std::variant<Ts...>> {
+  static constexpr std::size_t value = [] {
+    constexpr bool is[] = {std::is_same_v<T, Ts>...};
+    for (std::size_t i = 0; i < sizeof...(Ts); ++i)
+      if (is[i]) return i;
+    return sizeof...(Ts);
+  }();
+  static_assert(value < sizeof...(Ts), "not a collision::Shape type");
+};
+template <class T>
+constexpr std::size_t shapeKind() {
+  return ShapeKind<T>::value;
+}
+
+inline constexpr std::size_t kShapeKinds = std::variant_size_v<Shape>;
+
+/// \brief The table of special-purpose tests. Built once, then shared read-only by worlds and
+///        their clones (safe between threads).
+class ContactTests {
+ public:
+  /// \brief Registers the exact test of kinds (a, b); it also serves (b, a), arguments swapped.
+  void addPairTest(std::size_t kind_a, std::size_t kind_b, PairContactTest pair_test);
+  /// \brief Registers a distance bound for shapes of `kind`.
+  void addDistanceBound(std::size_t kind, DistanceBound bound);
+
+  /// \brief The registered answer for two posed shapes whose bounding radii are given: the
+  ///        pair test, else Free when a bound shows either body's bounding sphere clear of
+  ///        the other shape, else Unknown.
+  [[nodiscard]] ExactContact test(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b,
+                                  const geometry::Pose& b_pose, double b_radius) const noexcept;
+
+ private:
+  struct PairEntry {
+    PairContactTest test = nullptr;
+    bool swapped = false;
+  };
+  std::array<std::array<PairEntry, kShapeKinds>, kShapeKinds> pairs_{};
+  std::array<DistanceBound, kShapeKinds> bounds_{};
+};
+
+/// \brief The tests tangle registers: the split ring against the holed plate (exact), and
+///        the distance bounds of both.
+std::shared_ptr<const ContactTests> defaultContactTests();
+
+}  // namespace tangle::collision
