@@ -20,6 +20,7 @@ void addRobotCommands(CLI::App& app);
 void addPlanCommands(CLI::App& app);
 void addServeCommand(CLI::App& app);
 void addProblemsCommand(CLI::App& app);
+void addGraspsCommand(CLI::App& app);
 
 /// The problem classes found under the data folder's problems/ (read once).
 const std::vector<scene::ProblemClass>& problemClasses();
@@ -48,6 +49,10 @@ struct RobotChoice {
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own
 /// ranges let NaN through (every comparison with it is false).
 CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);
+
+/// Refuses (SceneError naming `what`) to replace an existing file unless `force`: a roadmap
+/// or a grasp file is a person's work.
+void refuseOverwrite(const std::filesystem::path& file, bool force, const std::string& what);
 
 /// Refuses (SceneError naming `what`) values that are not all finite.
 void requireFinite(const std::vector<double>& values, const char* what);

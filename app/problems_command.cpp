@@ -64,6 +64,12 @@ scene::RobotFiles RobotChoice::files(const scene::Scene* scene) const {
   return scene::bundledRobot(scene::kDefaultRobot);
 }
 
+void refuseOverwrite(const std::filesystem::path& file, bool force, const std::string& what) {
+  std::error_code ec;
+  if (!force && std::filesystem::exists(file, ec))
+    throw scene::SceneError(file, 0, what, "exists: add --force to replace it, or name another file with -o");
+}
+
 void requireFinite(const std::vector<double>& values, const char* what) {
   for (double v : values)
     if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");

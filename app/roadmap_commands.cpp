@@ -31,13 +31,6 @@ std::filesystem::path sceneRoadmap(const scene::Scene& scene) {
   return scene.roadmap_file;
 }
 
-// An existing roadmap is replaced only when asked: it is a person's work (Save writes it too).
-void refuseOverwrite(const std::filesystem::path& file, bool force, const std::string& what) {
-  std::error_code ec;
-  if (!force && std::filesystem::exists(file, ec))
-    throw scene::SceneError(file, 0, what, "exists: add --force to replace it, or name another file with -o");
-}
-
 struct GrowOptions {
   std::string scene, keys, output, from;
   bool force = false;
@@ -198,15 +191,21 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});
   op::seedOmpl(settings.seed);  // the builder's planner bridges
-  const scene::Scene padded = op::withPaddedRing(*scene, settings.certify_padding);
+  const scene::Scene padded = op::withPaddedObject(*scene, settings.certify_padding);
   const op::ObjectSpace certify(padded, op::Obstacles::All);
-  auto report = op::buildRoadmapAutomatically(roadmap, space, certify, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
-    if (quiet) return;
-    std::string apart;
-    for (const auto& n : r.unserved) apart += " " + n;
-    std::fprintf(stderr, "\r%7.1f s  %zu samples  %zu vertices  %zu edges  unserved:%s        ", r.time_s, r.samples,
-                 r.vertices, r.edges, apart.empty() ? " none" : apart.c_str());
-  });
+  if (!quiet) std::fprintf(stderr, "samplers: %s\n", op::choosePassageSampling(*scene, settings).name.c_str());
+  op::AutoBuildReport report;
+  try {
+    report = op::buildRoadmapAutomatically(roadmap, space, certify, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
+      if (quiet) return;
+      std::string apart;
+      for (const auto& n : r.unserved) apart += " " + n;
+      std::fprintf(stderr, "\r%7.1f s  %zu samples  %zu vertices  %zu edges  unserved:%s        ", r.time_s, r.samples,
+                   r.vertices, r.edges, apart.empty() ? " none" : apart.c_str());
+    });
+  } catch (const std::invalid_argument& e) {  // a start or goal in collision, shares over 1: the input's fault
+    throw scene::SceneError(scene_file, 0, "", e.what());
+  }
   if (!quiet) std::fprintf(stderr, "\n");
   return {std::move(scene), std::move(roadmap), std::move(report)};
 }
@@ -254,10 +253,17 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str()->check(finiteIn(0, 10, true));
   build_cmd->add_flag("--force", b.force, "replace the output roadmap if it exists");
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
-  build_cmd->add_option("--straddle-share", b.build.straddle_share, "share of samples with the gap across a fixture's surface")->capture_default_str()->check(finiteIn(0, 1));
-  build_cmd->add_option("--crossing-share", b.build.crossing_share, "share of samples drawn by where the ring crosses the card")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--sampling", b.build.sampling, "samplers: auto (the object's own if it has them: a split ring's threading coordinates) or general")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "general"}));
+  build_cmd->add_option("--straddle-share", b.build.ring.straddle, "split ring: share of samples with the gap across a fixture's surface")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--crossing-share", b.build.ring.crossing, "split ring: share of samples drawn by where the ring crosses a plate fixture")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--contact-share", b.build.general.contact, "general: share of samples touching a fixture's surface, retracted until free")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--gaussian-share", b.build.general.gaussian, "general: share of Gaussian pairs (the free one of a free and a colliding pose)")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option("--bridge-share", b.build.general.bridge, "general: share of bridge tests (the free midpoint of two colliding poses)")->capture_default_str()->check(finiteIn(0, 1));
   build_cmd->add_option("--walk-share", b.build.walk_share, "share of walks (a small step from a vertex, repeated while free)")->capture_default_str()->check(finiteIn(0, 1));
-  build_cmd->add_option("--perturb-share", b.build.perturb_share, "share of Gaussian or rolling moves of a vertex")->capture_default_str()->check(finiteIn(0, 1));
+  build_cmd->add_option_function<double>("--perturb-share", [](double share) { b.build.ring.perturb = b.build.general.perturb = share; },
+                                          "share of Gaussian (or, for a split ring, rolling) moves of a vertex (default 0.25)")
+      ->check(finiteIn(0, 1));
   build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit));
   build_cmd->callback([] { build(b); });
 

@@ -4,6 +4,7 @@ add_library(tangle
   tangle/geometry/TriangleMesh.cpp
   tangle/geometry/ProceduralMeshes.cpp
   tangle/geometry/MeshIO.cpp
+  tangle/geometry/MeshSampling.cpp
   tangle/collision/AllowedCollisionMatrix.cpp
   tangle/collision/FclCollisionWorld.cpp
   tangle/collision/MotionCheck.cpp
@@ -22,12 +23,15 @@ add_library(tangle
   tangle/object_planning/KeyConfigurations.cpp
   tangle/object_planning/PathCheck.cpp
   tangle/object_planning/AutoBuilder.cpp
+  tangle/object_planning/PassageSamplers.cpp
+  tangle/object_planning/RingSampling.cpp
   tangle/object_planning/RingThreading.cpp
   tangle/robot/RobotModel.cpp
   tangle/robot/InverseKinematics.cpp
   tangle/robot/RobotCollision.cpp
   tangle/arm_planning/ArmPlanner.cpp
   tangle/manipulation/GraspSet.cpp
+  tangle/manipulation/GraspGeneration.cpp
   tangle/manipulation/Follow.cpp
   tangle/manipulation/Search.cpp
   tangle/manipulation/ManipulationPlanner.cpp

@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 
 #include "tangle/geometry/MeshIO.h"
+#include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/Pose.h"
 #include "tangle/geometry/ProceduralMeshes.h"
 
@@ -163,4 +165,58 @@ TEST(MeshIO, ErrorsNameTheFile) {
   EXPECT_THROW(loadMesh(junk), MeshIOError);
   EXPECT_THROW(saveMesh(makeBox({1, 1, 1}), dir / "box.ply"), MeshIOError);
   std::filesystem::remove_all(dir);
+}
+
+// The primitives' surface meshes are closed, outward-wound and near their true volume.
+TEST(PrimitiveMeshes, AreClosedOutwardAndNearTheirVolume) {
+  struct Case {
+    const char* name;
+    TriangleMesh mesh;
+    double volume;
+  };
+  const double pi = std::numbers::pi;
+  const std::vector<Case> cases = {
+      {"cylinder", makeCylinder(0.02, 0.1), pi * 0.02 * 0.02 * 0.1},
+      {"sphere", makeSphere(0.03), 4.0 / 3 * pi * 0.03 * 0.03 * 0.03},
+      {"capsule", makeCapsule(0.01, 0.05), pi * 0.01 * 0.01 * 0.05 + 4.0 / 3 * pi * 1e-6},
+  };
+  for (const auto& c : cases) {
+    const auto check = checkMesh(c.mesh);
+    EXPECT_TRUE(check.closed && check.consistent) << c.name << ": " << check.reason;
+    // Inscribed polygons: a little less than the true volume, never more.
+    EXPECT_LT(signedVolume(c.mesh), c.volume) << c.name;
+    EXPECT_GT(signedVolume(c.mesh), 0.97 * c.volume) << c.name;
+  }
+  EXPECT_THROW((void)makeCylinder(0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW((void)makeCapsule(0.01, std::nan("")), std::invalid_argument);
+}
+
+TEST(MeshSampling, RaysHitTheNearFaceAndSurfacePointsLieOnTheSurface) {
+  const auto box = makeBox({0.1, 0.2, 0.3});
+  const auto hit = castRay(box, {-1, 0, 0}, {1, 0, 0});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->distance, 0.95, 1e-12);
+  EXPECT_NEAR(hit->normal.x(), -1.0, 1e-12);
+  // From inside, the ray leaves through the far face.
+  const auto out = castRay(box, {0, 0, 0}, {0, 0, 1});
+  ASSERT_TRUE(out.has_value());
+  EXPECT_NEAR(out->distance, 0.15, 1e-12);
+  EXPECT_NEAR(out->normal.z(), 1.0, 1e-12);
+  EXPECT_FALSE(castRay(box, {-1, 0, 0}, {-1, 0, 0}).has_value());
+
+  const Pose pose = makePose({0.5, 0, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
+  const SurfacePoints points(box, pose);
+  EXPECT_NEAR(points.area(), 2 * (0.1 * 0.2 + 0.1 * 0.3 + 0.2 * 0.3), 1e-12);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 200; ++i) {
+    const auto [p, n] = points.sample(rng);
+    const Eigen::Vector3d local = pose.inverse(Eigen::Isometry) * p;
+    EXPECT_NEAR(signedDistance(box, local), 0.0, 1e-9);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+    // Outward: a step along the normal leaves the box.
+    EXPECT_GT(signedDistance(box, pose.inverse(Eigen::Isometry) * (p + 1e-3 * n)), 0.0);
+  }
+  // Offsetting a box's vertices along their normals grows it (corners move diagonally).
+  const auto grown = offsetAlongNormals(box, 0.001);
+  EXPECT_GT(signedVolume(grown), signedVolume(box));
 }

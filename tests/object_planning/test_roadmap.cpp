@@ -298,7 +298,7 @@ TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   AutoBuildSettings settings;
   settings.time_limit = 30;
   settings.seed = 3;
-  const scene::Scene padded = withPaddedRing(*scene, settings.certify_padding);
+  const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
   const ObjectSpace certify(padded, Obstacles::Fixtures);
   const auto report = buildRoadmapAutomatically(r, space, certify, *scene, {{"around", front, back}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
@@ -323,7 +323,7 @@ TEST(AutoBuilder, AnEndInCollisionIsNamed) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   ObjectSpace space(*scene, Obstacles::Fixtures);
   AutoBuildSettings settings;
-  const scene::Scene padded = withPaddedRing(*scene, settings.certify_padding);
+  const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
   const ObjectSpace certify(padded, Obstacles::Fixtures);
   Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
   try {
@@ -345,9 +345,9 @@ TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   Roadmap r(RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002, space.objectRadius()});
   AutoBuildSettings settings;
-  settings.time_limit = 240;  // ~10 s in Release; room for the sanitizers
-  settings.seed = 2;
-  const scene::Scene padded = withPaddedRing(scene, settings.certify_padding);
+  settings.time_limit = 240;  // a few seconds in Release; room for the sanitizers
+  settings.seed = 1;
+  const scene::Scene padded = withPaddedObject(scene, settings.certify_padding);
   const ObjectSpace certify(padded, Obstacles::All);
   const auto report = buildRoadmapAutomatically(r, space, certify, scene, {{"takeout", to_frame * problem.start, to_frame * problem.goal}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";

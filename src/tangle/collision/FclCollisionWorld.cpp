@@ -278,6 +278,21 @@ HoledPlate makeHoledPlate(const geometry::CardParams& params) {
   return {params, std::make_shared<const geometry::TriangleMesh>(geometry::makeCard(params))};
 }
 
+std::shared_ptr<const geometry::TriangleMesh> surfaceMesh(const Shape& shape) {
+  struct Visitor {
+    using Ptr = std::shared_ptr<const geometry::TriangleMesh>;
+    static Ptr own(geometry::TriangleMesh mesh) { return std::make_shared<const geometry::TriangleMesh>(std::move(mesh)); }
+    Ptr operator()(const Box& s) const { return own(geometry::makeBox(s.size)); }
+    Ptr operator()(const Sphere& s) const { return own(geometry::makeSphere(s.radius)); }
+    Ptr operator()(const Cylinder& s) const { return own(geometry::makeCylinder(s.radius, s.length)); }
+    Ptr operator()(const Capsule& s) const { return own(geometry::makeCapsule(s.radius, s.length)); }
+    Ptr operator()(const Mesh& s) const { return s.mesh; }
+    Ptr operator()(const SplitRing& s) const { return s.mesh; }
+    Ptr operator()(const HoledPlate& s) const { return s.mesh; }
+  };
+  return std::visit(Visitor{}, shape);
+}
+
 const geometry::TriangleMesh* meshOf(const Shape& shape) {
   if (const auto* m = std::get_if<Mesh>(&shape)) return m->mesh.get();
   if (const auto* m = std::get_if<SplitRing>(&shape)) return m->mesh.get();

@@ -39,6 +39,10 @@ HoledPlate makeHoledPlate(const geometry::CardParams& params);
 /// \brief The triangle mesh of a mesh-backed shape (Mesh, SplitRing, HoledPlate), else nullptr.
 const geometry::TriangleMesh* meshOf(const Shape& shape);
 
+/// \brief A triangle mesh of the shape's surface: the shape's own for mesh-backed shapes,
+///        else a fine triangulation of the primitive (vertices on its true surface).
+std::shared_ptr<const geometry::TriangleMesh> surfaceMesh(const Shape& shape);
+
 /// \brief Radius of the smallest sphere about the shape's origin that holds the shape.
 double boundingRadius(const Shape& shape);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Procedural meshes of the bundled problem class: a split ring and a card with holes.
+/// \brief Procedural meshes: a split ring, a card with holes, and the primitives' surfaces.
 
 #include <Eigen/Core>
 #include <vector>
@@ -48,5 +48,13 @@ TriangleMesh makeCard(const CardParams& params);
 
 /// \brief Closed, outward-wound mesh of an axis-aligned box centred at the origin.
 TriangleMesh makeBox(const Eigen::Vector3d& size);
+
+/// \brief Closed, outward-wound mesh of a cylinder along z centred at the origin, its
+///        vertices on the true surface (`segments` around).
+TriangleMesh makeCylinder(double radius, double length, int segments = 32);
+/// \brief Closed, outward-wound UV sphere centred at the origin (`segments` around, half as many rings).
+TriangleMesh makeSphere(double radius, int segments = 32);
+/// \brief Closed, outward-wound capsule along z: a cylinder of `length` with hemispherical caps.
+TriangleMesh makeCapsule(double radius, double length, int segments = 32);
 
 }  // namespace tangle::geometry

@@ -3,9 +3,12 @@
 
 #include <cstdio>
 
+#include <algorithm>
 #include <set>
+#include <sstream>
 
 #include "tangle/scene/YamlReader.h"
+#include "tangle/util/AtomicFile.h"
 
 namespace tangle::manipulation {
 
@@ -45,11 +48,17 @@ GraspSet loadGraspSet(const std::filesystem::path& path) {
   if (auto t = root.find("fit_tolerance")) set.fit_tolerance = t->nonNegative();
   std::set<std::string> names;
   for (const auto& g : root.at("grasps").sequence()) {
-    g.allowOnly({"name", "position", "orientation"});
+    g.allowOnly({"name", "position", "orientation", "finger_closed"});
     Grasp grasp;
     grasp.name = g.at("name").string();
     if (!names.insert(grasp.name).second) g.at("name").fail("grasp name '" + grasp.name + "' is used twice");
     grasp.object_T_tool = geometry::poseFromXyzWxyz(g.at("position").vec3(), g.at("orientation").unitQuaternion());
+    if (auto f = g.find("finger_closed")) {
+      grasp.finger_closed = f->nonNegative();
+      const double lowest_opening = *std::min_element(set.finger_openings.begin(), set.finger_openings.end());
+      if (*grasp.finger_closed >= lowest_opening)
+        f->fail("a grasp's finger_closed must lie below every opening (the narrowest is " + std::to_string(lowest_opening) + ")");
+    }
     set.grasps.push_back(grasp);
   }
   if (set.grasps.empty()) root.at("grasps").fail("no grasps");
@@ -70,9 +79,37 @@ void requireGraspsFit(const GraspSet& grasps, const scene::ManipulatedObject& ob
   }
 }
 
+void saveGraspSet(const GraspSet& grasps, const std::filesystem::path& file, const std::vector<std::string>& header) {
+  std::ostringstream out;
+  out.precision(12);
+  for (const auto& line : header) out << "# " << line << "\n";
+  out << "format: tangle-grasps\nversion: 1\nobject: " << grasps.object << "\n";
+  out << "pre_grasp_distance: " << grasps.pre_grasp_distance << "   # the approach starts this far back along tool x [m]\n";
+  out << "finger_open: " << grasps.finger_open << "   # finger joint value when open\n";
+  out << "finger_closed: " << grasps.finger_closed << "   # finger joint value when holding, where a grasp gives none\n";
+  out << "finger_openings: [";
+  for (std::size_t i = 0; i < grasps.finger_openings.size(); ++i) out << (i ? ", " : "") << grasps.finger_openings[i];
+  out << "]\nfit_tolerance: " << grasps.fit_tolerance << "\ngrasps:\n";
+  out.setf(std::ios::fixed);
+  out.precision(9);
+  for (const auto& g : grasps.grasps) {
+    const Eigen::Vector3d p = g.object_T_tool.translation();
+    const Eigen::Quaterniond q = geometry::orientationOf(g.object_T_tool);
+    out << "  - {name: " << g.name << ", position: [" << p.x() << ", " << p.y() << ", " << p.z() << "], orientation: [" << q.w() << ", "
+        << q.x() << ", " << q.y() << ", " << q.z() << "]";
+    if (g.finger_closed) out << ", finger_closed: " << *g.finger_closed;
+    out << "}\n";
+  }
+  util::writeFileAtomically(file, out.str());
+}
+
 GraspSet loadGraspSetFor(const scene::Scene& scene) {
   if (scene.object.grasps_file.empty())
     throw scene::SceneError(scene.file, 0, "object.grasps", "the object names no grasp file (level 2 needs one)");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(scene.object.grasps_file, ec))
+    throw scene::SceneError(scene.file, 0, "object.grasps",
+                            "file not found: " + scene.object.grasps_file.string() + " (tangle grasps generate " + scene.file.string() + " writes one)");
   auto set = loadGraspSet(scene.object.grasps_file);
   requireGraspsFit(set, scene.object);
   return set;

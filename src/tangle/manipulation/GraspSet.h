@@ -4,6 +4,7 @@
 ///        in the object's frame, with the pre-grasp offset and the finger openings.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ namespace tangle::manipulation {
 struct Grasp {
   std::string name;
   geometry::Pose object_T_tool = geometry::Pose::Identity();
+  /// The finger joint value when this grasp holds, where it differs from the set's (an
+  /// object of many thicknesses: generated grasps carry their own).
+  std::optional<double> finger_closed;
 };
 
 /// \brief A grasp set file (format: docs/grasp-format.md).
@@ -34,6 +38,8 @@ struct GraspSet {
   double fit_tolerance = 0.001;
   std::vector<Grasp> grasps;
 
+  /// \brief The finger joint value when `grasp` holds the object.
+  [[nodiscard]] double closedFor(const Grasp& grasp) const { return grasp.finger_closed.value_or(finger_closed); }
   /// \brief The tool frame of the pre-grasp: the grasp moved back along its approach axis.
   [[nodiscard]] geometry::Pose preGrasp(const Grasp& grasp) const;
 };
@@ -45,6 +51,10 @@ GraspSet loadGraspSet(const std::filesystem::path& file);
 ///        `object`: another object's name, or a tool point farther than fit_tolerance outside
 ///        the object's surface (a grasp that would close on air).
 void requireGraspsFit(const GraspSet& grasps, const scene::ManipulatedObject& object);
+
+/// \brief Writes a grasp set in the format loadGraspSet reads (atomically; `header` lines
+///        become comments at the top).
+void saveGraspSet(const GraspSet& grasps, const std::filesystem::path& file, const std::vector<std::string>& header = {});
 
 /// \brief The grasp file a scene's object names, read and checked against the object.
 GraspSet loadGraspSetFor(const scene::Scene& scene);

@@ -86,7 +86,7 @@ class HandoverSpace final : public SearchSpace {
       rest[arms_[static_cast<std::size_t>(other)].finger] = grasps_.finger_open;
     }
     const auto& info = arms_[static_cast<std::size_t>(arm)];
-    rest[info.finger] = grasps_.finger_closed;
+    rest[info.finger] = grasps_.closedFor(grasps_.grasps[grasp]);
     const auto& group = model_->group(info.group);
     FollowResult f;
     std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
@@ -203,7 +203,7 @@ class HandoverSpace final : public SearchSpace {
     segments.push_back(armSegment(plan::SegmentKind::Transit, group, q, transit.path, old_hold));
     std::vector<Eigen::VectorXd> approach(back.path.rbegin(), back.path.rend());
     segments.push_back(armSegment(plan::SegmentKind::Approach, group, q, approach, old_hold));
-    auto close = fingerSegment(plan::SegmentKind::Grasp, info, q, {grasps_.finger_closed}, old_hold);
+    auto close = fingerSegment(plan::SegmentKind::Grasp, info, q, {grasps_.closedFor(grasp)}, old_hold);
     if (!close) return fail("its fingers cannot close on the object without touching something else");
     segments.push_back(std::move(*close));
     const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};

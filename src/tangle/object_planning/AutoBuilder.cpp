@@ -13,90 +13,40 @@
 #include "tangle/object_planning/RingThreading.h"
 
 namespace tangle::object_planning {
-namespace {
-
-// Area-weighted points on the fixtures' surfaces, with outward normals (reference frame).
-struct SurfaceSampler {
-  std::vector<Eigen::Vector3d> a, b, c, n;
-  std::vector<double> cumulative;
-
-  explicit SurfaceSampler(const scene::Scene& scene) {
-    const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
-    double total = 0;
-    for (const auto& o : scene.obstacles) {
-      if (!o.fixture) continue;
-      const auto* mesh = collision::meshOf(o.shape.shape);
-      if (mesh == nullptr) continue;
-      const geometry::Pose pose = to_frame * o.pose;
-      for (const auto& t : mesh->triangles) {
-        const Eigen::Vector3d p0 = pose * mesh->vertices[t[0]], p1 = pose * mesh->vertices[t[1]], p2 = pose * mesh->vertices[t[2]];
-        const Eigen::Vector3d cr = (p1 - p0).cross(p2 - p0);
-        const double area = 0.5 * cr.norm();
-        if (area <= 0) continue;
-        a.push_back(p0);
-        b.push_back(p1);
-        c.push_back(p2);
-        n.push_back(cr.normalized());
-        total += area;
-        cumulative.push_back(total);
-      }
-    }
-  }
-
-  bool empty() const { return cumulative.empty(); }
-
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> sample(std::mt19937& rng) const {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const double pick = u(rng) * cumulative.back();
-    const std::size_t i = static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
-    double s = u(rng), t = u(rng);
-    if (s + t > 1) { s = 1 - s; t = 1 - t; }
-    return {a[i] + s * (b[i] - a[i]) + t * (c[i] - a[i]), n[i]};
-  }
-};
-
-Eigen::Vector3d unitAround(const Eigen::Vector3d& axis, double angle) {
-  const Eigen::Vector3d any = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = axis.cross(any).normalized(), e2 = axis.cross(e1);
-  return std::cos(angle) * e1 + std::sin(angle) * e2;
-}
-
-}  // namespace
-
-scene::Scene withPaddedRing(const scene::Scene& scene, double padding) {
-  const auto* ring = std::get_if<collision::SplitRing>(&scene.object.shape.shape);
-  if (ring == nullptr) throw std::invalid_argument("withPaddedRing: the object is not a split ring");
-  scene::Scene padded = scene;
-  geometry::RingParams params = ring->params;
-  params.minor_radius += padding;
-  padded.object.shape.shape = collision::makeSplitRing(params);
-  padded.object.shape.ring = params;
-  return padded;
+PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuildSettings& settings) {
+  if (settings.sampling == "general") return generalPassageSampling(scene, settings.scales, settings.general);
+  if (settings.sampling != "auto") throw std::invalid_argument("unknown sampling '" + settings.sampling + "' (auto or general)");
+  if (hasObjectSpecificSampling(scene)) return ringPassageSampling(scene, settings.scales, settings.ring);
+  return generalPassageSampling(scene, settings.scales, settings.general);
 }
 
 AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const ObjectSpace& certify,
                                           const scene::Scene& scene, const std::vector<ServeRequest>& requests,
                                           const AutoBuildSettings& settings,
                                           const std::function<void(const AutoBuildReport&)>& progress) {
-  const auto* ring = std::get_if<collision::SplitRing>(&scene.object.shape.shape);
-  if (ring == nullptr) throw std::invalid_argument("the automatic builder needs a split ring as the object");
-  const double R = ring->params.major_radius;
+  const PassageSampling sampling = choosePassageSampling(scene, settings);
+  const auto uniform = uniformSampler();
+  double shares = settings.walk_share;
+  for (const auto& weighted : sampling.samplers) {
+    if (!(weighted.share >= 0)) throw std::invalid_argument(std::string("automatic builder: the share of the ") + weighted.sampler->name() + " sampler is negative");
+    shares += weighted.share;
+  }
+  if (!(settings.walk_share >= 0) || shares > 1 + 1e-9)
+    throw std::invalid_argument("automatic builder: the walk and sampler shares add up to " + std::to_string(shares) +
+                                " (at most 1; the rest is uniform sampling)");
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   std::mt19937 rng(settings.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  const SurfaceSampler surface(scene);
-  const RingThreading crossings(scene, ring->params);
-  const auto& bounds = space.spaceInformation()->getStateSpace()->as<ompl::base::SE3StateSpace>()->getBounds();
 
   AutoBuildReport report;
-  // Every edge kept is certified at a finer resolution than the search's, with the ring a
-  // little thicker: a discrete check at 2 mm can step over a graze of the 4 mm card (found:
-  // an edge through 0.8 mm of card that the 2 mm check passed and the independent check at
-  // 0.5 mm did not), and the exact test and the independent check's meshes disagree about
-  // poses within ~0.015 mm of touching (found: a vertex). A builder that keeps thousands of
-  // edges in the passages meets both.
+  report.sampling = sampling.name;
+  // Every edge kept is certified at a finer resolution than the search's, with the object a
+  // little thicker: a discrete check at 2 mm can step over a graze of a thin fixture (found:
+  // an edge through 0.8 mm of a 4 mm plate that the 2 mm check passed and the independent
+  // check at 0.5 mm did not), and exact tests and the independent check's meshes disagree
+  // about poses within ~0.015 mm of touching (found: a vertex). A builder that keeps
+  // thousands of edges in the passages meets both.
   auto link = [&](std::size_t a, std::size_t b) {
     const auto& pa = roadmap.vertices()[a].pose;
     const auto& pb = roadmap.vertices()[b].pose;
@@ -134,29 +84,6 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
       if (!roadmap.sameComponent(ends[i].first, ends[i].second)) report.unserved.push_back(requests[i].name);
     return report.unserved.empty();
   };
-  auto uniformPose = [&] {
-    Eigen::Vector3d p;
-    for (int i = 0; i < 3; ++i) p[i] = bounds.low[i] + u(rng) * (bounds.high[i] - bounds.low[i]);
-    return geometry::makePose(p, Eigen::Quaterniond(Eigen::Vector4d(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized()));
-  };
-  // The missing arc across a fixture's surface: the ring's tangent at the gap along the
-  // surface normal, its gap point just under the surface, turned at random about the normal.
-  auto straddlePose = [&] {
-    auto [p, n] = surface.sample(rng);
-    const Eigen::Vector3d gap_point = p - n * (u(rng) * 0.004) + 0.001 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    const Eigen::Vector3d yr = u(rng) < 0.5 ? n : Eigen::Vector3d(-n);
-    const Eigen::Vector3d xr = unitAround(yr, 2 * std::numbers::pi * u(rng));
-    Eigen::Matrix3d rot;
-    rot.col(0) = xr;
-    rot.col(1) = yr;
-    rot.col(2) = xr.cross(yr);
-    geometry::Pose pose = geometry::Pose::Identity();
-    pose.linear() = rot;
-    pose.translation() = gap_point - R * xr;
-    return pose;
-  };
-  // Near a vertex: a Gaussian step, or a roll about the ring's own axis (its symmetry: the
-  // ring then takes almost the same space, so threaded configurations stay threaded).
   // Vertices of the components that hold an unserved start or goal: growing from the ends.
   // Each such component gets the same share, however large (the end trapped in a small
   // component is where the way out must be found, not the open space the other end may have
@@ -201,69 +128,18 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     }
     return std::uniform_int_distribution<std::size_t>(0, roadmap.vertices().size() - 1)(rng);
   };
-  auto perturbedPose = [&] {
-    const geometry::Pose base = roadmap.vertices()[pickBase()].pose;
-    if (u(rng) < 0.5) {
-      const Eigen::Vector3d axis = base.linear().col(2);
-      geometry::Pose rolled = base;
-      rolled.linear() = Eigen::AngleAxisd((u(rng) - 0.5) * std::numbers::pi, axis) * base.linear();
-      return rolled;
-    }
-    // Small steps thread the passages; large ones cross open space in few vertices.
-    const double scale = u(rng) < 0.5 ? 1.0 : 10.0;
-    const Eigen::Vector3d w(gauss(rng), gauss(rng), gauss(rng));
-    geometry::Pose moved = base;
-    moved.translation() += scale * settings.sigma_position * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    moved.linear() = Eigen::AngleAxisd(scale * settings.sigma_angle * w.norm(), w.normalized()) * base.linear();
-    return crossings.empty() ? moved : crossings.keepGapOnCrossing(base, moved);
-  };
+  const SamplingContext context{roadmap, space, pickBase};
 
   // A walk from a vertex (the random-bounce walk of PRM's expansion step, but straight): one
   // small step, drawn once, taken again and again while the object stays free, so the walk
-  // goes as far as the passage lets it instead of diffusing about its start. A step is either
-  // a Gaussian twist, with the gap kept on its crossing of the card (so a walk slides the gap
-  // along the card), or a roll about the ring's own axis, which moves only the gap (how the
-  // gap gets from one crossing to the other, CenterHook's way out). A vertex is placed where
-  // the straight motion from the last placed one stops being free, and at the walk's end.
+  // goes as far as the passage lets it instead of diffusing about its start. The walk model
+  // says what a step is (the ring's: in threading coordinates, or a roll). A vertex is placed
+  // where the straight motion from the last placed one stops being free, and at the walk's end.
   auto walk = [&] {
     std::size_t anchor = pickBase();
     const double scale = frontierScale(anchor);
     geometry::Pose current = roadmap.vertices()[anchor].pose;
-    const bool roll = u(rng) < settings.walk_roll_share;
-    const double roll_angle = (u(rng) < 0.5 ? 1 : -1) * settings.walk_roll_step;
-    const double sp = settings.walk_step * settings.sigma_position, sa = settings.walk_step * settings.sigma_angle;
-    const Eigen::Vector3d dp = sp * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    const Eigen::Vector3d w = sa * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    // A threaded ring walks in its crossings' numbers (each crossing slides over the plate,
-    // the plane tilts, the gap stays on its crossing or moves along the ring): the passages
-    // are wide there and narrow in SE(3)'s own coordinates.
-    auto threaded = crossings.empty() ? std::nullopt : crossings.threading(current);
-    const int gap_at = threaded ? crossings.gapAt(*threaded) : -1;
-    const double gap_offset = !threaded         ? 0.0
-                              : gap_at == 1     ? threaded->gap_from_a - ringAngleBetween(threaded->a, threaded->b, R)
-                                                : threaded->gap_from_a;
-    const Eigen::Vector2d da = sp * Eigen::Vector2d(gauss(rng), gauss(rng)), db = sp * Eigen::Vector2d(gauss(rng), gauss(rng));
-    const double dtilt = sa * gauss(rng), dgap = sa * gauss(rng);
-    auto step = [&](const geometry::Pose& from) -> std::optional<geometry::Pose> {
-      geometry::Pose to = from;
-      if (roll) {
-        to.linear() = Eigen::AngleAxisd(roll_angle, from.linear().col(2)) * from.linear();
-        return to;
-      }
-      if (threaded) {
-        auto& t = *threaded;
-        t.a += da;
-        t.b += db;
-        t.tilt += dtilt;
-        const double c = (t.b - t.a).norm();
-        if (c < 1e-3 || c > 2 * R) return std::nullopt;
-        t.gap_from_a = gap_at == 0 ? gap_offset : gap_at == 1 ? ringAngleBetween(t.a, t.b, R) + gap_offset : t.gap_from_a + dgap;
-        return crossings.pose(t);
-      }
-      to.translation() += dp;
-      if (w.norm() > 0) to.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()) * from.linear();
-      return to;
-    };
+    const WalkStep step = sampling.walk->start(current, rng);
     auto place = [&](const geometry::Pose& pose) {
       const auto near = linkableVertices(roadmap, space, pose, settings.radius, settings.max_neighbors);
       const std::size_t v = roadmap.addVertex(pose);
@@ -294,13 +170,19 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
         walk();
         continue;
       }
-      const double straddle = surface.empty() ? 0.0 : settings.straddle_share;
-      const double crossing = crossings.empty() ? 0.0 : settings.crossing_share;
-      const double at = which - settings.walk_share;
-      const geometry::Pose pose = at < straddle                                     ? straddlePose()
-                                  : at < straddle + crossing                        ? crossings.sample(rng)
-                                  : at < straddle + crossing + settings.perturb_share ? perturbedPose()
-                                                                                      : uniformPose();
+      // Each sampler by its share, the rest uniform.
+      double at = which - settings.walk_share;
+      const PoseSampler* sampler = uniform.get();
+      for (const auto& weighted : sampling.samplers) {
+        if (at < weighted.share) {
+          sampler = weighted.sampler.get();
+          break;
+        }
+        at -= weighted.share;
+      }
+      const auto candidate = sampler->sample(rng, context);
+      if (!candidate) continue;
+      const geometry::Pose& pose = *candidate;
       if (!space.inBounds(pose) || !space.isValid(pose)) continue;
       // Keep a sample when it opens a new region, joins components, or links to only a few
       // vertices (it extends a passage); in open space keep one in ten (sparse roadmap).

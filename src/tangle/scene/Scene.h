@@ -39,7 +39,7 @@ struct Obstacle {
 struct ManipulatedObject {
   std::string name;
   ShapeSpec shape;
-  std::filesystem::path grasps_file;  ///< empty when the scene names none
+  std::filesystem::path grasps_file;  ///< empty when the scene names none; may not exist yet (manipulation::loadGraspSetFor checks)
 };
 
 /// \brief The robot's description files.

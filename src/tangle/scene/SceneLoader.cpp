@@ -187,7 +187,8 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   requireName(object.at("name"), names);
   scene->object.name = object.at("name").string();
   scene->object.shape = readShape(object.at("shape"));
-  if (auto g = object.find("grasps")) scene->object.grasps_file = g->existingFile();
+  // The grasp file may not exist yet (tangle grasps generate writes it); level 2 checks it.
+  if (auto g = object.find("grasps")) scene->object.grasps_file = g->filePath();
 
   if (auto roadmap = root.find("roadmap")) scene->roadmap_file = roadmap->filePath();
 

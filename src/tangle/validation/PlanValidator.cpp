@@ -16,6 +16,11 @@ namespace {
 struct GraspFile {
   double finger_closed = 0.0;
   std::map<std::string, geometry::Pose> object_T_tool;
+  std::map<std::string, double> closed;  // grasps with a closed value of their own
+  [[nodiscard]] double closedFor(const std::string& grasp) const {
+    const auto it = closed.find(grasp);
+    return it == closed.end() ? finger_closed : it->second;
+  }
 };
 
 GraspFile readGrasps(const std::filesystem::path& file) {
@@ -27,6 +32,7 @@ GraspFile readGrasps(const std::filesystem::path& file) {
     const auto q = n["orientation"].as<std::vector<double>>();
     if (p.size() != 3 || q.size() != 4) throw std::runtime_error("grasp " + n["name"].as<std::string>() + ": bad pose");
     g.object_T_tool[n["name"].as<std::string>()] = geometry::poseFromXyzWxyz({p[0], p[1], p[2]}, {q[0], q[1], q[2], q[3]});
+    if (n["finger_closed"]) g.closed[n["name"].as<std::string>()] = n["finger_closed"].as<double>();
   }
   return g;
 }
@@ -130,8 +136,9 @@ class Validator {
         }
         for (const auto& h : seg.held_by) {
           const double finger = w.q[arms_.at(h.arm).finger];
-          if (finger > grasps_.finger_closed + s_.finger_tolerance)
-            add(w.time, "open_gripper", fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger, grasps_.finger_closed));
+          const double closed = grasps_.closedFor(h.grasp);
+          if (finger > closed + s_.finger_tolerance)
+            add(w.time, "open_gripper", fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger, closed));
           const geometry::Pose held = heldPose(w.q, h);
           if (!closeTo(held, w.object))
             add(w.time, "grasp", h.arm + " with grasp " + h.grasp + " does not hold the object where the plan puts it (" + offBy(held, w.object) + ")");

@@ -1,0 +1,245 @@
+#include "tangle/manipulation/GraspGeneration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include "tangle/collision/CollisionWorld.h"
+#include "tangle/geometry/MeshSampling.h"
+#include "tangle/scene/SceneError.h"
+
+namespace tangle::manipulation {
+
+HandModel::HandModel(const robot::RobotModel& model, const robot::GripperArm& arm) : model_(model), arm_(arm) {
+  tool_link_ = model.group(arm.group).tip;
+  const auto& v = model.variables().at(static_cast<std::size_t>(arm.finger));
+  lower_ = v.lower;
+  upper_ = v.upper;
+  if (!std::isfinite(lower_) || !std::isfinite(upper_))
+    throw std::invalid_argument("hand of '" + arm.group + "': the finger joint '" + v.name + "' has no finite limits");
+  if (!(maxOpening() > 0))
+    throw std::invalid_argument("hand of '" + arm.group + "': its tool point (the tip of '" + arm.group +
+                                "') does not lie between its fingers when they are fully open");
+}
+
+std::vector<std::pair<collision::Shape, geometry::Pose>> HandModel::bodies(double finger) const {
+  Eigen::VectorXd q = model_.neutral();
+  q[arm_.finger] = std::clamp(finger, lower_, upper_);
+  robot::RobotData data;
+  robot::forwardKinematics(model_, q, data);
+  const geometry::Pose tool_inverse = data.link_poses[static_cast<std::size_t>(tool_link_)].inverse(Eigen::Isometry);
+  std::vector<std::pair<collision::Shape, geometry::Pose>> out;
+  for (const auto& name : arm_.gripper_links) {
+    const int l = model_.linkIndex(name);
+    for (const auto& element : model_.links()[static_cast<std::size_t>(l)].collision)
+      out.emplace_back(element.shape, tool_inverse * data.link_poses[static_cast<std::size_t>(l)] * element.origin);
+  }
+  return out;
+}
+
+double HandModel::opening(double finger) const {
+  // The widest thin probe at the tool point, across tool y, that touches no part of the hand.
+  auto world = collision::makeFclCollisionWorld();
+  std::vector<collision::BodyId> hand;
+  std::size_t k = 0;
+  for (const auto& [shape, pose] : bodies(finger)) hand.push_back(world->addBody("hand" + std::to_string(k++), shape, pose));
+  auto fits = [&](double width) {
+    const auto id = world->addBody("probe" + std::to_string(k++), collision::Box{{0.001, width, 0.001}}, geometry::Pose::Identity());
+    bool free = true;
+    for (auto b : hand) free = free && !world->collide(id, b);
+    world->setEnabled(id, false);
+    return free;
+  };
+  double lo = 0.0, hi = 0.5;
+  if (!fits(1e-5)) return 0.0;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+double HandModel::fingerFor(double width) const {
+  double lo = lower_, hi = upper_;
+  if (opening(lo) >= width) return lo;
+  if (opening(hi) <= width) return hi;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (opening(mid) < width ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+std::string GraspGenerationReport::summary() const {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "%zu surface pairs, %zu antipodal (%zu too wide for the open hand, %zu too thin), %zu grasp frames tried: "
+                "%zu with the open hand in the object, %zu like a kept one, %zu kept",
+                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, similar, kept);
+  return text;
+}
+
+namespace {
+
+struct Pair {
+  Eigen::Vector3d centre;
+  Eigen::Vector3d closing;  // unit, from one contact to the other
+  double width;
+};
+
+Eigen::Vector3d perpendicular(const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d any = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return axis.cross(any).normalized();
+}
+
+}  // namespace
+
+GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model, const robot::GripperArm& arm,
+                        const GraspGenerationSettings& settings, GraspGenerationReport* report_out) {
+  GraspGenerationReport report;
+  const HandModel hand(model, arm);
+  const double max_opening = hand.maxOpening();
+  const double min_opening = hand.opening(hand.lowestFinger());
+  const auto mesh = collision::surfaceMesh(object.shape.shape);
+  const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
+  std::mt19937 rng(settings.seed);
+  const double cone = std::cos(std::atan(settings.friction_coefficient));
+
+  // Antipodal pairs: a ray from a surface point into the object, to where it leaves; both
+  // normals within the friction cone of the line between them.
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < settings.surface_samples && !surface.empty(); ++i) {
+    const auto [p, n] = surface.sample(rng);
+    const auto exit = geometry::castRay(*mesh, p - 1e-7 * n, -n, 1e-7);
+    if (!exit) continue;
+    ++report.pairs;
+    const Eigen::Vector3d closing = (exit->point - p).normalized();
+    if (-n.dot(closing) < cone || exit->normal.dot(closing) < cone) continue;
+    ++report.antipodal;
+    const double width = (exit->point - p).norm();
+    if (width + 2 * settings.clearance > max_opening) {
+      ++report.too_wide;
+      continue;
+    }
+    if (width < settings.min_width || min_opening > width - 2 * settings.squeeze) {
+      ++report.too_thin;
+      continue;
+    }
+    pairs.push_back({0.5 * (p + exit->point), closing, width});
+  }
+
+  GraspSet set;
+  set.object = object.name;
+  set.pre_grasp_distance = settings.pre_grasp_distance;
+  double widest = 0.0;
+  for (const auto& pair : pairs) widest = std::max(widest, pair.width);
+  set.finger_open = hand.fingerFor(std::min(max_opening, widest + 2 * settings.clearance));
+
+  // The open hand against the object, at the grasp and along the straight approach.
+  auto world = collision::makeFclCollisionWorld();
+  const auto object_body = world->addBody("object", object.shape.shape, geometry::Pose::Identity());
+  std::vector<std::pair<collision::BodyId, geometry::Pose>> open_hand;
+  for (const auto& [shape, pose] : hand.bodies(set.finger_open))
+    open_hand.emplace_back(world->addBody("hand" + std::to_string(open_hand.size()), shape, pose), pose);
+  auto handTouches = [&](const geometry::Pose& tool) {
+    for (const auto& [body, pose] : open_hand) {
+      world->setPose(body, tool * pose);
+      if (world->collide(body, object_body)) return true;
+    }
+    return false;
+  };
+  const std::size_t approach_steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
+
+  // Pairs in farthest-point order (each the farthest from those before it), so the kept
+  // grasps spread over the object instead of crowding where the first samples fell.
+  std::vector<std::size_t> order;
+  {
+    std::vector<double> nearest(pairs.size(), std::numeric_limits<double>::infinity());
+    std::vector<bool> taken(pairs.size(), false);
+    std::size_t next = 0;
+    for (std::size_t n = 0; n < pairs.size(); ++n) {
+      order.push_back(next);
+      taken[next] = true;
+      std::size_t best = next;
+      double best_d = -1;
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        if (taken[i]) continue;
+        nearest[i] = std::min(nearest[i], (pairs[i].centre - pairs[next].centre).norm());
+        if (nearest[i] > best_d) {
+          best_d = nearest[i];
+          best = i;
+        }
+      }
+      if (best_d < 0) break;
+      next = best;
+    }
+  }
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const std::size_t index : order) {
+    if (set.grasps.size() >= settings.max_grasps) break;
+    const Pair& pair = pairs[index];
+    const Eigen::Vector3d e1 = perpendicular(pair.closing), e2 = pair.closing.cross(e1);
+    const double offset = 2 * std::numbers::pi * u(rng);
+    std::size_t kept_here = 0;
+    for (std::size_t k = 0; k < settings.approaches && kept_here < settings.grasps_per_point && set.grasps.size() < settings.max_grasps; ++k) {
+      ++report.candidates;
+      const double theta = offset + 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(settings.approaches);
+      const Eigen::Vector3d x = std::cos(theta) * e1 + std::sin(theta) * e2;
+      geometry::Pose tool = geometry::Pose::Identity();
+      tool.linear().col(0) = x;
+      tool.linear().col(1) = pair.closing;
+      tool.linear().col(2) = x.cross(pair.closing);
+      tool.translation() = pair.centre;
+      const bool similar = std::any_of(set.grasps.begin(), set.grasps.end(), [&](const Grasp& g) {
+        return (g.object_T_tool.translation() - tool.translation()).norm() < settings.min_position_gap &&
+               geometry::rotationAngle(g.object_T_tool, tool) < settings.min_angle_gap;
+      });
+      if (similar) {
+        ++report.similar;
+        continue;
+      }
+      bool touches = false;
+      for (std::size_t s = 0; s <= approach_steps && !touches; ++s) {
+        geometry::Pose back = geometry::Pose::Identity();
+        back.translation().x() = -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
+        touches = handTouches(tool * back);
+      }
+      if (touches) {
+        ++report.hand_in_object;
+        continue;
+      }
+      Grasp g;
+      char name[64];
+      std::snprintf(name, sizeof name, "g%02zu_%.1fmm", set.grasps.size(), 1e3 * pair.width);
+      g.name = name;
+      g.object_T_tool = tool;
+      g.finger_closed = hand.fingerFor(pair.width - 2 * settings.squeeze);
+      set.grasps.push_back(g);
+      ++kept_here;
+    }
+  }
+  report.kept = set.grasps.size();
+  if (report_out != nullptr) *report_out = report;
+  if (set.grasps.empty()) {
+    std::string why = report.antipodal == 0   ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
+                      : pairs.empty()         ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
+                                                    " mm open, less 2 x clearance) or too thin"
+                                              : "the open hand touches the object at every grasp or on its approach";
+    throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0, "grasps",
+                            "no grasp for '" + object.name + "': " + why + "; " + report.summary());
+  }
+  // Closed values are each grasp's own; the set's is the narrowest, for readers that need one.
+  set.finger_closed = set.finger_open;
+  for (const auto& g : set.grasps) set.finger_closed = std::min(set.finger_closed, *g.finger_closed);
+  const double third = set.finger_closed + (set.finger_open - set.finger_closed) / 3;
+  set.finger_openings = {set.finger_open};
+  double widest_closed = 0.0;
+  for (const auto& g : set.grasps) widest_closed = std::max(widest_closed, *g.finger_closed);
+  if (third > widest_closed) set.finger_openings.push_back(third);
+  return set;
+}
+
+}  // namespace tangle::manipulation

@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// \brief Grasps for any object: antipodal pairs on the object's surface mesh for a
+///        parallel-jaw gripper, several approach directions about each pair's closing line,
+///        kept where the robot's own hand (its collision geometry, from the URDF) opens
+///        around the object without touching it, approaches it straight, and closes on it.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tangle/collision/Shape.h"
+#include "tangle/geometry/Pose.h"
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/Scene.h"
+
+namespace tangle::manipulation {
+
+/// \brief A gripping arm's hand as collision shapes in its tool frame (the arm group's tip),
+///        for any finger joint value; and the opening between its pads at the tool point.
+class HandModel {
+ public:
+  /// \brief std::invalid_argument when the tool point does not lie between the fingers
+  ///        when they are fully open (the hand cannot hold anything there).
+  HandModel(const robot::RobotModel& model, const robot::GripperArm& arm);
+
+  /// \brief The hand's collision shapes, posed in the tool frame, fingers at `finger`.
+  [[nodiscard]] std::vector<std::pair<collision::Shape, geometry::Pose>> bodies(double finger) const;
+  /// \brief The free width along tool y at the tool point between the pads [m].
+  [[nodiscard]] double opening(double finger) const;
+  /// \brief The finger value whose opening is `width` (clamped to the joint's range).
+  [[nodiscard]] double fingerFor(double width) const;
+  [[nodiscard]] double lowestFinger() const { return lower_; }
+  [[nodiscard]] double highestFinger() const { return upper_; }
+  [[nodiscard]] double maxOpening() const { return opening(upper_); }
+
+ private:
+  const robot::RobotModel& model_;
+  robot::GripperArm arm_;
+  int tool_link_ = -1;
+  double lower_ = 0.0, upper_ = 0.0;
+};
+
+/// \brief Settings of the generator.
+struct GraspGenerationSettings {
+  std::size_t surface_samples = 3000;  ///< points of the surface tried as one side of a pair
+  std::size_t max_grasps = 32;
+  double friction_coefficient = 0.4;   ///< each normal within atan(mu) of the closing line
+  std::size_t approaches = 8;          ///< approach directions tried about each pair's closing line
+  std::size_t grasps_per_point = 2;    ///< of those, most kept at one pair
+  double squeeze = 0.0005;             ///< [m] per side, how far closed fingers press into the object
+  double clearance = 0.003;            ///< [m] per side, open fingers beside the object at the grasp
+  double min_width = 0.001;            ///< [m] thinner pairs are skipped (a sharp edge)
+  double pre_grasp_distance = 0.08;    ///< [m] the straight approach, checked against the object
+  double min_position_gap = 0.008;     ///< [m] kept grasps differ by this much in position ...
+  double min_angle_gap = 0.5;          ///< [rad] ... or in orientation
+  std::uint32_t seed = 1;
+};
+
+/// \brief What the generator tried, for a person to read (and an empty set's error).
+struct GraspGenerationReport {
+  std::size_t pairs = 0;         ///< surface points whose ray through the object left it
+  std::size_t antipodal = 0;     ///< of those, within the friction cone
+  std::size_t too_wide = 0;      ///< wider than the open hand allows
+  std::size_t too_thin = 0;      ///< thinner than min_width, or the fingers cannot close that far
+  std::size_t candidates = 0;    ///< grasp frames tried (pairs x approaches)
+  std::size_t hand_in_object = 0;   ///< the open hand touched the object at the grasp or on the approach
+  std::size_t similar = 0;       ///< too close to a kept grasp
+  std::size_t kept = 0;
+  [[nodiscard]] std::string summary() const;
+};
+
+/// \brief Generates a grasp set for `object` and `arm`'s hand. The set's finger_open is the
+///        widest kept grasp's width plus the clearance, each grasp's finger_closed its width
+///        less the squeeze. An empty result is a scene::SceneError naming the object and
+///        saying why (the report's counts: gripper too small, no antipodal pairs, ...).
+GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model, const robot::GripperArm& arm,
+                        const GraspGenerationSettings& settings, GraspGenerationReport* report = nullptr);
+
+}  // namespace tangle::manipulation

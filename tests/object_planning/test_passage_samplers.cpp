@@ -1,0 +1,187 @@
+// The builder's samplers: what each promises, and the general set serving objects that are
+// not a split ring.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../TempDir.h"
+#include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/PathCheck.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/scene/SceneLoader.h"
+
+using namespace tangle;
+using namespace tangle::object_planning;
+
+namespace {
+
+const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+
+geometry::Pose at(double x, double y, double z, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  return geometry::makePose({x, y, z}, q);
+}
+
+// A peg (a capsule of 10.8 mm radius, 72 mm long) and a card with one hole of 12 mm: the peg
+// passes only nearly aligned with the hole's axis, 1.2 mm of play. Nothing here is a split ring.
+std::shared_ptr<const scene::Scene> pegScene(const test::TempDir& dir) {
+  std::ofstream(dir / "scene.yaml") << R"(format: tangle-scene
+version: 1
+name: peg_card
+reference_frame: card
+obstacles:
+  - name: card
+    fixture: true
+    shape: {type: card, width: 0.16, height: 0.08, thickness: 0.004, holes: [{center: [-0.035, 0.0], radius: 0.012}]}
+object:
+  name: peg
+  shape: {type: capsule, radius: 0.0108, length: 0.05}
+)";
+  return scene::loadScene(dir / "scene.yaml");
+}
+
+const Eigen::Quaterniond kLying(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
+
+AutoBuildReport build(Roadmap& r, const scene::Scene& scene, const ObjectSpace& space, const ServeRequest& request,
+                      const AutoBuildSettings& settings) {
+  const scene::Scene padded = withPaddedObject(scene, settings.certify_padding);
+  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  return buildRoadmapAutomatically(r, space, certify, scene, {request}, settings);
+}
+
+Roadmap emptyRoadmap(const scene::Scene& scene, const ObjectSpace& space) {
+  return Roadmap(RoadmapProvenance{geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame,
+                                   space.settings().resolution, space.objectRadius()});
+}
+
+}  // namespace
+
+TEST(PassageSamplers, TheChoiceFollowsTheObject) {
+  const auto ring_scene = scene::loadScene(kDir / "scene.yaml");
+  AutoBuildSettings settings;
+  EXPECT_EQ(choosePassageSampling(*ring_scene, settings).name, "split ring threading plates");
+  settings.sampling = "general";
+  EXPECT_EQ(choosePassageSampling(*ring_scene, settings).name, "general");
+  settings.sampling = "bogus";
+  EXPECT_THROW((void)choosePassageSampling(*ring_scene, settings), std::invalid_argument);
+  test::TempDir dir;
+  const auto peg = pegScene(dir);
+  EXPECT_EQ(choosePassageSampling(*peg, AutoBuildSettings{}).name, "general");
+  EXPECT_THROW((void)ringPassageSampling(*peg, {}, {}), std::invalid_argument);
+}
+
+// Each sampler's poses are what it says: the Gaussian's and the contact sampler's are free,
+// the contact sampler's near a fixture, the bridge's free between two colliding poses.
+TEST(PassageSamplers, SamplesKeepTheirPromises) {
+  test::TempDir dir;
+  const auto scene = pegScene(dir);
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  Roadmap r = emptyRoadmap(*scene, space);
+  r.addVertex(at(0, 0, -0.05));
+  const SamplingContext context{r, space, [] { return std::size_t{0}; }};
+  SamplerScales scales;
+  std::mt19937 rng(11);
+  auto world = collision::makeFclCollisionWorld();
+  const auto card = world->addBody("card", scene->obstacles[0].shape.shape, geometry::Pose::Identity());
+  const auto peg = world->addBody("peg", scene->object.shape.shape, geometry::Pose::Identity());
+  auto distanceToCard = [&](const geometry::Pose& pose) {
+    world->setPose(peg, pose);
+    return world->distance(peg, card).distance;
+  };
+  for (const auto& sampler : {gaussianSampler(*scene, scales), contactSampler(*scene, scales), bridgeSampler(*scene, scales)}) {
+    int drawn = 0;
+    for (int i = 0; i < 100000 && drawn < 20; ++i) {
+      const auto pose = sampler->sample(rng, context);
+      if (!pose) continue;
+      ++drawn;
+      ASSERT_TRUE(space.isValid(*pose)) << sampler->name();
+      if (std::string(sampler->name()) == "contact") {
+        EXPECT_LT(distanceToCard(*pose), (scales.retraction_steps + 2) * scales.contact_gap) << "a contact sample far from the card";
+      }
+    }
+    EXPECT_EQ(drawn, 20) << sampler->name() << " drew too few poses";
+  }
+  // The perturbation moves the builder's vertex by about the sigmas.
+  const auto step = perturbSampler(scales)->sample(rng, context);
+  ASSERT_TRUE(step.has_value());
+  EXPECT_LT((step->translation() - r.vertices()[0].pose.translation()).norm(), 0.5);
+}
+
+// The general samplers thread the peg through the hole: from lying in front of the card to
+// lying behind it, where the straight motion hits the card. Then the query answers with a
+// path the independent check passes.
+TEST(PassageSamplers, TheGeneralSetThreadsAPegThroughAHole) {
+  test::TempDir dir;
+  const auto scene = pegScene(dir);
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  const ServeRequest request{"through", at(-0.035, 0, -0.06, kLying), at(-0.035, 0, 0.06, kLying)};
+  ASSERT_TRUE(space.isValid(request.start) && space.isValid(request.goal));
+  ASSERT_FALSE(space.checkMotion(request.start, request.goal).valid);
+  Roadmap r = emptyRoadmap(*scene, space);
+  AutoBuildSettings settings;
+  settings.time_limit = 120;
+  settings.seed = 1;
+  const auto report = build(r, *scene, space, request, settings);
+  EXPECT_EQ(report.sampling, "general");
+  ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
+  RoadmapQuery q(std::make_shared<const Roadmap>(r), *scene);
+  const auto path = q.query(request.start, request.goal);
+  ASSERT_TRUE(path.success()) << path.reason;
+  std::vector<geometry::Pose> world;
+  for (const auto& p : path.waypoints) world.push_back(q.fullSpace().frame() * p);
+  EXPECT_TRUE(checkObjectPath(*scene, world).valid);
+}
+
+// The general set alone (no threading coordinates) also serves a ring request around the card.
+TEST(PassageSamplers, TheGeneralSetServesTheRingAroundTheCard) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  Roadmap r = emptyRoadmap(*scene, space);
+  AutoBuildSettings settings;
+  settings.sampling = "general";
+  settings.time_limit = 60;
+  settings.seed = 3;
+  const auto report = build(r, *scene, space, {"around", at(0, 0, -0.06), at(0, 0, 0.06)}, settings);
+  EXPECT_EQ(report.sampling, "general");
+  EXPECT_TRUE(report.served) << "not served in " << report.time_s << " s";
+}
+
+TEST(PassageSamplers, SharesOverOneAreRefused) {
+  test::TempDir dir;
+  const auto scene = pegScene(dir);
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  Roadmap r = emptyRoadmap(*scene, space);
+  AutoBuildSettings settings;
+  settings.general.contact = 0.9;
+  try {
+    (void)build(r, *scene, space, {"x", at(0, 0, -0.06), at(0, 0, 0.06)}, settings);
+    FAIL() << "shares of 1.6 were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("add up to"), std::string::npos) << e.what();
+  }
+}
+
+// A padded object is larger by the padding all round, whatever its kind.
+TEST(PassageSamplers, PaddingGrowsEveryKindOfObject) {
+  const auto ring_scene = scene::loadScene(kDir / "scene.yaml");
+  const std::vector<collision::Shape> shapes = {
+      collision::Box{{0.02, 0.03, 0.04}}, collision::Sphere{0.02}, collision::Cylinder{0.01, 0.05}, collision::Capsule{0.01, 0.05},
+      collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeSphere(0.02, 48))},
+      collision::makeSplitRing({}), collision::makeHoledPlate({})};
+  const double pad = 0.001;
+  std::mt19937 rng(3);
+  for (const auto& shape : shapes) {
+    scene::Scene s = *ring_scene;
+    s.object.shape.shape = shape;
+    const scene::Scene padded = withPaddedObject(s, pad);
+    // Points on the original surface lie about `pad` inside the padded one.
+    const geometry::SurfacePoints surface(*collision::surfaceMesh(shape), geometry::Pose::Identity());
+    for (int i = 0; i < 50; ++i) {
+      const auto [p, n] = surface.sample(rng);
+      const double d = collision::signedDistance(padded.object.shape.shape, p);
+      EXPECT_LT(d, -0.7 * pad) << collision::kindName(shape);
+      EXPECT_GT(d, -1.8 * pad) << collision::kindName(shape);
+    }
+  }
+  EXPECT_THROW((void)withPaddedObject(*ring_scene, -1e-3), std::invalid_argument);
+  EXPECT_THROW((void)withPaddedObject(*ring_scene, std::nan("")), std::invalid_argument);
+}
