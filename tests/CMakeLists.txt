@@ -11,10 +11,12 @@ add_executable(tangle_tests
   scene/test_catalog.cpp
   object_planning/test_roadmap.cpp
   object_planning/test_ring_threading.cpp
+  object_planning/test_passage_samplers.cpp
   robot/test_robot.cpp
   robot/test_robot_collision.cpp
   arm_planning/test_arm_planner.cpp
   manipulation/test_grasps.cpp
+  manipulation/test_own_task.cpp
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp

@@ -3,6 +3,8 @@
 
 #include <fstream>
 
+#include "../TempDir.h"
+#include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
@@ -109,4 +111,77 @@ TEST(GraspFit, GraspsOfAnotherRingAreRefused) {
   auto renamed = *scene;
   renamed.object.name = "key";
   EXPECT_THROW((void)manipulation::loadGraspSetFor(renamed), scene::SceneError);
+}
+
+// Generated grasps for the ring and the PR2's hand: they fit the ring, close only the fingers
+// on it (each at its own closed value), clear it when open, survive a save and a load, and
+// the same seed gives the same set.
+TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
+  const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
+  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto arms = robot::grippingArms(*model);
+  ASSERT_FALSE(arms.empty());
+  const manipulation::HandModel hand(*model, arms.front());
+  // The PR2 model's fingers each move 0..45 mm from the middle: the opening is twice the joint.
+  EXPECT_NEAR(hand.opening(0.01), 0.02, 2e-4);
+  EXPECT_NEAR(hand.fingerFor(0.03), 0.015, 2e-4);
+  manipulation::GraspGenerationSettings settings;
+  settings.max_grasps = 16;
+  manipulation::GraspGenerationReport report;
+  const auto set = manipulation::generateGrasps(scene->object, *model, arms.front(), settings, &report);
+  EXPECT_EQ(set.grasps.size(), 16u) << report.summary();
+  EXPECT_NO_THROW(manipulation::requireGraspsFit(set, scene->object));
+  const auto& ring = *scene->object.shape.ring;
+  Eigen::VectorXd q = model->withState("home", model->neutral());
+  const geometry::Pose tool = robot::tipPose(*model, model->group(arms.front().group), q);
+  for (const auto& g : set.grasps) {
+    ASSERT_TRUE(g.finger_closed.has_value());
+    // Across the wire: the closing axis is square to the wire's tangent at the tool point.
+    const Eigen::Vector3d p = g.object_T_tool.translation();
+    EXPECT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - ring.major_radius, p.z()), 0.0, ring.minor_radius) << g.name;
+    const Eigen::Vector3d tangent = Eigen::Vector3d(-p.y(), p.x(), 0).normalized();
+    EXPECT_LT(std::abs(g.object_T_tool.linear().col(1).dot(tangent)), std::sin(std::atan(settings.friction_coefficient))) << g.name;
+    auto touched = [&](double finger) {
+      robot::RobotCollision rc(model, *scene, tool * g.object_T_tool.inverse(Eigen::Isometry));
+      q[arms.front().finger] = finger;
+      rc.setPositions(q);
+      std::set<std::string> links;
+      for (const auto& c : rc.allContacts())
+        if (c.a == "ring" || c.b == "ring") links.insert(c.a == "ring" ? c.b : c.a);
+      return links;
+    };
+    const auto closed = touched(*g.finger_closed);
+    EXPECT_EQ(closed, (std::set<std::string>{"r_gripper_l_finger_link", "r_gripper_r_finger_link"})) << g.name;
+    EXPECT_TRUE(touched(set.finger_open).empty()) << g.name << ": the open hand touches the ring";
+  }
+  test::TempDir dir;
+  manipulation::saveGraspSet(set, dir / "g.yaml", {"a test"});
+  const auto loaded = manipulation::loadGraspSet(dir / "g.yaml");
+  ASSERT_EQ(loaded.grasps.size(), set.grasps.size());
+  EXPECT_NEAR(loaded.finger_open, set.finger_open, 1e-9);
+  for (std::size_t i = 0; i < set.grasps.size(); ++i) {
+    EXPECT_EQ(loaded.grasps[i].name, set.grasps[i].name);
+    EXPECT_NEAR(geometry::rotationAngle(loaded.grasps[i].object_T_tool, set.grasps[i].object_T_tool), 0.0, 1e-6);
+    EXPECT_NEAR(*loaded.grasps[i].finger_closed, *set.grasps[i].finger_closed, 1e-9);
+  }
+  const auto again = manipulation::generateGrasps(scene->object, *model, arms.front(), settings);
+  ASSERT_EQ(again.grasps.size(), set.grasps.size());
+  for (std::size_t i = 0; i < set.grasps.size(); ++i) EXPECT_TRUE(again.grasps[i].object_T_tool.isApprox(set.grasps[i].object_T_tool));
+}
+
+// An object the hand cannot span: one error naming the object and saying why.
+TEST(GraspGeneration, AnObjectTooBigForTheHandIsAnErrorThatSaysWhy) {
+  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  scene::ManipulatedObject ball;
+  ball.name = "ball";
+  ball.shape.type = "sphere";
+  ball.shape.shape = collision::Sphere{0.2};
+  try {
+    (void)manipulation::generateGrasps(ball, *model, robot::grippingArms(*model).front(), {});
+    FAIL() << "a 40 cm ball got grasps";
+  } catch (const scene::SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no grasp for 'ball'"), std::string::npos) << what;
+    EXPECT_NE(what.find("too wide"), std::string::npos) << what;
+  }
 }
