@@ -103,4 +103,9 @@ TEST(OwnTask, AMeshObjectFromTheDocsPlansWithGeneratedGraspsAndABuiltRoadmap) {
     EXPECT_EQ(run("plan " + file + " --seed 1 -o " + plan), 0) << problem;
     EXPECT_EQ(run("validate " + file + " " + plan), 0) << problem;
   }
+  // Seed 2 hands the pencil over with the wrists passing close: between two path states
+  // they touched (the validator saw it) until following checked the motion between states.
+  const std::string plan = (dir / "take_out_2.json").string();
+  EXPECT_EQ(run("plan " + (dir / "take_out.yaml").string() + " --seed 2 -o " + plan), 0);
+  EXPECT_EQ(run("validate " + (dir / "take_out.yaml").string() + " " + plan), 0);
 }

@@ -1,5 +1,6 @@
 #include "tangle/manipulation/Follow.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace tangle::manipulation {
@@ -18,6 +19,31 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     robot::RobotCollision& c;
     ~Reset() { c.setMovingLinks({}); }
   } reset{collision};
+  // Each moving link's radius about its frame (its collision shapes), and the held object's
+  // about the tool: how far a point of it moves is at most its frame's shift plus the
+  // turn times that radius.
+  const std::vector<int> moving = robot::linksMovedBy(model, group);
+  std::vector<double> link_radius;
+  for (int l : moving) {
+    double radius = 0.0;
+    for (const auto& e : model.links()[static_cast<std::size_t>(l)].collision)
+      radius = std::max(radius, e.origin.translation().norm() + collision::boundingRadius(e.shape));
+    link_radius.push_back(radius);
+  }
+  const double object_radius = grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius();
+  robot::RobotData before, after;
+  auto travel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    robot::forwardKinematics(model, a, before);
+    robot::forwardKinematics(model, b, after);
+    double most = 0.0;
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      const auto& pa = before.link_poses[static_cast<std::size_t>(moving[i])];
+      const auto& pb = after.link_poses[static_cast<std::size_t>(moving[i])];
+      const double radius = moving[i] == group.tip ? std::max(link_radius[i], object_radius) : link_radius[i];
+      most = std::max(most, (pb.translation() - pa.translation()).norm() + geometry::rotationAngle(pa, pb) * radius);
+    }
+    return most;
+  };
   FollowResult r;
   Eigen::VectorXd full = rest;
   Eigen::VectorXd previous = seed;
@@ -48,9 +74,23 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
         return r;
       }
     }
-    robot::setGroupValues(group, ik.q, full);
-    collision.setPositions(full);
-    if (const auto c = collision.firstContact()) {
+    std::optional<robot::RobotContact> contact;
+    if (k != from && settings.resolution > 0) {
+      Eigen::VectorXd next = full;
+      robot::setGroupValues(group, ik.q, next);
+      const auto steps = static_cast<int>(std::ceil(travel(full, next) / settings.resolution));
+      for (int s = 1; s < steps && !contact; ++s) {
+        robot::setGroupValues(group, previous + (ik.q - previous) * (static_cast<double>(s) / steps), full);
+        collision.setPositions(full);
+        contact = collision.firstContact();
+      }
+    }
+    if (!contact) {
+      robot::setGroupValues(group, ik.q, full);
+      collision.setPositions(full);
+      contact = collision.firstContact();
+    }
+    if (const auto& c = contact) {
       std::snprintf(why, sizeof why, "state %zu: %s touches %s", k, c->a.c_str(), c->b.c_str());
       r.stop = FollowStop::Collision;
       r.reason = why;

@@ -18,6 +18,10 @@ namespace tangle::manipulation {
 /// \brief Settings of following.
 struct FollowSettings {
   double max_joint_jump = 0.1;  ///< largest joint change between two path states [rad]
+  /// Between two path states the arm moves in joint space (what the plan executes); states
+  /// between them are checked when a link or the held object moves more than this [m] (the
+  /// validator's resolution), measured by forward kinematics at both states.
+  double resolution = 0.003;
   /// For the first state (global) and the rest (warm). Looser than the IK defaults: the held
   /// object's pose is taken from the arm's forward kinematics (0.1 mm, 1 mrad from the object
   /// path), and every check is done at that pose; more iterations because near the edge of

@@ -51,6 +51,8 @@ class RobotCollision {
 
   [[nodiscard]] const RobotModel& model() const { return *model_; }
   [[nodiscard]] std::optional<geometry::Pose> objectPose() const;
+  /// \brief Radius about the object's origin that holds it (0 without an object).
+  [[nodiscard]] double heldObjectRadius() const { return object_ ? world_->boundingRadius(*object_) : 0.0; }
   [[nodiscard]] std::size_t checks() const { return checks_; }
 
  private:
