@@ -11,6 +11,7 @@
 
 #include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;
@@ -108,4 +109,19 @@ TEST(OwnTask, AMeshObjectFromTheDocsPlansWithGeneratedGraspsAndABuiltRoadmap) {
   const std::string plan = (dir / "take_out_2.json").string();
   EXPECT_EQ(run("plan " + (dir / "take_out.yaml").string() + " --seed 2 -o " + plan), 0);
   EXPECT_EQ(run("validate " + (dir / "take_out.yaml").string() + " " + plan), 0);
+}
+
+// The keychain example folder (examples/keychain) loads as a class: its problems check, its
+// generated grasps fit the key.
+TEST(OwnTask, TheKeychainExampleLoadsAndItsGraspsFit) {
+  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "examples/keychain";
+  const auto cls = scene::loadProblemClass(dir);
+  ASSERT_EQ(cls.problems.size(), 3u);
+  for (const auto& p : cls.problems) {
+    const auto problem = scene::loadProblem(p.file);
+    EXPECT_EQ(problem.scene->object.name, "key");
+  }
+  const auto scene = scene::loadScene(dir / "scene.yaml");
+  const auto grasps = manipulation::loadGraspSetFor(*scene);
+  EXPECT_EQ(grasps.grasps.size(), 32u);
 }

@@ -154,7 +154,12 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   const std::size_t approach_steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
 
   // Pairs in farthest-point order (each the farthest from those before it), so the kept
-  // grasps spread over the object instead of crowding where the first samples fell.
+  // grasps spread over the object and over its closing directions (across a key's thickness
+  // and across its width) instead of crowding where most of the surface is.
+  const double spread = collision::boundingRadius(object.shape.shape);
+  auto apart = [&](const Pair& a, const Pair& b) {
+    return (a.centre - b.centre).norm() + spread * (1.0 - std::abs(a.closing.dot(b.closing)));
+  };
   std::vector<std::size_t> order;
   {
     std::vector<double> nearest(pairs.size(), std::numeric_limits<double>::infinity());
@@ -167,7 +172,7 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
       double best_d = -1;
       for (std::size_t i = 0; i < pairs.size(); ++i) {
         if (taken[i]) continue;
-        nearest[i] = std::min(nearest[i], (pairs[i].centre - pairs[next].centre).norm());
+        nearest[i] = std::min(nearest[i], apart(pairs[i], pairs[next]));
         if (nearest[i] > best_d) {
           best_d = nearest[i];
           best = i;
