@@ -24,7 +24,7 @@ ExactContact ContactTests::test(const Shape& a, const geometry::Pose& a_pose, do
     const ExactContact exact = entry.swapped ? entry.test(b, b_pose, a, a_pose) : entry.test(a, a_pose, b, b_pose);
     if (exact != ExactContact::Unknown) return exact;
   }
-  // The other body's bounding sphere clear of this shape: robot links near the card are the
+  // The other body's bounding sphere clear of this shape: robot links near a fixture are the
   // common case, and FCL's mesh traversal is the cost this saves.
   auto clear = [](DistanceBound bound, const Shape& shape, const geometry::Pose& pose, const geometry::Pose& other_pose, double other_radius) {
     return bound != nullptr && bound(shape, pose.inverse(Eigen::Isometry) * other_pose.translation()) > other_radius;
