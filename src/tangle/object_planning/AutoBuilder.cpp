@@ -3,16 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
-#include <numbers>
-#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/Planners.h"
-#include "tangle/object_planning/RingThreading.h"
 
 namespace tangle::object_planning {
+
 PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuildSettings& settings) {
   if (settings.sampling == "general") return generalPassageSampling(scene, settings.scales, settings.general);
   if (settings.sampling != "auto") throw std::invalid_argument("unknown sampling '" + settings.sampling + "' (auto or general)");
