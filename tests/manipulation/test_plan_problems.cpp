@@ -24,7 +24,8 @@ std::shared_ptr<const robot::RobotModel> robotModel() {
 }
 
 manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
-  const manipulation::ManipulationSettings settings;
+  manipulation::ManipulationSettings settings;
+  settings.search.time_limit = problem.time_limit;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
@@ -36,7 +37,10 @@ manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
 class BundledProblem : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
-  const auto problem = scene::loadProblem(kDir / (GetParam() + ".yaml"));
+  auto problem = scene::loadProblem(kDir / (GetParam() + ".yaml"));
+  // A test of what is planned, not how fast: under the sanitizers, beside the browser test,
+  // CenterHook's 60 s limit was reached (Release plans it in about 2 s).
+  problem.time_limit = 600;
   const auto r = planProblem(problem);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
   const auto report = validation::validatePlan(r.plan, problem, robotModel());
