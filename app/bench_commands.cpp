@@ -4,7 +4,14 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <cstdio>
 #include <map>
 
@@ -329,6 +336,255 @@ void benchPlan(const PlanBenchOptions& o) {
   if (valid != runs.size()) setExitCode(1);
 }
 
+
+struct SceneBenchOptions {
+  std::vector<std::string> scenes;  // changed scene files; default: every class's manifest list
+  std::vector<std::string> problems;
+  std::size_t runs = 5;
+  std::string strategy = "lazy", json, csv, before;
+  double time_limit = 0.0;
+  unsigned jobs = 1;
+  bool quiet = false;
+  RobotChoice robot;
+};
+
+struct SceneTask {
+  scene::Problem problem;
+  std::string scene_label;
+  manipulation::Strategy strategy;
+  std::uint32_t seed;
+};
+
+// Runs every task, `jobs` at a time, each in a child process of its own (the planner is
+// single-threaded and its state is per call, so separate processes are the simple way to use
+// every core); a child sends its record back as one JSON line. Records come back in task order.
+std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, unsigned jobs, const manipulation::ManipulationSettings& settings,
+                                           const RobotChoice& robot, bool quiet) {
+  std::vector<benchmark::RunRecord> records(tasks.size());
+  std::map<std::string, std::shared_ptr<const robot::RobotModel>> models;
+  std::map<std::filesystem::path, std::shared_ptr<const op::Roadmap>> roadmaps;
+  auto runOne = [&](const SceneTask& t) {
+    const auto files = robot.filesFor(t.problem);
+    auto& model = models[files.urdf.string() + "|" + files.srdf.string()];
+    if (!model) model = robot::RobotModel::load(files.urdf, files.srdf);
+    auto& roadmap = roadmaps[t.problem.scene->roadmap_file];
+    if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(t.problem.scene->roadmap_file));
+    benchmark::RunRecord r;
+    try {
+      r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap, t.strategy, t.seed, settings);
+    } catch (const std::exception& e) {
+      r.problem = t.problem.name;
+      r.strategy = manipulation::toString(t.strategy);
+      r.seed = t.seed;
+      r.reason = std::string("error: ") + e.what();
+    }
+    r.scene = t.scene_label;
+    return r;
+  };
+  std::size_t done = 0;
+  auto report = [&](std::size_t i) {
+    ++done;
+    if (quiet) return;
+    const auto& r = records[i];
+    std::fprintf(stderr, "%4zu/%zu %-24s %-14s seed %-3u %7.2f s  %s\n", done, tasks.size(), r.scene.c_str(), r.problem.c_str(), r.seed, r.time_s,
+                 r.valid ? "valid" : r.reason.substr(0, 160).c_str());
+  };
+  if (jobs <= 1) {
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      records[i] = runOne(tasks[i]);
+      report(i);
+    }
+    return records;
+  }
+  struct Child {
+    pid_t pid;
+    int fd;
+    std::size_t task;
+    std::string out;
+  };
+  std::vector<Child> running;
+  std::size_t next = 0;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  while (next < tasks.size() || !running.empty()) {
+    while (next < tasks.size() && running.size() < jobs) {
+      int fds[2];
+      if (pipe(fds) != 0) throw std::runtime_error("bench scenes: pipe failed");
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("bench scenes: fork failed");
+      if (pid == 0) {
+        close(fds[0]);
+        const std::string line = benchmark::runJson(runOne(tasks[next])).dump() + "\n";
+        std::size_t off = 0;
+        while (off < line.size()) {
+          const ssize_t n = write(fds[1], line.data() + off, line.size() - off);
+          if (n <= 0) _exit(3);
+          off += static_cast<std::size_t>(n);
+        }
+        _exit(0);
+      }
+      close(fds[1]);
+      running.push_back({pid, fds[0], next++, {}});
+    }
+    std::vector<pollfd> polls;
+    for (const auto& c : running) polls.push_back({c.fd, POLLIN, 0});
+    if (poll(polls.data(), polls.size(), -1) < 0 && errno != EINTR) throw std::runtime_error("bench scenes: poll failed");
+    for (std::size_t k = running.size(); k-- > 0;) {
+      if (!(polls[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto& c = running[k];
+      char buf[4096];
+      const ssize_t n = read(c.fd, buf, sizeof buf);
+      if (n > 0) {
+        c.out.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      close(c.fd);
+      int status = 0;
+      waitpid(c.pid, &status, 0);
+      auto& r = records[c.task];
+      try {
+        r = benchmark::runFromJson(nlohmann::json::parse(c.out));
+      } catch (const std::exception&) {
+        const auto& t = tasks[c.task];
+        r.problem = t.problem.name;
+        r.scene = t.scene_label;
+        r.strategy = manipulation::toString(t.strategy);
+        r.seed = t.seed;
+        r.reason = "error: the run's process ended without a record (status " + std::to_string(status) + ")";
+      }
+      report(c.task);
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
+  return records;
+}
+
+// "valid/runs median" per (scene, problem); failures' answers timed separately.
+void benchScenes(const SceneBenchOptions& o) {
+  const auto strategy = manipulation::strategyFromString(o.strategy);
+  if (!strategy) throw scene::SceneError("--strategy", 0, "", "expected lazy or paper, got '" + o.strategy + "'");
+  if (o.jobs == 0 || o.jobs > 64) throw scene::SceneError("--jobs", 0, "", "expected 1 to 64");
+  // (scene file, label) pairs and the problems planned in each
+  struct SceneEntry {
+    std::filesystem::path file;
+    std::string label;
+    std::vector<std::filesystem::path> problems;
+  };
+  std::vector<SceneEntry> scenes;
+  if (!o.scenes.empty()) {
+    std::vector<std::filesystem::path> chosen;
+    for (const auto& p : o.problems) chosen.push_back(resolveProblem(p));
+    for (const auto& s : o.scenes) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(s, ec)) throw scene::SceneError("--scene", 0, "", "no such file: " + s);
+      auto problems = chosen;
+      if (problems.empty()) {  // a class's changed scene plans that class's problems
+        const auto canonical = std::filesystem::weakly_canonical(s);
+        for (const auto& c : problemClasses())
+          for (const auto& cs : c.changed_scenes)
+            if (std::filesystem::weakly_canonical(cs) == canonical)
+              for (const auto& entry : c.problems) problems.push_back(entry.file);
+        if (problems.empty()) problems = problemsOfScene(s, "--problem");
+      }
+      scenes.push_back({s, std::filesystem::path(s).stem().string(), problems});
+    }
+  } else {
+    for (const auto& c : problemClasses())
+      for (const auto& s : c.changed_scenes) {
+        SceneEntry e{s, s.stem().string(), {}};
+        for (const auto& entry : c.problems)
+          if (o.problems.empty() || std::find(o.problems.begin(), o.problems.end(), entry.name) != o.problems.end()) e.problems.push_back(entry.file);
+        scenes.push_back(std::move(e));
+      }
+  }
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> before;  // (scene, problem) -> valid, runs
+  if (!o.before.empty()) {
+    std::ifstream in(o.before);
+    if (!in) throw scene::SceneError(o.before, 0, "", "--before: cannot read this file");
+    try {
+      const auto j = nlohmann::json::parse(in);
+      for (const auto& r : j.at("runs")) {
+        const auto rec = benchmark::runFromJson(r);
+        auto& b = before[{rec.scene, rec.problem}];
+        b.first += rec.valid;
+        ++b.second;
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw scene::SceneError(o.before, 0, "", std::string("--before: not a tangle bench report: ") + e.what());
+    }
+  }
+  // Load everything first: a bad file is refused before any planning.
+  std::vector<SceneTask> tasks;
+  std::vector<std::string> problem_names;
+  for (const auto& s : scenes)
+    for (const auto& pf : s.problems) {
+      auto problem = scene::loadProblem(pf, s.file);
+      if (o.time_limit > 0) problem.time_limit = o.time_limit;
+      if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end()) problem_names.push_back(problem.name);
+      for (std::uint32_t seed = 1; seed <= o.runs; ++seed) tasks.push_back({problem, s.label, *strategy, seed});
+    }
+  if (tasks.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
+  manipulation::ManipulationSettings settings;
+  settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
+  const auto machine = benchmark::thisMachine();
+  std::printf("tangle bench scenes: %zu scenes, %zu runs (seeds 1..%zu, %s, %u at a time); every plan validated\n", scenes.size(), tasks.size(),
+              o.runs, o.strategy.c_str(), o.jobs);
+  std::printf("machine: %s, %u cores; build %s; tangle %s; %s\n\n", machine.cpu.c_str(), machine.cores, machine.build_type.c_str(),
+              machine.version.c_str(), machine.date.c_str());
+  std::fflush(stdout);
+  const auto runs = runTasks(tasks, o.jobs, settings, o.robot, o.quiet);
+
+  std::printf("%-24s", "scene");
+  for (const auto& p : problem_names) std::printf(" %-22s", p.c_str());
+  std::printf("\n");
+  std::size_t valid = 0, rejected = 0;
+  std::vector<double> failure_times;
+  std::size_t timeouts = 0;
+  for (const auto& s : scenes) {
+    std::printf("%-24s", s.label.c_str());
+    for (const auto& p : problem_names) {
+      int ok = 0, n = 0;
+      std::vector<double> times;
+      for (const auto& r : runs)
+        if (r.scene == s.label && r.problem == p) {
+          ++n;
+          ok += r.valid;
+          times.push_back(r.time_s);
+        }
+      char cell[64] = "-";
+      if (n > 0) {
+        std::snprintf(cell, sizeof cell, "%d/%d %.1fs", ok, n, median(times));
+        if (const auto b = before.find({s.label, p}); b != before.end())
+          std::snprintf(cell + std::strlen(cell), sizeof cell - std::strlen(cell), " (%d/%d)", b->second.first, b->second.second);
+      }
+      std::printf(" %-22s", cell);
+    }
+    std::printf("\n");
+  }
+  for (const auto& r : runs) {
+    valid += r.valid;
+    rejected += r.success && !r.valid;
+    if (!r.valid) {
+      failure_times.push_back(r.time_s);
+      timeouts += r.reason.rfind("timeout", 0) == 0;
+    }
+  }
+  std::size_t before_valid = 0, before_runs = 0;
+  for (const auto& [key, b] : before) {
+    before_valid += b.first;
+    before_runs += b.second;
+  }
+  std::printf("\n%zu of %zu runs planned and validated (%.1f %%)", valid, runs.size(), 100.0 * valid / runs.size());
+  if (before_runs) std::printf("; before: %zu of %zu (%.1f %%)", before_valid, before_runs, 100.0 * before_valid / before_runs);
+  std::printf("\n%zu failed: median %.2f s to the answer, %zu of them at the time limit; %zu plans the validator rejected\n",
+              failure_times.size(), median(failure_times), timeouts, rejected);
+  for (const auto& r : runs)
+    if (!r.valid) std::printf("  %s %s seed %u (%.1f s): %s\n", r.scene.c_str(), r.problem.c_str(), r.seed, r.time_s, r.reason.substr(0, 300).c_str());
+  if (!o.json.empty()) util::writeFileAtomically(o.json, benchmark::toJson(machine, benchmark::summarize(runs), runs).dump(1) + "\n");
+  if (!o.csv.empty()) util::writeFileAtomically(o.csv, benchmark::toCsv(runs));
+  if (rejected > 0) setExitCode(1);  // a reported success the validator rejects is a bug
+}
+
 }  // namespace
 
 void addBenchCommands(CLI::App& app) {
@@ -367,6 +623,22 @@ void addBenchCommands(CLI::App& app) {
   roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str()->check(CLI::Range(1, 100000));
   roadmap->add_option("--class", r.only_class, "only this problem class");
   roadmap->callback([] { benchRoadmap(r); });
+
+  static SceneBenchOptions sc;
+  auto* scenes = bench->add_subcommand("scenes", "Plan the problems in changed scenes (the manifests' changed_scenes, or --scene), seeds 1..N, "
+                                                 "every plan validated: the table of scene x problem");
+  scenes->add_option("--scene", sc.scenes, "changed scene files (default: every class manifest's changed_scenes)");
+  scenes->add_option("--problem", sc.problems, "only these problems (names, or files with --scene)");
+  scenes->add_option("--runs", sc.runs, "runs per scene and problem, seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+  scenes->add_option("--strategy", sc.strategy, "lazy or paper")->capture_default_str();
+  scenes->add_option("--time-limit", sc.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  scenes->add_option("--jobs", sc.jobs, "runs at a time, each in its own process")->capture_default_str();
+  scenes->add_option("--before", sc.before, "a report (--json) of an earlier run: its valid counts beside each cell");
+  scenes->add_option("--json", sc.json, "write the report as JSON (docs/benchmark-format.md; runs carry their scene)");
+  scenes->add_option("--csv", sc.csv, "write one line per run");
+  scenes->add_flag("-q,--quiet", sc.quiet, "no progress lines");
+  sc.robot.addOptions(scenes);
+  scenes->callback([] { benchScenes(sc); });
 
   static BuildBenchOptions b;
   auto* build = bench->add_subcommand("build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");

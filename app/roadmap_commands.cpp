@@ -63,6 +63,10 @@ void grow(const GrowOptions& o) {
   std::size_t step = 0;
   for (const auto& pair : keys.pairs) {
     const auto report = op::growRoadmap(roadmap, space, pair.start, pair.goal, o.grow, pair.start_label, pair.goal_label, pair.keep);
+    if (report.added) {  // ends written in another obstacle's frame (a table goal) stay with it
+      roadmap.attach(report.start_vertex, pair.start_frame, pair.start_local);
+      roadmap.attach(report.goal_vertex, pair.goal_frame, pair.goal_local);
+    }
     std::printf("%3zu %-22s -> %-22s %-9s %-9s +%zu v +%zu e %6.2f s  %s | %s\n", ++step, pair.start_label.c_str(),
                 pair.goal_label.c_str(), report.added ? "added" : "discarded", report.connected ? "linked" : "NOT LINKED",
                 report.vertices_added, report.edges_added, report.time_s, sizesText(report.components).c_str(),
@@ -133,6 +137,41 @@ void query(const QueryOptions& o) {
   if (!r.success()) setExitCode(1);
 }
 
+struct AttachOptions {
+  std::string scene, roadmap, output, frame;
+  std::vector<std::string> labels;
+};
+
+// Attaches the vertices of some key configurations to an obstacle's frame (their poses
+// there from the scene the roadmap was grown in), so that queries in changed scenes place
+// them with that obstacle: a goal on the table and the way down to it follow the table.
+void attach(const AttachOptions& o) {
+  const auto scene = scene::loadScene(o.scene);
+  auto roadmap = op::loadRoadmap(o.roadmap);
+  const auto& p = roadmap.provenance();
+  if (op::geometryFingerprint(*scene, p.resolution) != p.fingerprint || !op::fixtureDifference(p.fixtures, op::fixturePoses(*scene)).empty())
+    throw scene::SceneError(o.scene, 0, "", "not the scene this roadmap was grown in (other fixtures or object): attach in that scene");
+  if (o.frame != "world" && scene->findObstacle(o.frame) == nullptr)
+    throw scene::SceneError("--frame", 0, "", "scene " + scene->name + " has no obstacle '" + o.frame + "'");
+  const bool detach = o.frame == scene->reference_frame;
+  const geometry::Pose to_frame = scene->framePose(o.frame).inverse(Eigen::Isometry) * scene->referencePose();
+  std::size_t attached = 0;
+  for (const auto& label : o.labels) {
+    std::size_t found = 0;
+    for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
+      if (roadmap.vertices()[v].label != label) continue;
+      roadmap.attach(v, detach ? std::string() : o.frame, to_frame * roadmap.vertices()[v].pose);
+      ++found;
+    }
+    if (found == 0) throw scene::SceneError("--label", 0, "", "no vertex of " + o.roadmap + " is labelled '" + label + "'");
+    attached += found;
+  }
+  const std::string out = o.output.empty() ? o.roadmap : o.output;
+  op::saveRoadmap(roadmap, out);
+  std::printf("%s %zu vertices (%zu labels) %s '%s'; written to %s\n", detach ? "detached" : "attached", attached, o.labels.size(),
+              detach ? "back to the reference frame" : "to the frame of", o.frame.c_str(), out.c_str());
+}
+
 void revalidate(const std::string& scene_file, const std::string& file, const std::string& output) {
   const auto scene = scene::loadScene(scene_file);
   auto roadmap = op::loadRoadmap(file);
@@ -186,7 +225,16 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   for (const auto& f : files) {
     const auto problem = scene::loadProblem(f, scene->file);
-    requests.push_back({problem.name, to_frame * problem.start, to_frame * problem.goal});
+    op::ServeRequest request(problem.name, to_frame * problem.start, to_frame * problem.goal);
+    // ends written in another obstacle's frame (a goal on the table) stay with that obstacle
+    auto attach = [&](const std::string& frame, const geometry::Pose& world, std::string& name, geometry::Pose& local) {
+      if (frame == scene->reference_frame) return;
+      name = frame;
+      local = scene->framePose(frame).inverse(Eigen::Isometry) * world;
+    };
+    attach(problem.start_frame, problem.start, request.start_frame, request.start_local);
+    attach(problem.goal_frame, problem.goal, request.goal_frame, request.goal_local);
+    requests.push_back(std::move(request));
   }
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});
@@ -273,6 +321,16 @@ void addRoadmapCommands(CLI::App& app) {
   rv->add_option("ROADMAP", rv_file, "roadmap file")->required();
   rv->add_option("-o,--output", rv_out, "write here instead of over ROADMAP");
   rv->callback([] { revalidate(rv_scene, rv_file, rv_out); });
+
+  static AttachOptions at;
+  auto* at_cmd = cmd->add_subcommand("attach", "Attach the vertices of key configurations to an obstacle's frame: queries in changed scenes "
+                                               "place them where that obstacle is (a goal on the table and the way down to it)");
+  at_cmd->add_option("SCENE", at.scene, "the scene the roadmap was grown in")->required();
+  at_cmd->add_option("ROADMAP", at.roadmap, "roadmap file")->required();
+  at_cmd->add_option("--frame", at.frame, "an obstacle's name, or world (the reference frame detaches)")->required();
+  at_cmd->add_option("--label", at.labels, "the labels of the vertices (key configuration names); repeat")->required();
+  at_cmd->add_option("-o,--output", at.output, "write here instead of over ROADMAP");
+  at_cmd->callback([] { attach(at); });
 }
 
 }  // namespace tangle::app

@@ -63,6 +63,17 @@ class Pose:
         q = quaternion(self.x, self.y, self.z)
         return "{position: [%.5f, %.5f, %.5f], orientation: [%.6f, %.6f, %.6f, %.6f]}" % (*self.c, *q)
 
+    def yaml_on_table(self):
+        """The pose in the table's frame (the scene's table: centre [0.65, 0, 0.70], not
+        turned; the card's x, y, z are the world's y, z, x), so that it stays with the table
+        when a changed scene moves the card (the roadmap attaches its vertex to the table)."""
+        def world(v): return [v[2], v[0], v[1]]
+        c = world(self.c)
+        c = [c[0] + 0.50 - 0.65, c[1], c[2] + 1.05 - 0.70]
+        x, z = world(self.x), world(self.z)
+        q = quaternion(x, cross(z, x), z)
+        return "{frame: table, position: [%.5f, %.5f, %.5f], orientation: [%.6f, %.6f, %.6f, %.6f]}" % (*c, *q)
+
     def args(self):
         q = quaternion(self.x, self.y, self.z)
         return ["%.6f" % v for v in self.c + q]
@@ -210,7 +221,9 @@ pairs.append(("b_front", "above_table_left"))
 # Since the card was raised to 1.05 m the two poses above sit 18 cm over the table, and the
 # goals lie over the table's near edge (the wire overhangs it so that fingers can take it).
 # A slanted last motion would sweep the fingers through the table's top, so the roadmap
-# also keeps a pose 5 cm straight over each goal, turned as the goal is (gap 45 deg outward).
+# also keeps a pose 5 cm straight over each goal, turned as the goal is (gap 45 deg outward),
+# written in the table's frame like the goals: when the card moves, the way down stays
+# straight over the goal.
 TABLE_RING_Y = 0.7228 - 1.05  # the resting ring's centre height in the card's frame
 TABLE_RING_Z = 0.365 - 0.50   # and its distance in front of the card (card at x = 0.50 m)
 H = math.sqrt(0.5)
@@ -221,15 +234,18 @@ place("over_table_left", Pose([0.20, TABLE_RING_Y + 0.05, TABLE_RING_Z], [H, 0, 
 pairs.append(("above_table_left", "over_table_left", "keep"))
 pairs.append(("over_table_left", "table_left", "keep"))
 
+ON_TABLE = {"over_table_right", "over_table_left"}
+
 with open(OUT, "w") as f:
     f.write("# Key configurations of the ring-and-card scene: the start/goal pairs a person placed to\n")
     f.write("# grow the object roadmap (the paper's Algorithm 1). Written by\n")
     f.write("# scripts/place_key_configurations.py, which says why each pose is where it is.\n")
-    f.write("# Poses are in the card's frame; names not defined here are the scene's poses.\n")
+    f.write("# Poses are in the card's frame unless they name another; names not defined here are the\n")
+    f.write("# scene's poses.\n")
     f.write("# Grow: build/tangle roadmap grow problems/ring_card/scene.yaml problems/ring_card/key_configurations.yaml\n")
     f.write("format: tangle-key-configurations\nversion: 1\nposes:\n")
     for name, pose in poses.items():
-        f.write("  %s: %s\n" % (name, pose.yaml()))
+        f.write("  %s: %s\n" % (name, pose.yaml_on_table() if name in ON_TABLE else pose.yaml()))
     f.write("pairs:\n")
     for pair in pairs:
         f.write("  - [%s]\n" % ", ".join(pair))

@@ -1,7 +1,8 @@
 # Key configurations of the ring-and-card scene: the start/goal pairs a person placed to
 # grow the object roadmap (the paper's Algorithm 1). Written by
 # scripts/place_key_configurations.py, which says why each pose is where it is.
-# Poses are in the card's frame; names not defined here are the scene's poses.
+# Poses are in the card's frame unless they name another; names not defined here are the
+# scene's poses.
 # Grow: build/tangle roadmap grow problems/ring_card/scene.yaml problems/ring_card/key_configurations.yaml
 format: tangle-key-configurations
 version: 1
@@ -94,8 +95,8 @@ poses:
   side_b_near: {position: [0.13000, 0.00000, -0.06000], orientation: [0.500000, 0.500000, 0.500000, 0.500000]}
   above_table_right: {position: [-0.18000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
   above_table_left: {position: [0.22000, -0.14700, -0.10000], orientation: [0.500000, -0.500000, -0.500000, -0.500000]}
-  over_table_right: {position: [-0.20000, -0.27720, -0.13500], orientation: [0.270598, -0.270598, -0.653281, -0.653281]}
-  over_table_left: {position: [0.20000, -0.27720, -0.13500], orientation: [0.653281, -0.653281, -0.270598, -0.270598]}
+  over_table_right: {frame: table, position: [-0.28500, -0.20000, 0.07280], orientation: [0.923880, -0.000000, 0.000000, -0.382683]}
+  over_table_left: {frame: table, position: [-0.28500, 0.20000, 0.07280], orientation: [0.923880, 0.000000, 0.000000, 0.382683]}
 pairs:
   - [hooked_a, a_gap_up]
   - [a_gap_up, a_slide_1]

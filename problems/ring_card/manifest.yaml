@@ -12,5 +12,25 @@ problems:
   - {file: flip_reinsert.yaml, reference: {source: "paper, Table I", time_mean_s: 91.2, time_std_s: 26.9, grasp_count: 7}}
   - {file: change_hole.yaml, reference: {source: "paper, Table I", time_mean_s: 65.8, time_std_s: 29.2, grasp_count: 3}}
   - {file: center_hook.yaml, reference: {source: "paper, Table I", time_mean_s: 182.0, time_std_s: 27.5, grasp_count: 19}}
-# Scenes the stored roadmap is benchmarked in besides its own (tangle bench roadmap).
-changed_scenes: [changed/card_moved.yaml, changed/card_turned.yaml, changed/extra_obstacle.yaml]
+# Scenes a user's set-up changes (scripts/make_changed_scenes.py writes them): `tangle bench
+# scenes` plans the problems in each, `tangle bench roadmap` queries the object level in each.
+changed_scenes:
+  - changed/card_moved.yaml
+  - changed/card_away_10.yaml
+  - changed/card_near_10.yaml
+  - changed/card_left_10.yaml
+  - changed/card_right_10.yaml
+  - changed/card_up_10.yaml
+  - changed/card_down_10.yaml
+  - changed/card_turned.yaml
+  - changed/card_turned_45.yaml
+  - changed/card_turned_-45.yaml
+  - changed/card_tilted_back_15.yaml
+  - changed/card_tilted_forward_15.yaml
+  - changed/extra_obstacle.yaml
+  - changed/pillar_beside.yaml
+  - changed/pillar_front.yaml
+  - changed/box_arm_path.yaml
+  - changed/shelf_above.yaml
+  - changed/table_up_5.yaml
+  - changed/table_down_5.yaml

@@ -79,6 +79,29 @@ TEST(Roadmap, StoredAndReloadedKeepsItsComponents) {
   EXPECT_TRUE(back.vertices()[4].pose.isApprox(r.vertices()[4].pose, 1e-12));
 }
 
+TEST(Roadmap, AttachedVerticesKeepTheirFrameThroughAFile) {
+  Roadmap r = twoComponents();
+  r.attach(3, "table", at(0.1, 0.2, 0.3));
+  r.moveVertex(4, at(0.5, 0, 0));
+  EXPECT_NEAR(r.edges()[2].length, 0.47, 1e-12);  // the edge 3-4 follows the move
+  const auto file = tempFile("attached.json");
+  saveRoadmap(r, file);
+  const Roadmap back = loadRoadmap(file);
+  EXPECT_EQ(back.vertices()[3].frame, "table");
+  EXPECT_TRUE(back.vertices()[3].local.isApprox(at(0.1, 0.2, 0.3), 1e-12));
+  EXPECT_TRUE(back.vertices()[2].frame.empty());
+  // A frame without its pose there is refused, naming the field.
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  j["vertices"][3].erase("local");
+  std::ofstream(file) << j.dump();
+  try {
+    (void)loadRoadmap(file);
+    FAIL();
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertices[3].local"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Roadmap, BundledRoadmapIsOneComponent) {
   const Roadmap r = loadRoadmap(kDir / "roadmap.json");
   ASSERT_FALSE(r.vertices().empty());
@@ -254,8 +277,63 @@ TEST_P(BundledQueries, EveryProblemSolvesAndThePathPassesTheIndependentCheck) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledQueries,
-                         ::testing::Values("", "changed/card_moved.yaml", "changed/card_turned.yaml",
-                                           "changed/extra_obstacle.yaml"));
+                         ::testing::Values("", "changed/card_moved.yaml", "changed/card_turned.yaml", "changed/extra_obstacle.yaml",
+                                           "changed/card_away_10.yaml", "changed/card_up_10.yaml", "changed/card_turned_-45.yaml",
+                                           "changed/card_tilted_back_15.yaml", "changed/table_up_5.yaml", "changed/box_arm_path.yaml"));
+
+// A goal on the table and the way down to it are attached to the table's frame: with the
+// card moved, the path still ends straight down onto the goal (not diagonally from where
+// the card's frame would have put the pose above it).
+TEST(RoadmapQuery, VerticesAttachedToTheTableFollowIt) {
+  for (const char* scene_file : {"changed/card_moved.yaml", "changed/card_turned_45.yaml"}) {
+    const auto problem = scene::loadProblem(kDir / "takeout.yaml", kDir / scene_file);
+    auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(problem.scene->roadmap_file));
+    std::size_t attached = 0;
+    for (const auto& v : roadmap->vertices()) attached += v.frame == "table";
+    EXPECT_GE(attached, 4u) << "the bundled roadmap's table vertices";
+    RoadmapQuery q(roadmap, *problem.scene);
+    const geometry::Pose frame = q.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+    const auto r = q.query(to_frame * problem.start, to_frame * problem.goal);
+    ASSERT_TRUE(r.success()) << scene_file << ": " << r.reason;
+    ASSERT_GE(r.waypoints.size(), 3u);
+    const geometry::Pose goal = frame * r.waypoints.back(), before = frame * r.waypoints[r.waypoints.size() - 2];
+    const Eigen::Vector3d down = goal.translation() - before.translation();
+    EXPECT_NEAR(down.head<2>().norm(), 0.0, 1e-9) << scene_file << ": the last motion is straight down";
+    EXPECT_NEAR(down.z(), -0.05, 1e-9) << scene_file;
+    EXPECT_TRUE(checkObjectPath(*problem.scene, {before, goal}).valid);
+  }
+}
+
+TEST(RoadmapQuery, AFrameTheSceneLacksIsRefused) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  Roadmap r = loadRoadmap(kDir / "roadmap.json");
+  r.attach(0, "shelf", geometry::Pose::Identity());
+  try {
+    RoadmapQuery q(std::make_shared<const Roadmap>(r), *scene);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'shelf'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(KeyConfigurations, PosesInAnotherFrameAttachTheirVertices) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  const auto keys = loadKeyConfigurations(kDir / "key_configurations.yaml", *scene);
+  bool seen = false;
+  for (const auto& pair : keys.pairs)
+    if (pair.start_label == "over_table_right" && pair.goal_label == "table_right") {
+      seen = true;
+      EXPECT_EQ(pair.start_frame, "table");
+      EXPECT_EQ(pair.goal_frame, "table");
+      // local in the table's frame, the pose itself in the card's
+      const geometry::Pose world = scene->framePose("table") * pair.goal_local;
+      EXPECT_TRUE(world.isApprox(scene->worldPose("table_right"), 1e-9));
+      EXPECT_TRUE((scene->referencePose() * pair.goal).isApprox(world, 1e-9));
+    } else if (pair.start_label == "hooked_a") {
+      EXPECT_TRUE(pair.start_frame.empty()) << "the reference frame's poses are not attached";
+    }
+  EXPECT_TRUE(seen);
+}
 
 TEST(RoadmapQuery, InvalidStartIsAValueNotAnException) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");

@@ -167,6 +167,13 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   std::ofstream(dir / "ring_grasps.yaml") << "format: tangle-grasps\nversion: 1\nobject: ring\npre_grasp_distance: [";
   EXPECT_EQ(run("plan " + (dir / "takeout.yaml").string() + " -o " + out.string()), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
+  // Attaching roadmap vertices: an unknown label or frame, and nothing written.
+  const auto attached = scratch() / "never_written_attached.json";
+  const std::string attach = "roadmap attach " + (kSource / "problems/ring_card/scene.yaml").string() + " " +
+                             (kSource / "problems/ring_card/roadmap.json").string() + " -o " + attached.string();
+  EXPECT_EQ(run(attach + " --frame table --label no_such_key"), 2);
+  EXPECT_EQ(run(attach + " --frame shelf --label table_right"), 2);
+  EXPECT_FALSE(std::filesystem::exists(attached));
   // Nothing half-written next to the output either.
   for (const auto& e : std::filesystem::directory_iterator(scratch()))
     EXPECT_EQ(e.path().filename().string().find("never_written"), std::string::npos) << e.path();

@@ -130,6 +130,7 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
   const auto r = manipulation::planManipulation(problem, model, grasps, std::move(roadmap), settings);
   RunRecord rec;
   rec.problem = problem.name;
+  rec.scene = problem.scene->name;
   rec.strategy = manipulation::toString(strategy);
   rec.seed = seed;
   rec.success = r.success();
@@ -166,6 +167,37 @@ nlohmann::json statsJson(const Stats& s) { return {{"mean", s.mean}, {"std", s.s
 
 }  // namespace
 
+nlohmann::json runJson(const RunRecord& r) {
+  return {{"problem", r.problem}, {"scene", r.scene}, {"strategy", r.strategy}, {"seed", r.seed}, {"success", r.success}, {"valid", r.valid},
+          {"reason", r.reason}, {"time_s", r.time_s}, {"grasps", r.grasps}, {"grasp_switches", r.grasp_switches},
+          {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls},
+          {"breakdown_s", {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}}};
+}
+
+RunRecord runFromJson(const nlohmann::json& j) {
+  RunRecord r;
+  r.problem = j.at("problem").get<std::string>();
+  r.scene = j.value("scene", std::string());
+  r.strategy = j.at("strategy").get<std::string>();
+  r.seed = j.at("seed").get<std::uint32_t>();
+  r.success = j.at("success").get<bool>();
+  r.valid = j.at("valid").get<bool>();
+  r.reason = j.value("reason", std::string());
+  r.time_s = j.at("time_s").get<double>();
+  r.grasps = j.value("grasps", std::size_t{0});
+  r.grasp_switches = j.value("grasp_switches", std::size_t{0});
+  r.backtracks = j.value("backtracks", std::size_t{0});
+  r.arm_planner_calls = j.value("arm_planner_calls", std::size_t{0});
+  r.ik_calls = j.value("ik_calls", std::size_t{0});
+  if (const auto b = j.find("breakdown_s"); b != j.end()) {
+    r.object_s = b->value("object", 0.0);
+    r.following_s = b->value("following", 0.0);
+    r.arm_planning_s = b->value("arm_planning", 0.0);
+    r.validation_s = b->value("validation", 0.0);
+  }
+  return r;
+}
+
 nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries, const std::vector<RunRecord>& runs) {
   nlohmann::json j;
   j["format"] = "tangle-bench";
@@ -191,23 +223,18 @@ nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summar
     results.push_back(std::move(r));
   }
   auto& rs = j["runs"] = nlohmann::json::array();
-  for (const auto& r : runs)
-    rs.push_back({{"problem", r.problem}, {"strategy", r.strategy}, {"seed", r.seed}, {"success", r.success}, {"valid", r.valid},
-                  {"reason", r.reason}, {"time_s", r.time_s}, {"grasps", r.grasps}, {"grasp_switches", r.grasp_switches},
-                  {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls},
-                  {"breakdown_s",
-                   {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}}});
+  for (const auto& r : runs) rs.push_back(runJson(r));
   return j;
 }
 
 std::string toCsv(const std::vector<RunRecord>& runs) {
   std::ostringstream o;
-  o << "problem,strategy,seed,success,valid,time_s,object_s,following_s,arm_planning_s,validation_s,grasps,grasp_switches,backtracks,"
+  o << "problem,scene,strategy,seed,success,valid,time_s,object_s,following_s,arm_planning_s,validation_s,grasps,grasp_switches,backtracks,"
        "arm_planner_calls,ik_calls,reason\n";
   for (const auto& r : runs) {
     std::string reason = r.reason;
     std::replace(reason.begin(), reason.end(), '"', '\'');
-    o << r.problem << ',' << r.strategy << ',' << r.seed << ',' << r.success << ',' << r.valid << ',' << r.time_s << ',' << r.object_s << ','
+    o << r.problem << ',' << r.scene << ',' << r.strategy << ',' << r.seed << ',' << r.success << ',' << r.valid << ',' << r.time_s << ',' << r.object_s << ','
       << r.following_s << ',' << r.arm_planning_s << ',' << r.validation_s << ',' << r.grasps << ',' << r.grasp_switches << ','
       << r.backtracks << ',' << r.arm_planner_calls << ',' << r.ik_calls << ",\"" << reason << "\"\n";
   }

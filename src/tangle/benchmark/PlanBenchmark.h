@@ -19,6 +19,7 @@ namespace tangle::benchmark {
 /// \brief One planning run.
 struct RunRecord {
   std::string problem;
+  std::string scene;      ///< the scene's name (a changed scene, or the problem's own)
   std::string strategy;
   std::uint32_t seed = 0;
   bool success = false;   ///< the planner returned a plan
@@ -70,6 +71,11 @@ Machine thisMachine();
 RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const manipulation::GraspSet& grasps,
                   std::shared_ptr<const object_planning::Roadmap> roadmap, manipulation::Strategy strategy, std::uint32_t seed,
                   const manipulation::ManipulationSettings& base);
+
+/// \brief One run as the report's "runs" entry (docs/benchmark-format.md), and back
+///        (nlohmann::json::exception when a field is missing or of the wrong type).
+nlohmann::json runJson(const RunRecord& run);
+RunRecord runFromJson(const nlohmann::json& run);
 
 /// \brief The report as JSON: {"machine": {...}, "results": [summary...], "runs": [run...]}.
 nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries, const std::vector<RunRecord>& runs);

@@ -68,9 +68,11 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     }
   for (const auto& r : requests) {
     const std::size_t s = roadmap.addVertex(r.start, r.name + ":start");
+    roadmap.attach(s, r.start_frame, r.start_local);
     for (auto q : linkableVertices(roadmap, space, r.start, settings.radius, settings.max_neighbors))
       if (q != s) link(s, q);
     const std::size_t g = roadmap.addVertex(r.goal, r.name + ":goal");
+    roadmap.attach(g, r.goal_frame, r.goal_local);
     for (auto q : linkableVertices(roadmap, space, r.goal, settings.radius, settings.max_neighbors))
       if (q != g) link(g, q);
     ends.emplace_back(s, g);

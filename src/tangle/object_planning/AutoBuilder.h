@@ -43,9 +43,16 @@ PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuild
 
 /// \brief A start and goal to serve (reference frame), with a name.
 struct ServeRequest {
+  ServeRequest() = default;
+  ServeRequest(std::string name_, const geometry::Pose& start_, const geometry::Pose& goal_)
+      : name(std::move(name_)), start(start_), goal(goal_) {}
   std::string name;
-  geometry::Pose start = geometry::Pose::Identity();
+  geometry::Pose start = geometry::Pose::Identity();  ///< reference frame
   geometry::Pose goal = geometry::Pose::Identity();
+  /// An end written in another obstacle's frame (a goal on the table): that frame and the
+  /// pose there; its vertex is attached to it (RoadmapVertex::frame). Empty: the reference frame.
+  std::string start_frame, goal_frame;
+  geometry::Pose start_local = geometry::Pose::Identity(), goal_local = geometry::Pose::Identity();
 };
 
 /// \brief What the builder did.

@@ -59,6 +59,8 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
   const std::size_t before_edges = roadmap.edges().size(), before_vertices = roadmap.vertices().size();
   const std::size_t vs = roadmap.addVertex(start, start_label);
   const std::size_t vg = roadmap.addVertex(goal, goal_label);
+  report.start_vertex = vs;
+  report.goal_vertex = vg;
   for (auto q : start_near) roadmap.addEdge(vs, q, roadmap.distance(start, roadmap.vertices()[q].pose));
   for (auto q : goal_near) roadmap.addEdge(q, vg, roadmap.distance(goal, roadmap.vertices()[q].pose));
   if (!roadmap.sameComponent(vs, vg) && space.checkMotion(start, goal).valid)

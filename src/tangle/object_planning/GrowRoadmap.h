@@ -28,6 +28,7 @@ struct GrowReport {
   bool planner_solved = false;
   std::size_t vertices_added = 0;
   std::size_t edges_added = 0;
+  std::size_t start_vertex = SIZE_MAX, goal_vertex = SIZE_MAX;  ///< the pair's vertices, when added
   double time_s = 0.0;
   std::vector<std::size_t> components;  ///< maximal connected component sizes after the step
   std::string note;                     ///< for people: why it was discarded, or what happened

@@ -17,22 +17,28 @@ KeyConfigurations loadKeyConfigurations(const std::filesystem::path& path, const
   if (version.integer() != 1) version.fail("this build reads version 1");
 
   const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
-  std::map<std::string, geometry::Pose> poses;  // reference frame
-  for (const auto& [name, named] : scene.poses) poses[name] = to_frame * scene.worldPose(name);
+  struct Placed {
+    geometry::Pose pose;  // reference frame
+    std::string frame;    // empty: the reference frame
+    geometry::Pose local;
+  };
+  std::map<std::string, Placed> poses;
+  auto place = [&](const std::string& frame, const geometry::Pose& local) {
+    const bool own = frame.empty() || frame == scene.reference_frame;
+    return Placed{to_frame * scene.framePose(frame) * local, own ? std::string() : frame, local};
+  };
+  for (const auto& [name, named] : scene.poses) poses[name] = place(named.frame, named.pose);
   if (auto own = root.find("poses")) {
     for (const auto& [name, p] : own->members()) {
       p.allowOnly({"frame", "position", "orientation"});
-      geometry::Pose frame = geometry::Pose::Identity();
+      std::string frame;
       if (auto fr = p.find("frame")) {
-        try {
-          frame = to_frame * scene.framePose(fr->string());
-        } catch (const std::out_of_range&) {
-          fr->fail("no obstacle named '" + fr->string() + "'");
-        }
+        frame = fr->string();
+        if (frame != "world" && scene.findObstacle(frame) == nullptr) fr->fail("no obstacle named '" + frame + "' (a frame is an obstacle's name or 'world')");
       }
       std::array<double, 4> q{1, 0, 0, 0};
       if (auto o = p.find("orientation")) q = o->unitQuaternion();
-      poses[name] = frame * geometry::poseFromXyzWxyz(p.at("position").vec3(), q);
+      poses[name] = place(frame, geometry::poseFromXyzWxyz(p.at("position").vec3(), q));
     }
   }
   for (const auto& item : root.at("pairs").sequence()) {
@@ -49,8 +55,14 @@ KeyConfigurations loadKeyConfigurations(const std::filesystem::path& path, const
     }
     for (const auto* end : {&ends[0], &ends[1]})
       if (poses.count(end->string()) == 0) end->fail("no pose named '" + end->string() + "' in this file or the scene");
-    pair.start = poses.at(pair.start_label);
-    pair.goal = poses.at(pair.goal_label);
+    const auto& start = poses.at(pair.start_label);
+    const auto& goal = poses.at(pair.goal_label);
+    pair.start = start.pose;
+    pair.goal = goal.pose;
+    pair.start_frame = start.frame;
+    pair.start_local = start.local;
+    pair.goal_frame = goal.frame;
+    pair.goal_local = goal.local;
     out.pairs.push_back(pair);
   }
   return out;

@@ -17,6 +17,11 @@ struct KeyPair {
   std::string goal_label;
   geometry::Pose start = geometry::Pose::Identity();
   geometry::Pose goal = geometry::Pose::Identity();
+  /// The frames the ends are written in when that is not the reference frame (a goal on the
+  /// table), with the poses there: the grown vertices are attached to them
+  /// (RoadmapVertex::frame). Empty: the reference frame.
+  std::string start_frame, goal_frame;
+  geometry::Pose start_local = geometry::Pose::Identity(), goal_local = geometry::Pose::Identity();
   int line = 0;  ///< where the pair is written, for messages
   /// Written [start, goal, keep]: add the pair even when both ends already link to one
   /// component (a person's alternative route, for scenes that block the first one).

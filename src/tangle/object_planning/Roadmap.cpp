@@ -17,10 +17,20 @@ namespace tangle::object_planning {
 Roadmap::Roadmap(RoadmapProvenance provenance) : provenance_(std::move(provenance)) {}
 
 std::size_t Roadmap::addVertex(const geometry::Pose& pose, std::string label) {
-  vertices_.push_back({pose, std::move(label)});
+  vertices_.push_back({pose, std::move(label), {}, geometry::Pose::Identity()});
   adjacency_.emplace_back();
   parent_.push_back(vertices_.size() - 1);
   return vertices_.size() - 1;
+}
+
+void Roadmap::attach(std::size_t v, std::string frame, const geometry::Pose& local) {
+  vertices_.at(v).frame = std::move(frame);
+  vertices_[v].local = vertices_[v].frame.empty() ? geometry::Pose::Identity() : local;
+}
+
+void Roadmap::moveVertex(std::size_t v, const geometry::Pose& pose) {
+  vertices_.at(v).pose = pose;
+  for (const auto& [n, e] : adjacency_[v]) edges_[e].length = distance(pose, vertices_[n].pose);
 }
 
 bool Roadmap::addEdge(std::size_t a, std::size_t b, double length) {
@@ -135,6 +145,10 @@ void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {
     const auto& t = v.pose.translation();
     nlohmann::json jv = {{"pose", {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()}}};
     if (!v.label.empty()) jv["label"] = v.label;
+    if (!v.frame.empty()) {
+      jv["frame"] = v.frame;
+      jv["local"] = poseJson(v.local);
+    }
     vs.push_back(std::move(jv));
   }
   auto& es = j["edges"] = nlohmann::json::array();
@@ -157,6 +171,14 @@ double finite(const nlohmann::json& v, const std::filesystem::path& file, const 
   const double d = v.get<double>();
   if (!std::isfinite(d)) bad(file, field, "expected a finite number");
   return d;
+}
+
+geometry::Pose readPose(const nlohmann::json& pose, const std::filesystem::path& file, const std::string& field) {
+  double x[7];
+  for (int k = 0; k < 7; ++k) x[k] = finite(pose[static_cast<std::size_t>(k)], file, field);
+  const double n = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
+  if (std::abs(n - 1.0) > 1e-6) bad(file, field, "quaternion must have norm 1");
+  return geometry::poseFromXyzWxyz({x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]});
 }
 
 }  // namespace
@@ -212,12 +234,14 @@ Roadmap readRoadmap(const std::filesystem::path& file) {
     const auto& v = vs[i];
     if (!v.is_object() || !v.contains("pose") || !v["pose"].is_array() || v["pose"].size() != 7)
       bad(file, field + ".pose", "expected 7 numbers (x y z qw qx qy qz)");
-    double x[7];
-    for (int k = 0; k < 7; ++k) x[k] = finite(v["pose"][static_cast<std::size_t>(k)], file, field + ".pose");
-    const double n = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
-    if (std::abs(n - 1.0) > 1e-6) bad(file, field + ".pose", "quaternion must have norm 1");
-    roadmap.addVertex(geometry::poseFromXyzWxyz({x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]}),
-                      v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "");
+    const std::size_t added = roadmap.addVertex(readPose(v["pose"], file, field + ".pose"),
+                                                v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "");
+    if (v.contains("frame")) {
+      if (!v["frame"].is_string() || v["frame"].get<std::string>().empty()) bad(file, field + ".frame", "expected an obstacle's name");
+      if (!v.contains("local") || !v["local"].is_array() || v["local"].size() != 7)
+        bad(file, field + ".local", "a vertex with a frame needs its pose there: 7 numbers (x y z qw qx qy qz)");
+      roadmap.attach(added, v["frame"].get<std::string>(), readPose(v["local"], file, field + ".local"));
+    }
   }
   if (!j.contains("edges") || !j["edges"].is_array()) bad(file, "edges", "expected a list");
   const auto& es = j["edges"];

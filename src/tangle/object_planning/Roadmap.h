@@ -18,6 +18,12 @@ namespace tangle::object_planning {
 struct RoadmapVertex {
   geometry::Pose pose = geometry::Pose::Identity();
   std::string label;  ///< the key configuration it came from, if any
+  /// A vertex that belongs to another obstacle's frame than the reference frame (a goal on
+  /// the table, the approach above it): that frame's name and the pose in it. A query places
+  /// the vertex where that obstacle is in its scene, and checks its edges there. Empty: the
+  /// vertex lives in the reference frame.
+  std::string frame;
+  geometry::Pose local = geometry::Pose::Identity();
 };
 
 /// \brief An undirected edge; `length` in the roadmap's metric (metres of point travel).
@@ -48,6 +54,11 @@ class Roadmap {
   explicit Roadmap(RoadmapProvenance provenance = {});
 
   std::size_t addVertex(const geometry::Pose& pose, std::string label = {});
+  /// \brief Attaches a vertex to an obstacle's frame (RoadmapVertex::frame), `local` its pose
+  ///        there; an empty frame detaches it.
+  void attach(std::size_t v, std::string frame, const geometry::Pose& local);
+  /// \brief Moves a vertex; the lengths of its edges follow.
+  void moveVertex(std::size_t v, const geometry::Pose& pose);
   /// \brief Adds the edge (a, b); returns false when it is already there or a == b.
   bool addEdge(std::size_t a, std::size_t b, double length);
   /// \brief Removes the edges for which `drop(edge)` is true; components are recomputed.

@@ -40,22 +40,54 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
                                 " (revalidate it with tangle roadmap revalidate, or grow a new one)");
   full_ = std::make_unique<ObjectSpace>(scene, Obstacles::All, space);
   others_ = std::make_unique<ObjectSpace>(scene, Obstacles::NonFixtures, space);
-  edge_known_.assign(roadmap_->edges().size(), others_->hasObstacles() ? Known::Unknown : Known::Valid);
-  vertex_known_.assign(roadmap_->vertices().size(), others_->hasObstacles() ? Known::Unknown : Known::Valid);
+  // Vertices attached to another obstacle's frame (a goal on the table) go where that
+  // obstacle is in this scene; they and their edges are then checked against everything.
+  const geometry::Pose to_reference = scene.referencePose().inverse(Eigen::Isometry);
+  std::shared_ptr<Roadmap> placed;
+  moved_.assign(roadmap_->vertices().size(), false);
+  for (std::size_t v = 0; v < roadmap_->vertices().size(); ++v) {
+    const auto& vertex = roadmap_->vertices()[v];
+    if (vertex.frame.empty()) continue;
+    geometry::Pose frame;
+    try {
+      frame = scene.framePose(vertex.frame);
+    } catch (const std::out_of_range&) {
+      throw std::invalid_argument("roadmap vertex " + std::to_string(v) + (vertex.label.empty() ? "" : " ('" + vertex.label + "')") +
+                                  " belongs to the frame of '" + vertex.frame + "', which scene " + scene.name + " does not have");
+    }
+    const geometry::Pose here = to_reference * frame * vertex.local;
+    if (roadmap_->distance(here, vertex.pose) < 1e-9) continue;
+    if (!placed) placed = std::make_shared<Roadmap>(*roadmap_);
+    placed->moveVertex(v, here);
+    moved_[v] = true;
+  }
+  if (placed) roadmap_ = std::move(placed);
+  resetKnowledge();
 }
 
 RoadmapQuery::~RoadmapQuery() = default;
 
-void RoadmapQuery::forget() {
+void RoadmapQuery::resetKnowledge() {
   const Known start = others_->hasObstacles() ? Known::Unknown : Known::Valid;
-  std::fill(edge_known_.begin(), edge_known_.end(), start);
-  std::fill(vertex_known_.begin(), vertex_known_.end(), start);
+  vertex_known_.assign(roadmap_->vertices().size(), start);
+  edge_known_.assign(roadmap_->edges().size(), start);
+  for (std::size_t v = 0; v < moved_.size(); ++v)
+    if (moved_[v]) vertex_known_[v] = Known::Unknown;
+  for (std::size_t e = 0; e < roadmap_->edges().size(); ++e)
+    if (moved(e)) edge_known_[e] = Known::Unknown;
   detours_.clear();
+}
+
+void RoadmapQuery::forget() { resetKnowledge(); }
+
+bool RoadmapQuery::moved(std::size_t edge) const {
+  const auto& e = roadmap_->edges()[edge];
+  return moved_[e.a] || moved_[e.b];
 }
 
 bool RoadmapQuery::vertexValid(std::size_t v) {
   if (vertex_known_[v] == Known::Unknown)
-    vertex_known_[v] = others_->isValid(roadmap_->vertices()[v].pose) ? Known::Valid : Known::Invalid;
+    vertex_known_[v] = (moved_[v] ? *full_ : *others_).isValid(roadmap_->vertices()[v].pose) ? Known::Valid : Known::Invalid;
   return vertex_known_[v] == Known::Valid;
 }
 
@@ -78,7 +110,7 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
     const geometry::Pose& a = roadmap_->vertices()[edge.a].pose;
     const geometry::Pose& b = roadmap_->vertices()[edge.b].pose;
     ++result.edges_checked;
-    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && certified(*others_, a, b, settings);
+    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && certified(moved(e) ? *full_ : *others_, a, b, settings);
     edge_known_[e] = ok ? Known::Valid : Known::Invalid;
     if (!ok) {
       ++result.edges_invalidated;

@@ -75,18 +75,23 @@ class RoadmapQuery {
   void forget();
 
   [[nodiscard]] const ObjectSpace& fullSpace() const { return *full_; }
+  /// \brief The roadmap as placed in this scene: vertices attached to another obstacle's
+  ///        frame (RoadmapVertex::frame) where that obstacle is.
   [[nodiscard]] const Roadmap& roadmap() const { return *roadmap_; }
 
  private:
   enum class Known : std::uint8_t { Unknown, Valid, Invalid, Repaired };
   bool edgeValid(std::size_t edge, QueryResult& result, const QuerySettings& settings, double time_left);
   bool vertexValid(std::size_t vertex);
+  [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
+  void resetKnowledge();
 
   std::shared_ptr<const Roadmap> roadmap_;
   std::unique_ptr<ObjectSpace> full_;    // everything: links of start and goal, shortcuts
   std::unique_ptr<ObjectSpace> others_;  // non-fixtures: the lazy re-check of stored edges
   std::vector<Known> edge_known_;
   std::vector<Known> vertex_known_;
+  std::vector<bool> moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
   std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
 };
 

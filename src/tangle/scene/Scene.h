@@ -98,6 +98,9 @@ struct Problem {
   geometry::Pose goal = geometry::Pose::Identity();   ///< object pose, world frame
   std::string start_label;                            ///< the pose's name, or "inline"
   std::string goal_label;
+  /// The frames start and goal are written in (an obstacle's name, or "world"): a named
+  /// pose's frame, the reference frame for an inline pose.
+  std::string start_frame, goal_frame;
   std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
   RobotStart robot_start;
   /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).

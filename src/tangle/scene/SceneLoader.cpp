@@ -215,14 +215,16 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   return scene;
 }
 
-geometry::Pose readObjectPose(const YamlField& f, const Scene& scene, std::string& label) {
+geometry::Pose readObjectPose(const YamlField& f, const Scene& scene, std::string& label, std::string& frame) {
   if (f.isScalar()) {
     label = f.string();
     if (scene.poses.count(label) == 0) f.fail("no pose named '" + label + "' in " + scene.file.string());
+    frame = scene.poses.at(label).frame;
     return scene.worldPose(label);
   }
   // Inline poses are given in the scene's reference frame, like named poses without a frame.
   label = "inline";
+  frame = scene.reference_frame;
   return scene.referencePose() * readPose(f);
 }
 
@@ -245,8 +247,8 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
 
   const YamlField start = root.at("start");
   const YamlField goal = root.at("goal");
-  problem.start = readObjectPose(start, scene, problem.start_label);
-  problem.goal = readObjectPose(goal, scene, problem.goal_label);
+  problem.start = readObjectPose(start, scene, problem.start_label, problem.start_frame);
+  problem.goal = readObjectPose(goal, scene, problem.goal_label, problem.goal_frame);
 
   if (auto rs = root.find("robot_start")) {
     rs->allowOnly({"state", "joints"});
