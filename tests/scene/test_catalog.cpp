@@ -67,7 +67,7 @@ TEST(Catalog, TheBundledClassesListTheirProblems) {
   ASSERT_EQ(ring->problems.size(), 4u);
   ASSERT_TRUE(ring->problems[0].reference.has_value());
   EXPECT_DOUBLE_EQ(ring->problems[0].reference->time_mean_s, 85.6);
-  EXPECT_EQ(ring->changed_scenes.size(), 3u);
+  EXPECT_EQ(ring->changed_scenes.size(), 19u);
 }
 
 TEST(Catalog, ResolvesNamesQualifiedNamesAndPaths) {

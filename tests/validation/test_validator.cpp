@@ -3,6 +3,9 @@
 // a violation of that kind at the right time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <functional>
 #include <ompl/util/Console.h>
@@ -237,4 +240,37 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
     EXPECT_FALSE(r.valid()) << c.what;
     EXPECT_TRUE(has(r, c.kind, -1e9)) << c.what << ": expected a '" << c.kind << "' violation, got:\n" << list(r);
   }
+}
+
+// A grasp the plan defines itself is checked like the file's, and it must hold something: a
+// hand 30 mm short of the wire (beyond its fingertips), the object carried consistently with it, is no grasp.
+TEST(Validator, APlanGraspThatTouchesNothingIsRejected) {
+  plan::Plan p = takeout().plan;
+  const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
+  const auto& first = segment(p, plan::SegmentKind::Transfer);
+  const auto hold = first.held_by.front();
+  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
+  plan::PlanGrasp hover{"hover", g.object_T_tool * geometry::makePose(Eigen::Vector3d(-0.03, 0, 0), Eigen::Quaterniond::Identity()),
+                        grasps.closedFor(g)};
+  p.grasps.push_back(hover);
+  const auto& group = takeout().model->group(hold.arm);
+  double from = 1e9, to = -1;
+  for (auto& s : p.segments)
+    for (auto& h : s.held_by)
+      if (h.arm == hold.arm && h.grasp == hold.grasp) {
+        h.grasp = "hover";
+        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * hover.object_T_tool.inverse(Eigen::Isometry);
+        from = std::min(from, s.waypoints.front().time);
+        to = std::max(to, s.waypoints.back().time);
+      }
+  const auto r = check(p);
+  EXPECT_TRUE(has(r, "no_contact", from, to)) << list(r);
+  EXPECT_FALSE(has(r, "grasp", from, to)) << "the object is where the hovering grasp says: " << list(r);
+  // The plan's grasps go through its file; one that redefines a file grasp is refused.
+  const auto back = plan::planFromJson(plan::toJson(p), "round trip");
+  ASSERT_EQ(back.grasps.size(), 1u);
+  EXPECT_TRUE(back.grasps.front().object_T_tool.isApprox(hover.object_T_tool, 1e-12));
+  plan::Plan clash = takeout().plan;
+  clash.grasps.push_back(plan::PlanGrasp{hold.grasp, g.object_T_tool, 0.002});
+  EXPECT_TRUE(has(check(clash), "format"));
 }

@@ -12,6 +12,7 @@
 #include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/scene/SceneError.h"
 #include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
@@ -287,6 +288,30 @@ class HandoverSpace final : public SearchSpace {
                   best > 0 ? std::to_string(best - 1).c_str() : "none holds it there"));
   }
 
+  std::string blockedAt(std::size_t state) const override {
+    // Every follow that got the object to `state - 1` and failed at `state`, by cause.
+    std::map<std::string, std::size_t> causes;
+    std::size_t n = 0;
+    for (const auto& [key, f] : follows_) {
+      if (f.complete || f.stop == FollowStop::OutOfTime || f.followed == 0 || std::get<3>(key) + f.followed != state) continue;
+      ++n;
+      std::string cause = f.stop == FollowStop::Unreachable ? "out of the arm's reach" : f.stop == FollowStop::Jump ? "a joint jump" : "a collision";
+      if (f.stop == FollowStop::Collision) {
+        const auto colon = f.reason.rfind(": ");
+        if (colon != std::string::npos) cause = f.reason.substr(colon + 2);
+      }
+      ++causes[cause];
+    }
+    if (n == 0) return {};
+    std::vector<std::pair<std::size_t, std::string>> sorted;
+    for (const auto& [cause, count] : causes) sorted.emplace_back(count, cause);
+    std::sort(sorted.rbegin(), sorted.rend());
+    std::string out = format("%zu grasp%s stopped at state %zu: ", n, n == 1 ? "" : "s", state);
+    for (std::size_t i = 0; i < sorted.size() && i < 4; ++i) out += (i ? ", " : "") + sorted[i].second + format(" (%zu)", sorted[i].first);
+    if (sorted.size() > 4) out += ", ...";
+    return out;
+  }
+
   // The plan along a chain of the search (root first).
   std::vector<plan::Segment> assemble(const std::vector<SearchNode>& chain) const {
     std::vector<plan::Segment> out;
@@ -527,26 +552,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     if (progress) progress(m);
   };
 
-  // Level 1: the object's path on the stored roadmap.
-  object_planning::QuerySettings query_settings = settings.query;
-  query_settings.seed = settings.seed;
-  const double overall = std::min(settings.search.time_limit, problem.time_limit);
-  query_settings.time_limit = std::min(query_settings.time_limit, overall);
-  std::vector<geometry::Pose> path;
-  {
-    const auto tq = Clock::now();
-    object_planning::RoadmapQuery query(std::move(roadmap), *problem.scene);
-    const geometry::Pose frame = query.fullSpace().frame();
-    const auto object = query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal, query_settings);
-    plan.stats.object_planning_time_s = since(tq);
-    if (!object.success())
-      return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
-                  "object path: " + object.reason);
-    for (const auto& p : object.dense) path.push_back(frame * p);
-    report(format("object path: %zu states, %.3f m, %.1f ms", path.size(), object.length, 1e3 * plan.stats.object_planning_time_s));
-  }
-
-  // Level 2: grasps along it.
+  // The robot's start is checked once, before any path.
   try {
     const Eigen::VectorXd start = startConfiguration(*model, problem);
     if (!model->withinLimits(start)) return done(ManipulationStatus::BadInput, "the robot's start configuration is outside its joint limits");
@@ -556,24 +562,142 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   } catch (const std::out_of_range& e) {
     return done(ManipulationStatus::BadInput, std::string("robot start: ") + e.what());
   }
+
+  const double overall = std::min(settings.search.time_limit, problem.time_limit);
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall));
+  const std::size_t max_paths = settings.search.strategy == Strategy::Paper ? 1 : std::max<std::size_t>(1, settings.max_object_paths);
+  const double stall_time = std::max(settings.min_stall_time, settings.stall_share * overall);
   ManipulationSettings used = settings;
   used.follow.ik.seed = settings.seed;
-  SearchSettings search = settings.search;
-  HandoverSpace space(model, problem, grasps, path, used, progress, plan.stats);
-  search.time_limit = std::max(0.0, overall - since(t0));  // after the space's set-up, which takes a few ms
-  // A hair after the search's own deadline, so that the search, not an arm motion cut short,
-  // is what notices the time is up (and says Timeout rather than "no sequence").
-  space.setDeadline(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall + 0.002)));
-  const auto found = searchGrasps(space, search);
-  plan.stats.backtracks = found.backtracks;
+
+  object_planning::RoadmapQuery query(std::move(roadmap), *problem.scene);
+  const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+  object_planning::QuerySettings query_settings = settings.query;
+  std::vector<std::vector<geometry::Pose>> tried;  // the waypoints of each object path
+  std::string history;                               // per path: how far the arms carried the object, and what stopped them
+  auto note = [&](const std::string& text) { history += (history.empty() ? "" : "; ") + text; };
+  auto objectPath = [&](std::uint32_t seed) {
+    query_settings.seed = seed;
+    query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+    const auto tq = Clock::now();
+    auto r = query.query(to_frame * problem.start, to_frame * problem.goal, query_settings);
+    plan.stats.object_planning_time_s += since(tq);
+    return r;
+  };
+  auto seen = [&](const std::vector<geometry::Pose>& waypoints) {
+    return std::any_of(tried.begin(), tried.end(), [&](const std::vector<geometry::Pose>& w) {
+      return w.size() == waypoints.size() &&
+             std::equal(w.begin(), w.end(), waypoints.begin(), [](const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-9); });
+    });
+  };
+  // Level 1 asked again: a path that routes around the stretch from `stuck` on (added to
+  // those routed around before); nothing when it has no other.
+  std::vector<geometry::Pose> path;
+  auto alternative = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
+    const std::size_t avoided = query_settings.avoid.size();
+    for (std::size_t k = stuck; k < path.size() && k < stuck + settings.avoid_states; k += 4) query_settings.avoid.push_back(to_frame * path[k]);
+    auto r = objectPath(settings.seed + static_cast<std::uint32_t>(tried.size()));
+    if (r.success() && !seen(r.waypoints)) return r;
+    query_settings.avoid.resize(avoided);
+    note(r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")");
+    return std::nullopt;
+  };
+
+  // The grasps: the set's own, then (once) generated ones when those do not do.
+  GraspSet all = grasps;
+  const std::size_t own_grasps = all.grasps.size();
+  bool generated = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0;  // true: nothing (more) to add
+  auto addGeneratedGrasps = [&] {
+    generated = true;
+    GraspGenerationSettings gs = settings.grasp_generation;
+    gs.max_grasps = settings.more_grasps;
+    gs.seed = settings.seed;
+    try {
+      const auto more = generateGrasps(problem.scene->object, *model, robot::grippingArms(*model).front(), gs);
+      for (auto g : more.grasps) {
+        g.name = "generated_" + g.name;
+        while (std::any_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; })) g.name += "_";
+        if (!g.finger_closed) g.finger_closed = more.finger_closed;
+        all.grasps.push_back(std::move(g));
+      }
+      note(format("%zu more grasps generated from the object's shape", more.grasps.size()));
+      return true;
+    } catch (const scene::SceneError& e) {
+      note(std::string("no more grasps: ") + e.what());
+      return false;
+    }
+  };
+
+  auto object = objectPath(settings.seed);
+  if (!object.success())
+    return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
+                "object path: " + object.reason);
+  std::unique_ptr<HandoverSpace> space;
+  SearchResult found;
+  std::optional<object_planning::QueryResult> next;  // the path to try next, when level 1 gave another
+  bool again = false;                                // try the same path again, with more grasps
+  // What to try after a stall or dead end at `stuck`: more grasps first, then another path.
+  auto prepareNext = [&](std::size_t stuck) {
+    if (!generated && addGeneratedGrasps()) return again = true;
+    if (tried.size() >= max_paths) return false;
+    next = alternative(stuck);
+    return next.has_value();
+  };
+  while (true) {
+    if (!again) {
+      tried.push_back(object.waypoints);
+      plan.stats.object_paths = tried.size();
+      path.clear();
+      for (const auto& p : object.dense) path.push_back(frame * p);
+      report(format("object path %zu: %zu states, %.3f m", tried.size(), path.size(), object.length));
+    }
+    again = false;
+
+    // Level 2: grasps along it. A stall asks for what to try next (more grasps, a path
+    // around the stretch); the search ends for it only when there is something.
+    SearchSettings search = settings.search;
+    space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats);
+    search.time_limit = std::max(0.0, overall - since(t0));
+    if (!generated || tried.size() < max_paths) {
+      search.stall_time = stall_time;
+      search.on_stall = [&](std::size_t farthest) { return prepareNext(std::min(farthest + 1, path.size() - 1)); };
+    }
+    // A hair after the search's own deadline, so that the search, not an arm motion cut short,
+    // is what notices the time is up (and says Timeout rather than "no sequence").
+    space->setDeadline(deadline + std::chrono::milliseconds(2));
+    found = searchGrasps(*space, search);
+    plan.stats.backtracks += found.backtracks;
+    if (found.success()) break;
+    const std::size_t stuck = std::min(found.farthest + 1, path.size() - 1);
+    const std::string blocked = space->blockedAt(stuck);
+    const bool timeout = found.status == SearchStatus::Timeout;
+    note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), all.grasps.size(),
+                found.stalled ? "stalled" : timeout ? "out of time" : "dead end", stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
+    if (timeout) break;  // the time is up (or cancelled)
+    if (!next && !again && !prepareNext(stuck)) break;
+    report(format("the arms cannot carry the object past state %zu of path %zu%s: %s", stuck, tried.size(),
+                  blocked.empty() ? "" : (" (" + blocked + ")").c_str(), again ? "more grasps" : "level 1 routes around it"));
+    if (next) {
+      object = std::move(*next);
+      next.reset();
+    }
+  }
   if (!found.success())
-    return done(found.status == SearchStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoGraspSequence, found.reason);
-  plan.segments = space.assemble(found.chain);
+    return done(found.status == SearchStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoGraspSequence,
+                found.reason + " (" + history + ")");
+  plan.segments = space->assemble(found.chain);
+  for (std::size_t i = 1; i < found.chain.size(); ++i) {
+    const std::size_t g = found.chain[i].grasp;
+    if (g < own_grasps) continue;
+    const auto& grasp = all.grasps[g];
+    if (std::none_of(plan.grasps.begin(), plan.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == grasp.name; }))
+      plan.grasps.push_back({grasp.name, grasp.object_T_tool, all.closedFor(grasp)});
+  }
   plan.stats.grasps = found.chain.size() - 1;
   plan.stats.grasp_switches = plan.stats.grasps - 1;
   for (std::size_t i = 1; i < found.chain.size(); ++i)
     plan.stats.grasp_sequence.push_back(robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
-                                        grasps.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
+                                        all.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
   std::vector<double> velocity;
   for (const auto& v : model->variables()) velocity.push_back(v.velocity > 0 ? v.velocity : 1.0);
   plan::retime(plan, velocity, settings.velocity_scale);

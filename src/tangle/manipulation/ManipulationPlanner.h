@@ -11,6 +11,7 @@
 
 #include "tangle/arm_planning/ArmPlanner.h"
 #include "tangle/manipulation/Follow.h"
+#include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/manipulation/Search.h"
 #include "tangle/object_planning/Roadmap.h"
@@ -31,6 +32,24 @@ struct ManipulationSettings {
   /// IK branches tried for a grasp's first state when one collides (the arm is redundant:
   /// another elbow position may clear the other arm or the card); the longest follow wins.
   std::size_t first_state_attempts = 8;
+  /// Level 2 talks back (the lazy strategy): when the grasp search stalls on an object path
+  /// or dead-ends, level 1 is asked for another one that routes around the stretch the arms
+  /// could not carry the object past, within the same time limit; at most this many paths in
+  /// all. The paper strategy plans on the first path only, as the paper does.
+  std::size_t max_object_paths = 4;
+  /// More grasps when the given set does not do (the lazy strategy): when the search dead-ends
+  /// or stalls, this many grasps generated from the object's shape for the robot's hand
+  /// (GraspGeneration, seeded with the call's seed) join the set's own, best spread first,
+  /// before level 1 is asked for another path. 0 turns it off; the plan carries the
+  /// generated grasps it uses (plan::Plan::grasps).
+  std::size_t more_grasps = 48;
+  GraspGenerationSettings grasp_generation;  ///< its max_grasps and seed are set from the above
+  /// A path is given up when no chain of grasps carried the object farther for this share of
+  /// the time limit (at least `min_stall_time`), unless it is the last path allowed.
+  double stall_share = 0.15;
+  double min_stall_time = 2.0;  ///< [s]
+  /// The stretch routed around: this many path states from the first one no grasp passed.
+  std::size_t avoid_states = 40;
   double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Check the plan with the independent validator before reporting success (its time is

@@ -31,10 +31,20 @@ class Dfs {
   Dfs(SearchSpace& space, const SearchSettings& settings, SearchResult& result)
       : space_(space), settings_(settings), result_(result), t0_(std::chrono::steady_clock::now()) {}
 
-  bool timedOut() const {
+  bool timedOut() {
     if (settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed)) return true;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() > settings_.time_limit;
+    if (result_.stalled) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (watch_stall_ && std::chrono::duration<double>(now - progress_).count() > settings_.stall_time) {
+      watch_stall_ = false;  // asked once
+      if (settings_.on_stall(result_.farthest)) {
+        result_.stalled = true;
+        return true;
+      }
+    }
+    return std::chrono::duration<double>(now - t0_).count() > settings_.time_limit;
   }
+  bool stalled() const { return result_.stalled && !cancelled(); }
   bool cancelled() const { return settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed); }
 
   // True when a complete chain below `node` was found (result_.chain then holds it).
@@ -52,7 +62,10 @@ class Dfs {
   }
 
   bool expandOnce(const SearchNode& node) {
-    if (node.arm >= 0) result_.farthest = std::max(result_.farthest, node.reach - 1);
+    if (node.arm >= 0 && node.reach - 1 > result_.farthest) {
+      result_.farthest = node.reach - 1;
+      progress_ = std::chrono::steady_clock::now();
+    }
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
       if (space_.finish(node)) return true;
@@ -137,6 +150,8 @@ class Dfs {
   const SearchSettings& settings_;
   SearchResult& result_;
   std::chrono::steady_clock::time_point t0_;
+  std::chrono::steady_clock::time_point progress_ = t0_;  // when a chain last carried the object farther
+  bool watch_stall_ = settings_.stall_time > 0 && static_cast<bool>(settings_.on_stall);
   std::set<std::tuple<int, std::size_t, std::size_t>> failed_;
 };
 
@@ -157,6 +172,11 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
   if (dfs.cancelled()) {
     result.status = SearchStatus::Timeout;
     result.reason = "cancelled (the farthest a chain of grasps carried the object: state " + std::to_string(result.farthest) + ")";
+  } else if (dfs.stalled()) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "stalled: no chain of grasps carried the object past state %zu of %zu for %.1f s", result.farthest,
+                  space.pathStates() - 1, settings.stall_time);
+    result.reason = buf;
   } else if (dfs.timedOut()) {
     result.status = SearchStatus::Timeout;
     char buf[160];

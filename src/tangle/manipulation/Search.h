@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,10 @@ class SearchSpace {
   /// \brief Told when no grasp hands over at `at` and carries the object past `node.reach`
   ///        (for progress reports; `best` is the farthest reach among the grasps that hold at all).
   virtual void noCandidates(const SearchNode& /*node*/, std::size_t /*at*/, std::size_t /*best*/) {}
+  /// \brief For people: what stopped the grasps that got the object as far as path state
+  ///        `state` and no farther (out of reach, which link touched what, joint jumps);
+  ///        empty when the space does not know.
+  [[nodiscard]] virtual std::string blockedAt(std::size_t /*state*/) const { return {}; }
 };
 
 /// \brief Settings of the search.
@@ -79,6 +84,11 @@ struct SearchSettings {
   /// When no take-over works at the last followed state, also try handing over this many
   /// evenly spaced earlier states of the same transfer (0: only the last).
   std::size_t earlier_handover_points = 3;
+  /// When no chain has carried the object farther for `stall_time` [s] (0: never), the search
+  /// asks `on_stall` (with the farthest state): true ends the search (NoSolution, `stalled`
+  /// set: the planner has another object path to try), false carries on without asking again.
+  double stall_time = 0.0;
+  std::function<bool(std::size_t farthest)> on_stall;
   /// When set and true, the search stops as at its time limit (a person pressed Cancel, the
   /// server is shutting down); read, never written, by the search. Owned by the caller.
   const std::atomic<bool>* cancel = nullptr;
@@ -100,6 +110,7 @@ struct SearchResult {
   std::size_t pruned = 0;         ///< nodes not expanded again: the same hold failed before
   std::size_t no_let_go = 0;      ///< handover states skipped (lazy): the holding arm cannot let go there
   std::size_t farthest = 0;       ///< the farthest path state any chain carried the object to (partial progress)
+  bool stalled = false;           ///< stopped by SearchSettings::stall_time
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 

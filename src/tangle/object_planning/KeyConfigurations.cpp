@@ -23,9 +23,9 @@ KeyConfigurations loadKeyConfigurations(const std::filesystem::path& path, const
     geometry::Pose local;
   };
   std::map<std::string, Placed> poses;
-  auto place = [&](const std::string& frame, const geometry::Pose& local) {
-    const bool own = frame.empty() || frame == scene.reference_frame;
-    return Placed{to_frame * scene.framePose(frame) * local, own ? std::string() : frame, local};
+  auto place = [&](const std::string& frame, const geometry::Pose& local) {  // an empty frame: the reference frame
+    if (frame.empty() || frame == scene.reference_frame) return Placed{local, {}, local};
+    return Placed{to_frame * scene.framePose(frame) * local, frame, local};
   };
   for (const auto& [name, named] : scene.poses) poses[name] = place(named.frame, named.pose);
   if (auto own = root.find("poses")) {

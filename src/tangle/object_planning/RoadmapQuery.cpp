@@ -165,8 +165,16 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
     // re-checking the edges of each candidate path, as LazyPRM does.
     const std::size_t n = g.vertices().size(), source = n, target = n + 1;
+    std::vector<double> penalty(n, 1.0);  // settings.avoid: passing near those poses costs more
+    if (!settings.avoid.empty())
+      for (std::size_t v = 0; v < n; ++v)
+        for (const auto& p : settings.avoid)
+          if (g.distance(g.vertices()[v].pose, p) <= settings.avoid_radius) {
+            penalty[v] = std::max(1.0, settings.avoid_factor);
+            break;
+          }
     std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
-    for (auto v : to) goal_cost[v] = g.distance(g.vertices()[v].pose, goal);
+    for (auto v : to) goal_cost[v] = penalty[v] * g.distance(g.vertices()[v].pose, goal);
     auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
     while (true) {
       if (elapsed() > settings.time_limit) return done(QueryStatus::Timeout, "no path within the time limit");
@@ -191,12 +199,12 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
           }
         };
         if (u == source) {
-          for (auto v : from) relax(v, g.distance(start, g.vertices()[v].pose), SIZE_MAX);
+          for (auto v : from) relax(v, penalty[v] * g.distance(start, g.vertices()[v].pose), SIZE_MAX);
           continue;
         }
         if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
         for (const auto& [v, e] : g.adjacent(u))
-          if (edge_known_[e] != Known::Invalid) relax(v, g.edges()[e].length, e);
+          if (edge_known_[e] != Known::Invalid) relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
       }
       if (parent[target] == SIZE_MAX)
         return done(QueryStatus::NoPath, result.edges_invalidated > 0

@@ -32,6 +32,12 @@ struct QuerySettings {
   /// long (the paper's replanning); 0 turns repair off.
   double repair_time = 0.3;
   std::uint32_t seed = 1;           ///< for the shortcut choices
+  /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
+  /// cost `avoid_factor` times as much to pass, so that another route wins where there is
+  /// one. Level 2 fills it with the stretch of a path the arms could not carry the object past.
+  std::vector<geometry::Pose> avoid;
+  double avoid_radius = 0.02;       ///< [m of point travel]
+  double avoid_factor = 10.0;
   /// Every motion the query adds (start and goal links, shortcuts) or re-checks (stored edges
   /// against the scene's other obstacles) is checked again this finely when the roadmap's
   /// resolution passes it [m]; 0 turns it off. The independent check's resolution.

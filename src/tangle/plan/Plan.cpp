@@ -101,6 +101,10 @@ nlohmann::json toJson(const Plan& plan) {
       ws.push_back({{"time", w.time}, {"q", std::vector<double>(w.q.data(), w.q.data() + w.q.size())}, {"object", poseJson(w.object)}});
     segments.push_back(std::move(js));
   }
+  if (!plan.grasps.empty()) {
+    auto& gs = j["grasps"] = nlohmann::json::array();
+    for (const auto& g : plan.grasps) gs.push_back({{"name", g.name}, {"pose", poseJson(g.object_T_tool)}, {"finger_closed", g.finger_closed}});
+  }
   const auto& st = plan.stats;
   j["stats"] = {{"total_time_s", st.total_time_s},
                 {"object_planning_time_s", st.object_planning_time_s},
@@ -113,6 +117,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"arm_planner_calls", st.arm_planner_calls},
                 {"ik_calls", st.ik_calls},
                 {"follow_calls", st.follow_calls},
+                {"object_paths", st.object_paths},
                 {"grasp_sequence", st.grasp_sequence},
                 {"duration_s", plan.duration()}};
   return j;
@@ -184,6 +189,20 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     }
     plan.segments.push_back(std::move(s));
   }
+  if (j.contains("grasps")) {
+    const auto& gs = j.at("grasps");
+    if (!gs.is_array()) bad(source, "grasps", "expected a list");
+    for (std::size_t i = 0; i < gs.size(); ++i) {
+      const std::string where = "grasps[" + std::to_string(i) + "].";
+      PlanGrasp g;
+      g.name = text(gs[i], "name", where);
+      g.object_T_tool = poseFrom(member(gs[i], "pose", source, where), source, where + "pose");
+      const auto& closed = member(gs[i], "finger_closed", source, where);
+      if (!closed.is_number() || !std::isfinite(closed.get<double>())) bad(source, where + "finger_closed", "expected a number");
+      g.finger_closed = closed.get<double>();
+      plan.grasps.push_back(std::move(g));
+    }
+  }
   if (j.contains("stats") && j.at("stats").is_object()) {
     const auto& st = j.at("stats");
     auto num = [&](const char* key, double& out) {
@@ -203,6 +222,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     count("arm_planner_calls", plan.stats.arm_planner_calls);
     count("ik_calls", plan.stats.ik_calls);
     count("follow_calls", plan.stats.follow_calls);
+    count("object_paths", plan.stats.object_paths);
     if (st.contains("grasp_sequence") && st.at("grasp_sequence").is_array())
       for (const auto& g : st.at("grasp_sequence"))
         if (g.is_string()) plan.stats.grasp_sequence.push_back(g.get<std::string>());

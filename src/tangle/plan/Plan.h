@@ -29,7 +29,15 @@ std::optional<SegmentKind> segmentKindFromString(std::string_view name);
 /// \brief An arm holding the object with a named grasp.
 struct Hold {
   std::string arm;    ///< a chain group of the robot ("left_arm")
-  std::string grasp;  ///< a grasp of the scene's grasp file
+  std::string grasp;  ///< a grasp of the scene's grasp file, or of the plan's own `grasps`
+};
+
+/// \brief A grasp the plan defines itself, beside the scene's grasp file's: one the planner
+///        generated from the object's shape when the file's did not do.
+struct PlanGrasp {
+  std::string name;
+  geometry::Pose object_T_tool = geometry::Pose::Identity();  ///< the tool frame in the object's frame
+  double finger_closed = 0.0;                                  ///< the finger value holding the object
 };
 
 /// \brief One timed state: every robot variable (the plan's `variables` order) and the object.
@@ -60,6 +68,7 @@ struct PlanStats {
   std::size_t arm_planner_calls = 0;
   std::size_t ik_calls = 0;
   std::size_t follow_calls = 0;
+  std::size_t object_paths = 0;    ///< object paths level 2 tried (more than 1: it asked level 1 for another)
   std::vector<std::string> grasp_sequence;  ///< "arm:grasp@state", in order
 };
 
@@ -71,6 +80,7 @@ struct Plan {
   std::string strategy;
   std::uint32_t seed = 0;
   std::vector<Segment> segments;
+  std::vector<PlanGrasp> grasps;  ///< grasps not in the scene's grasp file that holds use
   PlanStats stats;
 
   /// \brief Number of waypoints over all segments.

@@ -1,6 +1,7 @@
 #include "tangle/robot/RobotCollision.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace tangle::robot {
 
@@ -102,6 +103,14 @@ std::vector<RobotContact> RobotCollision::allContacts() const {
       if (!world_->allowed(a, b) && world_->enabled(a) && world_->enabled(b) && world_->collide(a, b))
         out.push_back({world_->name(a), world_->name(b)});
   return out;
+}
+
+double RobotCollision::distanceToObject(int link) const {
+  double d = std::numeric_limits<double>::infinity();
+  if (!object_) return d;
+  for (const auto& lb : link_bodies_)
+    if (lb.link == link) d = std::min(d, world_->distance(lb.body, *object_).distance);
+  return d;
 }
 
 bool RobotCollision::isValid(const Eigen::VectorXd& q) {

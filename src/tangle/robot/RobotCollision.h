@@ -49,6 +49,10 @@ class RobotCollision {
   /// \brief setPositions(q) and no contact.
   [[nodiscard]] bool isValid(const Eigen::VectorXd& q);
 
+  /// \brief Separation of a link's collision bodies from the object (<= 0 touching;
+  ///        infinity when the link has none or there is no object), whatever is allowed.
+  [[nodiscard]] double distanceToObject(int link) const;
+
   [[nodiscard]] const RobotModel& model() const { return *model_; }
   [[nodiscard]] std::optional<geometry::Pose> objectPose() const;
   /// \brief Radius about the object's origin that holds it (0 without an object).

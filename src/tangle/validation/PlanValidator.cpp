@@ -2,9 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <limits>
+#include <set>
 
 #include "tangle/robot/RobotCollision.h"
 
@@ -54,6 +57,7 @@ class Validator {
     if (!checkFormat()) return report_;
     checkStartAndGoal();
     checkHolding();
+    checkContact();
     checkContinuity();
     replay();
     return report_;
@@ -84,6 +88,11 @@ class Validator {
       grasps_ = readGrasps(problem_.scene->object.grasps_file);
     } catch (const std::exception& e) {
       add(0, "format", "cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " + e.what());
+    }
+    for (const auto& g : plan_.grasps) {
+      if (grasps_.object_T_tool.contains(g.name)) add(0, "format", "the plan redefines grasp '" + g.name + "' of the grasp file");
+      grasps_.object_T_tool[g.name] = g.object_T_tool;
+      grasps_.closed[g.name] = g.finger_closed;
     }
     for (const auto& seg : plan_.segments) {
       const double t = seg.waypoints.front().time;
@@ -145,6 +154,56 @@ class Validator {
         }
       }
     }
+  }
+
+  // Where a hold begins (the first waypoint of a segment it holds in that the one before did
+  // not), two links of the hand touch the object, one of them a finger (a parallel jaw may
+  // move one finger against a fixed one): whatever the grasp says, the hand must hold
+  // something. Finger links are found by moving the finger variable, not from a list.
+  void checkContact() {
+    std::set<std::string> holding;
+    for (const auto& seg : plan_.segments) {
+      std::set<std::string> now;
+      for (const auto& h : seg.held_by) {
+        now.insert(h.arm);
+        if (holding.contains(h.arm)) continue;
+        const auto& w = seg.waypoints.front();
+        const auto fingers = fingerLinks(h.arm, w.q);
+        collision_.detachObject();
+        collision_.setPositions(w.q);
+        collision_.setObjectPose(w.object);
+        std::size_t touching = 0, fingers_touching = 0;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const auto& name : arms_.at(h.arm).gripper_links) {
+          const int l = model_->linkIndex(name);
+          const double d = collision_.distanceToObject(l);
+          const bool finger = std::find(fingers.begin(), fingers.end(), l) != fingers.end();
+          touching += d <= s_.contact_tolerance;
+          fingers_touching += finger && d <= s_.contact_tolerance;
+          if (finger) nearest = std::min(nearest, d);
+        }
+        if (touching < 2 || fingers_touching < 1)
+          add(w.time, "no_contact", fmt("%s with grasp %s holds nothing: %zu links of its hand touch the object, %zu of them moved by its finger "
+                                        "(two are needed, one a finger; the nearest finger is %.1f mm off)", h.arm.c_str(), h.grasp.c_str(),
+                                        touching, fingers_touching, nearest * 1e3));
+      }
+      holding = now;
+    }
+  }
+
+  std::vector<int> fingerLinks(const std::string& arm, const Eigen::VectorXd& q) {
+    auto& known = finger_links_[arm];
+    if (!known.empty()) return known;
+    const int finger = arms_.at(arm).finger;
+    Eigen::VectorXd moved = q;
+    const auto& v = model_->variables()[static_cast<std::size_t>(finger)];
+    moved[finger] = q[finger] + (q[finger] + 1e-3 <= v.upper ? 1e-3 : -1e-3);
+    robot::RobotData a, b;
+    robot::forwardKinematics(*model_, q, a);
+    robot::forwardKinematics(*model_, moved, b);
+    for (std::size_t l = 0; l < model_->links().size(); ++l)
+      if (!model_->links()[l].collision.empty() && !a.link_poses[l].isApprox(b.link_poses[l], 1e-12)) known.push_back(static_cast<int>(l));
+    return known;
   }
 
   void checkContinuity() {
@@ -248,6 +307,7 @@ class Validator {
   robot::RobotCollision collision_;
   std::map<std::string, robot::GripperArm> arms_;
   GraspFile grasps_;
+  std::map<std::string, std::vector<int>> finger_links_;  // per arm
   std::map<std::string, std::size_t> per_kind_;
   ValidationReport report_;
 };

@@ -5,7 +5,9 @@
 ///        (the object may touch only the gripper holding it, or the one closing on it or
 ///        opening from it), joint limits, continuity (no teleport, speeds within limits, no
 ///        jump in a transfer), the object always held by a closed gripper between start and
-///        goal at the pose its grasp says, and start and goal as the problem states them.
+///        goal at the pose its grasp says, with two fingers on it where each hold begins, and
+///        start and goal as the problem states them. Grasps are the scene's grasp file's and
+///        the plan's own (plan::Plan::grasps).
 
 #include <memory>
 #include <string>
@@ -25,6 +27,9 @@ struct ValidationSettings {
   double position_tolerance = 5e-4; ///< object pose against the grasp, start, goal [m]
   double angle_tolerance = 5e-3;    ///< [rad]
   double finger_tolerance = 1e-3;   ///< a holding gripper is at most this far from closed [m]
+  /// Where a hold begins, at least two of the hand's finger links (those its finger variable
+  /// moves) are this near the object or touching it [m]: a grasp holds something.
+  double contact_tolerance = 1e-3;
   double seam_tolerance = 1e-6;     ///< a segment starts this close to where the one before ended [rad or m]
   std::size_t max_states_per_move = 1000000;  ///< a move needing more states at `resolution` is refused as malformed
   std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
@@ -33,7 +38,7 @@ struct ValidationSettings {
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, open_gripper, drop, start, goal, format
+  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, open_gripper, drop, start, goal, format
   std::string message;
 };
 
