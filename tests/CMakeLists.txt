@@ -16,6 +16,7 @@ add_executable(tangle_tests
   robot/test_robot_collision.cpp
   arm_planning/test_arm_planner.cpp
   manipulation/test_grasps.cpp
+  manipulation/test_changed_scenes.cpp
   manipulation/test_own_task.cpp
   manipulation/test_follow.cpp
   manipulation/test_search.cpp

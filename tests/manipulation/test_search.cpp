@@ -221,3 +221,30 @@ TEST(Search, ACancelFlagStopsTheSearch) {
   cancel = false;
   EXPECT_TRUE(searchGrasps(space, settings).success());
 }
+
+// A stall asks the caller once: true ends the search (stalled, so that the planner tries
+// something else), false lets it go on to its answer without asking again.
+TEST(Search, AStallAsksOnceAndEndsOnlyWhenThereIsSomethingElse) {
+  for (const bool give_up : {true, false}) {
+    ScriptedSpace space(20);
+    space.follows(0, 0, 0, 20);
+    int asked = 0;
+    SearchSettings settings;
+    settings.stall_time = 1e-12;  // stalled at the first look: no chain has carried the object yet
+    settings.on_stall = [&](std::size_t farthest) {
+      ++asked;
+      EXPECT_EQ(farthest, 0u);
+      return give_up;
+    };
+    const auto r = searchGrasps(space, settings);
+    EXPECT_EQ(asked, 1);
+    if (give_up) {
+      EXPECT_EQ(r.status, SearchStatus::NoSolution);
+      EXPECT_TRUE(r.stalled);
+      EXPECT_NE(r.reason.find("stalled"), std::string::npos) << r.reason;
+    } else {
+      EXPECT_TRUE(r.success()) << r.reason;
+      EXPECT_FALSE(r.stalled);
+    }
+  }
+}

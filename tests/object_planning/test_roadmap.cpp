@@ -281,6 +281,24 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledQueries,
                                            "changed/card_away_10.yaml", "changed/card_up_10.yaml", "changed/card_turned_-45.yaml",
                                            "changed/card_tilted_back_15.yaml", "changed/table_up_5.yaml", "changed/box_arm_path.yaml"));
 
+// The pillar in front of hole A blocks every stored route (a vertex inside it): the query
+// plans a certified detour around the blocked stretch rather than answering no_path.
+TEST(RoadmapQuery, ADetourAroundAStretchThatBlocksEveryRoute) {
+  const auto problem = scene::loadProblem(kDir / "takeout.yaml", kDir / "changed/pillar_front.yaml");
+  RoadmapQuery q(std::make_shared<const Roadmap>(loadRoadmap(problem.scene->roadmap_file)), *problem.scene);
+  const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
+  QuerySettings settings;
+  settings.max_bridges = 0;
+  EXPECT_EQ(q.query(to_frame * problem.start, to_frame * problem.goal, settings).status, QueryStatus::NoPath);
+  q.forget();
+  settings = {};
+  settings.time_limit = 60;  // what is planned, not how fast: the detour's planner under the sanitizers
+  settings.bridge_time = 30;
+  const auto r = q.query(to_frame * problem.start, to_frame * problem.goal, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_GE(r.bridges_planned, 1u);
+}
+
 // A goal on the table and the way down to it are attached to the table's frame: with the
 // card moved, the path still ends straight down onto the goal (not diagonally from where
 // the card's frame would have put the pose above it).

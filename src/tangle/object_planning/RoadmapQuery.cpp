@@ -76,6 +76,8 @@ void RoadmapQuery::resetKnowledge() {
   for (std::size_t e = 0; e < roadmap_->edges().size(); ++e)
     if (moved(e)) edge_known_[e] = Known::Unknown;
   detours_.clear();
+  bridges_.clear();
+  bridge_tried_.clear();
 }
 
 void RoadmapQuery::forget() { resetKnowledge(); }
@@ -129,6 +131,48 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
   return edge_known_[e] == Known::Valid || edge_known_[e] == Known::Repaired;
 }
 
+bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left) {
+  const auto stored = search(true);
+  if (!stored) return false;
+  const auto& [route, through] = *stored;
+  const Roadmap& g = *roadmap_;
+  auto blocked = [&](std::size_t i) {  // the edge into route[i]
+    return through[i] < g.edges().size() && edge_known_[through[i]] == Known::Invalid;
+  };
+  // The first stretch not tried yet whose vertices or edges are blocked, between free
+  // vertices a and b.
+  std::size_t a = SIZE_MAX, b = SIZE_MAX;
+  for (std::size_t i = 0; i + 1 < route.size();) {
+    if (!blocked(i + 1) && vertexValid(route[i + 1])) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j + 1 < route.size() && (!vertexValid(route[j]) || blocked(j + 1))) ++j;  // blocked edges in a row: one detour
+    if (!vertexValid(route[j])) return false;  // the route's last vertex links to the goal: free
+    if (bridge_tried_.insert({std::min(route[i], route[j]), std::max(route[i], route[j])}).second) {
+      a = route[i];
+      b = route[j];
+      break;
+    }
+    i = j;
+  }
+  if (a == SIZE_MAX) return false;
+  ++result.bridges_tried;
+  const double budget = std::min(settings.bridge_time, time_left);
+  if (budget <= 0) return false;
+  auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true);
+  if (!detour.solved) return false;
+  double length = 0.0;
+  for (std::size_t k = 1; k < detour.path.size(); ++k) {
+    if (!certified(*full_, detour.path[k - 1], detour.path[k], settings)) return false;
+    length += full_->distance(detour.path[k - 1], detour.path[k]);
+  }
+  bridges_.push_back({a, b, std::move(detour.path), length});
+  ++result.bridges_planned;
+  return true;
+}
+
 QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -163,8 +207,9 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     if (to.empty()) return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion");
 
     // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
-    // re-checking the edges of each candidate path, as LazyPRM does.
-    const std::size_t n = g.vertices().size(), source = n, target = n + 1;
+    // re-checking the edges of each candidate path, as LazyPRM does. Bridges (detours planned
+    // around a blocked stretch) count as edges; their index in `via` is past the roadmap's.
+    const std::size_t n = g.vertices().size(), source = n, target = n + 1, edges = g.edges().size();
     std::vector<double> penalty(n, 1.0);  // settings.avoid: passing near those poses costs more
     if (!settings.avoid.empty())
       for (std::size_t v = 0; v < n; ++v)
@@ -176,8 +221,9 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
     for (auto v : to) goal_cost[v] = penalty[v] * g.distance(g.vertices()[v].pose, goal);
     auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
-    while (true) {
-      if (elapsed() > settings.time_limit) return done(QueryStatus::Timeout, "no path within the time limit");
+    // The route (vertices, and the edge or bridge reaching each), or nothing. `stored`: as if
+    // nothing but the fixtures were there (every stored edge usable), for finding what to bridge.
+    auto search = [&](bool stored) -> std::optional<std::pair<std::vector<std::size_t>, std::vector<std::size_t>>> {
       std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
       std::vector<std::size_t> parent(n + 2, SIZE_MAX), via(n + 2, SIZE_MAX);
       using Item = std::pair<double, std::size_t>;
@@ -204,26 +250,62 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
         }
         if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
         for (const auto& [v, e] : g.adjacent(u))
-          if (edge_known_[e] != Known::Invalid) relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
+          if (stored || edge_known_[e] != Known::Invalid) relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
+        if (!stored)
+          for (std::size_t b = 0; b < bridges_.size(); ++b) {
+            const auto& br = bridges_[b];
+            if (br.a == u || br.b == u) relax(br.a == u ? br.b : br.a, std::max(penalty[br.a], penalty[br.b]) * br.length, edges + b);
+          }
       }
-      if (parent[target] == SIZE_MAX)
-        return done(QueryStatus::NoPath, result.edges_invalidated > 0
-                                             ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles"
-                                             : "start and goal link to different connected components of the roadmap");
-      std::vector<std::size_t> route;
-      for (std::size_t v = parent[target]; v != source; v = parent[v]) route.push_back(v);
+      if (parent[target] == SIZE_MAX) return std::nullopt;
+      std::vector<std::size_t> route, through;
+      for (std::size_t v = parent[target]; v != source; v = parent[v]) {
+        route.push_back(v);
+        through.push_back(via[v]);
+      }
       std::reverse(route.begin(), route.end());
+      std::reverse(through.begin(), through.end());
+      return std::make_pair(route, through);
+    };
+    std::size_t bridged = 0;
+    while (true) {
+      if (elapsed() > settings.time_limit) return done(QueryStatus::Timeout, "no path within the time limit");
+      const auto found = search(false);
+      if (!found) {
+        // Every route is blocked: plan a detour around the first blocked stretch of the route
+        // the stored roadmap would take, between the free vertices on either side of it.
+        if (result.edges_invalidated > 0 && bridged < settings.max_bridges && bridge(search, result, settings, settings.time_limit - elapsed())) {
+          ++bridged;
+          continue;
+        }
+        return done(QueryStatus::NoPath, result.edges_invalidated > 0
+                                             ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
+                                                   std::string(bridged > 0 || result.bridges_tried > 0
+                                                                   ? " (" + std::to_string(result.bridges_tried) + " detours around blocked stretches tried, " +
+                                                                         std::to_string(result.bridges_planned) + " planned)"
+                                                                   : "")
+                                             : "start and goal link to different connected components of the roadmap");
+      }
+      const auto& [route, through] = *found;
       bool all_valid = true;
       for (std::size_t i = 1; i < route.size(); ++i)
-        if (!edgeValid(via[route[i]], result, settings, settings.time_limit - elapsed())) all_valid = false;
+        if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - elapsed())) all_valid = false;
       if (!all_valid) continue;  // an edge was found blocked: search again without it
       waypoints.push_back(start);
       waypoints.push_back(g.vertices()[route[0]].pose);
       for (std::size_t i = 1; i < route.size(); ++i) {
-        const std::size_t e = via[route[i]];
-        if (edge_known_[e] == Known::Repaired) {
-          auto detour = detours_.at(e);  // stored a -> b; walk it the way the route goes
-          if (g.edges()[e].a != route[i - 1]) std::reverse(detour.begin(), detour.end());
+        const std::size_t e = through[i];
+        std::vector<geometry::Pose> detour;
+        bool forward = true;
+        if (e >= edges) {
+          detour = bridges_[e - edges].path;
+          forward = bridges_[e - edges].a == route[i - 1];
+        } else if (edge_known_[e] == Known::Repaired) {
+          detour = detours_.at(e);
+          forward = g.edges()[e].a == route[i - 1];
+        }
+        if (!detour.empty()) {  // stored a -> b; walk it the way the route goes
+          if (!forward) std::reverse(detour.begin(), detour.end());
           waypoints.insert(waypoints.end(), detour.begin() + 1, detour.end() - 1);
         }
         waypoints.push_back(g.vertices()[route[i]].pose);

@@ -4,7 +4,10 @@
 ///        length with lazy re-checking of edges against the current scene (as LazyPRM),
 ///        simplification that keeps validity, and a path densified at the resolution.
 
+#include <functional>
 #include <map>
+#include <optional>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +34,11 @@ struct QuerySettings {
   /// When the scene blocks a stored edge, plan a detour between its ends for at most this
   /// long (the paper's replanning); 0 turns repair off.
   double repair_time = 0.3;
+  /// When every route is blocked, plan a detour (certified) around the first blocked stretch
+  /// of the route the stored roadmap would take, between the free vertices on either side of
+  /// it (blocked vertices included), for at most this long each; at most `max_bridges` a query.
+  double bridge_time = 1.0;
+  std::size_t max_bridges = 3;
   std::uint32_t seed = 1;           ///< for the shortcut choices
   /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
   /// cost `avoid_factor` times as much to pass, so that another route wins where there is
@@ -62,6 +70,8 @@ struct QueryResult {
   std::size_t edges_checked = 0;        ///< lazily re-checked against non-fixture obstacles
   std::size_t edges_invalidated = 0;
   std::size_t edges_repaired = 0;       ///< blocked edges replaced by a planned detour
+  std::size_t bridges_tried = 0;        ///< detours around a blocked stretch tried (QuerySettings::bridge_time)
+  std::size_t bridges_planned = 0;
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 
@@ -89,6 +99,9 @@ class RoadmapQuery {
   enum class Known : std::uint8_t { Unknown, Valid, Invalid, Repaired };
   bool edgeValid(std::size_t edge, QueryResult& result, const QuerySettings& settings, double time_left);
   bool vertexValid(std::size_t vertex);
+  using Route = std::pair<std::vector<std::size_t>, std::vector<std::size_t>>;  // vertices, and the edge (or bridge) into each
+  using RouteSearch = std::function<std::optional<Route>(bool stored)>;
+  bool bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left);
   [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
   void resetKnowledge();
 
@@ -99,6 +112,13 @@ class RoadmapQuery {
   std::vector<Known> vertex_known_;
   std::vector<bool> moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
   std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
+  struct Bridge {
+    std::size_t a, b;
+    std::vector<geometry::Pose> path;  // a..b
+    double length;
+  };
+  std::vector<Bridge> bridges_;  // detours around blocked stretches, used as edges
+  std::set<std::pair<std::size_t, std::size_t>> bridge_tried_;
 };
 
 /// \brief The stored-roadmap query as an OMPL planner ("TangleRoadmap"), so that OMPL's
