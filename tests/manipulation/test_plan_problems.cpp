@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../BundledData.h"
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
@@ -15,13 +16,9 @@ using namespace tangle;
 
 namespace {
 
-const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+const std::filesystem::path& kDir = test::kRingCard;
 
-std::shared_ptr<const robot::RobotModel> robotModel() {
-  static auto m = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
-                                          std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
-  return m;
-}
+std::shared_ptr<const robot::RobotModel> robotModel() { return test::bundledRobot(); }
 
 manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
   manipulation::ManipulationSettings settings;

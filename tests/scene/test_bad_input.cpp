@@ -96,6 +96,13 @@ std::vector<Case> cases() {
       {"negative_time_limit", "problem", replace(p, "time_limit: 10", "time_limit: -1"),
        {"problem.yaml:7", "time_limit", "must be positive"}},
       {"top_level_not_a_map", "scene", "- just\n- a list\n", {"scene.yaml:1", "expected a map"}},
+      // Numbers that are finite but not sizes of a scene: a 1e154 card (every pose was "free"),
+      // 1e8 segments (gigabytes before any error), a position a light-second away.
+      {"huge_size", "scene", replace(s, "width: 0.16", "width: 1e154"), {"scene.yaml:8", "obstacles[0].shape.width", "at most 1000 m"}},
+      {"huge_segment_count", "scene", replace(s, "gap_angle: 0.2618}", "gap_angle: 0.2618, major_segments: 100000000}"),
+       {"object.shape", "major_segments must lie in [8, 4096]"}},
+      {"far_position", "scene", replace(s, "position: [0.5, 0, 0.9]", "position: [3e8, 0, 0.9]"),
+       {"scene.yaml:10", "obstacles[0].pose.position", "within 1000 m"}},
   };
 }
 

@@ -23,8 +23,9 @@ void validate(const RingParams& p) {
   require(p.minor_radius < p.major_radius, "ring minor_radius must be smaller than major_radius");
   require(std::isfinite(p.gap_angle) && p.gap_angle >= 0 && p.gap_angle < 2 * kPi - 1e-6,
           "ring gap_angle must lie in [0, 2 pi)");
-  require(p.major_segments >= 8, "ring major_segments must be at least 8");
-  require(p.minor_segments >= 3, "ring minor_segments must be at least 3");
+  // Upper bounds keep a typo (1e8) from allocating gigabytes: 4096 x 256 is a million triangles.
+  require(p.major_segments >= 8 && p.major_segments <= 4096, "ring major_segments must lie in [8, 4096]");
+  require(p.minor_segments >= 3 && p.minor_segments <= 256, "ring minor_segments must lie in [3, 256]");
 }
 
 TriangleMesh makeRing(const RingParams& p) {
@@ -70,7 +71,7 @@ void validate(const CardParams& p) {
   require(std::isfinite(p.width) && p.width > 0, "card width must be positive");
   require(std::isfinite(p.height) && p.height > 0, "card height must be positive");
   require(std::isfinite(p.thickness) && p.thickness > 0, "card thickness must be positive");
-  require(p.boundary_segments >= 2, "card boundary_segments must be at least 2");
+  require(p.boundary_segments >= 2 && p.boundary_segments <= 4096, "card boundary_segments must lie in [2, 4096]");
   std::vector<CardHole> holes = p.holes;
   std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) { return a.center.x() < b.center.x(); });
   for (std::size_t k = 0; k < holes.size(); ++k) {

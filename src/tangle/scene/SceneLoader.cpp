@@ -1,5 +1,6 @@
 #include "tangle/scene/SceneLoader.h"
 
+#include <cmath>
 #include <set>
 
 #include "tangle/geometry/MeshIO.h"
@@ -18,7 +19,10 @@ void checkHeader(const YamlField& root, const std::string& format, int version) 
 }
 
 geometry::Pose readPoseFields(const YamlField& f) {
-  const auto xyz = f.at("position").vec3();
+  const auto position = f.at("position");
+  const auto xyz = position.vec3();
+  for (double x : xyz)
+    if (std::abs(x) > kMaxLength) position.fail("each coordinate must lie within " + std::to_string(static_cast<int>(kMaxLength)) + " m of the origin");
   std::array<double, 4> wxyz{1, 0, 0, 0};
   if (auto o = f.find("orientation")) wxyz = o->unitQuaternion();
   return geometry::poseFromXyzWxyz(xyz, wxyz);
@@ -32,8 +36,8 @@ geometry::Pose readPose(const YamlField& f) {
 geometry::RingParams readRing(const YamlField& f) {
   f.allowOnly({"type", "major_radius", "minor_radius", "gap_angle", "major_segments", "minor_segments"});
   geometry::RingParams p;
-  p.major_radius = f.at("major_radius").positive();
-  p.minor_radius = f.at("minor_radius").positive();
+  p.major_radius = f.at("major_radius").length();
+  p.minor_radius = f.at("minor_radius").length();
   p.gap_angle = f.at("gap_angle").nonNegative();
   if (auto s = f.find("major_segments")) p.major_segments = s->integer();
   if (auto s = f.find("minor_segments")) p.minor_segments = s->integer();
@@ -48,16 +52,16 @@ geometry::RingParams readRing(const YamlField& f) {
 geometry::CardParams readCard(const YamlField& f) {
   f.allowOnly({"type", "width", "height", "thickness", "holes", "boundary_segments"});
   geometry::CardParams p;
-  p.width = f.at("width").positive();
-  p.height = f.at("height").positive();
-  p.thickness = f.at("thickness").positive();
+  p.width = f.at("width").length();
+  p.height = f.at("height").length();
+  p.thickness = f.at("thickness").length();
   if (auto s = f.find("boundary_segments")) p.boundary_segments = s->integer();
   p.holes.clear();
   if (auto holes = f.find("holes")) {
     for (const auto& h : holes->sequence()) {
       h.allowOnly({"center", "radius"});
       const auto c = h.at("center").vec2();
-      p.holes.push_back({{c[0], c[1]}, h.at("radius").positive()});
+      p.holes.push_back({{c[0], c[1]}, h.at("radius").length()});
     }
   }
   try {
@@ -75,15 +79,15 @@ ShapeSpec readShape(const YamlField& f) {
   const std::string& t = spec.type;
   if (t == "box") {
     f.allowOnly({"type", "size"});
-    const auto s = f.at("size").positiveVec3();
+    const auto s = f.at("size").lengthVec3();
     spec.shape = collision::Box{{s[0], s[1], s[2]}};
   } else if (t == "sphere") {
     f.allowOnly({"type", "radius"});
-    spec.shape = collision::Sphere{f.at("radius").positive()};
+    spec.shape = collision::Sphere{f.at("radius").length()};
   } else if (t == "cylinder" || t == "capsule") {
     f.allowOnly({"type", "radius", "length"});
-    const double r = f.at("radius").positive();
-    const double l = f.at("length").positive();
+    const double r = f.at("radius").length();
+    const double l = f.at("length").length();
     if (t == "cylinder") spec.shape = collision::Cylinder{r, l};
     else spec.shape = collision::Capsule{r, l};
   } else if (t == "mesh") {

@@ -98,6 +98,19 @@ double YamlField::positive() const {
   return v;
 }
 
+double YamlField::length() const {
+  const double v = positive();
+  if (v > kMaxLength) fail("must be at most " + std::to_string(static_cast<int>(kMaxLength)) + " m, got " + node_.Scalar());
+  return v;
+}
+
+std::array<double, 3> YamlField::lengthVec3() const {
+  const auto v = positiveVec3();
+  for (double x : v)
+    if (x > kMaxLength) fail("each value must be at most " + std::to_string(static_cast<int>(kMaxLength)) + " m");
+  return v;
+}
+
 double YamlField::nonNegative() const {
   const double v = number();
   if (v < 0) fail("must not be negative, got " + node_.Scalar());

@@ -17,6 +17,10 @@
 
 namespace tangle::scene {
 
+/// \brief The largest size and farthest position a scene may give [m]: a room is a few
+///        metres, a factory hall a few hundred.
+inline constexpr double kMaxLength = 1000.0;
+
 /// \brief One node of a YAML document together with where it came from.
 class YamlField {
  public:
@@ -41,6 +45,11 @@ class YamlField {
   [[nodiscard]] std::string string() const;
   [[nodiscard]] double number() const;        ///< finite
   [[nodiscard]] double positive() const;      ///< finite and > 0
+  /// \brief A size of a thing in a scene [m]: positive and at most kMaxLength (collision
+  ///        checks lose all precision on bodies of 1e150 m and call every pose free).
+  [[nodiscard]] double length() const;
+  /// \brief Three sizes, each as length().
+  [[nodiscard]] std::array<double, 3> lengthVec3() const;
   [[nodiscard]] double nonNegative() const;   ///< finite and >= 0
   [[nodiscard]] int integer() const;
   [[nodiscard]] bool boolean() const;
