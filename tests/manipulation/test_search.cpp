@@ -222,22 +222,22 @@ TEST(Search, ACancelFlagStopsTheSearch) {
   EXPECT_TRUE(searchGrasps(space, settings).success());
 }
 
-// A stall asks the caller once: true ends the search (stalled, so that the planner tries
-// something else), false lets it go on to its answer without asking again.
+// A stall asks the caller: true ends the search (stalled, so that the planner tries something
+// else or gives up), false lets it go on (and asks again at the next stall).
 TEST(Search, AStallAsksOnceAndEndsOnlyWhenThereIsSomethingElse) {
   for (const bool give_up : {true, false}) {
     ScriptedSpace space(20);
     space.follows(0, 0, 0, 20);
     int asked = 0;
     SearchSettings settings;
-    settings.stall_time = 1e-12;  // stalled at the first look: no chain has carried the object yet
+    settings.stall_time = give_up ? 1e-12 : 3600.0;  // stalled at the first look / never
     settings.on_stall = [&](std::size_t farthest) {
       ++asked;
       EXPECT_EQ(farthest, 0u);
       return give_up;
     };
     const auto r = searchGrasps(space, settings);
-    EXPECT_EQ(asked, 1);
+    EXPECT_EQ(asked, give_up ? 1 : 0);
     if (give_up) {
       EXPECT_EQ(r.status, SearchStatus::NoSolution);
       EXPECT_TRUE(r.stalled);

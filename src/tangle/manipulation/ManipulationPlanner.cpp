@@ -575,7 +575,12 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   object_planning::QuerySettings query_settings = settings.query;
   std::vector<std::vector<geometry::Pose>> tried;  // the waypoints of each object path
   std::string history;                               // per path: how far the arms carried the object, and what stopped them
-  auto note = [&](const std::string& text) { history += (history.empty() ? "" : "; ") + text; };
+  std::string last_note;
+  auto note = [&](const std::string& text) {
+    if (text == last_note) return;  // asked again at a later stall, answered the same
+    history += (history.empty() ? "" : "; ") + text;
+    last_note = text;
+  };
   auto objectPath = [&](std::uint32_t seed) {
     query_settings.seed = seed;
     query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
@@ -605,6 +610,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
 
   // The grasps: the set's own, then (once) generated ones when those do not do.
   GraspSet all = grasps;
+  std::string then;  // what was tried after a path's search, noted after it
   const std::size_t own_grasps = all.grasps.size();
   bool generated = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0;  // true: nothing (more) to add
   auto addGeneratedGrasps = [&] {
@@ -620,10 +626,10 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
         if (!g.finger_closed) g.finger_closed = more.finger_closed;
         all.grasps.push_back(std::move(g));
       }
-      note(format("%zu more grasps generated from the object's shape", more.grasps.size()));
+      then = format("%zu more grasps generated from the object's shape", more.grasps.size());
       return true;
     } catch (const scene::SceneError& e) {
-      note(std::string("no more grasps: ") + e.what());
+      then = std::string("no more grasps: ") + e.what();
       return false;
     }
   };
@@ -658,23 +664,30 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     SearchSettings search = settings.search;
     space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats);
     search.time_limit = std::max(0.0, overall - since(t0));
-    if (!generated || tried.size() < max_paths) {
+    std::size_t idle = 0;  // stalls in a row with nothing left to try
+    if (settings.search.strategy == Strategy::Lazy) {
       search.stall_time = stall_time;
-      search.on_stall = [&](std::size_t farthest) { return prepareNext(std::min(farthest + 1, path.size() - 1)); };
+      search.on_stall = [&](std::size_t farthest) {
+        if (prepareNext(std::min(farthest + 1, path.size() - 1))) return true;
+        return settings.idle_stalls > 0 && ++idle >= settings.idle_stalls;
+      };
     }
     // A hair after the search's own deadline, so that the search, not an arm motion cut short,
     // is what notices the time is up (and says Timeout rather than "no sequence").
     space->setDeadline(deadline + std::chrono::milliseconds(2));
+    const std::size_t grasps_searched = all.grasps.size();
     found = searchGrasps(*space, search);
     plan.stats.backtracks += found.backtracks;
     if (found.success()) break;
     const std::size_t stuck = std::min(found.farthest + 1, path.size() - 1);
     const std::string blocked = space->blockedAt(stuck);
     const bool timeout = found.status == SearchStatus::Timeout;
-    note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), all.grasps.size(),
+    note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), grasps_searched,
                 found.stalled ? "stalled" : timeout ? "out of time" : "dead end", stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
-    if (timeout) break;  // the time is up (or cancelled)
-    if (!next && !again && !prepareNext(stuck)) break;
+    const bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
+    if (!then.empty()) note(then);
+    then.clear();
+    if (!more) break;
     report(format("the arms cannot carry the object past state %zu of path %zu%s: %s", stuck, tried.size(),
                   blocked.empty() ? "" : (" (" + blocked + ")").c_str(), again ? "more grasps" : "level 1 routes around it"));
     if (next) {
@@ -682,9 +695,14 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
       next.reset();
     }
   }
-  if (!found.success())
-    return done(found.status == SearchStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoGraspSequence,
-                found.reason + " (" + history + ")");
+  if (!found.success()) {
+    if (found.status == SearchStatus::Timeout)
+      return done(ManipulationStatus::Timeout, (settings.search.cancel && settings.search.cancel->load() ? std::string("cancelled") : format("no sequence of grasps found within the time limit (%.1f s)", overall)) + ": " + history);
+    if (found.stalled)
+      return done(ManipulationStatus::NoGraspSequence,
+                  format("no chain of grasps carried the object farther for %.1f s, and nothing is left to try: ", stall_time * static_cast<double>(settings.idle_stalls)) + history);
+    return done(ManipulationStatus::NoGraspSequence, "every sequence of grasps ends in a dead end: " + history);
+  }
   plan.segments = space->assemble(found.chain);
   for (std::size_t i = 1; i < found.chain.size(); ++i) {
     const std::size_t g = found.chain[i].grasp;

@@ -48,6 +48,9 @@ struct ManipulationSettings {
   /// the time limit (at least `min_stall_time`), unless it is the last path allowed.
   double stall_share = 0.15;
   double min_stall_time = 2.0;  ///< [s]
+  /// With nothing left to try (no more grasps to add, no other path), the search gives up
+  /// after this many stall periods in a row (0: it runs to the time limit): fail fast.
+  std::size_t idle_stalls = 2;
   /// The stretch routed around: this many path states from the first one no grasp passed.
   std::size_t avoid_states = 40;
   double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing

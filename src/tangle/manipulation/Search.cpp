@@ -36,11 +36,11 @@ class Dfs {
     if (result_.stalled) return true;
     const auto now = std::chrono::steady_clock::now();
     if (watch_stall_ && std::chrono::duration<double>(now - progress_).count() > settings_.stall_time) {
-      watch_stall_ = false;  // asked once
       if (settings_.on_stall(result_.farthest)) {
         result_.stalled = true;
         return true;
       }
+      progress_ = std::chrono::steady_clock::now();  // carry on: the clock starts again
     }
     return std::chrono::duration<double>(now - t0_).count() > settings_.time_limit;
   }

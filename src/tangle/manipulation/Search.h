@@ -86,7 +86,8 @@ struct SearchSettings {
   std::size_t earlier_handover_points = 3;
   /// When no chain has carried the object farther for `stall_time` [s] (0: never), the search
   /// asks `on_stall` (with the farthest state): true ends the search (NoSolution, `stalled`
-  /// set: the planner has another object path to try), false carries on without asking again.
+  /// set: the planner tries something else, or gives up), false carries on and the stall
+  /// clock starts again.
   double stall_time = 0.0;
   std::function<bool(std::size_t farthest)> on_stall;
   /// When set and true, the search stops as at its time limit (a person pressed Cancel, the
