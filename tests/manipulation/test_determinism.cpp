@@ -86,7 +86,7 @@ TEST_P(TinyTimeLimit, IsATimeoutWithinTheLimit) {
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
   EXPECT_EQ(r.status, manipulation::ManipulationStatus::Timeout) << manipulation::toString(r.status) << ": " << r.reason;
   // The partial progress: how far the grasps got, or that the object level itself ran out.
-  EXPECT_TRUE(r.reason.find("farthest") != std::string::npos || r.reason.find("object path") == 0) << r.reason;
+  EXPECT_TRUE(r.reason.find("out of time at state") != std::string::npos || r.reason.find("object path") == 0) << r.reason;
   EXPECT_GT(r.plan.stats.total_time_s, 0.0);
 }
 
