@@ -595,6 +595,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
              std::equal(w.begin(), w.end(), waypoints.begin(), [](const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-9); });
     });
   };
+  std::string then;  // what was tried during or after a path's search, noted after that path's entry
   // Level 1 asked again: a path that routes around the stretch from `stuck` on (added to
   // those routed around before); nothing when it has no other.
   std::vector<geometry::Pose> path;
@@ -604,13 +605,13 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     auto r = objectPath(settings.seed + static_cast<std::uint32_t>(tried.size()));
     if (r.success() && !seen(r.waypoints)) return r;
     query_settings.avoid.resize(avoided);
-    note(r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")");
+    const std::string why = r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")";
+    if (then.find(why) == std::string::npos) then += (then.empty() ? "" : "; ") + why;
     return std::nullopt;
   };
 
   // The grasps: the set's own, then (once) generated ones when those do not do.
   GraspSet all = grasps;
-  std::string then;  // what was tried after a path's search, noted after it
   const std::size_t own_grasps = all.grasps.size();
   bool generated = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0;  // true: nothing (more) to add
   auto addGeneratedGrasps = [&] {
@@ -626,10 +627,10 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
         if (!g.finger_closed) g.finger_closed = more.finger_closed;
         all.grasps.push_back(std::move(g));
       }
-      then = format("%zu more grasps generated from the object's shape", more.grasps.size());
+      then += (then.empty() ? "" : "; ") + format("%zu more grasps generated from the object's shape", more.grasps.size());
       return true;
     } catch (const scene::SceneError& e) {
-      then = std::string("no more grasps: ") + e.what();
+      then += (then.empty() ? "" : "; ") + std::string("no more grasps: ") + e.what();
       return false;
     }
   };
