@@ -355,6 +355,16 @@ struct SceneTask {
   std::uint32_t seed;
 };
 
+benchmark::RunRecord failedRecord(const SceneTask& t, std::string reason) {
+  benchmark::RunRecord r;
+  r.problem = t.problem.name;
+  r.scene = t.scene_label;
+  r.strategy = manipulation::toString(t.strategy);
+  r.seed = t.seed;
+  r.reason = std::move(reason);
+  return r;
+}
+
 // Runs every task, `jobs` at a time, each in a child process of its own (the planner is
 // single-threaded and its state is per call, so separate processes are the simple way to use
 // every core); a child sends its record back as one JSON line. Records come back in task order.
@@ -369,17 +379,13 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
     if (!model) model = robot::RobotModel::load(files.urdf, files.srdf);
     auto& roadmap = roadmaps[t.problem.scene->roadmap_file];
     if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(t.problem.scene->roadmap_file));
-    benchmark::RunRecord r;
     try {
-      r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap, t.strategy, t.seed, settings);
+      auto r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap, t.strategy, t.seed, settings);
+      r.scene = t.scene_label;
+      return r;
     } catch (const std::exception& e) {
-      r.problem = t.problem.name;
-      r.strategy = manipulation::toString(t.strategy);
-      r.seed = t.seed;
-      r.reason = std::string("error: ") + e.what();
+      return failedRecord(t, std::string("error: ") + e.what());
     }
-    r.scene = t.scene_label;
-    return r;
   };
   std::size_t done = 0;
   auto report = [&](std::size_t i) {
@@ -445,12 +451,7 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
       try {
         r = benchmark::runFromJson(nlohmann::json::parse(c.out));
       } catch (const std::exception&) {
-        const auto& t = tasks[c.task];
-        r.problem = t.problem.name;
-        r.scene = t.scene_label;
-        r.strategy = manipulation::toString(t.strategy);
-        r.seed = t.seed;
-        r.reason = "error: the run's process ended without a record (status " + std::to_string(status) + ")";
+        r = failedRecord(tasks[c.task], "error: the run's process ended without a record (status " + std::to_string(status) + ")");
       }
       report(c.task);
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));

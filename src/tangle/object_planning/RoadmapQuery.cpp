@@ -62,12 +62,12 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
     moved_[v] = true;
   }
   if (placed) roadmap_ = std::move(placed);
-  resetKnowledge();
+  forget();
 }
 
 RoadmapQuery::~RoadmapQuery() = default;
 
-void RoadmapQuery::resetKnowledge() {
+void RoadmapQuery::forget() {
   const Known start = others_->hasObstacles() ? Known::Unknown : Known::Valid;
   vertex_known_.assign(roadmap_->vertices().size(), start);
   edge_known_.assign(roadmap_->edges().size(), start);
@@ -79,8 +79,6 @@ void RoadmapQuery::resetKnowledge() {
   bridges_.clear();
   bridge_tried_.clear();
 }
-
-void RoadmapQuery::forget() { resetKnowledge(); }
 
 bool RoadmapQuery::moved(std::size_t edge) const {
   const auto& e = roadmap_->edges()[edge];

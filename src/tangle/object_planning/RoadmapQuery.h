@@ -103,7 +103,6 @@ class RoadmapQuery {
   using RouteSearch = std::function<std::optional<Route>(bool stored)>;
   bool bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left);
   [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
-  void resetKnowledge();
 
   std::shared_ptr<const Roadmap> roadmap_;
   std::unique_ptr<ObjectSpace> full_;    // everything: links of start and goal, shortcuts
