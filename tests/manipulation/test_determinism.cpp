@@ -50,9 +50,9 @@ const std::filesystem::path& scratch() {
   return folder.path;
 }
 
-std::string plannedFile(const std::string& problem, int run) {
+std::string plannedFile(const std::string& problem, int run, const std::string& more = "--seed 7") {
   const auto file = scratch() / (problem + "_" + std::to_string(run) + ".json");
-  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " --seed 7 --time-limit 600 -q -o " + file.string() + " > /dev/null";
+  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " " + more + " --time-limit 600 -q -o " + file.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return file.string();
 }
@@ -66,6 +66,20 @@ TEST_P(SamePlanTwice, ByteForByteButTheMeasuredTimes) {
   const auto ta = fileWithoutTimes(a), tb = fileWithoutTimes(b);
   EXPECT_GT(ta.size(), 10000u);
   EXPECT_TRUE(ta == tb) << GetParam() << ": two runs with seed 7 differ";
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}
+
+// A search that stalls falls back (here: to generated grasps) at the same point of its work
+// on any machine: a stall is counted in take-overs, not seconds.
+TEST(SamePlanTwiceWhenItStalls, AChangedSceneWhoseFirstGraspsDoNotDo) {
+  const std::string more = "--seed 1 --scene " + (kSource / "problems/ring_card/changed/card_left_10.yaml").string();
+  const auto a = plannedFile("center_hook", 3, more), b = plannedFile("center_hook", 4, more);
+  std::ifstream in(a);
+  const auto plan = nlohmann::json::parse(in);
+  ASSERT_TRUE(plan.contains("grasps"));  // generated grasps joined after the stall, and are used
+  EXPECT_FALSE(plan["grasps"].empty());
+  EXPECT_TRUE(fileWithoutTimes(a) == fileWithoutTimes(b)) << "two runs with seed 1 differ";
   std::filesystem::remove(a);
   std::filesystem::remove(b);
 }

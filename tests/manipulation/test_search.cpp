@@ -222,29 +222,47 @@ TEST(Search, ACancelFlagStopsTheSearch) {
   EXPECT_TRUE(searchGrasps(space, settings).success());
 }
 
-// A stall asks the caller: true ends the search (stalled, so that the planner tries something
-// else or gives up), false lets it go on (and asks again at the next stall).
+// A stall (so many take-overs in a row without carrying the object farther: work, not time)
+// asks the caller: true ends the search (stalled, so that the planner tries something else or
+// gives up), false lets it go on (and asks again at the next stall).
 TEST(Search, AStallAsksOnceAndEndsOnlyWhenThereIsSomethingElse) {
-  for (const bool give_up : {true, false}) {
-    ScriptedSpace space(20);
-    space.follows(0, 0, 0, 20);
-    int asked = 0;
-    SearchSettings settings;
-    settings.stall_time = give_up ? 1e-12 : 3600.0;  // stalled at the first look / never
-    settings.on_stall = [&](std::size_t farthest) {
-      ++asked;
-      EXPECT_EQ(farthest, 0u);
-      return give_up;
-    };
-    const auto r = searchGrasps(space, settings);
-    EXPECT_EQ(asked, give_up ? 1 : 0);
-    if (give_up) {
-      EXPECT_EQ(r.status, SearchStatus::NoSolution);
-      EXPECT_TRUE(r.stalled);
-      EXPECT_NE(r.reason.find("stalled"), std::string::npos) << r.reason;
-    } else {
-      EXPECT_TRUE(r.success()) << r.reason;
-      EXPECT_FALSE(r.stalled);
+  for (const std::size_t stall : {std::size_t{0}, std::size_t{3}}) {
+    for (const bool give_up : {true, false}) {
+      // Six first grasps reach the goal; the first five (longest first, stable) fail to plan.
+      ScriptedSpace space(20);
+      for (int arm = 0; arm < 2; ++arm)
+        for (std::size_t g = 0; g < 3; ++g) {
+          space.follows(arm, g, 0, 20);
+          if (arm == 0 || g < 2) space.failsToPlan(arm, g, 0);
+        }
+      int asked = 0;
+      SearchSettings settings;
+      settings.stall_take_overs = stall;
+      settings.on_stall = [&](std::size_t farthest) {
+        ++asked;
+        EXPECT_EQ(farthest, 0u);
+        return give_up;
+      };
+      const auto r = searchGrasps(space, settings);
+      if (stall == 0) {  // never asked
+        EXPECT_EQ(asked, 0);
+        EXPECT_TRUE(r.success()) << r.reason;
+        EXPECT_EQ(r.longest_stall, 6u);
+        continue;
+      }
+      EXPECT_EQ(asked, 1);  // after the third failed take-over
+      if (give_up) {
+        EXPECT_EQ(r.status, SearchStatus::NoSolution);
+        EXPECT_TRUE(r.stalled);
+        EXPECT_EQ(r.take_overs, 3u);
+        EXPECT_NE(r.reason.find("stalled"), std::string::npos) << r.reason;
+        EXPECT_NE(r.reason.find("3 take-overs"), std::string::npos) << r.reason;
+      } else {
+        EXPECT_TRUE(r.success()) << r.reason;
+        EXPECT_FALSE(r.stalled);
+        EXPECT_EQ(r.take_overs, 6u);
+        EXPECT_EQ(r.longest_stall, 3u);  // the count started again at the stall
+      }
     }
   }
 }

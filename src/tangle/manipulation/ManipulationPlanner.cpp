@@ -566,7 +566,6 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   const double overall = std::min(settings.search.time_limit, problem.time_limit);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall));
   const std::size_t max_paths = settings.search.strategy == Strategy::Paper ? 1 : std::max<std::size_t>(1, settings.max_object_paths);
-  const double stall_time = std::max(settings.min_stall_time, settings.stall_share * overall);
   ManipulationSettings used = settings;
   used.follow.ik.seed = settings.seed;
 
@@ -667,7 +666,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     search.time_limit = std::max(0.0, overall - since(t0));
     std::size_t idle = 0;  // stalls in a row with nothing left to try
     if (settings.search.strategy == Strategy::Lazy) {
-      search.stall_time = stall_time;
+      search.stall_take_overs = settings.stall_take_overs;
       search.on_stall = [&](std::size_t farthest) {
         if (prepareNext(std::min(farthest + 1, path.size() - 1))) return true;
         return settings.idle_stalls > 0 && ++idle >= settings.idle_stalls;
@@ -679,6 +678,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     const std::size_t grasps_searched = all.grasps.size();
     found = searchGrasps(*space, search);
     plan.stats.backtracks += found.backtracks;
+    report(format("grasp search on path %zu: %zu take-overs, at most %zu in a row without progress", tried.size(), found.take_overs, found.longest_stall));
     if (found.success()) break;
     const std::size_t stuck = std::min(found.farthest + 1, path.size() - 1);
     const std::string blocked = space->blockedAt(stuck);
@@ -701,7 +701,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
       return done(ManipulationStatus::Timeout, (settings.search.cancel && settings.search.cancel->load() ? std::string("cancelled") : format("no sequence of grasps found within the time limit (%.1f s)", overall)) + ": " + history);
     if (found.stalled)
       return done(ManipulationStatus::NoGraspSequence,
-                  format("no chain of grasps carried the object farther for %.1f s, and nothing is left to try: ", stall_time * static_cast<double>(settings.idle_stalls)) + history);
+                  format("no chain of grasps carried the object farther in %zu take-overs, and nothing is left to try: ", settings.stall_take_overs * settings.idle_stalls) + history);
     return done(ManipulationStatus::NoGraspSequence, "every sequence of grasps ends in a dead end: " + history);
   }
   plan.segments = space->assemble(found.chain);

@@ -44,12 +44,12 @@ struct ManipulationSettings {
   /// generated grasps it uses (plan::Plan::grasps).
   std::size_t more_grasps = 48;
   GraspGenerationSettings grasp_generation;  ///< its max_grasps and seed are set from the above
-  /// A path is given up when no chain of grasps carried the object farther for this share of
-  /// the time limit (at least `min_stall_time`), unless it is the last path allowed.
-  double stall_share = 0.15;
-  double min_stall_time = 2.0;  ///< [s]
+  /// A path is given up when this many take-overs in a row were planned without a chain of
+  /// grasps carrying the object farther, unless it is the last path allowed. Counted in work,
+  /// not seconds: the same seed makes the same plan on a slower machine or build.
+  std::size_t stall_take_overs = 60;
   /// With nothing left to try (no more grasps to add, no other path), the search gives up
-  /// after this many stall periods in a row (0: it runs to the time limit): fail fast.
+  /// after this many stalls in a row (0: it runs to the time limit): fail fast.
   std::size_t idle_stalls = 2;
   /// The stretch routed around: this many path states from the first one no grasp passed.
   std::size_t avoid_states = 40;

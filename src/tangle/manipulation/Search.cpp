@@ -34,15 +34,14 @@ class Dfs {
   bool timedOut() {
     if (settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed)) return true;
     if (result_.stalled) return true;
-    const auto now = std::chrono::steady_clock::now();
-    if (watch_stall_ && std::chrono::duration<double>(now - progress_).count() > settings_.stall_time) {
+    if (watch_stall_ && since_progress_ >= settings_.stall_take_overs) {
       if (settings_.on_stall(result_.farthest)) {
         result_.stalled = true;
         return true;
       }
-      progress_ = std::chrono::steady_clock::now();  // carry on: the clock starts again
+      since_progress_ = 0;  // carry on: the count starts again
     }
-    return std::chrono::duration<double>(now - t0_).count() > settings_.time_limit;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() > settings_.time_limit;
   }
   bool stalled() const { return result_.stalled && !cancelled(); }
   bool cancelled() const { return settings_.cancel != nullptr && settings_.cancel->load(std::memory_order_relaxed); }
@@ -64,7 +63,7 @@ class Dfs {
   bool expandOnce(const SearchNode& node) {
     if (node.arm >= 0 && node.reach - 1 > result_.farthest) {
       result_.farthest = node.reach - 1;
-      progress_ = std::chrono::steady_clock::now();
+      since_progress_ = 0;
     }
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
@@ -121,7 +120,7 @@ class Dfs {
         std::vector<SearchNode> planned;
         for (const auto& c : holding) {
           if (timedOut()) break;
-          ++result_.take_overs;
+          tookOver();
           const auto id = space_.takeOver(node, c);
           if (id && c.reach > node.reach) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
         }
@@ -133,7 +132,7 @@ class Dfs {
       } else {
         for (const auto& c : candidates) {
           if (timedOut()) break;
-          ++result_.take_overs;
+          tookOver();
           const auto id = space_.takeOver(node, c);
           if (!id) continue;
           if (expand({*id, c.arm, c.grasp, c.at, c.reach})) return true;
@@ -146,12 +145,17 @@ class Dfs {
   }
 
  private:
+  void tookOver() {
+    ++result_.take_overs;
+    result_.longest_stall = std::max(result_.longest_stall, ++since_progress_);
+  }
+
   SearchSpace& space_;
   const SearchSettings& settings_;
   SearchResult& result_;
   std::chrono::steady_clock::time_point t0_;
-  std::chrono::steady_clock::time_point progress_ = t0_;  // when a chain last carried the object farther
-  bool watch_stall_ = settings_.stall_time > 0 && static_cast<bool>(settings_.on_stall);
+  std::size_t since_progress_ = 0;  // take-overs planned since a chain last carried the object farther
+  bool watch_stall_ = settings_.stall_take_overs > 0 && static_cast<bool>(settings_.on_stall);
   std::set<std::tuple<int, std::size_t, std::size_t>> failed_;
 };
 
@@ -174,8 +178,8 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
     result.reason = "cancelled (the farthest a chain of grasps carried the object: state " + std::to_string(result.farthest) + ")";
   } else if (dfs.stalled()) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "stalled: no chain of grasps carried the object past state %zu of %zu for %.1f s", result.farthest,
-                  space.pathStates() - 1, settings.stall_time);
+    std::snprintf(buf, sizeof buf, "stalled: no chain of grasps carried the object past state %zu of %zu in %zu take-overs", result.farthest,
+                  space.pathStates() - 1, settings.stall_take_overs);
     result.reason = buf;
   } else if (dfs.timedOut()) {
     result.status = SearchStatus::Timeout;

@@ -84,11 +84,12 @@ struct SearchSettings {
   /// When no take-over works at the last followed state, also try handing over this many
   /// evenly spaced earlier states of the same transfer (0: only the last).
   std::size_t earlier_handover_points = 3;
-  /// When no chain has carried the object farther for `stall_time` [s] (0: never), the search
-  /// asks `on_stall` (with the farthest state): true ends the search (NoSolution, `stalled`
-  /// set: the planner tries something else, or gives up), false carries on and the stall
-  /// clock starts again.
-  double stall_time = 0.0;
+  /// When this many take-overs have been planned since a chain last carried the object
+  /// farther (0: never), the search asks `on_stall` (with the farthest state): true ends the
+  /// search (NoSolution, `stalled` set: the planner tries something else, or gives up), false
+  /// carries on and the count starts again. Counted in work, not seconds, so that a slower
+  /// machine or build stalls where a faster one does.
+  std::size_t stall_take_overs = 0;
   std::function<bool(std::size_t farthest)> on_stall;
   /// When set and true, the search stops as at its time limit (a person pressed Cancel, the
   /// server is shutting down); read, never written, by the search. Owned by the caller.
@@ -111,7 +112,8 @@ struct SearchResult {
   std::size_t pruned = 0;         ///< nodes not expanded again: the same hold failed before
   std::size_t no_let_go = 0;      ///< handover states skipped (lazy): the holding arm cannot let go there
   std::size_t farthest = 0;       ///< the farthest path state any chain carried the object to (partial progress)
-  bool stalled = false;           ///< stopped by SearchSettings::stall_time
+  std::size_t longest_stall = 0;  ///< most take-overs planned in a row without carrying the object farther
+  bool stalled = false;           ///< stopped by SearchSettings::stall_take_overs
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 

@@ -44,7 +44,7 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
 }
 
 SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner_name, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify) {
+                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations) {
   const auto& si = space.spaceInformation();
   ob::ScopedState<> s(si), g(si);
   space.toState(start, s.get());
@@ -55,8 +55,13 @@ SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& p
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = planner->solve(time_limit);
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::max(0.0, time_limit)));
   SingleQueryResult out;
+  const ob::PlannerTerminationCondition ptc([&] {
+    ++out.iterations;
+    return (max_iterations > 0 && out.iterations > max_iterations) || std::chrono::steady_clock::now() > deadline;
+  });
+  const ob::PlannerStatus status = planner->solve(ptc);
   out.status = status.asString();
   out.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (out.solved) {

@@ -31,11 +31,14 @@ struct SingleQueryResult {
   double time_s = 0.0;
   std::vector<geometry::Pose> path;  ///< reference frame, start to goal
   std::string status;           ///< OMPL's status text
+  std::size_t iterations = 0;   ///< times the planner asked whether to stop (about one per iteration)
 };
 
-/// \brief Plans from start to goal with the named planner for at most `time_limit` seconds;
-///        `simplify` shortens the path with OMPL's simplifier (validity kept).
+/// \brief Plans from start to goal with the named planner for at most `time_limit` seconds
+///        and, when `max_iterations` > 0, at most that many iterations (a bound that gives the
+///        same answer on a slower machine; the time is then a safety net); `simplify` shortens
+///        the path with OMPL's simplifier (validity kept).
 SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify);
+                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations = 0);
 
 }  // namespace tangle::object_planning

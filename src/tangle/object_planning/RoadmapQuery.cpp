@@ -1,5 +1,6 @@
 #include "tangle/object_planning/RoadmapQuery.h"
 
+
 #include <algorithm>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
@@ -116,8 +117,8 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
       ++result.edges_invalidated;
       // Replan between the ends (when both are free): usually a short detour in open space.
       const double budget = std::min(settings.repair_time, time_left);
-      if (budget > 0 && vertex_known_[edge.a] == Known::Valid && vertex_known_[edge.b] == Known::Valid) {
-        auto detour = planSingleQuery(*full_, "rrtconnect", a, b, budget, true);
+      if (settings.repair_iterations > 0 && budget > 0 && vertex_known_[edge.a] == Known::Valid && vertex_known_[edge.b] == Known::Valid) {
+        auto detour = planSingleQuery(*full_, "rrtconnect", a, b, budget, true, settings.repair_iterations);
         if (detour.solved) {
           detours_[e] = std::move(detour.path);
           edge_known_[e] = Known::Repaired;
@@ -158,8 +159,8 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
   if (a == SIZE_MAX) return false;
   ++result.bridges_tried;
   const double budget = std::min(settings.bridge_time, time_left);
-  if (budget <= 0) return false;
-  auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true);
+  if (budget <= 0 || settings.bridge_iterations == 0) return false;
+  auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true, settings.bridge_iterations);
   if (!detour.solved) return false;
   double length = 0.0;
   for (std::size_t k = 1; k < detour.path.size(); ++k) {
@@ -395,3 +396,4 @@ ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_
 }
 
 }  // namespace tangle::object_planning
+

@@ -31,13 +31,16 @@ struct QuerySettings {
   /// would cut but the hand holding it needs.
   bool keep_end_vertices = true;
   double time_limit = 1.0;          ///< [s]
-  /// When the scene blocks a stored edge, plan a detour between its ends for at most this
-  /// long (the paper's replanning); 0 turns repair off.
-  double repair_time = 0.3;
+  /// When the scene blocks a stored edge, plan a detour between its ends (RRTConnect, the
+  /// paper's replanning) for at most this many iterations; 0 turns repair off.
+  std::size_t repair_iterations = 2000;
+  double repair_time = 0.3;         ///< [s] a safety net behind repair_iterations
   /// When every route is blocked, plan a detour (certified) around the first blocked stretch
   /// of the route the stored roadmap would take, between the free vertices on either side of
-  /// it (blocked vertices included), for at most this long each; at most `max_bridges` a query.
-  double bridge_time = 1.0;
+  /// it (blocked vertices included), for at most this many iterations each; at most
+  /// `max_bridges` a query; 0 turns it off.
+  std::size_t bridge_iterations = 5000;
+  double bridge_time = 1.0;         ///< [s] a safety net behind bridge_iterations
   std::size_t max_bridges = 3;
   std::uint32_t seed = 1;           ///< for the shortcut choices
   /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
