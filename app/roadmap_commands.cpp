@@ -11,6 +11,7 @@
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/Planners.h"
+#include "tangle/object_planning/RoadmapPrune.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -186,10 +187,51 @@ void revalidate(const std::string& scene_file, const std::string& file, const st
               sizesText(roadmap.componentSizes()).c_str(), out.c_str());
 }
 
+// The roadmap vertices at the problems' starts and goals (the builder and the grower add
+// them), as pairs to keep routes between; a problem whose end is not a vertex is an error.
+std::vector<std::pair<std::size_t, std::size_t>> problemEnds(const scene::Scene& scene, const op::Roadmap& roadmap,
+                                                             const std::vector<std::string>& problems) {
+  std::vector<std::string> files = problems;
+  if (files.empty())
+    for (const auto& p : problemsOfScene(scene.file, "--problems")) files.push_back(p.string());
+  const geometry::Pose to_frame = scene.framePose(scene.reference_frame).inverse(Eigen::Isometry);
+  std::vector<std::pair<std::size_t, std::size_t>> ends;
+  for (const auto& f : files) {
+    const auto problem = scene::loadProblem(f, scene.file);
+    auto vertexAt = [&](const geometry::Pose& world, const char* which) {
+      const geometry::Pose pose = to_frame * world;
+      std::size_t best = SIZE_MAX;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
+        const double d = roadmap.distance(pose, roadmap.vertices()[v].pose);
+        if (d < nearest) {
+          nearest = d;
+          best = v;
+        }
+      }
+      if (!(nearest <= 1e-6))
+        throw scene::SceneError(f, 0, which, "the roadmap has no vertex at problem '" + problem.name + "''s " + which +
+                                                 (best == SIZE_MAX ? std::string() : " (the nearest is " + std::to_string(nearest * 1000) + " mm away)") +
+                                                 ": routes are kept between vertices; build or grow the roadmap with this problem first");
+      return best;
+    };
+    ends.emplace_back(vertexAt(problem.start, "start"), vertexAt(problem.goal, "goal"));
+  }
+  return ends;
+}
+
+void printPruned(const op::PruneReport& r) {
+  std::printf("pruned to %zu routes and their neighbours: %zu of %zu vertices, %zu of %zu edges", r.routes, r.vertices, r.vertices_before,
+              r.edges, r.edges_before);
+  if (r.pairs_unserved > 0) std::printf(" (%zu problems unserved: nothing kept for them)", r.pairs_unserved);
+  std::printf("\n");
+}
+
 struct BuildOptions {
   std::string scene, output;
   std::vector<std::string> problems;
   op::AutoBuildSettings build;
+  op::PruneSettings prune{0};  // routes 0: keep everything
   bool force = false;
 };
 
@@ -201,11 +243,29 @@ void build(const BuildOptions& o) {
   std::printf("%s after %.1f s: %zu vertices, %zu edges (%zu more refused by the certifying check), %s\n",
               report.served ? "served every problem" : "NOT all served", report.time_s, report.vertices, report.edges,
               report.edges_refused, sizesText(built.roadmap.componentSizes()).c_str());
+  op::Roadmap roadmap = built.roadmap;
+  if (o.prune.routes > 0 && report.served) printPruned(op::pruneToRoutes(roadmap, problemEnds(*built.scene, roadmap, o.problems), o.prune));
   if (!o.output.empty()) {
-    op::saveRoadmap(built.roadmap, o.output);
+    op::saveRoadmap(roadmap, o.output);
     std::printf("written to %s\n", o.output.c_str());
   }
   if (!report.served) setExitCode(1);
+}
+
+struct PruneOptions {
+  std::string scene, roadmap, output;
+  std::vector<std::string> problems;
+  op::PruneSettings prune;
+};
+
+void prune(const PruneOptions& o) {
+  const auto scene = scene::loadScene(o.scene);
+  auto roadmap = op::loadRoadmap(o.roadmap);
+  const auto ends = problemEnds(*scene, roadmap, o.problems);  // every input checked before anything is written
+  printPruned(op::pruneToRoutes(roadmap, ends, o.prune));
+  const std::string out = o.output.empty() ? o.roadmap : o.output;
+  op::saveRoadmap(roadmap, out);
+  std::printf("%s; written to %s\n", sizesText(roadmap.componentSizes()).c_str(), out.c_str());
 }
 
 }  // namespace
@@ -313,7 +373,23 @@ void addRoadmapCommands(CLI::App& app) {
                                           "share of Gaussian (or, for a split ring, rolling) moves of a vertex (default 0.25)")
       ->check(finiteIn(0, 1));
   build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit));
+  build_cmd->add_option("--prune-routes", b.prune.routes, "then keep only this many diverse routes per problem and their neighbours (0: keep everything; tangle roadmap prune)")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  build_cmd->add_option("--prune-hops", b.prune.hops, "... and the vertices this many edges from them")->capture_default_str()->check(CLI::Range(0, 100));
   build_cmd->callback([] { build(b); });
+
+  static PruneOptions pr;
+  auto* pr_cmd = cmd->add_subcommand("prune", "Keep the short routes between the problems' starts and goals and what lies next to them; drop the rest "
+                                              "(a sparse roadmap from a built one)");
+  pr_cmd->add_option("SCENE", pr.scene, "the scene the roadmap serves")->required();
+  pr_cmd->add_option("ROADMAP", pr.roadmap, "roadmap file")->required();
+  pr_cmd->add_option("--problems", pr.problems, "problems whose routes to keep (default: those of the scene's class manifest)");
+  pr_cmd->add_option("--routes", pr.prune.routes, "routes kept per problem: the shortest, then each next one avoiding the earlier ones' vertices")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
+  pr_cmd->add_option("--penalty", pr.prune.penalty, "cost factor of edges at earlier routes' vertices")->capture_default_str()->check(finiteIn(1, 1e6));
+  pr_cmd->add_option("--hops", pr.prune.hops, "also keep the vertices this many edges from a kept route")->capture_default_str()->check(CLI::Range(0, 100));
+  pr_cmd->add_option("-o,--output", pr.output, "write here instead of over ROADMAP");
+  pr_cmd->callback([] { prune(pr); });
 
   static std::string rv_scene, rv_file, rv_out;
   auto* rv = cmd->add_subcommand("revalidate", "Re-check a roadmap against a scene's fixtures, drop what fails");

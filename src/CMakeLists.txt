@@ -17,6 +17,7 @@ add_library(tangle
   tangle/scene/ProblemCatalog.cpp
   tangle/object_planning/ObjectSpace.cpp
   tangle/object_planning/Roadmap.cpp
+  tangle/object_planning/RoadmapPrune.cpp
   tangle/object_planning/Planners.cpp
   tangle/object_planning/GrowRoadmap.cpp
   tangle/object_planning/RoadmapQuery.cpp

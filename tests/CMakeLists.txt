@@ -10,6 +10,7 @@ add_executable(tangle_tests
   scene/test_fuzz_regressions.cpp
   scene/test_catalog.cpp
   object_planning/test_roadmap.cpp
+  object_planning/test_roadmap_prune.cpp
   object_planning/test_ring_threading.cpp
   object_planning/test_passage_samplers.cpp
   robot/test_robot.cpp
