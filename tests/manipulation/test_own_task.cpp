@@ -111,10 +111,10 @@ TEST(OwnTask, AMeshObjectFromTheDocsPlansWithGeneratedGraspsAndABuiltRoadmap) {
   EXPECT_EQ(run("validate " + (dir / "take_out.yaml").string() + " " + plan), 0);
 }
 
-// The keychain example folder (examples/keychain) loads as a class: its problems check, its
+// The keychain class (problems/keychain) loads: its problems check, its
 // generated grasps fit the key.
 TEST(OwnTask, TheKeychainExampleLoadsAndItsGraspsFit) {
-  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "examples/keychain";
+  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/keychain";
   const auto cls = scene::loadProblemClass(dir);
   ASSERT_EQ(cls.problems.size(), 3u);
   for (const auto& p : cls.problems) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -34,7 +35,7 @@ manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
 class BundledProblem : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
-  auto problem = scene::loadProblem(kDir / (GetParam() + ".yaml"));
+  auto problem = scene::loadProblem(kDir.parent_path() / (GetParam() + ".yaml"));
   // A test of what is planned, not how fast: under the sanitizers, beside the browser test,
   // CenterHook's 60 s limit was reached (Release plans it in about 2 s).
   problem.time_limit = 600;
@@ -55,7 +56,15 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
     EXPECT_LT((r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(), 1e-9) << i;
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem, ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
+// Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps.
+INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem,
+                         ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole", "ring_card/center_hook",
+                                           "keychain/take_off", "keychain/put_on", "keychain/turn_over"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '/', '_');
+                           return name;
+                         });
 
 TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
   const auto problem = scene::loadProblem(kDir / "change_hole.yaml");
