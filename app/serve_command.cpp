@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/viewer/ViewerServer.h"
 
@@ -41,6 +42,11 @@ void serve(const ServeOptions& o) {
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);
   if (!o.web.empty()) settings.web_dir = o.web;
   ctx.roadmap = object_planning::loadRoadmap(settings.roadmap_file);
+  try {
+    object_planning::requireRoadmapFor(ctx.roadmap, *ctx.scene);
+  } catch (const std::invalid_argument& e) {  // another scene's roadmap: refused before serving anything
+    throw scene::SceneError(settings.roadmap_file, 0, "", std::string(e.what()) + " (scene " + scene_file.string() + ")");
+  }
   // The problems of the class the scene belongs to (its folder's manifest), planned in this
   // scene; a scene of no class offers none, and the page places start and goal by hand.
   if (const auto c = scene::classOfScene(scene_file, problemClasses()))

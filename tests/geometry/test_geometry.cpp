@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "../TempDir.h"
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/Pose.h"
@@ -16,11 +17,10 @@ constexpr double kPi = std::numbers::pi;
 
 namespace {
 std::filesystem::path tempDir() {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("tangle_geometry_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  std::filesystem::create_directories(dir);
-  return dir;
+  static const tangle::test::TempDir dir("tangle_geometry");  // this process's own, removed at exit
+  const auto sub = dir / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(sub);
+  return sub;
 }
 }  // namespace
 

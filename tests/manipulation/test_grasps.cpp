@@ -65,7 +65,8 @@ TEST(GraspSet, EveryGraspHoldsTheWireBetweenTheFingersWithThePalmClear) {
 }
 
 TEST(GraspSet, BadFileIsNamed) {
-  const auto file = std::filesystem::temp_directory_path() / "tangle_bad_grasps.yaml";
+  const test::TempDir dir("tangle_bad_grasps");
+  const auto file = dir / "tangle_bad_grasps.yaml";
   std::ofstream(file) << "format: tangle-grasps\nversion: 1\nobject: ring\ngrasps:\n  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n"
                          "  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n";
   try {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../TempDir.h"
 #include "../BundledData.h"
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
@@ -21,8 +22,9 @@ const std::filesystem::path& kDir = test::kRingCard;
 
 std::shared_ptr<const robot::RobotModel> robotModel() { return test::bundledRobot(); }
 
-manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
+manipulation::ManipulationResult planProblem(const scene::Problem& problem, std::uint32_t seed = 1) {
   manipulation::ManipulationSettings settings;
+  settings.seed = seed;
   settings.search.time_limit = problem.time_limit;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
@@ -35,11 +37,14 @@ manipulation::ManipulationResult planProblem(const scene::Problem& problem) {
 class BundledProblem : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
-  auto problem = scene::loadProblem(kDir.parent_path() / (GetParam() + ".yaml"));
+  // "CLASS/PROBLEM" or "CLASS/PROBLEM@SEED"
+  const auto at = GetParam().find('@');
+  const std::uint32_t seed = at == std::string::npos ? 1 : static_cast<std::uint32_t>(std::stoul(GetParam().substr(at + 1)));
+  auto problem = scene::loadProblem(kDir.parent_path() / (GetParam().substr(0, at) + ".yaml"));
   // A test of what is planned, not how fast: under the sanitizers, beside the browser test,
   // CenterHook's 60 s limit was reached (Release plans it in about 2 s).
   problem.time_limit = 600;
-  const auto r = planProblem(problem);
+  const auto r = planProblem(problem, seed);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
   const auto report = validation::validatePlan(r.plan, problem, robotModel());
   std::string why;
@@ -56,13 +61,16 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
     EXPECT_LT((r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(), 1e-9) << i;
 }
 
-// Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps.
+// Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps,
+// seed 1; TakeOff with seed 7, which plans in 8 s in Release (seed 1: 45 s: a stall, then generated grasps;
+// this suite runs under ASan too; docs/bench_keychain.txt has seeds 1-10).
 INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem,
                          ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole", "ring_card/center_hook",
-                                           "keychain/take_off", "keychain/put_on", "keychain/turn_over"),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param;
+                                           "keychain/take_off@7", "keychain/put_on", "keychain/turn_over"),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;
                            std::replace(name.begin(), name.end(), '/', '_');
+                           std::replace(name.begin(), name.end(), '@', '_');
                            return name;
                          });
 
@@ -70,7 +78,8 @@ TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
   const auto problem = scene::loadProblem(kDir / "change_hole.yaml");
   const auto r = planProblem(problem);
   ASSERT_TRUE(r.success()) << r.reason;
-  const auto file = std::filesystem::temp_directory_path() / "tangle_test_plan.json";
+  const test::TempDir dir("tangle_test_plan");
+  const auto file = dir / "plan.json";
   plan::savePlan(r.plan, file);
   const auto back = plan::loadPlan(file);
   ASSERT_EQ(back.segments.size(), r.plan.segments.size());
@@ -98,7 +107,8 @@ TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
 }
 
 TEST(PlanFile, AMalformedFileIsOneErrorNamingTheField) {
-  const auto file = std::filesystem::temp_directory_path() / "tangle_bad_plan.json";
+  const test::TempDir dir("tangle_bad_plan");
+  const auto file = dir / "tangle_bad_plan.json";
   std::ofstream(file) << R"({"format": "tangle-plan", "version": 1, "problem": "x", "robot": "r", "variables": ["a"],
                            "segments": [{"kind": "fly", "arm": "", "held_by": [], "waypoints": []}]})";
   try {

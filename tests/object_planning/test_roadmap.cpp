@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../TempDir.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
@@ -28,8 +29,7 @@ const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "p
 const char* kProblems[] = {"takeout", "flip_reinsert", "change_hole", "center_hook"};
 
 std::filesystem::path tempFile(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "tangle_roadmap_tests";
-  std::filesystem::create_directories(dir);
+  static const test::TempDir dir("tangle_roadmap_tests");  // this process's own, removed at exit
   return dir / name;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "../TempDir.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/scene/SceneError.h"
 
@@ -167,8 +168,7 @@ TEST(InverseKinematics, UnreachableSaysWhy) {
 }
 
 TEST(RobotModel, BrokenFilesAreNamed) {
-  const auto dir = std::filesystem::temp_directory_path() / "tangle_robot_tests";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("tangle_robot_tests");
   std::ofstream(dir / "broken.urdf") << "<robot name='x'><link name='a'/><joint name='j' type='revolute'>";
   std::ofstream(dir / "bad.srdf") << "<robot name='pr2_dual_arm'><group name='g'><chain base_link='torso_lift_link' tip_link='nowhere'/></group></robot>";
   const auto srdf = kRobots / "pr2_dual_arm.srdf", urdf = kRobots / "pr2_dual_arm.urdf";

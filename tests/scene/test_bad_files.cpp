@@ -10,6 +10,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotModel.h"
@@ -22,9 +23,8 @@ namespace {
 const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
 
 std::filesystem::path scratch() {
-  const auto dir = std::filesystem::temp_directory_path() / ("tangle_bad_files_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
+  static const test::TempDir dir("tangle_bad_files");  // this process's own, removed at exit
+  return dir.path();
 }
 
 std::string read(const std::filesystem::path& file) {
@@ -160,6 +160,10 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   const auto truncated = write("cli_truncated.json", validPlanText().substr(0, 500));
   EXPECT_EQ(run("validate takeout " + truncated.string()), 2);
   EXPECT_EQ(run("roadmap info " + truncated.string()), 2);
+  // Another scene's roadmap is refused by the server before it serves anything.
+  EXPECT_EQ(run("serve --port 0 --scene " + (kSource / "problems/keychain/scene.yaml").string() + " --roadmap " +
+                (kSource / "problems/ring_card/roadmap.json").string()),
+            2);
   // A problem whose scene's grasp file is broken.
   const auto dir = scratch() / "broken_scene";
   std::filesystem::remove_all(dir);

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "../TempDir.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;
@@ -115,9 +116,7 @@ class BadInput : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BadInput, GivesOneErrorNamingFileFieldAndLine) {
   const Case& c = GetParam();
-  const auto dir = std::filesystem::temp_directory_path() / ("tangle_bad_input_" + std::string(c.name));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("tangle_bad_input_" + std::string(c.name));
   const bool scene_case = std::string(c.file) == "scene";
   const std::string scene_text = scene_case ? c.text : kGoodScene;
   const std::string problem_text = scene_case ? kGoodProblem : c.text;
@@ -130,20 +129,17 @@ TEST_P(BadInput, GivesOneErrorNamingFileFieldAndLine) {
     const std::string what = e.what();
     for (const auto& part : c.expect) EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
   }
-  std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& param_info) { return std::string(param_info.param.name); });
 
 TEST(GoodInput, TheBaseFilesOfTheTableLoad) {
-  const auto dir = std::filesystem::temp_directory_path() / "tangle_bad_input_base";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("tangle_bad_input_base");
   std::ofstream(dir / "scene.yaml") << kGoodScene;
   std::ofstream(dir / "problem.yaml") << kGoodProblem;
   const scene::Problem p = scene::loadProblem(dir / "problem.yaml");
   EXPECT_EQ(p.name, "p");
   EXPECT_EQ(p.start_label, "above");
   EXPECT_NEAR(p.start.translation().z(), 1.0, 1e-12);  // 0.9 + 0.1 in the card frame
-  std::filesystem::remove_all(dir);
 }

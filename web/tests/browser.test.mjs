@@ -29,7 +29,7 @@ const work = mkdtempSync(join(tmpdir(), 'tangle-browser-'));
 const roadmapFile = join(work, 'roadmap.json');
 copyFileSync(join(source, 'problems/ring_card/roadmap.json'), roadmapFile);
 
-const server = spawn(tangle, ['serve', '--port', '0', '--roadmap', roadmapFile, '--grow-time', '3'], { stdio: ['ignore', 'pipe', 'inherit'] });
+const server = spawn(tangle, ['serve', '--scene', join(source, 'problems/ring_card/scene.yaml'), '--port', '0', '--roadmap', roadmapFile, '--grow-time', '3'], { stdio: ['ignore', 'pipe', 'inherit'] });
 const base = await new Promise((ok, fail) => {
   let text = '';
   const timer = setTimeout(() => fail(new Error('tangle serve printed no address within 60 s')), 60000);

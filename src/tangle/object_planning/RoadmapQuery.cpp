@@ -28,17 +28,21 @@ const char* toString(QueryStatus status) {
   return "unknown";
 }
 
+void requireRoadmapFor(const Roadmap& roadmap, const scene::Scene& scene) {
+  const std::string fp = geometryFingerprint(scene, roadmap.provenance().resolution);
+  if (fp != roadmap.provenance().fingerprint)
+    throw std::invalid_argument("the roadmap was validated against other geometry (fingerprint " +
+                                roadmap.provenance().fingerprint + ", this scene's object and fixtures give " + fp +
+                                "): revalidate it (tangle roadmap revalidate) or grow a new one");
+  if (const auto diff = fixtureDifference(roadmap.provenance().fixtures, fixturePoses(scene)); !diff.empty())
+    throw std::invalid_argument("the roadmap is stale for this scene: " + diff +
+                                " (revalidate it with tangle roadmap revalidate, or grow a new one)");
+}
+
 RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene, ObjectSpaceSettings space)
     : roadmap_(std::move(roadmap)) {
   space.resolution = roadmap_->provenance().resolution;
-  const std::string fp = geometryFingerprint(scene, space.resolution);
-  if (fp != roadmap_->provenance().fingerprint)
-    throw std::invalid_argument("the roadmap was validated against other geometry (fingerprint " +
-                                roadmap_->provenance().fingerprint + ", this scene's object and fixtures give " + fp +
-                                "): revalidate it (tangle roadmap revalidate) or grow a new one");
-  if (const auto diff = fixtureDifference(roadmap_->provenance().fixtures, fixturePoses(scene)); !diff.empty())
-    throw std::invalid_argument("the roadmap is stale for this scene: " + diff +
-                                " (revalidate it with tangle roadmap revalidate, or grow a new one)");
+  requireRoadmapFor(*roadmap_, scene);
   full_ = std::make_unique<ObjectSpace>(scene, Obstacles::All, space);
   others_ = std::make_unique<ObjectSpace>(scene, Obstacles::NonFixtures, space);
   // Vertices attached to another obstacle's frame (a goal on the table) go where that

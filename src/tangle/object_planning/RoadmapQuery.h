@@ -78,6 +78,11 @@ struct QueryResult {
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 
+/// \brief Throws std::invalid_argument saying why when `roadmap` was not validated against
+///        this scene's object and fixtures (another geometry, or a fixture moved against the
+///        reference frame): a query on it would be wrong.
+void requireRoadmapFor(const Roadmap& roadmap, const scene::Scene& scene);
+
 /// \brief Queries on one roadmap in one scene. The roadmap was validated against the
 ///        fixtures; edges are re-checked lazily against the other obstacles, and what was
 ///        learnt is kept for later queries on this object.
