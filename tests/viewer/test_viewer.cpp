@@ -9,6 +9,7 @@
 #include <fstream>
 #include <thread>
 
+#include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/viewer/ViewerData.h"
@@ -31,8 +32,8 @@ std::shared_ptr<const robot::RobotModel> robotModel() {
 
 // A folder with a stand-in for the built viewer.
 std::filesystem::path fakeWebDir(const std::string& script) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tangle_web_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  static const test::TempDir folder("tangle_web");  // this process's own, removed at exit
+  const auto dir = folder.path();
   std::ofstream(dir / "index.html") << "<html><body><p>viewer</p>\n<script src=\"viewer.js\"></script>\n</body></html>\n";
   std::ofstream(dir / "viewer.js") << script;
   return dir;
@@ -172,7 +173,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   settings.port = 0;
   settings.max_body_bytes = 1 << 20;
   settings.web_dir = fakeWebDir("window.x = 1;");
-  settings.roadmap_file = std::filesystem::temp_directory_path() / ("tangle_server_roadmap_" + std::to_string(::getpid()) + ".json");
+  const test::TempDir scratch("tangle_server_roadmap");
+  settings.roadmap_file = scratch / "roadmap.json";
   viewer::ViewerServer server(std::move(ctx), settings);
   std::string error;
   ASSERT_TRUE(server.bind(error)) << error;
