@@ -113,7 +113,7 @@ TEST(OwnTask, AMeshObjectFromTheDocsPlansWithGeneratedGraspsAndABuiltRoadmap) {
 
 // The keychain class (problems/keychain) loads: its problems check, its
 // generated grasps fit the key.
-TEST(OwnTask, TheKeychainExampleLoadsAndItsGraspsFit) {
+TEST(OwnTask, TheKeychainClassLoadsAndItsGraspsFit) {
   const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/keychain";
   const auto cls = scene::loadProblemClass(dir);
   ASSERT_EQ(cls.problems.size(), 3u);
