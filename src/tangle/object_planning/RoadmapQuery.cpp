@@ -137,7 +137,8 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
 bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left) {
   const auto stored = search(true);
   if (!stored) return false;
-  const auto& [route, through] = *stored;
+  const auto& route = stored->first;  // named, not bound: the lambdas below capture them (clang 14 cannot capture bindings)
+  const auto& through = stored->second;
   const Roadmap& g = *roadmap_;
   auto blocked = [&](std::size_t i) {  // the edge into route[i]
     return through[i] < g.edges().size() && edge_known_[through[i]] == Known::Invalid;
