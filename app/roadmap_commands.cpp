@@ -200,20 +200,13 @@ std::vector<std::pair<std::size_t, std::size_t>> problemEnds(const scene::Scene&
     const auto problem = scene::loadProblem(f, scene.file);
     auto vertexAt = [&](const geometry::Pose& world, const char* which) {
       const geometry::Pose pose = to_frame * world;
-      std::size_t best = SIZE_MAX;
-      double nearest = std::numeric_limits<double>::infinity();
-      for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
-        const double d = roadmap.distance(pose, roadmap.vertices()[v].pose);
-        if (d < nearest) {
-          nearest = d;
-          best = v;
-        }
-      }
+      const auto near = roadmap.within(pose, std::numeric_limits<double>::infinity(), 1);
+      const double nearest = near.empty() ? std::numeric_limits<double>::infinity() : roadmap.distance(pose, roadmap.vertices()[near.front()].pose);
       if (!(nearest <= 1e-6))
         throw scene::SceneError(f, 0, which, "the roadmap has no vertex at problem '" + problem.name + "''s " + which +
-                                                 (best == SIZE_MAX ? std::string() : " (the nearest is " + std::to_string(nearest * 1000) + " mm away)") +
+                                                 (near.empty() ? std::string() : " (the nearest is " + std::to_string(nearest * 1000) + " mm away)") +
                                                  ": routes are kept between vertices; build or grow the roadmap with this problem first");
-      return best;
+      return near.front();
     };
     ends.emplace_back(vertexAt(problem.start, "start"), vertexAt(problem.goal, "goal"));
   }

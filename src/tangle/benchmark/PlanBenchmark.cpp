@@ -258,14 +258,12 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
     std::snprintf(line, sizeof line, "%-14s %-7s %7s %8.2f %7.2f %8.2f %7.2f %8.2f   ", s.problem.c_str(), s.strategy.c_str(), success,
                   s.time_s.mean, s.time_s.std, s.time_s.median, s.grasps.mean, s.grasp_switches.mean);
     o << line;
-    if (p) {  // a problem without the paper's numbers (not one of its four) shows none
+    if (p)
       std::snprintf(line, sizeof line, "%8.1f %7.1f %11.0f %6.0fx\n", p->time_mean_s, p->time_std_s, p->grasps,
                     s.time_s.mean > 0 ? p->time_mean_s / s.time_s.mean : 0.0);
-      o << line;
-    } else {
+    else  // a problem without the paper's numbers (not one of its four) shows none
       std::snprintf(line, sizeof line, "%8s %7s %11s %7s\n", "-", "-", "-", "-");
-      o << line;
-    }
+    o << line;
   }
   o << "grasps: grasps used, the first included; switches: handovers. The paper's column is headed \"Avg grasp count\" and its\n"
        "caption says \"number of grasp switches\"; it does not say which it counts. The ratio (reference mean / our mean) mixes\n"

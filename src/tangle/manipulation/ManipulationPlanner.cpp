@@ -595,6 +595,9 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     });
   };
   std::string then;  // what was tried during or after a path's search, noted after that path's entry
+  auto alsoTried = [&](const std::string& text) {
+    if (then.find(text) == std::string::npos) then += (then.empty() ? "" : "; ") + text;
+  };
   // Level 1 asked again: a path that routes around the stretch from `stuck` on (added to
   // those routed around before); nothing when it has no other.
   std::vector<geometry::Pose> path;
@@ -604,8 +607,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     auto r = objectPath(settings.seed + static_cast<std::uint32_t>(tried.size()));
     if (r.success() && !seen(r.waypoints)) return r;
     query_settings.avoid.resize(avoided);
-    const std::string why = r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")";
-    if (then.find(why) == std::string::npos) then += (then.empty() ? "" : "; ") + why;
+    alsoTried(r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")");
     return std::nullopt;
   };
 
@@ -626,10 +628,10 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
         if (!g.finger_closed) g.finger_closed = more.finger_closed;
         all.grasps.push_back(std::move(g));
       }
-      then += (then.empty() ? "" : "; ") + format("%zu more grasps generated from the object's shape", more.grasps.size());
+      alsoTried(format("%zu more grasps generated from the object's shape", more.grasps.size()));
       return true;
     } catch (const scene::SceneError& e) {
-      then += (then.empty() ? "" : "; ") + std::string("no more grasps: ") + e.what();
+      alsoTried(std::string("no more grasps: ") + e.what());
       return false;
     }
   };
