@@ -254,6 +254,11 @@ struct PruneOptions {
 void prune(const PruneOptions& o) {
   const auto scene = scene::loadScene(o.scene);
   auto roadmap = op::loadRoadmap(o.roadmap);
+  try {
+    op::requireRoadmapFor(roadmap, *scene);
+  } catch (const std::invalid_argument& e) {  // another scene's roadmap
+    throw scene::SceneError(o.roadmap, 0, "", e.what());
+  }
   const auto ends = problemEnds(*scene, roadmap, o.problems);  // every input checked before anything is written
   printPruned(op::pruneToRoutes(roadmap, ends, o.prune));
   const std::string out = o.output.empty() ? o.roadmap : o.output;

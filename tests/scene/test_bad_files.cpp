@@ -164,6 +164,10 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   EXPECT_EQ(run("serve --port 0 --scene " + (kSource / "problems/keychain/scene.yaml").string() + " --roadmap " +
                 (kSource / "problems/ring_card/roadmap.json").string()),
             2);
+  EXPECT_EQ(run("roadmap prune " + (kSource / "problems/keychain/scene.yaml").string() + " " +
+                (kSource / "problems/ring_card/roadmap.json").string() + " -o " + out.string()),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(out));
   // A problem whose scene's grasp file is broken.
   const auto dir = scratch() / "broken_scene";
   std::filesystem::remove_all(dir);
