@@ -11,6 +11,7 @@
 
 #include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -124,4 +125,32 @@ TEST(OwnTask, TheKeychainClassLoadsAndItsGraspsFit) {
   const auto scene = scene::loadScene(dir / "scene.yaml");
   const auto grasps = manipulation::loadGraspSetFor(*scene);
   EXPECT_EQ(grasps.grasps.size(), 32u);
+}
+
+// The coat-hanger class (problems/coat_hanger, geometry by scripts/make_coat_hanger.py) loads,
+// its generated grasps fit the hanger, and the start is really hooked: the hanger slides along
+// the rail between the bracket and the other hanger, but comes neither straight up (the rail
+// meets its neck, then the shelf its hook) nor sideways.
+TEST(OwnTask, TheCoatHangerClassLoadsAndItsHangerIsHooked) {
+  const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/coat_hanger";
+  const auto cls = scene::loadProblemClass(dir);
+  ASSERT_EQ(cls.problems.size(), 3u);
+  for (const auto& p : cls.problems) EXPECT_EQ(scene::loadProblem(p.file).scene->object.name, "hanger");
+  const auto scene = scene::loadScene(dir / "scene.yaml");
+  EXPECT_EQ(manipulation::loadGraspSetFor(*scene).grasps.size(), 32u);
+
+  const object_planning::ObjectSpace space(*scene, object_planning::Obstacles::All);
+  const auto& hung = scene->poses.at("hung_a");
+  ASSERT_EQ(hung.frame, "rail");
+  const geometry::Pose reference = scene->referencePose();
+  const auto moved = [&](double x, double y, double z) {
+    return geometry::Pose(reference.inverse() * Eigen::Translation3d(x, y, z) * reference * hung.pose);
+  };
+  EXPECT_TRUE(space.isValid(moved(0, 0, 0)));
+  EXPECT_TRUE(space.isValid(moved(-0.05, 0, 0))) << "slides towards the bracket";
+  EXPECT_TRUE(space.isValid(moved(0.05, 0, 0))) << "slides towards the other hanger";
+  EXPECT_FALSE(space.isValid(moved(-0.09, 0, 0))) << "the bracket";
+  EXPECT_FALSE(space.isValid(moved(0.10, 0, 0))) << "the other hanger";
+  for (const double up : {0.025, 0.035, 0.06}) EXPECT_FALSE(space.isValid(moved(0, 0, up))) << up;
+  for (const double side : {-0.03, 0.03}) EXPECT_FALSE(space.isValid(moved(0, side, 0))) << side;
 }

@@ -62,11 +62,13 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
 }
 
 // Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps,
-// seed 1; TakeOff with seed 7, which plans in 8 s in Release (seed 1: 45 s: a stall, then generated grasps;
-// this suite runs under ASan too; docs/bench_keychain.txt has seeds 1-10).
+// seed 1 unless named: this suite runs under ASan too, so the seeds are ones that plan in a few
+// seconds in Release (keychain TakeOff seed 1: 45 s, a stall, then generated grasps; the
+// classes' README.md files have seeds 1-10).
 INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem,
                          ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole", "ring_card/center_hook",
-                                           "keychain/take_off@7", "keychain/put_on", "keychain/turn_over"),
+                                           "keychain/take_off@7", "keychain/put_on", "keychain/turn_over",
+                                           "coat_hanger/lift_off@8", "coat_hanger/turn_around", "coat_hanger/move_past@3"),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            std::string name = param.param;
                            std::replace(name.begin(), name.end(), '/', '_');
@@ -127,4 +129,26 @@ TEST(ManipulationInput, ARobotStartInCollisionIsAReasonNotACrash) {
   const auto r = planProblem(problem);
   EXPECT_EQ(r.status, manipulation::ManipulationStatus::BadInput);
   EXPECT_NE(r.reason.find("collision"), std::string::npos) << r.reason;
+}
+
+// The second bundled robot (two Panda-like arms, robots/make_panda_dual_arm.py) plans a bundled
+// problem with the same grasp file and roadmap, and the validator accepts the plan with it.
+TEST(SecondRobot, ThePandaArmsPlanFlipReinsertAndTheValidatorAcceptsIt) {
+  const auto panda = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/panda_dual_arm.urdf",
+                                             std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/panda_dual_arm.srdf");
+  auto problem = scene::loadProblem(kDir / "flip_reinsert.yaml");
+  problem.time_limit = 600;
+  manipulation::ManipulationSettings settings;
+  settings.search.time_limit = problem.time_limit;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  const auto r = manipulation::planManipulation(problem, panda, grasps, roadmap, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(r.plan.robot, "panda_dual_arm");
+  EXPECT_GE(r.plan.stats.grasp_switches, 1u) << "handed from arm to arm";
+  // The planner ran the independent validator with this robot (settings.validate); its verdict:
+  EXPECT_TRUE(settings.validate);
+  EXPECT_TRUE(r.validation.valid()) << (r.validation.violations.empty() ? "" : r.validation.violations.front().message);
+  EXPECT_GT(r.validation.states_checked, 10000u);
 }

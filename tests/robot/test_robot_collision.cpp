@@ -4,6 +4,7 @@
 
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;
@@ -99,4 +100,39 @@ TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
   setGroupValues(left, ik.q, q);
   rc.setPositions(q);
   EXPECT_TRUE(has(rc.allContacts(), "ring", "l_")) << "the held ring must collide with the other arm";
+}
+
+// Every bundled robot's named states are free of itself and of every bundled class's scene,
+// with the object at each problem's start: the states a plan starts in and tucks into.
+TEST(BundledRobots, NamedStatesAreFreeInEveryBundledScene) {
+  const auto robots = scene::discoverRobots(kSource / "robots");
+  ASSERT_GE(robots.size(), 2u);
+  for (const auto& r : robots) {
+    const auto model = RobotModel::load(r.files.urdf, r.files.srdf);
+    for (const auto& c : scene::discoverProblemClasses(kSource / "problems"))
+      for (const auto& entry : c.problems) {
+        const auto problem = scene::loadProblem(entry.file);
+        RobotCollision rc(model, *problem.scene, problem.start);
+        for (const char* state : {"home", "tucked"}) {
+          const auto q = model->withState(state, model->neutral());
+          EXPECT_TRUE(model->withinLimits(q)) << r.name << " " << state;
+          rc.setPositions(q);
+          const auto hit = rc.firstContact();
+          EXPECT_FALSE(hit.has_value()) << r.name << " " << state << " in " << c.name << "/" << problem.name << ": " << hit->a << " touches " << hit->b;
+        }
+      }
+  }
+}
+
+// The Panda-like arms follow Franka's published kinematics: with every joint at zero the
+// flange stands 0.088 m forward of the base axis and 0.926 m above the base (0.333 + 0.316 +
+// 0.384 - 0.107), pointing down; the tool point is 0.1034 m further down.
+TEST(BundledRobots, ThePandaArmsFollowFrankasNumbers) {
+  const auto model = RobotModel::load(kSource / "robots/panda_dual_arm.urdf", kSource / "robots/panda_dual_arm.srdf");
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model->variables().size()));
+  for (const auto& [group, y] : {std::pair{"right_arm", -0.25}, std::pair{"left_arm", 0.25}}) {
+    const auto tool = tipPose(*model, model->group(group), zero);
+    EXPECT_LT((tool.translation() - Eigen::Vector3d(0.088, y, 0.80 + 0.926 - 0.1034)).norm(), 1e-9) << group << " " << tool.translation().transpose();
+    EXPECT_LT((tool.linear().col(0) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9) << "approach straight down";
+  }
 }
