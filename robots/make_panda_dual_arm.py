@@ -59,11 +59,12 @@ def fmt(v): return " ".join("%.10g" % (x + 0.0) for x in v)
 def origin_of(a, d, alpha): return (a, -d * math.sin(alpha), d * math.cos(alpha)), (alpha, 0.0, 0.0)
 
 
-def capsule(p, q, r):
-    """A cylinder from p to q with spheres at both ends, as URDF collision shapes."""
+def capsule(p, q, r, start=True):
+    """A cylinder from p to q with spheres at both ends (without the one at p when `start` is
+    false: the link before ends in a sphere there), as URDF collision shapes."""
     v = [q[i] - p[i] for i in range(3)]
     length = math.sqrt(sum(x * x for x in v))
-    shapes = [("sphere", r, p, (0, 0, 0))]
+    shapes = [("sphere", r, p, (0, 0, 0))] if start else []
     if length > 1e-9:
         mid = [(p[i] + q[i]) / 2 for i in range(3)]
         # rpy turning z onto v: pitch about y, then yaw about z
@@ -122,7 +123,8 @@ def urdf():
             elif n == 4:
                 shapes = capsule((0, 0, 0), [0.7 * v for v in nxt], RADIUS[i])
             else:
-                shapes = capsule((0, 0, 0), nxt, RADIUS[i])
+                # links 3, 4, 6 and 7 start where the link before ends in a sphere as large
+                shapes = capsule((0, 0, 0), nxt, RADIUS[i], start=n not in (3, 4, 6, 7))
             link(p + "link%d" % n, shapes)
             xyz, rpy = origin_of(a, d, alpha)
             joint(p + "joint%d" % n, "revolute", parent, p + "link%d" % n, xyz, rpy, (0, 0, 1), LIMITS[i], VELOCITY[i])

@@ -52,9 +52,6 @@
     <limit lower="-1.7628" upper="1.7628" effort="87" velocity="2.175"/>
   </joint>
   <link name="r_link3">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.06"/>
-    </geometry></collision>
     <collision><origin xyz="0.04125 0 0" rpy="0 1.570796327 0"/><geometry>
       <cylinder radius="0.06" length="0.0825"/>
     </geometry></collision>
@@ -97,9 +94,6 @@
     <limit lower="-2.8973" upper="2.8973" effort="87" velocity="2.61"/>
   </joint>
   <link name="r_link6">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.05"/>
-    </geometry></collision>
     <collision><origin xyz="0.044 0 0" rpy="0 1.570796327 0"/><geometry>
       <cylinder radius="0.05" length="0.088"/>
     </geometry></collision>
@@ -114,9 +108,6 @@
     <limit lower="-0.0175" upper="3.7525" effort="87" velocity="2.61"/>
   </joint>
   <link name="r_link7">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.045"/>
-    </geometry></collision>
     <collision><origin xyz="0 0 0.0535" rpy="0 0 0"/><geometry>
       <cylinder radius="0.045" length="0.107"/>
     </geometry></collision>
@@ -212,9 +203,6 @@
     <limit lower="-1.7628" upper="1.7628" effort="87" velocity="2.175"/>
   </joint>
   <link name="l_link3">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.06"/>
-    </geometry></collision>
     <collision><origin xyz="0.04125 0 0" rpy="0 1.570796327 0"/><geometry>
       <cylinder radius="0.06" length="0.0825"/>
     </geometry></collision>
@@ -257,9 +245,6 @@
     <limit lower="-2.8973" upper="2.8973" effort="87" velocity="2.61"/>
   </joint>
   <link name="l_link6">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.05"/>
-    </geometry></collision>
     <collision><origin xyz="0.044 0 0" rpy="0 1.570796327 0"/><geometry>
       <cylinder radius="0.05" length="0.088"/>
     </geometry></collision>
@@ -274,9 +259,6 @@
     <limit lower="-0.0175" upper="3.7525" effort="87" velocity="2.61"/>
   </joint>
   <link name="l_link7">
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>
-      <sphere radius="0.045"/>
-    </geometry></collision>
     <collision><origin xyz="0 0 0.0535" rpy="0 0 0"/><geometry>
       <cylinder radius="0.045" length="0.107"/>
     </geometry></collision>

@@ -184,3 +184,48 @@ TEST(RobotModel, BrokenFilesAreNamed) {
   expectError([&] { RobotModel::load(dir / "broken.urdf", srdf); }, "broken.urdf: not a valid URDF");
   expectError([&] { RobotModel::load(urdf, dir / "bad.srdf"); }, "no link named 'nowhere'");
 }
+
+// reachBelow bounds, in random configurations of both bundled robots (fingers anywhere in
+// their travel), the distance from each arm joint's origin to every collision shape's farthest
+// point below it; the hand and fingers are what the bound adds beyond the tool point.
+TEST(RobotModel, ReachBelowBoundsEveryPointAJointMoves) {
+  std::mt19937 rng(3);
+  for (const char* name : {"pr2_dual_arm", "panda_dual_arm"}) {
+    const auto m = RobotModel::load(kRobots / (std::string(name) + ".urdf"), kRobots / (std::string(name) + ".srdf"));
+    const auto& g = m->group("right_arm");
+    RobotData data;
+    double slack = 1e9;
+    for (int trial = 0; trial < 200; ++trial) {
+      Eigen::VectorXd q = m->neutral();
+      setGroupValues(g, randomWithin(*m, g, rng), q);
+      for (std::size_t v = 0; v < m->variables().size(); ++v)
+        if (!m->variables()[v].continuous)
+          q[static_cast<Eigen::Index>(v)] = std::uniform_real_distribution<double>(m->variables()[v].lower, m->variables()[v].upper)(rng);
+      forwardKinematics(*m, q, data);
+      for (const int ji : g.chain) {
+        const auto& j = m->joints()[static_cast<std::size_t>(ji)];
+        if (j.variable < 0) continue;
+        const double reach = reachBelow(*m, ji);
+        const Eigen::Vector3d origin = data.link_poses[static_cast<std::size_t>(j.child_link)].translation();
+        std::vector<int> below{j.child_link};
+        for (std::size_t k = 0; k < below.size(); ++k)
+          for (const auto& c : m->joints())
+            if (c.parent_link == below[k]) below.push_back(c.child_link);
+        for (const int l : below)
+          for (const auto& e : m->links()[static_cast<std::size_t>(l)].collision) {
+            const double far = (data.link_poses[static_cast<std::size_t>(l)] * e.origin.translation() - origin).norm() +
+                               collision::boundingRadius(e.shape);
+            EXPECT_LE(far, reach + 1e-12) << name << " " << j.name << " link " << m->links()[static_cast<std::size_t>(l)].name;
+            slack = std::min(slack, reach - far);
+          }
+      }
+    }
+    EXPECT_GE(slack, 0.0) << name;
+  }
+  // The PR2's wrist roll moves its fingers: at least the tool's 0.18 m plus the pads beyond it.
+  const auto m = model();
+  const auto& g = m->group("right_arm");
+  const auto wrist = std::find_if(g.chain.begin(), g.chain.end(), [&](int ji) { return m->joints()[static_cast<std::size_t>(ji)].name == "r_wrist_roll_joint"; });
+  ASSERT_NE(wrist, g.chain.end());
+  EXPECT_GT(reachBelow(*m, *wrist), 0.19);
+}

@@ -90,17 +90,14 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
     : collision_(collision), group_(collision.model().group(group)), full_(rest), settings_(settings) {
   const auto& model = collision.model();
   const auto n = static_cast<Eigen::Index>(group_.variables.size());
-  // Reach of each joint: the lengths of the links after it down to the tool point, plus the
-  // gripper's size. It bounds how far any point below the joint moves per radian in every
-  // configuration (measured in one configuration, a folded arm would under-sample an
-  // extended one).
-  for (std::size_t c = 0; c < group_.chain.size(); ++c) {
-    const auto& j = model.joints()[static_cast<std::size_t>(group_.chain[c])];
-    if (j.variable < 0) continue;
-    double length = 0.1;
-    for (std::size_t d = c + 1; d < group_.chain.size(); ++d)
-      length += model.joints()[static_cast<std::size_t>(group_.chain[d])].origin.translation().norm();
-    reach_.push_back(length);
+  // Reach of each joint: a bound, in every configuration, on the distance of any point it
+  // moves (the links below it, hand and fingers included) from its axis, so a bound on how
+  // far such a point moves per radian (measured in one configuration, a folded arm would
+  // under-sample an extended one).
+  // A prismatic joint moves every point below it as far as itself.
+  for (const int ji : group_.chain) {
+    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
+    if (j.variable >= 0) reach_.push_back(j.type == robot::JointType::Prismatic ? 1.0 : robot::reachBelow(model, ji));
   }
   // Only the group's links (below its first joint) move: only their pairs need checking.
   collision_.setMovingLinks(robot::linksMovedBy(model, group_));

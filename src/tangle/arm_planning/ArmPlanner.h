@@ -77,7 +77,7 @@ class ArmPlanner {
   const robot::Group& group_;
   mutable Eigen::VectorXd full_;
   ArmPlanningSettings settings_;
-  std::vector<double> reach_;  // per group variable: how far a point beyond it can be [m]
+  std::vector<double> reach_;  // per group variable: how far a point it moves travels per unit (robot::reachBelow)
   std::vector<bool> continuous_;
   ompl::base::SpaceInformationPtr si_;
 };

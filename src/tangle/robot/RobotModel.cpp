@@ -497,4 +497,34 @@ std::vector<int> linksMovedBy(const RobotModel& model, const Group& group) {
   return moving;
 }
 
+double reachBelow(const RobotModel& model, int joint) {
+  const auto& joints = model.joints();
+  const auto travel = [&](const Joint& j) {
+    if (j.type != JointType::Prismatic) return 0.0;
+    const int v = j.mimic_of >= 0 ? j.mimic_of : j.variable;
+    if (v < 0) return 0.0;
+    const auto& var = model.variables()[static_cast<std::size_t>(v)];
+    const double scale = j.mimic_of >= 0 ? std::abs(j.mimic_multiplier) : 1.0;
+    return scale * std::max(std::abs(var.lower), std::abs(var.upper)) + (j.mimic_of >= 0 ? std::abs(j.mimic_offset) : 0.0);
+  };
+  const auto extent = [&](int link) {
+    double r = 0.0;  // the link's frame itself (a tool point)
+    for (const auto& e : model.links()[static_cast<std::size_t>(link)].collision)
+      r = std::max(r, e.origin.translation().norm() + collision::boundingRadius(e.shape));
+    return r;
+  };
+  // (link, bound on its frame's distance from the joint's origin); joints list parents first
+  const int top = joints[static_cast<std::size_t>(joint)].child_link;
+  std::vector<std::pair<int, double>> stack{{top, travel(joints[static_cast<std::size_t>(joint)])}};
+  double reach = 0.0;
+  while (!stack.empty()) {
+    const auto [link, offset] = stack.back();
+    stack.pop_back();
+    reach = std::max(reach, offset + extent(link));
+    for (const auto& j : joints)
+      if (j.parent_link == link) stack.emplace_back(j.child_link, offset + j.origin.translation().norm() + travel(j));
+  }
+  return reach;
+}
+
 }  // namespace tangle::robot

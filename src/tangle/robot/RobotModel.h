@@ -137,6 +137,12 @@ void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_sta
 /// \brief The links a chain group's joints move: everything below its first joint.
 std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);
 
+/// \brief An upper bound, in every configuration, on the distance from joint `joint`'s origin
+///        to any point it moves: its links' collision shapes (bounding spheres) and frames
+///        (a tool point), along every path of the tree below it, prismatic travel included.
+///        A revolute joint moves no such point faster than this many metres per radian.
+double reachBelow(const RobotModel& model, int joint);
+
 struct RobotData {
   std::vector<geometry::Pose> link_poses;
 };
