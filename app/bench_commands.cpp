@@ -155,7 +155,7 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
           query.forget();
           op::QuerySettings settings;
           settings.seed = static_cast<std::uint32_t>(seed);
-          const auto r = query.query(to_frame * problem.start, to_frame * problem.goal, settings);
+          const auto r = query.query(op::stopsIn(to_frame, problem), settings);
           times.push_back(r.time_s * 1e3);
           if (!r.success()) continue;
           ++ok;
@@ -212,7 +212,7 @@ void benchBuild(const BuildBenchOptions& o) {
         const char* name = problem.name.c_str();
         op::RoadmapQuery query(roadmap, *problem.scene);
         const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
-        const auto r = query.query(to_frame * problem.start, to_frame * problem.goal);
+        const auto r = query.query(op::stopsIn(to_frame, problem));
         query_ms.push_back(r.time_s * 1e3);
         if (!r.success()) {
           std::fprintf(stderr, "seed %d, %s: no path (%s): %s\n", seed, name, op::toString(r.status), r.reason.c_str());

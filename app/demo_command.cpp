@@ -93,7 +93,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
   for (const auto& p : problems) {
     object_planning::RoadmapQuery query(roadmap, *p.scene);
     const geometry::Pose qframe = query.fullSpace().frame(), to_frame = qframe.inverse(Eigen::Isometry);
-    const auto r = query.query(to_frame * p.start, to_frame * p.goal);
+    const auto r = query.query(object_planning::stopsIn(to_frame, p));
     if (!r.success()) {
       std::printf("  %-20s FAILED: %s\n", p.name.c_str(), r.reason.c_str());
       ++failures;

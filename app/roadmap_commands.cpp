@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "auto_build.h"
@@ -113,7 +114,7 @@ void query(const QueryOptions& o) {
   op::RoadmapQuery q(roadmap, *problem.scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
-  const auto r = q.query(to_frame * problem.start, to_frame * problem.goal, o.query);
+  const auto r = q.query(op::stopsIn(to_frame, problem), o.query);
   if (o.json) {
     nlohmann::json j = {{"problem", problem.name}, {"success", r.success()}, {"status", op::toString(r.status)},
                         {"reason", r.reason}, {"time_s", r.time_s}, {"load_s", load_s}, {"length_m", r.length},
@@ -208,7 +209,14 @@ std::vector<std::pair<std::size_t, std::size_t>> problemEnds(const scene::Scene&
                                                  ": routes are kept between vertices; build or grow the roadmap with this problem first");
       return near.front();
     };
-    ends.emplace_back(vertexAt(problem.start, "start"), vertexAt(problem.goal, "goal"));
+    // one route a leg: start, each via pose, goal
+    std::size_t from = vertexAt(problem.start, "start");
+    for (const auto& v : problem.via) {
+      const std::size_t to = vertexAt(v, "via");
+      ends.emplace_back(from, to);
+      from = to;
+    }
+    ends.emplace_back(from, vertexAt(problem.goal, "goal"));
   }
   return ends;
 }
@@ -283,16 +291,24 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
   for (const auto& f : files) {
     const auto problem = scene::loadProblem(f, scene->file);
-    op::ServeRequest request(problem.name, to_frame * problem.start, to_frame * problem.goal);
     // ends written in another obstacle's frame (a goal on the table) stay with that obstacle
     auto attach = [&](const std::string& frame, const geometry::Pose& world, std::string& name, geometry::Pose& local) {
       if (frame == scene->reference_frame) return;
       name = frame;
       local = scene->framePose(frame).inverse(Eigen::Isometry) * world;
     };
-    attach(problem.start_frame, problem.start, request.start_frame, request.start_local);
-    attach(problem.goal_frame, problem.goal, request.goal_frame, request.goal_local);
-    requests.push_back(std::move(request));
+    // one request a leg (start, each via pose, goal): served when all share a component
+    std::vector<std::tuple<geometry::Pose, std::string>> stops{{problem.start, problem.start_frame}};
+    for (std::size_t i = 0; i < problem.via.size(); ++i) stops.emplace_back(problem.via[i], problem.via_frames[i]);
+    stops.emplace_back(problem.goal, problem.goal_frame);
+    for (std::size_t leg = 0; leg + 1 < stops.size(); ++leg) {
+      const auto& from = std::get<0>(stops[leg]);
+      const auto& to = std::get<0>(stops[leg + 1]);
+      op::ServeRequest request(stops.size() == 2 ? problem.name : problem.name + " leg " + std::to_string(leg + 1), to_frame * from, to_frame * to);
+      attach(std::get<1>(stops[leg]), from, request.start_frame, request.start_local);
+      attach(std::get<1>(stops[leg + 1]), to, request.goal_frame, request.goal_local);
+      requests.push_back(std::move(request));
+    }
   }
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});

@@ -12,6 +12,9 @@ problems:
   - {file: flip_reinsert.yaml, reference: {source: "paper, Table I", time_mean_s: 91.2, time_std_s: 26.9, grasp_count: 7}}
   - {file: change_hole.yaml, reference: {source: "paper, Table I", time_mean_s: 65.8, time_std_s: 29.2, grasp_count: 3}}
   - {file: center_hook.yaml, reference: {source: "paper, Table I", time_mean_s: 182.0, time_std_s: 27.5, grasp_count: 19}}
+  # CenterHook without the paper's "taken out" (the task this project's CenterHook was before
+  # its `via`): no paper numbers to compare with.
+  - center_hook_slide.yaml
 # Scenes a user's set-up changes (scripts/make_changed_scenes.py writes them): `tangle bench
 # scenes` plans the problems in each, `tangle bench roadmap` queries the object level in each.
 changed_scenes:

@@ -81,3 +81,7 @@ poses:
   # fingers touching the table. The gap points away from the robot and 45 deg outward.
   table_right: {frame: table, position: [-0.285, -0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, -0.38268]}
   table_left:  {frame: table, position: [-0.285, 0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, 0.38268]}
+  # The ring 8 cm in front of the card and above it (the key configuration ch_front, a roadmap
+  # vertex): CenterHook passes it, so that the ring leaves the card before it comes back turned
+  # over, as the paper poses the task ("taken out, flipped, and reinserted").
+  off_card:    {position: [-0.01278, 0.07610, -0.08162], orientation: [0.404047, 0.218861, -0.704044, -0.541450]}

@@ -465,3 +465,35 @@ TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
   for (const auto& p : path.waypoints) world.push_back(q.fullSpace().frame() * p);
   EXPECT_TRUE(checkObjectPath(scene, world).valid);
 }
+
+// CenterHook as the paper poses it: the ring is taken out, flipped and reinserted. Over seeds
+// 1-20 every object path passes its via pose and somewhere has the whole ring off the card
+// (its centre farther from the card's plane than the ring's outer radius); the path of
+// center_hook_slide (no via) keeps the ring on the card for some seeds.
+TEST(RoadmapQuery, CenterHookTakesTheRingOffTheCardForEverySeed) {
+  const auto problem = scene::loadProblem(kDir / "center_hook.yaml");
+  const auto slide = scene::loadProblem(kDir / "center_hook_slide.yaml");
+  ASSERT_EQ(problem.via.size(), 1u);
+  auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
+  RoadmapQuery query(roadmap, *problem.scene);
+  const geometry::Pose to_card = problem.scene->referencePose().inverse(Eigen::Isometry);
+  const double outer = 0.035 + 0.0025;
+  auto leavesTheCard = [&](const QueryResult& r) {
+    return std::any_of(r.dense.begin(), r.dense.end(), [&](const geometry::Pose& p) { return std::abs(p.translation().z()) > outer; });
+  };
+  std::size_t slide_stays = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    QuerySettings s;
+    s.seed = seed;
+    s.time_limit = 60;
+    const auto r = query.query(stopsIn(to_card, problem), s);
+    ASSERT_TRUE(r.success()) << seed << ": " << r.reason;
+    EXPECT_TRUE(leavesTheCard(r)) << "seed " << seed;
+    const geometry::Pose via = to_card * problem.via.front();
+    EXPECT_TRUE(std::any_of(r.waypoints.begin(), r.waypoints.end(), [&](const geometry::Pose& w) { return w.isApprox(via, 1e-12); })) << seed;
+    const auto rs = query.query(stopsIn(to_card, slide), s);
+    ASSERT_TRUE(rs.success()) << seed << ": " << rs.reason;
+    slide_stays += leavesTheCard(rs) ? 0 : 1;
+  }
+  EXPECT_GT(slide_stays, 0u) << "center_hook_slide never slides: the via would not matter";
+}

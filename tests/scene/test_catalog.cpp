@@ -64,7 +64,7 @@ TEST(Catalog, TheBundledClassesListTheirProblems) {
   EXPECT_GE(problems, 4u);
   const auto ring = std::find_if(classes.begin(), classes.end(), [](const auto& c) { return c.name == "ring_card"; });
   ASSERT_NE(ring, classes.end());
-  ASSERT_EQ(ring->problems.size(), 4u);
+  ASSERT_EQ(ring->problems.size(), 5u);  // the paper's four and center_hook_slide
   ASSERT_TRUE(ring->problems[0].reference.has_value());
   EXPECT_DOUBLE_EQ(ring->problems[0].reference->time_mean_s, 85.6);
   EXPECT_EQ(ring->changed_scenes.size(), 19u);

@@ -274,3 +274,25 @@ TEST(Validator, APlanGraspThatTouchesNothingIsRejected) {
   clash.grasps.push_back(plan::PlanGrasp{hold.grasp, g.object_T_tool, 0.002});
   EXPECT_TRUE(has(check(clash), "format"));
 }
+
+// A problem's via poses must be passed, in order: a pose the plan's object passes is accepted,
+// one it never reaches or two in the wrong order are a `via` violation.
+TEST(Validator, ViaPosesArePassedInOrder) {
+  const auto& t = takeout();
+  std::vector<geometry::Pose> passed;
+  for (const auto& seg : t.plan.segments)
+    if (!seg.held_by.empty()) passed.push_back(seg.waypoints.back().object);
+  ASSERT_GE(passed.size(), 2u);
+  auto problem = t.problem;
+  problem.via = {passed.front(), passed.back()};
+  problem.via_labels = {"first", "last"};
+  EXPECT_TRUE(validation::validatePlan(t.plan, problem, t.model).valid()) << list(validation::validatePlan(t.plan, problem, t.model));
+  problem.via = {passed.back(), passed.front()};
+  const auto reversed = validation::validatePlan(t.plan, problem, t.model);
+  EXPECT_TRUE(has(reversed, "via")) << list(reversed);
+  problem.via = {problem.scene->worldPose("hooked_b")};
+  problem.via_labels = {"hooked_b"};
+  const auto never = validation::validatePlan(t.plan, problem, t.model);
+  ASSERT_TRUE(has(never, "via")) << list(never);
+  EXPECT_NE(never.violations.front().message.find("hooked_b"), std::string::npos);
+}

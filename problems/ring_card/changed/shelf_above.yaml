@@ -50,3 +50,4 @@ poses:
   center_hook_flipped: {position: [0.0, -0.0135, 0.00893], orientation: [0.29884, 0.64086, -0.64086, 0.29884]}
   table_right: {frame: table, position: [-0.285, -0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, -0.38268]}
   table_left:  {frame: table, position: [-0.285, 0.20, 0.0228], orientation: [0.92388, 0.0, 0.0, 0.38268]}
+  off_card:    {position: [-0.01278, 0.07610, -0.08162], orientation: [0.404047, 0.218861, -0.704044, -0.541450]}   # out in front, above the card: CenterHook's via

@@ -584,7 +584,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     query_settings.seed = seed;
     query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
     const auto tq = Clock::now();
-    auto r = query.query(to_frame * problem.start, to_frame * problem.goal, query_settings);
+    auto r = query.query(object_planning::stopsIn(to_frame, problem), query_settings);
     plan.stats.object_planning_time_s += since(tq);
     return r;
   };

@@ -177,6 +177,43 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
   return true;
 }
 
+QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings) {
+  if (stops.size() < 2) throw std::invalid_argument("RoadmapQuery::query: needs a start and a goal");
+  if (stops.size() == 2) return query(stops.front(), stops.back(), settings);
+  const auto t0 = std::chrono::steady_clock::now();
+  QueryResult all;
+  const std::size_t legs = stops.size() - 1;
+  for (std::size_t leg = 0; leg < legs; ++leg) {
+    QuerySettings s = settings;
+    s.time_limit = std::max(0.0, settings.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    s.seed = settings.seed + static_cast<std::uint32_t>(leg);
+    auto r = query(stops[leg], stops[leg + 1], s);
+    all.roadmap_vertices_used += r.roadmap_vertices_used;
+    all.edges_checked += r.edges_checked;
+    all.edges_invalidated += r.edges_invalidated;
+    all.edges_repaired += r.edges_repaired;
+    all.bridges_tried += r.bridges_tried;
+    all.bridges_planned += r.bridges_planned;
+    all.length += r.length;
+    if (!r.success()) {
+      all.status = r.status;
+      all.reason = "leg " + std::to_string(leg + 1) + " of " + std::to_string(legs) + " (" + (leg == 0 ? "start" : "via " + std::to_string(leg)) +
+                   " to " + (leg + 1 == legs ? "goal" : "via " + std::to_string(leg + 1)) + "): " + r.reason;
+      all.waypoints.clear();
+      all.dense.clear();
+      all.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return all;
+    }
+    // joined at the via pose: each leg starts where the one before ended
+    const std::size_t skip = leg == 0 ? 0 : 1;
+    all.waypoints.insert(all.waypoints.end(), r.waypoints.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.waypoints.size())), r.waypoints.end());
+    all.dense.insert(all.dense.end(), r.dense.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.dense.size())), r.dense.end());
+  }
+  all.status = QueryStatus::Success;
+  all.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return all;
+}
+
 QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

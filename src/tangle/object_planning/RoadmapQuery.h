@@ -78,6 +78,14 @@ struct QueryResult {
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 
+/// \brief A problem's stops (start, via poses, goal) mapped by `to_frame` (world to the
+///        reference frame), for RoadmapQuery::query.
+inline std::vector<geometry::Pose> stopsIn(const geometry::Pose& to_frame, const scene::Problem& problem) {
+  std::vector<geometry::Pose> stops;
+  for (const auto& p : problem.stops()) stops.push_back(to_frame * p);
+  return stops;
+}
+
 /// \brief Throws std::invalid_argument saying why when `roadmap` was not validated against
 ///        this scene's object and fixtures (another geometry, or a fixture moved against the
 ///        reference frame): a query on it would be wrong.
@@ -94,6 +102,11 @@ class RoadmapQuery {
 
   /// \brief Plans from start to goal (reference frame).
   QueryResult query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings = {});
+  /// \brief Plans through `stops` in order (start, via poses, goal; reference frame): one
+  ///        query a leg within the one time limit, the legs joined at the via poses (each leg
+  ///        simplified on its own, so the path passes every via pose exactly). A failing leg's
+  ///        answer names it ("leg 2 of 3").
+  QueryResult query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings = {});
 
   /// \brief Forgets what lazy checking learnt (edges found valid or blocked, repairs).
   void forget();

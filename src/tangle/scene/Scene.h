@@ -88,6 +88,8 @@ struct RobotStart {
 
 /// \brief The longest time limit a problem may ask for (a day): beyond it a number is a typo.
 inline constexpr double kMaxTimeLimit = 86400.0;
+/// Most via poses a problem may name.
+inline constexpr std::size_t kMaxVia = 64;
 
 /// \brief One planning problem: move the object from start to goal.
 struct Problem {
@@ -101,11 +103,24 @@ struct Problem {
   /// The frames start and goal are written in (an obstacle's name, or "world"): a named
   /// pose's frame, the reference frame for an inline pose.
   std::string start_frame, goal_frame;
+  /// Object poses the path must pass, in order, between start and goal (world frame): e.g.
+  /// off the card, so that turning the ring over means taking it out first. With labels and
+  /// frames as for start and goal.
+  std::vector<geometry::Pose> via;
+  std::vector<std::string> via_labels, via_frames;
   std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
   RobotStart robot_start;
   /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).
   std::string rest_state = "tucked";
   double time_limit = 60.0;  ///< seconds for the whole plan
+
+  /// \brief Start, the via poses, goal: where the object path goes through, in order (world).
+  [[nodiscard]] std::vector<geometry::Pose> stops() const {
+    std::vector<geometry::Pose> s{start};
+    s.insert(s.end(), via.begin(), via.end());
+    s.push_back(goal);
+    return s;
+  }
 };
 
 /// \brief A collision world of the object among the scene's obstacles.

@@ -243,7 +243,7 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
-  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "robot", "robot_start", "rest_state", "time_limit"});
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_start", "rest_state", "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
   problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
@@ -253,6 +253,14 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   const YamlField goal = root.at("goal");
   problem.start = readObjectPose(start, scene, problem.start_label, problem.start_frame);
   problem.goal = readObjectPose(goal, scene, problem.goal_label, problem.goal_frame);
+  std::vector<YamlField> via;
+  if (auto v = root.find("via")) via = v->sequence();
+  if (via.size() > kMaxVia) root.at("via").fail("at most " + std::to_string(kMaxVia) + " poses");
+  for (const auto& v : via) {
+    problem.via_labels.emplace_back();
+    problem.via_frames.emplace_back();
+    problem.via.push_back(readObjectPose(v, scene, problem.via_labels.back(), problem.via_frames.back()));
+  }
 
   if (auto rs = root.find("robot_start")) {
     rs->allowOnly({"state", "joints"});
@@ -273,6 +281,7 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   ObjectWorld ow = buildObjectWorld(scene);
   requireFree(start, ow, problem.start, problem.start_label);
   requireFree(goal, ow, problem.goal, problem.goal_label);
+  for (std::size_t i = 0; i < via.size(); ++i) requireFree(via[i], ow, problem.via[i], problem.via_labels[i]);
   return problem;
 }
 

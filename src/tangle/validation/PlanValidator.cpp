@@ -116,6 +116,23 @@ class Validator {
     const auto& last = plan_.segments.back().waypoints.back();
     if (!closeTo(last.object, problem_.goal)) add(last.time, "goal", "the object does not end at the problem's goal (" + offBy(last.object, problem_.goal) + ")");
     if (!plan_.segments.back().held_by.empty()) add(last.time, "goal", "the object is still held at the end");
+    // The via poses, in order: each one at some waypoint after the one before.
+    std::vector<const plan::Waypoint*> all;
+    for (const auto& seg : plan_.segments)
+      for (const auto& w : seg.waypoints) all.push_back(&w);
+    std::size_t at = 0;
+    for (std::size_t v = 0; v < problem_.via.size(); ++v) {
+      double nearest_mm = std::numeric_limits<double>::infinity();
+      while (at < all.size() && !closeTo(all[at]->object, problem_.via[v])) {
+        nearest_mm = std::min(nearest_mm, 1e3 * (all[at]->object.translation() - problem_.via[v].translation()).norm());
+        ++at;
+      }
+      if (at == all.size()) {
+        add(last.time, "via", fmt("the object never passes via pose %zu ('%s') after the ones before it (nearest %.1f mm away)", v + 1,
+                                  v < problem_.via_labels.size() ? problem_.via_labels[v].c_str() : "inline", nearest_mm));
+        break;
+      }
+    }
   }
 
   geometry::Pose heldPose(const Eigen::VectorXd& q, const plan::Hold& h) const {
