@@ -133,10 +133,12 @@ std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) const {
   return c ? c->a + " with " + c->b : "";
 }
 
-bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const { return checkMotion(a, b, settings_.resolution); }
+
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) const {
   double travel = 0;  // a bound on how far any arm point moves
   for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach_[static_cast<std::size_t>(i)];
-  const auto steps = static_cast<std::size_t>(std::ceil(travel / settings_.resolution));
+  const auto steps = static_cast<std::size_t>(std::ceil(travel / resolution));
   Eigen::VectorXd q(a.size());
   return collision::checkDiscretized(steps, [&](double t) {
     q = a + t * (b - a);
@@ -156,7 +158,13 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
   };
   if (auto c = contactAt(start); !c.empty()) return fail(ArmPlanStatus::InvalidStart, group_.name + " start: " + c);
   if (auto c = contactAt(goal); !c.empty()) return fail(ArmPlanStatus::InvalidGoal, group_.name + " goal: " + c);
-  if (checkMotion(start, goal)) {
+  const auto certified = [&](const std::vector<Eigen::VectorXd>& path) {
+    if (settings_.certify_resolution <= 0) return true;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      if (!checkMotion(path[i - 1], path[i], settings_.certify_resolution)) return false;
+    return true;
+  };
+  if (checkMotion(start, goal) && certified({start, goal})) {
     r.path = {start, goal};
   } else {
     // Continuous joints: one turn either side of both ends (IK may put them anywhere).
@@ -200,6 +208,9 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
     }
     r.simplify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.path.push_back(fromState(path.getState(i), start.size()));
+    if (!certified(r.path))
+      return fail(ArmPlanStatus::NoPath, group_.name + ": the path grazes an obstacle between its checked states (certified at " +
+                                             std::to_string(settings_.certify_resolution * 1000) + " mm)");
   }
   r.status = ArmPlanStatus::Success;
   r.time_s = elapsed();
@@ -238,7 +249,10 @@ ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance
       }
       return stop(ArmPlanStatus::Jump, "a joint would jump");
     }
-    if (!checkMotion(q, ik.q)) return stop(ArmPlanStatus::NoPath, "collision: " + contactAt(ik.q));
+    if (!checkMotion(q, ik.q) || (settings_.certify_resolution > 0 && !checkMotion(q, ik.q, settings_.certify_resolution))) {
+      const auto c = contactAt(ik.q);
+      return stop(ArmPlanStatus::NoPath, "collision: " + (c.empty() ? std::string("between two steps (certified finely)") : c));
+    }
     q = ik.q;
     r.path.push_back(q);
     done = next;

@@ -22,6 +22,10 @@ struct ArmPlanningSettings {
   std::size_t max_iterations = 400;
   double time_limit = 10.0;            ///< per call [s]: a safety net behind max_iterations
   double resolution = 0.002;           ///< largest travel of any arm point between checked states [m] (the validator: 3 mm)
+  /// The motions a call returns are checked again this finely [m] (0: not): a discrete check
+  /// can step over a graze (an edge of the hand past a 3 mm wire), which the validator, whose
+  /// states fall elsewhere, then finds. A path that fails is not returned.
+  double certify_resolution = 0.0005;
   bool simplify = true;
   double max_joint_jump = 0.1;         ///< straight moves: largest joint change between steps [rad]
   double straight_step = 0.002;        ///< straight moves: Cartesian step [m]
@@ -69,6 +73,8 @@ class ArmPlanner {
   [[nodiscard]] bool isValid(const Eigen::VectorXd& values) const;
   /// \brief Checks the straight joint-space motion at the resolution.
   [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  /// \brief Checks it at another resolution [m] (the certifying one).
+  [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) const;
   [[nodiscard]] std::string contactAt(const Eigen::VectorXd& values) const;
   [[nodiscard]] const robot::Group& group() const { return group_; }
 
