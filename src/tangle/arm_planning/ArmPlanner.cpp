@@ -249,10 +249,7 @@ ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance
       }
       return stop(ArmPlanStatus::Jump, "a joint would jump");
     }
-    if (!checkMotion(q, ik.q) || (settings_.certify_resolution > 0 && !checkMotion(q, ik.q, settings_.certify_resolution))) {
-      const auto c = contactAt(ik.q);
-      return stop(ArmPlanStatus::NoPath, "collision: " + (c.empty() ? std::string("between two steps (certified finely)") : c));
-    }
+    if (!checkMotion(q, ik.q)) return stop(ArmPlanStatus::NoPath, "collision: " + contactAt(ik.q));
     q = ik.q;
     r.path.push_back(q);
     done = next;

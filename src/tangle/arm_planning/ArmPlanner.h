@@ -22,10 +22,11 @@ struct ArmPlanningSettings {
   std::size_t max_iterations = 400;
   double time_limit = 10.0;            ///< per call [s]: a safety net behind max_iterations
   double resolution = 0.002;           ///< largest travel of any arm point between checked states [m] (the validator: 3 mm)
-  /// The motions a call returns are checked again this finely [m] (0: not): a discrete check
+  /// The paths plan() returns are checked again this finely [m] (0: not): a discrete check
   /// can step over a graze (an edge of the hand past a 3 mm wire), which the validator, whose
-  /// states fall elsewhere, then finds. A path that fails is not returned.
-  double certify_resolution = 0.0005;
+  /// states fall elsewhere, then finds. A path that fails is not returned. (Straight moves,
+  /// 2 mm tool steps, are not certified.)
+  double certify_resolution = 0.001;
   bool simplify = true;
   double max_joint_jump = 0.1;         ///< straight moves: largest joint change between steps [rad]
   double straight_step = 0.002;        ///< straight moves: Cartesian step [m]
