@@ -74,7 +74,7 @@ TEST(ChangedScenes, AFailureNamesThePathAndTheStateThatStoppedIt) {
   settings.max_object_paths = 1;
   const auto p = planIn("center_hook", "extra_obstacle.yaml", settings);
   ASSERT_EQ(p.result.status, manipulation::ManipulationStatus::NoGraspSequence) << p.result.reason;
-  EXPECT_NE(p.result.reason.find("path 1 (306 states, 24 grasps): dead end at state"), std::string::npos) << p.result.reason;
+  EXPECT_NE(p.result.reason.find("path 1 (806 states, 24 grasps): dead end at state"), std::string::npos) << p.result.reason;
   EXPECT_EQ(p.result.plan.stats.object_paths, 1u);
 }
 

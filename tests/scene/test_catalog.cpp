@@ -108,8 +108,9 @@ TEST(Catalog, ABadManifestNamesItsFile) {
 
 TEST(Robots, BundledRobotsAreFoundAndNamedInScenesAndProblems) {
   const auto robots = scene::discoverRobots(kSource / "robots");
-  ASSERT_FALSE(robots.empty());
-  EXPECT_EQ(robots.front().name, "pr2_dual_arm");
+  std::vector<std::string> names;
+  for (const auto& r : robots) names.push_back(r.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"panda_dual_arm", "pr2_dual_arm"}));  // sorted
   test::TempDir dir("tangle_catalog");
   writeClass(dir / "c", "c", "p");
   const auto problem = scene::loadProblem(dir / "c/a.yaml");
