@@ -22,7 +22,6 @@ add_executable(tangle_tests
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
-  validation/test_validator.cpp
   benchmark/test_bench_report.cpp
   viewer/test_viewer.cpp
 )
@@ -30,6 +29,14 @@ target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgC
 target_compile_definitions(tangle_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
 add_dependencies(tangle_tests tangle_cli)  # the determinism test runs the command line
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# The validator's tests share one planned TakeOut (a static in the file): one process plans it
+# once for all of them, instead of once a test (under ASan that was ~35 s a test).
+add_executable(tangle_validator_tests validation/test_validator.cpp)
+target_link_libraries(tangle_validator_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
+target_compile_definitions(tangle_validator_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME Validator COMMAND tangle_validator_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Validator PROPERTIES TIMEOUT 1800)
 
 # Same seed, same plan: each test plans twice through the command line and compares the files.
 # Run alone: under the sanitizers and beside the browser test a plan once crossed one of the
