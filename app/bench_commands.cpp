@@ -254,6 +254,7 @@ struct PlanBenchOptions {
   int object_runs = 0;         // > 0: the object level joins the report
   double object_time = 30.0;
   RobotChoice robot;
+  PlacementChoice placement;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -272,6 +273,7 @@ void benchPlan(const PlanBenchOptions& o) {
   }
   manipulation::ManipulationSettings settings;
   if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
+  settings.placement = o.placement.settings();
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
               problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
@@ -346,6 +348,7 @@ struct SceneBenchOptions {
   unsigned jobs = 1;
   bool quiet = false;
   RobotChoice robot;
+  PlacementChoice placement;
 };
 
 struct SceneTask {
@@ -527,6 +530,7 @@ void benchScenes(const SceneBenchOptions& o) {
   if (tasks.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
+  settings.placement = o.placement.settings();
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench scenes: %zu scenes, %zu runs (seeds 1..%zu, %s, %u at a time); every plan validated\n", scenes.size(), tasks.size(),
               o.runs, o.strategy.c_str(), o.jobs);
@@ -598,6 +602,7 @@ void addBenchCommands(CLI::App& app) {
   bench->add_option("--strategy", pb.strategy, "lazy, paper or both")->capture_default_str();
   bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   pb.robot.addOptions(bench);
+  pb.placement.addOptions(bench);
   bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
@@ -639,6 +644,7 @@ void addBenchCommands(CLI::App& app) {
   scenes->add_option("--csv", sc.csv, "write one line per run");
   scenes->add_flag("-q,--quiet", sc.quiet, "no progress lines");
   sc.robot.addOptions(scenes);
+  sc.placement.addOptions(scenes);
   scenes->callback([] { benchScenes(sc); });
 
   static BuildBenchOptions b;

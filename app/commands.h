@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tangle/manipulation/RobotPlacement.h"
 #include "tangle/scene/ProblemCatalog.h"
 
 namespace tangle::app {
@@ -44,6 +45,18 @@ struct RobotChoice {
   [[nodiscard]] scene::RobotFiles filesFor(const scene::Problem& problem) const;
   /// The files without a problem: the flags, else `scene`'s robot (when given), else the default.
   [[nodiscard]] scene::RobotFiles files(const scene::Scene* scene = nullptr) const;
+};
+
+/// Where the robot stands: --place-robot searches it (and its torso), within --place-robot-shift
+/// and --place-robot-turn of the problem's pose.
+struct PlacementChoice {
+  bool search = false;
+  double shift = 0.3, turn_deg = 30.0;
+  std::vector<std::string> joints;
+  void addOptions(CLI::App* command);
+  [[nodiscard]] manipulation::RobotPlacementSettings settings() const;
+  /// A SceneError naming --place-robot-joints when the robot lacks one or an arm moves it.
+  void check(const robot::RobotModel& model) const;
 };
 
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own

@@ -13,11 +13,37 @@
 
 namespace tangle::app {
 
+void PlacementChoice::addOptions(CLI::App* command) {
+  command->add_flag("--place-robot", search,
+                    "search where the robot stands (moved and turned on the floor) and its torso, for the arms to reach the object path");
+  command->add_option("--place-robot-shift", shift, "how far it may move, along x and along y [m]")->capture_default_str()->check(finiteIn(0, 5));
+  command->add_option("--place-robot-turn", turn_deg, "how far it may turn, either way [deg]")->capture_default_str()->check(finiteIn(0, 180));
+  command->add_option("--place-robot-joints", joints, "joints no arm moves to search within their limits (default: all of them, a torso)");
+}
+
+void PlacementChoice::check(const robot::RobotModel& model) const {
+  try {
+    (void)manipulation::placementJoints(model, settings());
+  } catch (const std::invalid_argument& e) {
+    throw scene::SceneError("--place-robot-joints", 0, "", e.what());
+  }
+}
+
+manipulation::RobotPlacementSettings PlacementChoice::settings() const {
+  manipulation::RobotPlacementSettings s;
+  s.search = search;
+  s.max_shift = shift;
+  s.max_turn = turn_deg * M_PI / 180.0;
+  s.joints = joints;
+  return s;
+}
+
 namespace {
 
 struct PlanOptions {
   std::string problem, output, scene, strategy = "lazy", trajectories, html;
   RobotChoice robot;
+  PlacementChoice placement;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
   bool quiet = false;
@@ -64,12 +90,14 @@ void runPlan(const PlanOptions& o) {
   const auto robot_files = o.robot.filesFor(problem);
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   robot::requireTwoGrippingArms(*model, problem.rest_state);
+  o.placement.check(*model);
   const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.search.strategy = *strategy;
   settings.seed = o.seed;
   settings.search.time_limit = problem.time_limit;
+  settings.placement = o.placement.settings();
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)

@@ -106,7 +106,7 @@ void ik(const RobotOptions& o) {
   const Eigen::VectorXd q = startPositions(*m, o);
   robot::IkSettings s;
   s.time_limit = 0.05;
-  const auto r = robot::solveIkGlobal(*m, g, target, robot::groupValues(g, q), s);
+  const auto r = robot::solveIkGlobal(*m, g, target, robot::groupValues(g, q), s, &q);
   if (!r.success()) {
     std::fprintf(stderr, "no IK solution for %s (%s): %s\n", g.name.c_str(), robot::toString(r.status), r.reason.c_str());
     setExitCode(1);

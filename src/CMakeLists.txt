@@ -36,6 +36,7 @@ add_library(tangle
   tangle/manipulation/Follow.cpp
   tangle/manipulation/Search.cpp
   tangle/manipulation/ManipulationPlanner.cpp
+  tangle/manipulation/RobotPlacement.cpp
   tangle/plan/Plan.cpp
   tangle/util/AtomicFile.cpp
   tangle/util/DataPaths.cpp

@@ -24,7 +24,7 @@ TEST(Follow, FollowedStatesHoldTheObjectWithoutJumpsOrContacts) {
   const auto model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
                                              std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  Eigen::VectorXd rest = model->withState("tucked", model->neutral());
+  Eigen::VectorXd rest = model->withState("tucked", model->withState("home", model->neutral()));  // home sets the torso
   rest[model->variableIndex("l_gripper_l_finger_joint")] = grasps.finger_closed;
   const auto& arm = model->group("left_arm");
   manipulation::FollowSettings settings;

@@ -19,7 +19,13 @@ std::shared_ptr<const RobotModel> model() {
   static auto m = RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf");
   return m;
 }
-constexpr double kShoulderZ = 0.051 + 0.739675 + 0.3;
+constexpr double kShoulderZ = 0.051 + 0.739675 + 0.3;  // the torso lift at 0.3 m
+// Every variable at 0 but the torso lift, at its home 0.3 m.
+Eigen::VectorXd upright(const RobotModel& m) {
+  Eigen::VectorXd q = m.neutral();
+  q[m.variableIndex("torso_lift_joint")] = 0.3;
+  return q;
+}
 constexpr double kPi = std::numbers::pi;
 
 Eigen::VectorXd randomWithin(const RobotModel& m, const Group& g, std::mt19937& rng) {
@@ -39,7 +45,11 @@ TEST(RobotModel, LoadsArmsGroupsStates) {
   EXPECT_EQ(m->group("right_arm").variables.size(), 7u);
   EXPECT_EQ(m->group("left_arm").variables.size(), 7u);
   EXPECT_EQ(m->group("arms").variables.size(), 14u);
-  EXPECT_EQ(m->variables().size(), 16u);  // 14 arm joints + one finger per gripper (the other mimics)
+  EXPECT_EQ(m->variables().size(), 17u);  // 14 arm joints + one finger per gripper (the other mimics) + the torso lift
+  const auto& torso = m->variables()[static_cast<std::size_t>(m->variableIndex("torso_lift_joint"))];
+  EXPECT_DOUBLE_EQ(torso.lower, 0.0);
+  EXPECT_DOUBLE_EQ(torso.upper, 0.33);
+  EXPECT_DOUBLE_EQ(m->withState("home", m->neutral())[m->variableIndex("torso_lift_joint")], 0.3);  // the torso group's home
   const auto& pan = m->variables()[static_cast<std::size_t>(m->variableIndex("r_shoulder_pan_joint"))];
   EXPECT_DOUBLE_EQ(pan.lower, -2.2854);
   EXPECT_DOUBLE_EQ(pan.upper, 0.7146);
@@ -56,7 +66,7 @@ TEST(RobotModel, LoadsArmsGroupsStates) {
 TEST(ForwardKinematics, PosesComputedByHand) {
   const auto m = model();
   const auto& arm = m->group("right_arm");
-  Eigen::VectorXd q = m->neutral();
+  Eigen::VectorXd q = upright(*m);
   auto tool = [&] { return tipPose(*m, arm, q); };
   // Straight out in front: 0.1 + 0.4 + 0.321 + 0.18 past the pan axis at x = -0.05.
   EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.951, -0.188, kShoulderZ), 1e-12));
@@ -65,11 +75,11 @@ TEST(ForwardKinematics, PosesComputedByHand) {
   q[m->variableIndex("r_shoulder_pan_joint")] = -kPi / 2;
   EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(-0.05, -0.188 - 1.001, kShoulderZ), 1e-12));
   // Elbow -90 deg: the forearm and the tool point straight up from the elbow.
-  q = m->neutral();
+  q = upright(*m);
   q[m->variableIndex("r_elbow_flex_joint")] = -kPi / 2;
   EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.45, -0.188, kShoulderZ + 0.501), 1e-12));
   // Forearm roll turns the tool about its own axis only.
-  q = m->neutral();
+  q = upright(*m);
   q[m->variableIndex("r_forearm_roll_joint")] = 1.0;
   EXPECT_TRUE(tool().translation().isApprox(Eigen::Vector3d(0.951, -0.188, kShoulderZ), 1e-12));
   EXPECT_NEAR(Eigen::AngleAxisd(tool().linear()).angle(), 1.0, 1e-12);
@@ -85,6 +95,40 @@ TEST(ForwardKinematics, PosesComputedByHand) {
   const auto l = data.link_poses[static_cast<std::size_t>(m->linkIndex("r_gripper_l_finger_link"))].translation();
   const auto r = data.link_poses[static_cast<std::size_t>(m->linkIndex("r_gripper_r_finger_link"))].translation();
   EXPECT_NEAR((l - r).norm(), 0.06, 1e-12);
+}
+
+// The torso lift raises both arms; a robot placed elsewhere carries every link and tool pose,
+// and the Jacobian turns with it.
+TEST(ForwardKinematics, TheTorsoLiftsAndThePlacementCarriesTheRobot) {
+  const auto m = model();
+  const auto& arm = m->group("right_arm");
+  Eigen::VectorXd q = upright(*m);
+  const geometry::Pose high = tipPose(*m, arm, q);
+  q[m->variableIndex("torso_lift_joint")] = 0.1;
+  EXPECT_TRUE(tipPose(*m, arm, q).translation().isApprox(high.translation() - Eigen::Vector3d(0, 0, 0.2), 1e-12));
+  const geometry::Pose where = geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0), Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())));
+  const auto placed = m->placedAt(where);
+  EXPECT_TRUE(m->rootPose().isApprox(geometry::Pose::Identity()));
+  EXPECT_TRUE(tipPose(*placed, arm, q).isApprox(where * tipPose(*m, arm, q), 1e-12));
+  RobotData a, b;
+  forwardKinematics(*m, q, a);
+  forwardKinematics(*placed, q, b);
+  for (std::size_t l = 0; l < a.link_poses.size(); ++l) EXPECT_TRUE(b.link_poses[l].isApprox(where * a.link_poses[l], 1e-12));
+  geometry::Pose tip;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 7), Jp(6, 7);
+  tipJacobian(*m, arm, q, tip, J);
+  tipJacobian(*placed, arm, q, tip, Jp);
+  EXPECT_TRUE(Jp.topRows<3>().isApprox(where.linear() * J.topRows<3>(), 1e-12));
+  EXPECT_TRUE(Jp.bottomRows<3>().isApprox(where.linear() * J.bottomRows<3>(), 1e-12));
+  // IK for a world target, with the torso where q has it, lands the tool on the target.
+  IkSettings s;
+  s.max_restarts = 20;
+  const geometry::Pose target = tipPose(*placed, arm, q);
+  const auto r = solveIkGlobal(*placed, arm, target, groupValues(arm, upright(*m)), s, &q);
+  ASSERT_TRUE(r.success()) << r.reason;
+  Eigen::VectorXd solved = q;
+  setGroupValues(arm, r.q, solved);
+  EXPECT_LT((tipPose(*placed, arm, solved).translation() - target.translation()).norm(), 1e-4);
 }
 
 TEST(ForwardKinematics, JacobianMatchesFiniteDifferences) {

@@ -77,7 +77,7 @@ TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
   IkSettings s;
   s.time_limit = 0.2;
   const auto put = solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.4, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
-                                 groupValues(right, home), s);
+                                 groupValues(right, home), s, &home);
   ASSERT_TRUE(put.success()) << put.reason;
   Eigen::VectorXd q = home;
   setGroupValues(right, put.q, q);
@@ -95,7 +95,7 @@ TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
   geometry::Pose target = ring * geometry::makePose(Eigen::Vector3d(0, 0.035, 0), Eigen::Quaterniond::Identity());
   target.linear() = right_tool.linear();
   const auto& left = model->group("left_arm");
-  const auto ik = solveIkGlobal(*model, left, target, groupValues(left, home), s);
+  const auto ik = solveIkGlobal(*model, left, target, groupValues(left, home), s, &q);
   ASSERT_TRUE(ik.success()) << ik.reason;
   setGroupValues(left, ik.q, q);
   rc.setPositions(q);

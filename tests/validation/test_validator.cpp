@@ -102,7 +102,7 @@ TEST(Validator, RejectsACollision) {
   robot::IkSettings ik;
   ik.time_limit = 0.5;
   const auto inside = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
-                                           robot::groupValues(group, s.waypoints.front().q), ik);
+                                           robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
   ASSERT_TRUE(inside.success()) << inside.reason;
   const std::size_t k = s.waypoints.size() / 2;
   robot::setGroupValues(group, inside.q, s.waypoints[k].q);

@@ -238,7 +238,7 @@ ArmPlanResult ArmPlanner::straight(const Eigen::VectorXd& start, double distance
     const double next = std::min(total, done + step);
     geometry::Pose target = tool0;
     target.translation() += tool0.linear().col(0) * (distance < 0 ? -next : next);
-    const auto ik = robot::solveIkLocal(model, group_, target, q, settings_.ik);
+    const auto ik = robot::solveIkLocal(model, group_, target, q, settings_.ik, &full_);
     if (!ik.success()) return stop(ArmPlanStatus::IkFailed, ik.reason);
     if ((ik.q - q).cwiseAbs().maxCoeff() > settings_.max_joint_jump) {
       // Near a singularity the joints move fast but continuously: smaller steps shrink the

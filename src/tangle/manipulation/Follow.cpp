@@ -56,8 +56,8 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       return r;
     }
     const geometry::Pose target = object_path[k] * grasp.object_T_tool;
-    const auto ik = k == from ? robot::solveIkGlobal(model, group, target, previous, settings.ik)
-                              : robot::solveIkLocal(model, group, target, previous, settings.ik);
+    const auto ik = k == from ? robot::solveIkGlobal(model, group, target, previous, settings.ik, &rest)
+                              : robot::solveIkLocal(model, group, target, previous, settings.ik, &rest);
     ++r.ik_calls;
     if (!ik.success()) {
       std::snprintf(why, sizeof why, "state %zu is out of reach (%s)", k, ik.reason.c_str());

@@ -51,7 +51,7 @@ class HandoverSpace final : public SearchSpace {
  public:
   HandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem, const GraspSet& grasps,
                 std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress, plan::PlanStats& stats)
-      : model_(std::move(model)),
+      : model_(model->placedAt(problem.robotPose())),  // where the problem says the robot stands
         problem_(problem),
         grasps_(grasps),
         path_(std::move(path)),
@@ -526,11 +526,14 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
   return std::make_unique<HandoverSpace>(std::move(model), problem, grasps, std::move(path), settings, quiet, stats);
 }
 
-ManipulationResult planManipulation(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
+ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
                                     std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                                     const ProgressFn& progress) {
-  robot::requireTwoGrippingArms(*model, problem.rest_state);
-  requireGraspsFit(grasps, problem.scene->object);
+  robot::requireTwoGrippingArms(*model, asked.rest_state);
+  requireGraspsFit(grasps, asked.scene->object);
+  // The problem as planned: where the robot stands (and its torso) may be chosen below.
+  scene::Problem problem = asked;
+  model = model->placedAt(problem.robotPose());
   const auto t0 = Clock::now();
   // OMPL's planners draw their seeds from its process-wide generator when they are made: reset
   // here, every planner of this call follows the call's seed (concurrent calls would share it).
@@ -552,16 +555,21 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
     if (progress) progress(m);
   };
 
-  // The robot's start is checked once, before any path.
-  try {
-    const Eigen::VectorXd start = startConfiguration(*model, problem);
-    if (!model->withinLimits(start)) return done(ManipulationStatus::BadInput, "the robot's start configuration is outside its joint limits");
-    robot::RobotCollision check(model, *problem.scene, problem.start);
-    check.setPositions(start);
-    if (const auto c = check.firstContact()) return done(ManipulationStatus::BadInput, "the robot's start configuration is in collision: " + c->a + " touches " + c->b);
-  } catch (const std::out_of_range& e) {
-    return done(ManipulationStatus::BadInput, std::string("robot start: ") + e.what());
-  }
+  // The robot's start is checked once, before any path (where it stands, when that is searched).
+  auto badStart = [&]() -> std::optional<std::string> {
+    try {
+      const Eigen::VectorXd start = startConfiguration(*model, problem);
+      if (!model->withinLimits(start)) return "the robot's start configuration is outside its joint limits";
+      robot::RobotCollision check(model, *problem.scene, problem.start);
+      check.setPositions(start);
+      if (const auto c = check.firstContact()) return "the robot's start configuration is in collision: " + c->a + " touches " + c->b;
+    } catch (const std::out_of_range& e) {
+      return std::string("robot start: ") + e.what();
+    }
+    return std::nullopt;
+  };
+  if (!settings.placement.search)
+    if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad);
 
   const double overall = std::min(settings.search.time_limit, problem.time_limit);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall));
@@ -640,6 +648,24 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   if (!object.success())
     return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
                 "object path: " + object.reason);
+  if (settings.placement.search) {
+    std::vector<geometry::Pose> dense;
+    for (const auto& p : object.dense) dense.push_back(frame * p);
+    RobotPlacementResult placement;
+    try {
+      placement = searchRobotPlacement(problem, *model, grasps, dense, settings.placement, settings.seed);
+    } catch (const std::invalid_argument& e) {
+      return done(ManipulationStatus::BadInput, std::string("robot placement: ") + e.what());
+    }
+    plan.stats.ik_calls += placement.ik_calls;
+    plan.stats.placement = placement.summary();
+    report(plan.stats.placement);
+    if (placement.moved()) {
+      problem = placedProblem(problem, placement.chosen);
+      model = model->placedAt(problem.robotPose());
+    }
+    if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad + " (" + plan.stats.placement + ")");
+  }
   std::unique_ptr<HandoverSpace> space;
   SearchResult found;
   std::optional<object_planning::QueryResult> next;  // the path to try next, when level 1 gave another
@@ -706,6 +732,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
                   format("no chain of grasps carried the object farther in %zu take-overs, and nothing is left to try: ", settings.stall_take_overs * settings.idle_stalls) + history);
     return done(ManipulationStatus::NoGraspSequence, "every sequence of grasps ends in a dead end: " + history);
   }
+  plan.robot_pose = problem.robotPose();
   plan.segments = space->assemble(found.chain);
   for (std::size_t i = 1; i < found.chain.size(); ++i) {
     const std::size_t g = found.chain[i].grasp;
@@ -727,7 +754,7 @@ ManipulationResult planManipulation(const scene::Problem& problem, std::shared_p
   // A success is a plan the independent validator accepts; one it rejects is a planner bug,
   // reported as such with what the validator found, never as a success.
   const auto tv = Clock::now();
-  result_ok.validation = validation::validatePlan(result_ok.plan, problem, model, settings.validation);
+  result_ok.validation = validation::validatePlan(result_ok.plan, asked, model, settings.validation);
   result_ok.plan.stats.validation_time_s = since(tv);
   if (const auto& verdict = result_ok.validation; !verdict.valid()) {
     const auto& v = verdict.violations.front();

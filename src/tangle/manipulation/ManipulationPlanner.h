@@ -13,6 +13,7 @@
 #include "tangle/manipulation/Follow.h"
 #include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/manipulation/RobotPlacement.h"
 #include "tangle/manipulation/Search.h"
 #include "tangle/object_planning/Roadmap.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -53,6 +54,10 @@ struct ManipulationSettings {
   std::size_t idle_stalls = 2;
   /// The stretch routed around: this many path states from the first one no grasp passed.
   std::size_t avoid_states = 40;
+  /// Where the robot stands (and its torso): searched after the first object path when
+  /// `placement.search`; the plan records the pose (plan::Plan::robot_pose) and the stats
+  /// what was found. Off by default: the robot stands where the problem says.
+  RobotPlacementSettings placement;
   double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Check the plan with the independent validator before reporting success (its time is

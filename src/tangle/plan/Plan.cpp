@@ -91,6 +91,7 @@ nlohmann::json toJson(const Plan& plan) {
   j["strategy"] = plan.strategy;
   j["seed"] = plan.seed;
   j["variables"] = plan.variables;
+  if (plan.robot_pose) j["robot_pose"] = poseJson(*plan.robot_pose);
   auto& segments = j["segments"] = nlohmann::json::array();
   for (const auto& s : plan.segments) {
     nlohmann::json js = {{"kind", toString(s.kind)}, {"arm", s.arm}};
@@ -120,6 +121,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"object_paths", st.object_paths},
                 {"grasp_sequence", st.grasp_sequence},
                 {"duration_s", plan.duration()}};
+  if (!st.placement.empty()) j["stats"]["placement"] = st.placement;
   return j;
 }
 
@@ -157,6 +159,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     if (!v.is_string()) bad(source, "variables", "expected names");
     plan.variables.push_back(v.get<std::string>());
   }
+  if (j.contains("robot_pose")) plan.robot_pose = poseFrom(j.at("robot_pose"), source, "robot_pose");
   const auto& segs = member(j, "segments", source, "");
   if (!segs.is_array()) bad(source, "segments", "expected a list");
   for (std::size_t i = 0; i < segs.size(); ++i) {
@@ -226,6 +229,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     if (st.contains("grasp_sequence") && st.at("grasp_sequence").is_array())
       for (const auto& g : st.at("grasp_sequence"))
         if (g.is_string()) plan.stats.grasp_sequence.push_back(g.get<std::string>());
+    if (st.contains("placement") && st.at("placement").is_string()) plan.stats.placement = st.at("placement").get<std::string>();
   }
   return plan;
 }

@@ -70,6 +70,7 @@ struct PlanStats {
   std::size_t follow_calls = 0;
   std::size_t object_paths = 0;    ///< object paths level 2 tried (more than 1: it asked level 1 for another)
   std::vector<std::string> grasp_sequence;  ///< "arm:grasp@state", in order
+  std::string placement;  ///< what the robot placement search found, when it ran
 };
 
 /// \brief A whole plan.
@@ -77,6 +78,8 @@ struct Plan {
   std::string problem;                 ///< the problem's name
   std::string robot;                   ///< the robot's name
   std::vector<std::string> variables;  ///< names of the waypoints' q entries
+  /// Where the robot stands (the world pose of its root link); none: where the problem says.
+  std::optional<geometry::Pose> robot_pose;
   std::string strategy;
   std::uint32_t seed = 0;
   std::vector<Segment> segments;

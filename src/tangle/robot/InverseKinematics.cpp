@@ -32,7 +32,12 @@ struct Chain {
   const RobotModel& model;
   const Group& group;
   Eigen::VectorXd full;
-  Chain(const RobotModel& m, const Group& g) : model(m), group(g), full(m.neutral()) {}
+  Chain(const RobotModel& m, const Group& g, const Eigen::VectorXd* positions)
+      : model(m), group(g), full(positions != nullptr ? *positions : m.neutral()) {
+    if (full.size() != static_cast<Eigen::Index>(m.variables().size()))
+      throw std::invalid_argument("IK: the robot's positions have " + std::to_string(full.size()) + " values for " +
+                                  std::to_string(m.variables().size()) + " variables");
+  }
 };
 
 Eigen::Matrix<double, 6, 1> poseError(const geometry::Pose& target, const geometry::Pose& current) {
@@ -99,17 +104,17 @@ IkResult descend(Chain& chain, const geometry::Pose& target, Eigen::VectorXd q, 
 }  // namespace
 
 IkResult solveIkLocal(const RobotModel& model, const Group& group, const geometry::Pose& target, const Eigen::VectorXd& seed,
-                      const IkSettings& settings) {
+                      const IkSettings& settings, const Eigen::VectorXd* positions) {
   if (group.chain.empty()) throw std::invalid_argument("IK needs a chain group; '" + group.name + "' is not one");
-  Chain chain(model, group);
+  Chain chain(model, group, positions);
   return descend(chain, target, seed, settings);
 }
 
 IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geometry::Pose& target, const Eigen::VectorXd& seed,
-                       const IkSettings& settings) {
+                       const IkSettings& settings, const Eigen::VectorXd* positions) {
   if (group.chain.empty()) throw std::invalid_argument("IK needs a chain group; '" + group.name + "' is not one");
   const auto t0 = std::chrono::steady_clock::now();
-  Chain chain(model, group);
+  Chain chain(model, group, positions);
   IkResult best = descend(chain, target, seed, settings);
   std::mt19937 rng(settings.seed);
   int restarts = 0;

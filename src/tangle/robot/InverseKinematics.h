@@ -44,14 +44,16 @@ struct IkResult {
 };
 
 /// \brief Damped least squares from `seed` (the group's variables): converges to the nearest
-///        solution, never leaves the joint limits.
+///        solution, never leaves the joint limits. `positions` (all the robot's variables)
+///        give the joints outside the group, those above the chain (a torso) included;
+///        none: RobotModel::neutral().
 IkResult solveIkLocal(const RobotModel& model, const Group& group, const geometry::Pose& target,
-                      const Eigen::VectorXd& seed, const IkSettings& settings = {});
+                      const Eigen::VectorXd& seed, const IkSettings& settings = {}, const Eigen::VectorXd* positions = nullptr);
 
 /// \brief The local solver from `seed`, then from random seeds within the limits until one
 ///        converges or `time_limit` runs out.
 IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geometry::Pose& target,
-                       const Eigen::VectorXd& seed, const IkSettings& settings = {});
+                       const Eigen::VectorXd& seed, const IkSettings& settings = {}, const Eigen::VectorXd* positions = nullptr);
 
 /// \brief The group's variables read from a full position vector, and written back.
 Eigen::VectorXd groupValues(const Group& group, const Eigen::VectorXd& q);

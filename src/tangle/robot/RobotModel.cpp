@@ -322,6 +322,12 @@ const Group& RobotModel::group(const std::string& g) const {
   throw std::out_of_range("robot " + name_ + " has no group named '" + g + "'");
 }
 
+std::shared_ptr<const RobotModel> RobotModel::placedAt(const geometry::Pose& world_T_root) const {
+  auto placed = std::make_shared<RobotModel>(*this);
+  placed->root_pose_ = world_T_root;
+  return placed;
+}
+
 Eigen::VectorXd RobotModel::neutral() const {
   Eigen::VectorXd q(static_cast<Eigen::Index>(variables_.size()));
   for (std::size_t i = 0; i < variables_.size(); ++i) q[static_cast<Eigen::Index>(i)] = std::clamp(0.0, variables_[i].lower, variables_[i].upper);
@@ -329,12 +335,15 @@ Eigen::VectorXd RobotModel::neutral() const {
 }
 
 Eigen::VectorXd RobotModel::withState(const std::string& state, Eigen::VectorXd q) const {
+  // Every group's state of that name (MoveIt allows one per group): "home" of the arms and of the torso.
+  bool found = false;
   for (const auto& s : states_)
     if (s.name == state) {
       for (const auto& [joint, value] : s.values) q[variableIndex(joint)] = value;
-      return q;
+      found = true;
     }
-  throw std::out_of_range("robot " + name_ + " has no group state named '" + state + "'");
+  if (!found) throw std::out_of_range("robot " + name_ + " has no group state named '" + state + "'");
+  return q;
 }
 
 Eigen::VectorXd RobotModel::withValues(const std::map<std::string, double>& values, Eigen::VectorXd q) const {
@@ -373,16 +382,16 @@ inline geometry::Pose jointMotion(const Joint& j, double value) {
 
 void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data) {
   data.link_poses.resize(model.links().size());
-  data.link_poses[0] = geometry::Pose::Identity();
+  data.link_poses[0] = model.rootPose();
   for (const auto& j : model.joints())
     data.link_poses[static_cast<std::size_t>(j.child_link)] =
         data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, jointValue(j, q));
 }
 
 namespace {
-// The chain's base pose in the root frame: the joints above the chain, listed at load time.
+// The chain's base pose in the world: the root's, then the joints above the chain (listed at load time).
 geometry::Pose baseOf(const RobotModel& model, const Group& group, const Eigen::VectorXd& q) {
-  geometry::Pose base = geometry::Pose::Identity();
+  geometry::Pose base = model.rootPose();
   for (int ji : group.above) {
     const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
     base = base * j.origin * jointMotion(j, jointValue(j, q));
@@ -404,7 +413,7 @@ void tipJacobian(const RobotModel& model, const Group& group, const Eigen::Vecto
                  Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian) {
   const auto n = static_cast<Eigen::Index>(group.variables.size());
   if (jacobian.cols() != n) jacobian.resize(6, n);
-  // Joint axes and origins in the root frame, then the tip.
+  // Joint axes and origins in the world, then the tip.
   // Stack buffers (chains up to 16 variables): no allocation in the IK loop.
   constexpr int kMax = 16;
   if (n > kMax) throw std::invalid_argument("tipJacobian: chains of more than 16 variables are not supported");
@@ -441,10 +450,15 @@ void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_sta
             " arm(s) with an end effector and a gripper joint; two-armed manipulation needs two (an <end_effector> whose "
             "parent_group is a chain and whose group has a joint)");
   }
-  const GroupState* state = nullptr;
+  // The values of every group's state of that name.
+  std::map<std::string, double> values;
+  bool found = false;
   for (const auto& s : model.groupStates())
-    if (s.name == rest_state) state = &s;
-  if (state == nullptr) {
+    if (s.name == rest_state) {
+      values.insert(s.values.begin(), s.values.end());
+      found = true;
+    }
+  if (!found) {
     std::string known;
     for (const auto& s : model.groupStates()) known += (known.empty() ? "" : ", ") + s.name;
     bad(model.srdfFile(), "group_state", "no group state '" + rest_state + "' for the free arm to rest in (the problem's rest_state; known: " +
@@ -453,7 +467,7 @@ void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_sta
   for (const auto& arm : arms)
     for (int v : model.group(arm.group).variables) {
       const auto& name = model.variables()[static_cast<std::size_t>(v)].name;
-      if (state->values.count(name) == 0)
+      if (values.count(name) == 0)
         bad(model.srdfFile(), "group_state " + rest_state, "does not set '" + name + "' of arm '" + arm.group + "': a rest state must set every arm joint");
     }
 }

@@ -102,6 +102,12 @@ class RobotModel {
   /// \brief True when every variable of `q` lies within its limits (+ tolerance).
   [[nodiscard]] bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
 
+  /// \brief Where the robot stands: the world pose of its root link (the identity as loaded).
+  ///        Forward kinematics, tip poses and Jacobians are in the world frame through it.
+  [[nodiscard]] const geometry::Pose& rootPose() const { return root_pose_; }
+  /// \brief This robot standing at `world_T_root` (a copy; the model itself is immutable).
+  [[nodiscard]] std::shared_ptr<const RobotModel> placedAt(const geometry::Pose& world_T_root) const;
+
  private:
   static void readSrdf(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
   static void readSrdfElements(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
@@ -115,6 +121,7 @@ class RobotModel {
   std::vector<GroupState> states_;
   std::vector<EndEffector> end_effectors_;
   std::vector<std::pair<std::string, std::string>> disabled_;
+  geometry::Pose root_pose_ = geometry::Pose::Identity();
 };
 
 /// \brief Caller-owned scratch of forward kinematics: the pose of every link.
@@ -147,14 +154,14 @@ struct RobotData {
   std::vector<geometry::Pose> link_poses;
 };
 
-/// \brief Poses of all links for positions `q` (the root link at the identity).
+/// \brief Poses of all links for positions `q`, in the world (the root link at rootPose()).
 void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data);
 
 /// \brief Pose of a chain group's tip for positions `q` (only the chain is computed).
 geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen::VectorXd& q);
 
 /// \brief Tip pose and the 6 x n geometric Jacobian (linear rows first) of a chain group, in
-///        the root frame, over the group's variables. Allocation-free given sized outputs.
+///        the world frame, over the group's variables. Allocation-free given sized outputs.
 void tipJacobian(const RobotModel& model, const Group& group, const Eigen::VectorXd& q, geometry::Pose& tip,
                  Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian);
 

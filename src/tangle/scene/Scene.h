@@ -59,6 +59,8 @@ struct Scene {
   std::filesystem::path file;
   std::string name;
   std::optional<RobotFiles> robot;
+  /// Where the robot stands: the world pose of its root link.
+  geometry::Pose robot_pose = geometry::Pose::Identity();
   std::vector<Obstacle> obstacles;
   ManipulatedObject object;
   /// Name of the obstacle whose frame the roadmap lives in (and named poses default to);
@@ -109,10 +111,16 @@ struct Problem {
   std::vector<geometry::Pose> via;
   std::vector<std::string> via_labels, via_frames;
   std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
+  std::optional<geometry::Pose> robot_pose;  ///< where the robot stands, if not where the scene says
   RobotStart robot_start;
   /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).
   std::string rest_state = "tucked";
   double time_limit = 60.0;  ///< seconds for the whole plan
+
+  /// \brief The world pose of the robot's root link: the problem's, else the scene's.
+  [[nodiscard]] geometry::Pose robotPose() const {
+    return robot_pose ? *robot_pose : scene ? scene->robot_pose : geometry::Pose::Identity();
+  }
 
   /// \brief Start, the via poses, goal: where the object path goes through, in order (world).
   [[nodiscard]] std::vector<geometry::Pose> stops() const {

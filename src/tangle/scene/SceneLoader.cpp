@@ -163,7 +163,7 @@ namespace {
 std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
-  root.allowOnly({"format", "version", "name", "robot", "obstacles", "object", "reference_frame", "poses", "roadmap"});
+  root.allowOnly({"format", "version", "name", "robot", "robot_pose", "obstacles", "object", "reference_frame", "poses", "roadmap"});
   checkHeader(root, "tangle-scene", kSceneFormatVersion);
 
   auto scene = std::make_shared<Scene>();
@@ -171,6 +171,7 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   scene->name = root.at("name").string();
 
   if (auto robot = root.find("robot")) scene->robot = readRobot(*robot);
+  if (auto p = root.find("robot_pose")) scene->robot_pose = readPose(*p);
 
   std::set<std::string> names;
   if (auto obstacles = root.find("obstacles")) {
@@ -243,7 +244,7 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
-  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_start", "rest_state", "time_limit"});
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_pose", "robot_start", "rest_state", "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
   problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
@@ -269,6 +270,7 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
       for (const auto& [joint, value] : joints->members()) problem.robot_start.joints[joint] = value.number();
   }
   if (auto r = root.find("robot")) problem.robot = readRobot(*r);
+  if (auto p = root.find("robot_pose")) problem.robot_pose = readPose(*p);
   if (auto r = root.find("rest_state")) {
     problem.rest_state = r->string();
     if (problem.rest_state.empty()) r->fail("must name a group state of the robot's SRDF");

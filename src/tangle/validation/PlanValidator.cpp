@@ -49,7 +49,11 @@ std::string fmt(const char* f, auto... args) {
 class Validator {
  public:
   Validator(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& s)
-      : plan_(plan), problem_(problem), model_(std::move(model)), s_(s), collision_(model_, *problem.scene, problem.start) {
+      : plan_(plan),
+        problem_(problem),
+        model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
+        s_(s),
+        collision_(model_, *problem.scene, problem.start) {
     for (const auto& a : robot::grippingArms(*model_)) arms_[a.group] = a;
   }
 
@@ -105,11 +109,42 @@ class Validator {
     return report_.valid();
   }
 
+  // Where the robot stands may be the plan's choice, on the floor the problem puts it on (moved
+  // and turned in its plane, not lifted or tilted); joints no arm or gripper moves (a torso) may
+  // start elsewhere than the problem says, within their limits, and then stay where they are.
+  void checkPlacement(Eigen::VectorXd& start) {
+    if (plan_.robot_pose) {
+      const geometry::Pose move = problem_.robotPose().inverse(Eigen::Isometry) * *plan_.robot_pose;
+      const double tilt = std::acos(std::clamp(move.linear()(2, 2), -1.0, 1.0));
+      if (std::abs(move.translation().z()) > 1e-6 || tilt > 1e-6)
+        add(0, "robot_pose", fmt("the robot stands %.1f mm above and %.3f deg tilted from the floor the problem puts it on: it may move and turn only in that plane",
+                                 1e3 * move.translation().z(), tilt * 180.0 / M_PI));
+    }
+    std::vector<bool> planned(model_->variables().size(), false);
+    for (const auto& [name, arm] : arms_) {
+      for (int v : model_->group(arm.group).variables) planned[static_cast<std::size_t>(v)] = true;
+      if (arm.finger >= 0) planned[static_cast<std::size_t>(arm.finger)] = true;
+    }
+    const auto& first = plan_.segments.front().waypoints.front().q;
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      if (planned[i]) continue;
+      const auto v = static_cast<Eigen::Index>(i);
+      start[v] = first[v];  // the limits check covers its value
+      for (const auto& seg : plan_.segments)
+        for (const auto& w : seg.waypoints)
+          if (std::abs(w.q[v] - first[v]) > 1e-9) {
+            add(w.time, "start", "joint '" + model_->variables()[i].name + "', which no arm or gripper moves, changes during the plan");
+            return;
+          }
+    }
+  }
+
   void checkStartAndGoal() {
     const auto& first = plan_.segments.front().waypoints.front();
     Eigen::VectorXd start = model_->neutral();
     if (!problem_.robot_start.state.empty()) start = model_->withState(problem_.robot_start.state, start);
     start = model_->withValues(problem_.robot_start.joints, start);
+    checkPlacement(start);
     const double off = (first.q - start).cwiseAbs().maxCoeff();
     if (off > 1e-6) add(first.time, "start", fmt("the robot does not start where the problem says (%.4f rad off)", off));
     if (!closeTo(first.object, problem_.start)) add(first.time, "start", "the object does not start at the problem's start (" + offBy(first.object, problem_.start) + ")");

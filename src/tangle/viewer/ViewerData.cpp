@@ -127,8 +127,11 @@ nlohmann::json roadmapJson(const object_planning::Roadmap& roadmap, const geomet
           {"component", std::move(component)}, {"component_sizes", std::move(sizes)}};
 }
 
-nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& model, double dt) {
+nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& given, double dt) {
   if (!(dt > 0)) throw std::invalid_argument("playback: the frame step must be positive");
+  // The robot where the plan says it stands.
+  const auto placed = plan.robot_pose ? given.placedAt(*plan.robot_pose) : nullptr;
+  const robot::RobotModel& model = placed ? *placed : given;
   // The plan's variables in the model's order.
   std::vector<int> index;
   for (const auto& name : plan.variables) {
@@ -233,7 +236,8 @@ void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, 
   if (!plan.segments.empty() && !plan.segments.front().waypoints.empty())
     for (std::size_t i = 0; i < plan.variables.size() && i < static_cast<std::size_t>(plan.segments.front().waypoints.front().q.size()); ++i)
       q[model.variableIndex(plan.variables[i])] = plan.segments.front().waypoints.front().q[static_cast<Eigen::Index>(i)];
-  nlohmann::json data = {{"scene", sceneJson(*problem.scene, model, q)}, {"playback", std::move(playback)}};
+  const auto placed = model.placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose());
+  nlohmann::json data = {{"scene", sceneJson(*problem.scene, *placed, q)}, {"playback", std::move(playback)}};
   if (roadmap) data["roadmap"] = roadmapJson(*roadmap, problem.scene->referencePose());
   util::writeFileAtomically(file, offlineHtml(data, web_dir));
 }

@@ -1,0 +1,73 @@
+#pragma once
+/// \file
+/// \brief Where the robot should stand: a search over its base pose on the floor (moved and
+///        turned in the plane of the problem's pose) and the joints no arm or gripper moves (a
+///        torso lift), scored by how much of the object path its arms reach, collision-free,
+///        with the grasp set. Level 2 then plans with the robot placed there.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tangle/manipulation/GraspSet.h"
+#include "tangle/robot/RobotModel.h"
+#include "tangle/scene/Scene.h"
+
+namespace tangle::manipulation {
+
+struct RobotPlacementSettings {
+  bool search = false;          ///< off: the robot stands where the problem says
+  double max_shift = 0.3;       ///< [m] along x and along y of the problem's pose
+  double max_turn = 0.5235987755982988;  ///< [rad] about its vertical, either way (30 deg)
+  /// Joints no arm or gripper moves, searched within their limits (the PR2's torso lift).
+  /// Empty: every such joint.
+  std::vector<std::string> joints;
+  std::size_t candidates = 48;     ///< placements drawn (seeded) besides the problem's own
+  std::size_t path_samples = 16;   ///< object path states, evenly spread, each is scored on
+  std::size_t grasps_tried = 12;   ///< of the grasp set, spread over it, per state and arm
+  int ik_restarts = 3;             ///< of the IK per grasp (a count: the same on any machine)
+};
+
+/// \brief One placement and its score.
+struct RobotPlacement {
+  geometry::Pose robot_pose = geometry::Pose::Identity();  ///< world pose of the robot's root
+  std::map<std::string, double> joints;                   ///< the searched joints' values
+  double shift = 0.0;        ///< [m] from the problem's pose, in its plane
+  double turn = 0.0;         ///< [rad] from the problem's pose, about its vertical
+  bool start_free = false;   ///< the robot's start configuration there touches nothing
+  std::size_t reached = 0;   ///< sampled path states some arm reaches with some grasp, touching nothing
+  std::size_t arm_reaches = 0;  ///< (state, arm) pairs reached: where handovers can happen
+  std::size_t samples = 0;      ///< path states scored (fewer when it could not beat the best)
+  std::size_t arms = 0;
+
+  /// \brief "x +0.120 m, y -0.050 m, turned +10.0 deg, torso_lift_joint 0.250: 15 of 16 path states in reach (27 arm reaches)".
+  [[nodiscard]] std::string describe() const;
+};
+
+struct RobotPlacementResult {
+  RobotPlacement asked;   ///< where the problem puts the robot
+  RobotPlacement chosen;  ///< the best; `asked` unless another is strictly better
+  std::size_t evaluated = 0;
+  std::size_t ik_calls = 0;
+  [[nodiscard]] bool moved() const { return chosen.shift > 0 || chosen.turn != 0 || chosen.joints != asked.joints; }
+  [[nodiscard]] std::string summary() const;
+};
+
+/// \brief Scores the problem's placement and, unless its arms reach every sampled state with
+///        both arms, `settings.candidates` others drawn with `seed`; the best by (start free,
+///        states reached, arm reaches, least moved). `path`: the object path (world poses).
+///        The robot's start configuration is the problem's, the free arm's at `rest_state`.
+RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const robot::RobotModel& model, const GraspSet& grasps,
+                                          const std::vector<geometry::Pose>& path, const RobotPlacementSettings& settings,
+                                          std::uint32_t seed);
+
+/// \brief The variables a placement sets: `settings.joints`, else every variable with finite
+///        limits that no gripping arm or its gripper moves. std::invalid_argument naming a
+///        joint the robot lacks or one an arm moves.
+std::vector<int> placementJoints(const robot::RobotModel& model, const RobotPlacementSettings& settings);
+
+/// \brief The problem with the robot where `placement` puts it (robot_pose and start joints).
+scene::Problem placedProblem(const scene::Problem& problem, const RobotPlacement& placement);
+
+}  // namespace tangle::manipulation
