@@ -91,6 +91,15 @@ void runPlan(const PlanOptions& o) {
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   robot::requireTwoGrippingArms(*model, problem.rest_state);
   o.placement.check(*model);
+  if (problem.robot_placement && !problem.robot_placement->joints.empty()) {
+    manipulation::RobotPlacementSettings named;
+    named.joints = problem.robot_placement->joints;
+    try {
+      (void)manipulation::placementJoints(*model, named);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SceneError(problem.file, 0, "robot_placement.joints", e.what());
+    }
+  }
   const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
@@ -169,6 +178,7 @@ void addPlanCommands(CLI::App& app) {
   plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
   plan->add_option("--html", p.html, "also write a self-contained HTML file that plays the plan in a browser (no server)");
   p.robot.addOptions(plan);
+  p.placement.addOptions(plan);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->callback([] { runPlan(p); });
 

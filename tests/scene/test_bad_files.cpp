@@ -160,6 +160,12 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   const auto truncated = write("cli_truncated.json", validPlanText().substr(0, 500));
   EXPECT_EQ(run("validate takeout " + truncated.string()), 2);
   EXPECT_EQ(run("roadmap info " + truncated.string()), 2);
+  // The placement's flags: a joint an arm moves, one the robot lacks, a shift that is no number.
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-joints r_elbow_flex_joint"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-joints no_such_joint"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-shift nan"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-turn 270"), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
   // Another scene's roadmap is refused by the server before it serves anything.
   EXPECT_EQ(run("serve --port 0 --scene " + (kSource / "problems/keychain/scene.yaml").string() + " --roadmap " +
                 (kSource / "problems/ring_card/roadmap.json").string()),

@@ -104,6 +104,17 @@ std::vector<Case> cases() {
        {"object.shape", "major_segments must lie in [8, 4096]"}},
       {"far_position", "scene", replace(s, "position: [0.5, 0, 0.9]", "position: [3e8, 0, 0.9]"),
        {"scene.yaml:10", "obstacles[0].pose.position", "within 1000 m"}},
+      // Where the robot stands, and the problem's leave to move it.
+      {"robot_pose_not_unit", "scene", replace(s, "name: small", "name: small\nrobot_pose: {position: [0, 0, 0], orientation: [2, 0, 0, 0]}"),
+       {"scene.yaml:4", "robot_pose.orientation", "unit"}},
+      {"robot_pose_far", "problem", replace(p, "time_limit: 10", "time_limit: 10\nrobot_pose: {position: [1e6, 0, 0]}"),
+       {"problem.yaml:8", "robot_pose.position", "within 1000 m"}},
+      {"placement_turn_too_far", "problem", replace(p, "time_limit: 10", "time_limit: 10\nrobot_placement: {max_turn: 400}"),
+       {"problem.yaml:8", "robot_placement.max_turn", "at most 180"}},
+      {"placement_shift_negative", "problem", replace(p, "time_limit: 10", "time_limit: 10\nrobot_placement: {max_shift: -0.1}"),
+       {"problem.yaml:8", "robot_placement.max_shift"}},
+      {"placement_unknown_key", "problem", replace(p, "time_limit: 10", "time_limit: 10\nrobot_placement: {search: true, radius: 1}"),
+       {"problem.yaml:8", "radius"}},
   };
 }
 
@@ -142,4 +153,26 @@ TEST(GoodInput, TheBaseFilesOfTheTableLoad) {
   EXPECT_EQ(p.name, "p");
   EXPECT_EQ(p.start_label, "above");
   EXPECT_NEAR(p.start.translation().z(), 1.0, 1e-12);  // 0.9 + 0.1 in the card frame
+  EXPECT_TRUE(p.robotPose().isApprox(geometry::Pose::Identity()));
+  EXPECT_FALSE(p.robot_placement.has_value());
+}
+
+// Where the robot stands: the scene's robot_pose, a problem's over it; a problem's
+// robot_placement with the bounds it gives (degrees in the file, radians loaded).
+TEST(GoodInput, RobotPoseAndPlacementLoad) {
+  const test::TempDir dir("tangle_good_robot_pose");
+  std::ofstream(dir / "scene.yaml") << replace(kGoodScene, "name: small", "name: small\nrobot_pose: {position: [-0.2, 0.1, 0]}");
+  std::ofstream(dir / "problem.yaml") << kGoodProblem;
+  EXPECT_TRUE(scene::loadProblem(dir / "problem.yaml").robotPose().translation().isApprox(Eigen::Vector3d(-0.2, 0.1, 0)));
+  std::ofstream(dir / "problem.yaml")
+      << replace(kGoodProblem, "time_limit: 10",
+                 "time_limit: 10\nrobot_pose: {position: [0.1, 0, 0], orientation: [0.70710678, 0, 0, 0.70710678]}\n"
+                 "robot_placement: {max_shift: 0.5, max_turn: 45, joints: [torso_lift_joint]}");
+  const scene::Problem p = scene::loadProblem(dir / "problem.yaml");
+  EXPECT_TRUE(p.robotPose().translation().isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  ASSERT_TRUE(p.robot_placement.has_value());
+  EXPECT_TRUE(p.robot_placement->search);
+  EXPECT_DOUBLE_EQ(*p.robot_placement->max_shift, 0.5);
+  EXPECT_NEAR(*p.robot_placement->max_turn, M_PI / 4, 1e-12);
+  EXPECT_EQ(p.robot_placement->joints, std::vector<std::string>{"torso_lift_joint"});
 }

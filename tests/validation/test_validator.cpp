@@ -296,3 +296,34 @@ TEST(Validator, ViaPosesArePassedInOrder) {
   ASSERT_TRUE(has(never, "via")) << list(never);
   EXPECT_NE(never.violations.front().message.find("hooked_b"), std::string::npos);
 }
+
+// Where the robot stands is the plan's to say, on the problem's floor: lifted or tilted it is a
+// `robot_pose` violation; moved without planning again, the held object no longer follows the
+// hand. A joint no arm moves (the torso) may start elsewhere but must stay put.
+TEST(Validator, TheRobotStandsOnItsFloorAndItsTorsoStaysPut) {
+  const auto& t = takeout();
+  plan::Plan lifted = t.plan;
+  lifted.robot_pose = geometry::makePose(Eigen::Vector3d(0, 0, 0.1), Eigen::Quaterniond::Identity());
+  const auto up = check(lifted);
+  EXPECT_TRUE(has(up, "robot_pose")) << list(up);
+  plan::Plan tilted = t.plan;
+  tilted.robot_pose = geometry::makePose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())));
+  EXPECT_TRUE(has(check(tilted), "robot_pose"));
+  plan::Plan moved = t.plan;
+  moved.robot_pose = geometry::makePose(Eigen::Vector3d(0.05, 0, 0), Eigen::Quaterniond::Identity());
+  const auto slid = check(moved);
+  EXPECT_FALSE(has(slid, "robot_pose")) << "a planar move is the plan's choice";
+  EXPECT_TRUE(has(slid, "grasp") || has(slid, "start")) << list(slid);
+  // The torso lowered at the start and kept there is a placement; changed midway, it is not.
+  const int torso = t.model->variableIndex("torso_lift_joint");
+  plan::Plan low = t.plan;
+  for (auto& s : low.segments)
+    for (auto& w : s.waypoints) w.q[torso] = 0.25;
+  const auto lowered = check(low);
+  EXPECT_FALSE(has(lowered, "start", 0, 0)) << list(lowered);
+  plan::Plan changing = t.plan;
+  auto& mid = changing.segments[changing.segments.size() / 2];
+  for (auto& w : mid.waypoints) w.q[torso] = 0.2;
+  const auto changed = check(changing);
+  EXPECT_TRUE(has(changed, "start", -1e9)) << list(changed);
+}

@@ -568,7 +568,15 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     }
     return std::nullopt;
   };
-  if (!settings.placement.search)
+  // The problem may leave where the robot stands to the planner (its bounds over the settings').
+  RobotPlacementSettings placing = settings.placement;
+  if (const auto& spec = problem.robot_placement) {
+    placing.search = placing.search || spec->search;
+    if (spec->max_shift) placing.max_shift = *spec->max_shift;
+    if (spec->max_turn) placing.max_turn = *spec->max_turn;
+    if (!spec->joints.empty()) placing.joints = spec->joints;
+  }
+  if (!placing.search)
     if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad);
 
   const double overall = std::min(settings.search.time_limit, problem.time_limit);
@@ -648,12 +656,12 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   if (!object.success())
     return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
                 "object path: " + object.reason);
-  if (settings.placement.search) {
+  if (placing.search) {
     std::vector<geometry::Pose> dense;
     for (const auto& p : object.dense) dense.push_back(frame * p);
     RobotPlacementResult placement;
     try {
-      placement = searchRobotPlacement(problem, *model, grasps, dense, settings.placement, settings.seed);
+      placement = searchRobotPlacement(problem, *model, grasps, dense, placing, settings.seed);
     } catch (const std::invalid_argument& e) {
       return done(ManipulationStatus::BadInput, std::string("robot placement: ") + e.what());
     }

@@ -116,7 +116,9 @@ struct Scorer {
 }  // namespace
 
 std::string RobotPlacement::describe() const {
-  std::string s = format("x %+.3f m, y %+.3f m, turned %+.1f deg", robot_pose.translation().x(), robot_pose.translation().y(), turn * 180.0 / M_PI);
+  const auto& r = robot_pose.linear();
+  std::string s = format("at x %+.3f m, y %+.3f m, heading %+.1f deg", robot_pose.translation().x(), robot_pose.translation().y(),
+                         std::atan2(r(1, 0), r(0, 0)) * 180.0 / M_PI);
   for (const auto& [name, value] : joints) s += format(", %s %.3f", name.c_str(), value);
   if (!start_free) return s + ": the robot's start configuration touches something there";
   return s + format(": %zu of %zu path states in reach (%zu arm reaches of %zu)", reached, samples, arm_reaches, samples * arms);

@@ -41,7 +41,7 @@ struct RobotPlacement {
   std::size_t samples = 0;      ///< path states scored (fewer when it could not beat the best)
   std::size_t arms = 0;
 
-  /// \brief "x +0.120 m, y -0.050 m, turned +10.0 deg, torso_lift_joint 0.250: 15 of 16 path states in reach (27 arm reaches)".
+  /// \brief "at x -0.318 m, y +0.019 m, heading -3.2 deg, torso_lift_joint 0.073: 16 of 16 path states in reach (32 arm reaches of 32)".
   [[nodiscard]] std::string describe() const;
 };
 

@@ -88,6 +88,17 @@ struct RobotStart {
   std::map<std::string, double> joints;
 };
 
+/// \brief A problem's leave to move the robot: where it stands may be searched (moved and turned
+///        on its floor), and the joints no arm moves (a torso lift) with it. Unset values are
+///        the planner's defaults (manipulation::RobotPlacementSettings).
+struct RobotPlacementSpec {
+  bool search = true;
+  std::optional<double> max_shift;  ///< [m], at most kMaxPlacementShift
+  std::optional<double> max_turn;   ///< [rad], at most pi
+  std::vector<std::string> joints;
+};
+inline constexpr double kMaxPlacementShift = 5.0;
+
 /// \brief The longest time limit a problem may ask for (a day): beyond it a number is a typo.
 inline constexpr double kMaxTimeLimit = 86400.0;
 /// Most via poses a problem may name.
@@ -112,6 +123,7 @@ struct Problem {
   std::vector<std::string> via_labels, via_frames;
   std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
   std::optional<geometry::Pose> robot_pose;  ///< where the robot stands, if not where the scene says
+  std::optional<RobotPlacementSpec> robot_placement;  ///< set: the planner may choose where it stands
   RobotStart robot_start;
   /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).
   std::string rest_state = "tucked";

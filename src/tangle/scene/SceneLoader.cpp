@@ -244,7 +244,8 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
-  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_pose", "robot_start", "rest_state", "time_limit"});
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_pose", "robot_placement", "robot_start", "rest_state",
+                  "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
   problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
@@ -271,6 +272,23 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   }
   if (auto r = root.find("robot")) problem.robot = readRobot(*r);
   if (auto p = root.find("robot_pose")) problem.robot_pose = readPose(*p);
+  if (auto rp = root.find("robot_placement")) {
+    rp->allowOnly({"search", "max_shift", "max_turn", "joints"});
+    RobotPlacementSpec spec;
+    if (auto f = rp->find("search")) spec.search = f->boolean();
+    if (auto f = rp->find("max_shift")) {
+      spec.max_shift = f->nonNegative();
+      if (*spec.max_shift > kMaxPlacementShift) f->fail("at most " + std::to_string(static_cast<int>(kMaxPlacementShift)) + " m");
+    }
+    if (auto f = rp->find("max_turn")) {
+      const double deg = f->nonNegative();
+      if (deg > 180.0) f->fail("at most 180 (degrees)");
+      spec.max_turn = deg * M_PI / 180.0;
+    }
+    if (auto f = rp->find("joints"))
+      for (const auto& j : f->sequence()) spec.joints.push_back(j.string());
+    problem.robot_placement = spec;
+  }
   if (auto r = root.find("rest_state")) {
     problem.rest_state = r->string();
     if (problem.rest_state.empty()) r->fail("must name a group state of the robot's SRDF");
