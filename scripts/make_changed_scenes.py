@@ -8,6 +8,11 @@ the table raised or lowered. `tangle bench scenes` plans the four problems in ev
 them; `tangle bench roadmap` queries the object level in them. The list below is the suite:
 edit it and run this script again (it rewrites every file it names, and only those).
 
+It also writes problems/ring_card/robot_elsewhere/: the bundled scene with the robot standing
+somewhere else (the scene's `robot_pose`), where its arms do not reach the card from: not in the
+suite above (the robot stands where the scene says unless a plan may move it), but what
+`tangle bench scenes --scene ... --place-robot` measures the robot placement search on.
+
 Usage: scripts/make_changed_scenes.py [OUT_DIR]
 """
 import math
@@ -174,6 +179,15 @@ def scene_text(name, what, move, table_dz, extras):
     return text + FOOTER
 
 
+# name, what, robot position (x, y), heading [deg]
+ROBOT_ELSEWHERE = [
+    ("robot_back_45", "the robot stands 45 cm further back, 10 cm to its left, turned 20 deg left", (-0.45, 0.10), 20.0),
+    ("robot_turned_60", "the robot turned 60 deg to its right where it stands", (0.0, 0.0), -60.0),
+    ("robot_aside_50", "the robot stands 50 cm to its right, turned 25 deg towards the card", (-0.10, -0.50), 25.0),
+    ("robot_back_30_turned", "the robot stands 30 cm back and turned 35 deg to its left", (-0.30, 0.0), 35.0),
+]
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "problems", "ring_card", "changed")
@@ -182,6 +196,16 @@ def main():
         with open(os.path.join(out, name + ".yaml"), "w") as f:
             f.write(scene_text(name, what, move, table_dz, extras))
     print(f"wrote {len(SUITE)} scenes to {os.path.normpath(out)}")
+    elsewhere = os.path.join(os.path.dirname(os.path.normpath(out)), "robot_elsewhere")
+    os.makedirs(elsewhere, exist_ok=True)
+    for name, what, (x, y), heading in ROBOT_ELSEWHERE:
+        text = scene_text(name, what, card_move(), 0.0, [])
+        text = text.replace("# Changed scene of the ring-and-card class", "# The ring-and-card scene with the robot elsewhere")
+        q = axis_angle((0, 0, 1), math.radians(heading))
+        text = text.replace("robot: pr2_dual_arm\n", f"robot: pr2_dual_arm\nrobot_pose: {{position: {fmt((x, y, 0.0))}, orientation: {fmt(q)}}}   # heading {heading:+.0f} deg\n")
+        with open(os.path.join(elsewhere, name + ".yaml"), "w") as f:
+            f.write(text)
+    print(f"wrote {len(ROBOT_ELSEWHERE)} scenes to {elsewhere}")
 
 
 if __name__ == "__main__":

@@ -15,6 +15,8 @@ packages=(
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # The Python module (python/) and its tests and example:
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 case "${1:-}" in
   --browser) packages+=(chromium) ;;

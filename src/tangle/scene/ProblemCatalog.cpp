@@ -114,6 +114,11 @@ std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file
     if (c.scene_file == file) return c;
   for (const auto& c : classes)
     if (file.parent_path() == c.folder) return c;
+  // A scene in a folder below a class's (its changed scenes) belongs to that class.
+  for (const auto& c : classes) {
+    const auto rel = file.lexically_relative(c.folder);
+    if (!rel.empty() && *rel.begin() != "..") return c;
+  }
   return std::nullopt;
 }
 

@@ -54,7 +54,7 @@ std::vector<ProblemClass> bundledProblemClasses();
 ///        or an unqualified name that two classes share.
 std::filesystem::path resolveProblemFile(const std::string& arg, const std::vector<ProblemClass>& classes);
 
-/// \brief The class whose scene file is `scene_file`, or whose folder holds it.
+/// \brief The class whose scene file is `scene_file`, or whose folder (or a folder below it) holds it.
 std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file, const std::vector<ProblemClass>& classes);
 
 /// \brief A bundled robot: `robots/NAME.urdf` and `.srdf` under `robots_root`.

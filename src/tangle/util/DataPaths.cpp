@@ -1,5 +1,7 @@
 #include "tangle/util/DataPaths.h"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <string>
 #include <system_error>
@@ -27,12 +29,19 @@ void appendPathList(const char* value, std::vector<std::filesystem::path>& out) 
 
 std::filesystem::path dataDirectory() {
   if (const char* env = std::getenv("TANGLE_DATA_DIR"); env != nullptr && *env != '\0') return std::filesystem::path(env);
-  // An installed program: <prefix>/bin/tangle beside <prefix>/share/tangle.
+  // An installed program (<prefix>/bin/tangle) or module (<prefix>/lib/python3/dist-packages/
+  // tangle/_tangle.so: this code's own file) finds <prefix>/share/tangle above it, wherever the
+  // prefix was moved to.
   std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto installed = exe.parent_path().parent_path() / "share/tangle";
-    if (holdsData(installed)) return installed;
+  std::vector<std::filesystem::path> binaries;
+  if (const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec); !ec) binaries.push_back(exe);
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&dataDirectory), &info) != 0 && info.dli_fname != nullptr)
+    binaries.push_back(std::filesystem::absolute(info.dli_fname, ec));
+  for (const auto& binary : binaries) {
+    auto dir = binary.parent_path();
+    for (int up = 0; up < 6 && !dir.empty() && dir != dir.root_path(); ++up, dir = dir.parent_path())
+      if (holdsData(dir.parent_path() / "share/tangle")) return dir.parent_path() / "share/tangle";
   }
   // A program linking an installed library: the data installed with it.
   if (holdsData(TANGLE_INSTALL_DATA_DIR)) return std::filesystem::path(TANGLE_INSTALL_DATA_DIR);

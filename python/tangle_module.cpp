@@ -1,0 +1,226 @@
+// The Python module (`import tangle`): load a problem, its robot, grasps and roadmap; query the
+// object level; plan both levels (the GIL released); validate; read a plan's states as numpy
+// arrays; write plan files. Errors in files or arguments are tangle.InputError (a ValueError)
+// with the command line's message.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <nlohmann/json.hpp>
+#include <ompl/util/Console.h>
+
+#include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/scene/ProblemCatalog.h"
+#include "tangle/scene/SceneError.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/validation/PlanValidator.h"
+
+namespace py = pybind11;
+using namespace tangle;
+
+namespace {
+
+// A pose as [x, y, z, qw, qx, qy, qz] (the order of the command line's poses).
+Eigen::Matrix<double, 7, 1> poseRow(const geometry::Pose& p) {
+  const Eigen::Quaterniond q(p.linear());
+  Eigen::Matrix<double, 7, 1> r;
+  r << p.translation(), q.w(), q.x(), q.y(), q.z();
+  return r;
+}
+
+Eigen::MatrixXd poseRows(const std::vector<geometry::Pose>& poses) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(poses.size()), 7);
+  for (std::size_t i = 0; i < poses.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = poseRow(poses[i]).transpose();
+  return m;
+}
+
+// Everything a plan needs, loaded once: the problem, its robot, grasps and roadmap.
+struct Task {
+  scene::Problem problem;
+  std::shared_ptr<const robot::RobotModel> robot;
+  manipulation::GraspSet grasps;
+  std::shared_ptr<const object_planning::Roadmap> roadmap;
+};
+
+std::filesystem::path problemFile(const std::string& name_or_file) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(name_or_file, ec)) return name_or_file;
+  return scene::resolveProblemFile(name_or_file, scene::bundledProblemClasses());
+}
+
+Task loadTask(const std::string& problem, const std::string& scene, const std::string& robot, const std::string& urdf,
+              const std::string& srdf) {
+  if (urdf.empty() != srdf.empty()) throw scene::SceneError(urdf.empty() ? srdf : urdf, 0, "", "urdf and srdf go together");
+  if (!urdf.empty() && !robot.empty()) throw scene::SceneError(urdf, 0, "", "give a robot name or urdf and srdf, not both");
+  Task t;
+  t.problem = scene::loadProblem(problemFile(problem), scene);
+  const auto files = urdf.empty() ? scene::robotFor(t.problem, robot) : scene::RobotFiles{urdf, srdf};
+  t.robot = robot::RobotModel::load(files.urdf, files.srdf);
+  robot::requireTwoGrippingArms(*t.robot, t.problem.rest_state);
+  t.grasps = manipulation::loadGraspSetFor(*t.problem.scene);
+  t.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
+  return t;
+}
+
+// The plan's waypoints, all segments in order.
+struct Flat {
+  Eigen::VectorXd times;
+  Eigen::MatrixXd q;
+  Eigen::MatrixXd object;
+  Eigen::VectorXi segment;
+};
+
+Flat flatten(const plan::Plan& plan) {
+  const auto n = static_cast<Eigen::Index>(plan.waypointCount());
+  Flat f{Eigen::VectorXd(n), Eigen::MatrixXd(n, static_cast<Eigen::Index>(plan.variables.size())), Eigen::MatrixXd(n, 7), Eigen::VectorXi(n)};
+  Eigen::Index k = 0;
+  for (std::size_t s = 0; s < plan.segments.size(); ++s)
+    for (const auto& w : plan.segments[s].waypoints) {
+      f.times[k] = w.time;
+      f.q.row(k) = w.q.transpose();
+      f.object.row(k) = poseRow(w.object).transpose();
+      f.segment[k] = static_cast<int>(s);
+      ++k;
+    }
+  return f;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_tangle, m) {
+  m.doc() = "tangle: manipulation planning for (dis)entangling tasks (both levels, the validator)";
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  py::register_exception<scene::SceneError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Task>(m, "Task", "A problem with its robot, grasp set and stored roadmap (tangle.load)")
+      .def_property_readonly("name", [](const Task& t) { return t.problem.name; })
+      .def_property_readonly("problem_file", [](const Task& t) { return t.problem.file; })
+      .def_property_readonly("scene_file", [](const Task& t) { return t.problem.scene->file; })
+      .def_property_readonly("robot", [](const Task& t) { return t.robot->name(); })
+      .def_property_readonly("variables",
+                             [](const Task& t) {
+                               std::vector<std::string> v;
+                               for (const auto& x : t.robot->variables()) v.push_back(x.name);
+                               return v;
+                             })
+      .def_property_readonly("start", [](const Task& t) { return poseRow(t.problem.start); }, "object start [x y z qw qx qy qz], world")
+      .def_property_readonly("goal", [](const Task& t) { return poseRow(t.problem.goal); })
+      .def_property_readonly("grasp_count", [](const Task& t) { return t.grasps.grasps.size(); })
+      .def_property_readonly("roadmap_vertices", [](const Task& t) { return t.roadmap->vertices().size(); })
+      .def_property_readonly("time_limit", [](const Task& t) { return t.problem.time_limit; })
+      .def("__repr__", [](const Task& t) {
+        return "<tangle.Task " + t.problem.name + ": robot " + t.robot->name() + ", " + std::to_string(t.grasps.grasps.size()) + " grasps, " +
+               std::to_string(t.roadmap->vertices().size()) + " roadmap vertices>";
+      });
+
+  m.def("load", &loadTask, py::arg("problem"), py::kw_only(), py::arg("scene") = "", py::arg("robot") = "", py::arg("urdf") = "",
+        py::arg("srdf") = "",
+        "Loads a problem (a bundled name such as 'takeout' or 'ring_card/takeout', or a problem file), optionally in another scene, "
+        "with its robot (the problem's; or a bundled robot's name; or urdf and srdf), grasps and roadmap.");
+
+  py::class_<plan::Plan>(m, "Plan", "A plan: segments of waypoints (docs/plan-format.md)")
+      .def_readonly("problem", &plan::Plan::problem)
+      .def_readonly("robot", &plan::Plan::robot)
+      .def_readonly("variables", &plan::Plan::variables)
+      .def_readonly("strategy", &plan::Plan::strategy)
+      .def_readonly("seed", &plan::Plan::seed)
+      .def_property_readonly("duration", &plan::Plan::duration, "[s] of motion")
+      .def_property_readonly("waypoint_count", &plan::Plan::waypointCount)
+      .def_property_readonly("times", [](const plan::Plan& p) { return flatten(p).times; }, "every waypoint's time [s], shape (n,)")
+      .def_property_readonly("q", [](const plan::Plan& p) { return flatten(p).q; }, "joint values, shape (n, variables)")
+      .def_property_readonly("object", [](const plan::Plan& p) { return flatten(p).object; }, "object poses [x y z qw qx qy qz], shape (n, 7)")
+      .def_property_readonly("segment_of", [](const plan::Plan& p) { return flatten(p).segment; }, "each waypoint's segment index, shape (n,)")
+      .def_property_readonly("segment_kinds",
+                             [](const plan::Plan& p) {
+                               std::vector<std::string> k;
+                               for (const auto& s : p.segments) k.emplace_back(plan::toString(s.kind));
+                               return k;
+                             })
+      .def_property_readonly("robot_pose", [](const plan::Plan& p) -> py::object {
+        if (!p.robot_pose) return py::none();
+        return py::cast(poseRow(*p.robot_pose));
+      })
+      .def_property_readonly("stats", [](const plan::Plan& p) { return py::module_::import("json").attr("loads")(plan::toJson(p).at("stats").dump()); })
+      .def("to_json", [](const plan::Plan& p) { return plan::toJson(p).dump(); }, "the plan file's text")
+      .def("save", [](const plan::Plan& p, const std::filesystem::path& file) { plan::savePlan(p, file); }, py::arg("file"),
+           "writes the plan file (atomically)")
+      .def("joint_trajectory",
+           [](const plan::Plan& p, const std::vector<std::string>& joints) { return plan::jointTrajectory(p, joints).dump(); }, py::arg("joints"),
+           "the named joints as a ROS JointTrajectory-shaped JSON text");
+  m.def("load_plan", [](const std::filesystem::path& file) { return plan::loadPlan(file); }, py::arg("file"));
+
+  py::class_<manipulation::ManipulationResult>(m, "PlanResult")
+      .def_property_readonly("success", &manipulation::ManipulationResult::success)
+      .def_property_readonly("status", [](const manipulation::ManipulationResult& r) { return std::string(manipulation::toString(r.status)); })
+      .def_readonly("reason", &manipulation::ManipulationResult::reason)
+      .def_readonly("plan", &manipulation::ManipulationResult::plan)
+      .def_property_readonly("valid", [](const manipulation::ManipulationResult& r) { return r.success() && r.validation.valid(); })
+      .def("__bool__", &manipulation::ManipulationResult::success)
+      .def("__repr__", [](const manipulation::ManipulationResult& r) {
+        return std::string("<tangle.PlanResult ") + manipulation::toString(r.status) + (r.reason.empty() ? "" : ": " + r.reason) + ">";
+      });
+
+  m.def(
+      "plan",
+      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot) {
+        const auto s = manipulation::strategyFromString(strategy);
+        if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
+        if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
+          throw scene::SceneError("time_limit", 0, "", "expected 0 (the problem's) or a number of seconds up to 86400");
+        manipulation::ManipulationSettings settings;
+        settings.seed = seed;
+        settings.search.strategy = *s;
+        scene::Problem problem = t.problem;
+        if (time_limit > 0) problem.time_limit = time_limit;
+        settings.search.time_limit = problem.time_limit;
+        settings.placement.search = place_robot;
+        py::gil_scoped_release release;
+        return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
+      },
+      py::arg("task"), py::kw_only(), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
+      py::arg("place_robot") = false,
+      "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
+      "The same seed gives the same plan.");
+
+  m.def(
+      "validate",
+      [](const Task& t, const plan::Plan& p, double resolution) {
+        if (!(resolution > 1e-5) || resolution > 1.0) throw scene::SceneError("resolution", 0, "", "expected a number of metres in (1e-5, 1]");
+        validation::ValidationSettings s;
+        s.resolution = resolution;
+        validation::ValidationReport r;
+        {
+          py::gil_scoped_release release;
+          r = validation::validatePlan(p, t.problem, t.robot, s);
+        }
+        py::list violations;
+        for (const auto& v : r.violations) violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
+        return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count, py::arg("states_checked") = r.states_checked,
+                        py::arg("violations") = violations);
+      },
+      py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
+      "The independent validator: {'valid', 'violation_count', 'states_checked', 'violations': [{'time', 'kind', 'message'}]}.");
+
+  m.def(
+      "object_path",
+      [](const Task& t, std::uint32_t seed) {
+        object_planning::RoadmapQuery query(t.roadmap, *t.problem.scene);
+        const geometry::Pose frame = query.fullSpace().frame();
+        object_planning::QuerySettings s;
+        s.seed = seed;
+        object_planning::QueryResult r;
+        {
+          py::gil_scoped_release release;
+          r = query.query(object_planning::stopsIn(frame.inverse(Eigen::Isometry), t.problem), s);
+        }
+        if (!r.success()) throw std::runtime_error("no object path: " + r.reason);
+        std::vector<geometry::Pose> world;
+        for (const auto& p : r.dense) world.push_back(frame * p);
+        return poseRows(world);
+      },
+      py::arg("task"), py::kw_only(), py::arg("seed") = 1,
+      "Level 1 alone: the object path from the stored roadmap, dense, as world poses (n, 7); RuntimeError when there is none.");
+}

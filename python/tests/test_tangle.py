@@ -1,0 +1,137 @@
+"""The Python module: load, plan, validate, arrays, files, errors, determinism, the GIL."""
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import tangle
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
+
+
+@pytest.fixture(scope="module")
+def takeout():
+    return tangle.load("takeout")
+
+
+def test_load_names_the_task(takeout):
+    assert takeout.name == "takeout"
+    assert takeout.robot == "pr2_dual_arm"
+    assert takeout.grasp_count == 24
+    assert takeout.roadmap_vertices > 0
+    assert len(takeout.variables) == 17
+    assert takeout.start.shape == (7,)
+    assert abs(np.linalg.norm(takeout.start[3:]) - 1.0) < 1e-9
+    # A problem file's path works as well as a name, and so does a class-qualified name.
+    by_file = tangle.load(os.path.join(SOURCE, "problems", "ring_card", "takeout.yaml"))
+    assert by_file.name == "takeout"
+    assert tangle.load("ring_card/flip_reinsert").name == "flip_reinsert"
+
+
+def test_a_plan_validates_and_reads_as_arrays(takeout, tmp_path):
+    result = tangle.plan(takeout, seed=1)
+    assert result.success, result.reason
+    assert result.valid
+    p = result.plan
+    n = p.waypoint_count
+    assert p.times.shape == (n,)
+    assert p.q.shape == (n, len(p.variables))
+    assert p.object.shape == (n, 7)
+    assert np.all(np.diff(p.times) >= -1e-12), "times never go back"
+    assert abs(p.times[-1] - p.duration) < 1e-9
+    # The object ends at the goal, and starts at the start.
+    assert np.linalg.norm(p.object[0, :3] - takeout.start[:3]) < 1e-3
+    assert np.linalg.norm(p.object[-1, :3] - takeout.goal[:3]) < 1e-3
+    assert p.stats["grasps"] >= 1
+    assert set(p.segment_kinds) >= {"transit", "grasp", "transfer", "release"}
+    # The validator agrees, from the file too.
+    report = tangle.validate(takeout, p)
+    assert report["valid"], report["violations"][:3]
+    assert report["states_checked"] > n
+    out = tmp_path / "takeout.json"
+    p.save(str(out))
+    back = tangle.load_plan(str(out))
+    assert back.waypoint_count == n
+    assert np.array_equal(back.q, p.q)
+    assert json.loads(p.to_json())["format"] == "tangle-plan"
+    trajectory = json.loads(p.joint_trajectory([v for v in p.variables if v.startswith("r_")]))
+    assert len(trajectory["points"]) > 0
+
+
+def test_a_broken_plan_is_rejected(takeout, tmp_path):
+    text = json.loads(tangle.plan(takeout, seed=2).plan.to_json())
+    text["segments"][-1]["waypoints"][-1]["object"]["position"][1] += 0.02  # the goal 2 cm off
+    path = tmp_path / "broken.json"
+    path.write_text(json.dumps(text))
+    report = tangle.validate(takeout, tangle.load_plan(str(path)))
+    assert not report["valid"]
+    assert any(v["kind"] == "goal" for v in report["violations"])
+
+
+def test_the_same_seed_gives_the_same_plan(takeout):
+    a = tangle.plan(takeout, seed=3).plan
+    b = tangle.plan(takeout, seed=3).plan
+    assert np.array_equal(a.q, b.q)
+    assert np.array_equal(a.object, b.object)
+    assert np.array_equal(a.times, b.times)
+
+
+def test_level_one_alone(takeout):
+    path = tangle.object_path(takeout, seed=1)
+    assert path.shape[1] == 7 and path.shape[0] > 10
+    assert np.linalg.norm(path[0, :3] - takeout.start[:3]) < 1e-6
+    assert np.linalg.norm(path[-1, :3] - takeout.goal[:3]) < 1e-6
+
+
+def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
+    with pytest.raises(tangle.InputError, match="no_such_problem"):
+        tangle.load("no_such_problem")
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("format: tangle-problem\nversion: 1\nname: x\nscene: nowhere.yaml\nstart: a\ngoal: b\n")
+    with pytest.raises(tangle.InputError, match="nowhere.yaml"):
+        tangle.load(str(broken))
+    assert issubclass(tangle.InputError, ValueError)
+    task = tangle.load("change_hole")
+    with pytest.raises(tangle.InputError, match="strategy"):
+        tangle.plan(task, strategy="fastest")
+    with pytest.raises(tangle.InputError, match="time_limit"):
+        tangle.plan(task, time_limit=float("nan"))
+    with pytest.raises(tangle.InputError, match="resolution"):
+        tangle.validate(task, tangle.plan(task, seed=1).plan, resolution=-1.0)
+    with pytest.raises(tangle.InputError):
+        tangle.load_plan(str(tmp_path / "no_such_plan.json"))
+
+
+def test_planning_releases_the_gil(takeout):
+    # A Python thread keeps counting while another plans: the planner does not hold the GIL.
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    result = tangle.plan(takeout, seed=1)
+    stop.set()
+    t.join()
+    assert result.success
+    assert len(ticks) > 10, "the counting thread was starved while planning"
+
+
+def test_the_example_writes_its_figure(tmp_path):
+    png = tmp_path / "takeout.png"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    out = subprocess.run([sys.executable, os.path.join(SOURCE, "python", "examples", "plan_takeout.py"), "-o", str(png)],
+                         env=env, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert png.stat().st_size > 10000
+    assert "valid" in out.stdout
