@@ -29,6 +29,8 @@ find_package(spdlog REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
+# Orocos KDL: the validator's own forward kinematics (a second opinion on the planner's).
+find_package(orocos_kdl REQUIRED)
 # Debian ships cpp-httplib compiled, with a pkg-config file and no CMake package; its flags
 # (OpenSSL, zlib, brotli support) must match wherever httplib.h is included.
 find_package(PkgConfig REQUIRED)

@@ -12,7 +12,7 @@ packages=(
   libompl-dev
   # Debian's OMPL 1.5.2 forgets these in its dependencies:
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
-  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
+  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev liborocos-kdl-dev
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev
   # The Python module (python/) and its tests and example:

@@ -41,6 +41,7 @@ add_library(tangle
   tangle/util/AtomicFile.cpp
   tangle/util/DataPaths.cpp
   tangle/validation/PlanValidator.cpp
+  tangle/validation/UrdfKinematics.cpp
   tangle/benchmark/PlanBenchmark.cpp
   tangle/viewer/ViewerData.cpp
   tangle/viewer/ViewerServer.cpp
@@ -49,7 +50,7 @@ add_library(tangle::tangle ALIAS tangle)
 target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(tangle
   PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
-  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::httplib tangle_options)
+  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::httplib ${orocos_kdl_LIBRARIES} tangle_options)
 # Eigen + FCL headers trigger warnings we do not own.
 # The data folder when neither $TANGLE_DATA_DIR nor an installed share/tangle is found: the
 # source tree (problems/, robots/, web/dist/). Private: nothing outside the library sees it.

@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
+#include "tangle/validation/UrdfKinematics.h"
 
 using namespace tangle;
 
@@ -326,4 +328,37 @@ TEST(Validator, TheRobotStandsOnItsFloorAndItsTorsoStaysPut) {
   for (auto& w : mid.waypoints) w.q[torso] = 0.2;
   const auto changed = check(changing);
   EXPECT_TRUE(has(changed, "start", -1e9)) << list(changed);
+}
+
+// The validator's kinematics (the URDF read again into KDL) and the planner's (RobotModel) are
+// two implementations: every link of both bundled robots, placed and at random joint values,
+// mimic fingers included, lands in the same place.
+TEST(Validator, ItsOwnKinematicsAgreeWithThePlannersOnEveryLink) {
+  for (const std::string name : {"pr2_dual_arm", "panda_dual_arm"}) {
+    const auto dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "robots";
+    const auto model = robot::RobotModel::load(dir / (name + ".urdf"), dir / (name + ".srdf"))
+                           ->placedAt(geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0.05), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()))));
+    std::vector<std::string> names;
+    for (const auto& v : model->variables()) names.push_back(v.name);
+    validation::UrdfKinematics kdl(model->urdfFile(), names);
+    std::vector<int> order;
+    for (const auto& l : model->links()) order.push_back(kdl.link(l.name));
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 50; ++trial) {
+      Eigen::VectorXd q = model->neutral();
+      for (std::size_t i = 0; i < model->variables().size(); ++i) {
+        const auto& v = model->variables()[i];
+        const double lo = v.continuous ? -3.0 : v.lower, hi = v.continuous ? 3.0 : v.upper;
+        q[static_cast<Eigen::Index>(i)] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      robot::RobotData ours;
+      robot::forwardKinematics(*model, q, ours);
+      std::vector<geometry::Pose> theirs;
+      kdl.linkPoses(q, model->rootPose(), order, theirs);
+      for (std::size_t l = 0; l < model->links().size(); ++l) {
+        EXPECT_LT((ours.link_poses[l].translation() - theirs[l].translation()).norm(), 1e-9) << name << " " << model->links()[l].name;
+        EXPECT_LT(geometry::rotationAngle(ours.link_poses[l], theirs[l]), 1e-9) << name << " " << model->links()[l].name;
+      }
+    }
+  }
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace tangle::robot {
 
@@ -46,6 +48,14 @@ void RobotCollision::applyAllowed() {
 
 void RobotCollision::setPositions(const Eigen::VectorXd& q) {
   forwardKinematics(*model_, q, data_);
+  for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
+  if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
+}
+
+void RobotCollision::setLinkPoses(const std::vector<geometry::Pose>& link_poses) {
+  if (link_poses.size() != model_->links().size())
+    throw std::invalid_argument("setLinkPoses: " + std::to_string(link_poses.size()) + " poses for " + std::to_string(model_->links().size()) + " links");
+  data_.link_poses = link_poses;
   for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
   if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }

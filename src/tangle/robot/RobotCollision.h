@@ -30,6 +30,9 @@ class RobotCollision {
 
   /// \brief Moves the robot's links to positions `q` (all variables).
   void setPositions(const Eigen::VectorXd& q);
+  /// \brief Places the links where `link_poses` (world, one per model link, in its order) says:
+  ///        for a caller with kinematics of its own (the validator's).
+  void setLinkPoses(const std::vector<geometry::Pose>& link_poses);
   /// \brief Attaches the object to `link` at `link_T_object`; touching the gripper that holds
   ///        it (`gripper_links`) is allowed, anything else is a collision.
   void attachObject(const std::string& link, const geometry::Pose& link_T_object, const std::vector<std::string>& gripper_links);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/validation/UrdfKinematics.h"
 
 namespace tangle::validation {
 
@@ -53,8 +54,10 @@ class Validator {
         problem_(problem),
         model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
         s_(s),
-        collision_(model_, *problem.scene, problem.start) {
+        collision_(model_, *problem.scene, problem.start),
+        kinematics_(model_->urdfFile(), variableNames(*model_)) {
     for (const auto& a : robot::grippingArms(*model_)) arms_[a.group] = a;
+    for (const auto& l : model_->links()) link_order_.push_back(kinematics_.link(l.name));
   }
 
   ValidationReport run() {
@@ -170,9 +173,23 @@ class Validator {
     }
   }
 
-  geometry::Pose heldPose(const Eigen::VectorXd& q, const plan::Hold& h) const {
-    return robot::tipPose(*model_, model_->group(h.arm), q) * grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
+  static std::vector<std::string> variableNames(const robot::RobotModel& m) {
+    std::vector<std::string> names;
+    for (const auto& v : m.variables()) names.push_back(v.name);
+    return names;
   }
+
+  // Every link's world pose for positions q, from the validator's own kinematics (KDL), the
+  // robot standing where the plan says.
+  const std::vector<geometry::Pose>& linksAt(const Eigen::VectorXd& q) {
+    kinematics_.linkPoses(q, model_->rootPose(), link_order_, link_poses_);
+    return link_poses_;
+  }
+
+  geometry::Pose heldPose(const std::vector<geometry::Pose>& links, const plan::Hold& h) const {
+    return links[static_cast<std::size_t>(model_->group(h.arm).tip)] * grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
+  }
+  geometry::Pose heldPose(const Eigen::VectorXd& q, const plan::Hold& h) { return heldPose(linksAt(q), h); }
 
   void checkHolding() {
     std::size_t first = plan_.segments.size(), last = 0;
@@ -222,7 +239,7 @@ class Validator {
         const auto& w = seg.waypoints.front();
         const auto fingers = fingerLinks(h.arm, w.q);
         collision_.detachObject();
-        collision_.setPositions(w.q);
+        collision_.setLinkPoses(linksAt(w.q));
         collision_.setObjectPose(w.object);
         std::size_t touching = 0, fingers_touching = 0;
         double nearest = std::numeric_limits<double>::infinity();
@@ -250,11 +267,10 @@ class Validator {
     Eigen::VectorXd moved = q;
     const auto& v = model_->variables()[static_cast<std::size_t>(finger)];
     moved[finger] = q[finger] + (q[finger] + 1e-3 <= v.upper ? 1e-3 : -1e-3);
-    robot::RobotData a, b;
-    robot::forwardKinematics(*model_, q, a);
-    robot::forwardKinematics(*model_, moved, b);
+    const std::vector<geometry::Pose> a = linksAt(q);
+    const std::vector<geometry::Pose> b = linksAt(moved);
     for (std::size_t l = 0; l < model_->links().size(); ++l)
-      if (!model_->links()[l].collision.empty() && !a.link_poses[l].isApprox(b.link_poses[l], 1e-12)) known.push_back(static_cast<int>(l));
+      if (!model_->links()[l].collision.empty() && !a[l].isApprox(b[l], 1e-12)) known.push_back(static_cast<int>(l));
     return known;
   }
 
@@ -333,17 +349,18 @@ class Validator {
           const double u = first ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
           const Eigen::VectorXd q = a.q + u * (b.q - a.q);
           const double t = a.time + u * (b.time - a.time);
+          const auto& links = linksAt(q);
           collision_.detachObject();
-          collision_.setPositions(q);
+          collision_.setLinkPoses(links);
           if (!carrier.empty()) {
             // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
-            const geometry::Pose tool = robot::tipPose(*model_, model_->group(carrier), q);
-            const geometry::Pose object = seg.held_by.empty() ? a.object : heldPose(q, seg.held_by.front());
+            const geometry::Pose tool = links[static_cast<std::size_t>(model_->group(carrier).tip)];
+            const geometry::Pose object = seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front());
             collision_.attachObject(model_->group(carrier).tip_link, tool.inverse(Eigen::Isometry) * object, allowed);
           } else {
             collision_.setObjectPose(a.object);
           }
-          collision_.setPositions(q);
+          collision_.setLinkPoses(links);
           ++report_.states_checked;
           if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + plan::toString(seg.kind) + ")");
         }
@@ -357,6 +374,9 @@ class Validator {
   std::shared_ptr<const robot::RobotModel> model_;
   const ValidationSettings& s_;
   robot::RobotCollision collision_;
+  UrdfKinematics kinematics_;
+  std::vector<int> link_order_;                // per model link: its index in kinematics_
+  std::vector<geometry::Pose> link_poses_;     // scratch of linksAt()
   std::map<std::string, robot::GripperArm> arms_;
   GraspFile grasps_;
   std::map<std::string, std::vector<int>> finger_links_;  // per arm

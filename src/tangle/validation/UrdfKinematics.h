@@ -1,0 +1,47 @@
+#pragma once
+/// \file
+/// \brief The validator's own forward kinematics: the URDF read again (urdfdom) into a KDL tree
+///        (Orocos KDL) and evaluated with it, sharing no kinematics code with the planner (whose
+///        robot::RobotModel computes the same poses its own way).
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <kdl/tree.hpp>
+#include <string>
+#include <vector>
+
+#include "tangle/geometry/Pose.h"
+
+namespace tangle::validation {
+
+class UrdfKinematics {
+ public:
+  /// \brief Reads `urdf`; `variables` name the entries of the position vectors given to
+  ///        linkPoses() (a plan's variables). A joint that is neither one of them nor a mimic of
+  ///        one stays at 0. std::runtime_error naming the file when it does not parse.
+  UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables);
+
+  /// \brief The world pose of every link, for positions `q` and the root standing at `root`:
+  ///        in the order of `links`, the names given (a link the URDF lacks: std::out_of_range).
+  ///        One object per thread: it keeps its scratch frames.
+  void linkPoses(const Eigen::VectorXd& q, const geometry::Pose& root, const std::vector<int>& order,
+                 std::vector<geometry::Pose>& out);
+
+  /// \brief The index linkPoses() uses for a link's name (std::out_of_range when unknown).
+  [[nodiscard]] int link(const std::string& name) const;
+  [[nodiscard]] std::size_t linkCount() const { return names_.size(); }
+
+ private:
+  struct Node {
+    int parent = -1;                 // node index; -1: the root link
+    KDL::Segment segment;            // the joint into this link and the link's frame
+    int variable = -1;               // index into q, or -1
+    int mimic_of = -1;               // variable this joint follows, or -1
+    double multiplier = 1.0, offset = 0.0;
+  };
+  std::vector<std::string> names_;   // link names, parents before children
+  std::vector<Node> nodes_;
+  std::vector<KDL::Frame> frames_;   // scratch of linkPoses()
+};
+
+}  // namespace tangle::validation
