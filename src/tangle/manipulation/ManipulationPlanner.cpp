@@ -656,10 +656,10 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   if (!object.success())
     return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
                 "object path: " + object.reason);
+  RobotPlacementResult placement;  // ranked: where else the robot may stand if level 2 dead-ends
   if (placing.search) {
     std::vector<geometry::Pose> dense;
     for (const auto& p : object.dense) dense.push_back(frame * p);
-    RobotPlacementResult placement;
     try {
       placement = searchRobotPlacement(problem, *model, grasps, dense, placing, settings.seed);
     } catch (const std::invalid_argument& e) {
@@ -685,6 +685,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     next = alternative(stuck);
     return next.has_value();
   };
+  const auto first_object = object;
+  std::size_t placement_used = 0;  // index into placement.ranked (when the robot moved)
   while (true) {
     if (!again) {
       tried.push_back(object.waypoints);
@@ -721,9 +723,28 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     const bool timeout = found.status == SearchStatus::Timeout;
     note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), grasps_searched,
                 found.stalled ? "stalled" : timeout ? "out of time" : "dead end", stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
-    const bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
+    bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
     if (!then.empty()) note(then);
     then.clear();
+    // Nothing left where the robot stands: the next best placement, the object paths afresh.
+    if (!more && !timeout && placement.moved() && placement_used + 1 < placement.ranked.size()) {
+      const auto& other = placement.ranked[++placement_used];
+      problem = placedProblem(asked, other);
+      model = model->placedAt(problem.robotPose());
+      if (!badStart()) {
+        note("the robot moved to placement " + std::to_string(placement_used + 1) + " of " + std::to_string(placement.ranked.size()) + ": " +
+             other.describe());
+        plan.stats.placement = placement.summary() + "; level 2 dead-ended there, so it stands at placement " +
+                               std::to_string(placement_used + 1) + ": " + other.describe();
+        report(plan.stats.placement);
+        tried.clear();
+        query_settings.avoid.clear();
+        object = first_object;
+        next.reset();
+        again = false;
+        continue;
+      }
+    }
     if (!more) break;
     report(format("the arms cannot carry the object past state %zu of path %zu%s: %s", stuck, tried.size(),
                   blocked.empty() ? "" : (" (" + blocked + ")").c_str(), again ? "more grasps" : "level 1 routes around it"));

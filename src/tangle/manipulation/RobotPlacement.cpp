@@ -207,8 +207,11 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
     const auto& best = result.chosen;
     p = scorer.score(p, q, restFor(q), best.start_free ? best.reached : 0);
     ++result.evaluated;
+    if (p.samples == all && better(p, result.asked)) result.ranked.push_back(p);
     if (p.samples == all && better(p, result.chosen)) result.chosen = p;
   }
+  std::stable_sort(result.ranked.begin(), result.ranked.end(), better);
+  if (result.ranked.size() > 1 + settings.fallbacks) result.ranked.resize(1 + settings.fallbacks);
   result.ik_calls = scorer.ik_calls;
   return result;
 }

@@ -27,6 +27,9 @@ struct RobotPlacementSettings {
   std::size_t path_samples = 16;   ///< object path states, evenly spread, each is scored on
   std::size_t grasps_tried = 12;   ///< of the grasp set, spread over it, per state and arm
   int ik_restarts = 3;             ///< of the IK per grasp (a count: the same on any machine)
+  /// Level 2 dead-ends where the best placement puts the robot: the next best are tried, at
+  /// most this many, within the same time limit.
+  std::size_t fallbacks = 2;
 };
 
 /// \brief One placement and its score.
@@ -48,6 +51,8 @@ struct RobotPlacement {
 struct RobotPlacementResult {
   RobotPlacement asked;   ///< where the problem puts the robot
   RobotPlacement chosen;  ///< the best; `asked` unless another is strictly better
+  /// Those strictly better than `asked`, best first (`chosen` first), at most 1 + fallbacks.
+  std::vector<RobotPlacement> ranked;
   std::size_t evaluated = 0;
   std::size_t ik_calls = 0;
   [[nodiscard]] bool moved() const { return chosen.shift > 0 || chosen.turn != 0 || chosen.joints != asked.joints; }
