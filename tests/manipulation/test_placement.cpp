@@ -15,7 +15,7 @@ using namespace tangle;
 
 namespace {
 
-const std::filesystem::path kSource(TANGLE_SOURCE_DIR);
+const std::filesystem::path kSource(TANGLE_SOURCE_DIR);  // the bundled problems
 
 struct Setup {
   scene::Problem problem;
@@ -104,4 +104,25 @@ TEST(RobotPlacement, WhereTheArmsReachTheWholePathTheRobotStays) {
   const auto joints = manipulation::placementJoints(*s.model, settings);
   ASSERT_EQ(joints.size(), 1u);
   EXPECT_EQ(s.model->variables()[static_cast<std::size_t>(joints.front())].name, "torso_lift_joint");
+}
+
+// Where the best-scored placement puts the robot, level 2 can still dead-end between the
+// sampled states (robot 45 cm back, ChangeHole, seed 2: at state 5): the robot moves to the next
+// best placement and the plan made there validates. Work-bounded: the same on a slow machine.
+TEST(RobotPlacement, ADeadEndMovesTheRobotToTheNextBestPlacement) {
+  auto s = takeout();
+  s.problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml", kSource / "problems/ring_card/robot_elsewhere/robot_back_45.yaml");
+  s.problem.time_limit = 600;  // the plan ends in work, not time (a sanitizer build is 10x slower)
+  manipulation::ManipulationSettings settings;
+  settings.seed = 2;
+  settings.search.time_limit = 600;
+  settings.placement.search = true;
+  const auto r = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
+  ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
+  EXPECT_TRUE(r.validation.valid());
+  EXPECT_NE(r.plan.stats.placement.find("dead-ended there, so it stands at placement "), std::string::npos) << r.plan.stats.placement;
+  // Without the fallback the same seed dead-ends at the first placement.
+  settings.placement.fallbacks = 0;
+  const auto only = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
+  EXPECT_EQ(only.status, manipulation::ManipulationStatus::NoGraspSequence) << only.reason;
 }
