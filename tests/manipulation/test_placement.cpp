@@ -44,8 +44,10 @@ geometry::Pose farAway() {
 TEST(RobotPlacement, ARobotOutOfReachIsMovedWhereItsArmsReachAndThePlanValidates) {
   auto s = takeout();
   s.problem.robot_pose = farAway();
+  s.problem.time_limit = 600;  // the outcome is bounded by work, not time (a sanitizer build is 10x slower)
   manipulation::ManipulationSettings settings;
   settings.seed = 1;
+  settings.search.time_limit = 600;
   const auto stays = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
   ASSERT_FALSE(stays.success()) << "the robot reaches TakeOut from 45 cm back: the test needs a farther place";
   EXPECT_EQ(stays.status, manipulation::ManipulationStatus::NoGraspSequence) << stays.reason;  // answered, not timed out
