@@ -33,7 +33,11 @@ asan-test: setup
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" \
 	  -DTANGLE_SANITIZE=address,undefined -DTANGLE_BUILD_BENCH=OFF > /dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
-	@cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
+	@cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -E '$(ASAN_SKIP)'
+
+# Left out under the sanitizers (the Release suite runs them): a robot placement fallback test
+# that plans three placements in a row (minutes under ASan; CI has 90).
+ASAN_SKIP ?= ^RobotPlacement\.ADeadEndMovesTheRobotToTheNextBestPlacement$$
 
 bench: build
 	@$(BUILD_DIR)/bench/tangle_bench --benchmark_min_time=0.5
