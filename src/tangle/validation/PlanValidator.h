@@ -38,7 +38,7 @@ struct ValidationSettings {
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, open_gripper, drop, start, goal, format
+  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
 };
 
