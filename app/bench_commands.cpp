@@ -517,16 +517,31 @@ void benchScenes(const SceneBenchOptions& o) {
       throw scene::SceneError(o.before, 0, "", std::string("--before: not a tangle bench report: ") + e.what());
     }
   }
-  // Load everything first: a bad file is refused before any planning.
+  // Load everything first: a bad file is refused before any planning. A problem that does not
+  // hold in a scene that loads (a pose of it in collision with an obstacle of that scene) is a
+  // failed cell with the loader's reason, not the end of the benchmark.
   std::vector<SceneTask> tasks;
   std::vector<std::string> problem_names;
-  for (const auto& s : scenes)
+  std::vector<benchmark::RunRecord> unposed;
+  for (const auto& s : scenes) {
+    (void)scene::loadScene(s.file);  // a broken scene file is refused
     for (const auto& pf : s.problems) {
-      auto problem = scene::loadProblem(pf, s.file);
+      scene::Problem problem;
+      try {
+        problem = scene::loadProblem(pf, s.file);
+      } catch (const scene::SceneError& e) {
+        problem.name = pf.stem().string();
+        if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end()) problem_names.push_back(problem.name);
+        for (std::uint32_t seed = 1; seed <= o.runs; ++seed)
+          unposed.push_back(failedRecord({problem, s.label, *strategy, seed}, std::string("bad_input: the problem does not hold in this scene: ") + e.what()));
+        std::fprintf(stderr, "%s in %s: %s\n", problem.name.c_str(), s.label.c_str(), e.what());
+        continue;
+      }
       if (o.time_limit > 0) problem.time_limit = o.time_limit;
       if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end()) problem_names.push_back(problem.name);
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) tasks.push_back({problem, s.label, *strategy, seed});
     }
+  }
   if (tasks.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
@@ -537,7 +552,8 @@ void benchScenes(const SceneBenchOptions& o) {
   std::printf("machine: %s, %u cores; build %s; tangle %s; %s\n\n", machine.cpu.c_str(), machine.cores, machine.build_type.c_str(),
               machine.version.c_str(), machine.date.c_str());
   std::fflush(stdout);
-  const auto runs = runTasks(tasks, o.jobs, settings, o.robot, o.quiet);
+  auto runs = runTasks(tasks, o.jobs, settings, o.robot, o.quiet);
+  runs.insert(runs.end(), unposed.begin(), unposed.end());
 
   std::printf("%-24s", "scene");
   for (const auto& p : problem_names) std::printf(" %-22s", p.c_str());
