@@ -542,7 +542,7 @@ void benchScenes(const SceneBenchOptions& o) {
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) tasks.push_back({problem, s.label, *strategy, seed});
     }
   }
-  if (tasks.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
+  if (tasks.empty() && unposed.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
   settings.placement = o.placement.settings();

@@ -160,6 +160,19 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   const auto truncated = write("cli_truncated.json", validPlanText().substr(0, 500));
   EXPECT_EQ(run("validate takeout " + truncated.string()), 2);
   EXPECT_EQ(run("roadmap info " + truncated.string()), 2);
+  // A problem that does not hold in a changed scene (CenterHook's via pose meets the pillar) is
+  // a failed cell of the scene benchmark, named with the loader's reason, not its end.
+  {
+    const auto report = scratch() / "unposed_scenes.json";
+    EXPECT_EQ(run("bench scenes --scene " + (kSource / "problems/ring_card/changed/pillar_front.yaml").string() +
+                  " --problem center_hook --runs 1 -q --json " + report.string()),
+              0);
+    std::ifstream in(report);
+    const auto j = nlohmann::json::parse(in);
+    ASSERT_EQ(j.at("runs").size(), 1u);
+    EXPECT_FALSE(j.at("runs")[0].at("valid").get<bool>());
+    EXPECT_NE(j.at("runs")[0].at("reason").get<std::string>().find("off_card"), std::string::npos);
+  }
   // The placement's flags: a joint an arm moves, one the robot lacks, a shift that is no number.
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-joints r_elbow_flex_joint"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-joints no_such_joint"), 2);
