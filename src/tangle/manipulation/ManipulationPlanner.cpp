@@ -723,7 +723,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     const bool timeout = found.status == SearchStatus::Timeout;
     note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), grasps_searched,
                 found.stalled ? "stalled" : timeout ? "out of time" : "dead end", stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
-    bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
+    const bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
     if (!then.empty()) note(then);
     then.clear();
     // Nothing left where the robot stands: the next best placement, the object paths afresh.
