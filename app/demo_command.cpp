@@ -111,7 +111,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
   const auto robot_files = scene::robotFor(problems.front());
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   const auto& first = problems.front();
-  robot::requireTwoGrippingArms(*model, first.rest_state);
+  robot::requireGrippingArms(*model, first.rest_state);
   robot::RobotCollision rc(model, *first.scene, first.start);
   std::printf("\nrobot %s (%s): %zu joint variables, groups", model->name().c_str(), robot_files.urdf.c_str(), model->variables().size());
   for (const auto& g : model->groups()) std::printf(" %s", g.name.c_str());

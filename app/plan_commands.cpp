@@ -46,6 +46,7 @@ struct PlanOptions {
   PlacementChoice placement;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
+  std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
   bool quiet = false;
 };
 
@@ -89,7 +90,7 @@ void runPlan(const PlanOptions& o) {
   if (o.time_limit > 0) problem.time_limit = o.time_limit;  // the flag replaces the problem's limit, up or down
   const auto robot_files = o.robot.filesFor(problem);
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
-  robot::requireTwoGrippingArms(*model, problem.rest_state);
+  robot::requireGrippingArms(*model, problem.rest_state);
   o.placement.check(*model);
   if (problem.robot_placement && !problem.robot_placement->joints.empty()) {
     manipulation::RobotPlacementSettings named;
@@ -107,6 +108,7 @@ void runPlan(const PlanOptions& o) {
   settings.seed = o.seed;
   settings.search.time_limit = problem.time_limit;
   settings.placement = o.placement.settings();
+  settings.put_down.max_paths = o.put_downs;
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -140,9 +142,14 @@ void runPlan(const PlanOptions& o) {
 
 void runValidate(const ValidateOptions& o) {
   const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
-  const auto robot_files = o.robot.filesFor(problem);
-  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   const auto plan = plan::loadPlan(o.plan);
+  // The robot the plan names, when it is a bundled one and no flag says otherwise (a plan made
+  // with `tangle plan --robot`); else the problem's.
+  auto robot_files = o.robot.filesFor(problem);
+  if (o.robot.name.empty() && o.robot.urdf.empty())
+    for (const auto& r : scene::bundledRobots())
+      if (r.name == plan.robot && r.files.urdf != robot_files.urdf) robot_files = r.files;
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
   validation::ValidationSettings settings;
   settings.resolution = o.resolution;
   const auto report = validation::validatePlan(plan, problem, model, settings);
@@ -177,6 +184,11 @@ void addPlanCommands(CLI::App& app) {
   plan->add_option("--time-limit", p.time_limit, "seconds for the whole plan (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
   plan->add_option("--html", p.html, "also write a self-contained HTML file that plays the plan in a browser (no server)");
+  plan->add_option("--put-downs", p.put_downs,
+                   "object paths through a placement on a table that level 2 may ask for, to put the object down and take it again "
+                   "(0: never; a one-armed robot changes grasps only so)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 16));
   p.robot.addOptions(plan);
   p.placement.addOptions(plan);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");

@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto model = tangle::robot::RobotModel::load(robots / "pr2_dual_arm.urdf", srdf);
     (void)tangle::robot::grippingArms(*model);
-    tangle::robot::requireTwoGrippingArms(*model, "tucked");
+    tangle::robot::requireGrippingArms(*model, "tucked");
   } catch (const tangle::scene::SceneError&) {
   }
   return 0;

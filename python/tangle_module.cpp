@@ -59,7 +59,7 @@ Task loadTask(const std::string& problem, const std::string& scene, const std::s
   t.problem = scene::loadProblem(problemFile(problem), scene);
   const auto files = urdf.empty() ? scene::robotFor(t.problem, robot) : scene::RobotFiles{urdf, srdf};
   t.robot = robot::RobotModel::load(files.urdf, files.srdf);
-  robot::requireTwoGrippingArms(*t.robot, t.problem.rest_state);
+  robot::requireGrippingArms(*t.robot, t.problem.rest_state);
   t.grasps = manipulation::loadGraspSetFor(*t.problem.scene);
   t.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
   return t;
@@ -165,7 +165,7 @@ PYBIND11_MODULE(_tangle, m) {
 
   m.def(
       "plan",
-      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot) {
+      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs) {
         const auto s = manipulation::strategyFromString(strategy);
         if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
         if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
@@ -177,11 +177,13 @@ PYBIND11_MODULE(_tangle, m) {
         if (time_limit > 0) problem.time_limit = time_limit;
         settings.search.time_limit = problem.time_limit;
         settings.placement.search = place_robot;
+        if (put_downs < 0 || put_downs > 16) throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
+        settings.put_down.max_paths = static_cast<std::size_t>(put_downs);
         py::gil_scoped_release release;
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
       py::arg("task"), py::kw_only(), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
-      py::arg("place_robot") = false,
+      py::arg("place_robot") = false, py::arg("put_downs") = static_cast<int>(manipulation::PutDownSettings{}.max_paths),
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 

@@ -5,6 +5,7 @@ add_library(tangle
   tangle/geometry/ProceduralMeshes.cpp
   tangle/geometry/MeshIO.cpp
   tangle/geometry/MeshSampling.cpp
+  tangle/geometry/Support.cpp
   tangle/collision/AllowedCollisionMatrix.cpp
   tangle/collision/FclCollisionWorld.cpp
   tangle/collision/MotionCheck.cpp
@@ -37,6 +38,7 @@ add_library(tangle
   tangle/manipulation/Search.cpp
   tangle/manipulation/ManipulationPlanner.cpp
   tangle/manipulation/RobotPlacement.cpp
+  tangle/manipulation/PutDown.cpp
   tangle/plan/Plan.cpp
   tangle/util/AtomicFile.cpp
   tangle/util/DataPaths.cpp

@@ -20,6 +20,7 @@ add_executable(tangle_tests
   manipulation/test_changed_scenes.cpp
   manipulation/test_own_task.cpp
   manipulation/test_placement.cpp
+  manipulation/test_put_down.cpp
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp

@@ -11,6 +11,7 @@
 #include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/Pose.h"
 #include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/Support.h"
 
 using namespace tangle::geometry;
 constexpr double kPi = std::numbers::pi;
@@ -219,4 +220,39 @@ TEST(MeshSampling, RaysHitTheNearFaceAndSurfacePointsLieOnTheSurface) {
   // Offsetting a box's vertices along their normals grows it (corners move diagonally).
   const auto grown = offsetAlongNormals(box, 0.001);
   EXPECT_GT(signedVolume(grown), signedVolume(box));
+}
+
+TEST(Support, ConvexHullAndDepthInside) {
+  const std::vector<Eigen::Vector2d> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}};  // an inner and an edge point
+  const auto hull = convexHull(square);
+  ASSERT_EQ(hull.size(), 4u);
+  EXPECT_NEAR(depthInside(hull, {0.5, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(depthInside(hull, {0.9, 0.5}), 0.1, 1e-12);
+  EXPECT_LT(depthInside(hull, {1.2, 0.5}), 0.0);
+  EXPECT_EQ(depthInside(convexHull({{0, 0}, {1, 1}}), {0.5, 0.5}), -std::numeric_limits<double>::infinity());
+}
+
+TEST(Support, ABoxRestsOnATableFaceWithItsCentreOverIt) {
+  const auto box = makeBox({0.04, 0.02, 0.01});
+  const Eigen::Vector3d com = centreOfMass(box);
+  EXPECT_LT(com.norm(), 1e-12);
+  // A table 0.6 x 1.0 x 0.04 centred at (0.65, 0, 0.70): its top at 0.72.
+  const auto face = topFace("table", {0.6, 1.0, 0.04}, makePose({0.65, 0.0, 0.70}, Eigen::Quaterniond::Identity()));
+  ASSERT_TRUE(face.has_value());
+  EXPECT_NEAR(face->z, 0.72, 1e-12);
+  const Pose on = makePose({0.65, 0.0, 0.72 + 0.005 + 0.0002}, Eigen::Quaterniond::Identity());
+  const auto r = restingOn(box, com, on, *face, 1e-3, 5e-4, 2e-3);
+  EXPECT_TRUE(r.stable) << r.reason;
+  EXPECT_NEAR(r.margin, 0.01, 1e-9);  // the nearer of the half sides, 10 mm
+  // Floating 5 cm over it, or with its centre beyond the table's near edge (x = 0.35): not resting.
+  EXPECT_FALSE(restingOn(box, com, makePose({0.65, 0.0, 0.775}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3).stable);
+  const auto over = restingOn(box, com, makePose({0.345, 0.0, 0.7252}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3);
+  EXPECT_FALSE(over.stable);
+  EXPECT_NE(over.reason.find("centre of mass"), std::string::npos) << over.reason;
+  // A box standing on its edge (turned 45 deg about x) touches along a line only.
+  const Pose edge = makePose({0.65, 0.0, 0.72 + 0.0112}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitX())));
+  EXPECT_FALSE(restingOn(box, com, edge, *face, 1e-3, 5e-4, 2e-3).stable);
+  // A face turned upside down is still a top face (the box's -z side is up then).
+  EXPECT_TRUE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())))).has_value());
+  EXPECT_FALSE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())))).has_value());
 }

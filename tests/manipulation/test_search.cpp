@@ -17,13 +17,15 @@ namespace {
 // grasp, at); anything not scripted follows 0 states. Nodes are numbered as created.
 class ScriptedSpace final : public SearchSpace {
  public:
-  explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3) : states_(states), grasps_(grasps) {}
+  explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3, int arms = 2) : states_(states), grasps_(grasps), arms_(arms) {}
   void follows(int arm, std::size_t grasp, std::size_t at, std::size_t length) { lengths_[{arm, grasp, at}] = length; }
   void failsToPlan(int arm, std::size_t grasp, std::size_t at) { failing_.insert({arm, grasp, at}); }
   void cannotLetGoAt(std::size_t at) { stuck_.insert(at); }
+  void restsAtState(std::size_t at) { resting_.insert(at); }
+  [[nodiscard]] bool restsAt(std::size_t state) const override { return resting_.contains(state); }
 
   [[nodiscard]] std::size_t pathStates() const override { return states_; }
-  [[nodiscard]] int arms() const override { return 2; }
+  [[nodiscard]] int arms() const override { return arms_; }
   [[nodiscard]] std::size_t grasps() const override { return grasps_; }
   std::size_t followLength(const SearchNode&, int arm, std::size_t grasp, std::size_t at) override {
     followed.insert(at);
@@ -48,6 +50,8 @@ class ScriptedSpace final : public SearchSpace {
 
  private:
   std::size_t states_, grasps_;
+  int arms_;
+  std::set<std::size_t> resting_;
   std::map<std::tuple<int, std::size_t, std::size_t>, std::size_t> lengths_;
   std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
   std::set<std::size_t> stuck_;
@@ -265,4 +269,46 @@ TEST(Search, AStallAsksOnceAndEndsOnlyWhenThereIsSomethingElse) {
       }
     }
   }
+}
+
+TEST(Search, OneArmChangesGraspsByPuttingTheObjectDownWhereItRests) {
+  ScriptedSpace space(30, 3, /*arms=*/1);
+  space.follows(0, 0, 0, 12);  // carries the object to state 11 and no farther
+  space.restsAtState(6);       // where it rests on the way (a table under it)
+  space.follows(0, 2, 6, 24);  // the same arm, another grasp, from there to the goal
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {0, 2, 6}}));
+}
+
+TEST(Search, OneArmWithNowhereToPutTheObjectDownDeadEnds) {
+  ScriptedSpace space(30, 3, /*arms=*/1);
+  space.follows(0, 0, 0, 12);
+  space.follows(0, 2, 6, 24);  // would carry it on, but the object cannot be left at state 6
+  const auto r = searchGrasps(space, noEarlierPoints());
+  EXPECT_EQ(r.status, SearchStatus::NoSolution);
+  EXPECT_EQ(space.followed, (std::set<std::size_t>{0}));  // no handover points with one arm
+}
+
+TEST(Search, APlacementJustPastTheReachIsCarriedTo) {
+  // The hold reaches state 9; state 10 is a placement (level 1's path through it begins there).
+  ScriptedSpace space(30, 3, /*arms=*/1);
+  space.follows(0, 1, 0, 10);
+  space.restsAtState(10);
+  space.follows(0, 0, 10, 20);
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 1, 0}, {0, 0, 10}}));
+}
+
+TEST(Search, TwoArmsHandOverBeforeTheyPutTheObjectDown) {
+  ScriptedSpace space(30);
+  space.follows(0, 0, 0, 12);
+  space.restsAtState(6);
+  space.follows(1, 1, 11, 19);  // a handover at the last state reaches the goal
+  space.follows(0, 2, 6, 24);   // so does a put-down, but it is tried only after
+  const auto r = searchGrasps(space, noEarlierPoints());
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {1, 1, 11}}));
+  EXPECT_FALSE(space.followed.contains(6));
 }

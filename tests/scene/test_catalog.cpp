@@ -110,7 +110,7 @@ TEST(Robots, BundledRobotsAreFoundAndNamedInScenesAndProblems) {
   const auto robots = scene::discoverRobots(kSource / "robots");
   std::vector<std::string> names;
   for (const auto& r : robots) names.push_back(r.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"panda_dual_arm", "pr2_dual_arm"}));  // sorted
+  EXPECT_EQ(names, (std::vector<std::string>{"panda_dual_arm", "pr2_dual_arm", "pr2_one_arm"}));  // sorted
   test::TempDir dir("tangle_catalog");
   writeClass(dir / "c", "c", "p");
   const auto problem = scene::loadProblem(dir / "c/a.yaml");
@@ -157,16 +157,16 @@ TEST(Robots, PackageUrisResolveAgainstTheSearchPath) {
   EXPECT_NE(e.find("TANGLE_PACKAGE_PATH"), std::string::npos) << e;
 }
 
-TEST(Robots, LevelTwoNeedsTwoGrippingArmsAndARestState) {
+TEST(Robots, LevelTwoNeedsAGrippingArmAndWithTwoARestState) {
   const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
-  EXPECT_NO_THROW(robot::requireTwoGrippingArms(*model, "tucked"));
-  auto e = errorOf([&] { robot::requireTwoGrippingArms(*model, "folded"); });
+  EXPECT_NO_THROW(robot::requireGrippingArms(*model, "tucked"));
+  auto e = errorOf([&] { robot::requireGrippingArms(*model, "folded"); });
   EXPECT_NE(e.find("pr2_dual_arm.srdf"), std::string::npos) << e;
   EXPECT_NE(e.find("folded"), std::string::npos) << e;
   EXPECT_NE(e.find("tucked"), std::string::npos) << e;  // the known states
-  e = errorOf([&] { robot::requireTwoGrippingArms(*model, "open"); });  // a gripper's state: sets no arm joint
+  e = errorOf([&] { robot::requireGrippingArms(*model, "open"); });  // a gripper's state: sets no arm joint
   EXPECT_NE(e.find("every arm joint"), std::string::npos) << e;
-  // One end effector only: refused naming the SRDF.
+  // One end effector: a one-armed robot, which needs no rest state; none: refused naming the SRDF.
   test::TempDir dir("tangle_robot");
   std::ifstream in(kSource / "robots/pr2_dual_arm.srdf");
   std::string srdf((std::istreambuf_iterator<char>(in)), {});
@@ -174,9 +174,14 @@ TEST(Robots, LevelTwoNeedsTwoGrippingArmsAndARestState) {
   srdf.erase(at, srdf.find('\n', at) - at);
   write(dir / "one_arm.srdf", srdf);
   const auto one = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", dir / "one_arm.srdf");
-  e = errorOf([&] { robot::requireTwoGrippingArms(*one, "tucked"); });
-  EXPECT_NE(e.find("one_arm.srdf"), std::string::npos) << e;
-  EXPECT_NE(e.find("1 arm"), std::string::npos) << e;
+  EXPECT_NO_THROW(robot::requireGrippingArms(*one, "folded"));
+  const auto right = srdf.find("  <end_effector name=\"right_hand\"");
+  srdf.erase(right, srdf.find('\n', right) - right);
+  write(dir / "no_arm.srdf", srdf);
+  const auto none = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", dir / "no_arm.srdf");
+  e = errorOf([&] { robot::requireGrippingArms(*none, "tucked"); });
+  EXPECT_NE(e.find("no_arm.srdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("no arm with an end effector"), std::string::npos) << e;
 }
 
 TEST(AtomicFile, APlantedSymlinkIsNeverFollowedAndNothingIsLeftOnError) {

@@ -9,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include "tangle/manipulation/PutDown.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
@@ -49,8 +50,12 @@ std::string format(const char* fmt, auto... args) {
 // The geometry behind the search: the robot, the scene and the object path.
 class HandoverSpace final : public SearchSpace {
  public:
+  // `carries`: path states the object gets to from the state before by the holding arm's
+  // planned motion, not along the path: where level 1's path through a placement begins (the
+  // object is put down there, PutDown.h).
   HandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem, const GraspSet& grasps,
-                std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress, plan::PlanStats& stats)
+                std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress, plan::PlanStats& stats,
+                std::vector<std::size_t> carries = {})
       : model_(model->placedAt(problem.robotPose())),  // where the problem says the robot stands
         problem_(problem),
         grasps_(grasps),
@@ -59,8 +64,14 @@ class HandoverSpace final : public SearchSpace {
         progress_(progress),
         stats_(stats),
         arms_(robot::grippingArms(*model_)),
-        collision_(model_, *problem.scene, path_.front()) {
-    if (arms_.size() < 2) throw std::invalid_argument("manipulation planning needs two arms with grippers; robot " + model_->name() + " has " + std::to_string(arms_.size()));
+        collision_(model_, *problem.scene, path_.front()),
+        rests_(restingStates(*problem.scene, path_, settings.put_down)) {
+    if (arms_.empty()) throw std::invalid_argument("manipulation planning needs an arm with a gripper; robot " + model_->name() + " has none");
+    for (std::size_t j : carries) {
+      if (j == 0 || j >= path_.size()) throw std::invalid_argument("a carried put-down at path state " + std::to_string(j) + " of " + std::to_string(path_.size()));
+      rests_[j] = true;  // a placement: stable by construction
+      pieces_.emplace(j, std::vector<geometry::Pose>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(j)));
+    }
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
     openings_ = grasps_.finger_openings;
@@ -74,13 +85,16 @@ class HandoverSpace final : public SearchSpace {
   [[nodiscard]] std::size_t pathStates() const override { return path_.size(); }
   [[nodiscard]] int arms() const override { return static_cast<int>(arms_.size()); }
   [[nodiscard]] std::size_t grasps() const override { return grasps_.grasps.size(); }
+  [[nodiscard]] bool restsAt(std::size_t state) const override { return state < rests_.size() && rests_[state]; }
+  /// The take-over planned so far whose grasp carries the object farthest.
+  [[nodiscard]] const std::optional<Candidate>& farthestHold() const { return farthest_; }
 
   std::size_t followLength(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) override {
     const auto key = std::make_tuple(from.id, arm, grasp, at);
     if (const auto it = follows_.find(key); it != follows_.end()) return it->second.followed;
     const auto t0 = Clock::now();
     // The robot as it will be: the new arm holds, every other arm tucked with its fingers open.
-    Eigen::VectorXd rest = stateAt(from, at);
+    Eigen::VectorXd rest = stateAt(from, std::min(at, lastHeld(from)));
     for (int other = 0; other < arms(); ++other) {
       if (other == arm) continue;
       tuck(rest, other);
@@ -103,8 +117,9 @@ class HandoverSpace final : public SearchSpace {
       auto g = followFrom(arm, grasp, at, attempt, rest, seed);
       f.ik_calls += g.ik_calls;
       // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
-      // where it holds the object now (the follow above had it tucked).
-      if (from.arm >= 0 && g.followed > 0) {
+      // where it holds the object now (the follow above had it tucked). Where the object
+      // rests, the old hand puts it down and leaves first.
+      if (from.arm >= 0 && g.followed > 0 && !restsAt(at)) {
         Eigen::VectorXd both = stateAt(from, at);
         robot::setGroupValues(group, g.arm.front(), both);
         both[info.finger] = grasps_.finger_open;
@@ -147,7 +162,10 @@ class HandoverSpace final : public SearchSpace {
       }
     const auto& info = arms_[static_cast<std::size_t>(arm)];
     collision_.detachObject();
-    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], path_, at, rest, seed, settings_.follow, deadline_);
+    // A follow ends before a carried put-down: level 1 certified no motion into it.
+    const auto piece = pieces_.upper_bound(at);
+    const auto& along = piece == pieces_.end() ? path_ : piece->second;
+    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], along, at, rest, seed, settings_.follow, deadline_);
     known.emplace_back(rest, f);
     return f;
   }
@@ -158,16 +176,43 @@ class HandoverSpace final : public SearchSpace {
     const auto& group = model_->group(info.group);
     const Grasp& grasp = grasps_.grasps[c.grasp];
     const bool root = from.arm < 0;
+    const bool put_down = !root && restsAt(c.at);
     std::vector<plan::Segment> segments;
-    Eigen::VectorXd q = stateAt(from, c.at);
+    // A put-down at the state after the holding arm's reach: that arm carries the object there.
+    const bool carry = !root && c.at > lastHeld(from);
+    Eigen::VectorXd q = stateAt(from, carry ? lastHeld(from) : c.at);
     std::vector<plan::Hold> old_hold;
     if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
-    const geometry::Pose resting = path_[c.at];
     auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
-      report(format("  %s %s at state %zu: %s", info.group.c_str(), grasp.name.c_str(), c.at, why.c_str()));
+      report(format("  %s %s at state %zu%s: %s", info.group.c_str(), grasp.name.c_str(), c.at, put_down ? " (put down)" : "", why.c_str()));
       return std::nullopt;
     };
-    setHolds(old_hold, resting);
+    setHolds(old_hold, path_[c.at]);
+
+    // Where the object rests, the holding hand puts it down (it stays where the hand leaves
+    // it), lets go and backs off; it tucks away unless it takes the object again itself.
+    if (put_down) {
+      const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
+      const auto& old_group = model_->group(old_info.group);
+      if (carry) {
+        auto moved = carryTo(from, c.at, q, old_hold);
+        if (!moved) return fail(last_carry_failure_);
+        segments.push_back(std::move(*moved));
+      }
+      setHolds({}, objectPose(q, old_hold));
+      old_hold.clear();
+      auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, {});
+      if (!release) return fail("its fingers cannot open where it puts the object down without touching something");
+      segments.push_back(std::move(*release));
+      const auto retreat = backOff(old_info.group, q, robot::groupValues(old_group, q));
+      if (!retreat.success()) return fail("the hand cannot back off from the object it put down: " + retreat.reason);
+      segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, {}));
+      if (c.arm != from.arm) {
+        auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
+        if (!away.success()) return fail("the arm that put it down cannot tuck away: " + away.reason);
+        segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, {}));
+      }
+    }
 
     // At the start: the other arms tuck away and every gripper opens.
     if (root) {
@@ -210,7 +255,7 @@ class HandoverSpace final : public SearchSpace {
     const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};
 
     // The old arm lets go, backs off along its own approach axis and tucks away.
-    if (!root) {
+    if (!root && !put_down) {
       const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
       const auto& old_group = model_->group(old_info.group);
       auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, new_hold);
@@ -232,6 +277,7 @@ class HandoverSpace final : public SearchSpace {
     node.grasp = c.grasp;
     node.at = c.at;
     nodes_.push_back(std::move(node));
+    if (!farthest_ || c.reach > farthest_->reach) farthest_ = c;
     report(format("%s %s takes the object at state %zu and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
                   c.at, c.reach - 1, path_.size() - 1));
     return nodes_.size() - 1;
@@ -262,6 +308,7 @@ class HandoverSpace final : public SearchSpace {
   }
 
   bool canLetGo(const SearchNode& node, std::size_t at) override {
+    if (at > lastHeld(node)) return true;  // carried there first: the take-over finds out
     const auto key = std::make_pair(node.id, at);
     if (const auto it = let_go_.find(key); it != let_go_.end()) return it->second;
     // The object stays where it is (the new hand will hold it there); the old hand opens to one
@@ -318,7 +365,7 @@ class HandoverSpace final : public SearchSpace {
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const Node& n = nodes_[chain[i].id];
       out.insert(out.end(), n.segments.begin(), n.segments.end());
-      const std::size_t end = i + 1 < chain.size() ? chain[i + 1].at : chain[i].reach - 1;
+      const std::size_t end = std::min(i + 1 < chain.size() ? chain[i + 1].at : chain[i].reach - 1, n.at + n.follow->arm.size() - 1);
       plan::Segment transfer;
       transfer.kind = plan::SegmentKind::Transfer;
       const auto& info = arms_[static_cast<std::size_t>(n.arm)];
@@ -377,6 +424,55 @@ class HandoverSpace final : public SearchSpace {
   void tuck(Eigen::VectorXd& q, int arm) const {
     const auto& g = model_->group(arms_[static_cast<std::size_t>(arm)].group);
     robot::setGroupValues(g, robot::groupValues(g, tucked_), q);
+  }
+
+  // The last path state node `n`'s arm holds the object at.
+  std::size_t lastHeld(const SearchNode& n) const {
+    if (n.arm < 0) return 0;
+    const Node& node = nodes_[n.id];
+    return node.at + node.follow->arm.size() - 1;
+  }
+
+  // The holding arm of `from` carries the object from where it holds it (`q`, advanced) to
+  // path state `to` with a planned motion (the object attached; IK with the same grasp at the
+  // goal): a transfer segment, or nothing (last_carry_failure_ says why).
+  std::optional<plan::Segment> carryTo(const SearchNode& from, std::size_t to, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
+    const auto& info = arms_[static_cast<std::size_t>(from.arm)];
+    const auto& group = model_->group(info.group);
+    const Grasp& grasp = grasps_.grasps[from.grasp];
+    setHolds(holds, path_[to]);
+    // The arm there: the first of a few IK solutions that touches nothing but the object.
+    auto ik = settings_.follow.ik;
+    std::optional<Eigen::VectorXd> there;
+    last_carry_failure_ = "the holding arm cannot reach where the object is put down";
+    for (std::uint32_t attempt = 0; attempt < 4 && !there; ++attempt) {
+      ik.seed = settings_.seed * 7919u + static_cast<std::uint32_t>(to) * 31u + attempt;
+      const auto goal = robot::solveIkGlobal(*model_, group, path_[to] * grasp.object_T_tool, robot::groupValues(group, q), ik, &q);
+      ++stats_.ik_calls;
+      if (!goal.success()) continue;
+      Eigen::VectorXd at = q;
+      robot::setGroupValues(group, goal.q, at);
+      collision_.setPositions(at);
+      if (const auto c = collision_.firstContact()) {
+        last_carry_failure_ = "where the object is put down the holding arm touches something (" + c->a + " touches " + c->b + ")";
+        continue;
+      }
+      there = goal.q;
+    }
+    if (!there) return std::nullopt;
+    auto r = planArm(info.group, q, robot::groupValues(group, q), *there);
+    if (!r.success()) {
+      last_carry_failure_ = "no motion carries the object to where it is put down: " + r.reason;
+      return std::nullopt;
+    }
+    // Waypoints at most a twentieth of a radian apart: a transfer's steps are small.
+    std::vector<Eigen::VectorXd> fine{r.path.front()};
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      const Eigen::VectorXd step = r.path[i] - r.path[i - 1];
+      const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(step.cwiseAbs().maxCoeff() / 0.05)));
+      for (std::size_t k = 1; k <= n; ++k) fine.push_back(r.path[i - 1] + step * (static_cast<double>(k) / static_cast<double>(n)));
+    }
+    return armSegment(plan::SegmentKind::Transfer, group, q, fine, holds);
   }
 
   // The robot when node `n`'s arm has carried the object to path state `k`.
@@ -515,6 +611,10 @@ class HandoverSpace final : public SearchSpace {
   geometry::Pose resting_ = geometry::Pose::Identity();
   Clock::time_point deadline_ = Clock::time_point::max();
   std::vector<double> openings_;  // the grasp file's, widest first: a fixture near the object may leave room for a narrow one only
+  std::vector<bool> rests_;       // per path state: the object rests there stably (PutDown.h)
+  std::optional<Candidate> farthest_;
+  std::map<std::size_t, std::vector<geometry::Pose>> pieces_;  // carried put-down state -> the path before it
+  std::string last_carry_failure_;
 };
 
 }  // namespace
@@ -529,7 +629,7 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
 ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
                                     std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                                     const ProgressFn& progress) {
-  robot::requireTwoGrippingArms(*model, asked.rest_state);
+  robot::requireGrippingArms(*model, asked.rest_state);
   requireGraspsFit(grasps, asked.scene->object);
   // The problem as planned: where the robot stands (and its torso) may be chosen below.
   scene::Problem problem = asked;
@@ -617,10 +717,12 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   // Level 1 asked again: a path that routes around the stretch from `stuck` on (added to
   // those routed around before); nothing when it has no other.
   std::vector<geometry::Pose> path;
+  std::vector<std::size_t> carries, next_carries;  // carried put-downs (HandoverSpace) of the current path, and of `next`
   auto alternative = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
     const std::size_t avoided = query_settings.avoid.size();
     for (std::size_t k = stuck; k < path.size() && k < stuck + settings.avoid_states; k += 4) query_settings.avoid.push_back(to_frame * path[k]);
     auto r = objectPath(settings.seed + static_cast<std::uint32_t>(tried.size()));
+    next_carries.clear();
     if (r.success() && !seen(r.waypoints)) return r;
     query_settings.avoid.resize(avoided);
     alsoTried(r.success() ? "level 1 has no other object path around it" : "no other object path (" + r.reason + ")");
@@ -674,13 +776,97 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     }
     if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad + " (" + plan.stats.placement + ")");
   }
+  // A path through a stable placement near where the grasps got stuck (at `stuck`): the path
+  // as it is up to the state before, from which the holding arm carries the object to the
+  // placement with a planned motion (a carry) and puts it down, then level 1's path from the
+  // placement through the stops not passed yet. Placements the holding hand reaches and some
+  // arm takes again, nearest first.
+  std::size_t put_down_paths = 0;
+  std::vector<geometry::Pose> put_down_places;  // asked for already
+  const bool lazy = settings.search.strategy == Strategy::Lazy;
   std::unique_ptr<HandoverSpace> space;
+  auto putDownPath = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
+    if (!lazy || put_down_paths >= settings.put_down.max_paths || path.empty()) return std::nullopt;
+    ++put_down_paths;
+    const std::size_t k = std::min(stuck > 0 ? stuck - 1 : 0, path.size() - 1);
+    std::vector<geometry::Pose> stops;
+    std::size_t from = 0, passed = 0;  // the vias the path passes by state k
+    for (const auto& v : problem.via) {
+      while (from < path.size() && !(path[from].translation().isApprox(v.translation(), 1e-9) && geometry::rotationAngle(path[from], v) < 1e-6)) ++from;
+      if (from > k) break;
+      ++passed;
+    }
+    for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
+    stops.push_back(to_frame * problem.goal);
+    const auto t_place = Clock::now();
+    const auto places = stablePlacements(*problem.scene, path[k], settings.put_down);
+    GraspReach reach(*model, all, 12, 3, settings.seed);
+    robot::RobotCollision collision(model, *problem.scene, path[k]);
+    Eigen::VectorXd rest = startConfiguration(*model, problem);
+    if (robot::grippingArms(*model).size() > 1) rest = model->withState(problem.rest_state, rest);
+    robot::RobotData data;
+    robot::forwardKinematics(*model, rest, data);
+    object_planning::QuerySettings qs = query_settings;
+    qs.avoid.clear();  // the stretch the old grasps could not pass: a new grasp carries it on
+    std::size_t asked_of_level_1 = 0, reachable = 0;
+    std::string why;
+    plan.stats.object_planning_time_s += since(t_place);
+    for (const auto& place : places) {
+      if (asked_of_level_1 >= settings.put_down.tried || Clock::now() > deadline) break;
+      if (std::any_of(put_down_places.begin(), put_down_places.end(), [&](const geometry::Pose& p) {
+            return (p.translation() - place.pose.translation()).norm() < 0.01 && geometry::rotationAngle(p, place.pose) < 0.1;
+          }))
+        continue;
+      // The hand that carried the object farthest puts it down there, and an arm takes it again.
+      const auto& holder = space ? space->farthestHold() : std::nullopt;
+      if (holder && !reach.reachesWith(*model, collision, data, static_cast<std::size_t>(holder->arm), place.pose, rest, holder->grasp)) continue;
+      bool reached = false;
+      for (std::size_t a = 0; a < reach.arms().size() && !reached; ++a) reached = reach.reaches(*model, collision, data, a, place.pose, rest);
+      if (!reached) continue;
+      put_down_places.push_back(place.pose);
+      ++reachable;
+      ++asked_of_level_1;
+      std::vector<geometry::Pose> legs = stops;
+      legs.insert(legs.begin(), to_frame * place.pose);
+      qs.seed = settings.seed + static_cast<std::uint32_t>(tried.size());
+      qs.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+      const auto tq = Clock::now();
+      auto r = query.query(legs, qs);
+      plan.stats.object_planning_time_s += since(tq);
+      if (!r.success()) {
+        why = "level 1 found no path through the placement (" + r.reason + ")";
+        continue;
+      }
+      object_planning::QueryResult combined = r;
+      combined.dense.clear();
+      for (std::size_t i = 0; i <= k; ++i) combined.dense.push_back(to_frame * path[i]);
+      combined.dense.insert(combined.dense.end(), r.dense.begin(), r.dense.end());
+      combined.waypoints.insert(combined.waypoints.begin(), to_frame * path.front());
+      for (std::size_t i = 0; i < k; ++i) combined.length += query.fullSpace().distance(to_frame * path[i], to_frame * path[i + 1]);
+      next_carries.clear();
+      for (std::size_t c : carries)
+        if (c <= k) next_carries.push_back(c);
+      next_carries.push_back(k + 1);
+      alsoTried(format("a path that puts the object down %s (carried there from state %zu)", place.describe().c_str(), k));
+      return combined;
+    }
+    if (why.empty())
+      why = places.empty() ? format("no stable placement on a support face within %.2f m of state %zu", settings.put_down.max_distance, k)
+                           : format("none of %zu stable placements near state %zu that an arm reaches with a grasp", places.size(), k);
+    alsoTried("no put-down: " + why);
+    return std::nullopt;
+  };
+
   SearchResult found;
   std::optional<object_planning::QueryResult> next;  // the path to try next, when level 1 gave another
   bool again = false;                                // try the same path again, with more grasps
-  // What to try after a stall or dead end at `stuck`: more grasps first, then another path.
+  const bool one_arm = robot::grippingArms(*model).size() < 2;
+  // What to try after a stall or dead end at `stuck`: more grasps first, then another path
+  // (one through a placement to put the object down: first with one arm, last with two).
   auto prepareNext = [&](std::size_t stuck) {
     if (!generated && addGeneratedGrasps()) return again = true;
+    if (one_arm || tried.size() >= max_paths)
+      if ((next = putDownPath(stuck))) return true;
     if (tried.size() >= max_paths) return false;
     next = alternative(stuck);
     return next.has_value();
@@ -700,7 +886,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     // Level 2: grasps along it. A stall asks for what to try next (more grasps, a path
     // around the stretch); the search ends for it only when there is something.
     SearchSettings search = settings.search;
-    space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats);
+    space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats, carries);
     search.time_limit = std::max(0.0, overall - since(t0));
     std::size_t idle = 0;  // stalls in a row with nothing left to try
     if (settings.search.strategy == Strategy::Lazy) {
@@ -740,6 +926,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         tried.clear();
         query_settings.avoid.clear();
         object = first_object;
+        carries.clear();
         next.reset();
         again = false;
         continue;
@@ -750,6 +937,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
                   blocked.empty() ? "" : (" (" + blocked + ")").c_str(), again ? "more grasps" : "level 1 routes around it"));
     if (next) {
       object = std::move(*next);
+      carries = next_carries;
       next.reset();
     }
   }
@@ -772,6 +960,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   }
   plan.stats.grasps = found.chain.size() - 1;
   plan.stats.grasp_switches = plan.stats.grasps - 1;
+  for (std::size_t i = 2; i < found.chain.size(); ++i) plan.stats.put_downs += space->restsAt(found.chain[i].at);
   for (std::size_t i = 1; i < found.chain.size(); ++i)
     plan.stats.grasp_sequence.push_back(robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
                                         all.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));

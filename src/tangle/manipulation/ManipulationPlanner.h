@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// \brief Level 2 of the paper: the robot's two arms drag the object along the object path
-///        of level 1, handing it from one arm to the other when a grasp can follow no further
-///        (approach, grasp, the old arm's release, retreat and tuck), chosen by the search of
-///        Search.h. The result is a plan::Plan.
+/// \brief Level 2 of the paper: the robot's arms drag the object along the object path of
+///        level 1, handing it from one arm to the other when a grasp can follow no further
+///        (approach, grasp, the old arm's release, retreat and tuck), or putting it down where
+///        it rests and taking it again (a one-armed robot), chosen by the search of Search.h.
+///        The result is a plan::Plan.
 
 #include <functional>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "tangle/manipulation/Follow.h"
 #include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/manipulation/PutDown.h"
 #include "tangle/manipulation/RobotPlacement.h"
 #include "tangle/manipulation/Search.h"
 #include "tangle/object_planning/Roadmap.h"
@@ -54,6 +56,11 @@ struct ManipulationSettings {
   std::size_t idle_stalls = 2;
   /// The stretch routed around: this many path states from the first one no grasp passed.
   std::size_t avoid_states = 40;
+  /// Changing grasps by putting the object down where it rests stably (on a table) and taking
+  /// it again: at path states that rest anyway, and on object paths level 1 is asked for
+  /// through a placement near where the grasps got stuck (PutDown.h). A one-armed robot
+  /// changes grasps only so.
+  PutDownSettings put_down;
   /// Where the robot stands (and its torso): searched after the first object path when
   /// `placement.search`; the plan records the pose (plan::Plan::robot_pose) and the stats
   /// what was found. Off by default: the robot stands where the problem says.

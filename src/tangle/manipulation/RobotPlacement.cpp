@@ -26,47 +26,25 @@ bool better(const RobotPlacement& a, const RobotPlacement& b) {
          std::make_tuple(b.start_free, b.reached, b.arm_reaches, -(b.shift + 0.1 * std::abs(b.turn)));
 }
 
-// What one placement is scored with: the arms, their reach, the sampled states and grasps.
+// What one placement is scored with: the sampled states and the grasps' reach.
 struct Scorer {
   const scene::Problem& problem;
   const robot::RobotModel& model;
-  const GraspSet& grasps;
   std::vector<geometry::Pose> states;  // the sampled object poses
-  std::vector<std::size_t> tried;      // indices into grasps.grasps
-  std::vector<robot::GripperArm> arms;
-  std::vector<int> first_joint;        // per arm: the chain's first moving joint
-  std::vector<double> reach;           // per arm: how far from it anything of the arm gets
-  robot::IkSettings ik;
-  std::size_t ik_calls = 0;
+  GraspReach reach;
 
   Scorer(const scene::Problem& p, const robot::RobotModel& m, const GraspSet& g, const std::vector<geometry::Pose>& path,
          const RobotPlacementSettings& s, std::uint32_t seed)
-      : problem(p), model(m), grasps(g), arms(robot::grippingArms(m)) {
+      : problem(p), model(m), reach(m, g, s.grasps_tried, s.ik_restarts, seed) {
     const std::size_t n = std::max<std::size_t>(2, s.path_samples);
     for (std::size_t i = 0; i < n && !path.empty(); ++i) states.push_back(path[i * (path.size() - 1) / (n - 1)]);
-    const std::size_t k = std::min(grasps.grasps.size(), std::max<std::size_t>(1, s.grasps_tried));
-    for (std::size_t i = 0; i < k; ++i) tried.push_back(i * grasps.grasps.size() / k);
-    for (const auto& arm : arms) {
-      const auto& group = m.group(arm.group);
-      int first = -1;
-      for (int j : group.chain)
-        if (m.joints()[static_cast<std::size_t>(j)].variable >= 0) {
-          first = j;
-          break;
-        }
-      first_joint.push_back(first);
-      reach.push_back(first >= 0 ? robot::reachBelow(m, first) : 0.0);
-    }
-    ik.max_restarts = std::max(1, s.ik_restarts);
-    ik.time_limit = 1.0;  // a safety net: restarts bound it
-    ik.seed = seed;
   }
 
   // `rest`: the robot's start with every arm at rest; `start`: as the problem starts it.
   RobotPlacement score(RobotPlacement p, const Eigen::VectorXd& start, const Eigen::VectorXd& rest, std::size_t beat) {
     const auto placed = model.placedAt(p.robot_pose);
     robot::RobotCollision collision(placed, *problem.scene, states.front());
-    p.arms = arms.size();
+    p.arms = reach.arms().size();
     p.start_free = placed->withinLimits(start) && collision.isValid(start);
     if (!p.start_free) return p;
     robot::RobotData data;
@@ -75,8 +53,8 @@ struct Scorer {
       if (p.reached + (states.size() - k) < beat) return p;  // cannot beat the best any more
       ++p.samples;
       bool any = false;
-      for (std::size_t a = 0; a < arms.size(); ++a)
-        if (reaches(*placed, collision, data, a, states[k], rest)) {
+      for (std::size_t a = 0; a < p.arms; ++a)
+        if (reach.reaches(*placed, collision, data, a, states[k], rest)) {
           any = true;
           ++p.arm_reaches;
         }
@@ -84,36 +62,60 @@ struct Scorer {
     }
     return p;
   }
-
-  bool reaches(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
-               const geometry::Pose& object, const Eigen::VectorXd& rest) {
-    const auto& group = placed.group(arms[a].group);
-    const auto& j = placed.joints()[static_cast<std::size_t>(first_joint[a])];
-    const Eigen::Vector3d shoulder = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
-    collision.detachObject();
-    collision.setObjectPose(object);
-    for (std::size_t g : tried) {
-      const Grasp& grasp = grasps.grasps[g];
-      const geometry::Pose target = object * grasp.object_T_tool;
-      if ((target.translation() - shoulder).norm() > reach[a]) continue;
-      ++ik_calls;
-      const auto r = robot::solveIkGlobal(placed, group, target, robot::groupValues(group, rest), ik, &rest);
-      if (!r.success()) continue;
-      Eigen::VectorXd q = rest;
-      robot::setGroupValues(group, r.q, q);
-      if (arms[a].finger >= 0) q[arms[a].finger] = grasps.closedFor(grasp);
-      if (!placed.withinLimits(q)) continue;
-      collision.setPositions(q);
-      collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), arms[a].gripper_links);
-      const bool free = !collision.firstContact();
-      collision.detachObject();
-      if (free) return true;
-    }
-    return false;
-  }
 };
 
 }  // namespace
+
+GraspReach::GraspReach(const robot::RobotModel& model, const GraspSet& grasps, std::size_t grasps_tried, int ik_restarts, std::uint32_t seed)
+    : grasps_(grasps), arms_(robot::grippingArms(model)) {
+  const std::size_t k = std::min(grasps.grasps.size(), std::max<std::size_t>(1, grasps_tried));
+  for (std::size_t i = 0; i < k; ++i) tried_.push_back(i * grasps.grasps.size() / k);
+  for (const auto& arm : arms_) {
+    const auto& group = model.group(arm.group);
+    int first = -1;
+    for (int j : group.chain)
+      if (model.joints()[static_cast<std::size_t>(j)].variable >= 0) {
+        first = j;
+        break;
+      }
+    first_joint_.push_back(first);
+    reach_.push_back(first >= 0 ? robot::reachBelow(model, first) : 0.0);
+  }
+  ik_.max_restarts = std::max(1, ik_restarts);
+  ik_.time_limit = 1.0;  // a safety net: restarts bound it
+  ik_.seed = seed;
+}
+
+bool GraspReach::reaches(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
+                         const geometry::Pose& object, const Eigen::VectorXd& rest) {
+  for (std::size_t g : tried_)
+    if (reachesWith(placed, collision, data, a, object, rest, g)) return true;
+  return false;
+}
+
+bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
+                             const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t g) {
+  const auto& group = placed.group(arms_[a].group);
+  const auto& j = placed.joints()[static_cast<std::size_t>(first_joint_[a])];
+  const Eigen::Vector3d shoulder = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
+  const Grasp& grasp = grasps_.grasps.at(g);
+  const geometry::Pose target = object * grasp.object_T_tool;
+  if ((target.translation() - shoulder).norm() > reach_[a]) return false;
+  ++ik_calls_;
+  const auto r = robot::solveIkGlobal(placed, group, target, robot::groupValues(group, rest), ik_, &rest);
+  if (!r.success()) return false;
+  Eigen::VectorXd q = rest;
+  robot::setGroupValues(group, r.q, q);
+  if (arms_[a].finger >= 0) q[arms_[a].finger] = grasps_.closedFor(grasp);
+  if (!placed.withinLimits(q)) return false;
+  collision.detachObject();
+  collision.setObjectPose(object);
+  collision.setPositions(q);
+  collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), arms_[a].gripper_links);
+  const bool free = !collision.firstContact();
+  collision.detachObject();
+  return free;
+}
 
 std::string RobotPlacement::describe() const {
   const auto& r = robot_pose.linear();
@@ -186,8 +188,8 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
   result.chosen = result.asked;
   result.evaluated = 1;
   const std::size_t all = scorer.states.size();
-  if (result.asked.start_free && result.asked.reached == all && result.asked.arm_reaches == all * scorer.arms.size()) {
-    result.ik_calls = scorer.ik_calls;
+  if (result.asked.start_free && result.asked.reached == all && result.asked.arm_reaches == all * scorer.reach.arms().size()) {
+    result.ik_calls = scorer.reach.ikCalls();
     return result;
   }
   std::mt19937 rng(seed);
@@ -212,7 +214,7 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
   }
   std::stable_sort(result.ranked.begin(), result.ranked.end(), better);
   if (result.ranked.size() > 1 + settings.fallbacks) result.ranked.resize(1 + settings.fallbacks);
-  result.ik_calls = scorer.ik_calls;
+  result.ik_calls = scorer.reach.ikCalls();
   return result;
 }
 

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/robot/InverseKinematics.h"
+#include "tangle/robot/RobotCollision.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/Scene.h"
 
@@ -57,6 +59,33 @@ struct RobotPlacementResult {
   std::size_t ik_calls = 0;
   [[nodiscard]] bool moved() const { return chosen.shift > 0 || chosen.turn != 0 || chosen.joints != asked.joints; }
   [[nodiscard]] std::string summary() const;
+};
+
+/// \brief Whether an arm reaches an object pose with one of a few grasps (spread over the set):
+///        the global IK (a bounded number of restarts), within the limits, the arm closed on the
+///        object touching nothing. For scoring placements (of the robot, of the object), not
+///        planning. `grasps` must outlive it.
+class GraspReach {
+ public:
+  GraspReach(const robot::RobotModel& model, const GraspSet& grasps, std::size_t grasps_tried, int ik_restarts, std::uint32_t seed);
+  /// \brief `placed`: the model where it stands (the one `data` holds the kinematics of, with
+  ///        `rest`); `collision`: a world of it, whose object is moved to `object`.
+  bool reaches(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t arm,
+               const geometry::Pose& object, const Eigen::VectorXd& rest);
+  /// \brief The same with grasp `grasp` of the set only.
+  bool reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t arm,
+                   const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t grasp);
+  [[nodiscard]] const std::vector<robot::GripperArm>& arms() const { return arms_; }
+  [[nodiscard]] std::size_t ikCalls() const { return ik_calls_; }
+
+ private:
+  const GraspSet& grasps_;
+  std::vector<robot::GripperArm> arms_;
+  std::vector<std::size_t> tried_;  // indices into grasps_.grasps
+  std::vector<int> first_joint_;    // per arm: the chain's first moving joint
+  std::vector<double> reach_;       // per arm: how far from it anything of the arm gets
+  robot::IkSettings ik_;
+  std::size_t ik_calls_ = 0;
 };
 
 /// \brief Scores the problem's placement and, unless its arms reach every sampled state with

@@ -76,20 +76,33 @@ class Dfs {
       return false;
     }
     // Hand over at the last followed state first; earlier states of the same transfer only
-    // when nothing works there (the holding arm may be cornered at its last state).
-    std::vector<std::size_t> points;
+    // when nothing works there (the holding arm may be cornered at its last state). Then put
+    // it down where it rests, if it does anywhere in the transfer.
+    std::vector<std::pair<std::size_t, bool>> points;  // (state, put down there)
     if (node.arm < 0) {
-      points.push_back(0);
+      points.emplace_back(0, false);
     } else {
       const std::size_t last = node.reach - 1;
-      points.push_back(last);
       const std::size_t span = last - node.at;
-      for (std::size_t k = 1; k <= settings_.earlier_handover_points && span > 0; ++k) {
-        const std::size_t p = last - span * k / (settings_.earlier_handover_points + 1);
-        if (p > node.at && p != points.back()) points.push_back(p);
+      if (space_.arms() > 1) {
+        std::vector<std::size_t> handovers{last};
+        for (std::size_t k = 1; k <= settings_.earlier_handover_points && span > 0; ++k) {
+          const std::size_t p = last - span * k / (settings_.earlier_handover_points + 1);
+          if (p > node.at && p != handovers.back()) handovers.push_back(p);
+        }
+        for (std::size_t p : handovers)
+          if (!space_.restsAt(p)) points.emplace_back(p, false);
       }
+      // The state just past the hold's reach, where the object rests (a placement level 1
+      // routed it through): the holding arm carries it there with a planned motion.
+      if (node.reach < space_.pathStates() && space_.restsAt(node.reach)) points.emplace_back(node.reach, true);
+      std::vector<std::size_t> resting;
+      for (std::size_t k = last; k > node.at; --k)
+        if (space_.restsAt(k)) resting.push_back(k);
+      const std::size_t n = std::min(resting.size(), settings_.put_down_points);
+      for (std::size_t i = 0; i < n; ++i) points.emplace_back(resting[i * resting.size() / n], true);
     }
-    for (std::size_t at : points) {
+    for (const auto& [at, put_down] : points) {
       if (timedOut()) break;
       // Lazy: a state where the holding arm cannot let go hands over to no grasp; the paper
       // strategy finds that out per grasp, after planning its approach.
@@ -100,7 +113,7 @@ class Dfs {
       std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
       std::size_t best = 0;
       for (int arm = 0; arm < space_.arms(); ++arm) {
-        if (arm == node.arm) continue;  // a handover goes to the other arm
+        if (arm == node.arm && !put_down) continue;  // a handover goes to the other arm
         for (std::size_t g = 0; g < space_.grasps(); ++g) {
           if (timedOut()) break;
           ++result_.follows;

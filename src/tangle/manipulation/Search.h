@@ -67,6 +67,10 @@ class SearchSpace {
   ///        the other arms tucked away (a necessary condition of every take-over there, and a
   ///        cheap one). The lazy strategy asks it before following any grasp there.
   virtual bool canLetGo(const SearchNode& /*node*/, std::size_t /*at*/) { return true; }
+  /// \brief Whether the object rests stably at path state `state` (on a table): the holding
+  ///        hand may put it down there, and any arm (the same one too) take it again with
+  ///        another grasp. A take-over there is a put-down, not a handover.
+  [[nodiscard]] virtual bool restsAt(std::size_t /*state*/) const { return false; }
   /// \brief Told when no grasp hands over at `at` and carries the object past `node.reach`
   ///        (for progress reports; `best` is the farthest reach among the grasps that hold at all).
   virtual void noCandidates(const SearchNode& /*node*/, std::size_t /*at*/, std::size_t /*best*/) {}
@@ -84,6 +88,10 @@ struct SearchSettings {
   /// When no take-over works at the last followed state, also try handing over this many
   /// evenly spaced earlier states of the same transfer (0: only the last).
   std::size_t earlier_handover_points = 3;
+  /// States of a transfer where the object rests (SearchSpace::restsAt) tried for putting it
+  /// down and taking it again, the last ones first, spread over the transfer; after the
+  /// handover points. A one-armed robot changes grasps only there.
+  std::size_t put_down_points = 3;
   /// When this many take-overs have been planned since a chain last carried the object
   /// farther (0: never), the search asks `on_stall` (with the farthest state): true ends the
   /// search (NoSolution, `stalled` set: the planner tries something else, or gives up), false

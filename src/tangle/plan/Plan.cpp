@@ -114,6 +114,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"validation_time_s", st.validation_time_s},
                 {"grasps", st.grasps},
                 {"grasp_switches", st.grasp_switches},
+                {"put_downs", st.put_downs},
                 {"backtracks", st.backtracks},
                 {"arm_planner_calls", st.arm_planner_calls},
                 {"ik_calls", st.ik_calls},
@@ -221,6 +222,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     num("validation_time_s", plan.stats.validation_time_s);
     count("grasps", plan.stats.grasps);
     count("grasp_switches", plan.stats.grasp_switches);
+    count("put_downs", plan.stats.put_downs);
     count("backtracks", plan.stats.backtracks);
     count("arm_planner_calls", plan.stats.arm_planner_calls);
     count("ik_calls", plan.stats.ik_calls);

@@ -63,7 +63,8 @@ struct PlanStats {
   double arm_planning_time_s = 0.0;
   double validation_time_s = 0.0;  ///< the planner's own check of the plan, after total_time_s
   std::size_t grasps = 0;          ///< grasps used, the first included
-  std::size_t grasp_switches = 0;  ///< handovers
+  std::size_t grasp_switches = 0;  ///< handovers and put-downs: every grasp after the first
+  std::size_t put_downs = 0;       ///< grasp switches by putting the object down and taking it again
   std::size_t backtracks = 0;
   std::size_t arm_planner_calls = 0;
   std::size_t ik_calls = 0;

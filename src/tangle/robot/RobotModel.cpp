@@ -442,14 +442,14 @@ void tipJacobian(const RobotModel& model, const Group& group, const Eigen::Vecto
   }
 }
 
-void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_state) {
+void requireGrippingArms(const RobotModel& model, const std::string& rest_state) {
   const auto arms = grippingArms(model);
-  if (arms.size() < 2) {
+  if (arms.empty()) {
     bad(model.srdfFile(), "end_effector",
-        "robot '" + model.name() + "' has " + std::to_string(arms.size()) +
-            " arm(s) with an end effector and a gripper joint; two-armed manipulation needs two (an <end_effector> whose "
-            "parent_group is a chain and whose group has a joint)");
+        "robot '" + model.name() + "' has no arm with an end effector and a gripper joint; manipulation needs one (an <end_effector> whose "
+        "parent_group is a chain and whose group has a joint)");
   }
+  if (arms.size() < 2) return;  // one arm never waits for another: no rest state needed
   // The values of every group's state of that name.
   std::map<std::string, double> values;
   bool found = false;

@@ -136,10 +136,11 @@ struct GripperArm {
 /// \brief The robot's gripping arms, in the SRDF's end-effector order.
 std::vector<GripperArm> grippingArms(const RobotModel& model);
 
-/// \brief Refuses (scene::SceneError naming the SRDF) a robot that lacks what two-armed
-///        manipulation needs: two arms with an end effector and a gripper joint each, and
-///        `rest_state`, a group state that sets every joint of every such arm.
-void requireTwoGrippingArms(const RobotModel& model, const std::string& rest_state);
+/// \brief Refuses (scene::SceneError naming the SRDF) a robot that lacks what manipulation
+///        needs: an arm with an end effector and a gripper joint, and, with two or more such
+///        arms, `rest_state`, a group state that sets every joint of every such arm (where a
+///        free arm waits). One arm changes grasps by putting the object down.
+void requireGrippingArms(const RobotModel& model, const std::string& rest_state);
 
 /// \brief The links a chain group's joints move: everything below its first joint.
 std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);

@@ -9,6 +9,8 @@
 #include <limits>
 #include <set>
 
+#include "tangle/collision/Shape.h"
+#include "tangle/geometry/Support.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/validation/UrdfKinematics.h"
 
@@ -202,9 +204,18 @@ class Validator {
       const auto& seg = plan_.segments[i];
       for (const auto& w : seg.waypoints) {
         if (seg.held_by.empty()) {
-          // Resting: only before the first grasp (at the start) and after the last release (at the goal).
-          if (first == plan_.segments.size() || (i > first && i < last)) {
-            add(w.time, "drop", fmt("the object is not held between start and goal (segment %zu, %s)", i, plan::toString(seg.kind)));
+          // Resting: before the first grasp (at the start), after the last release (at the
+          // goal), and between them only where it was put down on a support, stably.
+          if (first == plan_.segments.size()) {
+            add(w.time, "drop", fmt("the object is never held (segment %zu, %s)", i, plan::toString(seg.kind)));
+          } else if (i > first && i < last) {
+            if (!checked_rest_ || !closeTo(*checked_rest_, w.object)) {
+              checked_rest_ = w.object;
+              rest_reason_ = restsStably(w.object);
+            }
+            if (!rest_reason_.empty())
+              add(w.time, "drop", fmt("the object is left alone between start and goal where nothing holds it up (segment %zu, %s): %s", i,
+                                      plan::toString(seg.kind), rest_reason_.c_str()));
           } else {
             const geometry::Pose& rest = i < first ? problem_.start : problem_.goal;
             if (!closeTo(w.object, rest))
@@ -223,6 +234,31 @@ class Validator {
         }
       }
     }
+  }
+
+  // Empty when the object at `pose` rests stably on the upward face of a box obstacle; else
+  // why not (for the nearest face).
+  std::string restsStably(const geometry::Pose& pose) {
+    if (!object_mesh_) {
+      object_mesh_ = collision::surfaceMesh(problem_.scene->object.shape.shape);
+      if (object_mesh_) object_com_ = geometry::centreOfMass(*object_mesh_);
+    }
+    if (!object_mesh_) return "the object has no surface to rest on";
+    std::string why = "no obstacle has an upward face to rest on";
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& o : problem_.scene->obstacles) {
+      const auto* box = std::get_if<collision::Box>(&o.shape.shape);
+      if (box == nullptr) continue;
+      const auto face = geometry::topFace(o.name, box->size, o.pose);
+      if (!face) continue;
+      const auto r = geometry::restingOn(*object_mesh_, object_com_, pose, *face, s_.rest_gap, s_.contact_tolerance, s_.rest_margin);
+      if (r.stable) return {};
+      if (std::abs(r.gap) < nearest) {
+        nearest = std::abs(r.gap);
+        why = r.reason;
+      }
+    }
+    return why;
   }
 
   // Where a hold begins (the first waypoint of a segment it holds in that the one before did
@@ -382,6 +418,10 @@ class Validator {
   std::map<std::string, std::vector<int>> finger_links_;  // per arm
   std::map<std::string, std::size_t> per_kind_;
   ValidationReport report_;
+  std::shared_ptr<const geometry::TriangleMesh> object_mesh_;  // the object's surface, when a put-down is checked
+  Eigen::Vector3d object_com_ = Eigen::Vector3d::Zero();
+  std::optional<geometry::Pose> checked_rest_;  // the last put-down pose checked, and what was found
+  std::string rest_reason_;
 };
 
 }  // namespace

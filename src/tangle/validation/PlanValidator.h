@@ -31,6 +31,12 @@ struct ValidationSettings {
   /// moves) are this near the object or touching it [m]: a grasp holds something.
   double contact_tolerance = 1e-3;
   double seam_tolerance = 1e-6;     ///< a segment starts this close to where the one before ended [rad or m]
+  /// Put down between start and goal, the object rests on the upward face of a box obstacle:
+  /// its lowest point at most this far over it [m] (and at most contact_tolerance into it)...
+  double rest_gap = 1.5e-3;
+  /// ... and its centre of mass at least this far inside the polygon of its points that touch
+  /// the face (within contact_tolerance of its lowest) [m].
+  double rest_margin = 2e-3;
   std::size_t max_states_per_move = 1000000;  ///< a move needing more states at `resolution` is refused as malformed
   std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
 };
