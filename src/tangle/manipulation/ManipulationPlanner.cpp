@@ -729,24 +729,26 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     return std::nullopt;
   };
 
-  // The grasps: the set's own, then (once) generated ones when those do not do.
+  // The grasps: the set's own, then generated ones when those do not do (a first batch early,
+  // further ones, each with its own seed, when nothing else is left).
   GraspSet all = grasps;
   const std::size_t own_grasps = all.grasps.size();
-  bool generated = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0;  // true: nothing (more) to add
+  const std::size_t grasp_rounds = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0 ? 0 : settings.more_grasp_rounds;
+  std::size_t rounds_done = 0;
   auto addGeneratedGrasps = [&] {
-    generated = true;
+    const std::size_t round = rounds_done++;
     GraspGenerationSettings gs = settings.grasp_generation;
     gs.max_grasps = settings.more_grasps;
-    gs.seed = settings.seed;
+    gs.seed = settings.seed + 7919u * static_cast<std::uint32_t>(round);
     try {
       const auto more = generateGrasps(problem.scene->object, *model, robot::grippingArms(*model).front(), gs);
       for (auto g : more.grasps) {
-        g.name = "generated_" + g.name;
+        g.name = (round == 0 ? std::string("generated_") : "generated_r" + std::to_string(round + 1) + "_") + g.name;
         while (std::any_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; })) g.name += "_";
         if (!g.finger_closed) g.finger_closed = more.finger_closed;
         all.grasps.push_back(std::move(g));
       }
-      alsoTried(format("%zu more grasps generated from the object's shape", more.grasps.size()));
+      alsoTried(format("%zu more grasps generated from the object's shape%s", more.grasps.size(), round == 0 ? "" : format(" (round %zu)", round + 1).c_str()));
       return true;
     } catch (const scene::SceneError& e) {
       alsoTried(std::string("no more grasps: ") + e.what());
@@ -864,12 +866,12 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   // What to try after a stall or dead end at `stuck`: more grasps first, then another path
   // (one through a placement to put the object down: first with one arm, last with two).
   auto prepareNext = [&](std::size_t stuck) {
-    if (!generated && addGeneratedGrasps()) return again = true;
+    if (rounds_done == 0 && grasp_rounds > 0 && addGeneratedGrasps()) return again = true;
     if (one_arm || tried.size() >= max_paths)
       if ((next = putDownPath(stuck))) return true;
-    if (tried.size() >= max_paths) return false;
-    next = alternative(stuck);
-    return next.has_value();
+    if (tried.size() < max_paths && (next = alternative(stuck))) return true;
+    if (!one_arm && (next = putDownPath(stuck))) return true;
+    return rounds_done < grasp_rounds && addGeneratedGrasps() && (again = true);
   };
   const auto first_object = object;
   std::size_t placement_used = 0;  // index into placement.ranked (when the robot moved)

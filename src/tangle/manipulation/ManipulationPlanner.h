@@ -46,6 +46,9 @@ struct ManipulationSettings {
   /// before level 1 is asked for another path. 0 turns it off; the plan carries the
   /// generated grasps it uses (plan::Plan::grasps).
   std::size_t more_grasps = 48;
+  /// Batches of `more_grasps` generated, each with its own seed: the first as above, the others
+  /// only when nothing else is left (no other path, no put-down), on the path searched last.
+  std::size_t more_grasp_rounds = 3;
   GraspGenerationSettings grasp_generation;  ///< its max_grasps and seed are set from the above
   /// A path is given up when this many take-overs in a row were planned without a chain of
   /// grasps carrying the object farther, unless it is the last path allowed. Counted in work,
