@@ -58,6 +58,7 @@ add_subdirectory(app)
 include(GNUInstallDirs)
 install(DIRECTORY problems robots DESTINATION ${CMAKE_INSTALL_DATADIR}/tangle)
 install(DIRECTORY web/dist DESTINATION ${CMAKE_INSTALL_DATADIR}/tangle/web OPTIONAL)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/tangle)
 
 if(TANGLE_BUILD_TESTS)
   enable_testing()

@@ -22,6 +22,11 @@ class ScriptedSpace final : public SearchSpace {
   void failsToPlan(int arm, std::size_t grasp, std::size_t at) { failing_.insert({arm, grasp, at}); }
   void cannotLetGoAt(std::size_t at) { stuck_.insert(at); }
   void restsAtState(std::size_t at) { resting_.insert(at); }
+  void failsToConfirm(int arm, std::size_t grasp, std::size_t at) { unconfirmed_.insert({arm, grasp, at}); }
+  bool confirm(const SearchNode& n) override {
+    confirmed.push_back({n.arm, n.grasp, n.at});
+    return !unconfirmed_.contains({n.arm, n.grasp, n.at});
+  }
   [[nodiscard]] bool restsAt(std::size_t state) const override { return resting_.contains(state); }
 
   [[nodiscard]] std::size_t pathStates() const override { return states_; }
@@ -44,7 +49,7 @@ class ScriptedSpace final : public SearchSpace {
     return true;
   }
 
-  std::vector<std::tuple<int, std::size_t, std::size_t>> planned;
+  std::vector<std::tuple<int, std::size_t, std::size_t>> planned, confirmed;
   std::set<std::size_t> followed;  // states where a follow was measured
   int finished = 0;
 
@@ -52,6 +57,7 @@ class ScriptedSpace final : public SearchSpace {
   std::size_t states_, grasps_;
   int arms_;
   std::set<std::size_t> resting_;
+  std::set<std::tuple<int, std::size_t, std::size_t>> unconfirmed_;
   std::map<std::tuple<int, std::size_t, std::size_t>, std::size_t> lengths_;
   std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
   std::set<std::size_t> stuck_;
@@ -311,4 +317,17 @@ TEST(Search, TwoArmsHandOverBeforeTheyPutTheObjectDown) {
   ASSERT_TRUE(r.success()) << r.reason;
   EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {1, 1, 11}}));
   EXPECT_FALSE(space.followed.contains(6));
+}
+
+TEST(Search, ThePaperStrategyConfirmsOnlyTheTakeOversItFollows) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 20);  // the longest: planned, then not confirmed (a graze found late)
+  space.follows(0, 1, 0, 20);
+  space.follows(1, 2, 0, 5);   // planned (it holds), never followed: never confirmed
+  space.failsToConfirm(0, 0, 0);
+  const auto r = searchGrasps(space, noEarlierPoints(Strategy::Paper));
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 1, 0}}));
+  EXPECT_EQ(space.planned.size(), 3u);
+  EXPECT_EQ(space.confirmed, (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {0, 1, 0}}));
 }

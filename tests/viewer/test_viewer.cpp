@@ -302,3 +302,65 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   serving.join();
   std::filesystem::remove(settings.roadmap_file);
 }
+
+TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  viewer::ServerContext ctx;
+  auto problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml");
+  problem.time_limit = 600;  // bounded by work, not time (a sanitizer build is 10x slower)
+  ctx.scene = problem.scene;
+  ctx.model = robotModel();
+  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
+  ctx.roadmap = object_planning::loadRoadmap(ctx.scene->roadmap_file);
+  ctx.problems.emplace("change_hole", problem);
+  viewer::ServerSettings settings;
+  settings.port = 0;
+  settings.plan_time_limit = 600;
+  settings.max_queued_plans = 1;
+  settings.web_dir = fakeWebDir("window.x = 1;");
+  const test::TempDir scratch("tangle_server_queue");
+  settings.roadmap_file = scratch / "roadmap.json";
+  viewer::ViewerServer server(std::move(ctx), settings);
+  std::string error;
+  ASSERT_TRUE(server.bind(error)) << error;
+  std::thread serving([&] { server.run(); });
+  const httplib::Headers with_token{{"X-Tangle-Token", server.token()}};
+
+  // Six plans asked at once: one runs, one waits, the others are told 503 at once; every
+  // answer is one of those two.
+  constexpr int kPlans = 6;
+  std::atomic<int> planned{0}, busy{0}, other{0};
+  std::vector<std::thread> planners;
+  for (int i = 0; i < kPlans; ++i)
+    planners.emplace_back([&] {
+      httplib::Client c("127.0.0.1", server.port());
+      c.set_read_timeout(1800, 0);
+      c.set_default_headers(with_token);
+      auto r = c.Post("/api/plan", R"({"problem": "change_hole", "seed": 1})", "application/json");
+      if (r && r->status == 200 && json::parse(r->body)["status"] == "success") ++planned;
+      else if (r && r->status == 503) ++busy;
+      else ++other;
+    });
+  // Meanwhile the scene and a collision check are answered, before the plans are done.
+  int scene_status = 0, check_status = 0, planned_before = -1;
+  {
+    while (busy.load() == 0 && planned.load() + other.load() < kPlans) std::this_thread::yield();  // the queue is full now
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_default_headers(with_token);
+    auto scene_answer = c.Get("/api/scene");
+    auto check = c.Post("/api/check", R"({"pose": )" + viewer::poseJson(problem.start).dump() + "}", "application/json");
+    planned_before = planned.load();
+    scene_status = scene_answer ? scene_answer->status : -1;
+    check_status = check ? check->status : -1;
+  }
+  for (auto& t : planners) t.join();
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_GE(busy.load(), 1);
+  EXPECT_LE(planned.load(), kPlans - busy.load());
+  EXPECT_GE(planned.load(), 1);
+  EXPECT_EQ(scene_status, 200);
+  EXPECT_EQ(check_status, 200);
+  EXPECT_LT(planned_before, planned.load()) << "the scene was answered only after every accepted plan was done";
+  server.stop();
+  serving.join();
+}

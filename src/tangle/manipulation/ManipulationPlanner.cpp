@@ -72,6 +72,9 @@ class HandoverSpace final : public SearchSpace {
       rests_[j] = true;  // a placement: stable by construction
       pieces_.emplace(j, std::vector<geometry::Pose>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(j)));
     }
+    // The paper strategy plans the take-over of every grasp that holds; the arm paths of those
+    // it follows are certified when it does (confirm), not all of them as they are planned.
+    defer_certification_ = settings_.search.strategy == Strategy::Paper && settings_.arm.certify_resolution > 0;
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
     openings_ = grasps_.finger_openings;
@@ -175,6 +178,7 @@ class HandoverSpace final : public SearchSpace {
     const auto& info = arms_[static_cast<std::size_t>(c.arm)];
     const auto& group = model_->group(info.group);
     const Grasp& grasp = grasps_.grasps[c.grasp];
+    pending_.clear();
     const bool root = from.arm < 0;
     const bool put_down = !root && restsAt(c.at);
     std::vector<plan::Segment> segments;
@@ -276,6 +280,8 @@ class HandoverSpace final : public SearchSpace {
     node.arm = c.arm;
     node.grasp = c.grasp;
     node.at = c.at;
+    node.unchecked = std::move(pending_);
+    pending_.clear();
     nodes_.push_back(std::move(node));
     if (!farthest_ || c.reach > farthest_->reach) farthest_ = c;
     report(format("%s %s takes the object at state %zu and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
@@ -305,6 +311,25 @@ class HandoverSpace final : public SearchSpace {
     segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
     finish_[node.id] = std::move(segments);
     return true;
+  }
+
+  bool confirm(const SearchNode& node) override {
+    auto jobs = std::move(nodes_[node.id].unchecked);
+    nodes_[node.id].unchecked.clear();
+    const auto t0 = Clock::now();
+    bool ok = true;
+    for (const auto& job : jobs) {
+      setHolds(job.holds, job.resting);
+      arm_planning::ArmPlanner planner(collision_, job.group, job.rest, settings_.arm);
+      for (std::size_t i = 1; i < job.path.size() && ok; ++i) ok = planner.checkMotion(job.path[i - 1], job.path[i], settings_.arm.certify_resolution);
+      if (!ok) {
+        report(format("  %s at state %zu: an arm path of its take-over grazes an obstacle between its checked states (certified at %.1f mm)",
+                      grasps_.grasps[node.grasp].name.c_str(), node.at, settings_.arm.certify_resolution * 1e3));
+        break;
+      }
+    }
+    stats_.arm_planning_time_s += since(t0);
+    return ok;
   }
 
   bool canLetGo(const SearchNode& node, std::size_t at) override {
@@ -385,6 +410,14 @@ class HandoverSpace final : public SearchSpace {
   }
 
  private:
+  // An arm path planned without its certifying check, and the world it was planned in.
+  struct UncheckedPath {
+    std::string group;
+    Eigen::VectorXd rest;
+    std::vector<Eigen::VectorXd> path;
+    std::vector<plan::Hold> holds;
+    geometry::Pose resting;
+  };
   struct Node {
     Eigen::VectorXd q;                    // after the take-over: the new arm at its grasp
     std::vector<plan::Segment> segments;  // the take-over
@@ -392,6 +425,7 @@ class HandoverSpace final : public SearchSpace {
     int arm = -1;
     std::size_t grasp = 0;
     std::size_t at = 0;
+    std::vector<UncheckedPath> unchecked;  // arm paths to certify before it is followed (confirm)
   };
 
   void report(const std::string& message) const {
@@ -505,6 +539,7 @@ class HandoverSpace final : public SearchSpace {
 
   // Puts the object in the hand of the first holder, or at `resting` when nobody holds it.
   void setHolds(const std::vector<plan::Hold>& holds, const geometry::Pose& resting) {
+    holds_ = holds;
     collision_.detachObject();
     if (holds.empty()) {
       collision_.setObjectPose(resting);
@@ -574,8 +609,11 @@ class HandoverSpace final : public SearchSpace {
     const auto arm_settings = armSettingsNow();
     if (!arm_settings) return outOfTime();
     const auto t0 = Clock::now();
-    arm_planning::ArmPlanner planner(collision_, group, rest, *arm_settings);
+    auto s = *arm_settings;
+    if (defer_certification_) s.certify_resolution = 0;
+    arm_planning::ArmPlanner planner(collision_, group, rest, s);
     auto r = planner.plan(from, to);
+    if (defer_certification_ && r.success()) pending_.push_back({group, rest, r.path, holds_, collision_.objectPose().value_or(resting_)});
     ++stats_.arm_planner_calls;
     stats_.arm_planning_time_s += since(t0);
     return r;
@@ -614,6 +652,9 @@ class HandoverSpace final : public SearchSpace {
   std::vector<bool> rests_;       // per path state: the object rests there stably (PutDown.h)
   std::optional<Candidate> farthest_;
   std::map<std::size_t, std::vector<geometry::Pose>> pieces_;  // carried put-down state -> the path before it
+  bool defer_certification_ = false;
+  std::vector<UncheckedPath> pending_;  // of the take-over being planned
+  std::vector<plan::Hold> holds_;       // who holds the object in collision_ (setHolds)
   std::string last_carry_failure_;
 };
 

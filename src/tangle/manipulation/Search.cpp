@@ -139,6 +139,7 @@ class Dfs {
         }
         for (const auto& child : planned) {
           if (timedOut()) break;
+          if (!space_.confirm(child)) continue;
           if (expand(child)) return true;
           ++result_.backtracks;
         }

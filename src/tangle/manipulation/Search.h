@@ -61,6 +61,10 @@ class SearchSpace {
   /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat); the
   ///        new node's id, or nothing when an arm motion cannot be planned.
   virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
+  /// \brief Checks what a take-over left for later (the paper strategy plans every candidate
+  ///        before it follows one, so the space may certify a take-over's motions only when its
+  ///        node is about to be followed); false: the take-over fails after all.
+  virtual bool confirm(const SearchNode& /*node*/) { return true; }
   /// \brief Plans the release at the goal and the retreat; false when it cannot.
   virtual bool finish(const SearchNode& node) = 0;
   /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
