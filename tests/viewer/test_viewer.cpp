@@ -62,6 +62,17 @@ plan::Plan twoSegmentPlan(const robot::RobotModel& model) {
   return p;
 }
 
+// What a server serves: `problem`'s scene, the PR2, its grasps and roadmap, and the problem.
+viewer::ServerContext contextFor(const scene::Problem& problem) {
+  viewer::ServerContext ctx;
+  ctx.scene = problem.scene;
+  ctx.model = robotModel();
+  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
+  ctx.roadmap = object_planning::loadRoadmap(ctx.scene->roadmap_file);
+  ctx.problems.emplace(problem.name, problem);
+  return ctx;
+}
+
 }  // namespace
 
 TEST(ViewerData, PosesAreSevenFiniteNumbersWithAUnitQuaternion) {
@@ -162,13 +173,8 @@ TEST(ViewerData, TheOfflineReportInlinesDataAndScriptSafely) {
 
 TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  viewer::ServerContext ctx;
   auto problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
-  ctx.scene = problem.scene;
-  ctx.model = robotModel();
-  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
-  ctx.roadmap = object_planning::loadRoadmap(ctx.scene->roadmap_file);
-  ctx.problems.emplace("takeout", problem);
+  viewer::ServerContext ctx = contextFor(problem);
   viewer::ServerSettings settings;
   settings.port = 0;
   settings.max_body_bytes = 1 << 20;
@@ -305,14 +311,9 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
 
 TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  viewer::ServerContext ctx;
   auto problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml");
   problem.time_limit = 600;  // bounded by work, not time (a sanitizer build is 10x slower)
-  ctx.scene = problem.scene;
-  ctx.model = robotModel();
-  ctx.grasps = manipulation::loadGraspSet(ctx.scene->object.grasps_file);
-  ctx.roadmap = object_planning::loadRoadmap(ctx.scene->roadmap_file);
-  ctx.problems.emplace("change_hole", problem);
+  viewer::ServerContext ctx = contextFor(problem);
   viewer::ServerSettings settings;
   settings.port = 0;
   settings.plan_time_limit = 600;

@@ -189,6 +189,9 @@ class HandoverSpace final : public SearchSpace {
     if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
     auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
       report(format("  %s %s at state %zu%s: %s", info.group.c_str(), grasp.name.c_str(), c.at, put_down ? " (put down)" : "", why.c_str()));
+      auto& known = failed_take_overs_[c.at];
+      ++known.first;
+      known.second = why;
       return std::nullopt;
     };
     setHolds(old_hold, path_[c.at]);
@@ -374,7 +377,12 @@ class HandoverSpace final : public SearchSpace {
       }
       ++causes[cause];
     }
-    if (n == 0) return {};
+    if (n == 0) {
+      // No grasp stopped there: the take-overs there failed (a put-down carried there, say).
+      const auto it = failed_take_overs_.find(state);
+      if (it == failed_take_overs_.end()) return {};
+      return format("%zu take-over%s there failed, the last: %s", it->second.first, it->second.first == 1 ? "" : "s", it->second.second.c_str());
+    }
     std::vector<std::pair<std::size_t, std::string>> sorted;
     for (const auto& [cause, count] : causes) sorted.emplace_back(count, cause);
     std::sort(sorted.rbegin(), sorted.rend());
@@ -653,6 +661,7 @@ class HandoverSpace final : public SearchSpace {
   std::optional<Candidate> farthest_;
   std::map<std::size_t, std::vector<geometry::Pose>> pieces_;  // carried put-down state -> the path before it
   bool defer_certification_ = false;
+  std::map<std::size_t, std::pair<std::size_t, std::string>> failed_take_overs_;  // state -> (count, the last reason)
   std::vector<UncheckedPath> pending_;  // of the take-over being planned
   std::vector<plan::Hold> holds_;       // who holds the object in collision_ (setHolds)
   std::string last_carry_failure_;
@@ -862,7 +871,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         continue;
       // The hand that carried the object farthest puts it down there, and an arm takes it again.
       const auto& holder = space ? space->farthestHold() : std::nullopt;
-      if (holder && !reach.reachesWith(*model, collision, data, static_cast<std::size_t>(holder->arm), place.pose, rest, holder->grasp)) continue;
+      if (holder && !reach.reachesWith(*model, collision, data, static_cast<std::size_t>(holder->arm), place.pose, rest, holder->grasp, /*opens=*/true))
+        continue;
       bool reached = false;
       for (std::size_t a = 0; a < reach.arms().size() && !reached; ++a) reached = reach.reaches(*model, collision, data, a, place.pose, rest);
       if (!reached) continue;

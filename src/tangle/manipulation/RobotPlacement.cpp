@@ -94,7 +94,7 @@ bool GraspReach::reaches(const robot::RobotModel& placed, robot::RobotCollision&
 }
 
 bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
-                             const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t g) {
+                             const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t g, bool opens) {
   const auto& group = placed.group(arms_[a].group);
   const auto& j = placed.joints()[static_cast<std::size_t>(first_joint_[a])];
   const Eigen::Vector3d shoulder = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
@@ -112,7 +112,15 @@ bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollis
   collision.setObjectPose(object);
   collision.setPositions(q);
   collision.attachObject(group.tip_link, grasp.object_T_tool.inverse(Eigen::Isometry), arms_[a].gripper_links);
-  const bool free = !collision.firstContact();
+  bool free = !collision.firstContact();
+  if (free && opens && arms_[a].finger >= 0) {
+    // The narrowest of the openings a release tries (the widest first).
+    double opening = grasps_.finger_open;
+    for (double o : grasps_.finger_openings) opening = std::min(opening, o);
+    q[arms_[a].finger] = opening;
+    collision.setPositions(q);
+    free = !collision.firstContact();
+  }
   collision.detachObject();
   return free;
 }

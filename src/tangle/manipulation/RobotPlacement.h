@@ -72,9 +72,10 @@ class GraspReach {
   ///        `rest`); `collision`: a world of it, whose object is moved to `object`.
   bool reaches(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t arm,
                const geometry::Pose& object, const Eigen::VectorXd& rest);
-  /// \brief The same with grasp `grasp` of the set only.
+  /// \brief The same with grasp `grasp` of the set only; with `opens`, the fingers must also
+  ///        open there to the set's narrowest opening touching nothing but the object (to let go).
   bool reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t arm,
-                   const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t grasp);
+                   const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t grasp, bool opens = false);
   [[nodiscard]] const std::vector<robot::GripperArm>& arms() const { return arms_; }
   [[nodiscard]] std::size_t ikCalls() const { return ik_calls_; }
 
