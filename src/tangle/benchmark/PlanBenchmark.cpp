@@ -265,7 +265,7 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
       std::snprintf(line, sizeof line, "%8s %7s %11s %7s\n", "-", "-", "-", "-");
     o << line;
   }
-  o << "grasps: grasps used, the first included; switches: handovers. The paper's column is headed \"Avg grasp count\" and its\n"
+  o << "grasps: grasps used, the first included; switches: handovers and put-downs. The paper's column is headed \"Avg grasp count\" and its\n"
        "caption says \"number of grasp switches\"; it does not say which it counts. The ratio (reference mean / our mean) mixes\n"
        "hardware, implementation and collision models (a 2013 MoveIt stack against ours); like with like is lazy against\n"
        "paper strategy in this run.\n";

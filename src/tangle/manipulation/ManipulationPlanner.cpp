@@ -838,7 +838,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   const bool lazy = settings.search.strategy == Strategy::Lazy;
   std::unique_ptr<HandoverSpace> space;
   auto putDownPath = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
-    if (!lazy || put_down_paths >= settings.put_down.max_paths || path.empty()) return std::nullopt;
+    if (!lazy || put_down_paths >= settings.put_down.max_paths || tried.size() >= max_paths || path.empty()) return std::nullopt;
     ++put_down_paths;
     const std::size_t k = std::min(stuck > 0 ? stuck - 1 : 0, path.size() - 1);
     std::vector<geometry::Pose> stops;

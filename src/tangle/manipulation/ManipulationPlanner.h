@@ -38,7 +38,8 @@ struct ManipulationSettings {
   /// Level 2 talks back (the lazy strategy): when the grasp search stalls on an object path
   /// or dead-ends, level 1 is asked for another one that routes around the stretch the arms
   /// could not carry the object past, within the same time limit; at most this many paths in
-  /// all. The paper strategy plans on the first path only, as the paper does.
+  /// all (paths through a placement, PutDownSettings, included). The paper strategy plans on
+  /// the first path only, as the paper does.
   std::size_t max_object_paths = 4;
   /// More grasps when the given set does not do (the lazy strategy): when the search dead-ends
   /// or stalls, this many grasps generated from the object's shape for the robot's hand

@@ -21,7 +21,7 @@ namespace tangle::manipulation {
 struct PutDownSettings {
   /// Object paths through a placement level 2 asks level 1 for in one plan, when its grasps
   /// cannot carry the object farther (first for a one-armed robot, after the other paths for
-  /// two arms; the lazy strategy). 0: never. Path states that rest anyway are put-down points
+  /// two arms; the lazy strategy; within ManipulationSettings::max_object_paths). 0: never. Path states that rest anyway are put-down points
   /// whatever this says.
   std::size_t max_paths = 2;
   std::size_t orientations = 6;       ///< stable resting orientations kept, most stable first
