@@ -104,6 +104,7 @@ TEST(PutDown, AOneArmedRobotTakesTheRingOffByPuttingItDownAndThePlanValidates) {
 
   // Without put-downs one arm cannot do it, and says so at once (no time limit reached).
   settings.put_down.max_paths = 0;
+  settings.more_grasp_rounds = 1;  // the file's grasps and one generated batch: enough to show it (and half the work)
   const auto without = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
   EXPECT_EQ(without.status, manipulation::ManipulationStatus::NoGraspSequence) << without.reason;
 }
