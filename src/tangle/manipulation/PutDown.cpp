@@ -30,23 +30,22 @@ std::vector<geometry::SupportFace> supportFaces(const scene::Scene& scene) {
 
 namespace {
 
+double lowestOf(const geometry::TriangleMesh& mesh, const Eigen::Matrix3d& r) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh.vertices) lowest = std::min(lowest, (r * v).z());
+  return lowest;
+}
+
 // How `mesh` turned by `r` rests on a plane under it: the centre of mass's margin inside its
 // contacts' polygon.
 double restingMargin(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& com, const Eigen::Matrix3d& r, double tolerance) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& v : mesh.vertices) lowest = std::min(lowest, (r * v).z());
+  const double lowest = lowestOf(mesh, r);
   std::vector<Eigen::Vector2d> contacts;
   for (const auto& v : mesh.vertices) {
     const Eigen::Vector3d w = r * v;
     if (w.z() <= lowest + tolerance) contacts.push_back(w.head<2>());
   }
   return geometry::depthInside(geometry::convexHull(std::move(contacts)), (r * com).head<2>());
-}
-
-double lowestOf(const geometry::TriangleMesh& mesh, const Eigen::Matrix3d& r) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& v : mesh.vertices) lowest = std::min(lowest, (r * v).z());
-  return lowest;
 }
 
 }  // namespace
@@ -119,6 +118,7 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
   };
   std::vector<Candidate> candidates;
   const double grid = std::max(settings.grid, 1e-3);
+  const double reach = settings.max_distance + geometry::boundingRadius(*mesh);  // of the centre of mass from `near`
   const std::size_t yaws = std::max<std::size_t>(1, settings.yaws);
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& face = faces[f];
@@ -143,7 +143,7 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
         // The centre of mass over the spot, the lowest point `clearance` over the face.
         const Eigen::Vector3d over(face.centre.x() + c * spot.x() - s * spot.y(), face.centre.y() + s * spot.x() + c * spot.y(),
                                    face.z + settings.clearance - lowest);
-        if ((over - near.translation()).norm() > settings.max_distance + geometry::boundingRadius(*mesh)) continue;
+        if ((over - near.translation()).norm() > reach) continue;
         for (std::size_t k = 0; k < yaws; ++k) {
           const double yaw = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(yaws);
           geometry::Pose pose = geometry::Pose::Identity();
