@@ -1,9 +1,11 @@
 // `tangle grasps ...`: a scene object's grasp set, generated from its mesh for a robot's hand.
 #include <cstdio>
+#include <map>
 
 #include "commands.h"
 #include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/validation/PlanValidator.h"
 
 namespace tangle::app {
 namespace {
@@ -39,6 +41,43 @@ void generate(const GenerateOptions& o) {
   std::printf("%zu grasps for %s -> %s\n%s\n", set.grasps.size(), object.name.c_str(), out.c_str(), report.summary().c_str());
 }
 
+struct CheckOptions {
+  std::string problem;
+  RobotChoice robot;
+  double max_squeeze = validation::ValidationSettings{}.max_squeeze;
+};
+
+// Every grasp closed on the object by every arm's hand, measured as the validator measures a
+// hold: the object between the fingers, and how deep it reaches into the hand.
+void check(const CheckOptions& o) {
+  const auto problem = scene::loadProblem(resolveProblem(o.problem));
+  const auto files = o.robot.filesFor(problem);
+  const auto model = robot::RobotModel::load(files.urdf, files.srdf);
+  robot::requireGrippingArms(*model, problem.robot_start.state);
+  validation::ValidationSettings settings;
+  settings.max_squeeze = o.max_squeeze;
+  const auto fits = validation::measureGrasps(problem, model, {}, settings);
+  // The planner's own measure beside the validator's: a grasp deeper than the generator's
+  // max_depth by it is left out before planning.
+  const auto set = manipulation::loadGraspSetFor(*problem.scene);
+  std::map<std::string, double> planner;
+  for (const auto& arm : robot::grippingArms(*model)) {
+    const manipulation::HandModel hand(*model, arm);
+    const manipulation::HandDepth depth(hand, problem.scene->object);
+    for (const auto& g : set.grasps) planner[arm.group + "/" + g.name] = depth(g.object_T_tool, set.closedFor(g));
+  }
+  std::size_t bad = 0;
+  std::printf("%-28s %-12s %s\n", "grasp", "arm", "depth in the hand: validator, planner [mm]");
+  for (const auto& f : fits) {
+    std::printf("%-28s %-12s %5.2f %5.2f  %s\n", f.grasp.c_str(), f.arm.c_str(), f.squeeze * 1e3, 1e3 * planner[f.arm + "/" + f.grasp],
+                f.fault.empty() ? "holds" : f.fault.c_str());
+    bad += !f.fault.empty();
+  }
+  std::printf("%zu of %zu grasp-and-arm pairs hold the object (%s, robot %s, at most %.2f mm of squeeze)\n", fits.size() - bad, fits.size(),
+              problem.scene->object.grasps_file.c_str(), model->name().c_str(), o.max_squeeze * 1e3);
+  setExitCode(bad == 0 ? 0 : 1);
+}
+
 }  // namespace
 
 void addGraspsCommand(CLI::App& app) {
@@ -57,10 +96,18 @@ void addGraspsCommand(CLI::App& app) {
   gen->add_option("--per-point", s.grasps_per_point, "most grasps kept at one antipodal pair")->capture_default_str()->check(CLI::Range(1, 360));
   gen->add_option("--friction", s.friction_coefficient, "friction coefficient: the antipodal cone")->capture_default_str()->check(finiteIn(0, 10, true));
   gen->add_option("--squeeze", s.squeeze, "how far closed fingers press in, per side [m]")->capture_default_str()->check(finiteIn(0, 0.01));
+  gen->add_option("--max-depth", s.max_depth, "closed fingers press into the object at most this deep anywhere [m]")->capture_default_str()->check(finiteIn(0, 0.01));
   gen->add_option("--clearance", s.clearance, "open fingers beside the object, per side [m]")->capture_default_str()->check(finiteIn(0, 0.1));
   gen->add_option("--pre-grasp", s.pre_grasp_distance, "straight approach [m]")->capture_default_str()->check(finiteIn(0, 1));
   gen->add_option("--seed", s.seed, "random seed")->capture_default_str();
   gen->callback([] { generate(g); });
+
+  static CheckOptions c;
+  auto* chk = cmd->add_subcommand("check", "Close every grasp's hand on the object as the validator does: between the fingers, how deep (exit 1 if one fails)");
+  chk->add_option("PROBLEM", c.problem, "problem file, or a bundled problem's name")->required();
+  c.robot.addOptions(chk);
+  chk->add_option("--max-squeeze", c.max_squeeze, "how deep the object may reach into the hand [m]")->capture_default_str()->check(finiteIn(0, 0.01));
+  chk->callback([] { check(c); });
 }
 
 }  // namespace tangle::app

@@ -44,6 +44,7 @@ add_library(tangle
   tangle/util/DataPaths.cpp
   tangle/validation/PlanValidator.cpp
   tangle/validation/UrdfKinematics.cpp
+  tangle/validation/ReplayCollision.cpp
   tangle/benchmark/PlanBenchmark.cpp
   tangle/viewer/ViewerData.cpp
   tangle/viewer/ViewerServer.cpp

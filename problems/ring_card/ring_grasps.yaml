@@ -10,28 +10,30 @@ finger_closed: 0.002       # finger joint when closed on the 5 mm wire: 0.5 mm o
 # Openings tried for an approach or a release, widest first: fully open; a third of the way
 # down; just clear of the wire (4 mm past closed), for when the card leaves no more room.
 finger_openings: [0.015, 0.006333333333333333, 0.006]
+# Aligned grasps: the tool point 0.75 mm nearer the ring's centre and their own finger_closed, for the
+# wire curves along the straight pads (scripts/make_ring_grasps.py says how).
 grasps:
   - {name: sideways_030_regular, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.183012702, 0.183012702, -0.683012702, -0.683012702]}
   - {name: sideways_030_flipped, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.183012702, -0.183012702, 0.683012702, -0.683012702]}
-  - {name: aligned_030_regular, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.612372436, 0.353553391, 0.612372436, -0.353553391]}
-  - {name: aligned_030_flipped, position: [0.030310889, 0.017500000, 0.000000000], orientation: [0.353553391, -0.612372436, 0.353553391, 0.612372436]}
+  - {name: aligned_030_regular, position: [0.029661370, 0.017125000, 0.000000000], orientation: [0.612372436, 0.353553391, 0.612372436, -0.353553391], finger_closed: 0.00275}
+  - {name: aligned_030_flipped, position: [0.029661370, 0.017125000, 0.000000000], orientation: [0.353553391, -0.612372436, 0.353553391, 0.612372436], finger_closed: 0.00275}
   - {name: sideways_090_regular, position: [0.000000000, 0.035000000, 0.000000000], orientation: [0.500000000, 0.500000000, -0.500000000, -0.500000000]}
   - {name: sideways_090_flipped, position: [0.000000000, 0.035000000, 0.000000000], orientation: [0.500000000, -0.500000000, 0.500000000, -0.500000000]}
-  - {name: aligned_090_regular, position: [0.000000000, 0.035000000, 0.000000000], orientation: [0.707106781, 0.000000000, 0.707106781, -0.000000000]}
-  - {name: aligned_090_flipped, position: [0.000000000, 0.035000000, 0.000000000], orientation: [0.000000000, -0.707106781, 0.000000000, 0.707106781]}
+  - {name: aligned_090_regular, position: [0.000000000, 0.034250000, 0.000000000], orientation: [0.707106781, 0.000000000, 0.707106781, -0.000000000], finger_closed: 0.00275}
+  - {name: aligned_090_flipped, position: [0.000000000, 0.034250000, 0.000000000], orientation: [0.000000000, -0.707106781, 0.000000000, 0.707106781], finger_closed: 0.00275}
   - {name: sideways_150_regular, position: [-0.030310889, 0.017500000, 0.000000000], orientation: [0.683012702, 0.683012702, -0.183012702, -0.183012702]}
   - {name: sideways_150_flipped, position: [-0.030310889, 0.017500000, 0.000000000], orientation: [0.683012702, -0.683012702, 0.183012702, -0.183012702]}
-  - {name: aligned_150_regular, position: [-0.030310889, 0.017500000, 0.000000000], orientation: [0.612372436, -0.353553391, 0.612372436, 0.353553391]}
-  - {name: aligned_150_flipped, position: [-0.030310889, 0.017500000, 0.000000000], orientation: [0.353553391, 0.612372436, 0.353553391, -0.612372436]}
+  - {name: aligned_150_regular, position: [-0.029661370, 0.017125000, 0.000000000], orientation: [0.612372436, -0.353553391, 0.612372436, 0.353553391], finger_closed: 0.00275}
+  - {name: aligned_150_flipped, position: [-0.029661370, 0.017125000, 0.000000000], orientation: [0.353553391, 0.612372436, 0.353553391, -0.612372436], finger_closed: 0.00275}
   - {name: sideways_210_regular, position: [-0.030310889, -0.017500000, 0.000000000], orientation: [0.683012702, 0.683012702, 0.183012702, 0.183012702]}
   - {name: sideways_210_flipped, position: [-0.030310889, -0.017500000, 0.000000000], orientation: [0.683012702, -0.683012702, -0.183012702, 0.183012702]}
-  - {name: aligned_210_regular, position: [-0.030310889, -0.017500000, 0.000000000], orientation: [0.353553391, -0.612372436, 0.353553391, 0.612372436]}
-  - {name: aligned_210_flipped, position: [-0.030310889, -0.017500000, 0.000000000], orientation: [0.612372436, 0.353553391, 0.612372436, -0.353553391]}
+  - {name: aligned_210_regular, position: [-0.029661370, -0.017125000, 0.000000000], orientation: [0.353553391, -0.612372436, 0.353553391, 0.612372436], finger_closed: 0.00275}
+  - {name: aligned_210_flipped, position: [-0.029661370, -0.017125000, 0.000000000], orientation: [0.612372436, 0.353553391, 0.612372436, -0.353553391], finger_closed: 0.00275}
   - {name: sideways_270_regular, position: [-0.000000000, -0.035000000, 0.000000000], orientation: [0.500000000, 0.500000000, 0.500000000, 0.500000000]}
   - {name: sideways_270_flipped, position: [-0.000000000, -0.035000000, 0.000000000], orientation: [0.500000000, -0.500000000, -0.500000000, 0.500000000]}
-  - {name: aligned_270_regular, position: [-0.000000000, -0.035000000, 0.000000000], orientation: [0.000000000, -0.707106781, 0.000000000, 0.707106781]}
-  - {name: aligned_270_flipped, position: [-0.000000000, -0.035000000, 0.000000000], orientation: [0.707106781, 0.000000000, 0.707106781, -0.000000000]}
+  - {name: aligned_270_regular, position: [-0.000000000, -0.034250000, 0.000000000], orientation: [0.000000000, -0.707106781, 0.000000000, 0.707106781], finger_closed: 0.00275}
+  - {name: aligned_270_flipped, position: [-0.000000000, -0.034250000, 0.000000000], orientation: [0.707106781, 0.000000000, 0.707106781, -0.000000000], finger_closed: 0.00275}
   - {name: sideways_330_regular, position: [0.030310889, -0.017500000, 0.000000000], orientation: [0.183012702, 0.183012702, 0.683012702, 0.683012702]}
   - {name: sideways_330_flipped, position: [0.030310889, -0.017500000, 0.000000000], orientation: [0.183012702, -0.183012702, -0.683012702, 0.683012702]}
-  - {name: aligned_330_regular, position: [0.030310889, -0.017500000, 0.000000000], orientation: [0.353553391, 0.612372436, 0.353553391, -0.612372436]}
-  - {name: aligned_330_flipped, position: [0.030310889, -0.017500000, 0.000000000], orientation: [0.612372436, -0.353553391, 0.612372436, 0.353553391]}
+  - {name: aligned_330_regular, position: [0.029661370, -0.017125000, 0.000000000], orientation: [0.353553391, 0.612372436, 0.353553391, -0.612372436], finger_closed: 0.00275}
+  - {name: aligned_330_flipped, position: [0.029661370, -0.017125000, 0.000000000], orientation: [0.612372436, -0.353553391, 0.612372436, 0.353553391], finger_closed: 0.00275}

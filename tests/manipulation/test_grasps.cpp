@@ -25,7 +25,10 @@ TEST(GraspSet, TheBundledSetHasThePapersTwentyFourGrasps) {
   int sideways = 0, aligned = 0;
   for (const auto& g : set.grasps) {
     const Eigen::Vector3d p = g.object_T_tool.translation();
-    EXPECT_NEAR(std::hypot(p.x(), p.y()), ring.major_radius, 1e-6) << g.name << ": tool point on the wire";
+    // On the wire's centreline; aligned grasps 0.75 mm nearer the ring's centre, for the wire
+    // curves along their straight pads (scripts/make_ring_grasps.py).
+    const double inward = g.name.starts_with("aligned") ? 0.00075 : 0.0;
+    EXPECT_NEAR(std::hypot(p.x(), p.y()), ring.major_radius - inward, 1e-6) << g.name << ": tool point on the wire";
     EXPECT_NEAR(p.z(), 0.0, 1e-9);
     EXPECT_GT(std::abs(std::atan2(p.y(), p.x())), ring.gap_angle / 2 + 0.3) << g.name << ": away from the missing arc";
     const Eigen::Vector3d tangent = Eigen::Vector3d(-p.y(), p.x(), 0).normalized();

@@ -14,7 +14,9 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/robot/RobotCollision.h"
 #include "tangle/validation/PlanValidator.h"
+#include "tangle/validation/ReplayCollision.h"
 #include "tangle/validation/UrdfKinematics.h"
 
 using namespace tangle;
@@ -234,6 +236,24 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
       {"the final pose moved 2 cm", "goal", [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
       {"a NaN joint value", "joint_limits", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
       {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
+      {"the holding fingers closed 2 mm past the grasp", "squeeze",
+       [&](plan::Plan& p) {
+         auto& s = transfer(p);
+         const int finger = model.variableIndex(s.held_by.front().arm == "right_arm" ? "r_gripper_l_finger_joint" : "l_gripper_l_finger_joint");
+         for (auto& w : s.waypoints) w.q[finger] = 0.0;
+       }},
+      {"an arm waypoint into the table", "collision",
+       [&](plan::Plan& p) {
+         auto& s = segment(p, plan::SegmentKind::Transit, 1);
+         const auto& group = model.group(s.arm);
+         robot::IkSettings ik;
+         ik.time_limit = 0.5;
+         const geometry::Pose into = geometry::makePose(Eigen::Vector3d(0.45, s.arm == "right_arm" ? -0.25 : 0.25, 0.71),
+                                                        Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
+         const auto r = robot::solveIkGlobal(model, group, into, robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+         if (!r.success()) throw std::runtime_error("no IK into the table: " + r.reason);
+         robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
+       }},
   };
   for (const auto& c : cases) {
     plan::Plan p = takeout().plan;
@@ -361,4 +381,131 @@ TEST(Validator, ItsOwnKinematicsAgreeWithThePlannersOnEveryLink) {
       }
     }
   }
+}
+
+// The validator's own meshes: every vertex on the shape's true surface, and the holed plate's
+// faces exactly the plate less its holes' polygons (the decomposition leaves no gap or overlap).
+TEST(Validator, ItsOwnMeshesLieOnTheShapes) {
+  const geometry::RingParams ring;
+  const double tolerance = 2e-5;
+  const auto m = validation::replayRingMesh(ring, tolerance);
+  ASSERT_GT(m.triangles.size(), 1000u);
+  for (const auto& v : m.vertices) {
+    const double off = std::hypot(v.head<2>().norm() - ring.major_radius, v.z());
+    // On the wire's surface, or a cap's centre on the centreline.
+    EXPECT_TRUE(std::abs(off - ring.minor_radius) < 1e-12 || off < 1e-12) << v.transpose();
+    EXPECT_GE(std::abs(std::atan2(v.y(), v.x())), 0.5 * ring.gap_angle - 1e-12) << "a vertex in the missing arc";
+  }
+  geometry::CardParams card;
+  card.holes = {{{-0.04, 0.0}, 0.013}, {{0.03, 0.02}, 0.008}, {{0.055, -0.02}, 0.01}};
+  const auto plate = validation::replayPlateMesh(card, tolerance);
+  double top = 0.0, holes = 0.0;
+  for (const auto& t : plate.triangles) {
+    const Eigen::Vector3d& a = plate.vertices[t[0]];
+    const Eigen::Vector3d& b = plate.vertices[t[1]];
+    const Eigen::Vector3d& c = plate.vertices[t[2]];
+    if (a.z() > 0 && b.z() > 0 && c.z() > 0) top += 0.5 * (b - a).cross(c - a).norm();
+  }
+  for (const auto& h : card.holes) {
+    const double n = std::ceil(M_PI / std::acos(1.0 - tolerance / h.radius));
+    holes += 0.5 * n * h.radius * h.radius * std::sin(2.0 * M_PI / n);  // the inscribed polygon
+  }
+  EXPECT_NEAR(top, card.width * card.height - holes, 1e-10);
+  EXPECT_THROW(validation::replayPlateMesh(geometry::CardParams{0.16, 0.08, 0.004, {{{0.0, 0.0}, 0.02}, {{0.03, 0.0}, 0.02}}, 16}, tolerance),
+               std::invalid_argument);
+}
+
+// The validator's collision answers as the planner's does (FCL and the exact ring-card test)
+// for the robot at random positions with the ring held at random near the card: the same
+// contact or none, but where the two differ by less than the validator's mesh tolerance.
+TEST(Validator, ItsOwnCollisionAgreesWithThePlanners) {
+  const auto& problem = takeout().problem;
+  const auto model = takeout().model;
+  robot::RobotCollision planner(model, *problem.scene, problem.start);
+  std::vector<std::string> names;
+  for (const auto& v : model->variables()) names.push_back(v.name);
+  validation::UrdfKinematics kdl(model->urdfFile(), names);
+  const validation::ValidationSettings settings;
+  validation::ReplayCollision ours(*model, kdl, *problem.scene, settings.mesh_tolerance);
+  std::vector<int> all(kdl.linkCount()), order;
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  for (const auto& l : model->links()) order.push_back(kdl.link(l.name));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const geometry::Pose card = problem.scene->referencePose();
+  std::size_t robot_hits = 0, object_hits = 0, differ = 0, trials = 1500;
+  for (std::size_t trial = 0; trial < trials; ++trial) {
+    Eigen::VectorXd q = model->neutral();
+    for (std::size_t i = 0; i < model->variables().size(); ++i) {
+      const auto& v = model->variables()[i];
+      q[static_cast<Eigen::Index>(i)] = v.continuous ? 3.0 * u(rng) : v.lower + 0.5 * (u(rng) + 1.0) * (v.upper - v.lower);
+    }
+    // The ring within a few centimetres of the card's holes, turned at random.
+    const Eigen::Quaterniond turn = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const geometry::Pose ring = card * geometry::makePose(Eigen::Vector3d(0.06 * u(rng), 0.05 * u(rng), 0.03 * u(rng)), turn);
+    std::vector<geometry::Pose> poses, by_model;
+    kdl.linkPoses(q, model->rootPose(), all, poses);
+    for (const int k : order) by_model.push_back(poses[static_cast<std::size_t>(k)]);
+    planner.setLinkPoses(by_model);
+    planner.setObjectPose(ring);
+    ours.setLinkPoses(poses);
+    ours.setObjectPose(ring);
+    ours.setObjectTouchable({});
+    const auto a = planner.firstContact();
+    const auto b = ours.firstContact();
+    robot_hits += a && a->a != problem.scene->object.name && a->b != problem.scene->object.name;
+    object_hits += a && (a->a == problem.scene->object.name || a->b == problem.scene->object.name);
+    if (a.has_value() != b.has_value()) {
+      ++differ;
+      std::printf("trial %zu: planner %s, validator %s\n", trial, a ? (a->a + "-" + a->b).c_str() : "free", b ? (b->a + "-" + b->b).c_str() : "free");
+    }
+  }
+  EXPECT_GT(robot_hits, 50u) << "the trials cover robot contacts";
+  EXPECT_GT(object_hits, 50u) << "the trials cover ring-card contacts";
+  // Only grazes may differ (a contact shallower than the mesh tolerance): rare at random.
+  EXPECT_LE(differ, trials / 200) << "the two collision models disagree too often";
+}
+
+// The grasps as they are: the bundled ones hold their objects between the fingers within the
+// squeeze for the robot they were made for. A ring 5 mm bigger than its grasps: the sideways
+// grasps still hold it (the wire sits 5 mm deeper between the pads), the aligned ones close
+// a pad onto the wire. And a plan whose hand closes 5 mm off the wire is rejected.
+TEST(Validator, GraspsHoldTheirObjectsAndOnesOffTheWireAreRejected) {
+  for (const std::string problem : {"ring_card/takeout.yaml", "keychain/take_off.yaml", "coat_hanger/lift_off.yaml"}) {
+    const auto p = scene::loadProblem(std::filesystem::path(TANGLE_SOURCE_DIR) / "problems" / problem);
+    for (const auto& f : validation::measureGrasps(p, takeout().model)) {
+      EXPECT_TRUE(f.fault.empty()) << problem << " " << f.grasp << " " << f.arm << ": " << f.fault;
+      EXPECT_GT(f.squeeze, 0.0) << problem << " " << f.grasp << ": the closed fingers press on the object";
+    }
+  }
+  scene::Problem bigger = takeout().problem;
+  auto scene = std::make_shared<scene::Scene>(*bigger.scene);
+  auto params = *scene->object.shape.ring;
+  params.major_radius = 0.040;
+  scene->object.shape.ring = params;
+  scene->object.shape.shape = collision::makeSplitRing(params);
+  bigger.scene = scene;
+  for (const auto& f : validation::measureGrasps(bigger, takeout().model))
+    EXPECT_EQ(f.fault.empty(), f.grasp.starts_with("sideways")) << f.grasp << " " << f.arm << ": " << f.fault;
+
+  // The first hold's grasp moved 5 mm along its closing direction, the object carried with it.
+  plan::Plan p = takeout().plan;
+  const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
+  const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
+  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
+  const plan::PlanGrasp off{"off_the_wire", g.object_T_tool * geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()),
+                            grasps.closedFor(g)};
+  p.grasps.push_back(off);
+  const auto& group = takeout().model->group(hold.arm);
+  double from = 1e9, to = -1;
+  for (auto& s : p.segments)
+    for (auto& h : s.held_by)
+      if (h.arm == hold.arm && h.grasp == hold.grasp) {
+        h.grasp = off.name;
+        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * off.object_T_tool.inverse(Eigen::Isometry);
+        from = std::min(from, s.waypoints.front().time);
+        to = std::max(to, s.waypoints.back().time);
+      }
+  const auto r = check(p);
+  EXPECT_TRUE(has(r, "squeeze", from, to) || has(r, "no_contact", from, to)) << list(r);
 }

@@ -2,6 +2,8 @@
 #include <fcl/fcl.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -264,7 +266,23 @@ double signedDistance(const Shape& shape, const Eigen::Vector3d& p) {
       return (p - Eigen::Vector3d(0, 0, z)).norm() - c.radius;
     }
     double operator()(const Mesh& m) const { return geometry::signedDistance(*m.mesh, p); }
-    double operator()(const SplitRing& s) const { return geometry::signedDistance(*s.mesh, p); }
+    // Exact: each point's cross-section in the half-plane at its angle; in the missing arc,
+    // the nearer of the flat end caps.
+    double operator()(const SplitRing& s) const {
+      const auto& g = s.params;
+      const double half = 0.5 * g.gap_angle;
+      const double tube = std::hypot(std::hypot(p.x(), p.y()) - g.major_radius, p.z()) - g.minor_radius;
+      if (half <= 0.0) return tube;
+      double cap_plane = std::numeric_limits<double>::infinity(), cap = cap_plane;
+      for (const double a : {half, -half}) {
+        const Eigen::Vector3d along(std::cos(a), std::sin(a), 0.0), normal(-std::sin(a), std::cos(a), 0.0);
+        const double h = p.dot(normal), radial = std::hypot(p.dot(along) - g.major_radius, p.z());
+        cap_plane = std::min(cap_plane, std::abs(h));
+        cap = std::min(cap, radial <= g.minor_radius ? std::abs(h) : std::hypot(h, radial - g.minor_radius));
+      }
+      if (std::abs(std::atan2(p.y(), p.x())) < half) return cap;  // in the missing arc: outside
+      return tube < 0.0 ? std::max(tube, -cap_plane) : tube;
+    }
     double operator()(const HoledPlate& s) const { return geometry::signedDistance(*s.mesh, p); }
   };
   return std::visit(Visitor{p}, shape);

@@ -73,12 +73,54 @@ double HandModel::fingerFor(double width) const {
   return hi;
 }
 
+HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed)
+    : hand_(hand), object_(object.shape.shape) {
+  const auto mesh = collision::surfaceMesh(object.shape.shape);
+  if (!mesh) throw std::invalid_argument("HandDepth: the object '" + object.name + "' has no surface");
+  points_ = mesh->vertices;
+  const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
+  const auto n = static_cast<std::size_t>(std::clamp(surface.area() / (0.5e-3 * 0.5e-3), 5000.0, 50000.0));
+  std::mt19937 rng(seed);
+  for (std::size_t i = 0; i < n && !surface.empty(); ++i) points_.push_back(surface.sample(rng).first);
+  for (const auto& v : points_) box_.extend(v);
+  for (const auto& [shape, pose] : hand.bodies(hand.highestFinger())) {
+    auto& points = body_points_.emplace_back();
+    const auto body = collision::surfaceMesh(shape);
+    if (!body) continue;
+    points = body->vertices;
+    const geometry::SurfacePoints body_surface(*body, geometry::Pose::Identity());
+    const auto m = static_cast<std::size_t>(std::clamp(body_surface.area() / (1e-3 * 1e-3), 500.0, 20000.0));
+    for (std::size_t i = 0; i < m && !body_surface.empty(); ++i) points.push_back(body_surface.sample(rng).first);
+  }
+}
+
+double HandDepth::operator()(const geometry::Pose& object_T_tool, double finger) const {
+  double deepest = 0.0;
+  std::size_t b = 0;
+  for (const auto& [shape, pose] : hand_.bodies(finger)) {
+    const geometry::Pose body = object_T_tool * pose;
+    const geometry::Pose to_body = body.inverse(Eigen::Isometry);
+    const double reach = collision::boundingRadius(shape);
+    for (const auto& v : points_) {
+      const Eigen::Vector3d p = to_body * v;
+      if (p.squaredNorm() <= reach * reach) deepest = std::max(deepest, -collision::signedDistance(shape, p));
+    }
+    if (box_.exteriorDistance(body.translation()) <= reach)
+      for (const auto& p : body_points_[b]) {
+        const Eigen::Vector3d x = body * p;
+        if (box_.contains(x)) deepest = std::max(deepest, -collision::signedDistance(object_, x));
+      }
+    ++b;
+  }
+  return deepest;
+}
+
 std::string GraspGenerationReport::summary() const {
   char text[512];
   std::snprintf(text, sizeof text,
                 "%zu surface pairs, %zu antipodal (%zu too wide for the open hand, %zu too thin), %zu grasp frames tried: "
-                "%zu with the open hand in the object, %zu like a kept one, %zu kept",
-                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, similar, kept);
+                "%zu with the open hand in the object, %zu with the closed hand deeper in it than the limit, %zu like a kept one, %zu kept",
+                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, too_deep, similar, kept);
   return text;
 }
 
@@ -151,6 +193,10 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
     }
     return false;
   };
+  // The closed hand presses into the object at most max_depth anywhere: the squeeze at the
+  // pair, more where the object widens or curves between the pads (a bend of a wire, the far
+  // side of a key's hole).
+  const HandDepth depth(hand, object, settings.seed);
   const std::size_t approach_steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
 
   // Pairs in farthest-point order (each the farthest from those before it), so the kept
@@ -216,12 +262,17 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
         ++report.hand_in_object;
         continue;
       }
+      const double closed = hand.fingerFor(pair.width - 2 * settings.squeeze);
+      if (depth(tool, closed) > settings.max_depth) {
+        ++report.too_deep;
+        continue;
+      }
       Grasp g;
       char name[64];
       std::snprintf(name, sizeof name, "g%02zu_%.1fmm", set.grasps.size(), 1e3 * pair.width);
       g.name = name;
       g.object_T_tool = tool;
-      g.finger_closed = hand.fingerFor(pair.width - 2 * settings.squeeze);
+      g.finger_closed = closed;
       set.grasps.push_back(g);
       ++kept_here;
     }
@@ -232,6 +283,7 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
     std::string why = report.antipodal == 0   ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
                       : pairs.empty()         ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
                                                     " mm open, less 2 x clearance) or too thin"
+                      : report.too_deep > 0 ? "the open hand touches the object at every grasp or on its approach, or the closed one presses deeper into it than max_depth"
                                               : "the open hand touches the object at every grasp or on its approach";
     throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0, "grasps",
                             "no grasp for '" + object.name + "': " + why + "; " + report.summary());

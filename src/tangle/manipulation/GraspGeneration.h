@@ -44,6 +44,24 @@ class HandModel {
   double lower_ = 0.0, upper_ = 0.0;
 };
 
+/// \brief How deep a hand's closed fingers press into the object at a grasp, both ways: points
+///        spread densely over the object's surface (its mesh's vertices and random points on
+///        its triangles, about 0.5 mm apart) inside the hand's bodies, and points on the
+///        bodies' surfaces inside the object (a pad's edge cut into a wire). Immutable once built.
+class HandDepth {
+ public:
+  HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed = 1);
+  /// \brief The deepest the hand at `object_T_tool`, fingers at `finger`, presses into the object [m].
+  [[nodiscard]] double operator()(const geometry::Pose& object_T_tool, double finger) const;
+
+ private:
+  const HandModel& hand_;
+  collision::Shape object_;
+  std::vector<Eigen::Vector3d> points_;  // on the object's surface, in its frame
+  Eigen::AlignedBox3d box_;              // the object's, in its frame
+  std::vector<std::vector<Eigen::Vector3d>> body_points_;  // per hand body: on its surface, in its frame
+};
+
 /// \brief Settings of the generator.
 struct GraspGenerationSettings {
   std::size_t surface_samples = 3000;  ///< points of the surface tried as one side of a pair
@@ -53,6 +71,10 @@ struct GraspGenerationSettings {
   std::size_t grasps_per_point = 2;    ///< of those, most kept at one pair
   double squeeze = 0.0005;             ///< [m] per side, how far closed fingers press into the object
   double clearance = 0.003;            ///< [m] per side, open fingers beside the object at the grasp
+  /// [m] the closed hand presses into the object at most this deep anywhere (the squeeze at
+  /// the pair, more where the object widens or curves under a straight pad): below the
+  /// validator's 1.5 mm, for the two measure it differently (sampled points here, its own meshes there).
+  double max_depth = 0.0012;
   double min_width = 0.001;            ///< [m] thinner pairs are skipped (a sharp edge)
   double pre_grasp_distance = 0.08;    ///< [m] the straight approach, checked against the object
   double min_position_gap = 0.008;     ///< [m] kept grasps differ by this much in position ...
@@ -68,6 +90,7 @@ struct GraspGenerationReport {
   std::size_t too_thin = 0;      ///< thinner than min_width, or the fingers cannot close that far
   std::size_t candidates = 0;    ///< grasp frames tried (pairs x approaches)
   std::size_t hand_in_object = 0;   ///< the open hand touched the object at the grasp or on the approach
+  std::size_t too_deep = 0;      ///< the closed hand pressed deeper into the object than max_depth
   std::size_t similar = 0;       ///< too close to a kept grasp
   std::size_t kept = 0;
   [[nodiscard]] std::string summary() const;

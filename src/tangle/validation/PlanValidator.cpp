@@ -11,7 +11,7 @@
 
 #include "tangle/collision/Shape.h"
 #include "tangle/geometry/Support.h"
-#include "tangle/robot/RobotCollision.h"
+#include "tangle/validation/ReplayCollision.h"
 #include "tangle/validation/UrdfKinematics.h"
 
 namespace tangle::validation {
@@ -56,10 +56,12 @@ class Validator {
         problem_(problem),
         model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
         s_(s),
-        collision_(model_, *problem.scene, problem.start),
-        kinematics_(model_->urdfFile(), variableNames(*model_)) {
+        kinematics_(model_->urdfFile(), variableNames(*model_)),
+        collision_(*model_, kinematics_, *problem.scene, s.mesh_tolerance) {
     for (const auto& a : robot::grippingArms(*model_)) arms_[a.group] = a;
     for (const auto& l : model_->links()) link_order_.push_back(kinematics_.link(l.name));
+    all_links_.resize(kinematics_.linkCount());
+    for (std::size_t i = 0; i < all_links_.size(); ++i) all_links_[i] = static_cast<int>(i);
   }
 
   ValidationReport run() {
@@ -183,8 +185,12 @@ class Validator {
 
   // Every link's world pose for positions q, from the validator's own kinematics (KDL), the
   // robot standing where the plan says.
+  // The validator's collision model is placed there too.
   const std::vector<geometry::Pose>& linksAt(const Eigen::VectorXd& q) {
-    kinematics_.linkPoses(q, model_->rootPose(), link_order_, link_poses_);
+    kinematics_.linkPoses(q, model_->rootPose(), all_links_, every_link_pose_);
+    link_poses_.resize(link_order_.size());
+    for (std::size_t l = 0; l < link_order_.size(); ++l) link_poses_[l] = every_link_pose_[static_cast<std::size_t>(link_order_[l])];
+    collision_.setLinkPoses(every_link_pose_);
     return link_poses_;
   }
 
@@ -231,6 +237,7 @@ class Validator {
           const geometry::Pose held = heldPose(w.q, h);
           if (!closeTo(held, w.object))
             add(w.time, "grasp", h.arm + " with grasp " + h.grasp + " does not hold the object where the plan puts it (" + offBy(held, w.object) + ")");
+          checkSqueeze(h, w);
         }
       }
     }
@@ -262,51 +269,135 @@ class Validator {
   }
 
   // Where a hold begins (the first waypoint of a segment it holds in that the one before did
-  // not), two links of the hand touch the object, one of them a finger (a parallel jaw may
-  // move one finger against a fixed one): whatever the grasp says, the hand must hold
-  // something. Finger links are found by moving the finger variable, not from a list.
+  // not), the hand holds something: two links of the hand touch the object, one of them a
+  // finger (a parallel jaw may move one finger against a fixed one), and the object lies
+  // between them: the other link is ahead of the finger in the direction it closes (and the
+  // finger ahead of the other, when that one is a finger too). Finger links and their closing
+  // directions are found by moving the finger variable, not from a list.
   void checkContact() {
     std::set<std::string> holding;
     for (const auto& seg : plan_.segments) {
       std::set<std::string> now;
       for (const auto& h : seg.held_by) {
         now.insert(h.arm);
-        if (holding.contains(h.arm)) continue;
-        const auto& w = seg.waypoints.front();
-        const auto fingers = fingerLinks(h.arm, w.q);
-        collision_.detachObject();
-        collision_.setLinkPoses(linksAt(w.q));
-        collision_.setObjectPose(w.object);
-        std::size_t touching = 0, fingers_touching = 0;
-        double nearest = std::numeric_limits<double>::infinity();
-        for (const auto& name : arms_.at(h.arm).gripper_links) {
-          const int l = model_->linkIndex(name);
-          const double d = collision_.distanceToObject(l);
-          const bool finger = std::find(fingers.begin(), fingers.end(), l) != fingers.end();
-          touching += d <= s_.contact_tolerance;
-          fingers_touching += finger && d <= s_.contact_tolerance;
-          if (finger) nearest = std::min(nearest, d);
-        }
-        if (touching < 2 || fingers_touching < 1)
-          add(w.time, "no_contact", fmt("%s with grasp %s holds nothing: %zu links of its hand touch the object, %zu of them moved by its finger "
-                                        "(two are needed, one a finger; the nearest finger is %.1f mm off)", h.arm.c_str(), h.grasp.c_str(),
-                                        touching, fingers_touching, nearest * 1e3));
+        if (!holding.contains(h.arm)) checkGrip(h, seg.waypoints.front());
       }
       holding = now;
     }
   }
 
-  std::vector<int> fingerLinks(const std::string& arm, const Eigen::VectorXd& q) {
-    auto& known = finger_links_[arm];
+  void checkGrip(const plan::Hold& h, const plan::Waypoint& w) {
+    if (const auto why = gripFault(h, w.q, w.object); !why.empty()) add(w.time, "no_contact", why);
+  }
+
+  // Empty when the hand holds the object at `object` with the links at q as checkContact()
+  // asks; else why not.
+  std::string gripFault(const plan::Hold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
+    const auto& fingers = fingersOf(h, q);
+    const geometry::Pose tool = linksAt(q)[static_cast<std::size_t>(model_->group(h.arm).tip)];
+    collision_.setObjectPose(object);
+    struct Touch { std::string link; Eigen::Vector3d centre; const Finger* finger; };
+    std::vector<Touch> touching;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& name : arms_.at(h.arm).gripper_links) {
+      const auto f = std::find_if(fingers.begin(), fingers.end(), [&](const Finger& x) { return x.link == name; });
+      const double d = collision_.distanceToObject(name);
+      if (f != fingers.end()) nearest = std::min(nearest, d);
+      if (d <= s_.contact_tolerance) touching.push_back({name, *collision_.bodyCentre(name), f != fingers.end() ? &*f : nullptr});
+    }
+    const auto fingers_touching = static_cast<std::size_t>(std::count_if(touching.begin(), touching.end(), [](const Touch& t) { return t.finger != nullptr; }));
+    if (touching.size() < 2 || fingers_touching < 1)
+      return fmt("%s with grasp %s holds nothing: %zu links of its hand touch the object, %zu of them moved by its finger "
+                 "(two are needed, one a finger; the nearest finger is %.1f mm off)", h.arm.c_str(), h.grasp.c_str(), touching.size(),
+                 fingers_touching, nearest * 1e3);
+    auto ahead = [&](const Touch& from, const Touch& to) { return (to.centre - from.centre).dot(tool.linear() * from.finger->closing) > 0.0; };
+    for (const auto& f : touching)
+      for (const auto& g : touching)
+        if (&f != &g && f.finger != nullptr && ahead(f, g) && (g.finger == nullptr || ahead(g, f))) return {};
+    return fmt("%s with grasp %s does not hold the object between its fingers: the links touching it (%s ...) do not face each other across it",
+               h.arm.c_str(), h.grasp.c_str(), touching.front().link.c_str());
+  }
+
+  // How deep the object reaches into the holder's hand where it holds it: checked wherever the
+  // arm, grasp or finger value differs from the state checked before.
+  void checkSqueeze(const plan::Hold& h, const plan::Waypoint& w) {
+    const auto finger = w.q[arms_.at(h.arm).finger];
+    auto& last = squeeze_checked_[h.arm];
+    if (last && last->first == h.grasp && std::abs(last->second - finger) < 1e-9) return;
+    last = std::pair{h.grasp, finger};
+    const auto [depth, link] = deepest(h, w.q, w.object);
+    if (depth > s_.max_squeeze)
+      add(w.time, "squeeze", fmt("%s with grasp %s: the object reaches %.2f mm into %s (at most %.2f mm)", h.arm.c_str(), h.grasp.c_str(),
+                                 depth * 1e3, link.c_str(), s_.max_squeeze * 1e3));
+  }
+
+  // The deepest the object at `object` reaches into a link of the holder's hand, and the link.
+  std::pair<double, std::string> deepest(const plan::Hold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
+    linksAt(q);
+    collision_.setObjectPose(object);
+    std::pair<double, std::string> worst{0.0, ""};
+    for (const auto& name : arms_.at(h.arm).gripper_links)
+      if (const double depth = collision_.depthInObject(name); depth > worst.first) worst = {depth, name};
+    return worst;
+  }
+
+ public:
+  // Every grasp, with every gripping arm: the hand closed on the object as the grasp says,
+  // measured as a hold is (the arm at the robot's neutral positions; only the hand matters).
+  std::vector<GraspFit> measureGrasps() {
+    std::vector<GraspFit> out;
+    try {
+      grasps_ = readGrasps(problem_.scene->object.grasps_file);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " + e.what());
+    }
+    for (const auto& g : plan_.grasps) {
+      grasps_.object_T_tool[g.name] = g.object_T_tool;
+      grasps_.closed[g.name] = g.finger_closed;
+    }
+    for (const auto& [arm_name, arm] : arms_)
+      for (const auto& [grasp, object_T_tool] : grasps_.object_T_tool) {
+        Eigen::VectorXd q = model_->neutral();
+        q[arm.finger] = grasps_.closedFor(grasp);
+        const plan::Hold h{arm_name, grasp};
+        const geometry::Pose object = linksAt(q)[static_cast<std::size_t>(model_->group(arm_name).tip)] * object_T_tool.inverse(Eigen::Isometry);
+        GraspFit fit{grasp, arm_name, {}, 0.0};
+        fit.fault = gripFault(h, q, object);
+        const auto [depth, link] = deepest(h, q, object);
+        fit.squeeze = depth;
+        if (fit.fault.empty() && fit.squeeze > s_.max_squeeze)
+          fit.fault = fmt("the object reaches %.2f mm into %s (at most %.2f mm)", fit.squeeze * 1e3, link.c_str(), s_.max_squeeze * 1e3);
+        out.push_back(fit);
+      }
+    return out;
+  }
+
+ private:
+  struct Finger {
+    std::string link;
+    Eigen::Vector3d closing;  // where the finger variable closes the link's bodies, in the tool frame (unit)
+  };
+  const std::vector<Finger>& fingersOf(const plan::Hold& h, const Eigen::VectorXd& q) {
+    auto& known = fingers_[h.arm];
     if (!known.empty()) return known;
-    const int finger = arms_.at(arm).finger;
-    Eigen::VectorXd moved = q;
+    const int finger = arms_.at(h.arm).finger;
     const auto& v = model_->variables()[static_cast<std::size_t>(finger)];
-    moved[finger] = q[finger] + (q[finger] + 1e-3 <= v.upper ? 1e-3 : -1e-3);
-    const std::vector<geometry::Pose> a = linksAt(q);
-    const std::vector<geometry::Pose> b = linksAt(moved);
-    for (std::size_t l = 0; l < model_->links().size(); ++l)
-      if (!model_->links()[l].collision.empty() && !a[l].isApprox(b[l], 1e-12)) known.push_back(static_cast<int>(l));
+    // Closing moves the variable toward the end of its range the grasp's closed value is at.
+    double step = grasps_.closedFor(h.grasp) < 0.5 * (v.lower + v.upper) ? -1e-3 : 1e-3;
+    Eigen::VectorXd moved = q;
+    moved[finger] = std::clamp(q[finger] + step, v.lower, v.upper);
+    const double sign = moved[finger] == q[finger] + step ? 1.0 : -1.0;  // at the range's end: the other way, reversed
+    if (sign < 0) moved[finger] = std::clamp(q[finger] - step, v.lower, v.upper);
+    const auto& names = arms_.at(h.arm).gripper_links;
+    const geometry::Pose tool = linksAt(q)[static_cast<std::size_t>(model_->group(h.arm).tip)];
+    std::vector<std::optional<Eigen::Vector3d>> before;
+    for (const auto& name : names) before.push_back(collision_.bodyCentre(name));
+    linksAt(moved);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (!before[i]) continue;  // a frame without bodies
+      const Eigen::Vector3d d = sign * (*collision_.bodyCentre(names[i]) - *before[i]);
+      if (d.norm() > 1e-9) known.push_back({names[i], tool.linear().transpose() * d.normalized()});
+    }
     return known;
   }
 
@@ -364,7 +455,6 @@ class Validator {
       for (const auto& h : seg.held_by) allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
       const bool fingers = seg.kind == plan::SegmentKind::Grasp || seg.kind == plan::SegmentKind::Release;
       if (fingers && arms_.contains(seg.arm)) allowed.insert(allowed.end(), arms_.at(seg.arm).gripper_links.begin(), arms_.at(seg.arm).gripper_links.end());
-      const std::string carrier = !seg.held_by.empty() ? seg.held_by.front().arm : (fingers ? seg.arm : std::string());
       for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
         const auto& b = seg.waypoints[k];
         // The first waypoint is reached from the segment before: replayed like any move, so
@@ -386,17 +476,9 @@ class Validator {
           const Eigen::VectorXd q = a.q + u * (b.q - a.q);
           const double t = a.time + u * (b.time - a.time);
           const auto& links = linksAt(q);
-          collision_.detachObject();
-          collision_.setLinkPoses(links);
-          if (!carrier.empty()) {
-            // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
-            const geometry::Pose tool = links[static_cast<std::size_t>(model_->group(carrier).tip)];
-            const geometry::Pose object = seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front());
-            collision_.attachObject(model_->group(carrier).tip_link, tool.inverse(Eigen::Isometry) * object, allowed);
-          } else {
-            collision_.setObjectPose(a.object);
-          }
-          collision_.setLinkPoses(links);
+          // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
+          collision_.setObjectPose(seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front()));
+          collision_.setObjectTouchable(allowed);
           ++report_.states_checked;
           if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + plan::toString(seg.kind) + ")");
         }
@@ -409,13 +491,15 @@ class Validator {
   const scene::Problem& problem_;
   std::shared_ptr<const robot::RobotModel> model_;
   const ValidationSettings& s_;
-  robot::RobotCollision collision_;
   UrdfKinematics kinematics_;
+  ReplayCollision collision_;
   std::vector<int> link_order_;                // per model link: its index in kinematics_
-  std::vector<geometry::Pose> link_poses_;     // scratch of linksAt()
+  std::vector<int> all_links_;                 // every link of kinematics_, in its order
+  std::vector<geometry::Pose> every_link_pose_, link_poses_;  // scratch of linksAt(): by kinematics_ and by model order
   std::map<std::string, robot::GripperArm> arms_;
   GraspFile grasps_;
-  std::map<std::string, std::vector<int>> finger_links_;  // per arm
+  std::map<std::string, std::vector<Finger>> fingers_;  // per arm
+  std::map<std::string, std::optional<std::pair<std::string, double>>> squeeze_checked_;  // per arm: grasp and finger value
   std::map<std::string, std::size_t> per_kind_;
   ValidationReport report_;
   std::shared_ptr<const geometry::TriangleMesh> object_mesh_;  // the object's surface, when a put-down is checked
@@ -429,6 +513,13 @@ class Validator {
 ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                               const ValidationSettings& settings) {
   return Validator(plan, problem, std::move(model), settings).run();
+}
+
+std::vector<GraspFit> measureGrasps(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                                    const std::vector<plan::PlanGrasp>& extra, const ValidationSettings& settings) {
+  plan::Plan none;
+  none.grasps = extra;
+  return Validator(none, problem, std::move(model), settings).measureGrasps();
 }
 
 }  // namespace tangle::validation

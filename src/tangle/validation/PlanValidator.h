@@ -30,6 +30,13 @@ struct ValidationSettings {
   /// Where a hold begins, at least two of the hand's finger links (those its finger variable
   /// moves) are this near the object or touching it [m]: a grasp holds something.
   double contact_tolerance = 1e-3;
+  /// Where a hand holds the object, it reaches at most this deep into any link of the hand
+  /// [m]: the grasp files' squeeze is 0.5 mm at the grasp point, and up to 1 mm more where the
+  /// object curves or widens under a straight pad (a 20 mm pad across a 35 mm ring's wire).
+  double max_squeeze = 1.5e-3;
+  /// The validator meshes rings and holed plates itself, its facets within this of the true
+  /// surface [m]: penetrations shallower than that may pass.
+  double mesh_tolerance = 2e-5;
   double seam_tolerance = 1e-6;     ///< a segment starts this close to where the one before ended [rad or m]
   /// Put down between start and goal, the object rests on the upward face of a box obstacle:
   /// its lowest point at most this far over it [m] (and at most contact_tolerance into it)...
@@ -44,7 +51,7 @@ struct ValidationSettings {
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, open_gripper, drop, start, goal, via, robot_pose, format
+  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, squeeze, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
 };
 
@@ -60,5 +67,17 @@ struct ValidationReport {
 ///        scene names) and `model`.
 ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                               const ValidationSettings& settings = {});
+
+/// \brief How one grasp holds the object, measured as the validator measures a hold.
+struct GraspFit {
+  std::string grasp, arm;
+  std::string fault;    ///< empty when the hand holds the object between its fingers within max_squeeze
+  double squeeze = 0.0; ///< how deep the object reaches into the hand [m]
+};
+
+/// \brief Every grasp of the problem's grasp file and `extra`, with every gripping arm: the
+///        hand closed on the object as the grasp says.
+std::vector<GraspFit> measureGrasps(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                                    const std::vector<plan::PlanGrasp>& extra = {}, const ValidationSettings& settings = {});
 
 }  // namespace tangle::validation
