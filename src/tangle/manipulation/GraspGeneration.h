@@ -72,8 +72,8 @@ struct GraspGenerationSettings {
   double squeeze = 0.0005;             ///< [m] per side, how far closed fingers press into the object
   double clearance = 0.003;            ///< [m] per side, open fingers beside the object at the grasp
   /// [m] the closed hand presses into the object at most this deep anywhere (the squeeze at
-  /// the pair, more where the object widens or curves under a straight pad): below the
-  /// validator's 1.5 mm, for the two measure it differently (sampled points here, its own meshes there).
+  /// the pair, more where the object widens or curves under a straight pad): well inside the
+  /// validator's limit, for the two measure it differently (sampled points here, its own meshes there).
   double max_depth = 0.0012;
   double min_width = 0.001;            ///< [m] thinner pairs are skipped (a sharp edge)
   double pre_grasp_distance = 0.08;    ///< [m] the straight approach, checked against the object

@@ -782,9 +782,9 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   // The grasps: the set's own, then generated ones when those do not do (a first batch early,
   // further ones, each with its own seed, when nothing else is left).
   GraspSet all = grasps;
-  // A grasp whose closed hand presses deeper into the object than the generator allows, for
-  // any arm's hand (a file written for another hand), is left out: the validator would reject
-  // a plan that used it.
+  // A given grasp whose closed hand presses deeper into the object than the validator allows
+  // (less a margin: the two measure differently), for any arm's hand (a file written for
+  // another hand), is left out: the validator would reject a plan that used it.
   {
     std::vector<HandModel> hands;
     std::vector<HandDepth> depths;
@@ -795,20 +795,21 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     } catch (const std::invalid_argument& e) {
       return done(ManipulationStatus::BadInput, std::string("the robot's hand: ") + e.what());
     }
+    const double limit = settings.validation.max_squeeze - 0.2e-3;
     const std::size_t before = all.grasps.size();
     std::erase_if(all.grasps, [&](const Grasp& g) {
       const double closed = g.finger_closed.value_or(all.finger_closed);
-      return std::any_of(depths.begin(), depths.end(), [&](const HandDepth& d) { return d(g.object_T_tool, closed) > settings.grasp_generation.max_depth; });
+      return std::any_of(depths.begin(), depths.end(), [&](const HandDepth& d) { return d(g.object_T_tool, closed) > limit; });
     });
     if (all.grasps.size() < before) {
       alsoTried(format("%zu of the %zu given grasps left out: the closed hand of %s presses more than %.1f mm into the object there (tangle grasps check shows each)",
-                       before - all.grasps.size(), before, model->name().c_str(), 1e3 * settings.grasp_generation.max_depth));
+                       before - all.grasps.size(), before, model->name().c_str(), 1e3 * limit));
       report(then);
     }
     if (all.grasps.empty())
       return done(ManipulationStatus::BadInput, format("no given grasp fits the hand of robot %s: the closed hand presses more than %.1f mm into the object at each "
                                                        "(tangle grasps check shows each; tangle grasps generate writes a set for this hand)",
-                                                       model->name().c_str(), 1e3 * settings.grasp_generation.max_depth));
+                                                       model->name().c_str(), 1e3 * limit));
   }
   const std::size_t own_grasps = all.grasps.size();
   const std::size_t grasp_rounds = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0 ? 0 : settings.more_grasp_rounds;

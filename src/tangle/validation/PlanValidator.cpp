@@ -20,6 +20,7 @@ namespace {
 
 // The grasp file, read here on its own so that the validator shares no code with the planner.
 struct GraspFile {
+  double finger_open = 0.045;
   double finger_closed = 0.0;
   std::map<std::string, geometry::Pose> object_T_tool;
   std::map<std::string, double> closed;  // grasps with a closed value of their own
@@ -32,7 +33,9 @@ struct GraspFile {
 GraspFile readGrasps(const std::filesystem::path& file) {
   GraspFile g;
   const YAML::Node root = YAML::LoadFile(file.string());
-  g.finger_closed = root["finger_closed"].as<double>();
+  // Both optional, with the defaults docs/grasp-format.md gives.
+  g.finger_closed = root["finger_closed"] ? root["finger_closed"].as<double>() : 0.0;
+  g.finger_open = root["finger_open"] ? root["finger_open"].as<double>() : 0.045;
   for (const auto& n : root["grasps"]) {
     const auto p = n["position"].as<std::vector<double>>();
     const auto q = n["orientation"].as<std::vector<double>>();
@@ -382,8 +385,8 @@ class Validator {
     if (!known.empty()) return known;
     const int finger = arms_.at(h.arm).finger;
     const auto& v = model_->variables()[static_cast<std::size_t>(finger)];
-    // Closing moves the variable toward the end of its range the grasp's closed value is at.
-    double step = grasps_.closedFor(h.grasp) < 0.5 * (v.lower + v.upper) ? -1e-3 : 1e-3;
+    // Closing moves the variable from the grasp file's open value toward the closed one.
+    const double step = grasps_.closedFor(h.grasp) < grasps_.finger_open ? -1e-3 : 1e-3;
     Eigen::VectorXd moved = q;
     moved[finger] = std::clamp(q[finger] + step, v.lower, v.upper);
     const double sign = moved[finger] == q[finger] + step ? 1.0 : -1.0;  // at the range's end: the other way, reversed

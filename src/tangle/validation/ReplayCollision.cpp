@@ -288,6 +288,7 @@ struct ReplayCollision::Impl {
     int link = -1;        // kinematics index, links only
     std::vector<Eigen::Vector3d> samples;  // primitive links: points on the surface, in the body's frame
   };
+  Eigen::AlignedBox3d object_box;  // the object's mesh's box in its frame, grown by the mesh tolerance
 
   std::vector<Body> links, obstacles;
   Body object;
@@ -404,6 +405,9 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
   }
   I.object = I.makeBody(scene.object.name, scene.object.shape.shape, mesh_tolerance);
   if (!I.object.mesh) I.object.mesh = collision::surfaceMesh(scene.object.shape.shape);
+  for (const auto& v : I.object.mesh->vertices) I.object_box.extend(v);
+  I.object_box.extend(I.object_box.min() - Eigen::Vector3d::Constant(mesh_tolerance));
+  I.object_box.extend(I.object_box.max() + Eigen::Vector3d::Constant(mesh_tolerance));
 }
 
 ReplayCollision::~ReplayCollision() = default;
@@ -480,6 +484,7 @@ double ReplayCollision::depthInObject(const std::string& link) const {
     const geometry::Pose to_object = object_inverse * l.pose;
     for (const auto& sample : l.samples) {
       const Eigen::Vector3d p = to_object * sample;
+      if (!I.object_box.contains(p)) continue;  // outside the object's box: not inside it
       if (exact) {
         deepest = std::max(deepest, depthInside(I.object.shape, p));
       } else if (insideMesh(*I.object.mesh, p)) {
