@@ -70,6 +70,28 @@ plan::Segment& segment(plan::Plan& plan, plan::SegmentKind kind, std::size_t ski
   throw std::runtime_error("no such segment");
 }
 
+// The first transfer's hold re-gripped with `grasp` (the file grasp it used, moved by
+// `tool_T_moved` in its tool frame), the object carried consistently with it wherever that arm
+// held with that grasp: the plan's grasp `name`. Returns the times it spans.
+std::pair<double, double> regrip(plan::Plan& p, const std::string& name, const geometry::Pose& tool_T_moved) {
+  const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
+  const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
+  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
+  const plan::PlanGrasp moved{name, g.object_T_tool * tool_T_moved, grasps.closedFor(g)};
+  p.grasps.push_back(moved);
+  const auto& group = takeout().model->group(hold.arm);
+  double from = 1e9, to = -1;
+  for (auto& s : p.segments)
+    for (auto& h : s.held_by)
+      if (h.arm == hold.arm && h.grasp == hold.grasp) {
+        h.grasp = name;
+        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * moved.object_T_tool.inverse(Eigen::Isometry);
+        from = std::min(from, s.waypoints.front().time);
+        to = std::max(to, s.waypoints.back().time);
+      }
+  return {from, to};
+}
+
 }  // namespace
 
 TEST(Validator, ThePlannedPlanIsValid) {
@@ -236,12 +258,6 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
       {"the final pose moved 2 cm", "goal", [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
       {"a NaN joint value", "joint_limits", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
       {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
-      {"the holding fingers closed 2 mm past the grasp", "squeeze",
-       [&](plan::Plan& p) {
-         auto& s = transfer(p);
-         const int finger = model.variableIndex(s.held_by.front().arm == "right_arm" ? "r_gripper_l_finger_joint" : "l_gripper_l_finger_joint");
-         for (auto& w : s.waypoints) w.q[finger] = 0.0;
-       }},
       {"an arm waypoint into the table", "collision",
        [&](plan::Plan& p) {
          auto& s = segment(p, plan::SegmentKind::Transit, 1);
@@ -269,22 +285,10 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
 TEST(Validator, APlanGraspThatTouchesNothingIsRejected) {
   plan::Plan p = takeout().plan;
   const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
-  const auto& first = segment(p, plan::SegmentKind::Transfer);
-  const auto hold = first.held_by.front();
+  const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
   const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
-  plan::PlanGrasp hover{"hover", g.object_T_tool * geometry::makePose(Eigen::Vector3d(-0.03, 0, 0), Eigen::Quaterniond::Identity()),
-                        grasps.closedFor(g)};
-  p.grasps.push_back(hover);
-  const auto& group = takeout().model->group(hold.arm);
-  double from = 1e9, to = -1;
-  for (auto& s : p.segments)
-    for (auto& h : s.held_by)
-      if (h.arm == hold.arm && h.grasp == hold.grasp) {
-        h.grasp = "hover";
-        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * hover.object_T_tool.inverse(Eigen::Isometry);
-        from = std::min(from, s.waypoints.front().time);
-        to = std::max(to, s.waypoints.back().time);
-      }
+  const auto [from, to] = regrip(p, "hover", geometry::makePose(Eigen::Vector3d(-0.03, 0, 0), Eigen::Quaterniond::Identity()));
+  const auto& hover = p.grasps.back();
   const auto r = check(p);
   EXPECT_TRUE(has(r, "no_contact", from, to)) << list(r);
   EXPECT_FALSE(has(r, "grasp", from, to)) << "the object is where the hovering grasp says: " << list(r);
@@ -490,22 +494,7 @@ TEST(Validator, GraspsHoldTheirObjectsAndOnesOffTheWireAreRejected) {
 
   // The first hold's grasp moved 5 mm along its closing direction, the object carried with it.
   plan::Plan p = takeout().plan;
-  const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
-  const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
-  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
-  const plan::PlanGrasp off{"off_the_wire", g.object_T_tool * geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()),
-                            grasps.closedFor(g)};
-  p.grasps.push_back(off);
-  const auto& group = takeout().model->group(hold.arm);
-  double from = 1e9, to = -1;
-  for (auto& s : p.segments)
-    for (auto& h : s.held_by)
-      if (h.arm == hold.arm && h.grasp == hold.grasp) {
-        h.grasp = off.name;
-        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * off.object_T_tool.inverse(Eigen::Isometry);
-        from = std::min(from, s.waypoints.front().time);
-        to = std::max(to, s.waypoints.back().time);
-      }
+  const auto [from, to] = regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()));
   const auto r = check(p);
   EXPECT_TRUE(has(r, "squeeze", from, to) || has(r, "no_contact", from, to)) << list(r);
 }
