@@ -35,9 +35,14 @@ asan-test: setup
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -E '$(ASAN_SKIP)'
 
-# Left out under the sanitizers (the Release suite runs them): a robot placement fallback test
-# that plans three placements in a row (minutes under ASan; CI has 90).
-ASAN_SKIP ?= ^RobotPlacement\.ADeadEndMovesTheRobotToTheNextBestPlacement$$
+# Left out under the sanitizers, run by the Release suite: the long end-to-end plans (5-13
+# minutes each under ASan, 13 times slower than Release; CI has 90 minutes for everything) and
+# the ones whose outcome depends on a planning time limit, which ASan's slowdown reaches
+# (determinism, the viewer in a browser, robot placement). Their code runs under the
+# sanitizers all the same: every planning path stays in through a shorter test (a TakeOut and
+# a keychain plan end to end, the Panda, changed scenes, the detour, put-down units, the
+# validator's whole suite, the server's tests).
+ASAN_SKIP ?= ^(RobotPlacement\.(ADeadEnd|ARobotOutOfReach|WhereTheArmsReach).*|Problems/BundledProblem\..*/(coat_hanger_|keychain_take_off|keychain_put_on|ring_card_(center_hook|flip_reinsert|change_hole)).*|OwnTask\.AMeshObjectFromTheDocs.*|ChangedScenes\.GeneratedGraspsTakeOver.*|PutDown\.AOneArmedRobot.*|Problems/SamePlanTwice\..*|SamePlanTwiceWhenItStalls\..*|InProcess\..*|viewer_browser)$$
 
 bench: build
 	@$(BUILD_DIR)/bench/tangle_bench --benchmark_min_time=0.5

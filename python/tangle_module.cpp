@@ -165,7 +165,8 @@ PYBIND11_MODULE(_tangle, m) {
 
   m.def(
       "plan",
-      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs) {
+      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
+         int more_grasp_rounds) {
         const auto s = manipulation::strategyFromString(strategy);
         if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
         if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
@@ -179,11 +180,17 @@ PYBIND11_MODULE(_tangle, m) {
         settings.placement.search = place_robot;
         if (put_downs < 0 || put_downs > 16) throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
         settings.put_down.max_paths = static_cast<std::size_t>(put_downs);
+        if (more_grasps < 0 || more_grasps > 1024) throw scene::SceneError("more_grasps", 0, "", "expected 0 to 1024 generated grasps a batch");
+        if (more_grasp_rounds < 0 || more_grasp_rounds > 16) throw scene::SceneError("more_grasp_rounds", 0, "", "expected 0 to 16 batches");
+        settings.more_grasps = static_cast<std::size_t>(more_grasps);
+        settings.more_grasp_rounds = static_cast<std::size_t>(more_grasp_rounds);
         py::gil_scoped_release release;
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
       py::arg("task"), py::kw_only(), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
       py::arg("place_robot") = false, py::arg("put_downs") = static_cast<int>(manipulation::PutDownSettings{}.max_paths),
+      py::arg("more_grasps") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasps),
+      py::arg("more_grasp_rounds") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasp_rounds),
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 

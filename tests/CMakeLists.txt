@@ -38,7 +38,8 @@ add_executable(tangle_validator_tests validation/test_validator.cpp)
 target_link_libraries(tangle_validator_tests PRIVATE tangle::tangle GTest::gtest_main tangle_options)
 target_compile_definitions(tangle_validator_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME Validator COMMAND tangle_validator_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(Validator PROPERTIES TIMEOUT 1800)
+# COST: the longest single test; started first, it runs beside the many short ones.
+set_tests_properties(Validator PROPERTIES TIMEOUT 1800 COST 1000)
 
 # Same seed, same plan: each test plans twice through the command line and compares the files.
 # Run alone: under the sanitizers and beside the browser test a plan once crossed one of the

@@ -146,7 +146,10 @@ def test_a_one_armed_robot_puts_the_ring_down_to_change_grasps():
     assert result.plan.stats["grasp_switches"] == result.plan.stats["put_downs"]
     with pytest.raises(tangle.InputError, match="put_downs"):
         tangle.plan(one_arm, put_downs=-1)
-    # Without putting it down one arm cannot change grasps, and says so without waiting.
-    without = tangle.plan(one_arm, seed=6, put_downs=0)
+    with pytest.raises(tangle.InputError, match="more_grasp_rounds"):
+        tangle.plan(one_arm, more_grasp_rounds=99)
+    # Without putting it down one arm cannot change grasps, and says so without waiting (the
+    # file's grasps and one generated batch show it, in a third of the work).
+    without = tangle.plan(one_arm, seed=6, put_downs=0, more_grasp_rounds=1)
     assert not without.success
     assert without.status == "no_grasp_sequence", without.reason

@@ -136,6 +136,13 @@ TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
   EXPECT_EQ(set.grasps.size(), 16u) << report.summary();
   EXPECT_NO_THROW(manipulation::requireGraspsFit(set, scene->object));
   const auto& ring = *scene->object.shape.ring;
+  // The fingers close until the hand presses the squeeze into the wire, both pads alike.
+  const manipulation::HandDepth depth(hand, scene->object);
+  for (const auto& g : set.grasps) {
+    EXPECT_NEAR(depth(g.object_T_tool, *g.finger_closed), settings.squeeze, 1e-4) << g.name;
+    const auto [minus, plus] = depth.sides(g.object_T_tool, *g.finger_closed);
+    EXPECT_GE(std::min(minus, plus), 0.5 * settings.squeeze) << g.name;
+  }
   Eigen::VectorXd q = model->withState("home", model->neutral());
   const geometry::Pose tool = robot::tipPose(*model, model->group(arms.front().group), q);
   for (const auto& g : set.grasps) {

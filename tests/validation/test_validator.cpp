@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <ompl/util/Console.h>
@@ -231,6 +232,7 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
   struct Broken {
     std::string what, kind;
     std::function<void(plan::Plan&)> edit;
+    std::string names = "";  // the violation also names this (the body hit)
   };
   auto transfer = [](plan::Plan& p) -> plan::Segment& { return segment(p, plan::SegmentKind::Transfer); };
   const std::vector<Broken> cases{
@@ -269,14 +271,49 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
          const auto r = robot::solveIkGlobal(model, group, into, robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
          if (!r.success()) throw std::runtime_error("no IK into the table: " + r.reason);
          robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
+       },
+       "table"},
+      {"an arm waypoint into the card", "collision",
+       [&](plan::Plan& p) {
+         auto& s = segment(p, plan::SegmentKind::Transit, 1);
+         const auto& group = model.group(s.arm);
+         robot::IkSettings ik;
+         ik.time_limit = 0.5;
+         const auto r = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(), robot::groupValues(group, s.waypoints.front().q), ik,
+                                             &s.waypoints.front().q);
+         if (!r.success()) throw std::runtime_error("no IK into the card: " + r.reason);
+         robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
+       },
+       "card"},
+      {"a segment deleted, the times kept", "seam",
+       [&](plan::Plan& p) {
+         std::size_t i = 1;
+         while (!(p.segments[i].kind == plan::SegmentKind::Transit &&
+                  (p.segments[i].waypoints.front().q - p.segments[i].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
+           ++i;
+         p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(i));
        }},
+      {"two segments swapped", "seam", [&](plan::Plan& p) { std::swap(p.segments[1], p.segments[2]); }},
+      {"fingers closed 5 mm off the wire", "squeeze|no_contact",
+       [&](plan::Plan& p) { regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity())); }},
   };
+  // The table of the trust issue's note: what was broken, the kind expected, what was said first.
+  std::printf("| broken | expected | first violation of that kind |\n|---|---|---|\n");
+  validation::ValidationSettings every;  // every violation reported: the one naming the body may come late
+  every.max_reports_per_kind = 1000000;
   for (const auto& c : cases) {
     plan::Plan p = takeout().plan;
     c.edit(p);
-    const auto r = check(p);
+    const auto r = validation::validatePlan(p, takeout().problem, takeout().model, every);
     EXPECT_FALSE(r.valid()) << c.what;
-    EXPECT_TRUE(has(r, c.kind, -1e9)) << c.what << ": expected a '" << c.kind << "' violation, got:\n" << list(r);
+    const validation::Violation* first = nullptr;
+    for (const auto& v : r.violations)
+      if (first == nullptr && ("|" + c.kind + "|").find("|" + v.kind + "|") != std::string::npos && v.message.find(c.names) != std::string::npos)
+        first = &v;
+    EXPECT_NE(first, nullptr) << c.what << ": expected a '" << c.kind << "' violation naming '" << c.names << "', got:\n" << list(r);
+    if (first != nullptr)
+      std::printf("| %s | %s | %s at t = %.3f s: %.160s (%zu violations) |\n", c.what.c_str(), c.kind.c_str(), first->kind.c_str(), first->time,
+                  first->message.c_str(), r.violations.size());
   }
 }
 

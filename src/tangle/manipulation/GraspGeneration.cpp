@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <tuple>
 #include <random>
 #include <stdexcept>
 
@@ -83,6 +85,20 @@ HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& obje
   std::mt19937 rng(seed);
   for (std::size_t i = 0; i < n && !surface.empty(); ++i) points_.push_back(surface.sample(rng).first);
   for (const auto& v : points_) box_.extend(v);
+  {
+    // 4 mm cells, coarser for a big object: at most 256 a side and about a million in all.
+    const Eigen::Array3d size = box_.sizes().array();
+    cell_ = std::max({0.004, size.maxCoeff() / 256, std::cbrt(size.prod() / 1e6)});
+    cells_ = ((size / cell_).floor() + 1).cast<int>();
+    std::vector<std::pair<std::uint32_t, Eigen::Vector3d>> keyed;
+    keyed.reserve(points_.size());
+    for (const auto& v : points_) keyed.emplace_back(cellOf(v), v);
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    cell_start_.assign(static_cast<std::size_t>(cells_.prod()) + 1, 0);
+    for (const auto& [c, v] : keyed) ++cell_start_[c + 1];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    for (std::size_t i = 0; i < keyed.size(); ++i) points_[i] = keyed[i].second;
+  }
   for (const auto& [shape, pose] : hand.bodies(hand.highestFinger())) {
     auto& points = body_points_.emplace_back();
     const auto body = collision::surfaceMesh(shape);
@@ -94,33 +110,69 @@ HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& obje
   }
 }
 
+Eigen::Array3i HandDepth::indexOf(const Eigen::Array3d& x) const {
+  return ((x - box_.min().array()) / cell_).floor().max(-1.0).min(1e6).cast<int>();
+}
+
+std::uint32_t HandDepth::cellOf(const Eigen::Vector3d& v) const {
+  const Eigen::Array3i i = indexOf(v.array()).max(0).min(cells_ - 1);
+  return static_cast<std::uint32_t>((i.x() * cells_.y() + i.y()) * cells_.z() + i.z());
+}
+
 double HandDepth::operator()(const geometry::Pose& object_T_tool, double finger) const {
-  double deepest = 0.0;
+  const auto depths = perBody(object_T_tool, finger);
+  return depths.empty() ? 0.0 : *std::max_element(depths.begin(), depths.end());
+}
+
+std::pair<double, double> HandDepth::sides(const geometry::Pose& object_T_tool, double finger) const {
+  const auto bodies = hand_.bodies(finger);
+  const auto depths = perBody(object_T_tool, finger);
+  std::pair<double, double> out{0.0, 0.0};
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double y = bodies[b].second.translation().y();
+    if (y < -1e-3) out.first = std::max(out.first, depths[b]);
+    if (y > 1e-3) out.second = std::max(out.second, depths[b]);
+  }
+  return out;
+}
+
+std::vector<double> HandDepth::perBody(const geometry::Pose& object_T_tool, double finger) const {
+  std::vector<double> out;
   std::size_t b = 0;
   for (const auto& [shape, pose] : hand_.bodies(finger)) {
+    double deepest = 0.0;
     const geometry::Pose body = object_T_tool * pose;
     const geometry::Pose to_body = body.inverse(Eigen::Isometry);
     const double reach = collision::boundingRadius(shape);
-    for (const auto& v : points_) {
-      const Eigen::Vector3d p = to_body * v;
-      if (p.squaredNorm() <= reach * reach) deepest = std::max(deepest, -collision::signedDistance(shape, p));
-    }
+    const Eigen::Array3i lo = indexOf(body.translation().array() - reach).max(0);
+    const Eigen::Array3i hi = indexOf(body.translation().array() + reach).min(cells_ - 1);
+    for (int i = lo.x(); i <= hi.x(); ++i)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int k = lo.z(); k <= hi.z(); ++k) {
+          const auto c = static_cast<std::size_t>((i * cells_.y() + j) * cells_.z() + k);
+          for (std::uint32_t n = cell_start_[c]; n < cell_start_[c + 1]; ++n) {
+            const Eigen::Vector3d p = to_body * points_[n];
+            if (p.squaredNorm() <= reach * reach) deepest = std::max(deepest, -collision::signedDistance(shape, p));
+          }
+        }
     if (box_.exteriorDistance(body.translation()) <= reach)
       for (const auto& p : body_points_[b]) {
         const Eigen::Vector3d x = body * p;
         if (box_.contains(x)) deepest = std::max(deepest, -collision::signedDistance(object_, x));
       }
+    out.push_back(deepest);
     ++b;
   }
-  return deepest;
+  return out;
 }
 
 std::string GraspGenerationReport::summary() const {
   char text[512];
   std::snprintf(text, sizeof text,
                 "%zu surface pairs, %zu antipodal (%zu too wide for the open hand, %zu too thin), %zu grasp frames tried: "
-                "%zu with the open hand in the object, %zu with the closed hand deeper in it than the limit, %zu like a kept one, %zu kept",
-                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, too_deep, similar, kept);
+                "%zu with the open hand in the object, %zu where the pads could not both press on it, %zu with the closed hand deeper "
+                "in it than the limit, %zu like a kept one, %zu kept",
+                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, one_sided, too_deep, similar, kept);
   return text;
 }
 
@@ -135,6 +187,47 @@ struct Pair {
 Eigen::Vector3d perpendicular(const Eigen::Vector3d& axis) {
   const Eigen::Vector3d any = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return axis.cross(any).normalized();
+}
+
+// The finger value between `shut` (closed the most) and `open` where the hand first presses
+// `squeeze` into the object; `shut` if it presses less there (depth grows as the fingers close).
+double closeUntil(const HandDepth& depth, const geometry::Pose& tool, double shut, double open, double squeeze) {
+  if (depth(tool, shut) <= squeeze) return shut;
+  double pressing = shut, free = open;
+  if (depth(tool, free) > squeeze) return free;
+  for (int i = 0; i < 14; ++i) {
+    const double mid = 0.5 * (pressing + free);
+    (depth(tool, mid) > squeeze ? pressing : free) = mid;
+  }
+  return pressing;
+}
+
+bool bothPadsPress(const HandDepth& depth, const geometry::Pose& tool, double finger, double squeeze) {
+  const auto [minus, plus] = depth.sides(tool, finger);
+  return std::min(minus, plus) >= 0.5 * squeeze;
+}
+
+// The tool moved along its y (the closing direction) by at most the pair's width so that,
+// closed until the hand presses `squeeze`, both pads press alike; nothing if no such place.
+std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth, const HandModel& hand, const geometry::Pose& tool,
+                                                          double open, double squeeze, double width) {
+  auto at = [&](double s) {
+    geometry::Pose moved = tool;
+    moved.translation() += s * tool.linear().col(1);
+    const double finger = closeUntil(depth, moved, hand.lowestFinger(), open, squeeze);
+    const auto [minus, plus] = depth.sides(moved, finger);
+    return std::make_tuple(moved, finger, plus - minus);
+  };
+  // Moving the tool along +y takes its +y pad away from the object: the balance falls.
+  double lo = -width, hi = width;
+  if (std::get<2>(at(lo)) < 0 || std::get<2>(at(hi)) > 0) return std::nullopt;
+  for (int i = 0; i < 16; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::get<2>(at(mid)) > 0 ? lo : hi) = mid;
+  }
+  const auto [moved, finger, balance] = at(0.5 * (lo + hi));
+  if (!bothPadsPress(depth, moved, finger, squeeze)) return std::nullopt;
+  return std::make_pair(moved, finger);
 }
 
 }  // namespace
@@ -198,6 +291,14 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   // side of a key's hole).
   const HandDepth depth(hand, object, settings.seed);
   const std::size_t approach_steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
+  auto approachTouches = [&](const geometry::Pose& tool) {
+    for (std::size_t s = 0; s <= approach_steps; ++s) {
+      geometry::Pose back = geometry::Pose::Identity();
+      back.translation().x() = -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
+      if (handTouches(tool * back)) return true;
+    }
+    return false;
+  };
 
   // Pairs in farthest-point order (each the farthest from those before it), so the kept
   // grasps spread over the object and over its closing directions (across a key's thickness
@@ -252,17 +353,32 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
         ++report.similar;
         continue;
       }
-      bool touches = false;
-      for (std::size_t s = 0; s <= approach_steps && !touches; ++s) {
-        geometry::Pose back = geometry::Pose::Identity();
-        back.translation().x() = -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
-        touches = handTouches(tool * back);
-      }
-      if (touches) {
+      if (approachTouches(tool)) {
         ++report.hand_in_object;
         continue;
       }
-      const double closed = hand.fingerFor(pair.width - 2 * settings.squeeze);
+      // The fingers close until they press `squeeze` into the object somewhere: across a
+      // straight wire that is its width less twice the squeeze; where the object curves or
+      // widens between the pads (a bend, a key's far side) they stop earlier, as a real hand
+      // does. A hand that presses deeper than max_depth already where the fingers first touch
+      // (its palm, a fingertip on another part) is no grasp.
+      const double shut = hand.fingerFor(pair.width - 2 * settings.squeeze);
+      double closed = closeUntil(depth, tool, shut, set.finger_open, settings.squeeze);
+      if (!bothPadsPress(depth, tool, closed, settings.squeeze)) {
+        // One pad meets the object first (it curves between them): a closing parallel
+        // gripper centres itself on it, so the grasp moves across the closing direction
+        // until both pads press.
+        const auto centred = centreOn(depth, hand, tool, set.finger_open, settings.squeeze, pair.width);
+        if (!centred) {
+          ++report.one_sided;
+          continue;
+        }
+        std::tie(tool, closed) = *centred;
+        if (approachTouches(tool)) {
+          ++report.hand_in_object;
+          continue;
+        }
+      }
       if (depth(tool, closed) > settings.max_depth) {
         ++report.too_deep;
         continue;

@@ -53,12 +53,25 @@ class HandDepth {
   HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed = 1);
   /// \brief The deepest the hand at `object_T_tool`, fingers at `finger`, presses into the object [m].
   [[nodiscard]] double operator()(const geometry::Pose& object_T_tool, double finger) const;
+  /// \brief The same, for the bodies on each side of the tool point across the closing
+  ///        direction (tool -y, tool +y); bodies at the tool point's middle (a palm) count in neither.
+  [[nodiscard]] std::pair<double, double> sides(const geometry::Pose& object_T_tool, double finger) const;
 
  private:
+  [[nodiscard]] Eigen::Array3i indexOf(const Eigen::Array3d& x) const;  // unclamped grid index of a point
+  [[nodiscard]] std::uint32_t cellOf(const Eigen::Vector3d& v) const;
+  // Per hand body (in bodies(finger) order): how deep it presses into the object.
+  [[nodiscard]] std::vector<double> perBody(const geometry::Pose& object_T_tool, double finger) const;
+
   const HandModel& hand_;
   collision::Shape object_;
-  std::vector<Eigen::Vector3d> points_;  // on the object's surface, in its frame
+  std::vector<Eigen::Vector3d> points_;  // on the object's surface, in its frame, sorted by grid cell
   Eigen::AlignedBox3d box_;              // the object's, in its frame
+  // A uniform grid over box_: cell (i, j, k) holds points_[cell_start_[c], cell_start_[c + 1]),
+  // c = (i * cells_.y() + j) * cells_.z() + k, so a body visits only the cells near it.
+  double cell_ = 0.004;
+  Eigen::Array3i cells_{1, 1, 1};
+  std::vector<std::uint32_t> cell_start_;
   std::vector<std::vector<Eigen::Vector3d>> body_points_;  // per hand body: on its surface, in its frame
 };
 
@@ -69,7 +82,7 @@ struct GraspGenerationSettings {
   double friction_coefficient = 0.4;   ///< each normal within atan(mu) of the closing line
   std::size_t approaches = 8;          ///< approach directions tried about each pair's closing line
   std::size_t grasps_per_point = 2;    ///< of those, most kept at one pair
-  double squeeze = 0.0005;             ///< [m] per side, how far closed fingers press into the object
+  double squeeze = 0.0005;             ///< [m] how far closed fingers press into the object, at the deepest point
   double clearance = 0.003;            ///< [m] per side, open fingers beside the object at the grasp
   /// [m] the closed hand presses into the object at most this deep anywhere (the squeeze at
   /// the pair, more where the object widens or curves under a straight pad): well inside the
@@ -90,6 +103,7 @@ struct GraspGenerationReport {
   std::size_t too_thin = 0;      ///< thinner than min_width, or the fingers cannot close that far
   std::size_t candidates = 0;    ///< grasp frames tried (pairs x approaches)
   std::size_t hand_in_object = 0;   ///< the open hand touched the object at the grasp or on the approach
+  std::size_t one_sided = 0;     ///< the pads could not both press on the object, centred or not
   std::size_t too_deep = 0;      ///< the closed hand pressed deeper into the object than max_depth
   std::size_t similar = 0;       ///< too close to a kept grasp
   std::size_t kept = 0;
@@ -97,8 +111,9 @@ struct GraspGenerationReport {
 };
 
 /// \brief Generates a grasp set for `object` and `arm`'s hand. The set's finger_open is the
-///        widest kept grasp's width plus the clearance, each grasp's finger_closed its width
-///        less the squeeze. An empty result is a scene::SceneError naming the object and
+///        widest kept grasp's width plus the clearance, each grasp's finger_closed where the
+///        closing fingers first press the squeeze into the object (its width less twice the
+///        squeeze across a straight wire; wider where it bends between the pads). An empty result is a scene::SceneError naming the object and
 ///        saying why (the report's counts: gripper too small, no antipodal pairs, ...).
 GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model, const robot::GripperArm& arm,
                         const GraspGenerationSettings& settings, GraspGenerationReport* report = nullptr);

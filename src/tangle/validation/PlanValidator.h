@@ -31,10 +31,10 @@ struct ValidationSettings {
   /// moves) are this near the object or touching it [m]: a grasp holds something.
   double contact_tolerance = 1e-3;
   /// Where a hand holds the object, it reaches at most this deep into any link of the hand
-  /// [m]. The grasp files' squeeze is 0.5 mm at the grasp point, more where the object curves
-  /// or widens under a straight pad: the ring's grasps 0.55 mm, the key's 0.5, but six of the
-  /// hanger's across its wire's bends 1.3-2.3 mm, which its problems still need.
-  double max_squeeze = 2.6e-3;
+  /// [m]: three times the 0.5 mm the bundled grasps press (0.5-0.68 mm by this measure, the
+  /// hanger's deepest where a pad crosses a bend), well short of the 2 mm a straight pad
+  /// pressed into the ring's curved wire before its aligned grasps were moved.
+  double max_squeeze = 1.5e-3;
   /// The validator meshes rings and holed plates itself, its facets within this of the true
   /// surface [m]: penetrations shallower than that may pass.
   double mesh_tolerance = 2e-5;
