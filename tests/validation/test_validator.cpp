@@ -235,6 +235,24 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
     std::string names = "";  // the violation also names this (the body hit)
   };
   auto transfer = [](plan::Plan& p) -> plan::Segment& { return segment(p, plan::SegmentKind::Transfer); };
+  // The second transit's middle waypoint moved where the arm's tool is at `target`.
+  auto armInto = [&](plan::Plan& p, const geometry::Pose& target) {
+    auto& s = segment(p, plan::SegmentKind::Transit, 1);
+    const auto& group = model.group(s.arm);
+    robot::IkSettings ik;
+    ik.time_limit = 0.5;
+    const auto r = robot::solveIkGlobal(model, group, target, robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+    if (!r.success()) throw std::runtime_error("no IK there: " + r.reason);
+    robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
+  };
+  // The first transit after the start that moves a joint more than 0.3 rad.
+  auto farTransit = [](const plan::Plan& p) {
+    std::size_t i = 1;
+    while (!(p.segments[i].kind == plan::SegmentKind::Transit &&
+             (p.segments[i].waypoints.front().q - p.segments[i].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
+      ++i;
+    return i;
+  };
   const std::vector<Broken> cases{
       {"the object moved 5 mm in a held segment", "grasp",
        [&](plan::Plan& p) { transfer(p).waypoints[1].object.translation().x() += 0.005; }},
@@ -248,10 +266,7 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
       {"the object let go in mid-air", "drop", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transfer, 1).held_by.clear(); }},
       {"a segment deleted and the times shifted", "seam",
        [&](plan::Plan& p) {
-         std::size_t i = 1;
-         while (!(p.segments[i].kind == plan::SegmentKind::Transit &&
-                  (p.segments[i].waypoints.front().q - p.segments[i].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
-           ++i;
+         const std::size_t i = farTransit(p);
          const double gap = p.segments[i].waypoints.back().time - p.segments[i].waypoints.front().time;
          p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(i));
          for (std::size_t k = i; k < p.segments.size(); ++k)
@@ -262,37 +277,14 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
       {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
       {"an arm waypoint into the table", "collision",
        [&](plan::Plan& p) {
-         auto& s = segment(p, plan::SegmentKind::Transit, 1);
-         const auto& group = model.group(s.arm);
-         robot::IkSettings ik;
-         ik.time_limit = 0.5;
-         const geometry::Pose into = geometry::makePose(Eigen::Vector3d(0.45, s.arm == "right_arm" ? -0.25 : 0.25, 0.71),
-                                                        Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
-         const auto r = robot::solveIkGlobal(model, group, into, robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
-         if (!r.success()) throw std::runtime_error("no IK into the table: " + r.reason);
-         robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
+         const bool right = segment(p, plan::SegmentKind::Transit, 1).arm == "right_arm";
+         armInto(p, geometry::makePose(Eigen::Vector3d(0.45, right ? -0.25 : 0.25, 0.71),
+                                       Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()))));
        },
        "table"},
-      {"an arm waypoint into the card", "collision",
-       [&](plan::Plan& p) {
-         auto& s = segment(p, plan::SegmentKind::Transit, 1);
-         const auto& group = model.group(s.arm);
-         robot::IkSettings ik;
-         ik.time_limit = 0.5;
-         const auto r = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(), robot::groupValues(group, s.waypoints.front().q), ik,
-                                             &s.waypoints.front().q);
-         if (!r.success()) throw std::runtime_error("no IK into the card: " + r.reason);
-         robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
-       },
-       "card"},
+      {"an arm waypoint into the card", "collision", [&](plan::Plan& p) { armInto(p, takeout().problem.scene->referencePose()); }, "card"},
       {"a segment deleted, the times kept", "seam",
-       [&](plan::Plan& p) {
-         std::size_t i = 1;
-         while (!(p.segments[i].kind == plan::SegmentKind::Transit &&
-                  (p.segments[i].waypoints.front().q - p.segments[i].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
-           ++i;
-         p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(i));
-       }},
+       [&](plan::Plan& p) { p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(farTransit(p))); }},
       {"two segments swapped", "seam", [&](plan::Plan& p) { std::swap(p.segments[1], p.segments[2]); }},
       {"fingers closed 5 mm off the wire", "squeeze|no_contact",
        [&](plan::Plan& p) { regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity())); }},
