@@ -32,8 +32,8 @@ struct ValidationSettings {
   double contact_tolerance = 1e-3;
   /// Where a hand holds the object, it reaches at most this deep into any link of the hand
   /// [m]: three times the 0.5 mm the bundled grasps press (0.5-0.68 mm by this measure, the
-  /// hanger's deepest where a pad crosses a bend), well short of the 2 mm a straight pad
-  /// pressed into the ring's curved wire before its aligned grasps were moved.
+  /// deepest where a pad crosses a bend of a wire), short of the 2 mm a straight pad reaches
+  /// into a wire that curves under it when closed to the width at one point.
   double max_squeeze = 1.5e-3;
   /// The validator meshes rings and holed plates itself, its facets within this of the true
   /// surface [m]: penetrations shallower than that may pass.
