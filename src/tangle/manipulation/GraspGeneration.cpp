@@ -190,16 +190,24 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& axis) {
 }
 
 // The finger value between `shut` (closed the most) and `open` where the hand first presses
-// `squeeze` into the object; `shut` if it presses less there (depth grows as the fingers close).
-double closeUntil(const HandDepth& depth, const geometry::Pose& tool, double shut, double open, double squeeze) {
-  if (depth(tool, shut) <= squeeze) return shut;
-  double pressing = shut, free = open;
-  if (depth(tool, free) > squeeze) return free;
+// `squeeze` into the object, and how deep it presses there; `shut` if it presses at most a
+// tenth more there (depth grows as the fingers close): across a straight part, where `shut`
+// is the width less the squeeze, no search.
+std::pair<double, double> closeUntil(const HandDepth& depth, const geometry::Pose& tool, double shut, double open, double squeeze) {
+  if (const double d = depth(tool, shut); d <= 1.1 * squeeze) return {shut, d};
+  if (const double d = depth(tool, open); d > squeeze) return {open, d};
+  double pressing = shut, free = open, deepest = 0.0;
   for (int i = 0; i < 14; ++i) {
     const double mid = 0.5 * (pressing + free);
-    (depth(tool, mid) > squeeze ? pressing : free) = mid;
+    const double d = depth(tool, mid);
+    if (d > squeeze) {
+      pressing = mid;
+      deepest = d;
+    } else {
+      free = mid;
+    }
   }
-  return pressing;
+  return {pressing, deepest > 0 ? deepest : depth(tool, pressing)};
 }
 
 bool bothPadsPress(const HandDepth& depth, const geometry::Pose& tool, double finger, double squeeze) {
@@ -214,7 +222,7 @@ std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth
   auto at = [&](double s) {
     geometry::Pose moved = tool;
     moved.translation() += s * tool.linear().col(1);
-    const double finger = closeUntil(depth, moved, hand.lowestFinger(), open, squeeze);
+    const double finger = closeUntil(depth, moved, hand.lowestFinger(), open, squeeze).first;
     const auto [minus, plus] = depth.sides(moved, finger);
     return std::make_tuple(moved, finger, plus - minus);
   };
@@ -363,7 +371,7 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
       // does. A hand that presses deeper than max_depth already where the fingers first touch
       // (its palm, a fingertip on another part) is no grasp.
       const double shut = hand.fingerFor(pair.width - 2 * settings.squeeze);
-      double closed = closeUntil(depth, tool, shut, set.finger_open, settings.squeeze);
+      auto [closed, deepest] = closeUntil(depth, tool, shut, set.finger_open, settings.squeeze);
       if (!bothPadsPress(depth, tool, closed, settings.squeeze)) {
         // One pad meets the object first (it curves between them): a closing parallel
         // gripper centres itself on it, so the grasp moves across the closing direction
@@ -378,8 +386,9 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
           ++report.hand_in_object;
           continue;
         }
+        deepest = depth(tool, closed);
       }
-      if (depth(tool, closed) > settings.max_depth) {
+      if (deepest > settings.max_depth) {
         ++report.too_deep;
         continue;
       }
