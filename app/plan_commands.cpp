@@ -142,7 +142,7 @@ void runPlan(const PlanOptions& o) {
 
 void runValidate(const ValidateOptions& o) {
   const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
-  const auto plan = plan::loadPlan(o.plan);
+  const auto plan = validation::loadPlanRecord(o.plan);  // the validator's own reading of the file
   // The robot the plan names, when it is a bundled one and no flag says otherwise (a plan made
   // with `tangle plan --robot`); else the problem's.
   auto robot_files = o.robot.filesFor(problem);

@@ -194,24 +194,34 @@ PYBIND11_MODULE(_tangle, m) {
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 
+  // The independent validator, on a plan in memory or on a plan file (read by the validator's
+  // own reader, not load_plan's).
+  auto validate = [](const Task& t, const auto& plan, double resolution) {
+    if (!(resolution > 1e-5) || resolution > 1.0) throw scene::SceneError("resolution", 0, "", "expected a number of metres in (1e-5, 1]");
+    validation::ValidationSettings s;
+    s.resolution = resolution;
+    validation::ValidationReport r;
+    {
+      py::gil_scoped_release release;
+      r = validation::validatePlan(plan, t.problem, t.robot, s);
+    }
+    py::list violations;
+    for (const auto& v : r.violations) violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
+    return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count, py::arg("states_checked") = r.states_checked,
+                    py::arg("violations") = violations);
+  };
+  m.def(
+      "validate", [validate](const Task& t, const plan::Plan& p, double resolution) { return validate(t, p, resolution); }, py::arg("task"),
+      py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
+      "The independent validator: {'valid', 'violation_count', 'states_checked', 'violations': [{'time', 'kind', 'message'}]}.");
   m.def(
       "validate",
-      [](const Task& t, const plan::Plan& p, double resolution) {
-        if (!(resolution > 1e-5) || resolution > 1.0) throw scene::SceneError("resolution", 0, "", "expected a number of metres in (1e-5, 1]");
-        validation::ValidationSettings s;
-        s.resolution = resolution;
-        validation::ValidationReport r;
-        {
-          py::gil_scoped_release release;
-          r = validation::validatePlan(p, t.problem, t.robot, s);
-        }
-        py::list violations;
-        for (const auto& v : r.violations) violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
-        return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count, py::arg("states_checked") = r.states_checked,
-                        py::arg("violations") = violations);
+      [validate](const Task& t, const std::filesystem::path& file, double resolution) {
+        const auto record = validation::loadPlanRecord(file);
+        return validate(t, record, resolution);
       },
       py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
-      "The independent validator: {'valid', 'violation_count', 'states_checked', 'violations': [{'time', 'kind', 'message'}]}.");
+      "The independent validator on a plan file, read by the validator itself.");
 
   m.def(
       "object_path",

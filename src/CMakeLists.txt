@@ -42,6 +42,7 @@ add_library(tangle
   tangle/plan/Plan.cpp
   tangle/util/AtomicFile.cpp
   tangle/util/DataPaths.cpp
+  tangle/validation/PlanRecord.cpp
   tangle/validation/PlanValidator.cpp
   tangle/validation/UrdfKinematics.cpp
   tangle/validation/ReplayCollision.cpp

@@ -58,6 +58,8 @@ def test_a_plan_validates_and_reads_as_arrays(takeout, tmp_path):
     p.save(str(out))
     back = tangle.load_plan(str(out))
     assert back.waypoint_count == n
+    from_file = tangle.validate(takeout, out)  # a path: the validator reads the file itself
+    assert from_file["valid"] and from_file["states_checked"] == report["states_checked"]
     assert np.array_equal(back.q, p.q)
     assert json.loads(p.to_json())["format"] == "tangle-plan"
     trajectory = json.loads(p.joint_trajectory([v for v in p.variables if v.startswith("r_")]))
@@ -72,6 +74,7 @@ def test_a_broken_plan_is_rejected(takeout, tmp_path):
     report = tangle.validate(takeout, tangle.load_plan(str(path)))
     assert not report["valid"]
     assert any(v["kind"] == "goal" for v in report["violations"])
+    assert any(v["kind"] == "goal" for v in tangle.validate(takeout, str(path))["violations"])
 
 
 def test_the_same_seed_gives_the_same_plan(takeout):

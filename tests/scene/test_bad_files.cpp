@@ -15,6 +15,7 @@
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/validation/PlanRecord.h"
 
 using namespace tangle;
 
@@ -93,7 +94,8 @@ int run(const std::string& args) {
 TEST(BadFiles, PlanFiles) {
   const std::string good = validPlanText();
   EXPECT_NO_THROW(plan::planFromJson(nlohmann::json::parse(good), "good"));
-  for (const auto& c : std::vector<Case>{
+  EXPECT_NO_THROW(validation::readPlanRecord(nlohmann::json::parse(good), "good"));
+  const std::vector<Case> cases{
            {"truncated", good.substr(0, good.size() / 2), "not JSON"},
            {"empty", "", "not JSON"},
            {"not_json", "segments: []", "not JSON"},
@@ -102,9 +104,23 @@ TEST(BadFiles, PlanFiles) {
            {"unknown_kind", edited(good, "\"transit\"", "\"teleport\""), "unknown kind 'teleport'"},
            {"short_waypoint", edited(good, "\"q\": [", "\"q\": [0.0, "), "q: expected"},
            {"text_for_a_number", edited(good, "\"time\": 1.0", "\"time\": \"soon\""), "time"},
-       })
-    expectOneError(c, ".json", [](const auto& f) { plan::loadPlan(f); });
+       };
+  // The planner's reader and the validator's own refuse the same files, each naming the field.
+  for (const auto& c : cases) expectOneError(c, ".json", [](const auto& f) { plan::loadPlan(f); });
+  for (const auto& c : cases) expectOneError(c, ".json", [](const auto& f) { validation::loadPlanRecord(f); });
   EXPECT_THROW(plan::loadPlan(scratch() / "no_such_plan.json"), scene::SceneError);
+  EXPECT_THROW(validation::loadPlanRecord(scratch() / "no_such_plan.json"), scene::SceneError);
+  // The validator's reader is the stricter one: a quaternion 1e-4 off unit length is a
+  // rotation only after a repair the planner's reader makes and the validator's refuses.
+  auto skewed = nlohmann::json::parse(good);
+  skewed["segments"][0]["waypoints"][1]["object"]["orientation"] = {1.0001, 0.0, 0.0, 0.0};
+  EXPECT_NO_THROW(plan::planFromJson(skewed, "skewed"));
+  try {
+    validation::readPlanRecord(skewed, "skewed");
+    ADD_FAILURE() << "the validator read a quaternion of norm 1.0001";
+  } catch (const scene::SceneError& e) {
+    EXPECT_EQ(e.field(), "segments[0].waypoints[1].object.orientation") << e.what();
+  }
 }
 
 TEST(BadFiles, GraspFiles) {

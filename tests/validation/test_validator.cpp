@@ -273,7 +273,7 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
            for (auto& w : p.segments[k].waypoints) w.time -= gap;
        }},
       {"the final pose moved 2 cm", "goal", [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
-      {"a NaN joint value", "joint_limits", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
+      {"a NaN joint value", "format", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
       {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
       {"an arm waypoint into the table", "collision",
        [&](plan::Plan& p) {
@@ -396,6 +396,14 @@ TEST(Validator, ItsOwnKinematicsAgreeWithThePlannersOnEveryLink) {
     validation::UrdfKinematics kdl(model->urdfFile(), names);
     std::vector<int> order;
     for (const auto& l : model->links()) order.push_back(kdl.link(l.name));
+    for (std::size_t i = 0; i < names.size(); ++i) {  // the limits, read twice, agree too
+      const auto& v = model->variables()[i];
+      const auto& l = kdl.limits(i);
+      EXPECT_EQ(l.continuous, v.continuous) << name << " " << v.name;
+      EXPECT_EQ(l.lower, v.lower) << name << " " << v.name;
+      EXPECT_EQ(l.upper, v.upper) << name << " " << v.name;
+      EXPECT_EQ(l.velocity, v.velocity) << name << " " << v.name;
+    }
     std::mt19937 rng(11);
     for (int trial = 0; trial < 50; ++trial) {
       Eigen::VectorXd q = model->neutral();

@@ -9,8 +9,11 @@
 #include <limits>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "tangle/collision/Shape.h"
 #include "tangle/geometry/Support.h"
+#include "tangle/scene/SceneError.h"
 #include "tangle/validation/ReplayCollision.h"
 #include "tangle/validation/UrdfKinematics.h"
 
@@ -54,7 +57,7 @@ std::string fmt(const char* f, auto... args) {
 
 class Validator {
  public:
-  Validator(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& s)
+  Validator(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& s)
       : plan_(plan),
         problem_(problem),
         model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
@@ -162,7 +165,7 @@ class Validator {
     if (!closeTo(last.object, problem_.goal)) add(last.time, "goal", "the object does not end at the problem's goal (" + offBy(last.object, problem_.goal) + ")");
     if (!plan_.segments.back().held_by.empty()) add(last.time, "goal", "the object is still held at the end");
     // The via poses, in order: each one at some waypoint after the one before.
-    std::vector<const plan::Waypoint*> all;
+    std::vector<const RecordedWaypoint*> all;
     for (const auto& seg : plan_.segments)
       for (const auto& w : seg.waypoints) all.push_back(&w);
     std::size_t at = 0;
@@ -197,10 +200,10 @@ class Validator {
     return link_poses_;
   }
 
-  geometry::Pose heldPose(const std::vector<geometry::Pose>& links, const plan::Hold& h) const {
+  geometry::Pose heldPose(const std::vector<geometry::Pose>& links, const RecordedHold& h) const {
     return links[static_cast<std::size_t>(model_->group(h.arm).tip)] * grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
   }
-  geometry::Pose heldPose(const Eigen::VectorXd& q, const plan::Hold& h) { return heldPose(linksAt(q), h); }
+  geometry::Pose heldPose(const Eigen::VectorXd& q, const RecordedHold& h) { return heldPose(linksAt(q), h); }
 
   void checkHolding() {
     std::size_t first = plan_.segments.size(), last = 0;
@@ -216,7 +219,7 @@ class Validator {
           // Resting: before the first grasp (at the start), after the last release (at the
           // goal), and between them only where it was put down on a support, stably.
           if (first == plan_.segments.size()) {
-            add(w.time, "drop", fmt("the object is never held (segment %zu, %s)", i, plan::toString(seg.kind)));
+            add(w.time, "drop", fmt("the object is never held (segment %zu, %s)", i, seg.kind.c_str()));
           } else if (i > first && i < last) {
             if (!checked_rest_ || !closeTo(*checked_rest_, w.object)) {
               checked_rest_ = w.object;
@@ -224,7 +227,7 @@ class Validator {
             }
             if (!rest_reason_.empty())
               add(w.time, "drop", fmt("the object is left alone between start and goal where nothing holds it up (segment %zu, %s): %s", i,
-                                      plan::toString(seg.kind), rest_reason_.c_str()));
+                                      seg.kind.c_str(), rest_reason_.c_str()));
           } else {
             const geometry::Pose& rest = i < first ? problem_.start : problem_.goal;
             if (!closeTo(w.object, rest))
@@ -289,13 +292,13 @@ class Validator {
     }
   }
 
-  void checkGrip(const plan::Hold& h, const plan::Waypoint& w) {
+  void checkGrip(const RecordedHold& h, const RecordedWaypoint& w) {
     if (const auto why = gripFault(h, w.q, w.object); !why.empty()) add(w.time, "no_contact", why);
   }
 
   // Empty when the hand holds the object at `object` with the links at q as checkContact()
   // asks; else why not.
-  std::string gripFault(const plan::Hold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
+  std::string gripFault(const RecordedHold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
     const auto& fingers = fingersOf(h, q);
     const geometry::Pose tool = linksAt(q)[static_cast<std::size_t>(model_->group(h.arm).tip)];
     collision_.setObjectPose(object);
@@ -323,7 +326,7 @@ class Validator {
 
   // How deep the object reaches into the holder's hand where it holds it: checked wherever the
   // arm, grasp or finger value differs from the state checked before.
-  void checkSqueeze(const plan::Hold& h, const plan::Waypoint& w) {
+  void checkSqueeze(const RecordedHold& h, const RecordedWaypoint& w) {
     const auto finger = w.q[arms_.at(h.arm).finger];
     auto& last = squeeze_checked_[h.arm];
     if (last && last->first == h.grasp && std::abs(last->second - finger) < 1e-9) return;
@@ -335,7 +338,7 @@ class Validator {
   }
 
   // The deepest the object at `object` reaches into a link of the holder's hand, and the link.
-  std::pair<double, std::string> deepest(const plan::Hold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
+  std::pair<double, std::string> deepest(const RecordedHold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
     linksAt(q);
     collision_.setObjectPose(object);
     std::pair<double, std::string> worst{0.0, ""};
@@ -362,7 +365,7 @@ class Validator {
       for (const auto& [grasp, object_T_tool] : grasps_.object_T_tool) {
         Eigen::VectorXd q = model_->neutral();
         q[arm.finger] = grasps_.closedFor(grasp);
-        const plan::Hold h{arm_name, grasp};
+        const RecordedHold h{arm_name, grasp};
         const geometry::Pose object = linksAt(q)[static_cast<std::size_t>(model_->group(arm_name).tip)] * object_T_tool.inverse(Eigen::Isometry);
         GraspFit fit{grasp, arm_name, {}, 0.0};
         fit.fault = gripFault(h, q, object);
@@ -380,7 +383,7 @@ class Validator {
     std::string link;
     Eigen::Vector3d closing;  // where the finger variable closes the link's bodies, in the tool frame (unit)
   };
-  const std::vector<Finger>& fingersOf(const plan::Hold& h, const Eigen::VectorXd& q) {
+  const std::vector<Finger>& fingersOf(const RecordedHold& h, const Eigen::VectorXd& q) {
     auto& known = fingers_[h.arm];
     if (!known.empty()) return known;
     const int finger = arms_.at(h.arm).finger;
@@ -404,31 +407,32 @@ class Validator {
     return known;
   }
 
+  // Limits as the URDF states them, read by the validator's kinematics.
   void checkContinuity() {
     const auto& vars = model_->variables();
-    const plan::Waypoint* previous = nullptr;
+    const RecordedWaypoint* previous = nullptr;
     for (std::size_t i = 0; i < plan_.segments.size(); ++i) {
       const auto& seg = plan_.segments[i];
       for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
         const auto& w = seg.waypoints[k];
-        if (!model_->withinLimits(w.q, 1e-6))
-          for (std::size_t v = 0; v < vars.size(); ++v) {
-            const double x = w.q[static_cast<Eigen::Index>(v)];
-            if (!std::isfinite(x) || x < vars[v].lower - 1e-6 || x > vars[v].upper + 1e-6)
-              add(w.time, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f]", vars[v].name.c_str(), x, vars[v].lower, vars[v].upper));
-          }
+        for (std::size_t v = 0; v < vars.size(); ++v) {
+          const double x = w.q[static_cast<Eigen::Index>(v)];
+          const auto& l = kinematics_.limits(v);
+          if (!std::isfinite(x) || x < l.lower - 1e-6 || x > l.upper + 1e-6)
+            add(w.time, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f]", vars[v].name.c_str(), x, l.lower, l.upper));
+        }
         if (previous != nullptr) {
           const double dt = w.time - previous->time;
           if (dt < 0) add(w.time, "teleport", fmt("time runs backwards (%.4f s)", dt));
           for (std::size_t v = 0; v < vars.size(); ++v) {
             const double dq = std::abs(w.q[static_cast<Eigen::Index>(v)] - previous->q[static_cast<Eigen::Index>(v)]);
-            const double limit = vars[v].velocity > 0 ? vars[v].velocity : 1.0;
+            const double limit = kinematics_.limits(v).velocity > 0 ? kinematics_.limits(v).velocity : 1.0;
             if (dq > 1e-9 && (dt <= 0 || dq / dt > limit * s_.speed_tolerance)) {
               add(w.time, "teleport", fmt("%s moves %.4f in %.4f s (limit %.3f/s)", vars[v].name.c_str(), dq, dt, limit));
               break;
             }
           }
-          if (seg.kind == plan::SegmentKind::Transfer && k > 0) {
+          if (seg.kind == "transfer" && k > 0) {
             const double jump = (w.q - previous->q).cwiseAbs().maxCoeff();
             if (jump > s_.max_joint_jump) add(w.time, "jump", fmt("a joint jumps %.3f rad while following (limit %.3f)", jump, s_.max_joint_jump));
           }
@@ -440,7 +444,7 @@ class Validator {
             const double seam = (w.q - previous->q).cwiseAbs().maxCoeff();
             if (!(seam <= s_.seam_tolerance))
               add(w.time, "seam", fmt("segment %zu (%s) does not start where segment %zu ended: a joint differs by %.4f rad", i,
-                                      plan::toString(seg.kind), i - 1, seam));
+                                      seg.kind.c_str(), i - 1, seam));
           }
         }
         previous = &w;
@@ -451,12 +455,12 @@ class Validator {
   // Every state between waypoints at the resolution: collision-free.
   void replay() {
     const auto& vars = model_->variables();
-    const plan::Waypoint* before = nullptr;  // the previous segment's last waypoint
+    const RecordedWaypoint* before = nullptr;  // the previous segment's last waypoint
     for (const auto& seg : plan_.segments) {
       // Who may touch the object: the holders, and the gripper closing on it or opening from it.
       std::vector<std::string> allowed;
       for (const auto& h : seg.held_by) allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
-      const bool fingers = seg.kind == plan::SegmentKind::Grasp || seg.kind == plan::SegmentKind::Release;
+      const bool fingers = seg.kind == "grasp" || seg.kind == "release";
       if (fingers && arms_.contains(seg.arm)) allowed.insert(allowed.end(), arms_.at(seg.arm).gripper_links.begin(), arms_.at(seg.arm).gripper_links.end());
       for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
         const auto& b = seg.waypoints[k];
@@ -464,8 +468,10 @@ class Validator {
         // that a seam the continuity check reports is also checked for what it hits.
         const auto& a = k > 0 ? seg.waypoints[k - 1] : (before != nullptr ? *before : b);
         double travel = 0.0;  // a bound on any robot point's travel: 1.2 m of lever per radian
-        for (std::size_t v = 0; v < vars.size(); ++v)
-          travel += std::abs(b.q[static_cast<Eigen::Index>(v)] - a.q[static_cast<Eigen::Index>(v)]) * (vars[v].continuous || vars[v].lower < -1e-9 || vars[v].upper > 0.1 ? 1.2 : 1.0);
+        for (std::size_t v = 0; v < vars.size(); ++v) {
+          const auto& l = kinematics_.limits(v);
+          travel += std::abs(b.q[static_cast<Eigen::Index>(v)] - a.q[static_cast<Eigen::Index>(v)]) * (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
+        }
         const double stepped = std::ceil(travel / s_.resolution);
         if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
           add(b.time, "format", fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)", travel,
@@ -483,14 +489,14 @@ class Validator {
           collision_.setObjectPose(seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front()));
           collision_.setObjectTouchable(allowed);
           ++report_.states_checked;
-          if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + plan::toString(seg.kind) + ")");
+          if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")");
         }
       }
       before = &seg.waypoints.back();
     }
   }
 
-  const plan::Plan& plan_;
+  const PlanRecord& plan_;
   const scene::Problem& problem_;
   std::shared_ptr<const robot::RobotModel> model_;
   const ValidationSettings& s_;
@@ -513,15 +519,30 @@ class Validator {
 
 }  // namespace
 
-ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                               const ValidationSettings& settings) {
   return Validator(plan, problem, std::move(model), settings).run();
 }
 
+ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                              const ValidationSettings& settings) {
+  // What the plan file would hold, read the validator's way.
+  PlanRecord record;
+  try {
+    record = readPlanRecord(plan::toJson(plan), "the plan");
+  } catch (const scene::SceneError& e) {
+    ValidationReport report;
+    report.violations.push_back({0.0, "format", e.what()});
+    report.violation_count = 1;
+    return report;
+  }
+  return validatePlan(record, problem, std::move(model), settings);
+}
+
 std::vector<GraspFit> measureGrasps(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                                     const std::vector<plan::PlanGrasp>& extra, const ValidationSettings& settings) {
-  plan::Plan none;
-  none.grasps = extra;
+  PlanRecord none;
+  for (const auto& g : extra) none.grasps.push_back({g.name, g.object_T_tool, g.finger_closed});
   return Validator(none, problem, std::move(model), settings).measureGrasps();
 }
 

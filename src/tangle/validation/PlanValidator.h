@@ -7,7 +7,8 @@
 ///        jump in a transfer), the object always held by a closed gripper between start and
 ///        goal at the pose its grasp says, with two fingers on it where each hold begins, and
 ///        start and goal as the problem states them. Grasps are the scene's grasp file's and
-///        the plan's own (plan::Plan::grasps).
+///        the plan's own (plan::Plan::grasps). It reads the plan (PlanRecord.h) and the grasp
+///        file itself, and the URDF for its kinematics, limits and collision bodies.
 
 #include <memory>
 #include <string>
@@ -16,6 +17,7 @@
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/Scene.h"
+#include "tangle/validation/PlanRecord.h"
 
 namespace tangle::validation {
 
@@ -64,8 +66,13 @@ struct ValidationReport {
   [[nodiscard]] bool valid() const { return violation_count == 0; }
 };
 
-/// \brief Checks `plan` against `problem` (its scene, start and goal, the grasp file its
-///        scene names) and `model`.
+/// \brief Checks `plan`, as the validator read it from its file (loadPlanRecord), against
+///        `problem` (its scene, start and goal, the grasp file its scene names) and `model`.
+ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                              const ValidationSettings& settings = {});
+
+/// \brief Checks a plan in memory as its file would be checked: written as JSON and read again
+///        by the validator's own reader; what that reader refuses (a NaN) is a `format` violation.
 ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                               const ValidationSettings& settings = {});
 

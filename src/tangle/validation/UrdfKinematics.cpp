@@ -6,6 +6,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -46,7 +47,19 @@ UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std
   const auto model = urdf::parseURDFFile(urdf_file.string());
   if (!model || !model->getRoot()) throw std::runtime_error("the validator cannot read the URDF " + urdf_file.string());
   std::map<std::string, int> variable;
-  for (std::size_t i = 0; i < variables.size(); ++i) variable[variables[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    variable[variables[i]] = static_cast<int>(i);
+    const auto j = model->getJoint(variables[i]);
+    if (!j || j->type == urdf::Joint::FIXED || j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR)
+      throw std::runtime_error(urdf_file.string() + ": no movable joint '" + variables[i] + "' for the plan's variable of that name");
+    JointLimits l;
+    l.continuous = j->type == urdf::Joint::CONTINUOUS;
+    const double inf = std::numeric_limits<double>::infinity();
+    l.lower = l.continuous ? -inf : (j->limits ? j->limits->lower : 0.0);
+    l.upper = l.continuous ? inf : (j->limits ? j->limits->upper : 0.0);
+    l.velocity = j->limits ? j->limits->velocity : 0.0;
+    limits_.push_back(l);
+  }
   // Depth first from the root: parents before children.
   std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& link, int parent) {
     const int self = static_cast<int>(nodes_.size());

@@ -14,11 +14,19 @@
 
 namespace tangle::validation {
 
+/// \brief A variable's limits as the URDF states them.
+struct JointLimits {
+  double lower = 0.0, upper = 0.0;  ///< +-inf for a continuous joint
+  double velocity = 0.0;            ///< 0: the URDF gives none
+  bool continuous = false;
+};
+
 class UrdfKinematics {
  public:
   /// \brief Reads `urdf`; `variables` name the entries of the position vectors given to
-  ///        linkPoses() (a plan's variables). A joint that is neither one of them nor a mimic of
-  ///        one stays at 0. std::runtime_error naming the file when it does not parse.
+  ///        linkPoses() (a plan's variables), each a movable joint of the URDF. A joint that is
+  ///        neither one of them nor a mimic of one stays at 0. std::runtime_error naming the
+  ///        file when it does not parse or lacks a variable's joint.
   UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables);
 
   /// \brief The world pose of every link, for positions `q` and the root standing at `root`:
@@ -30,6 +38,8 @@ class UrdfKinematics {
   /// \brief The index linkPoses() uses for a link's name (std::out_of_range when unknown).
   [[nodiscard]] int link(const std::string& name) const;
   [[nodiscard]] std::size_t linkCount() const { return names_.size(); }
+  /// \brief The limits of the variable at `variable` (its index in the constructor's list).
+  [[nodiscard]] const JointLimits& limits(std::size_t variable) const { return limits_.at(variable); }
 
  private:
   struct Node {
@@ -42,6 +52,7 @@ class UrdfKinematics {
   std::vector<std::string> names_;   // link names, parents before children
   std::vector<Node> nodes_;
   std::vector<KDL::Frame> frames_;   // scratch of linkPoses()
+  std::vector<JointLimits> limits_;  // per variable
 };
 
 }  // namespace tangle::validation
