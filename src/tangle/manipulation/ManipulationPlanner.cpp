@@ -272,8 +272,14 @@ class HandoverSpace final : public SearchSpace {
       if (!retreat.success()) return fail("the old arm cannot back off: " + retreat.reason);
       segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, new_hold));
       auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
-      if (!away.success()) return fail("the old arm cannot tuck away: " + away.reason);
-      segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, new_hold));
+      if (away.success()) {
+        segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, new_hold));
+      } else if (const auto why = clearOfFollow(q, info, new_hold, c.at, f); !why.empty()) {
+        return fail("the old arm cannot tuck away: " + away.reason + "; nor stay where it backed off: " + why);
+      } else {
+        report(format("  %s stays where it backed off at state %zu: it cannot tuck away (%s), and %s's follow passes it", old_info.group.c_str(), c.at,
+                      away.reason.c_str(), info.group.c_str()));
+      }
     }
 
     Node node;
@@ -463,6 +469,22 @@ class HandoverSpace final : public SearchSpace {
     return r;
   }
 
+  // An arm that cannot tuck away may stay where it is (where it backed off) when the new
+  // holder's whole follow from `at` passes it without a contact: the follow was measured with
+  // it tucked. Empty when it does; else where it does not.
+  std::string clearOfFollow(const Eigen::VectorXd& q, const robot::GripperArm& holder, const std::vector<plan::Hold>& holds, std::size_t at,
+                            const FollowResult& f) {
+    setHolds(holds, path_[at]);
+    const auto& group = model_->group(holder.group);
+    Eigen::VectorXd s = q;
+    for (std::size_t k = 0; k < f.arm.size(); ++k) {
+      robot::setGroupValues(group, f.arm[k], s);
+      collision_.setPositions(s);
+      if (const auto c = collision_.firstContact()) return format("at state %zu %s touches %s", at + k, c->a.c_str(), c->b.c_str());
+    }
+    return {};
+  }
+
   void tuck(Eigen::VectorXd& q, int arm) const {
     const auto& g = model_->group(arms_[static_cast<std::size_t>(arm)].group);
     robot::setGroupValues(g, robot::groupValues(g, tucked_), q);
@@ -616,12 +638,30 @@ class HandoverSpace final : public SearchSpace {
   arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
     const auto arm_settings = armSettingsNow();
     if (!arm_settings) return outOfTime();
+    const geometry::Pose object = collision_.objectPose().value_or(resting_);
+    // A call asked before in the same world (the other arm tucking at the start, before every
+    // first grasp) is answered with the path found then: planned again, it costs as much and
+    // finds a path no better.
+    auto same = [&](const ArmCall& a) {
+      return a.group == group && a.rest == rest && a.from == from && a.to == to && a.object == object.matrix() &&
+             a.holds.size() == holds_.size() &&
+             std::equal(a.holds.begin(), a.holds.end(), holds_.begin(), [](const plan::Hold& x, const plan::Hold& y) { return x.arm == y.arm && x.grasp == y.grasp; });
+    };
+    for (const auto& [call, path] : arm_calls_)
+      if (same(call)) {
+        arm_planning::ArmPlanResult r;
+        r.status = arm_planning::ArmPlanStatus::Success;
+        r.path = path;
+        if (defer_certification_) pending_.push_back({group, rest, r.path, holds_, object});
+        return r;
+      }
     const auto t0 = Clock::now();
     auto s = *arm_settings;
     if (defer_certification_) s.certify_resolution = 0;
     arm_planning::ArmPlanner planner(collision_, group, rest, s);
     auto r = planner.plan(from, to);
-    if (defer_certification_ && r.success()) pending_.push_back({group, rest, r.path, holds_, collision_.objectPose().value_or(resting_)});
+    if (defer_certification_ && r.success()) pending_.push_back({group, rest, r.path, holds_, object});
+    if (r.success()) arm_calls_.push_back({{group, rest, from, to, holds_, object.matrix()}, r.path});
     ++stats_.arm_planner_calls;
     stats_.arm_planning_time_s += since(t0);
     return r;
@@ -652,6 +692,13 @@ class HandoverSpace final : public SearchSpace {
   std::vector<Node> nodes_;
   std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;
   std::map<std::size_t, std::vector<plan::Segment>> finish_;
+  struct ArmCall {
+    std::string group;
+    Eigen::VectorXd rest, from, to;
+    std::vector<plan::Hold> holds;
+    Eigen::Matrix4d object;
+  };
+  std::vector<std::pair<ArmCall, std::vector<Eigen::VectorXd>>> arm_calls_;  // planArm's successes, and the paths found
   std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   geometry::Pose resting_ = geometry::Pose::Identity();
