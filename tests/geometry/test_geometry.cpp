@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +66,30 @@ TEST(Ring, GapIsEmpty) {
     const double phi = std::atan2(v.y(), v.x());
     EXPECT_GE(std::abs(phi), p.gap_angle / 2 - 1e-9) << "vertex inside the missing arc";
   }
+}
+
+// The enclosing mesh holds the ring: no point of any facet lies inside the true wire (the
+// plain mesh's facets do, by up to 0.13 mm for the bundled ring), and it is still closed.
+TEST(Ring, TheEnclosingMeshHoldsTheRing) {
+  RingParams p;
+  auto deepest = [&](const TriangleMesh& mesh) {
+    double worst = std::numeric_limits<double>::infinity();  // least distance outside the wire
+    for (const auto& t : mesh.triangles)
+      for (int a = 0; a <= 10; ++a)
+        for (int b = 0; a + b <= 10; ++b) {
+          const Eigen::Vector3d x = mesh.vertices[t[0]] + (mesh.vertices[t[1]] - mesh.vertices[t[0]]) * (a / 10.0) +
+                                    (mesh.vertices[t[2]] - mesh.vertices[t[0]]) * (b / 10.0);
+          if (std::abs(std::atan2(x.y(), x.x())) < p.gap_angle / 2 + 1e-6) continue;  // the caps: planes of the cut
+          worst = std::min(worst, std::hypot(std::hypot(x.x(), x.y()) - p.major_radius, x.z()) - p.minor_radius);
+        }
+    return worst;
+  };
+  const TriangleMesh plain = makeRing(p), enclosing = makeRing(p, true);
+  EXPECT_LT(deepest(plain), -5e-5);
+  EXPECT_GE(deepest(enclosing), -1e-12);
+  EXPECT_LT(boundingRadius(enclosing), p.major_radius + p.minor_radius + 2e-4);  // and not much bigger
+  const MeshCheck check = checkMesh(enclosing);
+  EXPECT_TRUE(check.closed && check.consistent) << check.reason;
 }
 
 TEST(Ring, ZeroGapIsAClosedTorus) {

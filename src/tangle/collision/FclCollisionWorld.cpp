@@ -289,7 +289,9 @@ double signedDistance(const Shape& shape, const Eigen::Vector3d& p) {
 }
 
 SplitRing makeSplitRing(const geometry::RingParams& params) {
-  return {params, std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(params))};
+  // The enclosing mesh: a check against it never misses a touch of the true ring (the exact
+  // ring-plate test uses the parameters, not the mesh).
+  return {params, std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(params, true))};
 }
 
 HoledPlate makeHoledPlate(const geometry::CardParams& params) {

@@ -31,7 +31,8 @@ struct HoledPlate { geometry::CardParams params; std::shared_ptr<const geometry:
 /// \brief Any collision shape.
 using Shape = std::variant<Box, Sphere, Cylinder, Capsule, Mesh, SplitRing, HoledPlate>;
 
-/// \brief A split ring with its mesh built from the parameters.
+/// \brief A split ring with its mesh built from the parameters: the enclosing one (a solid that
+///        holds the true ring), so that collision checks against it never miss a touch.
 SplitRing makeSplitRing(const geometry::RingParams& params);
 /// \brief A holed plate with its mesh built from the parameters.
 HoledPlate makeHoledPlate(const geometry::CardParams& params);

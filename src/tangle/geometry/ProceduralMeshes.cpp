@@ -28,7 +28,7 @@ void validate(const RingParams& p) {
   require(p.minor_segments >= 3 && p.minor_segments <= 256, "ring minor_segments must lie in [3, 256]");
 }
 
-TriangleMesh makeRing(const RingParams& p) {
+TriangleMesh makeRing(const RingParams& p, bool enclosing) {
   validate(p);
   const bool closed = p.gap_angle <= 0.0;
   const double arc = 2 * kPi - p.gap_angle;
@@ -36,13 +36,17 @@ TriangleMesh makeRing(const RingParams& p) {
   const int n = std::max(2, static_cast<int>(std::ceil(p.major_segments * arc / (2 * kPi))));
   const int m = p.minor_segments;
   const int sections = closed ? n : n + 1;
+  // Enclosing: between two sections a facet cuts the bend by up to R(1 - cos(d/2)) (d the
+  // sections' angle apart) and shrinks by cos(d/2); around the wire a facet lies cos(pi/m)
+  // inside its vertices' circle. The wire's radius at the vertices makes up for both.
+  const double c = std::cos(arc / n / 2);
+  const double wire = enclosing ? (p.minor_radius + p.major_radius * (1 - c)) / (c * std::cos(kPi / m)) : p.minor_radius;
 
   auto point = [&](int i, int j) {
     const double phi = closed ? 2 * kPi * (i % n) / n : phi0 + arc * i / n;
     const double psi = 2 * kPi * (j % m) / m;
     const Eigen::Vector3d er(std::cos(phi), std::sin(phi), 0.0);
-    return Eigen::Vector3d(p.major_radius * er + p.minor_radius * (std::cos(psi) * er +
-                                                                   std::sin(psi) * Eigen::Vector3d::UnitZ()));
+    return Eigen::Vector3d(p.major_radius * er + wire * (std::cos(psi) * er + std::sin(psi) * Eigen::Vector3d::UnitZ()));
   };
   auto centre = [&](int i) {
     const double phi = phi0 + arc * i / n;

@@ -40,8 +40,11 @@ void validate(const RingParams& params);
 /// \brief Throws std::invalid_argument naming the parameter when the card cannot be built.
 void validate(const CardParams& params);
 
-/// \brief Closed, outward-wound mesh of the split ring (capped ends).
-TriangleMesh makeRing(const RingParams& params);
+/// \brief Closed, outward-wound mesh of the split ring (capped ends). Its vertices lie on the
+///        ring's surface, so its facets lie inside it (by up to about r(1 - cos(pi/m)) plus
+///        R(1 - cos(pi/n))); `enclosing` pushes them out so that every facet lies on or outside
+///        it: a solid that holds the ring, for checks that must not miss a touch.
+TriangleMesh makeRing(const RingParams& params, bool enclosing = false);
 
 /// \brief Closed, outward-wound mesh of the card with its holes.
 TriangleMesh makeCard(const CardParams& params);
