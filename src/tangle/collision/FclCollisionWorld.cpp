@@ -277,7 +277,9 @@ double signedDistance(const Shape& shape, const Eigen::Vector3d& p) {
       for (const double a : {half, -half}) {
         const Eigen::Vector3d along(std::cos(a), std::sin(a), 0.0), normal(-std::sin(a), std::cos(a), 0.0);
         const double h = p.dot(normal), radial = std::hypot(p.dot(along) - g.major_radius, p.z());
-        cap_plane = std::min(cap_plane, std::abs(h));
+        // A cap is a half-plane on its own side of the axis: the plane's other half, across the
+        // ring, bounds nothing.
+        if (p.dot(along) > 0.0) cap_plane = std::min(cap_plane, std::abs(h));
         cap = std::min(cap, radial <= g.minor_radius ? std::abs(h) : std::hypot(h, radial - g.minor_radius));
       }
       if (std::abs(std::atan2(p.y(), p.x())) < half) return cap;  // in the missing arc: outside

@@ -22,7 +22,9 @@ struct PathCheckResult {
 };
 
 /// \brief Checks the straight segments between world-frame waypoints at `resolution` [m of
-///        point travel]; also rejects segments turning more than `max_rotation` [rad].
+///        point travel] with FCL meshes of every shape (a ring meshed finely from its
+///        parameters, not the enclosing mesh the planner checks against); also rejects
+///        segments turning more than `max_rotation` [rad].
 PathCheckResult checkObjectPath(const scene::Scene& scene, const std::vector<geometry::Pose>& waypoints,
                                 double resolution = 0.0005, double max_rotation = 2.0943951023931953);
 
