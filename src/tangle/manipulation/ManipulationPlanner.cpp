@@ -249,6 +249,10 @@ class HandoverSpace final : public SearchSpace {
     const Eigen::VectorXd grasp_q = f.arm.front();
     Eigen::VectorXd at_grasp = q;
     robot::setGroupValues(group, grasp_q, at_grasp);
+    // The open hand at the grasp, where the approach ends: the follow measured it closed, and a
+    // back-off checks the states it moves to, not the one it starts from.
+    collision_.setPositions(at_grasp);
+    if (const auto hit = collision_.firstContact()) return fail("the open hand at the grasp touches something (" + hit->a + " touches " + hit->b + ")");
     const auto back = backOff(info.group, at_grasp, grasp_q);
     if (!back.success()) return fail("no straight approach: " + back.reason);
     auto transit = planArm(info.group, q, robot::groupValues(group, q), back.path.back());
