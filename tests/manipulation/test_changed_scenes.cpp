@@ -66,6 +66,15 @@ TEST(ChangedScenes, GeneratedGraspsTakeOverWhenTheFilesDeadEnd) {
   EXPECT_TRUE(used);
 }
 
+// ChangeHole beside the block, seed 2: the first grasp found for it is a generated one whose
+// open fingers touch the card at the grasp pose (a plan the validator rejected, reported as
+// invalid_plan). Every take-over checks the open hand there now: the plan made validates.
+TEST(ChangedScenes, TheOpenHandAtAFirstGraspTouchesNothing) {
+  manipulation::ManipulationSettings settings;
+  settings.seed = 2;
+  expectValid(planIn("change_hole", "extra_obstacle.yaml", settings));
+}
+
 // Without generated grasps and with one object path, the same problem fails at once, and the
 // reason says which state of which path stopped it.
 TEST(ChangedScenes, AFailureNamesThePathAndTheStateThatStoppedIt) {
