@@ -51,6 +51,13 @@ if(TANGLE_SANITIZE)
   target_link_options(tangle_options INTERFACE -fsanitize=${TANGLE_SANITIZE})
 endif()
 
+# Shared: the installed libraries, program and Python module find libtangle_*.so by a path
+# relative to themselves, wherever the prefix is (the targets add their own part).
+include(GNUInstallDirs)
+if(BUILD_SHARED_LIBS)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN")
+endif()
+
 add_subdirectory(src)
 add_subdirectory(app)
 

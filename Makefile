@@ -3,10 +3,11 @@ BUILD_DIR ?= build
 ASAN_DIR  ?= build-asan
 JOBS      ?= $(shell nproc)
 
+SHARED_DIR ?= build-shared
 FUZZ_DIR  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all setup configure build test demo asan-test bench fuzz valgrind clean
+.PHONY: all setup configure build test demo asan-test shared-check bench fuzz valgrind clean
 
 all: build
 
@@ -26,6 +27,15 @@ test: build
 
 demo: build
 	@$(BUILD_DIR)/tangle demo
+
+# The libraries built shared (BUILD_SHARED_LIBS), installed into a temporary prefix and used
+# from outside the tree: the C++ examples and the Python module (the static build's own check
+# is the install_check test of `make test`).
+shared-check: setup
+	@cmake -S . -B $(SHARED_DIR) -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DTANGLE_BUILD_TESTS=OFF \
+	  -DTANGLE_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(SHARED_DIR) -j $(JOBS)
+	@scripts/install_check.sh $(SHARED_DIR)
 
 # The whole suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (Debug, -O1).
 asan-test: setup
@@ -75,4 +85,4 @@ valgrind: build
 	  $(BUILD_DIR)/tangle plan change_hole -o $(BUILD_DIR)/valgrind_plan.json -q
 
 clean:
-	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(FUZZ_DIR)
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(FUZZ_DIR) $(SHARED_DIR)

@@ -178,6 +178,7 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
 
 struct BuildBenchOptions {
   int runs = 5;
+  int first_seed = 1;
   std::string scene, json;
   op::AutoBuildSettings build;
 };
@@ -192,12 +193,15 @@ void benchBuild(const BuildBenchOptions& o) {
     scene_file = problemClasses().front().scene_file.string();
   }
   const auto problem_files = problemsOfScene(scene_file, "a class folder with a manifest.yaml");
-  std::printf("automatic builder, %d runs (seeds 1..%d), at most %.0f s each\n", o.runs, o.runs, o.build.time_limit);
+  const int last_seed = o.first_seed + o.runs - 1;
+  std::printf("automatic builder (%s samplers), %d runs (seeds %d..%d), at most %.0f s each\n",
+              op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name.c_str(), o.runs, o.first_seed, last_seed,
+              o.build.time_limit);
   std::printf("%5s %8s %9s %9s %9s %10s %9s %11s\n", "seed", "served", "time s", "vertices", "edges", "largest", "queries", "median ms");
   std::vector<double> times;
   int served = 0, answered_all = 0;
   nlohmann::json rows = nlohmann::json::array();
-  for (int seed = 1; seed <= o.runs; ++seed) {
+  for (int seed = o.first_seed; seed <= last_seed; ++seed) {
     auto settings = o.build;
     settings.seed = static_cast<std::uint32_t>(seed);
     const auto built = runAutoBuild(scene_file, {}, settings, true);
@@ -241,6 +245,7 @@ void benchBuild(const BuildBenchOptions& o) {
               served, o.runs, o.build.time_limit, median(times), answered_all, o.runs, problem_files.size());
   if (!o.json.empty())
     util::writeFileAtomically(o.json, nlohmann::json{{"format", "tangle-build-benchmark"}, {"version", 1},
+                                                    {"sampling", op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name},
                                                     {"time_limit_s", o.build.time_limit}, {"runs", rows}}.dump(1) + "\n");
   if (answered_all != o.runs) setExitCode(1);
 }
@@ -665,8 +670,11 @@ void addBenchCommands(CLI::App& app) {
 
   static BuildBenchOptions b;
   auto* build = bench->add_subcommand("build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");
-  build->add_option("--runs", b.runs, "runs, seeds 1..N")->capture_default_str();
-  build->add_option("--time", b.build.time_limit, "time limit per run [s]")->capture_default_str();
+  build->add_option("--runs", b.runs, "runs, seeds F..F+N-1")->capture_default_str()->check(CLI::Range(1, 100000));
+  build->add_option("--first-seed", b.first_seed, "F: the first run's seed")->capture_default_str()->check(CLI::Range(1, 1000000000));
+  build->add_option("--time", b.build.time_limit, "time limit per run [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  build->add_option("--sampling", b.build.sampling, "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a plate, either one the object) or general")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "general"}));
   build->add_option("--scene", b.scene, "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
   build->add_option("--json", b.json, "write one record per run as JSON");
   build->callback([] { benchBuild(b); });

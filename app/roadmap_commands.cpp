@@ -375,7 +375,7 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--radius", b.build.radius, "connection radius [m]")->capture_default_str()->check(finiteIn(0, 10, true));
   build_cmd->add_flag("--force", b.force, "replace the output roadmap if it exists");
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
-  build_cmd->add_option("--sampling", b.build.sampling, "samplers: auto (the object's own if it has them: a split ring's threading coordinates) or general")
+  build_cmd->add_option("--sampling", b.build.sampling, "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a plate, either one the object) or general")
       ->capture_default_str()->check(CLI::IsMember({"auto", "general"}));
   build_cmd->add_option("--straddle-share", b.build.ring.straddle, "split ring: share of samples with the gap across a fixture's surface")->capture_default_str()->check(finiteIn(0, 1));
   build_cmd->add_option("--crossing-share", b.build.ring.crossing, "split ring: share of samples drawn by where the ring crosses a plate fixture")->capture_default_str()->check(finiteIn(0, 1));

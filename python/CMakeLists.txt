@@ -9,6 +9,10 @@ configure_file(tangle/__init__.py ${TANGLE_PYTHON_DIR}/__init__.py COPYONLY)
 
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('purelib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
                 OUTPUT_VARIABLE TANGLE_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(BUILD_SHARED_LIBS)
+  file(RELATIVE_PATH _tangle_to_lib /${TANGLE_PYTHON_SITE}/tangle /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(_tangle PROPERTIES INSTALL_RPATH "$ORIGIN/${_tangle_to_lib}")
+endif()
 install(TARGETS _tangle LIBRARY DESTINATION ${TANGLE_PYTHON_SITE}/tangle)
 install(FILES tangle/__init__.py DESTINATION ${TANGLE_PYTHON_SITE}/tangle)
 

@@ -1,5 +1,6 @@
-# One library, one folder per layer. Lower layers never include higher ones.
-add_library(tangle
+# Three libraries, one folder per layer; lower layers never include higher ones.
+# tangle::core: the planner (levels 1 and 2), the validator, the file formats.
+add_library(tangle_core
   tangle/geometry/Pose.cpp
   tangle/geometry/TriangleMesh.cpp
   tangle/geometry/ProceduralMeshes.cpp
@@ -46,16 +47,28 @@ add_library(tangle
   tangle/validation/PlanValidator.cpp
   tangle/validation/UrdfKinematics.cpp
   tangle/validation/ReplayCollision.cpp
-  tangle/benchmark/PlanBenchmark.cpp
-  tangle/viewer/ViewerData.cpp
-  tangle/viewer/ViewerServer.cpp
 )
+add_library(tangle::core ALIAS tangle_core)
+target_include_directories(tangle_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+# PUBLIC: what the installed headers include (Eigen, OMPL, nlohmann-json); the rest is private.
+target_link_libraries(tangle_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ompl::ompl
+  PRIVATE fcl yaml-cpp spdlog::spdlog assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 ${orocos_kdl_LIBRARIES} tangle_options)
+
+# tangle::viewer: the browser viewer's data and its HTTP server (cpp-httplib, private).
+add_library(tangle_viewer tangle/viewer/ViewerData.cpp tangle/viewer/ViewerServer.cpp)
+add_library(tangle::viewer ALIAS tangle_viewer)
+target_link_libraries(tangle_viewer PUBLIC tangle_core PRIVATE PkgConfig::httplib tangle_options)
+
+# tangle::benchmark: Table I runs and their reports.
+add_library(tangle_benchmark tangle/benchmark/PlanBenchmark.cpp)
+add_library(tangle::benchmark ALIAS tangle_benchmark)
+target_link_libraries(tangle_benchmark PUBLIC tangle_core PRIVATE tangle_options)
+
+# tangle::tangle: all three.
+add_library(tangle INTERFACE)
 add_library(tangle::tangle ALIAS tangle)
-target_include_directories(tangle PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(tangle
-  PUBLIC Eigen3::Eigen fcl yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ompl::ompl
-  PRIVATE assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::httplib ${orocos_kdl_LIBRARIES} tangle_options)
-# Eigen + FCL headers trigger warnings we do not own.
+target_link_libraries(tangle INTERFACE tangle_core tangle_viewer tangle_benchmark)
 # The data folder when neither $TANGLE_DATA_DIR nor an installed share/tangle is found: the
 # source tree (problems/, robots/, web/dist/). Private: nothing outside the library sees it.
 include(GNUInstallDirs)
@@ -67,9 +80,12 @@ set_source_files_properties(tangle/benchmark/PlanBenchmark.cpp PROPERTIES
 # Installed as an exported CMake package: find_package(tangle) gives tangle::tangle.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+set_target_properties(tangle_core PROPERTIES EXPORT_NAME core)
+set_target_properties(tangle_viewer PROPERTIES EXPORT_NAME viewer)
+set_target_properties(tangle_benchmark PROPERTIES EXPORT_NAME benchmark)
 set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
-target_include_directories(tangle PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-install(TARGETS tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+target_include_directories(tangle_core PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS tangle_core tangle_viewer tangle_benchmark tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE)
 install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

@@ -107,3 +107,35 @@ TEST(RingPlateContact, CardEdgeSitsInTheGapOnlyWhenAligned) {
   world->setPose(r, turned);
   EXPECT_TRUE(world->collide(r, c)) << "turned 34 deg: the card no longer fits the gap";
 }
+
+// A ring called more than `margin` from the plate stays clear of it however it moves by less
+// than that: every pose shifted by up to the margin (translation, and a turn about its centre
+// that moves no ring point farther) is free by the exact test; the test is not vacuous.
+TEST(RingPlateContact, SeparatedRingsStayFreeWithinTheMargin) {
+  const geometry::RingParams ring;
+  const geometry::CardParams card;
+  const geometry::Pose plate = geometry::Pose::Identity();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double margin = 0.003;
+  const double reach = ring.major_radius + ring.minor_radius;  // a turn of w moves no ring point more than w * reach
+  int separated = 0, near = 0;
+  for (const auto& pose : posesNearCard(31, 3000)) {
+    if (!ringPlateSeparated(ring, pose, card, plate, margin)) {
+      ++near;
+      continue;
+    }
+    ++separated;
+    EXPECT_GT(ringClearance(ring, pose, card), margin * 0.999);
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::Vector3d shift = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 0.5 * margin;
+      const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      geometry::Pose moved = pose;
+      moved.translation() += shift;
+      moved.linear() = Eigen::AngleAxisd(0.49 * margin / reach, axis) * pose.linear();
+      EXPECT_NE(ringPlateContact(ring, moved, card, plate), ExactContact::Collision);
+    }
+  }
+  EXPECT_GT(separated, 300);
+  EXPECT_GT(near, 300);
+}

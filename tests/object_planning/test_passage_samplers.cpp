@@ -7,6 +7,7 @@
 #include "../TempDir.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/PathCheck.h"
+#include "tangle/object_planning/RingThreading.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -16,6 +17,7 @@ using namespace tangle::object_planning;
 namespace {
 
 const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
+const std::filesystem::path kKeychain = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/keychain";
 
 geometry::Pose at(double x, double y, double z, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
   return geometry::makePose({x, y, z}, q);
@@ -67,6 +69,68 @@ TEST(PassageSamplers, TheChoiceFollowsTheObject) {
   const auto peg = pegScene(dir);
   EXPECT_EQ(choosePassageSampling(*peg, AutoBuildSettings{}).name, "general");
   EXPECT_THROW((void)ringPassageSampling(*peg, {}, {}), std::invalid_argument);
+  // A plate (the key) on a fixed split ring (the key ring): the same threading, seen from the plate.
+  const auto keychain = scene::loadScene(kKeychain / "scene.yaml");
+  EXPECT_EQ(choosePassageSampling(*keychain, AutoBuildSettings{}).name, "plate threaded on a fixed split ring");
+}
+
+// With the ring fixed and the plate moving, the samplers draw the ring against the plate: every
+// crossing sample has the ring's centreline through the plate's plane; many are free and on the
+// ring (its centreline through the hole), far more than uniform poses near the ring; a walk
+// from the hang keeps the key on the ring while it stays free.
+TEST(PassageSamplers, APlateOnAFixedRingIsSampledInThreadingCoordinates) {
+  const auto scene = scene::loadScene(kKeychain / "scene.yaml");
+  ObjectSpace space(*scene, Obstacles::Fixtures);
+  const auto& ring_fixture = *scene->findObstacle("keyring");
+  const geometry::Pose ring_pose = scene->referencePose().inverse(Eigen::Isometry) * ring_fixture.pose;
+  const RingThreading against_plate(*ring_fixture.shape.ring, {{geometry::Pose::Identity(), *scene->object.shape.card}});
+  auto ringInPlate = [&](const geometry::Pose& object) { return geometry::Pose(object.inverse(Eigen::Isometry) * ring_pose); };
+  // On the ring: its centreline passes through the plate's hole.
+  const auto& hole = scene->object.shape.card->holes.at(0);
+  auto onTheRing = [&](const geometry::Pose& object) {
+    const auto t = against_plate.threading(ringInPlate(object));
+    return t && ((t->a - hole.center).norm() < hole.radius || (t->b - hole.center).norm() < hole.radius);
+  };
+  const auto sampling = ringPassageSampling(*scene, {}, {});
+  const PoseSampler* crossing = nullptr;
+  for (const auto& w : sampling.samplers)
+    if (std::string(w.sampler->name()) == "crossing") crossing = w.sampler.get();
+  ASSERT_NE(crossing, nullptr);
+  Roadmap r = emptyRoadmap(*scene, space);
+  const geometry::Pose hung = scene->referencePose().inverse(Eigen::Isometry) * scene->worldPose("hung");
+  ASSERT_TRUE(space.isValid(hung));
+  r.addVertex(hung);
+  const SamplingContext context{r, space, [] { return std::size_t{0}; }};
+  std::mt19937 rng(5);
+  int free = 0, uniform_free = 0;
+  const auto uniform = uniformSampler();
+  for (int i = 0; i < 2000; ++i) {
+    const auto pose = crossing->sample(rng, context);
+    ASSERT_TRUE(pose.has_value());
+    ASSERT_TRUE(against_plate.threading(ringInPlate(*pose)).has_value()) << "sample " << i << " does not cross the plate's plane";
+    free += space.isValid(*pose) && onTheRing(*pose) ? 1 : 0;
+    // Uniform poses within the ring's reach, for comparison.
+    geometry::Pose near = *uniform->sample(rng, context);
+    std::uniform_real_distribution<double> within(-0.03, 0.03);
+    near.translation() = ring_pose.translation() + Eigen::Vector3d(within(rng), within(rng), within(rng));
+    uniform_free += space.isValid(near) && onTheRing(near) ? 1 : 0;
+  }
+  EXPECT_GT(free, 100) << "of 2000 crossing samples";
+  EXPECT_GT(free, 5 * std::max(uniform_free, 1)) << "free on the ring: crossing " << free << ", uniform near the ring " << uniform_free;
+  int steps = 0;
+  for (int walk = 0; walk < 50; ++walk) {
+    const WalkStep step = sampling.walk->start(hung, rng);
+    geometry::Pose at = hung;
+    for (int k = 0; k < 30; ++k) {
+      const auto next = step(at);
+      if (!next || !space.isValid(*next)) break;
+      EXPECT_TRUE(onTheRing(*next)) << "a free walk step off the ring";
+      EXPECT_LT((next->translation() - at.translation()).norm(), 0.02) << "a walk step is small";
+      at = *next;
+      ++steps;
+    }
+  }
+  EXPECT_GT(steps, 100) << "free walk steps from the hang";
 }
 
 // Each sampler's poses are what it says: the Gaussian's and the contact sampler's are free,

@@ -2,6 +2,9 @@
 // held ring may touch only the gripper that holds it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/scene/ProblemCatalog.h"
@@ -135,4 +138,57 @@ TEST(BundledRobots, ThePandaArmsFollowFrankasNumbers) {
     EXPECT_LT((tool.translation() - Eigen::Vector3d(0.088, y, 0.80 + 0.926 - 0.1034)).norm(), 1e-9) << group << " " << tool.translation().transpose();
     EXPECT_LT((tool.linear().col(0) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9) << "approach straight down";
   }
+}
+
+// Skipping stretches by bounding boxes answers as checking every state does: random straight
+// motions of the right arm (from home, toward the card, the table and the other arm; many
+// collide), each checked both ways at 2 mm, with the ring hooked on the card.
+TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
+  RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
+  const auto& group = model->group("right_arm");
+  rc.setMovingLinks(linksMovedBy(*model, group));
+  std::vector<double> reach;
+  for (int j : group.chain) {
+    const auto& joint = model->joints()[static_cast<std::size_t>(j)];
+    if (joint.variable >= 0) reach.push_back(joint.type == JointType::Prismatic ? 1.0 : reachBelow(*model, j));
+  }
+  std::mt19937 rng(17);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::VectorXd start(static_cast<Eigen::Index>(group.variables.size()));
+  for (std::size_t i = 0; i < group.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
+  int colliding = 0, free = 0;
+  std::size_t states_every = 0, states_skipping = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    Eigen::VectorXd a = start, b = start;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      a[i] += 0.3 * gauss(rng);
+      b[i] += 0.6 * gauss(rng);
+    }
+    Eigen::VectorXd full = home;
+    auto at = [&](const Eigen::VectorXd& g) {
+      setGroupValues(group, g, full);
+      return full;
+    };
+    if (!rc.isValid(at(a))) continue;  // the start is the caller's
+    double travel = 0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
+    const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / 0.002)));
+    bool every = true;
+    for (std::size_t s = 1; s <= steps && every; ++s) {
+      every = rc.isValid(at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a)));
+      ++states_every;
+    }
+    const std::size_t before = rc.checks();
+    const bool skipping = rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
+      setGroupValues(group, a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a), full);
+      return full;
+    });
+    states_skipping += rc.checks() - before;
+    EXPECT_EQ(skipping, every) << "trial " << trial << ", " << steps << " states";
+    (every ? free : colliding) += 1;
+  }
+  EXPECT_GT(free, 20);
+  EXPECT_GT(colliding, 20);
+  EXPECT_LT(states_skipping, states_every) << "skipping checked no fewer states";
+  rc.setMovingLinks({});
 }

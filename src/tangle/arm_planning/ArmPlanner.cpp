@@ -138,12 +138,25 @@ bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b)
 bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) const {
   double travel = 0;  // a bound on how far any arm point moves
   for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach_[static_cast<std::size_t>(i)];
-  const auto steps = static_cast<std::size_t>(std::ceil(travel / resolution));
-  Eigen::VectorXd q(a.size());
-  return collision::checkDiscretized(steps, [&](double t) {
-    q = a + t * (b - a);
-    return !isValid(q);
-  }).valid;
+  const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / resolution)));
+  // Joint limits are a box: with both ends inside, every state between them is.
+  robot::setGroupValues(group_, b, full_);
+  if (!collision_.model().withinLimits(full_)) return false;
+  robot::setGroupValues(group_, a, full_);
+  if (!collision_.model().withinLimits(full_)) {
+    Eigen::VectorXd q(a.size());
+    return collision::checkDiscretized(steps, [&](double t) {
+      q = a + t * (b - a);
+      return !isValid(q);
+    }).valid;
+  }
+  // The states every `resolution` of travel, the stretches far from everything skipped whole.
+  motion_q_.resize(a.size());
+  return collision_.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
+    motion_q_ = a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a);
+    robot::setGroupValues(group_, motion_q_, full_);
+    return full_;
+  });
 }
 
 ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) {

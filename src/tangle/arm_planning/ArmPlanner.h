@@ -83,6 +83,7 @@ class ArmPlanner {
   robot::RobotCollision& collision_;
   const robot::Group& group_;
   mutable Eigen::VectorXd full_;
+  mutable Eigen::VectorXd motion_q_;  // checkMotion's scratch
   ArmPlanningSettings settings_;
   std::vector<double> reach_;  // per group variable: how far a point it moves travels per unit (robot::reachBelow)
   std::vector<bool> continuous_;

@@ -65,6 +65,11 @@ class CollisionWorld {
 
   /// \brief True when the two bodies overlap (ignores the allowed matrix and enabled flags).
   [[nodiscard]] virtual bool collide(BodyId a, BodyId b) const = 0;
+  /// \brief False when the bodies are certainly more than `margin` [m] apart: their
+  ///        axis-aligned bounding boxes are, or a separation test or distance bound of the
+  ///        ContactTests table shows it. Such bodies cannot touch while their points together
+  ///        move less than that: motion checks skip them.
+  [[nodiscard]] virtual bool mayBeWithin(BodyId a, BodyId b, double margin) const = 0;
   /// \brief First contact of `body` with any enabled body whose contact is not allowed.
   [[nodiscard]] virtual std::optional<Contact> firstContact(BodyId body) const = 0;
   /// \brief First contact among all enabled pairs that are not allowed.

@@ -8,8 +8,23 @@ namespace tangle::collision {
 
 void ContactTests::addPairTest(std::size_t kind_a, std::size_t kind_b, PairContactTest pair_test) {
   if (kind_a >= kShapeKinds || kind_b >= kShapeKinds || pair_test == nullptr) throw std::invalid_argument("addPairTest: no such shape kind or no test");
-  pairs_[kind_a][kind_b] = {pair_test, false};
-  if (kind_a != kind_b) pairs_[kind_b][kind_a] = {pair_test, true};
+  pairs_[kind_a][kind_b].test = pair_test;
+  pairs_[kind_a][kind_b].swapped = false;
+  if (kind_a != kind_b) {
+    pairs_[kind_b][kind_a].test = pair_test;
+    pairs_[kind_b][kind_a].swapped = true;
+  }
+}
+
+void ContactTests::addPairSeparation(std::size_t kind_a, std::size_t kind_b, PairSeparationTest separation) {
+  if (kind_a >= kShapeKinds || kind_b >= kShapeKinds || separation == nullptr)
+    throw std::invalid_argument("addPairSeparation: no such shape kind or no test");
+  pairs_[kind_a][kind_b].separation = separation;
+  pairs_[kind_a][kind_b].separation_swapped = false;
+  if (kind_a != kind_b) {
+    pairs_[kind_b][kind_a].separation = separation;
+    pairs_[kind_b][kind_a].separation_swapped = true;
+  }
 }
 
 void ContactTests::addDistanceBound(std::size_t kind, DistanceBound bound) {
@@ -32,6 +47,18 @@ ExactContact ContactTests::test(const Shape& a, const geometry::Pose& a_pose, do
   if (clear(bounds_[a.index()], a, a_pose, b_pose, b_radius) || clear(bounds_[b.index()], b, b_pose, a_pose, a_radius))
     return ExactContact::Free;
   return ExactContact::Unknown;
+}
+
+bool ContactTests::separated(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b, const geometry::Pose& b_pose,
+                             double b_radius, double margin) const noexcept {
+  const PairEntry& entry = pairs_[a.index()][b.index()];
+  if (entry.separation != nullptr &&
+      (entry.separation_swapped ? entry.separation(b, b_pose, a, a_pose, margin) : entry.separation(a, a_pose, b, b_pose, margin)))
+    return true;
+  auto clear = [&](DistanceBound bound, const Shape& shape, const geometry::Pose& pose, const geometry::Pose& other_pose, double other_radius) {
+    return bound != nullptr && bound(shape, pose.inverse(Eigen::Isometry) * other_pose.translation()) > other_radius + margin;
+  };
+  return clear(bounds_[a.index()], a, a_pose, b_pose, b_radius) || clear(bounds_[b.index()], b, b_pose, a_pose, a_radius);
 }
 
 std::shared_ptr<const ContactTests> defaultContactTests() {

@@ -22,6 +22,10 @@ enum class ExactContact { Free, Collision, Unknown };
 /// \brief Decides contact of two posed shapes, or answers Unknown.
 using PairContactTest = ExactContact (*)(const Shape& a, const geometry::Pose& a_pose, const Shape& b,
                                          const geometry::Pose& b_pose) noexcept;
+/// \brief True when the two posed shapes are certainly more than `margin` [m] apart (false
+///        when unsure).
+using PairSeparationTest = bool (*)(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose,
+                                    double margin) noexcept;
 /// \brief A lower bound of the distance from `point` (in the shape's frame) to the shape
 ///        (exact is best; negative inside).
 using DistanceBound = double (*)(const Shape& shape, const Eigen::Vector3d& point) noexcept;
@@ -52,6 +56,8 @@ class ContactTests {
  public:
   /// \brief Registers the exact test of kinds (a, b); it also serves (b, a), arguments swapped.
   void addPairTest(std::size_t kind_a, std::size_t kind_b, PairContactTest pair_test);
+  /// \brief Registers a separation test of kinds (a, b); it also serves (b, a).
+  void addPairSeparation(std::size_t kind_a, std::size_t kind_b, PairSeparationTest separation);
   /// \brief Registers a distance bound for shapes of `kind`.
   void addDistanceBound(std::size_t kind, DistanceBound bound);
 
@@ -60,11 +66,18 @@ class ContactTests {
   ///        the other shape, else Unknown.
   [[nodiscard]] ExactContact test(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b,
                                   const geometry::Pose& b_pose, double b_radius) const noexcept;
+  /// \brief True when the registered tests show the two shapes more than `margin` apart: the
+  ///        pair's separation test, or a bound showing either body's bounding sphere that
+  ///        far clear of the other shape. False when unsure.
+  [[nodiscard]] bool separated(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b, const geometry::Pose& b_pose,
+                               double b_radius, double margin) const noexcept;
 
  private:
   struct PairEntry {
     PairContactTest test = nullptr;
     bool swapped = false;
+    PairSeparationTest separation = nullptr;
+    bool separation_swapped = false;
   };
   std::array<std::array<PairEntry, kShapeKinds>, kShapeKinds> pairs_{};
   std::array<DistanceBound, kShapeKinds> bounds_{};

@@ -116,6 +116,16 @@ class FclCollisionWorld final : public CollisionWorld {
     return result.isCollision();
   }
 
+  bool mayBeWithin(BodyId a, BodyId b, double margin) const override {
+    const auto& ba = bodies_[a].object->getAABB();
+    const auto& bb = bodies_[b].object->getAABB();
+    for (int k = 0; k < 3; ++k)
+      if (ba.min_[k] > bb.max_[k] + margin || bb.min_[k] > ba.max_[k] + margin) return false;
+    const Body& x = bodies_[a];
+    const Body& y = bodies_[b];
+    return !tests_->separated(x.shape, x.pose, x.radius, y.shape, y.pose, y.radius, margin);
+  }
+
   std::optional<Contact> firstContact(BodyId body) const override {
     if (!bodies_[body].enabled) return std::nullopt;
     for (BodyId other = 0; other < bodies_.size(); ++other) {

@@ -68,7 +68,36 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
   return unknown ? ExactContact::Unknown : ExactContact::Free;
 }
 
+bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose, const geometry::CardParams& plate,
+                        const geometry::Pose& plate_pose, double margin) noexcept {
+  // Every point of the ring (the caps too) lies within r of its centreline arc: the ring is
+  // more than `margin` from the plate when no centreline point comes within r + margin.
+  const double R = ring.major_radius, reach = ring.minor_radius + margin;
+  const geometry::Pose in_plate = plate_pose.inverse(Eigen::Isometry) * ring_pose;
+  const Eigen::Vector3d a = in_plate.linear().col(0), b = in_plate.linear().col(1), o = in_plate.translation();
+  auto excess = [&](double phi) { return plateSignedDistance(plate, o + R * (std::cos(phi) * a + std::sin(phi) * b)) - reach; };
+  struct Interval { double lo, hi; };
+  std::array<Interval, 64> stack;
+  std::size_t top = 0;
+  stack[top++] = {ring.gap_angle / 2, 2 * std::numbers::pi - ring.gap_angle / 2};
+  while (top > 0) {
+    const Interval iv = stack[--top];
+    const double mid = 0.5 * (iv.lo + iv.hi);
+    const double f = excess(mid);
+    const double half_length = 0.5 * R * (iv.hi - iv.lo);
+    if (f - half_length > 0.0) continue;
+    if (f <= 0.0 || top + 2 > stack.size() || half_length < 1e-5) return false;  // near, or unsure
+    stack[top++] = {iv.lo, mid};
+    stack[top++] = {mid, iv.hi};
+  }
+  return true;
+}
+
 namespace {
+
+bool ringPlateApart(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose, double margin) noexcept {
+  return ringPlateSeparated(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose, margin);
+}
 
 ExactContact ringPlatePair(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose) noexcept {
   return ringPlateContact(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose);
@@ -86,6 +115,7 @@ double ringBound(const Shape& s, const Eigen::Vector3d& p) noexcept {
 
 void addRingPlateTests(ContactTests& tests) {
   tests.addPairTest(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlatePair);
+  tests.addPairSeparation(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlateApart);
   tests.addDistanceBound(shapeKind<HoledPlate>(), plateBound);
   tests.addDistanceBound(shapeKind<SplitRing>(), ringBound);
 }

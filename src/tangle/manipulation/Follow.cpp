@@ -31,10 +31,29 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     link_radius.push_back(radius);
   }
   const double object_radius = grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius();
+  // A bound on how far any point of a moving body gets from where it is at one state while
+  // the arm moves straight in joint space to the next: each joint's turn times its reach
+  // (links below it, and the held object about the tool). The pairs whose boxes stay
+  // farther apart than that need no check between the two states.
+  std::vector<double> reach;
+  for (int j : group.chain) {
+    const auto& joint = model.joints()[static_cast<std::size_t>(j)];
+    if (joint.variable < 0) continue;
+    reach.push_back(joint.type == robot::JointType::Prismatic ? 1.0 : robot::reachBelow(model, j) + object_radius);
+  }
+  auto jointTravel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    double bound = 0.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) bound += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
+    return bound;
+  };
+  std::vector<collision::Contact> near;
+  // Forward kinematics at the previous state (`before`) is kept from the last step.
   robot::RobotData before, after;
+  bool before_known = false;
   auto travel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    robot::forwardKinematics(model, a, before);
+    if (!before_known) robot::forwardKinematics(model, a, before);
     robot::forwardKinematics(model, b, after);
+    before_known = true;
     double most = 0.0;
     for (std::size_t i = 0; i < moving.size(); ++i) {
       const auto& pa = before.link_poses[static_cast<std::size_t>(moving[i])];
@@ -79,13 +98,21 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       Eigen::VectorXd next = full;
       robot::setGroupValues(group, ik.q, next);
       const auto steps = static_cast<int>(std::ceil(travel(full, next) / settings.resolution));
-      for (int s = 1; s < steps && !contact; ++s) {
+      // The robot stands at the previous state (checked last): only the pairs near enough
+      // there can touch on the way to this one, or at it.
+      collision.nearPairs(jointTravel(previous, ik.q), near);
+      for (int s = 1; s < steps && !contact && !near.empty(); ++s) {
         robot::setGroupValues(group, previous + (ik.q - previous) * (static_cast<double>(s) / steps), full);
         collision.setPositions(full);
-        contact = collision.firstContact();
+        contact = collision.firstContactAmong(near);
       }
-    }
-    if (!contact) {
+      std::swap(before, after);  // `after` is this state's: the next step's `before`
+      if (!contact) {
+        robot::setGroupValues(group, ik.q, full);
+        collision.setPositions(full);
+        contact = collision.firstContactAmong(near);
+      }
+    } else {
       robot::setGroupValues(group, ik.q, full);
       collision.setPositions(full);
       contact = collision.firstContact();

@@ -209,10 +209,6 @@ PassageSampling generalPassageSampling(const scene::Scene& scene, SamplerScales 
   return out;
 }
 
-bool hasObjectSpecificSampling(const scene::Scene& scene) {
-  return std::holds_alternative<collision::SplitRing>(scene.object.shape.shape);
-}
-
 scene::Scene withPaddedObject(const scene::Scene& scene, double padding) {
   if (!std::isfinite(padding) || padding < 0) throw std::invalid_argument("withPaddedObject: the padding must be finite and not negative");
   scene::Scene padded = scene;

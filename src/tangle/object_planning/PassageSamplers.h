@@ -116,11 +116,14 @@ struct RingSamplerShares {
   double walk_roll_step = 0.1;  ///< [rad]
 };
 
-/// \brief The split ring's set (threading coordinates where the scene has plate fixtures);
-///        std::invalid_argument when the object is not a split ring.
+/// \brief The split ring's set (threading coordinates where the scene has plate fixtures). For
+///        a plate object (type card) among split ring fixtures, the same set per ring, drawing
+///        the ring's pose against the plate (the object's pose follows). std::invalid_argument
+///        when the scene is neither.
 PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales scales, RingSamplerShares shares);
 
-/// \brief True when the scene's object has samplers of its own (a split ring).
+/// \brief True when the scene has samplers of its own: the object is a split ring, or a plate
+///        (type card) with a split ring among the fixtures.
 bool hasObjectSpecificSampling(const scene::Scene& scene);
 
 /// \brief A copy of `scene` whose object is `padding` [m] thicker all round: a split ring's

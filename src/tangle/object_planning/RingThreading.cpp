@@ -43,6 +43,8 @@ RingThreading::RingThreading(const scene::Scene& scene, const geometry::RingPara
     if (o.fixture && o.shape.card) plates_.push_back({to_frame * o.pose, *o.shape.card});
 }
 
+RingThreading::RingThreading(const geometry::RingParams& ring, std::vector<Plate> plates) : ring_(ring), plates_(std::move(plates)) {}
+
 std::optional<RingThreading::Threading> RingThreading::threading(const geometry::Pose& pose) const {
   for (std::size_t i = 0; i < plates_.size(); ++i) {
     const auto angles = crossingAngles(plates_[i], pose);

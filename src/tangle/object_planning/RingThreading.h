@@ -33,8 +33,9 @@ geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, d
 /// \brief The angle along a circle of `radius` between two of its points `a` and `b` (the short arc).
 double ringAngleBetween(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius);
 
-/// \brief Threading coordinates of a split ring against a scene's plate fixtures (type card),
-///        poses in the scene's reference frame. Immutable after construction.
+/// \brief Threading coordinates of a split ring against plates: a scene's plate fixtures (type
+///        card), poses in the scene's reference frame, or any plates given (the object's own,
+///        in its frame, when the ring is the fixture). Immutable after construction.
 class RingThreading {
  public:
   /// \brief A ring pose as it threads one plate: the crossings (plate frame, ordered so that
@@ -48,7 +49,16 @@ class RingThreading {
     double gap_from_a = 0.0;
   };
 
+  /// \brief A plate the ring threads: its pose in the frame the ring's poses are in.
+  struct Plate {
+    geometry::Pose pose;
+    geometry::CardParams params;
+  };
+
+  /// \brief Against the scene's plate fixtures (type card), poses in its reference frame.
   RingThreading(const scene::Scene& scene, const geometry::RingParams& ring);
+  /// \brief Against the given plates.
+  RingThreading(const geometry::RingParams& ring, std::vector<Plate> plates);
 
   /// \brief True when the scene has no plate fixture.
   [[nodiscard]] bool empty() const { return plates_.empty(); }
@@ -70,11 +80,6 @@ class RingThreading {
   [[nodiscard]] geometry::Pose sample(std::mt19937& rng) const;
 
  private:
-  struct Plate {
-    geometry::Pose pose;  ///< in the reference frame
-    geometry::CardParams params;
-  };
-
   [[nodiscard]] std::optional<std::pair<double, double>> crossingAngles(const Plate& plate, const geometry::Pose& pose) const;
   [[nodiscard]] Eigen::Vector2d crossing(const geometry::CardParams& p, int kind, std::mt19937& rng) const;
 

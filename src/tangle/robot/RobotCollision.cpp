@@ -26,18 +26,24 @@ RobotCollision::RobotCollision(std::shared_ptr<const RobotModel> model, const sc
 }
 
 void RobotCollision::applyAllowed() {
-  auto allowedLinks = [&](int a, int b) {
-    if (a == b) return true;
-    const std::string& na = model_->links()[static_cast<std::size_t>(a)].name;
-    const std::string& nb = model_->links()[static_cast<std::size_t>(b)].name;
-    for (const auto& [x, y] : model_->disabledCollisions())
-      if ((x == na && y == nb) || (x == nb && y == na)) return true;
-    return false;
-  };
-  for (std::size_t i = 0; i < link_bodies_.size(); ++i)
-    for (std::size_t j = i + 1; j < link_bodies_.size(); ++j)
-      world_->setAllowed(link_bodies_[i].body, link_bodies_[j].body, allowedLinks(link_bodies_[i].link, link_bodies_[j].link));
-  for (const auto id : obstacles_) world_->setStatic(id, true);  // obstacles never meet each other
+  candidates_valid_ = false;
+  stationary_valid_ = false;
+  // The links' own pairs (the SRDF's disabled ones) never change: set once.
+  if (!links_allowed_) {
+    auto allowedLinks = [&](int a, int b) {
+      if (a == b) return true;
+      const std::string& na = model_->links()[static_cast<std::size_t>(a)].name;
+      const std::string& nb = model_->links()[static_cast<std::size_t>(b)].name;
+      for (const auto& [x, y] : model_->disabledCollisions())
+        if ((x == na && y == nb) || (x == nb && y == na)) return true;
+      return false;
+    };
+    for (std::size_t i = 0; i < link_bodies_.size(); ++i)
+      for (std::size_t j = i + 1; j < link_bodies_.size(); ++j)
+        world_->setAllowed(link_bodies_[i].body, link_bodies_[j].body, allowedLinks(link_bodies_[i].link, link_bodies_[j].link));
+    for (const auto id : obstacles_) world_->setStatic(id, true);  // obstacles never meet each other
+    links_allowed_ = true;
+  }
   if (object_) {
     for (const auto& lb : link_bodies_) {
       const bool gripper = held_by_ >= 0 && std::find(gripper_links_.begin(), gripper_links_.end(), lb.link) != gripper_links_.end();
@@ -47,15 +53,26 @@ void RobotCollision::applyAllowed() {
 }
 
 void RobotCollision::setPositions(const Eigen::VectorXd& q) {
-  forwardKinematics(*model_, q, data_);
-  for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
-  if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
+  // Only the links below a joint that moved are placed again: one arm's motion moves a third
+  // of the robot's bodies, and a body that does not move keeps its bounding box.
+  if (positions_.size() == q.size()) {
+    if (!updateForwardKinematics(*model_, q, positions_, data_, changed_)) return;
+  } else {
+    forwardKinematics(*model_, q, data_);
+    changed_.assign(model_->links().size(), 1);
+  }
+  positions_ = q;
+  for (const auto& lb : link_bodies_)
+    if (changed_[static_cast<std::size_t>(lb.link)]) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
+  if (object_ && held_by_ >= 0 && changed_[static_cast<std::size_t>(held_by_)])
+    world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }
 
 void RobotCollision::setLinkPoses(const std::vector<geometry::Pose>& link_poses) {
   if (link_poses.size() != model_->links().size())
     throw std::invalid_argument("setLinkPoses: " + std::to_string(link_poses.size()) + " poses for " + std::to_string(model_->links().size()) + " links");
   data_.link_poses = link_poses;
+  positions_.resize(0);  // the poses are not forward kinematics of known positions
   for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
   if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }
@@ -81,6 +98,7 @@ void RobotCollision::setObjectPose(const geometry::Pose& pose) {
   if (!object_) throw std::logic_error("setObjectPose: this RobotCollision was built without the object");
   if (held_by_ >= 0) throw std::logic_error("setObjectPose: the object is held; detach it first");
   world_->setPose(*object_, pose);
+  stationary_valid_ = false;
 }
 
 std::optional<geometry::Pose> RobotCollision::objectPose() const {
@@ -93,6 +111,8 @@ void RobotCollision::setMovingLinks(const std::vector<int>& links) {
   for (const auto& lb : link_bodies_)
     if (std::find(links.begin(), links.end(), lb.link) != links.end()) moving_.push_back(lb.body);
   if (!links.empty() && object_) moving_.push_back(*object_);
+  candidates_valid_ = false;
+  stationary_valid_ = false;
 }
 
 std::optional<RobotContact> RobotCollision::firstContact() const {
@@ -101,8 +121,12 @@ std::optional<RobotContact> RobotCollision::firstContact() const {
     if (const auto c = world_->firstContact()) return RobotContact{world_->name(c->a), world_->name(c->b)};
     return std::nullopt;
   }
-  for (const auto body : moving_)
-    if (const auto c = world_->firstContact(body)) return RobotContact{world_->name(c->a), world_->name(c->b)};
+  const auto& list = candidates();
+  const std::size_t stationary = stationaryHit();  // the pairs that do not move, checked once
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const auto& c = list[i];
+    if (c.movers == 0 ? i == stationary : world_->collide(c.a, c.b)) return RobotContact{world_->name(c.a), world_->name(c.b)};
+  }
   return std::nullopt;
 }
 
@@ -126,6 +150,97 @@ double RobotCollision::distanceToObject(int link) const {
 bool RobotCollision::isValid(const Eigen::VectorXd& q) {
   setPositions(q);
   return !firstContact().has_value();
+}
+
+const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() const {
+  if (candidates_valid_) return candidates_;
+  candidates_.clear();
+  // The object in moving_ moves only while held; resting, its pairs with the bodies that do
+  // not move stay as they are.
+  const bool object_rests = object_ && held_by_ < 0;
+  auto moves = [&](collision::BodyId body) {
+    return std::binary_search(moving_.begin(), moving_.end(), body) && !(object_rests && body == *object_);
+  };
+  for (std::size_t i = 0; i < moving_.size(); ++i) {
+    const collision::BodyId a = moving_[i];
+    if (!world_->enabled(a)) continue;
+    for (collision::BodyId b = 0; b < world_->size(); ++b) {
+      if (b == a || !world_->enabled(b) || world_->allowed(a, b)) continue;
+      // A pair of two listed bodies is met at the first of them (world_->firstContact(a)
+      // for every listed a would meet it twice; the second time it is known free).
+      const auto it = std::lower_bound(moving_.begin(), moving_.end(), b);
+      if (it != moving_.end() && *it == b && static_cast<std::size_t>(it - moving_.begin()) < i) continue;
+      candidates_.push_back({a, b, (moves(a) ? 1 : 0) + (moves(b) ? 1 : 0)});
+    }
+  }
+  candidates_valid_ = true;
+  return candidates_;
+}
+
+// A little more than a margin: exact tests call a pair touching within a tolerance.
+constexpr double kBoxSlack = 1e-5;
+
+std::size_t RobotCollision::stationaryHit() const {
+  if (stationary_valid_) return stationary_hit_;
+  const auto& list = candidates();
+  stationary_hit_ = list.size();
+  for (std::size_t i = 0; i < list.size() && stationary_hit_ == list.size(); ++i)
+    if (list[i].movers == 0 && world_->collide(list[i].a, list[i].b)) stationary_hit_ = i;
+  stationary_valid_ = true;
+  return stationary_hit_;
+}
+
+void RobotCollision::nearPairs(double margin, std::vector<collision::Contact>& out) const {
+  if (moving_.empty()) throw std::logic_error("nearPairs: no moving links set (setMovingLinks)");
+  out.clear();
+  for (const auto& c : candidates())
+    if (world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) out.push_back({c.a, c.b});
+}
+
+std::optional<RobotContact> RobotCollision::firstContactAmong(const std::vector<collision::Contact>& pairs) const {
+  ++checks_;
+  for (const auto& p : pairs)
+    if (world_->collide(p.a, p.b)) return RobotContact{world_->name(p.a), world_->name(p.b)};
+  return std::nullopt;
+}
+
+bool RobotCollision::statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state) {
+  if (moving_.empty()) throw std::logic_error("statesFree: no moving links set (setMovingLinks)");
+  const auto& all = candidates();
+  // The pairs of two bodies that do not move are the same at every state.
+  if (stationaryHit() < all.size()) return false;
+  // Depth first over stretches, coarse to fine. A stretch's pairs are those of its parent's
+  // that come near enough at its middle state: a pair farther apart than the parent's margin
+  // cannot touch anywhere in the parent's stretch.
+  struct Stretch {
+    std::size_t lo, hi, depth;
+  };
+  std::vector<Stretch> todo{{1, steps, 0}};
+  while (!todo.empty()) {
+    const auto [lo, hi, depth] = todo.back();
+    todo.pop_back();
+    if (lo > hi) continue;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    setPositions(state(mid));
+    const double margin = step_travel * static_cast<double>(std::max(mid - lo, hi - mid));
+    if (near_.size() <= depth) near_.resize(depth + 1);
+    auto& near = near_[depth];
+    near.clear();
+    if (depth == 0) {
+      for (const auto& c : all)
+        if (c.movers > 0 && world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) near.push_back({c.a, c.b, c.movers});
+    } else {
+      for (const auto& c : near_[depth - 1])
+        if (world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) near.push_back(c);
+    }
+    if (near.empty()) continue;
+    ++checks_;
+    for (const auto& c : near)
+      if (world_->collide(c.a, c.b)) return false;
+    todo.push_back({mid + 1, hi, depth + 1});
+    todo.push_back({lo, mid - 1, depth + 1});  // lo >= 1: no wrap
+  }
+  return true;
 }
 
 }  // namespace tangle::robot

@@ -5,6 +5,7 @@
 ///        gripper (touching that gripper is allowed only while it is held). One object per
 ///        thread: it owns its collision world as scratch; the model is shared.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,6 +53,23 @@ class RobotCollision {
   /// \brief setPositions(q) and no contact.
   [[nodiscard]] bool isValid(const Eigen::VectorXd& q);
 
+  /// \brief The pairs firstContact() checks whose bounding boxes come within `margin` [m] of
+  ///        each other (two moving bodies: 2 margin), at the current positions, in
+  ///        firstContact()'s order. While no point of a moving body moves more than `margin`,
+  ///        no other pair can touch. Needs setMovingLinks() (std::logic_error otherwise).
+  void nearPairs(double margin, std::vector<collision::Contact>& out) const;
+  /// \brief The first of `pairs` in contact at the current positions, or nothing.
+  [[nodiscard]] std::optional<RobotContact> firstContactAmong(const std::vector<collision::Contact>& pairs) const;
+  /// \brief Whether states 1..steps of a motion are all free (state 0, its start, is the
+  ///        caller's), `state(s)` giving state s's positions (all variables); no point of a
+  ///        moving body moves more than `step_travel` [m] from one state to the next. The
+  ///        answer is that of checking every state, but a stretch of states where no moving
+  ///        body's bounding box comes within its travel of another body's is free as a whole
+  ///        (none of its states is computed), and the others are checked with only the pairs
+  ///        that near (coarse to fine). Needs setMovingLinks(); leaves the robot at the last
+  ///        state computed.
+  [[nodiscard]] bool statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state);
+
   /// \brief Separation of a link's collision bodies from the object (<= 0 touching;
   ///        infinity when the link has none or there is no object), whatever is allowed.
   [[nodiscard]] double distanceToObject(int link) const;
@@ -63,6 +81,16 @@ class RobotCollision {
   [[nodiscard]] std::size_t checks() const { return checks_; }
 
  private:
+  // A pair firstContact() checks with moving links set, in its order, and how many of the
+  // two bodies move (0: the resting object against a fixed body).
+  struct Candidate {
+    collision::BodyId a, b;
+    int movers;
+  };
+  [[nodiscard]] const std::vector<Candidate>& candidates() const;
+  // Index in candidates() of the first pair of two bodies that do not move in contact (the
+  // resting object against a fixed body), or its size: known until the object moves.
+  [[nodiscard]] std::size_t stationaryHit() const;
   void applyAllowed();
   std::shared_ptr<const RobotModel> model_;
   std::unique_ptr<collision::CollisionWorld> world_;
@@ -74,8 +102,16 @@ class RobotCollision {
   int held_by_ = -1;  // link index
   geometry::Pose link_T_object_ = geometry::Pose::Identity();
   std::vector<int> gripper_links_;
-  std::vector<collision::BodyId> moving_;  // empty: all pairs
+  std::vector<collision::BodyId> moving_;  // empty: all pairs; sorted
+  std::vector<std::vector<Candidate>> near_;  // statesFree()'s scratch, per depth
+  mutable std::vector<Candidate> candidates_;  // built when first needed after a change
+  mutable bool candidates_valid_ = false;
+  mutable std::size_t stationary_hit_ = 0;
+  mutable bool stationary_valid_ = false;
   RobotData data_;
+  Eigen::VectorXd positions_;  // of data_ (empty: not known, as after setLinkPoses)
+  std::vector<char> changed_;  // per link: moved by the last setPositions
+  bool links_allowed_ = false;
   mutable std::size_t checks_ = 0;
 };
 

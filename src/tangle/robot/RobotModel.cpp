@@ -388,6 +388,20 @@ void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotD
         data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, jointValue(j, q));
 }
 
+bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous, RobotData& data,
+                             std::vector<char>& changed) {
+  changed.assign(model.links().size(), 0);
+  bool any = false;
+  for (const auto& j : model.joints()) {
+    const double value = jointValue(j, q);
+    if (!changed[static_cast<std::size_t>(j.parent_link)] && value == jointValue(j, previous)) continue;
+    data.link_poses[static_cast<std::size_t>(j.child_link)] = data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, value);
+    changed[static_cast<std::size_t>(j.child_link)] = 1;
+    any = true;
+  }
+  return any;
+}
+
 namespace {
 // The chain's base pose in the world: the root's, then the joints above the chain (listed at load time).
 geometry::Pose baseOf(const RobotModel& model, const Group& group, const Eigen::VectorXd& q) {

@@ -157,6 +157,11 @@ struct RobotData {
 
 /// \brief Poses of all links for positions `q`, in the world (the root link at rootPose()).
 void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data);
+/// \brief `data` holding the poses for `previous`, the poses for `q`: only the links below a
+///        joint whose value changed are computed again (the same numbers forwardKinematics()
+///        gives). `changed[l]` says whether link l was; returns whether any was.
+bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous, RobotData& data,
+                             std::vector<char>& changed);
 
 /// \brief Pose of a chain group's tip for positions `q` (only the chain is computed).
 geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen::VectorXd& q);
