@@ -178,6 +178,12 @@ TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
       every = rc.isValid(at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a)));
       ++states_every;
     }
+    // The robot left elsewhere first, the other arm too (bodies that do not move in the
+    // motion stand elsewhere before it): the answer must not depend on it.
+    Eigen::VectorXd elsewhere = home;
+    for (const char* j : {"l_shoulder_pan_joint", "l_shoulder_lift_joint", "l_elbow_flex_joint", "l_wrist_flex_joint"})
+      elsewhere[model->variableIndex(j)] += 0.5 * gauss(rng);
+    rc.setPositions(elsewhere);
     const std::size_t before = rc.checks();
     const bool skipping = rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
       setGroupValues(group, a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a), full);
@@ -190,5 +196,39 @@ TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
   EXPECT_GT(free, 20);
   EXPECT_GT(colliding, 20);
   EXPECT_LT(states_skipping, states_every) << "skipping checked no fewer states";
+  rc.setMovingLinks({});
+}
+
+// Where the robot stood before a motion check does not enter its answer: the resting ring
+// placed in the left gripper as it stood (touching it), the left arm then back at home for the
+// right arm's motion, which touches nothing.
+TEST_F(RobotCollisionTest, AMotionCheckDoesNotDependOnWhereTheRobotStoodBefore) {
+  RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
+  const auto& right = model->group("right_arm");
+  Eigen::VectorXd aside = home;
+  aside[model->variableIndex("l_shoulder_pan_joint")] += 0.8;
+  rc.setObjectPose(tipPose(*model, model->group("left_arm"), aside));  // the wire through the left hand
+  rc.setPositions(aside);
+  const auto touching = rc.firstContact();
+  ASSERT_TRUE(touching.has_value());
+  EXPECT_TRUE(touching->a == "ring" || touching->b == "ring") << touching->a << " - " << touching->b;
+  rc.setMovingLinks(linksMovedBy(*model, right));
+  Eigen::VectorXd full = home;
+  Eigen::VectorXd a(static_cast<Eigen::Index>(right.variables.size()));
+  for (std::size_t i = 0; i < right.variables.size(); ++i) a[static_cast<Eigen::Index>(i)] = home[right.variables[i]];
+  Eigen::VectorXd b = a;
+  b[0] += 0.2;  // the shoulder pans a little
+  const std::size_t steps = 50;
+  bool every = true;
+  for (std::size_t s = 1; s <= steps && every; ++s) {
+    setGroupValues(right, a + (static_cast<double>(s) / steps) * (b - a), full);
+    every = rc.isValid(full);
+  }
+  ASSERT_TRUE(every) << "the right arm's motion should touch nothing";
+  rc.setPositions(aside);  // as it stood before
+  EXPECT_TRUE(rc.statesFree(steps, 0.002, [&](std::size_t s) -> const Eigen::VectorXd& {
+    setGroupValues(right, a + (static_cast<double>(s) / steps) * (b - a), full);
+    return full;
+  }));
   rc.setMovingLinks({});
 }

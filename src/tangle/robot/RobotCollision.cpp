@@ -62,8 +62,12 @@ void RobotCollision::setPositions(const Eigen::VectorXd& q) {
     changed_.assign(model_->links().size(), 1);
   }
   positions_ = q;
-  for (const auto& lb : link_bodies_)
-    if (changed_[static_cast<std::size_t>(lb.link)]) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
+  for (const auto& lb : link_bodies_) {
+    if (!changed_[static_cast<std::size_t>(lb.link)]) continue;
+    world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
+    // A body outside the moving links moved: the pairs taken as not moving may have changed.
+    if (!std::binary_search(moving_.begin(), moving_.end(), lb.body)) stationary_valid_ = false;
+  }
   if (object_ && held_by_ >= 0 && changed_[static_cast<std::size_t>(held_by_)])
     world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }
@@ -73,6 +77,7 @@ void RobotCollision::setLinkPoses(const std::vector<geometry::Pose>& link_poses)
     throw std::invalid_argument("setLinkPoses: " + std::to_string(link_poses.size()) + " poses for " + std::to_string(model_->links().size()) + " links");
   data_.link_poses = link_poses;
   positions_.resize(0);  // the poses are not forward kinematics of known positions
+  stationary_valid_ = false;
   for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
   if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }
@@ -207,7 +212,9 @@ std::optional<RobotContact> RobotCollision::firstContactAmong(const std::vector<
 bool RobotCollision::statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state) {
   if (moving_.empty()) throw std::logic_error("statesFree: no moving links set (setMovingLinks)");
   const auto& all = candidates();
-  // The pairs of two bodies that do not move are the same at every state.
+  // The pairs of two bodies that do not move are the same at every state (placed at one:
+  // the bodies that do not move may stand elsewhere before).
+  setPositions(state(steps));
   if (stationaryHit() < all.size()) return false;
   // Depth first over stretches, coarse to fine. A stretch's pairs are those of its parent's
   // that come near enough at its middle state: a pair farther apart than the parent's margin
