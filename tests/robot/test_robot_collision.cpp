@@ -147,11 +147,7 @@ TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
   RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
   const auto& group = model->group("right_arm");
   rc.setMovingLinks(linksMovedBy(*model, group));
-  std::vector<double> reach;
-  for (int j : group.chain) {
-    const auto& joint = model->joints()[static_cast<std::size_t>(j)];
-    if (joint.variable >= 0) reach.push_back(joint.type == JointType::Prismatic ? 1.0 : reachBelow(*model, j));
-  }
+  const std::vector<double> reach = chainReach(*model, group);
   std::mt19937 rng(17);
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::VectorXd start(static_cast<Eigen::Index>(group.variables.size()));

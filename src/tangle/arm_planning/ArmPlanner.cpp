@@ -95,10 +95,7 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
   // far such a point moves per radian (measured in one configuration, a folded arm would
   // under-sample an extended one).
   // A prismatic joint moves every point below it as far as itself.
-  for (const int ji : group_.chain) {
-    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
-    if (j.variable >= 0) reach_.push_back(j.type == robot::JointType::Prismatic ? 1.0 : robot::reachBelow(model, ji));
-  }
+  reach_ = robot::chainReach(model, group_);
   // Only the group's links (below its first joint) move: only their pairs need checking.
   collision_.setMovingLinks(robot::linksMovedBy(model, group_));
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));

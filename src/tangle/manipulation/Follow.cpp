@@ -35,12 +35,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   // the arm moves straight in joint space to the next: each joint's turn times its reach
   // (links below it, and the held object about the tool). The pairs whose boxes stay
   // farther apart than that need no check between the two states.
-  std::vector<double> reach;
-  for (int j : group.chain) {
-    const auto& joint = model.joints()[static_cast<std::size_t>(j)];
-    if (joint.variable < 0) continue;
-    reach.push_back(joint.type == robot::JointType::Prismatic ? 1.0 : robot::reachBelow(model, j) + object_radius);
-  }
+  const std::vector<double> reach = robot::chainReach(model, group, object_radius);
   auto jointTravel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     double bound = 0.0;
     for (Eigen::Index i = 0; i < a.size(); ++i) bound += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];

@@ -509,6 +509,15 @@ std::vector<GripperArm> grippingArms(const RobotModel& model) {
   return arms;
 }
 
+std::vector<double> chainReach(const RobotModel& model, const Group& group, double held_radius) {
+  std::vector<double> reach;
+  for (const int ji : group.chain) {
+    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
+    if (j.variable >= 0) reach.push_back(j.type == JointType::Prismatic ? 1.0 : reachBelow(model, ji) + held_radius);
+  }
+  return reach;
+}
+
 std::vector<int> linksMovedBy(const RobotModel& model, const Group& group) {
   std::vector<int> moving;
   for (int ji : group.chain) {

@@ -150,6 +150,11 @@ std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);
 ///        (a tool point), along every path of the tree below it, prismatic travel included.
 ///        A revolute joint moves no such point faster than this many metres per radian.
 double reachBelow(const RobotModel& model, int joint);
+/// \brief Per variable of a chain group, root to tip: how far a point its joint moves travels
+///        per unit of the variable (reachBelow() for a revolute joint, with `held_radius` more
+///        for a body held at the tip; 1 for a prismatic one). Summed over |dq|, a bound on any
+///        such point's travel along a straight joint-space motion.
+std::vector<double> chainReach(const RobotModel& model, const Group& group, double held_radius = 0.0);
 
 struct RobotData {
   std::vector<geometry::Pose> link_poses;
