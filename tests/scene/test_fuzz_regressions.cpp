@@ -4,6 +4,7 @@
 
 #include "tangle/object_planning/Roadmap.h"
 #include "tangle/plan/Plan.h"
+#include "tangle/robot/RobotModel.h"
 #include "tangle/scene/SceneError.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -37,4 +38,16 @@ TEST(FuzzRegressions, SceneInputsAreSceneErrors) {
   // Each is tried as a scene and as a problem (the fuzz target does both).
   EXPECT_GE(replay("scene", [](const auto& f) { scene::loadScene(f); }), 1u);
   EXPECT_GE(replay("scene", [](const auto& f) { scene::loadProblem(f); }), 1u);
+}
+
+TEST(FuzzRegressions, RobotInputsAreSceneErrors) {
+  // Each is an SRDF for the bundled URDF, read and asked for its arms as the fuzz target does.
+  const auto robots = std::filesystem::path(TANGLE_SOURCE_DIR) / "robots";
+  EXPECT_GE(replay("robot",
+                   [&](const auto& f) {
+                     const auto model = robot::RobotModel::load(robots / "pr2_dual_arm.urdf", f);
+                     (void)robot::grippingArms(*model);
+                     robot::requireGrippingArms(*model, "tucked");
+                   }),
+            1u);
 }

@@ -489,6 +489,8 @@ void requireGrippingArms(const RobotModel& model, const std::string& rest_state)
 std::vector<GripperArm> grippingArms(const RobotModel& model) {
   std::vector<GripperArm> arms;
   for (const auto& ee : model.endEffectors()) {
+    // An end effector with no parent group (MoveIt allows it) has no arm to move it.
+    if (ee.parent_group.empty()) continue;
     const auto& parent = model.group(ee.parent_group);
     const auto& gripper = model.group(ee.group);
     if (parent.tip_link.empty() || gripper.variables.empty()) continue;
