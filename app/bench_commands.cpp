@@ -260,6 +260,7 @@ struct PlanBenchOptions {
   double object_time = 30.0;
   RobotChoice robot;
   PlacementChoice placement;
+  TimingChoice timing;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -279,6 +280,7 @@ void benchPlan(const PlanBenchOptions& o) {
   manipulation::ManipulationSettings settings;
   if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
   settings.placement = o.placement.settings();
+  settings.timing = o.timing.settings();
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
               problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
@@ -288,7 +290,7 @@ void benchPlan(const PlanBenchOptions& o) {
   const std::size_t total = problems.size() * strategies.size() * o.runs;
   for (const auto& p : problems) {
     const auto robot_files = o.robot.filesFor(p);
-    const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+    const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
     const auto grasps = manipulation::loadGraspSetFor(*p.scene);
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
@@ -384,7 +386,7 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
   auto runOne = [&](const SceneTask& t) {
     const auto files = robot.filesFor(t.problem);
     auto& model = models[files.urdf.string() + "|" + files.srdf.string()];
-    if (!model) model = robot::RobotModel::load(files.urdf, files.srdf);
+    if (!model) model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
     auto& roadmap = roadmaps[t.problem.scene->roadmap_file];
     if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(t.problem.scene->roadmap_file));
     try {
@@ -624,6 +626,7 @@ void addBenchCommands(CLI::App& app) {
   bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   pb.robot.addOptions(bench);
   pb.placement.addOptions(bench);
+  pb.timing.addOptions(bench);
   bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tangle/manipulation/RobotPlacement.h"
+#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/scene/ProblemCatalog.h"
 
 namespace tangle::app {
@@ -38,8 +39,8 @@ std::filesystem::path resolveProblem(const std::string& arg);
 
 /// How a command was told which robot to use: --robot NAME, or --urdf and --srdf.
 struct RobotChoice {
-  std::string name, urdf, srdf;
-  /// Registers --robot, --urdf and --srdf on `command`.
+  std::string name, urdf, srdf, joint_limits;
+  /// Registers --robot, --urdf, --srdf and --joint-limits on `command`.
   void addOptions(CLI::App* command);
   /// The files: the flags when given, else the problem's robot (then its scene's, then the default).
   [[nodiscard]] scene::RobotFiles filesFor(const scene::Problem& problem) const;
@@ -57,6 +58,15 @@ struct PlacementChoice {
   [[nodiscard]] manipulation::RobotPlacementSettings settings() const;
   /// A SceneError naming --place-robot-joints when the robot lacks one or an arm moves it.
   void check(const robot::RobotModel& model) const;
+};
+
+/// The plan's timing: --timing, --velocity-scale, --acceleration-scale.
+struct TimingChoice {
+  std::string timing = "time_optimal";
+  double velocity_scale = trajectory::TimingSettings{}.velocity_scale;
+  double acceleration_scale = trajectory::TimingSettings{}.acceleration_scale;
+  void addOptions(CLI::App* command);
+  [[nodiscard]] trajectory::TimingSettings settings() const;
 };
 
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own

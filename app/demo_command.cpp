@@ -109,7 +109,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
 
   // The robot of the first problem: its rest state and start beside the object, one arm motion.
   const auto robot_files = scene::robotFor(problems.front());
-  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   const auto& first = problems.front();
   robot::requireGrippingArms(*model, first.rest_state);
   robot::RobotCollision rc(model, *first.scene, first.start);
@@ -143,7 +143,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
     const auto& p = problems[i];
     const auto& entry = c.problems[i];
     const auto files = scene::robotFor(p);
-    const auto m = files.urdf == robot_files.urdf ? model : robot::RobotModel::load(files.urdf, files.srdf);
+    const auto m = files.urdf == robot_files.urdf ? model : robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
     const manipulation::ManipulationSettings settings;
     const auto planned = manipulation::planManipulation(p, m, grasps, roadmap, settings);
     if (!planned.success()) {

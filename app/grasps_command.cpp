@@ -25,7 +25,7 @@ void generate(const GenerateOptions& o) {
   if (!std::filesystem::is_directory(out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()))
     throw scene::SceneError(out, 0, "-o", "its folder does not exist");
   const auto files = o.robot.files(scene.get());
-  const auto model = robot::RobotModel::load(files.urdf, files.srdf);
+  const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   const auto arms = robot::grippingArms(*model);
   if (arms.empty()) throw scene::SceneError(model->srdfFile(), 0, "end_effector", "robot " + model->name() + " has no arm with a gripper");
   manipulation::GraspGenerationReport report;
@@ -52,7 +52,7 @@ struct CheckOptions {
 void check(const CheckOptions& o) {
   const auto problem = scene::loadProblem(resolveProblem(o.problem));
   const auto files = o.robot.filesFor(problem);
-  const auto model = robot::RobotModel::load(files.urdf, files.srdf);
+  const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   robot::requireGrippingArms(*model, problem.robot_start.state);
   validation::ValidationSettings settings;
   settings.max_squeeze = o.max_squeeze;

@@ -21,6 +21,28 @@ void PlacementChoice::addOptions(CLI::App* command) {
   command->add_option("--place-robot-joints", joints, "joints no arm moves to search within their limits (default: all of them, a torso)");
 }
 
+void TimingChoice::addOptions(CLI::App* command) {
+  command->add_option("--timing", timing,
+                      "time_optimal (continuous velocities within the velocity and acceleration limits) or velocity_only (each step at the "
+                      "slowest joint's velocity limit, no accelerations)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"time_optimal", "velocity_only"}));
+  command->add_option("--velocity-scale", velocity_scale, "fraction of every joint's velocity limit the timing uses")
+      ->capture_default_str()
+      ->check(finiteIn(0, 1, true));
+  command->add_option("--acceleration-scale", acceleration_scale, "fraction of every joint's acceleration limit the timing uses")
+      ->capture_default_str()
+      ->check(finiteIn(0, 1, true));
+}
+
+trajectory::TimingSettings TimingChoice::settings() const {
+  trajectory::TimingSettings s;
+  s.timing = timing == "velocity_only" ? trajectory::Timing::VelocityOnly : trajectory::Timing::TimeOptimal;
+  s.velocity_scale = velocity_scale;
+  s.acceleration_scale = acceleration_scale;
+  return s;
+}
+
 void PlacementChoice::check(const robot::RobotModel& model) const {
   try {
     (void)manipulation::placementJoints(model, settings());
@@ -44,6 +66,7 @@ struct PlanOptions {
   std::string problem, output, scene, strategy = "lazy", trajectories, html;
   RobotChoice robot;
   PlacementChoice placement;
+  TimingChoice timing;
   std::uint32_t seed = 1;
   double time_limit = 0.0;
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
@@ -89,7 +112,7 @@ void runPlan(const PlanOptions& o) {
   checkOutputs(o, problem);
   if (o.time_limit > 0) problem.time_limit = o.time_limit;  // the flag replaces the problem's limit, up or down
   const auto robot_files = o.robot.filesFor(problem);
-  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   robot::requireGrippingArms(*model, problem.rest_state);
   o.placement.check(*model);
   if (problem.robot_placement && !problem.robot_placement->joints.empty()) {
@@ -108,6 +131,7 @@ void runPlan(const PlanOptions& o) {
   settings.seed = o.seed;
   settings.search.time_limit = problem.time_limit;
   settings.placement = o.placement.settings();
+  settings.timing = o.timing.settings();
   settings.put_down.max_paths = o.put_downs;
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
@@ -149,18 +173,23 @@ void runValidate(const ValidateOptions& o) {
   if (o.robot.name.empty() && o.robot.urdf.empty())
     for (const auto& r : scene::bundledRobots())
       if (r.name == plan.robot && r.files.urdf != robot_files.urdf) robot_files = r.files;
-  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   validation::ValidationSettings settings;
   settings.resolution = o.resolution;
   const auto report = validation::validatePlan(plan, problem, model, settings);
   if (o.json) {
-    nlohmann::json j = {{"valid", report.valid()}, {"violation_count", report.violation_count}, {"states_checked", report.states_checked}};
+    nlohmann::json j = {{"valid", report.valid()},
+                        {"violation_count", report.violation_count},
+                        {"states_checked", report.states_checked},
+                        {"duration_s", plan.duration()},
+                        {"max_velocity_ratio", report.max_velocity_ratio},
+                        {"max_acceleration_ratio", report.max_acceleration_ratio}};
     auto& vs = j["violations"] = nlohmann::json::array();
     for (const auto& v : report.violations) vs.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
     std::printf("%s\n", j.dump(1).c_str());
   } else if (report.valid()) {
-    std::printf("valid: %s, %zu segments, %.1f s of motion, %zu states checked\n", o.plan.c_str(), plan.segments.size(), plan.duration(),
-                report.states_checked);
+    std::printf("valid: %s, %zu segments, %.1f s of motion, %zu states checked; joints at most %.3f of their velocity limits, %.3f of their acceleration limits\n",
+                o.plan.c_str(), plan.segments.size(), plan.duration(), report.states_checked, report.max_velocity_ratio, report.max_acceleration_ratio);
   } else {
     std::printf("invalid: %s: %zu violations\n", o.plan.c_str(), report.violation_count);
     for (const auto& v : report.violations) std::printf("  t = %8.3f s  %-12s %s\n", v.time, v.kind.c_str(), v.message.c_str());
@@ -191,6 +220,7 @@ void addPlanCommands(CLI::App& app) {
       ->check(CLI::Range(0, 16));
   p.robot.addOptions(plan);
   p.placement.addOptions(plan);
+  p.timing.addOptions(plan);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->callback([] { runPlan(p); });
 

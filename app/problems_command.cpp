@@ -48,17 +48,19 @@ void RobotChoice::addOptions(CLI::App* command) {
   auto* s = command->add_option("--srdf", srdf, "robot SRDF (with --urdf)");
   u->needs(s);
   s->needs(u);
+  auto* l = command->add_option("--joint-limits", joint_limits, "acceleration (and velocity) limits in MoveIt's joint_limits.yaml format (with --urdf)");
   u->excludes("--robot");
   s->excludes("--robot");
+  l->needs(u);
 }
 
 scene::RobotFiles RobotChoice::filesFor(const scene::Problem& problem) const {
-  if (!urdf.empty()) return {urdf, srdf};
+  if (!urdf.empty()) return {urdf, srdf, joint_limits};
   return scene::robotFor(problem, name);
 }
 
 scene::RobotFiles RobotChoice::files(const scene::Scene* scene) const {
-  if (!urdf.empty()) return {urdf, srdf};
+  if (!urdf.empty()) return {urdf, srdf, joint_limits};
   if (!name.empty()) return scene::bundledRobot(name, "--robot");
   if (scene != nullptr && scene->robot) return *scene->robot;
   return scene::bundledRobot(scene::kDefaultRobot);

@@ -16,7 +16,7 @@ struct RobotOptions {
 
   [[nodiscard]] std::shared_ptr<const robot::RobotModel> load() const {
     const auto files = robot.files();
-    return robot::RobotModel::load(files.urdf, files.srdf);
+    return robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   }
   // The group named, else the first arm with a gripper.
   [[nodiscard]] const robot::Group& chain(const robot::RobotModel& m) const {
@@ -37,7 +37,7 @@ void list() {
   const auto robots = scene::bundledRobots();
   for (const auto& r : robots) {
     try {
-      const auto m = robot::RobotModel::load(r.files.urdf, r.files.srdf);
+      const auto m = robot::RobotModel::load(r.files.urdf, r.files.srdf, r.files.joint_limits);
       std::printf("%-16s %2zu joint variables, %zu arm(s) with a gripper  %s\n", r.name.c_str(), m->variables().size(),
                   robot::grippingArms(*m).size(), r.files.urdf.c_str());
     } catch (const scene::SceneError& e) {

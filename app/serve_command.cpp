@@ -36,7 +36,7 @@ void serve(const ServeOptions& o) {
   viewer::ServerContext ctx;
   ctx.scene = scene::loadScene(scene_file);
   const auto robot_files = o.robot.files(ctx.scene.get());
-  ctx.model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf)->placedAt(ctx.scene->robot_pose);
+  ctx.model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits)->placedAt(ctx.scene->robot_pose);
   ctx.grasps = manipulation::loadGraspSetFor(*ctx.scene);
   viewer::ServerSettings settings = o.server;
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);

@@ -52,13 +52,14 @@ std::filesystem::path problemFile(const std::string& name_or_file) {
 }
 
 Task loadTask(const std::string& problem, const std::string& scene, const std::string& robot, const std::string& urdf,
-              const std::string& srdf) {
+              const std::string& srdf, const std::string& joint_limits) {
+  if (!joint_limits.empty() && urdf.empty()) throw scene::SceneError(joint_limits, 0, "", "joint_limits goes with urdf and srdf (a bundled robot brings its own)");
   if (urdf.empty() != srdf.empty()) throw scene::SceneError(urdf.empty() ? srdf : urdf, 0, "", "urdf and srdf go together");
   if (!urdf.empty() && !robot.empty()) throw scene::SceneError(urdf, 0, "", "give a robot name or urdf and srdf, not both");
   Task t;
   t.problem = scene::loadProblem(problemFile(problem), scene);
-  const auto files = urdf.empty() ? scene::robotFor(t.problem, robot) : scene::RobotFiles{urdf, srdf};
-  t.robot = robot::RobotModel::load(files.urdf, files.srdf);
+  const auto files = urdf.empty() ? scene::robotFor(t.problem, robot) : scene::RobotFiles{urdf, srdf, joint_limits};
+  t.robot = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   robot::requireGrippingArms(*t.robot, t.problem.rest_state);
   t.grasps = manipulation::loadGraspSetFor(*t.problem.scene);
   t.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
@@ -68,19 +69,22 @@ Task loadTask(const std::string& problem, const std::string& scene, const std::s
 // The plan's waypoints, all segments in order.
 struct Flat {
   Eigen::VectorXd times;
-  Eigen::MatrixXd q;
+  Eigen::MatrixXd q, qd, qdd;  // qd, qdd: zero rows where the plan gives none
   Eigen::MatrixXd object;
   Eigen::VectorXi segment;
 };
 
 Flat flatten(const plan::Plan& plan) {
   const auto n = static_cast<Eigen::Index>(plan.waypointCount());
-  Flat f{Eigen::VectorXd(n), Eigen::MatrixXd(n, static_cast<Eigen::Index>(plan.variables.size())), Eigen::MatrixXd(n, 7), Eigen::VectorXi(n)};
+  const auto dims = static_cast<Eigen::Index>(plan.variables.size());
+  Flat f{Eigen::VectorXd(n), Eigen::MatrixXd(n, dims), Eigen::MatrixXd::Zero(n, dims), Eigen::MatrixXd::Zero(n, dims), Eigen::MatrixXd(n, 7),
+         Eigen::VectorXi(n)};
   Eigen::Index k = 0;
   for (std::size_t s = 0; s < plan.segments.size(); ++s)
     for (const auto& w : plan.segments[s].waypoints) {
       f.times[k] = w.time;
       f.q.row(k) = w.q.transpose();
+      if (w.qd.size() == dims) f.qd.row(k) = w.qd.transpose(), f.qdd.row(k) = w.qdd.transpose();
       f.object.row(k) = poseRow(w.object).transpose();
       f.segment[k] = static_cast<int>(s);
       ++k;
@@ -117,9 +121,10 @@ PYBIND11_MODULE(_tangle, m) {
       });
 
   m.def("load", &loadTask, py::arg("problem"), py::kw_only(), py::arg("scene") = "", py::arg("robot") = "", py::arg("urdf") = "",
-        py::arg("srdf") = "",
+        py::arg("srdf") = "", py::arg("joint_limits") = "",
         "Loads a problem (a bundled name such as 'takeout' or 'ring_card/takeout', or a problem file), optionally in another scene, "
-        "with its robot (the problem's; or a bundled robot's name; or urdf and srdf), grasps and roadmap.");
+        "with its robot (the problem's; or a bundled robot's name; or urdf and srdf, and optionally a MoveIt joint_limits.yaml), "
+        "grasps and roadmap.");
 
   py::class_<plan::Plan>(m, "Plan", "A plan: segments of waypoints (docs/plan-format.md)")
       .def_readonly("problem", &plan::Plan::problem)
@@ -131,6 +136,8 @@ PYBIND11_MODULE(_tangle, m) {
       .def_property_readonly("waypoint_count", &plan::Plan::waypointCount)
       .def_property_readonly("times", [](const plan::Plan& p) { return flatten(p).times; }, "every waypoint's time [s], shape (n,)")
       .def_property_readonly("q", [](const plan::Plan& p) { return flatten(p).q; }, "joint values, shape (n, variables)")
+      .def_property_readonly("qd", [](const plan::Plan& p) { return flatten(p).qd; }, "joint velocities, shape (n, variables) (zero where the plan gives none)")
+      .def_property_readonly("qdd", [](const plan::Plan& p) { return flatten(p).qdd; }, "joint accelerations, shape (n, variables)")
       .def_property_readonly("object", [](const plan::Plan& p) { return flatten(p).object; }, "object poses [x y z qw qx qy qz], shape (n, 7)")
       .def_property_readonly("segment_of", [](const plan::Plan& p) { return flatten(p).segment; }, "each waypoint's segment index, shape (n,)")
       .def_property_readonly("segment_kinds",
@@ -166,7 +173,7 @@ PYBIND11_MODULE(_tangle, m) {
   m.def(
       "plan",
       [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
-         int more_grasp_rounds) {
+         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale) {
         const auto s = manipulation::strategyFromString(strategy);
         if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
         if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
@@ -184,6 +191,13 @@ PYBIND11_MODULE(_tangle, m) {
         if (more_grasp_rounds < 0 || more_grasp_rounds > 16) throw scene::SceneError("more_grasp_rounds", 0, "", "expected 0 to 16 batches");
         settings.more_grasps = static_cast<std::size_t>(more_grasps);
         settings.more_grasp_rounds = static_cast<std::size_t>(more_grasp_rounds);
+        if (timing != "time_optimal" && timing != "velocity_only")
+          throw scene::SceneError("timing", 0, "", "expected time_optimal or velocity_only, got '" + timing + "'");
+        settings.timing.timing = timing == "time_optimal" ? trajectory::Timing::TimeOptimal : trajectory::Timing::VelocityOnly;
+        if (!(velocity_scale > 0 && velocity_scale <= 1)) throw scene::SceneError("velocity_scale", 0, "", "expected a number in (0, 1]");
+        if (!(acceleration_scale > 0 && acceleration_scale <= 1)) throw scene::SceneError("acceleration_scale", 0, "", "expected a number in (0, 1]");
+        settings.timing.velocity_scale = velocity_scale;
+        settings.timing.acceleration_scale = acceleration_scale;
         py::gil_scoped_release release;
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
@@ -191,6 +205,8 @@ PYBIND11_MODULE(_tangle, m) {
       py::arg("place_robot") = false, py::arg("put_downs") = static_cast<int>(manipulation::PutDownSettings{}.max_paths),
       py::arg("more_grasps") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasps),
       py::arg("more_grasp_rounds") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasp_rounds),
+      py::arg("timing") = "time_optimal", py::arg("velocity_scale") = trajectory::TimingSettings{}.velocity_scale,
+      py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale,
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 
@@ -208,12 +224,14 @@ PYBIND11_MODULE(_tangle, m) {
     py::list violations;
     for (const auto& v : r.violations) violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
     return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count, py::arg("states_checked") = r.states_checked,
+                    py::arg("max_velocity_ratio") = r.max_velocity_ratio, py::arg("max_acceleration_ratio") = r.max_acceleration_ratio,
                     py::arg("violations") = violations);
   };
   m.def(
       "validate", [validate](const Task& t, const plan::Plan& p, double resolution) { return validate(t, p, resolution); }, py::arg("task"),
       py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
-      "The independent validator: {'valid', 'violation_count', 'states_checked', 'violations': [{'time', 'kind', 'message'}]}.");
+      "The independent validator: {'valid', 'violation_count', 'states_checked', 'max_velocity_ratio', 'max_acceleration_ratio', "
+      "'violations': [{'time', 'kind', 'message'}]}.");
   m.def(
       "validate",
       [validate](const Task& t, const std::filesystem::path& file, double resolution) {

@@ -41,6 +41,7 @@ add_library(tangle_core
   tangle/manipulation/RobotPlacement.cpp
   tangle/manipulation/PutDown.cpp
   tangle/plan/Plan.cpp
+  tangle/trajectory/TimeParameterization.cpp
   tangle/util/AtomicFile.cpp
   tangle/util/DataPaths.cpp
   tangle/validation/PlanRecord.cpp

@@ -26,6 +26,7 @@ add_executable(tangle_tests
   manipulation/test_plan_problems.cpp
   benchmark/test_bench_report.cpp
   viewer/test_viewer.cpp
+  trajectory/test_time_parameterization.cpp
 )
 target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   const std::string name = argc > 1 ? argv[1] : "takeout";
   const auto problem = scene::loadProblem(scene::resolveProblemFile(name, scene::bundledProblemClasses()));
   const auto robot_files = scene::robotFor(problem);  // the problem's robot, else its scene's
-  const auto robot = robot::RobotModel::load(robot_files.urdf, robot_files.srdf);
+  const auto robot = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
   const auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
 

@@ -64,6 +64,32 @@ def test_a_plan_validates_and_reads_as_arrays(takeout, tmp_path):
     assert json.loads(p.to_json())["format"] == "tangle-plan"
     trajectory = json.loads(p.joint_trajectory([v for v in p.variables if v.startswith("r_")]))
     assert len(trajectory["points"]) > 0
+    assert all(len(pt["accelerations"]) == len(trajectory["joint_names"]) for pt in trajectory["points"])
+
+
+def test_the_timing_keeps_to_the_limits_and_velocities_are_continuous(takeout):
+    result = tangle.plan(takeout, seed=1)
+    assert result.valid, result.reason
+    p = result.plan
+    report = tangle.validate(takeout, p)
+    assert 0.1 < report["max_velocity_ratio"] <= 1.0 + 1e-9
+    assert 0.1 < report["max_acceleration_ratio"] <= 1.0 + 1e-9
+    # At rest where it starts and ends, moving between; most segments move through their
+    # waypoints without stopping.
+    assert np.all(p.qd[0] == 0) and np.all(p.qd[-1] == 0)
+    assert np.max(np.abs(p.qd)) > 0.1
+    assert p.stats["stopping_segments"] < len(p.segment_kinds) / 2
+    # Half the velocity limits: slower, and at most half of them.
+    half = tangle.plan(takeout, seed=1, velocity_scale=0.5)
+    assert half.valid and half.plan.duration > p.duration
+    assert tangle.validate(takeout, half.plan)["max_velocity_ratio"] <= 0.5 + 1e-6
+    # The timing before: no velocities given (zeros), velocities jump.
+    before = tangle.plan(takeout, seed=1, timing="velocity_only", velocity_scale=0.5)
+    assert before.valid and np.all(before.plan.qd == 0)
+    with pytest.raises(ValueError, match="timing"):
+        tangle.plan(takeout, timing="fast")
+    with pytest.raises(ValueError, match="velocity_scale"):
+        tangle.plan(takeout, velocity_scale=1.5)
 
 
 def test_a_broken_plan_is_rejected(takeout, tmp_path):

@@ -111,7 +111,7 @@ TEST(BundledRobots, NamedStatesAreFreeInEveryBundledScene) {
   const auto robots = scene::discoverRobots(kSource / "robots");
   ASSERT_GE(robots.size(), 2u);
   for (const auto& r : robots) {
-    const auto model = RobotModel::load(r.files.urdf, r.files.srdf);
+    const auto model = RobotModel::load(r.files.urdf, r.files.srdf, r.files.joint_limits);
     for (const auto& c : scene::discoverProblemClasses(kSource / "problems"))
       for (const auto& entry : c.problems) {
         const auto problem = scene::loadProblem(entry.file);

@@ -51,7 +51,7 @@ std::string validPlanText() {
   plan::Segment s;
   s.kind = plan::SegmentKind::Transit;
   s.arm = "left_arm";
-  s.waypoints = {{0.0, model->neutral(), geometry::Pose::Identity()}, {1.0, model->neutral(), geometry::Pose::Identity()}};
+  s.waypoints = {{0.0, model->neutral(), geometry::Pose::Identity(), {}, {}}, {1.0, model->neutral(), geometry::Pose::Identity(), {}, {}}};
   p.segments = {s};
   return plan::toJson(p).dump(1);
 }

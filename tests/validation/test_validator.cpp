@@ -149,6 +149,58 @@ TEST(Validator, RejectsAJointLimitBreach) {
   EXPECT_TRUE(has(r, "joint_limits", w.time, w.time)) << list(r);
 }
 
+TEST(Validator, TheTimedPlanKeepsItsLimitsAndAFasterOneIsRejected) {
+  const auto& plan = takeout().plan;
+  for (const auto& s : plan.segments)
+    for (const auto& w : s.waypoints) ASSERT_EQ(w.qd.size(), w.q.size());  // timed throughout
+  const auto r = check(plan);
+  EXPECT_GT(r.max_velocity_ratio, 0.1);
+  EXPECT_LE(r.max_velocity_ratio, 1.0 + 1e-9);
+  EXPECT_GT(r.max_acceleration_ratio, 0.1);
+  EXPECT_LE(r.max_acceleration_ratio, 1.0 + 1e-9);
+  // The longest transit run twice as fast: velocities x 2, accelerations x 4.
+  plan::Plan p = plan;
+  std::size_t longest = 0;
+  for (std::size_t i = 0; i < p.segments.size(); ++i)
+    if (p.segments[i].kind == plan::SegmentKind::Transit && p.segments[i].waypoints.size() > p.segments[longest].waypoints.size()) longest = i;
+  const double t0 = p.segments[longest].waypoints.front().time, t1 = p.segments[longest].waypoints.back().time;
+  for (std::size_t i = longest; i < p.segments.size(); ++i)
+    for (auto& w : p.segments[i].waypoints) {
+      if (i == longest) {
+        w.time = t0 + 0.5 * (w.time - t0);
+        w.qd *= 2.0;
+        w.qdd *= 4.0;
+      } else {
+        w.time -= 0.5 * (t1 - t0);
+      }
+    }
+  const auto fast = check(p);
+  EXPECT_FALSE(fast.valid());
+  EXPECT_TRUE(has(fast, "velocity", t0, t0 + 0.5 * (t1 - t0)) || has(fast, "acceleration", t0, t0 + 0.5 * (t1 - t0))) << list(fast);
+  EXPECT_GT(fast.max_acceleration_ratio, 1.0);
+}
+
+TEST(Validator, BetweenTimedWaypointsItReplaysTheQuintic) {
+  // A velocity of 1000 rad/s given at one waypoint of a transit: the quintic to the next swings
+  // the elbow far past its limit (the straight line between them does not), and the replay
+  // checks the states along that swing.
+  const auto base = check(takeout().plan);
+  plan::Plan p = takeout().plan;
+  auto& s = segment(p, plan::SegmentKind::Transit);
+  const int elbow = takeout().model->variableIndex(s.arm.substr(0, 1) + "_elbow_flex_joint");
+  auto& a = s.waypoints[s.waypoints.size() / 2 - 1];
+  const auto& b = s.waypoints[s.waypoints.size() / 2];
+  a.qd[elbow] = 1000.0;
+  const auto r = check(p);
+  EXPECT_TRUE(has(r, "joint_limits", a.time, b.time)) << list(r);
+  EXPECT_TRUE(has(r, "velocity", a.time, b.time)) << list(r);
+  EXPECT_GT(r.states_checked, base.states_checked + 100);
+  // Velocities without accelerations are malformed.
+  plan::Plan q = takeout().plan;
+  segment(q, plan::SegmentKind::Transit).waypoints.front().qdd.resize(0);
+  EXPECT_TRUE(has(check(q), "format")) << list(check(q));
+}
+
 TEST(Validator, RejectsAMismatchedGrasp) {
   plan::Plan p = takeout().plan;
   auto& s = segment(p, plan::SegmentKind::Transfer);

@@ -52,12 +52,12 @@ plan::Plan twoSegmentPlan(const robot::RobotModel& model) {
   plan::Segment transit;
   transit.kind = plan::SegmentKind::Transit;
   transit.arm = "left_arm";
-  transit.waypoints = {{0.0, q0, ring}, {1.0, q1, ring}};
+  transit.waypoints = {{0.0, q0, ring, {}, {}}, {1.0, q1, ring, {}, {}}};
   plan::Segment grasp;
   grasp.kind = plan::SegmentKind::Grasp;
   grasp.arm = "left_arm";
   grasp.held_by = {{"left_arm", "g"}};
-  grasp.waypoints = {{1.0, q1, ring}, {1.5, q1, ring}};
+  grasp.waypoints = {{1.0, q1, ring, {}, {}}, {1.5, q1, ring, {}, {}}};
   p.segments = {transit, grasp};
   return p;
 }

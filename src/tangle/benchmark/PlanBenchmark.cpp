@@ -149,14 +149,20 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
     rec.reason = std::string(manipulation::toString(r.status)) + ": " + r.reason;
     return rec;
   }
+  rec.execution_s = r.plan.duration();
+  rec.stopping_segments = st.stopping_segments;
   if (settings.validate) {  // the planner ran the validator already: a success passed it
     rec.valid = true;
+    rec.max_velocity_ratio = r.validation.max_velocity_ratio;
+    rec.max_acceleration_ratio = r.validation.max_acceleration_ratio;
     return rec;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const auto report = validation::validatePlan(r.plan, problem, model);
   rec.validation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.valid = report.valid();
+  rec.max_velocity_ratio = report.max_velocity_ratio;
+  rec.max_acceleration_ratio = report.max_acceleration_ratio;
   if (!rec.valid) rec.reason = "invalid: " + report.violations.front().kind + ": " + report.violations.front().message;
   return rec;
 }
@@ -171,7 +177,9 @@ nlohmann::json runJson(const RunRecord& r) {
   return {{"problem", r.problem}, {"scene", r.scene}, {"strategy", r.strategy}, {"seed", r.seed}, {"success", r.success}, {"valid", r.valid},
           {"reason", r.reason}, {"time_s", r.time_s}, {"grasps", r.grasps}, {"grasp_switches", r.grasp_switches},
           {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls},
-          {"breakdown_s", {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}}};
+          {"breakdown_s", {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}},
+          {"motion", {{"execution_s", r.execution_s}, {"stopping_segments", r.stopping_segments}, {"max_velocity_ratio", r.max_velocity_ratio},
+                      {"max_acceleration_ratio", r.max_acceleration_ratio}}}};
 }
 
 RunRecord runFromJson(const nlohmann::json& j) {
@@ -194,6 +202,12 @@ RunRecord runFromJson(const nlohmann::json& j) {
     r.following_s = b->value("following", 0.0);
     r.arm_planning_s = b->value("arm_planning", 0.0);
     r.validation_s = b->value("validation", 0.0);
+  }
+  if (const auto m = j.find("motion"); m != j.end()) {
+    r.execution_s = m->value("execution_s", 0.0);
+    r.stopping_segments = m->value("stopping_segments", std::size_t{0});
+    r.max_velocity_ratio = m->value("max_velocity_ratio", 0.0);
+    r.max_acceleration_ratio = m->value("max_acceleration_ratio", 0.0);
   }
   return r;
 }

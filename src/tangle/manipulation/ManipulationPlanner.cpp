@@ -418,7 +418,7 @@ class HandoverSpace final : public SearchSpace {
       const auto& group = model_->group(info.group);
       for (std::size_t k = n.at; k <= end; ++k) {
         robot::setGroupValues(group, n.follow->arm[k - n.at], q);
-        transfer.waypoints.push_back({0.0, q, objectPose(q, transfer.held_by)});
+        transfer.waypoints.push_back({0.0, q, objectPose(q, transfer.held_by), {}, {}});
       }
       out.push_back(std::move(transfer));
     }
@@ -566,7 +566,7 @@ class HandoverSpace final : public SearchSpace {
     if (holds.empty()) resting_ = collision_.objectPose().value_or(resting_);
     for (const auto& values : path) {
       robot::setGroupValues(group, values, q);
-      s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+      s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
     }
     return s;
   }
@@ -617,9 +617,9 @@ class HandoverSpace final : public SearchSpace {
     s.kind = kind;
     s.arm = arm.group;
     s.held_by = holds;
-    s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+    s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
     q[arm.finger] = *reached;
-    s.waypoints.push_back({0.0, q, objectPose(q, holds)});
+    s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
     return s;
   }
 
@@ -732,6 +732,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
                                     const ProgressFn& progress) {
   robot::requireGrippingArms(*model, asked.rest_state);
   requireGraspsFit(grasps, asked.scene->object);
+  settings.timing.check();
   // The problem as planned: where the robot stands (and its torso) may be chosen below.
   scene::Problem problem = asked;
   model = model->placedAt(problem.robotPose());
@@ -1097,16 +1098,35 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   for (std::size_t i = 1; i < found.chain.size(); ++i)
     plan.stats.grasp_sequence.push_back(robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
                                         all.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
-  std::vector<double> velocity;
-  for (const auto& v : model->variables()) velocity.push_back(v.velocity > 0 ? v.velocity : 1.0);
-  plan::retime(plan, velocity, settings.velocity_scale);
+  const plan::Plan untimed = plan;
+  std::set<std::size_t> exact = trajectory::timePlan(plan, *model, settings.timing);
   auto result_ok = done(ManipulationStatus::Success, "");
   if (!settings.validate) return result_ok;
   // A success is a plan the independent validator accepts; one it rejects is a planner bug,
-  // reported as such with what the validator found, never as a success.
+  // reported as such with what the validator found, never as a success. The smooth curves of
+  // the timing leave the straight moves the search checked: a segment where the validator
+  // finds anything stops at each waypoint instead (exactly those moves), until none is left.
   const auto tv = Clock::now();
-  result_ok.validation = validation::validatePlan(result_ok.plan, asked, model, settings.validation);
+  for (;;) {
+    result_ok.validation = validation::validatePlan(result_ok.plan, asked, model, settings.validation);
+    if (result_ok.validation.valid() || settings.timing.timing != trajectory::Timing::TimeOptimal) break;
+    const std::size_t before = exact.size();
+    for (const auto& v : result_ok.validation.violations)
+      for (std::size_t i = 0; i < result_ok.plan.segments.size(); ++i) {
+        const auto& ws = result_ok.plan.segments[i].waypoints;
+        if (!ws.empty() && v.time >= ws.front().time - 1e-9 && v.time <= ws.back().time + 1e-9) exact.insert(i);
+      }
+    if (exact.size() == before) break;
+    const auto& first = result_ok.validation.violations.front();
+    report(format("timing: the validator finds %zu violations on the smooth curves (the first at t = %.3f s: %s: %s); %zu segments stop at each waypoint instead",
+                  result_ok.validation.violation_count, first.time, first.kind.c_str(), first.message.c_str(), exact.size()));
+    const auto stats = result_ok.plan.stats;
+    result_ok.plan = untimed;
+    result_ok.plan.stats = stats;
+    exact = trajectory::timePlan(result_ok.plan, *model, settings.timing, exact);
+  }
   result_ok.plan.stats.validation_time_s = since(tv);
+  result_ok.plan.stats.stopping_segments = exact.size();
   if (const auto& verdict = result_ok.validation; !verdict.valid()) {
     const auto& v = verdict.violations.front();
     result_ok.status = ManipulationStatus::InvalidPlan;

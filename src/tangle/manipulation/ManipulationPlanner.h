@@ -20,6 +20,7 @@
 #include "tangle/object_planning/Roadmap.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/plan/Plan.h"
+#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/Scene.h"
 #include "tangle/validation/PlanValidator.h"
@@ -69,7 +70,10 @@ struct ManipulationSettings {
   /// `placement.search`; the plan records the pose (plan::Plan::robot_pose) and the stats
   /// what was found. Off by default: the robot stands where the problem says.
   RobotPlacementSettings placement;
-  double velocity_scale = 0.5;        ///< of the joints' limits, for the plan's timing
+  /// The plan's timing: time-optimal under the joints' velocity and acceleration limits by
+  /// default (trajectory/TimeParameterization.h); a segment whose smooth curve the validator
+  /// rejects stops at each waypoint instead.
+  trajectory::TimingSettings timing;
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Check the plan with the independent validator before reporting success (its time is
   /// stats.validation_time_s, not part of total_time_s).

@@ -1,5 +1,6 @@
 #include "tangle/plan/Plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -98,8 +99,15 @@ nlohmann::json toJson(const Plan& plan) {
     auto& held = js["held_by"] = nlohmann::json::array();
     for (const auto& h : s.held_by) held.push_back({{"arm", h.arm}, {"grasp", h.grasp}});
     auto& ws = js["waypoints"] = nlohmann::json::array();
-    for (const auto& w : s.waypoints)
-      ws.push_back({{"time", w.time}, {"q", std::vector<double>(w.q.data(), w.q.data() + w.q.size())}, {"object", poseJson(w.object)}});
+    for (const auto& w : s.waypoints) {
+      nlohmann::json jw = {{"time", w.time}, {"q", std::vector<double>(w.q.data(), w.q.data() + w.q.size())}};
+      if (w.qd.size() > 0) {
+        jw["qd"] = std::vector<double>(w.qd.data(), w.qd.data() + w.qd.size());
+        jw["qdd"] = std::vector<double>(w.qdd.data(), w.qdd.data() + w.qdd.size());
+      }
+      jw["object"] = poseJson(w.object);
+      ws.push_back(std::move(jw));
+    }
     segments.push_back(std::move(js));
   }
   if (!plan.grasps.empty()) {
@@ -120,6 +128,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"ik_calls", st.ik_calls},
                 {"follow_calls", st.follow_calls},
                 {"object_paths", st.object_paths},
+                {"stopping_segments", st.stopping_segments},
                 {"grasp_sequence", st.grasp_sequence},
                 {"duration_s", plan.duration()}};
   if (!st.placement.empty()) j["stats"]["placement"] = st.placement;
@@ -188,6 +197,13 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
       wp.time = t.get<double>();
       const auto q = numbers(member(ws[w], "q", source, ww), plan.variables.size(), source, ww + "q");
       wp.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+      if (ws[w].contains("qd") != ws[w].contains("qdd")) bad(source, ww + (ws[w].contains("qd") ? "qdd" : "qd"), "missing: qd and qdd come together");
+      if (ws[w].contains("qd")) {
+        const auto qd = numbers(ws[w].at("qd"), plan.variables.size(), source, ww + "qd");
+        const auto qdd = numbers(ws[w].at("qdd"), plan.variables.size(), source, ww + "qdd");
+        wp.qd = Eigen::Map<const Eigen::VectorXd>(qd.data(), static_cast<Eigen::Index>(qd.size()));
+        wp.qdd = Eigen::Map<const Eigen::VectorXd>(qdd.data(), static_cast<Eigen::Index>(qdd.size()));
+      }
       wp.object = poseFrom(member(ws[w], "object", source, ww), source, ww + "object");
       s.waypoints.push_back(std::move(wp));
     }
@@ -228,6 +244,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     count("ik_calls", plan.stats.ik_calls);
     count("follow_calls", plan.stats.follow_calls);
     count("object_paths", plan.stats.object_paths);
+    count("stopping_segments", plan.stats.stopping_segments);
     if (st.contains("grasp_sequence") && st.at("grasp_sequence").is_array())
       for (const auto& g : st.at("grasp_sequence"))
         if (g.is_string()) plan.stats.grasp_sequence.push_back(g.get<std::string>());
@@ -284,20 +301,30 @@ nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>&
   for (const auto& s : plan.segments)
     for (const auto& w : s.waypoints)
       if (ws.empty() || w.time > ws.back()->time) ws.push_back(&w);  // strictly increasing times
+  const bool timed = !ws.empty() && std::all_of(ws.begin(), ws.end(), [](const Waypoint* w) { return w->qd.size() > 0; });
   for (std::size_t k = 0; k < ws.size(); ++k) {
-    std::vector<double> pos, vel;
+    std::vector<double> pos, vel, acc;
     for (std::size_t i : index) {
-      pos.push_back(ws[k]->q[static_cast<Eigen::Index>(i)]);
-      // Central differences inside, zero at both ends (the robot starts and stops at rest).
+      const auto e = static_cast<Eigen::Index>(i);
+      pos.push_back(ws[k]->q[e]);
+      if (timed) {
+        vel.push_back(ws[k]->qd[e]);
+        acc.push_back(ws[k]->qdd[e]);
+        continue;
+      }
+      // Untimed plans: central differences inside, zero at both ends (the robot starts and stops at rest).
       double v = 0.0;
-      if (k > 0 && k + 1 < ws.size())
-        v = (ws[k + 1]->q[static_cast<Eigen::Index>(i)] - ws[k - 1]->q[static_cast<Eigen::Index>(i)]) / (ws[k + 1]->time - ws[k - 1]->time);
+      if (k > 0 && k + 1 < ws.size()) v = (ws[k + 1]->q[e] - ws[k - 1]->q[e]) / (ws[k + 1]->time - ws[k - 1]->time);
       vel.push_back(v);
     }
     const double t = ws[k]->time;
-    const auto sec = static_cast<std::int64_t>(std::floor(t));
-    const auto nsec = static_cast<std::int64_t>(std::llround((t - static_cast<double>(sec)) * 1e9));
-    points.push_back({{"positions", pos}, {"velocities", vel}, {"time_from_start", {{"sec", sec}, {"nanosec", nsec}}}});
+    auto sec = static_cast<std::int64_t>(std::floor(t));
+    auto nsec = static_cast<std::int64_t>(std::llround((t - static_cast<double>(sec)) * 1e9));
+    if (nsec >= 1000000000) sec += 1, nsec -= 1000000000;
+    nlohmann::json point = {{"positions", pos}, {"velocities", vel}};
+    if (timed) point["accelerations"] = acc;
+    point["time_from_start"] = {{"sec", sec}, {"nanosec", nsec}};
+    points.push_back(std::move(point));
   }
   return j;
 }

@@ -45,9 +45,14 @@ struct Waypoint {
   double time = 0.0;  ///< from the plan's start [s]
   Eigen::VectorXd q;
   geometry::Pose object = geometry::Pose::Identity();  ///< world frame
+  /// The robot's joint velocities and accelerations there (both or neither; empty: not given).
+  Eigen::VectorXd qd, qdd;
 };
 
-/// \brief Consecutive waypoints, joined by straight joint-space motions.
+/// \brief Consecutive waypoints. Between two that give velocities and accelerations the robot
+///        moves along the quintic polynomial in time that matches position, velocity and
+///        acceleration at both (what a JointTrajectory controller executes); between two that
+///        do not, along the straight joint-space line (docs/plan-format.md).
 struct Segment {
   SegmentKind kind = SegmentKind::Transit;
   std::string arm;             ///< the arm that moves (empty: none)
@@ -70,6 +75,7 @@ struct PlanStats {
   std::size_t ik_calls = 0;
   std::size_t follow_calls = 0;
   std::size_t object_paths = 0;    ///< object paths level 2 tried (more than 1: it asked level 1 for another)
+  std::size_t stopping_segments = 0;  ///< segments timed to stop at each waypoint (the smooth curve of the others was checked and kept)
   std::vector<std::string> grasp_sequence;  ///< "arm:grasp@state", in order
   std::string placement;  ///< what the robot placement search found, when it ran
 };
@@ -108,8 +114,9 @@ Plan loadPlan(const std::filesystem::path& file);
 void retime(Plan& plan, const std::vector<double>& max_velocity, double velocity_scale = 0.5, double min_step = 0.01);
 
 /// \brief One arm's (and its gripper's) part of the plan shaped as a ROS
-///        trajectory_msgs/JointTrajectory: joint_names, points with positions, velocities and
-///        time_from_start {sec, nanosec}. `joints` name the variables to export.
+///        trajectory_msgs/JointTrajectory: joint_names, points with positions, velocities,
+///        accelerations (the plan's, when its waypoints give them) and time_from_start {sec,
+///        nanosec}. `joints` name the variables to export.
 nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>& joints);
 
 }  // namespace tangle::plan

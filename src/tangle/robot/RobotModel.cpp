@@ -16,6 +16,7 @@
 
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/scene/YamlReader.h"
 #include "tangle/util/DataPaths.h"
 
 namespace tangle::robot {
@@ -95,11 +96,13 @@ std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const 
 
 }  // namespace
 
-std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file,
+                                                   const std::filesystem::path& joint_limits_file) {
   auto model = std::make_shared<RobotModel>();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(urdf_file, ec)) bad(urdf_file, "", "file not found");
   if (!std::filesystem::is_regular_file(srdf_file, ec)) bad(srdf_file, "", "file not found");
+  if (!joint_limits_file.empty() && !std::filesystem::is_regular_file(joint_limits_file, ec)) bad(joint_limits_file, "", "file not found");
   // urdfdom logs what it cannot read through console_bridge and may go on without it (a
   // collision element with a bad number is dropped): every error it logs is ours to refuse.
   struct Errors final : console_bridge::OutputHandler {
@@ -195,7 +198,41 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
   }
 
   readSrdf(*model, urdf_file, srdf_file);
+  if (!joint_limits_file.empty()) readJointLimits(*model, joint_limits_file);
   return model;
+}
+
+void RobotModel::readJointLimits(RobotModel& model, const std::filesystem::path& file) {
+  // MoveIt's format: joint_limits: {JOINT: {has_velocity_limits, max_velocity,
+  // has_acceleration_limits, max_acceleration, ...}}. Position, jerk and effort entries are
+  // allowed (a MoveIt file carries them) and not used: positions are the URDF's.
+  const auto root = scene::YamlField::loadFile(file);
+  root.requireMap();
+  root.allowOnly({"joint_limits"});
+  const auto limits = root.at("joint_limits");
+  limits.requireMap();
+  model.joint_limits_file_ = file;
+  for (const auto& member : limits.members()) {
+    const std::string& name = member.first;
+    const scene::YamlField& entry = member.second;
+    int v = -1;
+    try {
+      v = model.variableIndex(name);
+    } catch (const std::out_of_range&) {
+      entry.fail("no moving joint named '" + name + "' in " + model.urdf_file_.filename().string());
+    }
+    entry.requireMap();
+    entry.allowOnly({"has_velocity_limits", "max_velocity", "has_acceleration_limits", "max_acceleration", "has_position_limits",
+                     "min_position", "max_position", "has_jerk_limits", "max_jerk", "has_effort_limits", "max_effort"});
+    auto& var = model.variables_[static_cast<std::size_t>(v)];
+    auto limit = [&](const char* has, const char* max, double& value) {
+      const auto flag = entry.find(has);
+      if (!flag || !flag->boolean()) return;
+      value = entry.at(max).positive();
+    };
+    limit("has_velocity_limits", "max_velocity", var.velocity);
+    limit("has_acceleration_limits", "max_acceleration", var.acceleration);
+  }
 }
 
 void RobotModel::readSrdf(RobotModel& m, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {

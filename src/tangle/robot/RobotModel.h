@@ -48,7 +48,8 @@ struct Link {
 struct Variable {
   std::string name;
   double lower = 0.0, upper = 0.0;  ///< +-inf for continuous joints
-  double velocity = 0.0;
+  double velocity = 0.0;      ///< the URDF's, or the joint limits file's [rad/s or m/s]; <= 0: none given
+  double acceleration = 0.0;  ///< the joint limits file's [rad/s^2 or m/s^2]; 0: none given
   bool continuous = false;
 };
 
@@ -74,12 +75,16 @@ struct EndEffector {
 /// \brief The immutable robot model.
 class RobotModel {
  public:
-  /// \brief Reads a URDF and its SRDF. A broken file is a scene::SceneError naming it.
-  static std::shared_ptr<const RobotModel> load(const std::filesystem::path& urdf, const std::filesystem::path& srdf);
+  /// \brief Reads a URDF and its SRDF and, when given, a joint limits file in MoveIt's
+  ///        `joint_limits.yaml` format (velocity and acceleration limits that override or add
+  ///        to the URDF's). A broken file is a scene::SceneError naming it.
+  static std::shared_ptr<const RobotModel> load(const std::filesystem::path& urdf, const std::filesystem::path& srdf,
+                                                const std::filesystem::path& joint_limits = {});
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const std::filesystem::path& urdfFile() const { return urdf_file_; }
   [[nodiscard]] const std::filesystem::path& srdfFile() const { return srdf_file_; }
+  [[nodiscard]] const std::filesystem::path& jointLimitsFile() const { return joint_limits_file_; }  ///< empty: none
   [[nodiscard]] const std::vector<Link>& links() const { return links_; }
   [[nodiscard]] const std::vector<Joint>& joints() const { return joints_; }  ///< parents before children
   [[nodiscard]] const std::vector<Variable>& variables() const { return variables_; }
@@ -111,9 +116,10 @@ class RobotModel {
  private:
   static void readSrdf(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
   static void readSrdfElements(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
+  static void readJointLimits(RobotModel& model, const std::filesystem::path& file);
 
   std::string name_;
-  std::filesystem::path urdf_file_, srdf_file_;
+  std::filesystem::path urdf_file_, srdf_file_, joint_limits_file_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<Variable> variables_;

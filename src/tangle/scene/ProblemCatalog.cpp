@@ -130,7 +130,11 @@ std::vector<CatalogRobot> discoverRobots(const std::filesystem::path& robots_roo
     if (!e.is_regular_file() || e.path().extension() != ".urdf") continue;
     auto srdf = e.path();
     srdf.replace_extension(".srdf");
-    if (std::filesystem::is_regular_file(srdf, ec)) out.push_back({e.path().stem().string(), {e.path(), srdf}});
+    // NAME.joint_limits.yaml beside them, when there, adds acceleration limits.
+    auto limits = e.path();
+    limits.replace_extension(".joint_limits.yaml");
+    if (!std::filesystem::is_regular_file(limits, ec)) limits.clear();
+    if (std::filesystem::is_regular_file(srdf, ec)) out.push_back({e.path().stem().string(), {e.path(), srdf, limits}});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   return out;

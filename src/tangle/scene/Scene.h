@@ -46,6 +46,7 @@ struct ManipulatedObject {
 struct RobotFiles {
   std::filesystem::path urdf;
   std::filesystem::path srdf;
+  std::filesystem::path joint_limits;  ///< MoveIt's joint_limits.yaml format; empty: none (the URDF's velocities only)
 };
 
 /// \brief An object pose given in the frame of an obstacle (or the world).

@@ -115,7 +115,7 @@ ShapeSpec readShape(const YamlField& f) {
   return spec;
 }
 
-// `robot: NAME` (a bundled robot) or `robot: {urdf: FILE, srdf: FILE}`.
+// `robot: NAME` (a bundled robot) or `robot: {urdf: FILE, srdf: FILE, joint_limits: FILE}`.
 RobotFiles readRobot(const YamlField& f) {
   if (f.isScalar()) {
     try {
@@ -124,8 +124,10 @@ RobotFiles readRobot(const YamlField& f) {
       f.fail(e.message());
     }
   }
-  f.allowOnly({"urdf", "srdf"});
-  return RobotFiles{f.at("urdf").existingFile(), f.at("srdf").existingFile()};
+  f.allowOnly({"urdf", "srdf", "joint_limits"});
+  RobotFiles files{f.at("urdf").existingFile(), f.at("srdf").existingFile(), {}};
+  if (const auto limits = f.find("joint_limits")) files.joint_limits = limits->existingFile();
+  return files;
 }
 
 void requireName(const YamlField& f, std::set<std::string>& taken) {

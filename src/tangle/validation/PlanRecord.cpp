@@ -110,6 +110,10 @@ class Reader {
       RecordedWaypoint p;
       p.time = number(field(ws[w], "time", aw + ".time"), aw + ".time");
       p.q = numbers(field(ws[w], "q", aw + ".q"), variables, aw + ".q");
+      if (ws[w].contains("qd") || ws[w].contains("qdd")) {
+        p.qd = numbers(field(ws[w], "qd", aw + ".qd"), variables, aw + ".qd");
+        p.qdd = numbers(field(ws[w], "qdd", aw + ".qdd"), variables, aw + ".qdd");
+      }
       p.object = pose(field(ws[w], "object", aw + ".object"), aw + ".object");
       s.waypoints.push_back(std::move(p));
     }

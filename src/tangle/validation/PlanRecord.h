@@ -23,6 +23,7 @@ struct RecordedHold {
 struct RecordedWaypoint {
   double time = 0.0;
   Eigen::VectorXd q;
+  Eigen::VectorXd qd, qdd;  ///< both or neither (empty)
   geometry::Pose object = geometry::Pose::Identity();
 };
 

@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,40 @@ GraspFile readGrasps(const std::filesystem::path& file) {
   return g;
 }
 
+// The motion between two timed waypoints as a controller executes it: per joint the quintic in
+// time with the waypoints' positions, velocities and accelerations at both ends.
+class Quintic {
+ public:
+  Quintic(const RecordedWaypoint& a, const RecordedWaypoint& b) : h_(b.time - a.time), c_(a.q.size(), 6) {
+    const Eigen::VectorXd d = b.q - a.q - a.qd * h_ - 0.5 * a.qdd * h_ * h_;
+    const Eigen::VectorXd dv = b.qd - a.qd - a.qdd * h_;
+    const Eigen::VectorXd da = b.qdd - a.qdd;
+    c_.col(0) = a.q;
+    c_.col(1) = a.qd;
+    c_.col(2) = 0.5 * a.qdd;
+    c_.col(3) = (10.0 * d - 4.0 * dv * h_ + 0.5 * da * h_ * h_) / std::pow(h_, 3);
+    c_.col(4) = (-15.0 * d + 7.0 * dv * h_ - da * h_ * h_) / std::pow(h_, 4);
+    c_.col(5) = (6.0 * d - 3.0 * dv * h_ + 0.5 * da * h_ * h_) / std::pow(h_, 5);
+  }
+  [[nodiscard]] double duration() const { return h_; }
+  [[nodiscard]] Eigen::VectorXd position(double t) const {
+    return c_.col(0) + t * (c_.col(1) + t * (c_.col(2) + t * (c_.col(3) + t * (c_.col(4) + t * c_.col(5)))));
+  }
+  [[nodiscard]] Eigen::VectorXd velocity(double t) const {
+    return c_.col(1) + t * (2.0 * c_.col(2) + t * (3.0 * c_.col(3) + t * (4.0 * c_.col(4) + t * 5.0 * c_.col(5))));
+  }
+  [[nodiscard]] Eigen::VectorXd acceleration(double t) const {
+    return 2.0 * c_.col(2) + t * (6.0 * c_.col(3) + t * (12.0 * c_.col(4) + t * 20.0 * c_.col(5)));
+  }
+
+ private:
+  double h_;
+  Eigen::MatrixXd c_;
+};
+
+// Two waypoints that give velocities and accelerations, some time apart: the quintic joins them.
+bool timedMove(const RecordedWaypoint& a, const RecordedWaypoint& b) { return a.qd.size() > 0 && b.qd.size() > 0 && b.time > a.time; }
+
 std::string fmt(const char* f, auto... args) {
   char buf[512];
   std::snprintf(buf, sizeof buf, f, args...);
@@ -62,7 +97,7 @@ class Validator {
         problem_(problem),
         model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
         s_(s),
-        kinematics_(model_->urdfFile(), variableNames(*model_)),
+        kinematics_(model_->urdfFile(), variableNames(*model_), model_->jointLimitsFile()),
         collision_(*model_, kinematics_, *problem.scene, s.mesh_tolerance) {
     for (const auto& a : robot::grippingArms(*model_)) arms_[a.group] = a;
     for (const auto& l : model_->links()) link_order_.push_back(kinematics_.link(l.name));
@@ -424,9 +459,11 @@ class Validator {
         if (previous != nullptr) {
           const double dt = w.time - previous->time;
           if (dt < 0) add(w.time, "teleport", fmt("time runs backwards (%.4f s)", dt));
+          if (timedMove(*previous, w)) checkDynamics(*previous, w);
           for (std::size_t v = 0; v < vars.size(); ++v) {
             const double dq = std::abs(w.q[static_cast<Eigen::Index>(v)] - previous->q[static_cast<Eigen::Index>(v)]);
             const double limit = kinematics_.limits(v).velocity > 0 ? kinematics_.limits(v).velocity : 1.0;
+            if (dq > 1e-9 && dt > 0) report_.max_velocity_ratio = std::max(report_.max_velocity_ratio, dq / dt / limit);
             if (dq > 1e-9 && (dt <= 0 || dq / dt > limit * s_.speed_tolerance)) {
               add(w.time, "teleport", fmt("%s moves %.4f in %.4f s (limit %.3f/s)", vars[v].name.c_str(), dq, dt, limit));
               break;
@@ -452,6 +489,39 @@ class Validator {
     }
   }
 
+  // A timed move: the executed quintic within the joints' position, velocity and acceleration
+  // limits at every sample (the limits themselves, no tolerance: a controller enforces them).
+  void checkDynamics(const RecordedWaypoint& a, const RecordedWaypoint& b) {
+    const auto& vars = model_->variables();
+    const Quintic move(a, b);
+    const std::size_t n = std::max<std::size_t>(2, s_.dynamics_samples);
+    bool position_reported = false, velocity_reported = false, acceleration_reported = false;
+    for (std::size_t k = 0; k <= n; ++k) {
+      const double t = move.duration() * static_cast<double>(k) / static_cast<double>(n);
+      const Eigen::VectorXd q = move.position(t), qd = move.velocity(t), qdd = move.acceleration(t);
+      for (std::size_t v = 0; v < vars.size(); ++v) {
+        const auto e = static_cast<Eigen::Index>(v);
+        const auto& l = kinematics_.limits(v);
+        const double vlim = l.velocity > 0 ? l.velocity : 1.0, alim = l.acceleration > 0 ? l.acceleration : s_.default_acceleration;
+        const double rv = std::abs(qd[e]) / vlim, ra = std::abs(qdd[e]) / alim;
+        report_.max_velocity_ratio = std::max(report_.max_velocity_ratio, rv);
+        report_.max_acceleration_ratio = std::max(report_.max_acceleration_ratio, ra);
+        if (!position_reported && (q[e] < l.lower - 1e-6 || q[e] > l.upper + 1e-6)) {
+          add(a.time + t, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f] between waypoints", vars[v].name.c_str(), q[e], l.lower, l.upper));
+          position_reported = true;
+        }
+        if (!velocity_reported && !(rv <= 1.0 + 1e-9)) {
+          add(a.time + t, "velocity", fmt("%s moves at %.4f/s (limit %.4f/s)", vars[v].name.c_str(), qd[e], vlim));
+          velocity_reported = true;
+        }
+        if (!acceleration_reported && !(ra <= 1.0 + 1e-9)) {
+          add(a.time + t, "acceleration", fmt("%s accelerates at %.4f/s^2 (limit %.4f/s^2)", vars[v].name.c_str(), qdd[e], alim));
+          acceleration_reported = true;
+        }
+      }
+    }
+  }
+
   // Every state between waypoints at the resolution: collision-free.
   void replay() {
     const auto& vars = model_->variables();
@@ -467,10 +537,18 @@ class Validator {
         // The first waypoint is reached from the segment before: replayed like any move, so
         // that a seam the continuity check reports is also checked for what it hits.
         const auto& a = k > 0 ? seg.waypoints[k - 1] : (before != nullptr ? *before : b);
+        // A timed move follows its quintic, an untimed one the straight line.
+        std::optional<Quintic> curve;
+        if (timedMove(a, b)) curve.emplace(a, b);
+        auto at = [&](double u) -> Eigen::VectorXd { return curve ? curve->position(u * curve->duration()) : Eigen::VectorXd(a.q + u * (b.q - a.q)); };
         double travel = 0.0;  // a bound on any robot point's travel: 1.2 m of lever per radian
-        for (std::size_t v = 0; v < vars.size(); ++v) {
-          const auto& l = kinematics_.limits(v);
-          travel += std::abs(b.q[static_cast<Eigen::Index>(v)] - a.q[static_cast<Eigen::Index>(v)]) * (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
+        const int pieces = curve ? 16 : 1;  // a curve's length from its chords
+        for (int p = 0; p < pieces; ++p) {
+          const Eigen::VectorXd q0 = at(static_cast<double>(p) / pieces), q1 = at(static_cast<double>(p + 1) / pieces);
+          for (std::size_t v = 0; v < vars.size(); ++v) {
+            const auto& l = kinematics_.limits(v);
+            travel += std::abs(q1[static_cast<Eigen::Index>(v)] - q0[static_cast<Eigen::Index>(v)]) * (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
+          }
         }
         const double stepped = std::ceil(travel / s_.resolution);
         if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
@@ -482,7 +560,7 @@ class Validator {
         const std::size_t steps = first ? 0 : std::max<std::size_t>(1, static_cast<std::size_t>(stepped));
         for (std::size_t j = first ? 0 : 1; j <= steps; ++j) {
           const double u = first ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
-          const Eigen::VectorXd q = a.q + u * (b.q - a.q);
+          const Eigen::VectorXd q = at(u);
           const double t = a.time + u * (b.time - a.time);
           const auto& links = linksAt(q);
           // The object rides with the carrier's tool frame; where it rests, at its recorded pose.

@@ -49,12 +49,17 @@ struct ValidationSettings {
   double rest_margin = 2e-3;
   std::size_t max_states_per_move = 1000000;  ///< a move needing more states at `resolution` is refused as malformed
   std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
+  /// The acceleration limit of a joint the robot's joint limits file gives none (MoveIt's default).
+  double default_acceleration = 1.0;
+  /// Between timed waypoints (velocities and accelerations given) the executed quintics are
+  /// sampled this many times per move for their velocities and accelerations.
+  std::size_t dynamics_samples = 32;
 };
 
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, teleport, seam, jump, grasp, no_contact, squeeze, open_gripper, drop, start, goal, via, robot_pose, format
+  std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, jump, grasp, no_contact, squeeze, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
 };
 
@@ -63,6 +68,11 @@ struct ValidationReport {
   std::vector<Violation> violations;  ///< the first few of each kind, in time order per kind
   std::size_t violation_count = 0;    ///< all, reported or not
   std::size_t states_checked = 0;
+  /// The largest joint velocity and acceleration met, as a fraction of the joint's limit (on
+  /// the executed quintics where the plan is timed; velocities also between untimed
+  /// waypoints, as the average of each move; accelerations 0 there: none given).
+  double max_velocity_ratio = 0.0;
+  double max_acceleration_ratio = 0.0;
   [[nodiscard]] bool valid() const { return violation_count == 0; }
 };
 

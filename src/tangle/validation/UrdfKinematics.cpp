@@ -5,6 +5,9 @@
 #include <kdl/segment.hpp>
 #include <urdf_parser/urdf_parser.h>
 
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
@@ -43,7 +46,8 @@ geometry::Pose poseOf(const KDL::Frame& f) {
 
 }  // namespace
 
-UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std::vector<std::string>& variables) {
+UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std::vector<std::string>& variables,
+                               const std::filesystem::path& joint_limits) {
   const auto model = urdf::parseURDFFile(urdf_file.string());
   if (!model || !model->getRoot()) throw std::runtime_error("the validator cannot read the URDF " + urdf_file.string());
   std::map<std::string, int> variable;
@@ -59,6 +63,24 @@ UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std
     l.upper = l.continuous ? inf : (j->limits ? j->limits->upper : 0.0);
     l.velocity = j->limits ? j->limits->velocity : 0.0;
     limits_.push_back(l);
+  }
+  if (!joint_limits.empty()) {
+    // joint_limits: {JOINT: {has_velocity_limits, max_velocity, has_acceleration_limits, max_acceleration}}
+    try {
+      const YAML::Node file = YAML::LoadFile(joint_limits.string());
+      for (const auto& entry : file["joint_limits"]) {
+        const auto it = variable.find(entry.first.as<std::string>());
+        if (it == variable.end()) continue;  // a joint the plan does not move
+        auto& l = limits_[static_cast<std::size_t>(it->second)];
+        const YAML::Node e = entry.second;
+        if (e["has_velocity_limits"] && e["has_velocity_limits"].as<bool>()) l.velocity = e["max_velocity"].as<double>();
+        if (e["has_acceleration_limits"] && e["has_acceleration_limits"].as<bool>()) l.acceleration = e["max_acceleration"].as<double>();
+        if (!(l.velocity >= 0.0 && l.acceleration >= 0.0 && std::isfinite(l.velocity) && std::isfinite(l.acceleration)))
+          throw std::runtime_error("joint " + entry.first.as<std::string>() + ": a limit is not a finite positive number");
+      }
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error("the validator cannot read the joint limits file " + joint_limits.string() + ": " + e.what());
+    }
   }
   // Depth first from the root: parents before children.
   std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& link, int parent) {

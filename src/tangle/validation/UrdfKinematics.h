@@ -14,10 +14,12 @@
 
 namespace tangle::validation {
 
-/// \brief A variable's limits as the URDF states them.
+/// \brief A variable's limits as the URDF states them, velocity and acceleration as the
+///        robot's joint limits file (MoveIt's joint_limits.yaml) overrides or adds them.
 struct JointLimits {
   double lower = 0.0, upper = 0.0;  ///< +-inf for a continuous joint
-  double velocity = 0.0;            ///< 0: the URDF gives none
+  double velocity = 0.0;            ///< 0: none given
+  double acceleration = 0.0;        ///< 0: none given
   bool continuous = false;
 };
 
@@ -27,7 +29,8 @@ class UrdfKinematics {
   ///        linkPoses() (a plan's variables), each a movable joint of the URDF. A joint that is
   ///        neither one of them nor a mimic of one stays at 0. std::runtime_error naming the
   ///        file when it does not parse or lacks a variable's joint.
-  UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables);
+  ///        `joint_limits` (may be empty) is read for velocity and acceleration limits.
+  UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables, const std::filesystem::path& joint_limits = {});
 
   /// \brief The world pose of every link, for positions `q` and the root standing at `root`:
   ///        in the order of `links`, the names given (a link the URDF lacks: std::out_of_range).

@@ -1,0 +1,371 @@
+#include "tangle/trajectory/TimeParameterization.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tangle::trajectory {
+
+namespace {
+
+using Eigen::Index;
+using Eigen::VectorXd;
+
+bool samePose(const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-12) || (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12; }
+
+// Slopes at the knots of the shape-preserving piecewise cubic (PCHIP, Fritsch and Carlson)
+// through `q` over the knot parameters `s` (strictly increasing), per dimension: the curve
+// never leaves the range of the two knots of a piece, so it cannot pass a joint limit the
+// knots keep, and where a joint turns back its slope is 0.
+std::vector<VectorXd> pchipSlopes(const std::vector<VectorXd>& q, const std::vector<double>& s) {
+  const std::size_t n = q.size();
+  const Index dims = q.front().size();
+  std::vector<VectorXd> m(n, VectorXd::Zero(dims));
+  std::vector<double> h(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) h[k] = s[k + 1] - s[k];
+  for (Index j = 0; j < dims; ++j) {
+    std::vector<double> d(n - 1);
+    for (std::size_t k = 0; k + 1 < n; ++k) d[k] = (q[k + 1][j] - q[k][j]) / h[k];
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+      if (d[k - 1] * d[k] <= 0.0) continue;
+      const double w1 = 2.0 * h[k] + h[k - 1], w2 = h[k] + 2.0 * h[k - 1];
+      m[k][j] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k]);
+    }
+    // The ends: the three-point estimate, kept to the shape of the data.
+    auto edge = [](double h0, double h1, double d0, double d1) {
+      double e = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+      if (e * d0 <= 0.0) e = 0.0;
+      else if (d0 * d1 < 0.0 && std::abs(e) > 3.0 * std::abs(d0)) e = 3.0 * d0;
+      return e;
+    };
+    m[0][j] = n > 2 ? edge(h[0], h[1], d[0], d[1]) : d[0];
+    m[n - 1][j] = n > 2 ? edge(h[n - 2], h[n - 3], d[n - 2], d[n - 3]) : d[n - 2];
+  }
+  return m;
+}
+
+// The feasible interval of the path acceleration u at squared path speed x: every joint's
+// |q' u + q'' x| <= A, and, when `next` is set, 0 <= x + 2 ds u <= next.
+struct UInterval {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  [[nodiscard]] bool empty() const { return lo > hi; }
+};
+
+struct GridPoint {
+  VectorXd d1, d2;   // dq/ds, d2q/ds2
+  double x_max = 0;  // the velocity limits' bound on x
+};
+
+UInterval uInterval(const GridPoint& g, const VectorXd& amax, double x, double ds, double next) {
+  UInterval r;
+  for (Index j = 0; j < g.d1.size(); ++j) {
+    const double a = g.d1[j], b = g.d2[j] * x, lim = amax[j];
+    if (std::abs(a) < 1e-12) {
+      if (std::abs(b) > lim) return {1.0, 0.0};
+      continue;
+    }
+    double lo = (-lim - b) / a, hi = (lim - b) / a;
+    if (a < 0) std::swap(lo, hi);
+    r.lo = std::max(r.lo, lo);
+    r.hi = std::min(r.hi, hi);
+  }
+  if (ds > 0) {
+    r.lo = std::max(r.lo, -x / (2.0 * ds));
+    r.hi = std::min(r.hi, (next - x) / (2.0 * ds));
+  }
+  return r;
+}
+
+}  // namespace
+
+const char* toString(Timing timing) { return timing == Timing::TimeOptimal ? "time_optimal" : "velocity_only"; }
+
+void TimingSettings::check() const {
+  auto scale = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0.0 || v > 1.0) throw std::invalid_argument(std::string(name) + " must be in (0, 1]");
+  };
+  scale(velocity_scale, "velocity_scale");
+  scale(acceleration_scale, "acceleration_scale");
+  scale(limit_margin, "limit_margin");
+  if (!std::isfinite(default_acceleration) || default_acceleration <= 0.0) throw std::invalid_argument("default_acceleration must be a positive number");
+  if (!std::isfinite(max_step) || max_step <= 0.0) throw std::invalid_argument("max_step must be a positive number");
+}
+
+JointLimits jointLimits(const robot::RobotModel& model, const TimingSettings& settings) {
+  JointLimits l;
+  for (const auto& v : model.variables()) {
+    l.lower.push_back(v.lower);
+    l.upper.push_back(v.upper);
+    l.velocity.push_back(v.velocity > 0 ? v.velocity : 1.0);
+    l.acceleration.push_back(v.acceleration > 0 ? v.acceleration : settings.default_acceleration);
+  }
+  return l;
+}
+
+void subdivide(std::vector<plan::Waypoint>& ws, double max_step, std::size_t min_pieces) {
+  if (ws.size() < 2) return;
+  std::vector<plan::Waypoint> out{ws.front()};
+  for (std::size_t k = 1; k < ws.size(); ++k) {
+    const auto& a = ws[k - 1];
+    const auto& b = ws[k];
+    const double step = (b.q - a.q).cwiseAbs().maxCoeff();
+    std::size_t pieces = 1;
+    if (samePose(a.object, b.object) && step > 0) {
+      pieces = static_cast<std::size_t>(std::ceil(step / max_step));
+      if (ws.size() == 2) pieces = std::max(pieces, min_pieces);
+    }
+    for (std::size_t p = 1; p < pieces; ++p) {
+      plan::Waypoint w = a;
+      w.q = a.q + (b.q - a.q) * (static_cast<double>(p) / static_cast<double>(pieces));
+      w.qd.resize(0);
+      w.qdd.resize(0);
+      out.push_back(std::move(w));
+    }
+    out.push_back(b);
+  }
+  ws = std::move(out);
+}
+
+bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings) {
+  // Knots: the waypoints with repeated states dropped (they become the same time).
+  std::vector<std::size_t> knot;
+  for (std::size_t k = 0; k < ws.size(); ++k)
+    if (knot.empty() || (ws[k].q - ws[knot.back()].q).norm() > 1e-12) knot.push_back(k);
+  if (knot.size() < 3) return false;
+  const std::size_t n = knot.size();
+  const auto dims = static_cast<Index>(ws.front().q.size());
+  VectorXd vmax(dims), amax(dims);
+  for (Index j = 0; j < dims; ++j) {
+    vmax[j] = limits.velocity[static_cast<std::size_t>(j)] * settings.velocity_scale * settings.limit_margin;
+    amax[j] = limits.acceleration[static_cast<std::size_t>(j)] * settings.acceleration_scale * settings.limit_margin;
+  }
+  std::vector<VectorXd> q(n);
+  std::vector<double> s(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = ws[knot[i]].q;
+    if (i > 0) s[i] = s[i - 1] + (q[i] - q[i - 1]).norm();
+  }
+  const auto slope = pchipSlopes(q, s);
+  // At each knot the curve's slope, and its second derivative on the piece that leaves it (the
+  // piece that arrives, at the last knot); the two sides differ, the curve is C1.
+  auto curvature = [&](std::size_t k, bool leaving) -> VectorXd {
+    const std::size_t a = leaving ? k : k - 1;
+    const double h = s[a + 1] - s[a];
+    const VectorXd d = (q[a + 1] - q[a]) / h;
+    return leaving ? VectorXd((6.0 * d - 4.0 * slope[a] - 2.0 * slope[a + 1]) / h) : VectorXd((-6.0 * d + 2.0 * slope[a] + 4.0 * slope[a + 1]) / h);
+  };
+  std::vector<GridPoint> g(n);
+  std::vector<VectorXd> arriving(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    g[i].d1 = slope[i];
+    g[i].d2 = curvature(i, i + 1 < n);
+    arriving[i] = i > 0 ? curvature(i, false) : g[i].d2;
+    double x = std::numeric_limits<double>::infinity();
+    for (Index j = 0; j < dims; ++j)
+      if (std::abs(g[i].d1[j]) > 1e-12) x = std::min(x, std::pow(vmax[j] / std::abs(g[i].d1[j]), 2));
+    // Where every joint turns back at once the curve's slope is 0 and the speed bound comes
+    // from the accelerations alone.
+    g[i].x_max = std::min(x, 1e12);
+  }
+  // Backward: the largest squared speed at each knot from which the rest can still stop at
+  // the end (every x down to 0 is then too: the robot can always stay at rest).
+  std::vector<double> reach(n, 0.0);
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const double ds = s[i + 1] - s[i];
+    auto feasible = [&](double x) { return !uInterval(g[i], amax, x, ds, reach[i + 1]).empty(); };
+    if (!feasible(0.0)) return false;
+    double lo = 0.0, hi = g[i].x_max;
+    if (feasible(hi)) {
+      lo = hi;
+    } else {
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (feasible(mid) ? lo : hi) = mid;
+      }
+    }
+    reach[i] = lo;
+  }
+  // Forward: from rest, the largest path acceleration that stays controllable.
+  std::vector<double> x(n, 0.0), u(n, 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double ds = s[i + 1] - s[i];
+    const auto r = uInterval(g[i], amax, x[i], ds, reach[i + 1]);
+    u[i] = r.empty() ? std::min(r.hi, r.lo) : r.hi;
+    x[i + 1] = std::clamp(x[i] + 2.0 * ds * u[i], 0.0, reach[i + 1]);
+    u[i] = (x[i + 1] - x[i]) / (2.0 * ds);
+  }
+  {
+    const auto r = uInterval(g[n - 1], amax, 0.0, 0.0, 0.0);
+    u[n - 1] = std::clamp(u[n - 2], r.lo, r.hi);
+  }
+  std::vector<double> t(n, start_time);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double v = std::sqrt(x[i]) + std::sqrt(x[i + 1]);
+    if (!(v > 1e-12)) return false;
+    t[i + 1] = t[i] + 2.0 * (s[i + 1] - s[i]) / v;
+  }
+  // At a knot the path acceleration changes (u is constant between knots) and so does the
+  // curve's second derivative: a waypoint gets the mean of the accelerations on its two sides.
+  std::vector<VectorXd> qd(n), qdd(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    qd[k] = g[k].d1 * std::sqrt(x[k]);
+    const VectorXd leave = g[k].d1 * u[k] + g[k].d2 * x[k];
+    const VectorXd arrive = k > 0 ? VectorXd(g[k].d1 * u[k - 1] + arriving[k] * x[k]) : leave;
+    qdd[k] = k + 1 < n ? VectorXd(0.5 * (leave + arrive)) : arrive;
+  }
+  qd.front().setZero();
+  qd.back().setZero();
+  // The executed quintics, sampled at 2 x the validator's samples (a superset of its).
+  auto knotAt = [&](std::size_t k) {
+    plan::Waypoint w;
+    w.time = t[k];
+    w.q = q[k];
+    w.qd = qd[k];
+    w.qdd = qdd[k];
+    return w;
+  };
+  auto sampled = [&](std::size_t k, const auto& visit) {
+    const auto a = knotAt(k), b = knotAt(k + 1);
+    for (int i = 0; i <= 64; ++i) visit(stateBetween(a, b, a.time + (b.time - a.time) * i / 64.0));
+  };
+  // Where a joint rests at a limit, the mean acceleration of the knot where it leaves makes the
+  // quintic on the resting piece swing past the limit: such a piece gets that joint's
+  // accelerations 0 at both its knots (it then stays put).
+  for (int pass = 0;; ++pass) {
+    bool outside = false;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      std::vector<bool> past(static_cast<std::size_t>(dims), false);
+      sampled(k, [&](const JointState& st) {
+        for (Index j = 0; j < dims; ++j)
+          if (st.q[j] < limits.lower[static_cast<std::size_t>(j)] || st.q[j] > limits.upper[static_cast<std::size_t>(j)]) past[static_cast<std::size_t>(j)] = true;
+      });
+      for (Index j = 0; j < dims; ++j)
+        if (past[static_cast<std::size_t>(j)]) outside = true, qdd[k][j] = qdd[k + 1][j] = 0.0;
+    }
+    if (!outside) break;
+    if (pass == 2) return false;
+  }
+  // The quintics may also pass the velocity and acceleration limits where the curve does not:
+  // the whole segment is slowed (time scaled by c: velocities / c, accelerations / c^2).
+  double worst_v = 0.0, worst_a = 0.0;
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    sampled(k, [&](const JointState& st) {
+      for (Index j = 0; j < dims; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        worst_v = std::max(worst_v, std::abs(st.qd[j]) / (limits.velocity[jj] * settings.velocity_scale));
+        worst_a = std::max(worst_a, std::abs(st.qdd[j]) / (limits.acceleration[jj] * settings.acceleration_scale));
+      }
+    });
+  // A margin for the peaks between the samples (their error is of the order 1/64^2).
+  const double c = std::max({1.0, worst_v * 1.001, std::sqrt(worst_a * 1.002)});
+  if (c > 1.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      t[k] = start_time + (t[k] - start_time) * c;
+      qd[k] /= c;
+      qdd[k] /= c * c;
+    }
+  }
+  // Written back; a repeated waypoint takes its knot's values.
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < ws.size(); ++k) {
+    while (i + 1 < n && knot[i + 1] <= k) ++i;
+    ws[k].time = t[i];
+    ws[k].qd = qd[i];
+    ws[k].qdd = qdd[i];
+  }
+  return true;
+}
+
+JointState stateBetween(const plan::Waypoint& a, const plan::Waypoint& b, double time) {
+  const double h = b.time - a.time;
+  const double t = std::clamp(time - a.time, 0.0, std::max(h, 0.0));
+  if (a.qd.size() == 0 || b.qd.size() == 0 || !(h > 0)) {
+    // The straight line at constant speed (an untimed move), or no move at all.
+    const double r = h > 0 ? t / h : 1.0;
+    return {a.q + r * (b.q - a.q), h > 0 ? VectorXd((b.q - a.q) / h) : VectorXd::Zero(a.q.size()), VectorXd::Zero(a.q.size())};
+  }
+  // The quintic with a's and b's position, velocity and acceleration: c0..c2 from a, c3..c5
+  // from what is left to b.
+  const VectorXd d = b.q - a.q - a.qd * h - 0.5 * a.qdd * h * h, dv = b.qd - a.qd - a.qdd * h, da = b.qdd - a.qdd;
+  const double h2 = h * h, h3 = h2 * h;
+  const VectorXd c3 = (10.0 * d - 4.0 * h * dv + 0.5 * h2 * da) / h3;
+  const VectorXd c4 = (-15.0 * d + 7.0 * h * dv - h2 * da) / (h3 * h);
+  const VectorXd c5 = (6.0 * d - 3.0 * h * dv + 0.5 * h2 * da) / (h3 * h2);
+  const double t2 = t * t, t3 = t2 * t;
+  JointState x;
+  x.q = a.q + t * a.qd + 0.5 * t2 * a.qdd + t3 * c3 + t3 * t * c4 + t3 * t2 * c5;
+  x.qd = a.qd + t * a.qdd + 3.0 * t2 * c3 + 4.0 * t3 * c4 + 5.0 * t3 * t * c5;
+  x.qdd = a.qdd + 6.0 * t * c3 + 12.0 * t2 * c4 + 20.0 * t3 * c5;
+  return x;
+}
+
+JointState stateAt(const plan::Plan& plan, double time) {
+  const plan::Waypoint* previous = nullptr;
+  for (const auto& s : plan.segments)
+    for (const auto& w : s.waypoints) {
+      if (previous != nullptr && w.time >= time && w.time > previous->time) return stateBetween(*previous, w, time);
+      if (previous == nullptr && w.time >= time) return {w.q, VectorXd::Zero(w.q.size()), VectorXd::Zero(w.q.size())};
+      previous = &w;
+    }
+  if (previous == nullptr) throw std::invalid_argument("stateAt: the plan has no waypoints");
+  return {previous->q, VectorXd::Zero(previous->q.size()), VectorXd::Zero(previous->q.size())};
+}
+
+void stopAtEachWaypoint(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings) {
+  // The rest-to-rest quintic q = a + (b - a) (10 r^3 - 15 r^4 + 6 r^5), r = t / T, peaks at
+  // 15/8 |b - a| / T in velocity and 10 / sqrt(3) |b - a| / T^2 in acceleration.
+  double t = start_time;
+  for (std::size_t k = 0; k < ws.size(); ++k) {
+    if (k > 0) {
+      double T = 0.0;
+      for (Index j = 0; j < ws[k].q.size(); ++j) {
+        const double d = std::abs(ws[k].q[j] - ws[k - 1].q[j]);
+        const auto jj = static_cast<std::size_t>(j);
+        const double v = limits.velocity[jj] * settings.velocity_scale * settings.limit_margin;
+        const double a = limits.acceleration[jj] * settings.acceleration_scale * settings.limit_margin;
+        T = std::max({T, 1.875 * d / v, std::sqrt(10.0 / std::sqrt(3.0) * d / a)});
+      }
+      t += T;
+    }
+    ws[k].time = t;
+    ws[k].qd = VectorXd::Zero(ws[k].q.size());
+    ws[k].qdd = VectorXd::Zero(ws[k].q.size());
+  }
+}
+
+std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings, const std::set<std::size_t>& exact) {
+  settings.check();
+  std::set<std::size_t> stopped;
+  const auto limits = jointLimits(model, settings);
+  if (settings.timing == Timing::VelocityOnly) {
+    std::vector<double> velocity = limits.velocity;
+    for (auto& s : plan.segments)
+      for (auto& w : s.waypoints) w.qd.resize(0), w.qdd.resize(0);
+    plan::retime(plan, velocity, settings.velocity_scale);
+    return stopped;
+  }
+  double t = 0.0;
+  for (std::size_t i = 0; i < plan.segments.size(); ++i) {
+    auto& ws = plan.segments[i].waypoints;
+    if (ws.empty()) continue;
+    bool timed = false;
+    if (!exact.contains(i)) {
+      auto sub = ws;
+      subdivide(sub, settings.max_step);
+      if (timeOptimal(sub, t, limits, settings)) {
+        ws = std::move(sub);
+        timed = true;
+      }
+    }
+    if (!timed) {
+      stopAtEachWaypoint(ws, t, limits, settings);
+      if (ws.size() > 1) stopped.insert(i);
+    }
+    t = ws.back().time;
+  }
+  return stopped;
+}
+
+}  // namespace tangle::trajectory
