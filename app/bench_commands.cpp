@@ -681,6 +681,7 @@ void addBenchCommands(CLI::App& app) {
   build->add_option("--scene", b.scene, "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
   build->add_option("--json", b.json, "write one record per run as JSON");
   build->callback([] { benchBuild(b); });
+  addReplanBench(bench);
 }
 
 }  // namespace tangle::app

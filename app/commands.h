@@ -18,6 +18,8 @@ void addSceneCommands(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addRoadmapCommands(CLI::App& app);
 void addBenchCommands(CLI::App& app);
+/// `tangle bench replan` (bench_replan.cpp), under `bench`.
+void addReplanBench(CLI::App* bench);
 void addRobotCommands(CLI::App& app);
 void addPlanCommands(CLI::App& app);
 void addServeCommand(CLI::App& app);

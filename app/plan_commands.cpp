@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/manipulation/Replan.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/util/AtomicFile.h"
 #include "tangle/validation/PlanValidator.h"
@@ -82,10 +83,10 @@ struct ValidateOptions {
 
 // Outputs are checked before any planning: none may be an input or another output, and each
 // must be writable where it is named.
-void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
-  std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
-  if (!o.html.empty()) outputs.emplace_back("--html", o.html);
-  const std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file, problem.scene->object.grasps_file};
+void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs, const scene::Problem& problem,
+                  const std::vector<std::filesystem::path>& more_inputs = {}) {
+  std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file, problem.scene->object.grasps_file};
+  inputs.insert(inputs.end(), more_inputs.begin(), more_inputs.end());
   auto same = [](const std::filesystem::path& a, const std::filesystem::path& b) {
     std::error_code ec;
     if (a.empty() || b.empty()) return false;
@@ -103,6 +104,65 @@ void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
     const auto parent = std::filesystem::absolute(file).parent_path();
     if (!std::filesystem::is_directory(parent, ec)) throw scene::SceneError(file, 0, flag, "no such folder: " + parent.string());
   }
+}
+
+void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
+  std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
+  if (!o.html.empty()) outputs.emplace_back("--html", o.html);
+  checkOutputs(outputs, problem);
+}
+
+struct ReplanOptions {
+  std::string problem, plan, scene, output, stitched, strategy = "lazy";
+  RobotChoice robot;
+  TimingChoice timing;
+  double at = 0.0, time_limit = 0.0;
+  std::uint32_t seed = 1;
+  bool quiet = false;
+};
+
+void runReplan(const ReplanOptions& o) {
+  const auto strategy = manipulation::strategyFromString(o.strategy);
+  if (!strategy) throw scene::SceneError("--strategy", 0, "", "expected lazy or paper, got '" + o.strategy + "'");
+  auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
+  std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
+  if (!o.stitched.empty()) outputs.emplace_back("--stitched", o.stitched);
+  checkOutputs(outputs, problem, {o.plan});
+  if (o.time_limit > 0) problem.time_limit = o.time_limit;
+  const auto old = plan::loadPlan(o.plan);
+  const auto robot_files = o.robot.filesFor(problem);
+  const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
+  robot::requireGrippingArms(*model, problem.rest_state);
+  if (old.problem != problem.name) throw scene::SceneError(o.plan, 0, "problem", "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
+  if (!(o.at < old.duration())) throw scene::SceneError("--at", 0, "", "the plan's motion ends at " + std::to_string(old.duration()) + " s: nothing is left after " + std::to_string(o.at) + " s");
+  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  manipulation::ManipulationSettings settings;
+  settings.search.strategy = *strategy;
+  settings.seed = o.seed;
+  settings.search.time_limit = problem.time_limit;
+  settings.timing = o.timing.settings();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](const std::string& m) {
+    if (!o.quiet)
+      std::fprintf(stderr, "[%6.2f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
+  };
+  const auto r = manipulation::replanFrom(old, o.at, problem, model, grasps, roadmap, settings, progress);
+  // The plan does not fit the problem, the robot or its own holds: bad input (exit 2).
+  if (r.status == manipulation::ManipulationStatus::BadInput) throw scene::SceneError(o.plan, 0, "", r.reason);
+  if (!r.success()) {
+    std::fprintf(stderr, "error: %s: no rest from t = %.3f s (%s): %s [%.2f s]\n", problem.name.c_str(), r.cut_time, manipulation::toString(r.status),
+                 r.reason.c_str(), r.planning_time_s);
+    setExitCode(1);
+    return;
+  }
+  plan::savePlan(r.rest, o.output);
+  if (!o.stitched.empty()) plan::savePlan(r.stitched, o.stitched);
+  std::printf("%s: replanned from t = %.3f s (segment %zu, the object %s) in %.2f s: %zu segments, %.1f s of motion -> %s; "
+              "the stitched plan is valid in %s (%.1f s of motion)%s%s\n",
+              problem.name.c_str(), r.cut_time, r.cut_segment, r.hold ? ("held by " + r.hold->arm).c_str() : "resting", r.planning_time_s,
+              r.rest.segments.size(), r.rest.duration(), o.output.c_str(), problem.scene->name.c_str(), r.stitched.duration(),
+              o.stitched.empty() ? "" : " -> ", o.stitched.c_str());
 }
 
 void runPlan(const PlanOptions& o) {
@@ -225,6 +285,25 @@ void addPlanCommands(CLI::App& app) {
   plan->callback([] { runPlan(p); });
 
   static ValidateOptions v;
+  static ReplanOptions rp;
+  auto* replan = app.add_subcommand("replan", "Plan the rest of a plan from where the robot is at a time along it, in a changed scene; "
+                                              "the plan up to there and the rest, stitched, validated in that scene");
+  replan->add_option("PROBLEM", rp.problem, "the problem the plan was made for (file, or a bundled problem's name)")->required();
+  replan->add_option("PLAN", rp.plan, "the plan being executed")->required();
+  replan->add_option("--at", rp.at, "seconds along the plan: the rest starts at its last free or carrying waypoint at or before this")
+      ->required()
+      ->check(finiteIn(0, 1e9));
+  replan->add_option("--scene", rp.scene, "the changed scene (an obstacle appeared); default: the problem's");
+  replan->add_option("-o,--output", rp.output, "the rest, from the reached state (time 0 there), as a plan file")->required();
+  replan->add_option("--stitched", rp.stitched, "also write the whole plan: the old one up to the reached state, then the rest");
+  replan->add_option("--seed", rp.seed, "random seed")->capture_default_str();
+  replan->add_option("--strategy", rp.strategy, "lazy or paper")->capture_default_str();
+  replan->add_option("--time-limit", rp.time_limit, "seconds for the rest (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  rp.robot.addOptions(replan);
+  rp.timing.addOptions(replan);
+  replan->add_flag("-q,--quiet", rp.quiet, "no progress lines");
+  replan->callback([] { runReplan(rp); });
+
   auto* validate = app.add_subcommand("validate", "Check a plan independently: collisions, limits, continuity, holding, start and goal");
   validate->add_option("PROBLEM", v.problem, "problem file, or a bundled problem's name")->required();
   validate->add_option("PLAN", v.plan, "plan file")->required();

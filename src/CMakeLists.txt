@@ -40,6 +40,7 @@ add_library(tangle_core
   tangle/manipulation/ManipulationPlanner.cpp
   tangle/manipulation/RobotPlacement.cpp
   tangle/manipulation/PutDown.cpp
+  tangle/manipulation/Replan.cpp
   tangle/plan/Plan.cpp
   tangle/trajectory/TimeParameterization.cpp
   tangle/util/AtomicFile.cpp

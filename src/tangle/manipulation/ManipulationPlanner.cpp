@@ -1,4 +1,5 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/object_planning/PathCheck.h"
 
 #include <array>
 #include <chrono>
@@ -302,6 +303,54 @@ class HandoverSpace final : public SearchSpace {
     return nodes_.size() - 1;
   }
 
+  std::optional<std::size_t> startHeld(int arm, std::size_t grasp_index) override {
+    const auto& f = follows_.at(std::make_tuple(std::size_t{0}, arm, grasp_index, std::size_t{0}));
+    const auto& info = arms_[static_cast<std::size_t>(arm)];
+    const Grasp& grasp = grasps_.grasps[grasp_index];
+    const std::vector<plan::Hold> hold{{info.group, grasp.name}};
+    pending_.clear();
+    Eigen::VectorXd q = start_;
+    std::vector<plan::Segment> segments;
+    setHolds(hold, path_[0]);
+    // The other arms open their hands and tuck away, as the follow was measured with them.
+    for (int other = 0; other < arms(); ++other) {
+      if (other == arm) continue;
+      const auto& oa = arms_[static_cast<std::size_t>(other)];
+      const auto& og = model_->group(oa.group);
+      if (std::abs(q[oa.finger] - grasps_.finger_open) > 1e-9) {
+        auto open = fingerSegment(plan::SegmentKind::Release, oa, q, {grasps_.finger_open}, hold);
+        if (!open) {
+          report("  the gripper of " + oa.group + " cannot open where it is");
+          return std::nullopt;
+        }
+        segments.push_back(std::move(*open));
+      }
+      const Eigen::VectorXd goal = robot::groupValues(og, tucked_);
+      if ((robot::groupValues(og, q) - goal).cwiseAbs().maxCoeff() > 1e-9) {
+        auto r = planArm(og.name, q, robot::groupValues(og, q), goal);
+        if (!r.success()) {
+          report("  tucking " + og.name + " while " + info.group + " holds the object: " + r.reason);
+          return std::nullopt;
+        }
+        segments.push_back(armSegment(plan::SegmentKind::Transit, og, q, r.path, hold));
+      }
+    }
+    Node node;
+    node.q = q;
+    node.segments = std::move(segments);
+    node.follow = &f;
+    node.arm = arm;
+    node.grasp = grasp_index;
+    node.at = 0;
+    node.held_at_start = true;
+    node.unchecked = std::move(pending_);
+    pending_.clear();
+    nodes_.push_back(std::move(node));
+    report(format("%s %s holds the object where it starts and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
+                  f.followed - 1, path_.size() - 1));
+    return nodes_.size() - 1;
+  }
+
   bool finish(const SearchNode& node) override {
     const auto& info = arms_[static_cast<std::size_t>(node.arm)];
     const auto& group = model_->group(info.group);
@@ -417,7 +466,9 @@ class HandoverSpace final : public SearchSpace {
       Eigen::VectorXd q = n.q;
       const auto& group = model_->group(info.group);
       for (std::size_t k = n.at; k <= end; ++k) {
-        robot::setGroupValues(group, n.follow->arm[k - n.at], q);
+        // A hold the object starts in begins exactly where the robot is (the follow's first
+        // state is IK there, within its tolerance).
+        if (!(n.held_at_start && k == n.at)) robot::setGroupValues(group, n.follow->arm[k - n.at], q);
         transfer.waypoints.push_back({0.0, q, objectPose(q, transfer.held_by), {}, {}});
       }
       out.push_back(std::move(transfer));
@@ -444,6 +495,7 @@ class HandoverSpace final : public SearchSpace {
     std::size_t grasp = 0;
     std::size_t at = 0;
     std::vector<UncheckedPath> unchecked;  // arm paths to certify before it is followed (confirm)
+    bool held_at_start = false;            // the hold the object starts in (startHeld), not a take-over
   };
 
   void report(const std::string& message) const {
@@ -763,6 +815,21 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       const Eigen::VectorXd start = startConfiguration(*model, problem);
       if (!model->withinLimits(start)) return "the robot's start configuration is outside its joint limits";
       robot::RobotCollision check(model, *problem.scene, problem.start);
+      if (settings.start_hold) {
+        // Held: the object rides with the holding hand, which may touch it.
+        const auto arms = robot::grippingArms(*model);
+        const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
+        const auto g = std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
+        if (arm == arms.end()) return "the arm holding the object at the start, '" + settings.start_hold->arm + "', is no gripping arm of robot " + model->name();
+        if (g == grasps.grasps.end()) return "the grasp holding the object at the start, '" + settings.start_hold->grasp + "', is not in the grasp set";
+        const auto& group = model->group(arm->group);
+        const geometry::Pose held = robot::tipPose(*model, group, start) * g->object_T_tool.inverse(Eigen::Isometry);
+        const double off = (held.translation() - problem.start.translation()).norm(), turned = geometry::rotationAngle(held, problem.start);
+        if (off > settings.validation.position_tolerance || turned > settings.validation.angle_tolerance)
+          return format("%s with grasp %s does not hold the object at the problem's start (%.2f mm, %.2f deg off)", arm->group.c_str(), g->name.c_str(),
+                        1e3 * off, turned * 180.0 / M_PI);
+        check.attachObject(group.tip_link, g->object_T_tool.inverse(Eigen::Isometry), arm->gripper_links);
+      }
       check.setPositions(start);
       if (const auto c = check.firstContact()) return "the robot's start configuration is in collision: " + c->a + " touches " + c->b;
     } catch (const std::out_of_range& e) {
@@ -778,6 +845,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     if (spec->max_turn) placing.max_turn = *spec->max_turn;
     if (!spec->joints.empty()) placing.joints = spec->joints;
   }
+  if (settings.start_hold) placing.search = false;  // it holds the object: it stays where it stands
   if (!placing.search)
     if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad);
 
@@ -887,7 +955,51 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     }
   };
 
-  auto object = objectPath(settings.seed);
+  // The path given to try first, as it is where the scene leaves it free, else up to a few
+  // states before where it is blocked and level 1's path on from there.
+  auto givenPath = [&]() -> std::optional<object_planning::QueryResult> {
+    const auto& given = settings.first_object_path;
+    if (given.size() < 2) return std::nullopt;
+    const auto tc = Clock::now();
+    const auto check = object_planning::checkObjectPath(*problem.scene, given);
+    plan.stats.object_planning_time_s += since(tc);
+    object_planning::QueryResult r;
+    r.status = object_planning::QueryStatus::Success;
+    std::size_t keep = given.size() - 1;
+    if (!check.valid) {
+      keep = check.segment > 10 ? check.segment - 10 : 0;
+      std::vector<geometry::Pose> stops{to_frame * given[keep]};
+      std::size_t passed = 0, w = 0;
+      while (passed < problem.via.size()) {
+        while (w <= keep && !((given[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
+                              geometry::rotationAngle(given[w], problem.via[passed]) <= settings.validation.angle_tolerance))
+          ++w;
+        if (w > keep) break;
+        ++passed;
+      }
+      for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
+      stops.push_back(to_frame * problem.goal);
+      query_settings.seed = settings.seed;
+      query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+      const auto tq = Clock::now();
+      r = query.query(stops, query_settings);
+      plan.stats.object_planning_time_s += since(tq);
+      report(format("the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
+                    r.success() ? format(": level 1 plans on from state %zu", keep).c_str() : ("; level 1 from before it: " + r.reason).c_str()));
+      if (!r.success()) return std::nullopt;
+      r.dense.erase(r.dense.begin());  // given[keep] again
+    }
+    std::vector<geometry::Pose> dense;
+    for (std::size_t i = 0; i <= keep; ++i) dense.push_back(to_frame * given[i]);
+    for (std::size_t i = 1; i <= keep; ++i) r.length += query.fullSpace().distance(dense[i - 1], dense[i]);
+    dense.insert(dense.end(), r.dense.begin(), r.dense.end());
+    r.dense = std::move(dense);
+    r.waypoints.insert(r.waypoints.begin(), r.dense.front());
+    if (check.valid) r.waypoints.push_back(r.dense.back());
+    return r;
+  };
+  auto object = givenPath().value_or(object_planning::QueryResult{});
+  if (!object.success()) object = objectPath(settings.seed);
   if (!object.success())
     return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
                 "object path: " + object.reason);
@@ -1020,6 +1132,15 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     // Level 2: grasps along it. A stall asks for what to try next (more grasps, a path
     // around the stretch); the search ends for it only when there is something.
     SearchSettings search = settings.search;
+    if (settings.start_hold) {
+      const auto arms = robot::grippingArms(*model);
+      const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
+      const auto g = std::find_if(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
+      if (g == all.grasps.end())
+        return done(ManipulationStatus::BadInput, "the grasp holding the object at the start, '" + settings.start_hold->grasp +
+                                                      "', presses deeper into the object than the validator allows for this hand");
+      search.initial_hold = std::make_pair(static_cast<int>(arm - arms.begin()), static_cast<std::size_t>(g - all.grasps.begin()));
+    }
     space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats, carries);
     search.time_limit = std::max(0.0, overall - since(t0));
     std::size_t idle = 0;  // stalls in a row with nothing left to try

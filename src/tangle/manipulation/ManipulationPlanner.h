@@ -74,6 +74,17 @@ struct ManipulationSettings {
   /// default (trajectory/TimeParameterization.h); a segment whose smooth curve the validator
   /// rejects stops at each waypoint instead.
   trajectory::TimingSettings timing;
+  /// The object starts held by this arm (`arm`) with this grasp (`grasp`, of the grasp set),
+  /// the robot where the problem starts it: replanning from a reached state (Replan.h). The
+  /// chain of grasps begins with that hold instead of a first take-over; the hold must put the
+  /// object at the problem's start (within the validator's tolerances), else BadInput. The
+  /// robot then stays where it stands (no placement search).
+  std::optional<plan::Hold> start_hold;
+  /// An object path to try first (world poses from the problem's start, dense): the rest of
+  /// an object path being executed (Replan.h). Checked in the problem's scene by level 1's
+  /// independent path check; where it is blocked, level 1 plans on from a few states before
+  /// the block. Level 1 is asked as usual when it does not do.
+  std::vector<geometry::Pose> first_object_path;
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Check the plan with the independent validator before reporting success (its time is
   /// stats.validation_time_s, not part of total_time_s).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace tangle::manipulation {
@@ -182,7 +183,24 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
     result.reason = "the object path is empty";
     return result;
   }
-  if (dfs.expand(SearchNode{})) {
+  if (settings.initial_hold) {
+    // The hold the object starts in is the chain's first node; it is not chosen, only followed.
+    const auto [arm, grasp] = *settings.initial_hold;
+    if (arm < 0 || arm >= space.arms() || grasp >= space.grasps()) throw std::invalid_argument("searchGrasps: the initial hold names no arm or grasp of the space");
+    ++result.follows;
+    const std::size_t length = space.followLength(SearchNode{}, arm, grasp, 0);
+    const auto id = length > 0 ? space.startHeld(arm, grasp) : std::nullopt;
+    if (!id) {
+      result.reason = length == 0 ? "the hand that holds the object where it starts cannot carry it along the path from there"
+                                  : "the other arms cannot tuck away while the object is held where it starts";
+      return result;
+    }
+    result.chain.push_back(SearchNode{});
+    if (dfs.expand(SearchNode{*id, arm, grasp, 0, length})) {
+      result.status = SearchStatus::Success;
+      return result;
+    }
+  } else if (dfs.expand(SearchNode{})) {
     result.status = SearchStatus::Success;
     return result;
   }

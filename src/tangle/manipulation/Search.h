@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tangle::manipulation {
@@ -67,6 +68,11 @@ class SearchSpace {
   virtual bool confirm(const SearchNode& /*node*/) { return true; }
   /// \brief Plans the release at the goal and the retreat; false when it cannot.
   virtual bool finish(const SearchNode& node) = 0;
+  /// \brief When the object starts held (replanning from a reached state): the node of `arm`
+  ///        holding it with `grasp` at path state 0 where the robot starts (its other arms
+  ///        tucked away first), measured by followLength from the root; nothing when the
+  ///        space cannot (the default) or the other arms cannot tuck.
+  virtual std::optional<std::size_t> startHeld(int /*arm*/, std::size_t /*grasp*/) { return std::nullopt; }
   /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
   ///        the other arms tucked away (a necessary condition of every take-over there, and a
   ///        cheap one). The lazy strategy asks it before following any grasp there.
@@ -103,6 +109,9 @@ struct SearchSettings {
   /// machine or build stalls where a faster one does.
   std::size_t stall_take_overs = 0;
   std::function<bool(std::size_t farthest)> on_stall;
+  /// The object starts held by this arm with this grasp (index into the space's grasps):
+  /// the chain begins with that hold (SearchSpace::startHeld) instead of a first take-over.
+  std::optional<std::pair<int, std::size_t>> initial_hold;
   /// When set and true, the search stops as at its time limit (a person pressed Cancel, the
   /// server is shutting down); read, never written, by the search. Owned by the caller.
   const std::atomic<bool>* cancel = nullptr;

@@ -1,0 +1,200 @@
+#include "tangle/manipulation/Replan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "tangle/collision/Shape.h"
+#include "tangle/object_planning/PathCheck.h"
+#include "tangle/trajectory/TimeParameterization.h"
+
+namespace tangle::manipulation {
+
+namespace {
+
+std::string format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+bool near(const geometry::Pose& a, const geometry::Pose& b, const validation::ValidationSettings& v) {
+  return (a.translation() - b.translation()).norm() <= v.position_tolerance && geometry::rotationAngle(a, b) <= v.angle_tolerance;
+}
+
+}  // namespace
+
+ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                        const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
+                        const ProgressFn& progress) {
+  ReplanResult r;
+  auto bad = [&](const std::string& why) {
+    r.status = ManipulationStatus::BadInput;
+    r.reason = why;
+    return r;
+  };
+  if (plan.segments.empty()) return bad("the plan has no segments");
+  if (!std::isfinite(at) || at < 0.0 || at >= plan.duration())
+    return bad(format("the time to replan from, %g s, is not within the plan's motion [0, %.3f) s", at, plan.duration()));
+  if (plan.robot != model->name()) return bad("the plan is for robot " + plan.robot + ", not " + model->name());
+  if (plan.variables.size() != model->variables().size()) return bad("the plan's variables are not robot " + model->name() + "'s");
+  for (std::size_t v = 0; v < plan.variables.size(); ++v)
+    if (plan.variables[v] != model->variables()[v].name) return bad("the plan's variable " + plan.variables[v] + " is not robot " + model->name() + "'s");
+
+  // Where the robot stops: the last waypoint at or before `at` of a transit or a transfer (the
+  // plan's first waypoint, at the latest).
+  std::size_t cut_i = 0, cut_k = 0;
+  for (std::size_t i = 0; i < plan.segments.size(); ++i) {
+    const auto& s = plan.segments[i];
+    const bool free_or_carried = s.kind == plan::SegmentKind::Transit || s.kind == plan::SegmentKind::Transfer;
+    for (std::size_t k = 0; k < s.waypoints.size(); ++k)
+      if (free_or_carried && s.held_by.size() <= 1 && s.waypoints[k].time <= at + 1e-9) cut_i = i, cut_k = k;
+  }
+  const auto& cut = plan.segments[cut_i].waypoints[cut_k];
+  r.cut_time = cut.time;
+  r.cut_segment = cut_i;
+  if (!plan.segments[cut_i].held_by.empty() && !(cut_i == 0 && cut_k == 0)) r.hold = plan.segments[cut_i].held_by.front();
+  if (progress)
+    progress(format("replanning from t = %.3f s (segment %zu, %s; the object %s)", cut.time, cut_i, plan::toString(plan.segments[cut_i].kind),
+                    r.hold ? ("held by " + r.hold->arm + " with " + r.hold->grasp).c_str() : "resting"));
+
+  // The task from there: the object where it is, the robot as it is, the via poses not passed.
+  scene::Problem rest = problem;
+  rest.start = cut.object;
+  rest.start_label = "reached";
+  rest.robot_start.state.clear();
+  rest.robot_start.joints.clear();
+  for (std::size_t v = 0; v < plan.variables.size(); ++v) rest.robot_start.joints[plan.variables[v]] = cut.q[static_cast<Eigen::Index>(v)];
+  rest.robot_pose = plan.robot_pose ? *plan.robot_pose : problem.robotPose();
+  rest.robot_placement.reset();
+  std::size_t passed = 0;
+  {
+    std::vector<const plan::Waypoint*> before;
+    for (std::size_t i = 0; i <= cut_i; ++i)
+      for (std::size_t k = 0; k < plan.segments[i].waypoints.size() && (i < cut_i || k <= cut_k); ++k) before.push_back(&plan.segments[i].waypoints[k]);
+    std::size_t w = 0;
+    while (passed < problem.via.size()) {
+      while (w < before.size() && !near(before[w]->object, problem.via[passed], settings.validation)) ++w;
+      if (w == before.size()) break;
+      ++passed;
+    }
+  }
+  auto drop = [&](auto& v) { v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(passed, v.size()))); };
+  drop(rest.via);
+  drop(rest.via_labels);
+  drop(rest.via_frames);
+  r.rest_problem = rest;
+
+  // The grasps the plan used, its own (generated) ones too.
+  GraspSet all = grasps;
+  for (const auto& g : plan.grasps)
+    if (std::none_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; })) {
+      Grasp grasp;
+      grasp.name = g.name;
+      grasp.object_T_tool = g.object_T_tool;
+      grasp.finger_closed = g.finger_closed;
+      all.grasps.push_back(grasp);
+    }
+  ManipulationSettings s = settings;
+  s.start_hold = r.hold;
+  s.placement.search = false;
+  // The object path the plan was carrying the object along, from the reached state on: tried
+  // first (where the changed scene blocks it, level 1 plans on from before the block).
+  s.first_object_path.clear();
+  for (std::size_t i = cut_i; i < plan.segments.size(); ++i)
+    for (std::size_t k = i == cut_i ? cut_k : 0; k < plan.segments[i].waypoints.size(); ++k) {
+      const auto& o = plan.segments[i].waypoints[k].object;
+      if (s.first_object_path.empty() || !s.first_object_path.back().isApprox(o, 1e-12)) s.first_object_path.push_back(o);
+    }
+  auto planned = planManipulation(rest, model, all, std::move(roadmap), s, progress);
+  r.planning_time_s = planned.plan.stats.total_time_s;
+  r.rest = planned.plan;
+  if (!planned.success()) {
+    r.status = planned.status;
+    r.reason = planned.reason;
+    return r;
+  }
+
+  // Stitched: the old plan up to the cut, its last segment timed again to stop there (it was
+  // timed to go on), then the rest.
+  const bool timed = cut.qd.size() > 0;
+  auto stitch = [&](bool stop_at_each) {
+    plan::Plan st = plan;
+    st.segments.resize(cut_i + 1);
+    auto& ws = st.segments[cut_i].waypoints;
+    ws.resize(cut_k + 1);
+    if (timed) {
+      const auto limits = trajectory::jointLimits(*model, settings.timing);
+      if (ws.size() < 2) {
+        ws.back().qd.setZero();
+        ws.back().qdd.setZero();
+      } else if (stop_at_each || !trajectory::timeOptimal(ws, ws.front().time, limits, settings.timing)) {
+        trajectory::stopAtEachWaypoint(ws, ws.front().time, limits, settings.timing);
+      }
+    }
+    const double end = ws.back().time;
+    for (auto seg : planned.plan.segments) {
+      for (auto& w : seg.waypoints) w.time += end;
+      st.segments.push_back(std::move(seg));
+    }
+    for (const auto& g : planned.plan.grasps)
+      if (std::none_of(st.grasps.begin(), st.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == g.name; })) st.grasps.push_back(g);
+    st.stats = planned.plan.stats;
+    return st;
+  };
+  r.stitched = stitch(false);
+  r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
+  if (!r.validation.valid() && timed) {
+    const double from = r.stitched.segments[cut_i].waypoints.front().time, to = r.stitched.segments[cut_i].waypoints.back().time;
+    if (std::any_of(r.validation.violations.begin(), r.validation.violations.end(), [&](const auto& v) { return v.time >= from - 1e-9 && v.time <= to + 1e-9; })) {
+      r.stitched = stitch(true);
+      r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
+    }
+  }
+  if (r.validation.valid()) {
+    r.status = ManipulationStatus::Success;
+  } else {
+    const auto& v = r.validation.violations.front();
+    r.status = ManipulationStatus::InvalidPlan;
+    r.reason = format("the stitched plan fails the independent validator: %zu violations, the first at t = %.3f s: %s: %s", r.validation.violation_count,
+                      v.time, v.kind.c_str(), v.message.c_str());
+  }
+  return r;
+}
+
+std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const plan::Plan& plan, double at, const scene::Problem& problem,
+                                                                          std::shared_ptr<const robot::RobotModel> model, double radius,
+                                                                          std::size_t tries) {
+  const auto mesh = collision::surfaceMesh(problem.scene->object.shape.shape);
+  if (!mesh || mesh->vertices.empty()) return std::nullopt;
+  std::vector<geometry::Pose> ahead;  // where the object moves after `at` + 0.5 s
+  for (const auto& s : plan.segments)
+    for (const auto& w : s.waypoints)
+      if (w.time > at + 0.5 && (ahead.empty() || !ahead.back().isApprox(w.object, 1e-9))) ahead.push_back(w.object);
+  const std::size_t n = std::min(tries, ahead.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& pose = ahead[i * ahead.size() / n];
+    Eigen::Vector3d top = pose * mesh->vertices.front();
+    for (const auto& v : mesh->vertices)
+      if ((pose * v).z() > top.z()) top = pose * v;
+    auto changed = std::make_shared<scene::Scene>(*problem.scene);
+    scene::Obstacle o;
+    o.name = "appeared";
+    o.shape.type = "sphere";
+    o.shape.shape = collision::Sphere{radius};
+    o.pose = geometry::Pose::Identity();
+    o.pose.translation() = top;
+    changed->obstacles.push_back(o);
+    if (!object_planning::checkObjectPath(*changed, {problem.start, problem.start}).valid) continue;
+    if (!object_planning::checkObjectPath(*changed, {problem.goal, problem.goal}).valid) continue;
+    scene::Problem p = problem;
+    p.scene = changed;
+    const auto report = validation::validatePlan(plan, p, model);
+    const auto first = std::find_if(report.violations.begin(), report.violations.end(), [](const validation::Violation& v) { return v.kind == "collision"; });
+    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos) continue;
+    return changed;
+  }
+  return std::nullopt;
+}
+
+}  // namespace tangle::manipulation
