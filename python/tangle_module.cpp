@@ -8,10 +8,12 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/manipulation/Replan.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneError.h"
@@ -209,6 +211,48 @@ PYBIND11_MODULE(_tangle, m) {
       py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale,
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
+
+  py::class_<manipulation::ReplanResult>(m, "ReplanResult", "The rest of a plan planned again from a reached state (tangle.replan)")
+      .def_property_readonly("success", &manipulation::ReplanResult::success)
+      .def_property_readonly("status", [](const manipulation::ReplanResult& r) { return std::string(manipulation::toString(r.status)); })
+      .def_readonly("reason", &manipulation::ReplanResult::reason)
+      .def_readonly("cut_time", &manipulation::ReplanResult::cut_time, "[s] in the old plan: where the rest begins")
+      .def_property_readonly("held_by", [](const manipulation::ReplanResult& r) -> py::object {
+        if (!r.hold) return py::none();
+        return py::str(r.hold->arm);
+      })
+      .def_readonly("rest", &manipulation::ReplanResult::rest, "from the reached state (time 0) to the goal")
+      .def_readonly("stitched", &manipulation::ReplanResult::stitched, "the old plan up to the reached state, then the rest")
+      .def_readonly("planning_time", &manipulation::ReplanResult::planning_time_s)
+      .def("__bool__", &manipulation::ReplanResult::success)
+      .def("__repr__", [](const manipulation::ReplanResult& r) {
+        return std::string("<tangle.ReplanResult ") + manipulation::toString(r.status) + (r.reason.empty() ? "" : ": " + r.reason) + ">";
+      });
+  m.def(
+      "replan",
+      [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy, double time_limit) {
+        const auto s = manipulation::strategyFromString(strategy);
+        if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
+        if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
+          throw scene::SceneError("time_limit", 0, "", "expected 0 (the problem's) or a number of seconds up to 86400");
+        if (!std::isfinite(at)) throw scene::SceneError("at", 0, "", "expected a number of seconds along the plan");
+        manipulation::ManipulationSettings settings;
+        settings.seed = seed;
+        settings.search.strategy = *s;
+        scene::Problem problem = t.problem;
+        if (time_limit > 0) problem.time_limit = time_limit;
+        settings.search.time_limit = problem.time_limit;
+        manipulation::ReplanResult r;
+        {
+          py::gil_scoped_release release;
+          r = manipulation::replanFrom(p, at, problem, t.robot, t.grasps, t.roadmap, settings);
+        }
+        if (r.status == manipulation::ManipulationStatus::BadInput) throw scene::SceneError("plan", 0, "", r.reason);
+        return r;
+      },
+      py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("at"), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
+      "Plans the rest of `plan` from the robot's state `at` seconds along it, in the task's scene (load the task with scene= the "
+      "changed scene); the stitched plan is validated there. The GIL is released meanwhile.");
 
   // The independent validator, on a plan in memory or on a plan file (read by the validator's
   // own reader, not load_plan's).

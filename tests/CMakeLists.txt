@@ -24,6 +24,7 @@ add_executable(tangle_tests
   manipulation/test_follow.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
+  manipulation/test_replan.cpp
   benchmark/test_bench_report.cpp
   viewer/test_viewer.cpp
   trajectory/test_time_parameterization.cpp

@@ -182,3 +182,18 @@ def test_a_one_armed_robot_puts_the_ring_down_to_change_grasps():
     without = tangle.plan(one_arm, seed=6, put_downs=0, more_grasp_rounds=1)
     assert not without.success
     assert without.status == "no_grasp_sequence", without.reason
+
+
+def test_replanning_from_half_time_goes_on_from_where_the_robot_is(takeout):
+    first = tangle.plan(takeout, seed=1).plan
+    at = first.duration / 2
+    r = tangle.replan(takeout, first, at=at, seed=1)
+    assert r.success, r.reason
+    assert r.cut_time <= at
+    cut = np.where(np.abs(first.times - r.cut_time) < 1e-12)[0][0]
+    assert np.array_equal(r.rest.q[0], first.q[cut])
+    assert np.allclose(r.rest.object[0], first.object[cut])
+    assert r.rest.times[0] == 0
+    assert tangle.validate(takeout, r.stitched)["valid"]
+    with pytest.raises(ValueError, match="not within the plan"):
+        tangle.replan(takeout, first, at=first.duration + 1)

@@ -48,6 +48,12 @@ class ScriptedSpace final : public SearchSpace {
     ++finished;
     return true;
   }
+  std::optional<std::size_t> startHeld(int arm, std::size_t grasp) override {
+    started_held.emplace_back(arm, grasp);
+    return can_start_held ? std::optional<std::size_t>(++nodes_) : std::nullopt;
+  }
+  std::vector<std::pair<int, std::size_t>> started_held;
+  bool can_start_held = true;
 
   std::vector<std::tuple<int, std::size_t, std::size_t>> planned, confirmed;
   std::set<std::size_t> followed;  // states where a follow was measured
@@ -330,4 +336,32 @@ TEST(Search, ThePaperStrategyConfirmsOnlyTheTakeOversItFollows) {
   EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 1, 0}}));
   EXPECT_EQ(space.planned.size(), 3u);
   EXPECT_EQ(space.confirmed, (std::vector<std::tuple<int, std::size_t, std::size_t>>{{0, 0, 0}, {0, 1, 0}}));
+}
+
+TEST(Search, AnInitialHoldIsTheChainsFirstNodeAndNoTakeOverAtTheStart) {
+  // The object starts held by arm 1 with grasp 2, which carries it to state 6 of 10; arm 0 takes
+  // it there with grasp 0 to the end. Arm 0's grasp 1 would carry it from the start all the
+  // way, but nobody takes the object at the start: it is held already.
+  ScriptedSpace space(10);
+  space.follows(1, 2, 0, 7);
+  space.follows(0, 1, 0, 10);
+  space.follows(0, 0, 6, 4);
+  auto settings = noEarlierPoints();
+  settings.initial_hold = std::make_pair(1, std::size_t{2});
+  const auto r = searchGrasps(space, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  ASSERT_EQ(space.started_held.size(), 1u);
+  EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{1, 2, 0}, {0, 0, 6}}));
+  for (const auto& p : space.planned) EXPECT_NE(std::get<2>(p), 0u) << "a take-over was planned at the start";
+  // A hold that cannot carry the object at all, or a space that cannot start held: no solution, said why.
+  ScriptedSpace none(10);
+  const auto stuck = searchGrasps(none, settings);
+  EXPECT_EQ(stuck.status, SearchStatus::NoSolution);
+  EXPECT_NE(stuck.reason.find("cannot carry it"), std::string::npos) << stuck.reason;
+  ScriptedSpace refuses(10);
+  refuses.follows(1, 2, 0, 7);
+  refuses.can_start_held = false;
+  EXPECT_NE(searchGrasps(refuses, settings).reason.find("tuck"), std::string::npos);
+  settings.initial_hold = std::make_pair(5, std::size_t{0});
+  EXPECT_THROW(searchGrasps(space, settings), std::invalid_argument);
 }

@@ -194,6 +194,17 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-joints no_such_joint"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-shift nan"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --place-robot --place-robot-turn 270"), 2);
+  // The timing's flags: scales outside (0, 1], an unknown timing.
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --velocity-scale 0"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --acceleration-scale 1.5"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --velocity-scale nan"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --timing fast"), 2);
+  // Replanning: a truncated plan, a time past a plan's end, a plan for another problem.
+  EXPECT_EQ(run("replan takeout " + truncated.string() + " --at 1 -o " + out.string()), 2);
+  const auto plan_file = write("cli_plan.json", validPlanText());
+  EXPECT_EQ(run("replan takeout " + plan_file.string() + " --at 1e9 -o " + out.string()), 2);
+  EXPECT_EQ(run("replan flip_reinsert " + plan_file.string() + " --at 0 -o " + out.string()), 2);
+  EXPECT_EQ(run("replan takeout " + plan_file.string() + " --at -1 -o " + out.string()), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
   // Another scene's roadmap is refused by the server before it serves anything.
   EXPECT_EQ(run("serve --port 0 --scene " + (kSource / "problems/keychain/scene.yaml").string() + " --roadmap " +

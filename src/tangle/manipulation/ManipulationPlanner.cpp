@@ -3,9 +3,11 @@
 
 #include <array>
 #include <chrono>
+#include <deque>
 #include <cstdio>
 #include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -304,8 +306,21 @@ class HandoverSpace final : public SearchSpace {
   }
 
   std::optional<std::size_t> startHeld(int arm, std::size_t grasp_index) override {
-    const auto& f = follows_.at(std::make_tuple(std::size_t{0}, arm, grasp_index, std::size_t{0}));
     const auto& info = arms_[static_cast<std::size_t>(arm)];
+    // The follow from where the arm is: IK at the first state may have turned a continuous
+    // joint by whole turns; its copy is turned back to the arm's own values throughout.
+    FollowResult& f = held_follows_.emplace_back(follows_.at(std::make_tuple(std::size_t{0}, arm, grasp_index, std::size_t{0})));
+    {
+      const auto& g = model_->group(info.group);
+      const Eigen::VectorXd now = robot::groupValues(g, start_);
+      for (std::size_t i = 0; i < g.variables.size() && !f.arm.empty(); ++i) {
+        if (!model_->variables()[static_cast<std::size_t>(g.variables[i])].continuous) continue;
+        const auto e = static_cast<Eigen::Index>(i);
+        const double turns = std::round((now[e] - f.arm.front()[e]) / (2.0 * M_PI));
+        if (turns != 0.0)
+          for (auto& a : f.arm) a[e] += turns * 2.0 * M_PI;
+      }
+    }
     const Grasp& grasp = grasps_.grasps[grasp_index];
     const std::vector<plan::Hold> hold{{info.group, grasp.name}};
     pending_.clear();
@@ -497,6 +512,7 @@ class HandoverSpace final : public SearchSpace {
     std::vector<UncheckedPath> unchecked;  // arm paths to certify before it is followed (confirm)
     bool held_at_start = false;            // the hold the object starts in (startHeld), not a take-over
   };
+  std::deque<FollowResult> held_follows_;  // the follows of holds the object starts in (startHeld)
 
   void report(const std::string& message) const {
     if (progress_) progress_(message);
