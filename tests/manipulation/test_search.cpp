@@ -48,9 +48,10 @@ class ScriptedSpace final : public SearchSpace {
     ++finished;
     return true;
   }
-  std::optional<std::size_t> startHeld(int arm, std::size_t grasp) override {
+  std::optional<std::pair<std::size_t, std::size_t>> startHeld(int arm, std::size_t grasp) override {
     started_held.emplace_back(arm, grasp);
-    return can_start_held ? std::optional<std::size_t>(++nodes_) : std::nullopt;
+    if (!can_start_held) return std::nullopt;
+    return std::make_pair(++nodes_, followLength(SearchNode{}, arm, grasp, 0));
   }
   std::vector<std::pair<int, std::size_t>> started_held;
   bool can_start_held = true;

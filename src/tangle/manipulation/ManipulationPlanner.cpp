@@ -305,21 +305,44 @@ class HandoverSpace final : public SearchSpace {
     return nodes_.size() - 1;
   }
 
-  std::optional<std::size_t> startHeld(int arm, std::size_t grasp_index) override {
+  std::optional<std::pair<std::size_t, std::size_t>> startHeld(int arm, std::size_t grasp_index) override {
     const auto& info = arms_[static_cast<std::size_t>(arm)];
-    // The follow from where the arm is: IK at the first state may have turned a continuous
-    // joint by whole turns; its copy is turned back to the arm's own values throughout.
-    FollowResult& f = held_follows_.emplace_back(follows_.at(std::make_tuple(std::size_t{0}, arm, grasp_index, std::size_t{0})));
-    {
-      const auto& g = model_->group(info.group);
-      const Eigen::VectorXd now = robot::groupValues(g, start_);
-      for (std::size_t i = 0; i < g.variables.size() && !f.arm.empty(); ++i) {
+    const auto& g = model_->group(info.group);
+    // The follow from where the arm is, the other arms tucked and open as they will be. Its
+    // first state is the arm's own values: IK there may have come out elsewhere (whole turns of
+    // a continuous joint, another branch of a redundant arm), and the follow is kept only as
+    // far as it goes on from the arm's values without a jump.
+    Eigen::VectorXd rest = start_;
+    for (int other = 0; other < arms(); ++other) {
+      if (other == arm) continue;
+      tuck(rest, other);
+      rest[arms_[static_cast<std::size_t>(other)].finger] = grasps_.finger_open;
+    }
+    const Eigen::VectorXd now = robot::groupValues(g, start_);
+    const auto t0 = Clock::now();
+    collision_.detachObject();
+    FollowResult& f = held_follows_.emplace_back(
+        followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp_index], path_, 0, rest, now, settings_.follow, deadline_));
+    stats_.following_time_s += since(t0);
+    stats_.ik_calls += f.ik_calls;
+    ++stats_.follow_calls;
+    if (!f.arm.empty()) {
+      for (std::size_t i = 0; i < g.variables.size(); ++i) {
         if (!model_->variables()[static_cast<std::size_t>(g.variables[i])].continuous) continue;
         const auto e = static_cast<Eigen::Index>(i);
         const double turns = std::round((now[e] - f.arm.front()[e]) / (2.0 * M_PI));
         if (turns != 0.0)
-          for (auto& a : f.arm) a[e] += turns * 2.0 * M_PI;
+          for (auto& x : f.arm) x[e] += turns * 2.0 * M_PI;
       }
+      f.arm.front() = now;
+      std::size_t kept = 1;
+      while (kept < f.arm.size() && (f.arm[kept] - f.arm[kept - 1]).cwiseAbs().maxCoeff() <= settings_.follow.max_joint_jump) ++kept;
+      if (kept < f.arm.size()) {
+        f.arm.resize(kept);
+        f.complete = false;
+        f.reason = "state " + std::to_string(kept) + ": the follow from where the arm is jumps";
+      }
+      f.followed = f.arm.size();
     }
     const Grasp& grasp = grasps_.grasps[grasp_index];
     const std::vector<plan::Hold> hold{{info.group, grasp.name}};
@@ -362,8 +385,8 @@ class HandoverSpace final : public SearchSpace {
     pending_.clear();
     nodes_.push_back(std::move(node));
     report(format("%s %s holds the object where it starts and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
-                  f.followed - 1, path_.size() - 1));
-    return nodes_.size() - 1;
+                  f.followed > 0 ? f.followed - 1 : 0, path_.size() - 1));
+    return std::make_pair(nodes_.size() - 1, f.followed);
   }
 
   bool finish(const SearchNode& node) override {

@@ -188,15 +188,14 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
     const auto [arm, grasp] = *settings.initial_hold;
     if (arm < 0 || arm >= space.arms() || grasp >= space.grasps()) throw std::invalid_argument("searchGrasps: the initial hold names no arm or grasp of the space");
     ++result.follows;
-    const std::size_t length = space.followLength(SearchNode{}, arm, grasp, 0);
-    const auto id = length > 0 ? space.startHeld(arm, grasp) : std::nullopt;
-    if (!id) {
-      result.reason = length == 0 ? "the hand that holds the object where it starts cannot carry it along the path from there"
-                                  : "the other arms cannot tuck away while the object is held where it starts";
+    const auto held = space.startHeld(arm, grasp);
+    if (!held || held->second == 0) {
+      result.reason = held ? "the hand that holds the object where it starts cannot carry it along the path from there"
+                           : "the other arms cannot tuck away while the object is held where it starts";
       return result;
     }
     result.chain.push_back(SearchNode{});
-    if (dfs.expand(SearchNode{*id, arm, grasp, 0, length})) {
+    if (dfs.expand(SearchNode{held->first, arm, grasp, 0, held->second})) {
       result.status = SearchStatus::Success;
       return result;
     }

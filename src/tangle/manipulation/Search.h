@@ -70,9 +70,10 @@ class SearchSpace {
   virtual bool finish(const SearchNode& node) = 0;
   /// \brief When the object starts held (replanning from a reached state): the node of `arm`
   ///        holding it with `grasp` at path state 0 where the robot starts (its other arms
-  ///        tucked away first), measured by followLength from the root; nothing when the
-  ///        space cannot (the default) or the other arms cannot tuck.
-  virtual std::optional<std::size_t> startHeld(int /*arm*/, std::size_t /*grasp*/) { return std::nullopt; }
+  ///        tucked away first), and how many path states that hold follows from there (0: it
+  ///        cannot carry it); nothing when the space cannot (the default) or the other arms
+  ///        cannot tuck.
+  virtual std::optional<std::pair<std::size_t, std::size_t>> startHeld(int /*arm*/, std::size_t /*grasp*/) { return std::nullopt; }
   /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
   ///        the other arms tucked away (a necessary condition of every take-over there, and a
   ///        cheap one). The lazy strategy asks it before following any grasp there.
