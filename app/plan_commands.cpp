@@ -112,6 +112,23 @@ void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
   checkOutputs(outputs, problem);
 }
 
+// What planning a problem needs besides the robot: the grasps and the stored roadmap of its
+// scene, and the settings every command starts from.
+struct PlanningInputs {
+  manipulation::GraspSet grasps;
+  std::shared_ptr<const object_planning::Roadmap> roadmap;
+  manipulation::ManipulationSettings settings;
+};
+PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed, const TimingChoice& timing) {
+  PlanningInputs in{manipulation::loadGraspSetFor(*problem.scene),
+                    std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)), {}};
+  in.settings.search.strategy = strategy;
+  in.settings.seed = seed;
+  in.settings.search.time_limit = problem.time_limit;
+  in.settings.timing = timing.settings();
+  return in;
+}
+
 struct ReplanOptions {
   std::string problem, plan, scene, output, stitched, strategy = "lazy";
   RobotChoice robot;
@@ -135,13 +152,7 @@ void runReplan(const ReplanOptions& o) {
   robot::requireGrippingArms(*model, problem.rest_state);
   if (old.problem != problem.name) throw scene::SceneError(o.plan, 0, "problem", "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
   if (!(o.at < old.duration())) throw scene::SceneError("--at", 0, "", "the plan's motion ends at " + std::to_string(old.duration()) + " s: nothing is left after " + std::to_string(o.at) + " s");
-  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
-  manipulation::ManipulationSettings settings;
-  settings.search.strategy = *strategy;
-  settings.seed = o.seed;
-  settings.search.time_limit = problem.time_limit;
-  settings.timing = o.timing.settings();
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -184,14 +195,8 @@ void runPlan(const PlanOptions& o) {
       throw scene::SceneError(problem.file, 0, "robot_placement.joints", e.what());
     }
   }
-  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
-  manipulation::ManipulationSettings settings;
-  settings.search.strategy = *strategy;
-  settings.seed = o.seed;
-  settings.search.time_limit = problem.time_limit;
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing);
   settings.placement = o.placement.settings();
-  settings.timing = o.timing.settings();
   settings.put_down.max_paths = o.put_downs;
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {

@@ -94,6 +94,21 @@ Flat flatten(const plan::Plan& plan) {
   return f;
 }
 
+// The settings of tangle.plan and tangle.replan from their arguments, checked; `problem` gets
+// the time limit.
+manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::string& strategy, double time_limit, scene::Problem& problem) {
+  const auto s = manipulation::strategyFromString(strategy);
+  if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
+  if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
+    throw scene::SceneError("time_limit", 0, "", "expected 0 (the problem's) or a number of seconds up to 86400");
+  manipulation::ManipulationSettings settings;
+  settings.seed = seed;
+  settings.search.strategy = *s;
+  if (time_limit > 0) problem.time_limit = time_limit;
+  settings.search.time_limit = problem.time_limit;
+  return settings;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_tangle, m) {
@@ -176,16 +191,8 @@ PYBIND11_MODULE(_tangle, m) {
       "plan",
       [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
          int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale) {
-        const auto s = manipulation::strategyFromString(strategy);
-        if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
-        if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
-          throw scene::SceneError("time_limit", 0, "", "expected 0 (the problem's) or a number of seconds up to 86400");
-        manipulation::ManipulationSettings settings;
-        settings.seed = seed;
-        settings.search.strategy = *s;
         scene::Problem problem = t.problem;
-        if (time_limit > 0) problem.time_limit = time_limit;
-        settings.search.time_limit = problem.time_limit;
+        auto settings = settingsFor(seed, strategy, time_limit, problem);
         settings.placement.search = place_robot;
         if (put_downs < 0 || put_downs > 16) throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
         settings.put_down.max_paths = static_cast<std::size_t>(put_downs);
@@ -231,17 +238,9 @@ PYBIND11_MODULE(_tangle, m) {
   m.def(
       "replan",
       [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy, double time_limit) {
-        const auto s = manipulation::strategyFromString(strategy);
-        if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
-        if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
-          throw scene::SceneError("time_limit", 0, "", "expected 0 (the problem's) or a number of seconds up to 86400");
         if (!std::isfinite(at)) throw scene::SceneError("at", 0, "", "expected a number of seconds along the plan");
-        manipulation::ManipulationSettings settings;
-        settings.seed = seed;
-        settings.search.strategy = *s;
         scene::Problem problem = t.problem;
-        if (time_limit > 0) problem.time_limit = time_limit;
-        settings.search.time_limit = problem.time_limit;
+        const auto settings = settingsFor(seed, strategy, time_limit, problem);
         manipulation::ReplanResult r;
         {
           py::gil_scoped_release release;

@@ -1,4 +1,5 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/util/Format.h"
 #include "tangle/object_planning/PathCheck.h"
 
 #include <array>
@@ -44,11 +45,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
+using util::format;
 
 // The geometry behind the search: the robot, the scene and the object path.
 class HandoverSpace final : public SearchSpace {

@@ -1,4 +1,5 @@
 #include "tangle/manipulation/Replan.h"
+#include "tangle/util/Format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,7 @@ namespace tangle::manipulation {
 
 namespace {
 
-std::string format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
+using util::format;
 
 bool near(const geometry::Pose& a, const geometry::Pose& b, const validation::ValidationSettings& v) {
   return (a.translation() - b.translation()).norm() <= v.position_tolerance && geometry::rotationAngle(a, b) <= v.angle_tolerance;

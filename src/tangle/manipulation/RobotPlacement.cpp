@@ -1,4 +1,5 @@
 #include "tangle/manipulation/RobotPlacement.h"
+#include "tangle/util/Format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,11 +15,7 @@ namespace tangle::manipulation {
 
 namespace {
 
-std::string format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
+using util::format;
 
 // Better: the start free, more states reached, more arm reaches, then less moved.
 bool better(const RobotPlacement& a, const RobotPlacement& b) {
