@@ -1003,26 +1003,35 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     r.status = object_planning::QueryStatus::Success;
     std::size_t keep = given.size() - 1;
     if (!check.valid) {
-      keep = check.segment > 10 ? check.segment - 10 : 0;
-      std::vector<geometry::Pose> stops{to_frame * given[keep]};
-      std::size_t passed = 0, w = 0;
-      while (passed < problem.via.size()) {
-        while (w <= keep && !((given[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
-                              geometry::rotationAngle(given[w], problem.via[passed]) <= settings.validation.angle_tolerance))
-          ++w;
-        if (w > keep) break;
-        ++passed;
+      // Level 1 from a state before the block: 10 states before it, else farther back (a state
+      // in a tight passage may reach no roadmap vertex by a straight motion), else the start.
+      std::string why;
+      bool found = false;
+      for (std::size_t back = 10; !found; back *= 3) {
+        keep = check.segment > back ? check.segment - back : 0;
+        std::vector<geometry::Pose> stops{to_frame * given[keep]};
+        std::size_t passed = 0, w = 0;
+        while (passed < problem.via.size()) {
+          while (w <= keep && !((given[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
+                                geometry::rotationAngle(given[w], problem.via[passed]) <= settings.validation.angle_tolerance))
+            ++w;
+          if (w > keep) break;
+          ++passed;
+        }
+        for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
+        stops.push_back(to_frame * problem.goal);
+        query_settings.seed = settings.seed;
+        query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+        const auto tq = Clock::now();
+        r = query.query(stops, query_settings);
+        plan.stats.object_planning_time_s += since(tq);
+        found = r.success();
+        if (!found) why += (why.empty() ? "" : "; ") + format("from state %zu: %s", keep, r.reason.c_str());
+        if (keep == 0 || Clock::now() > deadline) break;
       }
-      for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
-      stops.push_back(to_frame * problem.goal);
-      query_settings.seed = settings.seed;
-      query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
-      const auto tq = Clock::now();
-      r = query.query(stops, query_settings);
-      plan.stats.object_planning_time_s += since(tq);
       report(format("the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
-                    r.success() ? format(": level 1 plans on from state %zu", keep).c_str() : ("; level 1 from before it: " + r.reason).c_str()));
-      if (!r.success()) return std::nullopt;
+                    found ? format(": level 1 plans on from state %zu", keep).c_str() : ("; level 1 from before it: " + why).c_str()));
+      if (!found) return std::nullopt;
       r.dense.erase(r.dense.begin());  // given[keep] again
     }
     std::vector<geometry::Pose> dense;
