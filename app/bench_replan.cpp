@@ -19,6 +19,7 @@ struct ReplanBenchOptions {
   std::size_t runs = 5;
   double radius = 0.01;
   std::string json;
+  bool verbose = false;
   RobotChoice robot;
   TimingChoice timing;
 };
@@ -80,7 +81,10 @@ void benchReplan(const ReplanBenchOptions& o) {
       row["obstacle"] = {sphere.x(), sphere.y(), sphere.z()};
       scene::Problem in_changed = problem;
       in_changed.scene = *changed;
-      const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings);
+      const auto progress = [&](const std::string& m) {
+        if (o.verbose) std::fprintf(stderr, "  %s\n", m.c_str());
+      };
+      const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings, progress);
       row["cut_s"] = r.cut_time;
       row["held_by"] = r.hold ? r.hold->arm : std::string("nobody");
       row["replan_s"] = r.planning_time_s;
@@ -110,6 +114,7 @@ void addReplanBench(CLI::App* bench) {
   cmd->add_option("--runs", o.runs, "seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
   cmd->add_option("--radius", o.radius, "the sphere's radius [m]")->capture_default_str()->check(finiteIn(0.001, 0.1));
   cmd->add_option("--json", o.json, "write every run as JSON");
+  cmd->add_flag("-v,--verbose", o.verbose, "the replanning's progress lines");
   o.robot.addOptions(cmd);
   o.timing.addOptions(cmd);
   cmd->callback([] { benchReplan(o); });

@@ -1001,21 +1001,36 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     plan.stats.object_planning_time_s += since(tc);
     object_planning::QueryResult r;
     r.status = object_planning::QueryStatus::Success;
-    std::size_t keep = given.size() - 1;
+    // The lead-in kept before level 1 takes over: the given path as far as it is free; where it
+    // is blocked, up to 10, 30, 90, ... states before the block, and then back along the path
+    // that led to the start (object_path_before, free where it was just executed) by as many
+    // (a state in a tight passage may reach no roadmap vertex by a straight motion).
+    std::vector<geometry::Pose> lead = given;
     if (!check.valid) {
-      // Level 1 from a state before the block: 10 states before it, else farther back (a state
-      // in a tight passage may reach no roadmap vertex by a straight motion), else the start.
+      std::vector<std::vector<geometry::Pose>> leads;
+      for (std::size_t back = 10;; back *= 3) {
+        const std::size_t keep = check.segment > back ? check.segment - back : 0;
+        leads.emplace_back(given.begin(), given.begin() + static_cast<std::ptrdiff_t>(keep + 1));
+        if (keep == 0) break;
+      }
+      const auto& before = settings.object_path_before;
+      for (std::size_t back = 10; before.size() > 1; back *= 3) {
+        const std::size_t j = std::min(back, before.size() - 1);
+        leads.emplace_back(before.rbegin(), before.rbegin() + static_cast<std::ptrdiff_t>(j + 1));
+        if (j == before.size() - 1) break;
+      }
       std::string why;
       bool found = false;
-      for (std::size_t back = 10; !found; back *= 3) {
-        keep = check.segment > back ? check.segment - back : 0;
-        std::vector<geometry::Pose> stops{to_frame * given[keep]};
+      for (const auto& candidate : leads) {
+        if (Clock::now() > deadline) break;
+        if (candidate.size() > 1 && !object_planning::checkObjectPath(*problem.scene, candidate).valid) continue;
+        std::vector<geometry::Pose> stops{to_frame * candidate.back()};
         std::size_t passed = 0, w = 0;
         while (passed < problem.via.size()) {
-          while (w <= keep && !((given[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
-                                geometry::rotationAngle(given[w], problem.via[passed]) <= settings.validation.angle_tolerance))
+          while (w < candidate.size() && !((candidate[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
+                                           geometry::rotationAngle(candidate[w], problem.via[passed]) <= settings.validation.angle_tolerance))
             ++w;
-          if (w > keep) break;
+          if (w == candidate.size()) break;
           ++passed;
         }
         for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
@@ -1025,18 +1040,20 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         const auto tq = Clock::now();
         r = query.query(stops, query_settings);
         plan.stats.object_planning_time_s += since(tq);
-        found = r.success();
-        if (!found) why += (why.empty() ? "" : "; ") + format("from state %zu: %s", keep, r.reason.c_str());
-        if (keep == 0 || Clock::now() > deadline) break;
+        if ((found = r.success())) {
+          lead = candidate;
+          break;
+        }
+        why += (why.empty() ? "" : "; ") + format("from %zu states in: %s", candidate.size() - 1, r.reason.c_str());
       }
       report(format("the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
-                    found ? format(": level 1 plans on from state %zu", keep).c_str() : ("; level 1 from before it: " + why).c_str()));
+                    found ? format(": level 1 plans on after a lead-in of %zu states", lead.size() - 1).c_str() : ("; level 1: " + why).c_str()));
       if (!found) return std::nullopt;
-      r.dense.erase(r.dense.begin());  // given[keep] again
+      r.dense.erase(r.dense.begin());  // the lead-in's last state again
     }
     std::vector<geometry::Pose> dense;
-    for (std::size_t i = 0; i <= keep; ++i) dense.push_back(to_frame * given[i]);
-    for (std::size_t i = 1; i <= keep; ++i) r.length += query.fullSpace().distance(dense[i - 1], dense[i]);
+    for (const auto& p : lead) dense.push_back(to_frame * p);
+    for (std::size_t i = 1; i < dense.size(); ++i) r.length += query.fullSpace().distance(dense[i - 1], dense[i]);
     dense.insert(dense.end(), r.dense.begin(), r.dense.end());
     r.dense = std::move(dense);
     r.waypoints.insert(r.waypoints.begin(), r.dense.front());

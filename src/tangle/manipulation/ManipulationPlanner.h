@@ -83,8 +83,11 @@ struct ManipulationSettings {
   /// An object path to try first (world poses from the problem's start, dense): the rest of
   /// an object path being executed (Replan.h). Checked in the problem's scene by level 1's
   /// independent path check; where it is blocked, level 1 plans on from a few states before
-  /// the block. Level 1 is asked as usual when it does not do.
+  /// the block (or back along object_path_before). Level 1 is asked as usual when it does not do.
   std::vector<geometry::Pose> first_object_path;
+  /// The object path that led to the start (world poses, ending at it): where the given path
+  /// is blocked, level 1 may also be asked from a state back along it.
+  std::vector<geometry::Pose> object_path_before;
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Check the plan with the independent validator before reporting success (its time is
   /// stats.validation_time_s, not part of total_time_s).

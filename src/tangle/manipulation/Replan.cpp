@@ -103,6 +103,12 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
       const auto& o = plan.segments[i].waypoints[k].object;
       if (s.first_object_path.empty() || !s.first_object_path.back().isApprox(o, 1e-12)) s.first_object_path.push_back(o);
     }
+  s.object_path_before.clear();
+  for (std::size_t i = 0; i <= cut_i; ++i)
+    for (std::size_t k = 0; k < plan.segments[i].waypoints.size() && (i < cut_i || k <= cut_k); ++k) {
+      const auto& o = plan.segments[i].waypoints[k].object;
+      if (s.object_path_before.empty() || !s.object_path_before.back().isApprox(o, 1e-12)) s.object_path_before.push_back(o);
+    }
   auto planned = planManipulation(rest, model, all, std::move(roadmap), s, progress);
   r.planning_time_s = planned.plan.stats.total_time_s;
   r.rest = planned.plan;
