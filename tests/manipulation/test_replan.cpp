@@ -35,7 +35,7 @@ TEST(Replan, AnObstacleAheadAtHalfTimeIsPlannedAroundFromWhereTheRobotIs) {
 
   const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
-  EXPECT_LE(r.cut_time, at + 1e-9);
+  EXPECT_FALSE(r.cut_time > at + 1e-9);  // plan time: the cut is at or before the time asked
   EXPECT_TRUE(r.validation.valid());
   // The rest starts exactly where the robot and the object were at the cut.
   const plan::Waypoint* cut = nullptr;

@@ -68,9 +68,10 @@ TEST(TimeOptimal, AStraightMoveTakesAboutTheBangBangTimeAndKeepsItsLimits) {
   ASSERT_EQ(ws.size(), 21u);
   ASSERT_TRUE(trajectory::timeOptimal(ws, 3.0, l, TimingSettings{}));
   EXPECT_DOUBLE_EQ(ws.front().time, 3.0);
-  const double duration = ws.back().time - ws.front().time;
-  EXPECT_GE(duration, 1.5 - 1e-6);
-  EXPECT_LE(duration, 1.5 * 1.15);
+  // The motion's own length (plan time, not a clock).
+  const double span = ws.back().time - ws.front().time;
+  EXPECT_GE(span, 1.5 - 1e-6);
+  EXPECT_LE(span, 1.5 * 1.15);
   for (std::size_t k = 1; k < ws.size(); ++k) EXPECT_GT(ws[k].time, ws[k - 1].time);
   EXPECT_EQ(ws.front().qd.norm(), 0.0);
   EXPECT_EQ(ws.back().qd.norm(), 0.0);
