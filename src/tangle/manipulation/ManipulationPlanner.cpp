@@ -34,6 +34,19 @@ const char* toString(ManipulationStatus status) {
   return "unknown";
 }
 
+std::size_t viasPassed(const std::vector<geometry::Pose>& poses, const std::vector<geometry::Pose>& via,
+                       const validation::ValidationSettings& tolerances) {
+  std::size_t passed = 0, w = 0;
+  while (passed < via.size()) {
+    while (w < poses.size() && !((poses[w].translation() - via[passed].translation()).norm() <= tolerances.position_tolerance &&
+                                 geometry::rotationAngle(poses[w], via[passed]) <= tolerances.angle_tolerance))
+      ++w;
+    if (w == poses.size()) break;
+    ++passed;
+  }
+  return passed;
+}
+
 Eigen::VectorXd startConfiguration(const robot::RobotModel& model, const scene::Problem& problem) {
   Eigen::VectorXd q = model.neutral();
   if (!problem.robot_start.state.empty()) q = model.withState(problem.robot_start.state, q);
@@ -967,6 +980,18 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
                                                        "(tangle grasps check shows each; tangle grasps generate writes a set for this hand)",
                                                        model->name().c_str(), 1e3 * limit));
   }
+  // The hold the object starts in, as arm and grasp indices (the grasps generated later are
+  // appended: the index stays). badStart checked the arm and that the grasp holds the object.
+  std::optional<std::pair<int, std::size_t>> initial_hold;
+  if (settings.start_hold) {
+    const auto arms = robot::grippingArms(*model);
+    const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
+    const auto g = std::find_if(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
+    if (g == all.grasps.end())
+      return done(ManipulationStatus::BadInput, "the grasp holding the object at the start, '" + settings.start_hold->grasp +
+                                                    "', presses deeper into the object than the validator allows for this hand");
+    initial_hold = std::make_pair(static_cast<int>(arm - arms.begin()), static_cast<std::size_t>(g - all.grasps.begin()));
+  }
   const std::size_t own_grasps = all.grasps.size();
   const std::size_t grasp_rounds = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0 ? 0 : settings.more_grasp_rounds;
   std::size_t rounds_done = 0;
@@ -1025,15 +1050,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         if (Clock::now() > deadline) break;
         if (candidate.size() > 1 && !object_planning::checkObjectPath(*problem.scene, candidate).valid) continue;
         std::vector<geometry::Pose> stops{to_frame * candidate.back()};
-        std::size_t passed = 0, w = 0;
-        while (passed < problem.via.size()) {
-          while (w < candidate.size() && !((candidate[w].translation() - problem.via[passed].translation()).norm() <= settings.validation.position_tolerance &&
-                                           geometry::rotationAngle(candidate[w], problem.via[passed]) <= settings.validation.angle_tolerance))
-            ++w;
-          if (w == candidate.size()) break;
-          ++passed;
-        }
-        for (std::size_t v = passed; v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
+        for (std::size_t v = viasPassed(candidate, problem.via, settings.validation); v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
         stops.push_back(to_frame * problem.goal);
         query_settings.seed = settings.seed;
         query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
@@ -1194,15 +1211,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     // Level 2: grasps along it. A stall asks for what to try next (more grasps, a path
     // around the stretch); the search ends for it only when there is something.
     SearchSettings search = settings.search;
-    if (settings.start_hold) {
-      const auto arms = robot::grippingArms(*model);
-      const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
-      const auto g = std::find_if(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
-      if (g == all.grasps.end())
-        return done(ManipulationStatus::BadInput, "the grasp holding the object at the start, '" + settings.start_hold->grasp +
-                                                      "', presses deeper into the object than the validator allows for this hand");
-      search.initial_hold = std::make_pair(static_cast<int>(arm - arms.begin()), static_cast<std::size_t>(g - all.grasps.begin()));
-    }
+    search.initial_hold = initial_hold;
     space = std::make_unique<HandoverSpace>(model, problem, all, path, used, progress, plan.stats, carries);
     search.time_limit = std::max(0.0, overall - since(t0));
     std::size_t idle = 0;  // stalls in a row with nothing left to try

@@ -107,6 +107,12 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
 /// the plan is kept in the result for inspection, the reason holds the first violation).
 enum class ManipulationStatus { Success, BadInput, NoObjectPath, NoGraspSequence, Timeout, InvalidPlan };
 
+/// \brief How many of `via`, in order, `poses` pass: each within the validator's position and
+///        angle tolerances of a pose at or after where the one before was passed (as the
+///        validator's `via` check counts them).
+std::size_t viasPassed(const std::vector<geometry::Pose>& poses, const std::vector<geometry::Pose>& via,
+                       const validation::ValidationSettings& tolerances);
+
 /// \brief "success", "bad_input", ...
 const char* toString(ManipulationStatus status);
 

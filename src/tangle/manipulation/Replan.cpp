@@ -11,15 +11,7 @@
 
 namespace tangle::manipulation {
 
-namespace {
-
 using util::format;
-
-bool near(const geometry::Pose& a, const geometry::Pose& b, const validation::ValidationSettings& v) {
-  return (a.translation() - b.translation()).norm() <= v.position_tolerance && geometry::rotationAngle(a, b) <= v.angle_tolerance;
-}
-
-}  // namespace
 
 ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
                         const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
@@ -64,18 +56,17 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   for (std::size_t v = 0; v < plan.variables.size(); ++v) rest.robot_start.joints[plan.variables[v]] = cut.q[static_cast<Eigen::Index>(v)];
   rest.robot_pose = plan.robot_pose ? *plan.robot_pose : problem.robotPose();
   rest.robot_placement.reset();
-  std::size_t passed = 0;
-  {
-    std::vector<const plan::Waypoint*> before;
-    for (std::size_t i = 0; i <= cut_i; ++i)
-      for (std::size_t k = 0; k < plan.segments[i].waypoints.size() && (i < cut_i || k <= cut_k); ++k) before.push_back(&plan.segments[i].waypoints[k]);
-    std::size_t w = 0;
-    while (passed < problem.via.size()) {
-      while (w < before.size() && !near(before[w]->object, problem.via[passed], settings.validation)) ++w;
-      if (w == before.size()) break;
-      ++passed;
+  // The object path executed up to the cut, and the one it was to follow from there (each pose
+  // once: the object stands still while it rests or an arm tucks).
+  std::vector<geometry::Pose> before, after;
+  for (std::size_t i = 0; i < plan.segments.size(); ++i)
+    for (std::size_t k = 0; k < plan.segments[i].waypoints.size(); ++k) {
+      const auto& o = plan.segments[i].waypoints[k].object;
+      const bool upto = i < cut_i || (i == cut_i && k <= cut_k), from = i > cut_i || (i == cut_i && k >= cut_k);
+      for (auto* path : {upto ? &before : nullptr, from ? &after : nullptr})
+        if (path != nullptr && (path->empty() || !path->back().isApprox(o, 1e-12))) path->push_back(o);
     }
-  }
+  const std::size_t passed = viasPassed(before, problem.via, settings.validation);
   auto drop = [&](auto& v) { v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(passed, v.size()))); };
   drop(rest.via);
   drop(rest.via_labels);
@@ -96,19 +87,10 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   s.start_hold = r.hold;
   s.placement.search = false;
   // The object path the plan was carrying the object along, from the reached state on: tried
-  // first (where the changed scene blocks it, level 1 plans on from before the block).
-  s.first_object_path.clear();
-  for (std::size_t i = cut_i; i < plan.segments.size(); ++i)
-    for (std::size_t k = i == cut_i ? cut_k : 0; k < plan.segments[i].waypoints.size(); ++k) {
-      const auto& o = plan.segments[i].waypoints[k].object;
-      if (s.first_object_path.empty() || !s.first_object_path.back().isApprox(o, 1e-12)) s.first_object_path.push_back(o);
-    }
-  s.object_path_before.clear();
-  for (std::size_t i = 0; i <= cut_i; ++i)
-    for (std::size_t k = 0; k < plan.segments[i].waypoints.size() && (i < cut_i || k <= cut_k); ++k) {
-      const auto& o = plan.segments[i].waypoints[k].object;
-      if (s.object_path_before.empty() || !s.object_path_before.back().isApprox(o, 1e-12)) s.object_path_before.push_back(o);
-    }
+  // first (where the changed scene blocks it, level 1 plans on from before the block, or back
+  // along the path just executed).
+  s.first_object_path = after;
+  s.object_path_before = before;
   auto planned = planManipulation(rest, model, all, std::move(roadmap), s, progress);
   r.planning_time_s = planned.plan.stats.total_time_s;
   r.rest = planned.plan;
