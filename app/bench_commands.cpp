@@ -14,6 +14,7 @@
 #include <fstream>
 #include <cstdio>
 #include <map>
+#include <thread>
 
 #include "auto_build.h"
 #include "commands.h"
@@ -261,6 +262,7 @@ struct PlanBenchOptions {
   RobotChoice robot;
   PlacementChoice placement;
   TimingChoice timing;
+  std::size_t threads = 0;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -281,6 +283,7 @@ void benchPlan(const PlanBenchOptions& o) {
   if (o.time_limit > 0) settings.search.time_limit = o.time_limit;
   settings.placement = o.placement.settings();
   settings.timing = o.timing.settings();
+  settings.threads = o.threads;
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
               problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
@@ -353,6 +356,7 @@ struct SceneBenchOptions {
   std::string strategy = "lazy", json, csv, before;
   double time_limit = 0.0;
   unsigned jobs = 1;
+  std::size_t threads = 0;  // 0: the cores shared among the jobs
   bool quiet = false;
   RobotChoice robot;
   PlacementChoice placement;
@@ -553,6 +557,7 @@ void benchScenes(const SceneBenchOptions& o) {
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
   settings.placement = o.placement.settings();
+  settings.threads = o.threads > 0 ? o.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency() / o.jobs);
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench scenes: %zu scenes, %zu runs (seeds 1..%zu, %s, %u at a time); every plan validated\n", scenes.size(), tasks.size(),
               o.runs, o.strategy.c_str(), o.jobs);
@@ -627,6 +632,7 @@ void addBenchCommands(CLI::App& app) {
   pb.robot.addOptions(bench);
   pb.placement.addOptions(bench);
   pb.timing.addOptions(bench);
+  addThreadsOption(bench, pb.threads);
   bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
@@ -663,6 +669,9 @@ void addBenchCommands(CLI::App& app) {
   scenes->add_option("--strategy", sc.strategy, "lazy or paper")->capture_default_str();
   scenes->add_option("--time-limit", sc.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   scenes->add_option("--jobs", sc.jobs, "runs at a time, each in its own process")->capture_default_str();
+  scenes->add_option("--threads", sc.threads, "threads of each run that measure follows at once (0: the cores shared among the jobs)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
   scenes->add_option("--before", sc.before, "a report (--json) of an earlier run: its valid counts beside each cell");
   scenes->add_option("--json", sc.json, "write the report as JSON (docs/benchmark-format.md; runs carry their scene)");
   scenes->add_option("--csv", sc.csv, "write one line per run");

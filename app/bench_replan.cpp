@@ -22,6 +22,7 @@ struct ReplanBenchOptions {
   bool verbose = false;
   RobotChoice robot;
   TimingChoice timing;
+  std::size_t threads = 0;
 };
 
 double median(std::vector<double> v) {
@@ -54,6 +55,7 @@ void benchReplan(const ReplanBenchOptions& o) {
       settings.seed = seed;
       settings.search.time_limit = problem.time_limit;
       settings.timing = o.timing.settings();
+      settings.threads = o.threads;
       nlohmann::json row = {{"problem", problem.name}, {"seed", seed}};
       auto finish = [&](const std::string& note, bool ok) {
         row["valid"] = ok;
@@ -117,6 +119,7 @@ void addReplanBench(CLI::App* bench) {
   cmd->add_flag("-v,--verbose", o.verbose, "the replanning's progress lines");
   o.robot.addOptions(cmd);
   o.timing.addOptions(cmd);
+  addThreadsOption(cmd, o.threads);
   cmd->callback([] { benchReplan(o); });
 }
 

@@ -71,6 +71,9 @@ struct TimingChoice {
   [[nodiscard]] trajectory::TimingSettings settings() const;
 };
 
+/// --threads: threads that measure follows at once (ManipulationSettings::threads; 0: one per core).
+void addThreadsOption(CLI::App* command, std::size_t& threads);
+
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own
 /// ranges let NaN through (every comparison with it is false).
 CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);

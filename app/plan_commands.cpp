@@ -22,6 +22,12 @@ void PlacementChoice::addOptions(CLI::App* command) {
   command->add_option("--place-robot-joints", joints, "joints no arm moves to search within their limits (default: all of them, a torso)");
 }
 
+void addThreadsOption(CLI::App* command, std::size_t& threads) {
+  command->add_option("--threads", threads, "threads that measure the grasps' follows at once (0: one per core); the plan is the same for any number")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
+}
+
 void TimingChoice::addOptions(CLI::App* command) {
   command->add_option("--timing", timing,
                       "time_optimal (continuous velocities within the velocity and acceleration limits) or velocity_only (each step at the "
@@ -69,6 +75,7 @@ struct PlanOptions {
   PlacementChoice placement;
   TimingChoice timing;
   std::uint32_t seed = 1;
+  std::size_t threads = 0;
   double time_limit = 0.0;
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
   bool quiet = false;
@@ -119,13 +126,15 @@ struct PlanningInputs {
   std::shared_ptr<const object_planning::Roadmap> roadmap;
   manipulation::ManipulationSettings settings;
 };
-PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed, const TimingChoice& timing) {
+PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed, const TimingChoice& timing,
+                              std::size_t threads) {
   PlanningInputs in{manipulation::loadGraspSetFor(*problem.scene),
                     std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)), {}};
   in.settings.search.strategy = strategy;
   in.settings.seed = seed;
   in.settings.search.time_limit = problem.time_limit;
   in.settings.timing = timing.settings();
+  in.settings.threads = threads;
   return in;
 }
 
@@ -135,6 +144,7 @@ struct ReplanOptions {
   TimingChoice timing;
   double at = 0.0, time_limit = 0.0;
   std::uint32_t seed = 1;
+  std::size_t threads = 0;
   bool quiet = false;
 };
 
@@ -152,7 +162,7 @@ void runReplan(const ReplanOptions& o) {
   robot::requireGrippingArms(*model, problem.rest_state);
   if (old.problem != problem.name) throw scene::SceneError(o.plan, 0, "problem", "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
   if (!(o.at < old.duration())) throw scene::SceneError("--at", 0, "", "the plan's motion ends at " + std::to_string(old.duration()) + " s: nothing is left after " + std::to_string(o.at) + " s");
-  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing);
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -195,7 +205,7 @@ void runPlan(const PlanOptions& o) {
       throw scene::SceneError(problem.file, 0, "robot_placement.joints", e.what());
     }
   }
-  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing);
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads);
   settings.placement = o.placement.settings();
   settings.put_down.max_paths = o.put_downs;
   const auto t0 = std::chrono::steady_clock::now();
@@ -286,6 +296,7 @@ void addPlanCommands(CLI::App& app) {
   p.robot.addOptions(plan);
   p.placement.addOptions(plan);
   p.timing.addOptions(plan);
+  addThreadsOption(plan, p.threads);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->callback([] { runPlan(p); });
 
@@ -306,6 +317,7 @@ void addPlanCommands(CLI::App& app) {
   replan->add_option("--time-limit", rp.time_limit, "seconds for the rest (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   rp.robot.addOptions(replan);
   rp.timing.addOptions(replan);
+  addThreadsOption(replan, rp.threads);
   replan->add_flag("-q,--quiet", rp.quiet, "no progress lines");
   replan->callback([] { runReplan(rp); });
 

@@ -190,7 +190,7 @@ PYBIND11_MODULE(_tangle, m) {
   m.def(
       "plan",
       [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
-         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale) {
+         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale, int threads) {
         scene::Problem problem = t.problem;
         auto settings = settingsFor(seed, strategy, time_limit, problem);
         settings.placement.search = place_robot;
@@ -207,6 +207,8 @@ PYBIND11_MODULE(_tangle, m) {
         if (!(acceleration_scale > 0 && acceleration_scale <= 1)) throw scene::SceneError("acceleration_scale", 0, "", "expected a number in (0, 1]");
         settings.timing.velocity_scale = velocity_scale;
         settings.timing.acceleration_scale = acceleration_scale;
+        if (threads < 0 || threads > 256) throw scene::SceneError("threads", 0, "", "expected 0 (one per core) to 256");
+        settings.threads = static_cast<std::size_t>(threads);
         py::gil_scoped_release release;
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
@@ -215,7 +217,7 @@ PYBIND11_MODULE(_tangle, m) {
       py::arg("more_grasps") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasps),
       py::arg("more_grasp_rounds") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasp_rounds),
       py::arg("timing") = "time_optimal", py::arg("velocity_scale") = trajectory::TimingSettings{}.velocity_scale,
-      py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale,
+      py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale, py::arg("threads") = 0,
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 

@@ -84,6 +84,28 @@ TEST(SamePlanTwiceWhenItStalls, AChangedSceneWhoseFirstGraspsDoNotDo) {
   std::filesystem::remove(b);
 }
 
+// The follows of a take-over point measured on one thread or on several: the same plan, the
+// same counts (only the times and the thread count itself differ).
+TEST(SamePlanOnAnyThreads, OneThreadOrThree) {
+  const auto a = plannedFile("flip_reinsert", 5, "--seed 3 --threads 1"), b = plannedFile("flip_reinsert", 6, "--seed 3 --threads 3");
+  auto read = [](const std::string& file) {
+    std::ifstream in(file);
+    auto j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j["stats"].contains("threads"));
+    const auto threads = j["stats"].value("threads", 0);
+    j["stats"].erase("threads");
+    return std::make_pair(threads, withoutTimes(j));
+  };
+  const auto [threads_a, ta] = read(a);
+  const auto [threads_b, tb] = read(b);
+  EXPECT_EQ(threads_a, 1);
+  EXPECT_EQ(threads_b, 3);
+  EXPECT_GT(ta.size(), 10000u);
+  EXPECT_TRUE(ta == tb) << "one thread and three threads plan differently";
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}
+
 INSTANTIATE_TEST_SUITE_P(Problems, SamePlanTwice, ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
 
 class TinyTimeLimit : public ::testing::TestWithParam<std::string> {};

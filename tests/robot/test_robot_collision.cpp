@@ -228,3 +228,55 @@ TEST_F(RobotCollisionTest, AMotionCheckDoesNotDependOnWhereTheRobotStoodBefore) 
   }));
   rc.setMovingLinks({});
 }
+
+// The ring held by the left hand while the right arm moves: it does not move, so its pairs with
+// what does not move either are checked once, not at every state; the answers stay those of
+// checking every state, a held ring touching the card included (at every state then).
+TEST_F(RobotCollisionTest, AnObjectHeldByAnArmThatStaysAnswersAsEveryStateDoes) {
+  const auto& left = model->group("left_arm");
+  const auto& right = model->group("right_arm");
+  const auto card = *std::find_if(scene->obstacles.begin(), scene->obstacles.end(), [](const auto& o) { return o.name == "card"; });
+  std::mt19937 rng(23);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const std::vector<double> reach = chainReach(*model, right);
+  Eigen::VectorXd start(static_cast<Eigen::Index>(right.variables.size()));
+  for (std::size_t i = 0; i < right.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[right.variables[i]];
+  int free = 0, colliding = 0, ring_on_card = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
+    // Held where it hangs on the card (free), or through the card itself (touching it).
+    const geometry::Pose ring = trial % 4 == 3 ? card.pose : scene->worldPose("hooked_a");
+    rc.setPositions(home);
+    rc.attachObject(left.tip_link, tipPose(*model, left, home).inverse(Eigen::Isometry) * ring, {});
+    rc.setMovingLinks(linksMovedBy(*model, right));
+    Eigen::VectorXd a = start, b = start;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      a[i] += 0.3 * gauss(rng);
+      b[i] += 0.6 * gauss(rng);
+    }
+    Eigen::VectorXd full = home;
+    auto at = [&](const Eigen::VectorXd& g) -> const Eigen::VectorXd& {
+      setGroupValues(right, g, full);
+      return full;
+    };
+    double travel = 0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
+    const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / 0.002)));
+    bool every = true;
+    for (std::size_t s = 1; s <= steps && every; ++s) every = rc.isValid(at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a)));
+    rc.setPositions(at(a));
+    const bool skipping = rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
+      return at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a));
+    });
+    EXPECT_EQ(skipping, every) << "trial " << trial << ", " << steps << " states";
+    if (!skipping) {
+      const auto c = rc.firstContact();  // at the state statesFree stopped at
+      ASSERT_TRUE(c.has_value()) << "trial " << trial;
+      ring_on_card += (c->a == "ring" && c->b == "card") || (c->a == "card" && c->b == "ring");
+    }
+    (every ? free : colliding) += 1;
+  }
+  EXPECT_GT(free, 10);
+  EXPECT_GT(colliding, 25);
+  EXPECT_GE(ring_on_card, 15) << "the ring held through the card touches it whatever the other arm does";
+}

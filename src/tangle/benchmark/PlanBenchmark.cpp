@@ -144,6 +144,7 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
   rec.backtracks = st.backtracks;
   rec.arm_planner_calls = st.arm_planner_calls;
   rec.ik_calls = st.ik_calls;
+  rec.threads = st.threads;
   rec.validation_s = st.validation_time_s;
   if (!r.success()) {
     rec.reason = std::string(manipulation::toString(r.status)) + ": " + r.reason;
@@ -176,7 +177,7 @@ nlohmann::json statsJson(const Stats& s) { return {{"mean", s.mean}, {"std", s.s
 nlohmann::json runJson(const RunRecord& r) {
   return {{"problem", r.problem}, {"scene", r.scene}, {"strategy", r.strategy}, {"seed", r.seed}, {"success", r.success}, {"valid", r.valid},
           {"reason", r.reason}, {"time_s", r.time_s}, {"grasps", r.grasps}, {"grasp_switches", r.grasp_switches},
-          {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls},
+          {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls}, {"threads", r.threads},
           {"breakdown_s", {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}},
           {"motion", {{"execution_s", r.execution_s}, {"stopping_segments", r.stopping_segments}, {"max_velocity_ratio", r.max_velocity_ratio},
                       {"max_acceleration_ratio", r.max_acceleration_ratio}}}};
@@ -197,6 +198,7 @@ RunRecord runFromJson(const nlohmann::json& j) {
   r.backtracks = j.value("backtracks", std::size_t{0});
   r.arm_planner_calls = j.value("arm_planner_calls", std::size_t{0});
   r.ik_calls = j.value("ik_calls", std::size_t{0});
+  r.threads = j.value("threads", std::size_t{1});
   if (const auto b = j.find("breakdown_s"); b != j.end()) {
     r.object_s = b->value("object", 0.0);
     r.following_s = b->value("following", 0.0);

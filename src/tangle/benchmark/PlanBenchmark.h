@@ -28,6 +28,7 @@ struct RunRecord {
   double time_s = 0.0;    ///< planning, both levels
   double object_s = 0.0, following_s = 0.0, arm_planning_s = 0.0, validation_s = 0.0;
   std::size_t grasps = 0, grasp_switches = 0, backtracks = 0, arm_planner_calls = 0, ik_calls = 0;
+  std::size_t threads = 1;  ///< threads that measured follows at once
   /// The valid plan's motion: how long it runs [s], how many segments stop at each waypoint,
   /// the largest joint velocity and acceleration as fractions of their limits (the validator's).
   double execution_s = 0.0;

@@ -41,7 +41,6 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     for (Eigen::Index i = 0; i < a.size(); ++i) bound += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
     return bound;
   };
-  std::vector<collision::Contact> near;
   // Forward kinematics at the previous state (`before`) is kept from the last step.
   robot::RobotData before, after;
   bool before_known = false;
@@ -92,21 +91,18 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     if (k != from && settings.resolution > 0) {
       Eigen::VectorXd next = full;
       robot::setGroupValues(group, ik.q, next);
-      const auto steps = static_cast<int>(std::ceil(travel(full, next) / settings.resolution));
-      // The robot stands at the previous state (checked last): only the pairs near enough
-      // there can touch on the way to this one, or at it.
-      collision.nearPairs(jointTravel(previous, ik.q), near);
-      for (int s = 1; s < steps && !contact && !near.empty(); ++s) {
-        robot::setGroupValues(group, previous + (ik.q - previous) * (static_cast<double>(s) / steps), full);
-        collision.setPositions(full);
-        contact = collision.firstContactAmong(near);
-      }
+      const auto steps = static_cast<std::size_t>(std::max(1.0, std::ceil(travel(full, next) / settings.resolution)));
       std::swap(before, after);  // `after` is this state's: the next step's `before`
-      if (!contact) {
-        robot::setGroupValues(group, ik.q, full);
-        collision.setPositions(full);
-        contact = collision.firstContactAmong(near);
-      }
+      // The states between the two path states and this one, coarse to fine: a stretch where
+      // every near pair stays farther apart than its bodies can move is free as a whole.
+      const double step_travel = jointTravel(previous, ik.q) / static_cast<double>(steps);
+      const auto state = [&](std::size_t s) -> const Eigen::VectorXd& {
+        if (s == steps) return next;
+        robot::setGroupValues(group, previous + (ik.q - previous) * (static_cast<double>(s) / static_cast<double>(steps)), full);
+        return full;
+      };
+      if (!collision.statesFree(steps, step_travel, state)) contact = collision.firstContact();
+      full = next;
     } else {
       robot::setGroupValues(group, ik.q, full);
       collision.setPositions(full);

@@ -3,6 +3,9 @@
 #include "tangle/object_planning/PathCheck.h"
 
 #include <array>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <chrono>
 #include <deque>
 #include <cstdio>
@@ -91,6 +94,8 @@ class HandoverSpace final : public SearchSpace {
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
     openings_ = grasps_.finger_openings;
+    threads_ = settings_.threads > 0 ? settings_.threads : std::max(1u, std::thread::hardware_concurrency());
+    stats_.threads = threads_;
     nodes_.push_back(Node{});  // the root: the robot at its start, the object resting at the path's start
     nodes_.back().q = start_;
   }
@@ -109,55 +114,17 @@ class HandoverSpace final : public SearchSpace {
     const auto key = std::make_tuple(from.id, arm, grasp, at);
     if (const auto it = follows_.find(key); it != follows_.end()) return it->second.followed;
     const auto t0 = Clock::now();
-    // The robot as it will be: the new arm holds, every other arm tucked with its fingers open.
-    Eigen::VectorXd rest = stateAt(from, std::min(at, lastHeld(from)));
-    for (int other = 0; other < arms(); ++other) {
-      if (other == arm) continue;
-      tuck(rest, other);
-      rest[arms_[static_cast<std::size_t>(other)].finger] = grasps_.finger_open;
-    }
-    const auto& info = arms_[static_cast<std::size_t>(arm)];
-    rest[info.finger] = grasps_.closedFor(grasps_.grasps[grasp]);
-    const auto& group = model_->group(info.group);
-    FollowResult f;
-    std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
-    for (std::size_t attempt = 0; attempt < std::max<std::size_t>(1, settings_.first_state_attempts); ++attempt) {
-      if (attempt > 0 && Clock::now() > deadline_) break;  // the search is out of time: no more IK branches
-      // The arm's own values first, then random ones within the limits: other IK branches.
-      Eigen::VectorXd seed = robot::groupValues(group, rest);
-      if (attempt > 0)
-        for (Eigen::Index i = 0; i < seed.size(); ++i) {
-          const auto& v = model_->variables()[static_cast<std::size_t>(group.variables[static_cast<std::size_t>(i)])];
-          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
-        }
-      auto g = followFrom(arm, grasp, at, attempt, rest, seed);
-      f.ik_calls += g.ik_calls;
-      // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
-      // where it holds the object now (the follow above had it tucked). Where the object
-      // rests, the old hand puts it down and leaves first.
-      if (from.arm >= 0 && g.followed > 0 && !restsAt(at)) {
-        Eigen::VectorXd both = stateAt(from, at);
-        robot::setGroupValues(group, g.arm.front(), both);
-        both[info.finger] = grasps_.finger_open;
-        setHolds({{arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name}}, path_[at]);
-        collision_.setPositions(both);
-        if (const auto c = collision_.firstContact()) {
-          g.followed = 0;
-          g.arm.clear();
-          g.stop = FollowStop::Collision;
-          g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
-        }
+    FollowResult f = measureFollow(collision_, from, arm, grasp, at, [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
+      auto& known = raw_follows_[std::make_tuple(arm, grasp, at, attempt)];
+      if (const FollowResult* hit = knownFollow(known, rest)) {
+        FollowResult copy = *hit;
+        copy.ik_calls = 0;  // counted when it was computed
+        return copy;
       }
-      const bool better = attempt == 0 || g.followed > f.followed;
-      if (better) {
-        const std::size_t calls = f.ik_calls;
-        f = std::move(g);
-        f.ik_calls = calls;
-      }
-      // Out of reach is out of reach on every branch (the global IK restarted already).
-      if (f.complete || (f.followed == 0 && f.stop == FollowStop::Unreachable)) break;
-      if (f.followed > 0 && f.stop != FollowStop::Collision) break;
-    }
+      auto g = followFrom(collision_, arm, grasp, at, rest, seed);
+      known.emplace_back(rest, g);
+      return g;
+    });
     stats_.following_time_s += since(t0);
     stats_.ik_calls += f.ik_calls;
     ++stats_.follow_calls;
@@ -166,26 +133,58 @@ class HandoverSpace final : public SearchSpace {
     return n;
   }
 
-  // Following depends only on the robot's rest state (the other arms tucked: the same at every
-  // node but the root), the hold, the state and the IK seed: measured once, whatever node asks.
-  FollowResult followFrom(int arm, std::size_t grasp, std::size_t at, std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
-    auto& known = raw_follows_[std::make_tuple(arm, grasp, at, attempt)];
-    for (const auto& [r, f] : known)
-      if (r == rest) {
-        FollowResult copy = f;
-        copy.ik_calls = 0;
-        return copy;
+  // The follows the search is about to ask for, computed at once on every core: each on a
+  // collision model of its own, none writing anything shared; the follows found are then
+  // stored in the order asked, so followLength() answers as if it had computed them itself.
+  void prepareFollows(const SearchNode& from, std::size_t at, const std::vector<std::pair<int, std::size_t>>& asked) override {
+    std::vector<std::pair<int, std::size_t>> todo;
+    for (const auto& [arm, grasp] : asked)
+      if (!follows_.count(std::make_tuple(from.id, arm, grasp, at))) todo.emplace_back(arm, grasp);
+    const std::size_t threads = std::min(todo.size(), threads_);
+    if (threads < 2) return;
+    const auto t0 = Clock::now();
+    struct Fresh {
+      std::size_t attempt;
+      Eigen::VectorXd rest;
+      FollowResult follow;
+    };
+    struct Job {
+      std::vector<Fresh> fresh;
+      std::exception_ptr error;
+    };
+    std::vector<Job> jobs(todo.size());
+    while (workers_.size() < threads) workers_.push_back(std::make_unique<robot::RobotCollision>(model_, *problem_.scene, path_.front()));
+    std::atomic<std::size_t> next{0};
+    auto work = [&](robot::RobotCollision& collision) {
+      for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
+        const auto [arm, grasp] = todo[i];
+        Job& job = jobs[i];
+        try {
+          (void)measureFollow(collision, from, arm, grasp, at, [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
+            if (const auto it = raw_follows_.find(std::make_tuple(arm, grasp, at, attempt)); it != raw_follows_.end())
+              if (const FollowResult* hit = knownFollow(it->second, rest)) return *hit;
+            job.fresh.push_back({attempt, rest, followFrom(collision, arm, grasp, at, rest, seed)});
+            return job.fresh.back().follow;
+          });
+        } catch (...) {
+          job.error = std::current_exception();
+        }
       }
-    const auto& info = arms_[static_cast<std::size_t>(arm)];
-    collision_.detachObject();
-    // A follow ends before a carried put-down: level 1 certified no motion into it.
-    const auto piece = pieces_.upper_bound(at);
-    const auto& along = piece == pieces_.end() ? path_ : piece->second;
-    auto f = followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp], along, at, rest, seed, settings_.follow, deadline_);
-    known.emplace_back(rest, f);
-    return f;
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(*workers_[t]));
+    work(*workers_[0]);
+    for (auto& t : pool) t.join();
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      if (jobs[i].error) std::rethrow_exception(jobs[i].error);
+      for (auto& x : jobs[i].fresh) {
+        stats_.ik_calls += x.follow.ik_calls;
+        x.follow.ik_calls = 0;  // counted here: followLength() finds it known
+        raw_follows_[std::make_tuple(todo[i].first, todo[i].second, at, x.attempt)].emplace_back(std::move(x.rest), std::move(x.follow));
+      }
+    }
+    stats_.following_time_s += since(t0);
   }
-
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     const auto& f = follows_.at(std::make_tuple(from.id, c.arm, c.grasp, c.at));
     const auto& info = arms_[static_cast<std::size_t>(c.arm)];
@@ -527,6 +526,85 @@ class HandoverSpace final : public SearchSpace {
   }
 
  private:
+  // The follow of `arm` with `grasp` taking the object at path state `at`, the robot as node
+  // `from` leaves it (every other arm tucked, its fingers open), on `collision` (the planner's
+  // own, or a worker's: nothing else is written). IK branches in order, `follow(attempt,
+  // rest, seed)` giving each one's follow; the longest wins.
+  template <class FollowFn>
+  FollowResult measureFollow(robot::RobotCollision& collision, const SearchNode& from, int arm, std::size_t grasp, std::size_t at,
+                             FollowFn&& follow) const {
+    Eigen::VectorXd rest = stateAt(from, std::min(at, lastHeld(from)));
+    for (int other = 0; other < arms(); ++other) {
+      if (other == arm) continue;
+      tuck(rest, other);
+      rest[arms_[static_cast<std::size_t>(other)].finger] = grasps_.finger_open;
+    }
+    const auto& info = arms_[static_cast<std::size_t>(arm)];
+    rest[info.finger] = grasps_.closedFor(grasps_.grasps[grasp]);
+    const auto& group = model_->group(info.group);
+    FollowResult f;
+    std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
+    for (std::size_t attempt = 0; attempt < std::max<std::size_t>(1, settings_.first_state_attempts); ++attempt) {
+      if (attempt > 0 && Clock::now() > deadline_) break;  // the search is out of time: no more IK branches
+      // The arm's own values first, then random ones within the limits: other IK branches.
+      Eigen::VectorXd seed = robot::groupValues(group, rest);
+      if (attempt > 0)
+        for (Eigen::Index i = 0; i < seed.size(); ++i) {
+          const auto& v = model_->variables()[static_cast<std::size_t>(group.variables[static_cast<std::size_t>(i)])];
+          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
+        }
+      FollowResult g = follow(attempt, rest, seed);
+      f.ik_calls += g.ik_calls;
+      // A handover needs room for both hands: the new grasp, fingers open, beside the old arm
+      // where it holds the object now (the follow above had it tucked). Where the object
+      // rests, the old hand puts it down and leaves first.
+      if (from.arm >= 0 && g.followed > 0 && !restsAt(at)) {
+        Eigen::VectorXd both = stateAt(from, at);
+        robot::setGroupValues(group, g.arm.front(), both);
+        both[info.finger] = grasps_.finger_open;
+        const auto& holder = arms_[static_cast<std::size_t>(from.arm)];
+        collision.detachObject();
+        collision.attachObject(model_->group(holder.group).tip_link, grasps_.grasps[from.grasp].object_T_tool.inverse(Eigen::Isometry),
+                               holder.gripper_links);
+        collision.setPositions(both);
+        if (const auto c = collision.firstContact()) {
+          g.followed = 0;
+          g.arm.clear();
+          g.stop = FollowStop::Collision;
+          g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+        }
+      }
+      const bool better = attempt == 0 || g.followed > f.followed;
+      if (better) {
+        const std::size_t calls = f.ik_calls;
+        f = std::move(g);
+        f.ik_calls = calls;
+      }
+      // Out of reach is out of reach on every branch (the global IK restarted already).
+      if (f.complete || (f.followed == 0 && f.stop == FollowStop::Unreachable)) break;
+      if (f.followed > 0 && f.stop != FollowStop::Collision) break;
+    }
+    return f;
+  }
+
+  // Following depends only on the robot's rest state (the other arms tucked: the same at every
+  // node but the root), the hold, the state and the IK seed: measured once, whatever node asks.
+  static const FollowResult* knownFollow(const std::vector<std::pair<Eigen::VectorXd, FollowResult>>& known, const Eigen::VectorXd& rest) {
+    for (const auto& [r, f] : known)
+      if (r == rest) return &f;
+    return nullptr;
+  }
+
+  FollowResult followFrom(robot::RobotCollision& collision, int arm, std::size_t grasp, std::size_t at, const Eigen::VectorXd& rest,
+                          const Eigen::VectorXd& seed) const {
+    const auto& info = arms_[static_cast<std::size_t>(arm)];
+    collision.detachObject();
+    // A follow ends before a carried put-down: level 1 certified no motion into it.
+    const auto piece = pieces_.upper_bound(at);
+    const auto& along = piece == pieces_.end() ? path_ : piece->second;
+    return followPath(collision, info.group, info.gripper_links, grasps_.grasps[grasp], along, at, rest, seed, settings_.follow, deadline_);
+  }
+
   // An arm path planned without its certifying check, and the world it was planned in.
   struct UncheckedPath {
     std::string group;
@@ -793,6 +871,8 @@ class HandoverSpace final : public SearchSpace {
   plan::PlanStats& stats_;
   std::vector<robot::GripperArm> arms_;
   robot::RobotCollision collision_;
+  std::size_t threads_ = 1;                                   // following in parallel (prepareFollows)
+  std::vector<std::unique_ptr<robot::RobotCollision>> workers_;  // one per thread that follows
   Eigen::VectorXd start_, tucked_;
   std::vector<Node> nodes_;
   std::map<std::tuple<std::size_t, int, std::size_t, std::size_t>, FollowResult> follows_;

@@ -89,6 +89,9 @@ struct ManipulationSettings {
   /// is blocked, level 1 may also be asked from a state back along it.
   std::vector<geometry::Pose> object_path_before;
   std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
+  /// Threads that measure the follows of a take-over point at once (every grasp of every arm
+  /// there); 0: one per core. The plan is the same for any number.
+  std::size_t threads = 0;
   /// Check the plan with the independent validator before reporting success (its time is
   /// stats.validation_time_s, not part of total_time_s).
   bool validate = true;

@@ -113,17 +113,20 @@ class Dfs {
       }
       std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
       std::size_t best = 0;
+      std::vector<std::pair<int, std::size_t>> asked;
       for (int arm = 0; arm < space_.arms(); ++arm) {
         if (arm == node.arm && !put_down) continue;  // a handover goes to the other arm
-        for (std::size_t g = 0; g < space_.grasps(); ++g) {
-          if (timedOut()) break;
-          ++result_.follows;
-          const std::size_t length = space_.followLength(node, arm, g, at);
-          if (length > 0) best = std::max(best, at + length);
-          if (length > 0) holding.push_back({arm, g, at, at + length});
-          // Only progress counts: the new grasp must carry the object past the old one's reach.
-          if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
-        }
+        for (std::size_t g = 0; g < space_.grasps(); ++g) asked.emplace_back(arm, g);
+      }
+      space_.prepareFollows(node, at, asked);
+      for (const auto& [arm, g] : asked) {
+        if (timedOut()) break;
+        ++result_.follows;
+        const std::size_t length = space_.followLength(node, arm, g, at);
+        if (length > 0) best = std::max(best, at + length);
+        if (length > 0) holding.push_back({arm, g, at, at + length});
+        // Only progress counts: the new grasp must carry the object past the old one's reach.
+        if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
       }
       if (candidates.empty()) space_.noCandidates(node, at, best);
       std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });

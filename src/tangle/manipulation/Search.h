@@ -59,6 +59,9 @@ class SearchSpace {
   /// \brief How many path states `arm` holding with `grasp` follows from `at` on, the robot
   ///        as node `from` leaves it (the other arm tucked away); 0 if it cannot even hold it there.
   virtual std::size_t followLength(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) = 0;
+  /// \brief Told which followLength() calls come next, (arm, grasp) at path state `at`, so the
+  ///        space may measure them at once (in parallel); each call then answers as it would have.
+  virtual void prepareFollows(const SearchNode& /*from*/, std::size_t /*at*/, const std::vector<std::pair<int, std::size_t>>& /*asked*/) {}
   /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat); the
   ///        new node's id, or nothing when an arm motion cannot be planned.
   virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;

@@ -127,6 +127,7 @@ nlohmann::json toJson(const Plan& plan) {
                 {"arm_planner_calls", st.arm_planner_calls},
                 {"ik_calls", st.ik_calls},
                 {"follow_calls", st.follow_calls},
+                {"threads", st.threads},
                 {"object_paths", st.object_paths},
                 {"stopping_segments", st.stopping_segments},
                 {"grasp_sequence", st.grasp_sequence},
@@ -243,6 +244,7 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     count("arm_planner_calls", plan.stats.arm_planner_calls);
     count("ik_calls", plan.stats.ik_calls);
     count("follow_calls", plan.stats.follow_calls);
+    count("threads", plan.stats.threads);
     count("object_paths", plan.stats.object_paths);
     count("stopping_segments", plan.stats.stopping_segments);
     if (st.contains("grasp_sequence") && st.at("grasp_sequence").is_array())

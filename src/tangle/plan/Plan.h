@@ -74,6 +74,7 @@ struct PlanStats {
   std::size_t arm_planner_calls = 0;
   std::size_t ik_calls = 0;
   std::size_t follow_calls = 0;
+  std::size_t threads = 1;         ///< threads that measured follows at once (ManipulationSettings::threads)
   std::size_t object_paths = 0;    ///< object paths level 2 tried (more than 1: it asked level 1 for another)
   std::size_t stopping_segments = 0;  ///< segments timed to stop at each waypoint (the smooth curve of the others was checked and kept)
   std::vector<std::string> grasp_sequence;  ///< "arm:grasp@state", in order

@@ -68,8 +68,10 @@ void RobotCollision::setPositions(const Eigen::VectorXd& q) {
     // A body outside the moving links moved: the pairs taken as not moving may have changed.
     if (!std::binary_search(moving_.begin(), moving_.end(), lb.body)) stationary_valid_ = false;
   }
-  if (object_ && held_by_ >= 0 && changed_[static_cast<std::size_t>(held_by_)])
+  if (object_ && held_by_ >= 0 && changed_[static_cast<std::size_t>(held_by_)]) {
     world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
+    if (!std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_)) stationary_valid_ = false;
+  }
 }
 
 void RobotCollision::setLinkPoses(const std::vector<geometry::Pose>& link_poses) {
@@ -112,6 +114,8 @@ std::optional<geometry::Pose> RobotCollision::objectPose() const {
 }
 
 void RobotCollision::setMovingLinks(const std::vector<int>& links) {
+  moving_links_ = links;
+  std::sort(moving_links_.begin(), moving_links_.end());
   moving_.clear();
   for (const auto& lb : link_bodies_)
     if (std::find(links.begin(), links.end(), lb.link) != links.end()) moving_.push_back(lb.body);
@@ -160,11 +164,11 @@ bool RobotCollision::isValid(const Eigen::VectorXd& q) {
 const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() const {
   if (candidates_valid_) return candidates_;
   candidates_.clear();
-  // The object in moving_ moves only while held; resting, its pairs with the bodies that do
-  // not move stay as they are.
-  const bool object_rests = object_ && held_by_ < 0;
+  // The object in moving_ moves only while a moving link holds it; resting, or held by an
+  // arm that stays, its pairs with the bodies that do not move stay as they are.
+  const bool object_stays = object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
   auto moves = [&](collision::BodyId body) {
-    return std::binary_search(moving_.begin(), moving_.end(), body) && !(object_rests && body == *object_);
+    return std::binary_search(moving_.begin(), moving_.end(), body) && !(object_stays && body == *object_);
   };
   for (std::size_t i = 0; i < moving_.size(); ++i) {
     const collision::BodyId a = moving_[i];

@@ -103,6 +103,7 @@ class RobotCollision {
   geometry::Pose link_T_object_ = geometry::Pose::Identity();
   std::vector<int> gripper_links_;
   std::vector<collision::BodyId> moving_;  // empty: all pairs; sorted
+  std::vector<int> moving_links_;          // the links of moving_, sorted
   std::vector<std::vector<Candidate>> near_;  // statesFree()'s scratch, per depth
   mutable std::vector<Candidate> candidates_;  // built when first needed after a change
   mutable bool candidates_valid_ = false;

@@ -13,6 +13,28 @@ namespace {
 using Eigen::Index;
 using Eigen::VectorXd;
 
+// The quintic in time from (q0, qd0, qdd0) to (q1, qd1, qdd1) over h seconds: c0..c2 from the
+// start, c3..c5 from what is left to the end; computed once, evaluated at many times.
+struct Quintic {
+  const VectorXd &q0, &qd0, &qdd0;
+  VectorXd c3, c4, c5;
+  Quintic(const VectorXd& q0_, const VectorXd& qd0_, const VectorXd& qdd0_, const VectorXd& q1, const VectorXd& qd1, const VectorXd& qdd1, double h)
+      : q0(q0_), qd0(qd0_), qdd0(qdd0_) {
+    const VectorXd d = q1 - q0 - qd0 * h - 0.5 * qdd0 * h * h, dv = qd1 - qd0 - qdd0 * h, da = qdd1 - qdd0;
+    const double h2 = h * h, h3 = h2 * h;
+    c3 = (10.0 * d - 4.0 * h * dv + 0.5 * h2 * da) / h3;
+    c4 = (-15.0 * d + 7.0 * h * dv - h2 * da) / (h3 * h);
+    c5 = (6.0 * d - 3.0 * h * dv + 0.5 * h2 * da) / (h3 * h2);
+  }
+  // The state `t` seconds after the start, into `x` (its vectors reused).
+  void at(double t, JointState& x) const {
+    const double t2 = t * t, t3 = t2 * t;
+    x.q = q0 + t * qd0 + 0.5 * t2 * qdd0 + t3 * c3 + t3 * t * c4 + t3 * t2 * c5;
+    x.qd = qd0 + t * qdd0 + 3.0 * t2 * c3 + 4.0 * t3 * c4 + 5.0 * t3 * t * c5;
+    x.qdd = qdd0 + 6.0 * t * c3 + 12.0 * t2 * c4 + 20.0 * t3 * c5;
+  }
+};
+
 bool samePose(const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-12) || (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12; }
 
 // Slopes at the knots of the shape-preserving piecewise cubic (PCHIP, Fritsch and Carlson)
@@ -218,17 +240,19 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
   qd.front().setZero();
   qd.back().setZero();
   // The executed quintics, sampled at 2 x the validator's samples (a superset of its).
-  auto knotAt = [&](std::size_t k) {
-    plan::Waypoint w;
-    w.time = t[k];
-    w.q = q[k];
-    w.qd = qd[k];
-    w.qdd = qdd[k];
-    return w;
-  };
+  JointState sample;
   auto sampled = [&](std::size_t k, const auto& visit) {
-    const auto a = knotAt(k), b = knotAt(k + 1);
-    for (int i = 0; i <= 64; ++i) visit(stateBetween(a, b, a.time + (b.time - a.time) * i / 64.0));
+    const double h = t[k + 1] - t[k];
+    if (!(h > 0)) {  // no move at all
+      sample = {q[k + 1], VectorXd::Zero(q[k + 1].size()), VectorXd::Zero(q[k + 1].size())};
+      visit(sample);
+      return;
+    }
+    const Quintic piece(q[k], qd[k], qdd[k], q[k + 1], qd[k + 1], qdd[k + 1], h);
+    for (int i = 0; i <= 64; ++i) {
+      piece.at(std::min(h * i / 64.0, h), sample);
+      visit(sample);
+    }
   };
   // Where a joint rests at a limit, the mean acceleration of the knot where it leaves makes the
   // quintic on the resting piece swing past the limit: such a piece gets that joint's
@@ -286,18 +310,8 @@ JointState stateBetween(const plan::Waypoint& a, const plan::Waypoint& b, double
     const double r = h > 0 ? t / h : 1.0;
     return {a.q + r * (b.q - a.q), h > 0 ? VectorXd((b.q - a.q) / h) : VectorXd::Zero(a.q.size()), VectorXd::Zero(a.q.size())};
   }
-  // The quintic with a's and b's position, velocity and acceleration: c0..c2 from a, c3..c5
-  // from what is left to b.
-  const VectorXd d = b.q - a.q - a.qd * h - 0.5 * a.qdd * h * h, dv = b.qd - a.qd - a.qdd * h, da = b.qdd - a.qdd;
-  const double h2 = h * h, h3 = h2 * h;
-  const VectorXd c3 = (10.0 * d - 4.0 * h * dv + 0.5 * h2 * da) / h3;
-  const VectorXd c4 = (-15.0 * d + 7.0 * h * dv - h2 * da) / (h3 * h);
-  const VectorXd c5 = (6.0 * d - 3.0 * h * dv + 0.5 * h2 * da) / (h3 * h2);
-  const double t2 = t * t, t3 = t2 * t;
   JointState x;
-  x.q = a.q + t * a.qd + 0.5 * t2 * a.qdd + t3 * c3 + t3 * t * c4 + t3 * t2 * c5;
-  x.qd = a.qd + t * a.qdd + 3.0 * t2 * c3 + 4.0 * t3 * c4 + 5.0 * t3 * t * c5;
-  x.qdd = a.qdd + 6.0 * t * c3 + 12.0 * t2 * c4 + 20.0 * t3 * c5;
+  Quintic(a.q, a.qd, a.qdd, b.q, b.qd, b.qdd, h).at(t, x);
   return x;
 }
 
