@@ -85,6 +85,7 @@ struct ValidateOptions {
   std::string problem, plan, scene;
   RobotChoice robot;
   double resolution = 0.003;
+  std::size_t threads = 0;
   bool json = false;
 };
 
@@ -251,6 +252,7 @@ void runValidate(const ValidateOptions& o) {
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   validation::ValidationSettings settings;
   settings.resolution = o.resolution;
+  settings.threads = o.threads;
   const auto report = validation::validatePlan(plan, problem, model, settings);
   if (o.json) {
     nlohmann::json j = {{"valid", report.valid()},
@@ -329,6 +331,9 @@ void addPlanCommands(CLI::App& app) {
       ->capture_default_str()
       ->check(finiteIn(1e-4, 0.05));
   validate->add_flag("--json", v.json, "print the report as JSON");
+  validate->add_option("--threads", v.threads, "threads that replay the plan's states at once (0: one per core); the report is the same for any number")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
   v.robot.addOptions(validate);
   validate->callback([] { runValidate(v); });
 }

@@ -48,8 +48,7 @@ void grow(const GrowOptions& o) {
   op::ObjectSpaceSettings ss;
   ss.resolution = o.resolution;
   op::ObjectSpace space(*scene, op::Obstacles::Fixtures, ss);
-  op::RoadmapProvenance prov{op::geometryFingerprint(*scene, ss.resolution), op::fixturePoses(*scene),
-                             scene->reference_frame, ss.resolution, space.objectRadius()};
+  const op::RoadmapProvenance prov = op::provenanceFor(space, *scene);
   op::Roadmap roadmap(prov);
   if (!o.from.empty()) {
     roadmap = op::loadRoadmap(o.from);
@@ -310,8 +309,7 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
       requests.push_back(std::move(request));
     }
   }
-  op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
-                                            scene->reference_frame, space.settings().resolution, space.objectRadius()});
+  op::Roadmap roadmap(op::provenanceFor(space, *scene));
   op::seedOmpl(settings.seed);  // the builder's planner bridges
   const scene::Scene padded = op::withPaddedObject(*scene, settings.certify_padding);
   const op::ObjectSpace certify(padded, op::Obstacles::All);

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "tangle/manipulation/GraspSet.h"
+#include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/viewer/ViewerServer.h"
@@ -41,7 +42,15 @@ void serve(const ServeOptions& o) {
   viewer::ServerSettings settings = o.server;
   settings.roadmap_file = o.roadmap.empty() ? ctx.scene->roadmap_file : std::filesystem::path(o.roadmap);
   if (!o.web.empty()) settings.web_dir = o.web;
-  ctx.roadmap = object_planning::loadRoadmap(settings.roadmap_file);
+  std::error_code missing;
+  if (!std::filesystem::exists(settings.roadmap_file, missing)) {
+    // A scene without a roadmap yet: the person grows one here (Grow), and Save writes the file.
+    const object_planning::ObjectSpace space(*ctx.scene, object_planning::Obstacles::Fixtures);
+    ctx.roadmap = object_planning::Roadmap(object_planning::provenanceFor(space, *ctx.scene));
+    std::printf("tangle serve: %s does not exist yet: an empty roadmap (Grow adds to it, Save writes it)\n", settings.roadmap_file.c_str());
+  } else {
+    ctx.roadmap = object_planning::loadRoadmap(settings.roadmap_file);
+  }
   try {
     object_planning::requireRoadmapFor(ctx.roadmap, *ctx.scene);
   } catch (const std::invalid_argument& e) {  // another scene's roadmap: refused before serving anything

@@ -111,6 +111,15 @@ def test_the_same_seed_gives_the_same_plan(takeout):
     assert np.array_equal(a.times, b.times)
 
 
+def test_the_plan_is_the_same_on_any_number_of_threads(takeout):
+    one = tangle.plan(takeout, seed=3, threads=1).plan
+    three = tangle.plan(takeout, seed=3, threads=3).plan
+    assert one.stats["threads"] == 1 and three.stats["threads"] == 3
+    assert np.array_equal(one.q, three.q)
+    assert np.array_equal(one.object, three.object)
+    assert one.stats["ik_calls"] == three.stats["ik_calls"]
+
+
 def test_level_one_alone(takeout):
     path = tangle.object_path(takeout, seed=1)
     assert path.shape[1] == 7 and path.shape[0] > 10
@@ -131,6 +140,8 @@ def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
         tangle.plan(task, strategy="fastest")
     with pytest.raises(tangle.InputError, match="time_limit"):
         tangle.plan(task, time_limit=float("nan"))
+    with pytest.raises(tangle.InputError, match="threads"):
+        tangle.plan(task, threads=-1)
     with pytest.raises(tangle.InputError, match="resolution"):
         tangle.validate(task, tangle.plan(task, seed=1).plan, resolution=-1.0)
     with pytest.raises(tangle.InputError):

@@ -138,6 +138,33 @@ TEST(Validator, RejectsACollision) {
   EXPECT_TRUE(has(r, "collision", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
 }
 
+// A long plan is replayed in pieces at once: the same report on one thread or on three, a
+// plan with collisions in several segments (far apart in time: in different pieces) included.
+TEST(Validator, TheReportIsTheSameOnAnyNumberOfThreads) {
+  plan::Plan p = takeout().plan;
+  const auto& model = *takeout().model;
+  robot::IkSettings ik;
+  ik.time_limit = 0.5;
+  for (std::size_t skip : {0, 1, 2}) {
+    auto& s = segment(p, plan::SegmentKind::Transit, skip);
+    const auto& group = model.group(s.arm);
+    const auto inside = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
+                                             robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+    ASSERT_TRUE(inside.success()) << inside.reason;
+    robot::setGroupValues(group, inside.q, s.waypoints[s.waypoints.size() / 2].q);
+  }
+  validation::ValidationSettings one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const auto a = validation::validatePlan(p, takeout().problem, takeout().model, one);
+  const auto b = validation::validatePlan(p, takeout().problem, takeout().model, three);
+  EXPECT_FALSE(a.valid());
+  EXPECT_EQ(a.violation_count, b.violation_count);
+  EXPECT_EQ(a.states_checked, b.states_checked);
+  EXPECT_EQ(list(a), list(b));
+  EXPECT_GE(a.violation_count, 3u);
+}
+
 TEST(Validator, RejectsAJointLimitBreach) {
   plan::Plan p = takeout().plan;
   auto& s = segment(p, plan::SegmentKind::Transit);

@@ -135,6 +135,22 @@ TEST(ViewerData, PlaybackSamplesLinksObjectAndHolderEveryStep) {
   EXPECT_EQ(j["events"][0]["kind"], "grasp");
   EXPECT_DOUBLE_EQ(j["events"][0]["time"].get<double>(), 1.0);
 
+  // A release is an event only where its arm held the object: the gripper opening at the start
+  // (nothing in it) is none; letting go after the grasp is one.
+  auto more = plan;
+  plan::Segment open_first = plan.segments[0], let_go = plan.segments[1];
+  open_first.kind = let_go.kind = plan::SegmentKind::Release;
+  open_first.waypoints = {plan.segments[0].waypoints.front(), plan.segments[0].waypoints.front()};
+  let_go.held_by.clear();
+  let_go.waypoints = {plan.segments[1].waypoints.back(), plan.segments[1].waypoints.back()};
+  let_go.waypoints.back().time = 2.0;
+  more.segments = {open_first, plan.segments[0], plan.segments[1], let_go};
+  const auto e = viewer::playbackJson(more, *model, 0.1)["events"];
+  ASSERT_EQ(e.size(), 2u) << e.dump();
+  EXPECT_EQ(e[0]["kind"], "grasp");
+  EXPECT_EQ(e[1]["kind"], "release");
+  EXPECT_DOUBLE_EQ(e[1]["time"].get<double>(), 1.5);
+
   auto other = plan;
   other.variables.front() = "no_such_joint";
   EXPECT_THROW(viewer::playbackJson(other, *model), std::invalid_argument);

@@ -33,8 +33,13 @@ async function token() {
 async function api(path, body) {
   const init = body === undefined ? {}
     : { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Tangle-Token': await token() }, body: JSON.stringify(body) };
-  const res = await fetch(path, init);
-  const json = await res.json();
+  let res;
+  try {
+    res = await fetch(path, init);
+  } catch {
+    throw new Error('the server does not answer: is tangle serve still running?');
+  }
+  const json = await res.json().catch(() => ({}));
   if (!res.ok) throw new Error(json.error || `${res.status} ${res.statusText}`);
   return json;
 }
@@ -61,6 +66,14 @@ const grid = new THREE.GridHelper(4, 40, 0xaab4c0, 0xcfd6de);
 grid.rotation.x = Math.PI / 2;
 scene3.add(grid);
 
+// The page draws when something changed (a plan playing, the pointer, a control, new data),
+// not every frame while idle.
+let dirty = true;
+function redraw() { dirty = true; }
+for (const type of ['pointermove', 'pointerdown', 'pointerup', 'wheel', 'keydown', 'change', 'input', 'click'])
+  window.addEventListener(type, redraw, { capture: true, passive: true });
+orbit.addEventListener('change', redraw);
+
 function resize() {
   const w = view.clientWidth, h = view.clientHeight;
   renderer.setSize(w, h, false);
@@ -68,6 +81,7 @@ function resize() {
   renderer.domElement.style.height = h + 'px';
   camera.aspect = w / Math.max(1, h);
   camera.updateProjectionMatrix();
+  redraw();
 }
 window.addEventListener('resize', resize);
 resize();
@@ -137,6 +151,7 @@ function buildScene(data) {
   ring.name = 'object:' + data.object.name;
   ring.visible = false;
   scene3.add(ring);
+  redraw();
   return ringGeometry;
 }
 
@@ -171,6 +186,7 @@ function drawRoadmap(data) {
   roadmapGroup.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.55 })));
   roadmapGroup.visible = $('show-roadmap').checked;
   scene3.add(roadmapGroup);
+  redraw();
 }
 $('show-roadmap').addEventListener('change', (e) => { if (roadmapGroup) roadmapGroup.visible = e.target.checked; });
 
@@ -181,6 +197,23 @@ function componentsText(sizes) {
 // ---------------------------------------------------------------- playback
 let playback = null, pathLine = null, playing = false, time = 0;
 const linkOrder = [];
+
+// No plan on screen (after a failed Plan the one before must not go on playing as if it were
+// the answer).
+function clearPlayback() {
+  setPlaying(false);
+  playback = null;
+  if (pathLine) scene3.remove(pathLine);
+  pathLine = null;
+  if (ring) ring.visible = false;
+  $('holders').innerHTML = '';
+  $('marks').innerHTML = '';
+  $('clock').textContent = '0.0 / 0.0 s';
+  $('holder').textContent = 'no plan';
+  $('scrub').value = '0';
+  time = 0;
+  redraw();
+}
 
 function loadPlayback(p) {
   playback = p;
@@ -214,7 +247,8 @@ function loadPlayback(p) {
     const m = document.createElement('div');
     m.className = e.kind;
     m.style.left = (100 * e.time / d) + '%';
-    m.title = `${e.time.toFixed(2)} s: ${e.arm} ${e.kind === 'grasp' ? 'grasps' : 'releases'}`;
+    m.title = `${e.time.toFixed(2)} s: ${e.arm} ${e.kind === 'grasp' ? 'grasps' : 'releases'} the ring`;
+    m.addEventListener('click', () => { setPlaying(false); setTime(e.time); });
     marks.appendChild(m);
   }
   ring.visible = true;
@@ -223,6 +257,13 @@ function loadPlayback(p) {
          `${p.stats.grasps} grasps, ${p.stats.grasp_switches} switches; planned in ${p.stats.total_time_s.toFixed(2)} s`);
 }
 $('show-path').addEventListener('change', (e) => { if (pathLine) pathLine.visible = e.target.checked; });
+// Clicking the holders' band seeks to that time.
+$('holders').addEventListener('click', (e) => {
+  if (!playback) return;
+  const r = $('holders').getBoundingClientRect();
+  setPlaying(false);
+  setTime(playback.duration * Math.min(Math.max((e.clientX - r.left) / Math.max(r.width, 1), 0), 1));
+});
 
 const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
 function lerpPose(object, fa, fb, offset, u) {
@@ -248,6 +289,7 @@ function setTime(t) {
   $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
   $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
   $('scrub').value = String(Math.round(1000 * time / Math.max(playback.duration, 1e-9)));
+  redraw();
 }
 
 function setPlaying(on) {
@@ -262,7 +304,7 @@ $('scrub').addEventListener('input', (e) => {
 });
 
 // ---------------------------------------------------------------- handles (online)
-let transforms = [], handles = [], checkTimer = null;
+let transforms = [], handles = [], checkTimer = null, collisionShown = false, editing = 0;
 function makeHandles(ringGeometry) {
   for (const [name, color] of [['start', 0x2bb673], ['goal', 0x3b82f6]]) {
     const material = new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.55 });
@@ -275,11 +317,27 @@ function makeHandles(ringGeometry) {
     tc.attach(m);
     tc.addEventListener('dragging-changed', (e) => { orbit.enabled = !e.value; });
     tc.addEventListener('objectChange', () => scheduleCheck());
+    tc.addEventListener('change', redraw);
     scene3.add(tc.getHelper ? tc.getHelper() : tc);
     transforms.push(tc);
     handles.push(m);
   }
+  editHandle(0);
+  redraw();
 }
+// One handle's arrows at a time: start and goal at the same pose would otherwise move together.
+function editHandle(i) {
+  editing = i;
+  const shown = $('show-handles').checked;
+  transforms.forEach((tc, k) => {
+    tc.enabled = shown && k === i;
+    (tc.getHelper ? tc.getHelper() : tc).visible = shown && k === i;
+  });
+  $('edit-start').classList.toggle('active', i === 0);
+  $('edit-goal').classList.toggle('active', i === 1);
+}
+$('edit-start').addEventListener('click', () => editHandle(0));
+$('edit-goal').addEventListener('click', () => editHandle(1));
 function scheduleCheck() {
   clearTimeout(checkTimer);
   checkTimer = setTimeout(checkHandles, 80);
@@ -291,14 +349,22 @@ async function checkHandles() {
       h.userData.valid = r.valid;
       h.userData.contact = r.contact;
       h.material.color.setHex(r.valid ? h.userData.color : 0xff1a1a);
+      redraw();
     } catch (e) { status('check: ' + e.message, true); }
   }
   const bad = handles.filter((h) => !h.userData.valid);
-  if (bad.length) status(bad.map((h) => `${h.userData.label} collides with ${h.userData.contact}`).join('\n'), true);
+  if (bad.length) {
+    status(bad.map((h) => `${h.userData.label} collides with ${h.userData.contact}`).join('\n'), true);
+    collisionShown = true;
+  } else if (collisionShown) {
+    status('start and goal are free');
+    collisionShown = false;
+  }
 }
 function setHandles(start, goal) {
   setPose(handles[0], start);
   setPose(handles[1], goal);
+  redraw();
   return checkHandles();
 }
 function setMode(mode) { for (const tc of transforms) tc.setMode(mode); }
@@ -308,11 +374,13 @@ window.addEventListener('keydown', (e) => {
   if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
   if (e.key === 't') setMode('translate');
   if (e.key === 'r') setMode('rotate');
+  if (e.key === '1') editHandle(0);
+  if (e.key === '2') editHandle(1);
   if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
 });
 $('show-handles').addEventListener('change', (e) => {
   for (const h of handles) h.visible = e.target.checked;
-  for (const tc of transforms) { tc.enabled = e.target.checked; (tc.getHelper ? tc.getHelper() : tc).visible = e.target.checked; }
+  editHandle(editing);
 });
 
 let problems = [], handlesMoved = false;
@@ -339,8 +407,14 @@ $('save').addEventListener('click', () => busy($('save'), 'saving the roadmap', 
 $('plan').addEventListener('click', () => busy($('plan'), 'planning', async () => {
   const p = chosenProblem();
   const body = !handlesMoved && p ? { problem: p.name } : { start: poseOf(handles[0]), goal: poseOf(handles[1]) };
-  const r = await api('/api/plan', body);
-  if (r.status !== 'success') throw new Error(`${r.status}: ${r.reason}`);
+  let r;
+  try {
+    r = await api('/api/plan', body);
+    if (r.status !== 'success') throw new Error(`${r.status}: ${r.reason}`);
+  } catch (e) {
+    clearPlayback();
+    throw e;
+  }
   loadPlayback(r.playback);
   window.tangle.lastPlan = r.plan;
   if (!r.valid) status(`the validator REJECTS this plan: ${r.violations.map((v) => v.kind + ' at ' + v.time.toFixed(2) + ' s: ' + v.message).join('; ')}`, true);
@@ -353,12 +427,20 @@ $('open').addEventListener('change', async (e) => {
     let plan;
     try { plan = JSON.parse(await file.text()); } catch { throw new Error('not a JSON file'); }
     loadPlayback(await api('/api/playback', plan));
+    // The plan's problem in the list, and its start and goal on the handles.
+    const known = problems.find((p) => p.name === plan.problem);
+    if (known) {
+      $('problem').value = known.name;
+      await setHandles(known.start, known.goal);
+      handlesMoved = false;
+      loadPlayback(playback);  // the status line says what plays, not the handle check
+    }
     setPlaying(true);
   });
 });
 
 // ---------------------------------------------------------------- the loop
-let last = performance.now(), frameCount = 0;
+let last = performance.now(), frameCount = 0, renderCount = 0;
 function loop(now) {
   const dt = (now - last) / 1000;
   last = now;
@@ -366,8 +448,12 @@ function loop(now) {
     setTime(time + dt * Number($('speed').value));
     if (time >= playback.duration) setPlaying(false);
   }
-  orbit.update();
-  renderer.render(scene3, camera);
+  if (orbit.update()) dirty = true;
+  if (dirty) {
+    dirty = false;
+    renderer.render(scene3, camera);
+    ++renderCount;
+  }
   ++frameCount;
   requestAnimationFrame(loop);
 }
@@ -379,6 +465,7 @@ window.tangle = {
   lastGrow: null,
   lastPlan: null,
   get frameCount() { return frameCount; },
+  get renderCount() { return renderCount; },
   state() {
     return {
       time, playing, duration: playback ? playback.duration : 0,

@@ -29,17 +29,22 @@ const work = mkdtempSync(join(tmpdir(), 'tangle-browser-'));
 const roadmapFile = join(work, 'roadmap.json');
 copyFileSync(join(source, 'problems/ring_card/roadmap.json'), roadmapFile);
 
-const server = spawn(tangle, ['serve', '--scene', join(source, 'problems/ring_card/scene.yaml'), '--port', '0', '--roadmap', roadmapFile, '--grow-time', '3'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const base = await new Promise((ok, fail) => {
+// `tangle serve` on the bundled scene with this roadmap file; its address and what it printed.
+async function startServer(roadmap) {
+  const child = spawn(tangle, ['serve', '--scene', join(source, 'problems/ring_card/scene.yaml'), '--port', '0', '--roadmap', roadmap, '--grow-time', '3'], { stdio: ['ignore', 'pipe', 'inherit'] });
   let text = '';
-  const timer = setTimeout(() => fail(new Error('tangle serve printed no address within 60 s')), 60000);
-  server.stdout.on('data', (d) => {
-    text += d;
-    const m = text.match(/http:\/\/[\d.]+:(\d+)\//);
-    if (m) { clearTimeout(timer); ok(m[0]); }
+  const address = await new Promise((ok, fail) => {
+    const timer = setTimeout(() => fail(new Error('tangle serve printed no address within 60 s')), 60000);
+    child.stdout.on('data', (d) => {
+      text += d;
+      const m = text.match(/http:\/\/[\d.]+:(\d+)\//);
+      if (m) { clearTimeout(timer); ok(m[0]); }
+    });
+    child.on('exit', (code) => fail(new Error('tangle serve exited with ' + code)));
   });
-  server.on('exit', (code) => fail(new Error('tangle serve exited with ' + code)));
-});
+  return { child, address, printed: () => text };
+}
+const { child: server, address: base } = await startServer(roadmapFile);
 console.log('server at ' + base);
 
 // Whatever goes wrong from here on, the server does not outlive the test (it holds CTest's pipe).
@@ -57,6 +62,12 @@ try {
   await page.goto(base);
   await page.waitForFunction(() => window.tangle && window.tangle.ready, null, { timeout: 60000 });
   await page.waitForFunction(() => window.tangle.frameCount > 3);
+  // Idle, the page does not draw frame after frame.
+  await page.waitForTimeout(500);
+  const idle0 = await page.evaluate(() => window.tangle.renderCount);
+  await page.waitForTimeout(1000);
+  const idle1 = await page.evaluate(() => window.tangle.renderCount);
+  check(idle1 - idle0 <= 2, `idle, the page draws no frames (${idle1 - idle0} in 1 s)`);
   const st0 = await page.evaluate(() => window.tangle.state());
   check(st0.roadmap && st0.roadmap.vertices > 0, `the roadmap is drawn (${st0.roadmap?.vertices} vertices, components ${st0.roadmap?.components})`);
   check(st0.handles.length === 2 && st0.handles.every((h) => h.valid), 'start and goal handles placed at the first problem, both free');
@@ -94,8 +105,12 @@ try {
   if (planned.duration > 0) {
     check(!/REJECTS/.test(planned.status), 'the validator accepts the plan');
     await page.waitForTimeout(700);
+    const drawn0 = await page.evaluate(() => window.tangle.renderCount);
+    await page.waitForTimeout(500);
     const moving = await page.evaluate(() => window.tangle.state());
-    check(moving.time > 0, `it plays (t = ${moving.time.toFixed(2)} s after 0.7 s)`);
+    const drawn1 = await page.evaluate(() => window.tangle.renderCount);
+    check(moving.time > 0, `it plays (t = ${moving.time.toFixed(2)} s after 1.2 s)`);
+    check(drawn1 > drawn0, `playing, it draws (${drawn1 - drawn0} frames in 0.5 s)`);
     await page.evaluate((d) => window.tangle.setTime(0.5 * d), planned.duration);
     const a = await page.evaluate(() => window.tangle.state());
     const shotA = await page.screenshot({ path: join(out, 'plan-half.png') });
@@ -108,6 +123,25 @@ try {
     check(/held by|resting/.test(a.holder), `the holder is shown ("${a.holder}")`);
     const marks = await page.locator('#marks div').count();
     check(marks >= 2, `grasp and release events marked on the timeline (${marks})`);
+    // The grippers opening at the start hold nothing: the first event is a grasp.
+    const firstMark = await page.evaluate(() => { const m = document.querySelector('#marks div'); return { kind: m.className, title: m.title }; });
+    check(firstMark.kind === 'grasp' && /grasps the ring/.test(firstMark.title), `the first event is a grasp ("${firstMark.title}")`);
+    // A tick shows its tooltip under the pointer (it is what the pointer meets) and seeks when clicked.
+    const tick = await page.evaluate(() => {
+      const m = document.querySelectorAll('#marks div')[1], r = m.getBoundingClientRect();
+      const hit = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);
+      return { x: r.left + r.width / 2, y: r.top + r.height / 2, reached: hit === m, title: m.title };
+    });
+    check(tick.reached, `a grasp/release tick is under the pointer, its tooltip "${tick.title}"`);
+    await page.mouse.click(tick.x, tick.y);
+    const atTick = await page.evaluate(() => window.tangle.state());
+    const tickTime = Number(tick.title.split(' ')[0]);
+    check(Math.abs(atTick.time - tickTime) < 0.05 && !atTick.playing, `clicking the tick seeks to it (t = ${atTick.time.toFixed(2)} s, the tick ${tickTime} s)`);
+    // Clicking the holders' band seeks to that point of the plan.
+    const band = await page.locator('#holders').boundingBox();
+    await page.mouse.click(band.x + 0.25 * band.width, band.y + band.height / 2);
+    const atBand = await page.evaluate(() => window.tangle.state());
+    check(Math.abs(atBand.time - 0.25 * planned.duration) < 0.02 * planned.duration, `clicking the band at a quarter seeks there (${atBand.time.toFixed(1)} of ${planned.duration.toFixed(1)} s)`);
   }
 
   // Grow: a start and a goal in free space, far from every vertex: Algorithm 1 adds them as a
@@ -125,7 +159,10 @@ try {
   await page.screenshot({ path: join(out, 'roadmap-grown.png') });
 
   // Drag the goal handle with the mouse along its x arrow (TransformControls, as a person does):
-  // find the arrow on screen by hovering along the projected x axis, then drag.
+  // find the arrow on screen by hovering along the projected x axis, then drag. Start and goal
+  // stand at the same pose (as in FlipReinsert): only the goal, the handle edited, may move.
+  await page.evaluate(() => window.tangle.setHandles([0.40, -0.22, 1.2, 1, 0, 0, 0], [0.40, -0.22, 1.2, 1, 0, 0, 0]));
+  await page.click('#edit-goal');
   const before_drag = (await page.evaluate(() => window.tangle.state())).handles[1].pose;
   const origin = await page.evaluate((p) => window.tangle.project(p[0], p[1], p[2]), before_drag);
   const tip = await page.evaluate((p) => window.tangle.project(p[0] + 0.05, p[1], p[2]), before_drag);
@@ -145,6 +182,8 @@ try {
     const dx = after_drag[0] - before_drag[0];
     check(dx > 0.005 && Math.abs(after_drag[1] - before_drag[1]) < 1e-6 && Math.abs(after_drag[2] - before_drag[2]) < 1e-6,
           `dragging the x arrow moves the goal along x only (${(dx * 100).toFixed(1)} cm)`);
+    const startAfter = (await page.evaluate(() => window.tangle.state())).handles[0].pose;
+    check(startAfter.every((v, i) => Math.abs(v - before_drag[i]) < 1e-9), 'the start, at the same pose, stays where it was');
     await page.screenshot({ path: join(out, 'handle-dragged.png') });
   }
 
@@ -156,6 +195,18 @@ try {
   const red = await page.evaluate(() => window.tangle.state());
   check(!red.handles[0].valid && /start collides with table/.test(red.status), `a start inside the table is shown as colliding ("${red.status.split('\n')[0]}")`);
   await page.screenshot({ path: join(out, 'handle-colliding.png') });
+
+  // Plan with the start in the table: it fails, and the plan before is no longer shown.
+  await page.click('#plan');
+  await page.waitForFunction(() => /^planning: /.test(window.tangle.state().status), null, { timeout: 120000 });
+  const failed = await page.evaluate(() => ({ ...window.tangle.state(), error: document.getElementById('status').classList.contains('error') }));
+  check(failed.duration === 0 && !failed.playing && failed.object === null && failed.error,
+        `a failed Plan clears the plan before ("${failed.status.split('\n')[0].slice(0, 90)}")`);
+
+  // Out of the table again: the red message goes.
+  await page.evaluate(() => window.tangle.setHandles([0.40, 0.22, 1.2, 1, 0, 0, 0], [0.40, -0.22, 1.2, 1, 0, 0, 0]));
+  const cleared = await page.evaluate(() => ({ ...window.tangle.state(), error: document.getElementById('status').classList.contains('error') }));
+  check(cleared.handles.every((h) => h.valid) && !/collides/.test(cleared.status) && !cleared.error, `the collision message clears once both are free ("${cleared.status}")`);
 
   // Save writes the grown roadmap atomically to the file the server was given.
   await page.click('#save');
@@ -231,9 +282,24 @@ try {
   const still = await fetch(base + 'api/scene');
   check(still.status === 200, 'the server still serves after the bad requests');
 
+  // Open plan: a TakeOut plan file opened while another problem is chosen plays, and the list
+  // and the handles follow it.
+  const planFile = join(work, 'takeout.plan.json');
+  execFileSync(tangle, ['plan', 'takeout', '-o', planFile, '-q'], { stdio: 'inherit' });
+  await page.selectOption('#problem', 'change_hole');
+  await page.waitForTimeout(300);
+  await page.setInputFiles('#open', planFile);
+  await page.waitForFunction(() => { const s = window.tangle.state(); return s.duration > 0 || (/^opening /.test(s.status) && !s.status.endsWith('...')); }, null, { timeout: 60000 });
+  const opened = await page.evaluate(() => ({ ...window.tangle.state(), problem: document.getElementById('problem').value }));
+  const takeoutStart = JSON.parse(readFileSync(planFile, 'utf8')).segments[0].waypoints[0].object;
+  const startPose = opened.handles[0].pose;
+  check(opened.duration > 0 && opened.problem === 'takeout', `Open plan plays it and chooses its problem (${opened.problem})`);
+  check(Math.hypot(startPose[0] - takeoutStart.position[0], startPose[1] - takeoutStart.position[1], startPose[2] - takeoutStart.position[2]) < 1e-3,
+        'Open plan puts the start handle at the plan\'s start');
+
   // The offline report: one HTML file from `tangle plan --html`, played from file:// with no server.
   const html = join(work, 'takeout.html');
-  execFileSync(tangle, ['plan', 'takeout', '-o', join(work, 'takeout.plan.json'), '--html', html, '-q'], { stdio: 'inherit' });
+  execFileSync(tangle, ['plan', 'takeout', '-o', join(work, 'takeout.offline.json'), '--html', html, '-q'], { stdio: 'inherit' });
   const offline = await browser.newPage({ viewport: { width: 1200, height: 800 } });
   const offlineErrors = [];
   offline.on('console', (m) => { if (m.type() === 'error') offlineErrors.push(m.text()); });
@@ -251,6 +317,28 @@ try {
   check(offlineErrors.length === 0, `the offline report loads nothing from a server and logs no errors${offlineErrors.length ? ': ' + offlineErrors.join(' | ') : ''}`);
 
   check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
+
+  // A scene whose roadmap file does not exist yet: served with an empty roadmap, which Save writes.
+  mkdirSync(join(work, 'fresh'));
+  const freshFile = join(work, 'fresh', 'roadmap.json');
+  const fresh = await startServer(freshFile);
+  try {
+    const empty = await (await fetch(fresh.address + 'api/roadmap')).json();
+    const freshToken = (await (await fetch(fresh.address + 'api/session')).json()).token;
+    const freshSave = await fetch(fresh.address + 'api/save', { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Tangle-Token': freshToken }, body: '{}' });
+    check(empty.vertices.length === 0 && /does not exist yet/.test(fresh.printed()), `without a roadmap file the server starts with an empty roadmap ("${fresh.printed().split('\n')[0]}")`);
+    check(freshSave.status === 200 && JSON.parse(readFileSync(freshFile, 'utf8')).vertices.length === 0, `Save then writes it (${freshSave.status})`);
+  } finally {
+    fresh.child.kill('SIGKILL');
+  }
+
+  // The server stopped: the page says so in words.
+  server.kill('SIGKILL');
+  await new Promise((ok) => setTimeout(ok, 300));
+  await page.click('#save');
+  await page.waitForFunction(() => /^saving the roadmap: /.test(window.tangle.state().status), null, { timeout: 30000 });
+  const gone = await page.evaluate(() => window.tangle.state().status);
+  check(/does not answer/.test(gone), `a stopped server is reported as such ("${gone}")`);
 } catch (e) {
   check(false, 'the browser test ran to the end: ' + (e.stack || e));
 } finally {

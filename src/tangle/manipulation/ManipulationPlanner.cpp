@@ -1379,8 +1379,10 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   // the timing leave the straight moves the search checked: a segment where the validator
   // finds anything stops at each waypoint instead (exactly those moves), until none is left.
   const auto tv = Clock::now();
+  auto checks = settings.validation;
+  if (checks.threads == 0) checks.threads = settings.threads;  // as many as the planning's
   for (;;) {
-    result_ok.validation = validation::validatePlan(result_ok.plan, asked, model, settings.validation);
+    result_ok.validation = validation::validatePlan(result_ok.plan, asked, model, checks);
     if (result_ok.validation.valid() || settings.timing.timing != trajectory::Timing::TimeOptimal) break;
     const std::size_t before = exact.size();
     for (const auto& v : result_ok.validation.violations)

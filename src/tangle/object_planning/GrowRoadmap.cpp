@@ -1,4 +1,5 @@
 #include "tangle/object_planning/GrowRoadmap.h"
+#include "tangle/util/Format.h"
 
 #include <chrono>
 #include <set>
@@ -83,7 +84,7 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
         connectVertex(roadmap, space, v, settings.radius, settings.max_neighbors);
       report.note = "planner linked start and goal with " + std::to_string(found.path.size() - 2) + " new vertices";
     } else {
-      report.note = "planner found no path in " + std::to_string(settings.planner_time) + " s; start and goal kept";
+      report.note = util::format("planner found no path in %.1f s; start and goal kept", settings.planner_time);
     }
   } else {
     report.note = "linked through the roadmap";
@@ -103,14 +104,13 @@ RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const sc
            !space.checkMotion(roadmap.vertices()[e.a].pose, roadmap.vertices()[e.b].pose).valid;
   });
   report.vertices_dropped = roadmap.removeVerticesIf([&](std::size_t v) { return bad_vertex[v]; });
-  RoadmapProvenance p = roadmap.provenance();
-  p.fingerprint = geometryFingerprint(scene, space.settings().resolution);
-  p.fixtures = fixturePoses(scene);
-  p.frame = scene.reference_frame;
-  p.resolution = space.settings().resolution;
-  p.object_radius = space.objectRadius();
-  roadmap.setProvenance(p);
+  roadmap.setProvenance(provenanceFor(space, scene));
   return report;
+}
+
+RoadmapProvenance provenanceFor(const ObjectSpace& space, const scene::Scene& scene) {
+  return {geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame, space.settings().resolution,
+          space.objectRadius()};
 }
 
 }  // namespace tangle::object_planning

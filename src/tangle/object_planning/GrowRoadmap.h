@@ -59,4 +59,8 @@ struct RevalidateReport {
 ///        fails, and records the scene's geometry as the roadmap's new provenance.
 RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene);
 
+/// \brief What a roadmap checked in `space` (on `scene`'s fixtures) records of it: an empty
+///        roadmap for the scene starts with this.
+RoadmapProvenance provenanceFor(const ObjectSpace& space, const scene::Scene& scene);
+
 }  // namespace tangle::object_planning

@@ -9,6 +9,8 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <exception>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -522,11 +524,70 @@ class Validator {
     }
   }
 
-  // Every state between waypoints at the resolution: collision-free.
+  // Every state between waypoints at the resolution: collision-free. Long plans are replayed
+  // in pieces of whole segments at once, each piece with kinematics and a collision model of
+  // its own; what they find is reported in the plan's order, as one replay would.
   void replay() {
+    const std::size_t segments = plan_.segments.size();
+    std::size_t waypoints = 0;
+    for (const auto& seg : plan_.segments) waypoints += seg.waypoints.size();
+    const std::size_t threads = std::min(segments, s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
+    if (threads < 2 || waypoints < 400) {
+      std::vector<Violation> found;
+      report_.states_checked += replaySegments(0, segments, kinematics_, collision_, every_link_pose_, found);
+      for (const auto& v : found) add(v.time, v.kind, v.message);
+      return;
+    }
+    // Pieces of about equal numbers of waypoints.
+    std::vector<std::size_t> cuts{0};
+    for (std::size_t i = 0, count = 0; i < segments; ++i) {
+      count += plan_.segments[i].waypoints.size();
+      if (count * threads >= waypoints * cuts.size() && cuts.size() < threads && i + 1 < segments) cuts.push_back(i + 1);
+    }
+    cuts.push_back(segments);
+    const std::size_t pieces = cuts.size() - 1;
+    struct Piece {
+      std::vector<Violation> found;
+      std::size_t states = 0;
+      std::exception_ptr error;
+    };
+    std::vector<Piece> results(pieces);
+    auto run = [&](std::size_t p) {
+      try {
+        if (p == 0) {
+          results[p].states = replaySegments(cuts[p], cuts[p + 1], kinematics_, collision_, every_link_pose_, results[p].found);
+          return;
+        }
+        UrdfKinematics kinematics(model_->urdfFile(), variableNames(*model_), model_->jointLimitsFile());
+        ReplayCollision collision(*model_, kinematics, *problem_.scene, s_.mesh_tolerance);
+        std::vector<geometry::Pose> scratch;
+        results[p].states = replaySegments(cuts[p], cuts[p + 1], kinematics, collision, scratch, results[p].found);
+      } catch (...) {
+        results[p].error = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t p = 1; p < pieces; ++p) pool.emplace_back(run, p);
+    run(0);
+    for (auto& t : pool) t.join();
+    for (const auto& r : results) {
+      if (r.error) std::rethrow_exception(r.error);
+      report_.states_checked += r.states;
+      for (const auto& v : r.found) add(v.time, v.kind, v.message);
+    }
+  }
+
+  // Replays segments [from, to) with `kinematics` and `collision` (links posed in `scratch`):
+  // what it finds goes to `found`, in order; the states it checked are returned.
+  std::size_t replaySegments(std::size_t from, std::size_t to, UrdfKinematics& kinematics, ReplayCollision& collision,
+                             std::vector<geometry::Pose>& scratch, std::vector<Violation>& found) const {
     const auto& vars = model_->variables();
-    const RecordedWaypoint* before = nullptr;  // the previous segment's last waypoint
-    for (const auto& seg : plan_.segments) {
+    std::size_t states = 0;
+    std::vector<geometry::Pose> links(link_order_.size());
+    // The previous segment's last waypoint.
+    const RecordedWaypoint* before = from > 0 ? &plan_.segments[from - 1].waypoints.back() : nullptr;
+    for (std::size_t i = from; i < to; ++i) {
+      const auto& seg = plan_.segments[i];
       // Who may touch the object: the holders, and the gripper closing on it or opening from it.
       std::vector<std::string> allowed;
       for (const auto& h : seg.held_by) allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
@@ -546,14 +607,14 @@ class Validator {
         for (int p = 0; p < pieces; ++p) {
           const Eigen::VectorXd q0 = at(static_cast<double>(p) / pieces), q1 = at(static_cast<double>(p + 1) / pieces);
           for (std::size_t v = 0; v < vars.size(); ++v) {
-            const auto& l = kinematics_.limits(v);
+            const auto& l = kinematics.limits(v);
             travel += std::abs(q1[static_cast<Eigen::Index>(v)] - q0[static_cast<Eigen::Index>(v)]) * (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
           }
         }
         const double stepped = std::ceil(travel / s_.resolution);
         if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
-          add(b.time, "format", fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)", travel,
-                                    s_.resolution, s_.max_states_per_move));
+          found.push_back({b.time, "format", fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)", travel,
+                                                  s_.resolution, s_.max_states_per_move)});
           continue;
         }
         const bool first = k == 0 && before == nullptr;
@@ -562,16 +623,19 @@ class Validator {
           const double u = first ? 0.0 : static_cast<double>(j) / static_cast<double>(steps);
           const Eigen::VectorXd q = at(u);
           const double t = a.time + u * (b.time - a.time);
-          const auto& links = linksAt(q);
+          kinematics.linkPoses(q, model_->rootPose(), all_links_, scratch);
+          for (std::size_t l = 0; l < link_order_.size(); ++l) links[l] = scratch[static_cast<std::size_t>(link_order_[l])];
+          collision.setLinkPoses(scratch);
           // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
-          collision_.setObjectPose(seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front()));
-          collision_.setObjectTouchable(allowed);
-          ++report_.states_checked;
-          if (const auto c = collision_.firstContact()) add(t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")");
+          collision.setObjectPose(seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front()));
+          collision.setObjectTouchable(allowed);
+          ++states;
+          if (const auto c = collision.firstContact()) found.push_back({t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")"});
         }
       }
       before = &seg.waypoints.back();
     }
+    return states;
   }
 
   const PlanRecord& plan_;

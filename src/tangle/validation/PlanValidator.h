@@ -54,6 +54,9 @@ struct ValidationSettings {
   /// Between timed waypoints (velocities and accelerations given) the executed quintics are
   /// sampled this many times per move for their velocities and accelerations.
   std::size_t dynamics_samples = 32;
+  /// Threads that replay a long plan's states at once, each a piece of its segments; 0: one
+  /// per core. The report is the same for any number.
+  std::size_t threads = 0;
 };
 
 /// \brief One way the plan fails, and when.

@@ -286,7 +286,10 @@ struct ReplayCollision::Impl {
     geometry::Pose origin = geometry::Pose::Identity();  // links: the element in the link's frame
     geometry::Pose pose = geometry::Pose::Identity();
     int link = -1;        // kinematics index, links only
-    std::vector<Eigen::Vector3d> samples;  // primitive links: points on the surface, in the body's frame
+    // Primitive links: points on the surface, in the body's frame; made when a squeeze is
+    // first measured (most plans' links are never pressed into the object).
+    mutable std::vector<Eigen::Vector3d> samples;
+    mutable bool sampled = false;
   };
   Eigen::AlignedBox3d object_box;  // the object's mesh's box in its frame, grown by the mesh tolerance
 
@@ -378,7 +381,6 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
       auto body = I.makeBody(l->name, shape, mesh_tolerance);
       body.origin = poseOf(c->origin);
       body.link = index;
-      body.samples = surfaceSamples(shape, 1e-3);
       I.links.push_back(std::move(body));
     }
   }
@@ -482,6 +484,10 @@ double ReplayCollision::depthInObject(const std::string& link) const {
     const geometry::Pose inverse = l.pose.inverse(Eigen::Isometry);
     for (const auto& v : I.object_vertices) deepest = std::max(deepest, depthInside(l.shape, inverse * v));
     const geometry::Pose to_object = object_inverse * l.pose;
+    if (!l.sampled) {
+      l.samples = surfaceSamples(l.shape, 1e-3);
+      l.sampled = true;
+    }
     for (const auto& sample : l.samples) {
       const Eigen::Vector3d p = to_object * sample;
       if (!I.object_box.contains(p)) continue;  // outside the object's box: not inside it

@@ -1,5 +1,6 @@
 #include "tangle/viewer/ViewerData.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -196,10 +197,16 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
     holder.push_back(holderOf(u > 0 ? *flat[std::min(k + 1, flat.size() - 1)].s : *flat[k].s));
   }
   nlohmann::json events = nlohmann::json::array(), path = nlohmann::json::array();
+  const plan::Segment* held = nullptr;  // the last segment in which somebody held the object
   for (const auto& s : plan.segments) {
     if (s.waypoints.empty()) continue;
-    if (s.kind == plan::SegmentKind::Grasp || s.kind == plan::SegmentKind::Release)
+    // A release is an event where its arm held the object just before (a handover's old hand,
+    // a put-down); the grippers opening at the start, with nothing in them, are not.
+    const bool released = s.kind == plan::SegmentKind::Release && held != nullptr &&
+                          std::any_of(held->held_by.begin(), held->held_by.end(), [&](const plan::Hold& h) { return h.arm == s.arm; });
+    if (s.kind == plan::SegmentKind::Grasp || released)
       events.push_back({{"time", s.waypoints.front().time}, {"kind", plan::toString(s.kind)}, {"arm", s.arm}});
+    if (!s.held_by.empty()) held = &s;
     if (s.kind == plan::SegmentKind::Transfer)
       for (const auto& w : s.waypoints) path.push_back({rounded(w.object.translation().x()), rounded(w.object.translation().y()), rounded(w.object.translation().z())});
   }
