@@ -52,7 +52,7 @@ asan-test: setup
 # sanitizers all the same: every planning path stays in through a shorter test (a TakeOut and
 # a keychain plan end to end, the Panda, changed scenes, the detour, put-down units, the
 # validator's whole suite, the server's tests).
-ASAN_SKIP ?= ^(RobotPlacement\.(ADeadEnd|ARobotOutOfReach|WhereTheArmsReach).*|Problems/BundledProblem\..*/(coat_hanger_|keychain_take_off|keychain_put_on|ring_card_(center_hook|flip_reinsert|change_hole)).*|OwnTask\.AMeshObjectFromTheDocs.*|ChangedScenes\.(GeneratedGraspsTakeOver|TheOpenHandAtAFirstGrasp).*|PutDown\.AOneArmedRobot.*|Problems/SamePlanTwice\..*|SamePlanTwiceWhenItStalls\..*|InProcess\..*|Replan\..*|viewer_browser)$$
+ASAN_SKIP ?= ^(RobotPlacement\.(ADeadEnd|ARobotOutOfReach|WhereTheArmsReach).*|Problems/BundledProblem\..*/(coat_hanger_|keychain_take_off|keychain_put_on|ring_card_(center_hook|flip_reinsert|change_hole)).*|OwnTask\.AMeshObjectFromTheDocs.*|ChangedScenes\.(GeneratedGraspsTakeOver|TheOpenHandAtAFirstGrasp).*|PutDown\.AOneArmedRobot.*|Problems/SamePlanTwice\..*|SamePlanTwiceWhenItStalls\..*|SamePlanOnAnyThreads\..*|InProcess\..*|Replan\..*|viewer_browser)$$
 
 bench: build
 	@$(BUILD_DIR)/bench/tangle_bench --benchmark_min_time=0.5
