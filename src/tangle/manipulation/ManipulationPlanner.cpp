@@ -185,6 +185,7 @@ class HandoverSpace final : public SearchSpace {
     }
     stats_.following_time_s += since(t0);
   }
+
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     const auto& f = follows_.at(std::make_tuple(from.id, c.arm, c.grasp, c.at));
     const auto& info = arms_[static_cast<std::size_t>(c.arm)];

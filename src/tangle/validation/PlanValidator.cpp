@@ -531,14 +531,8 @@ class Validator {
     const std::size_t segments = plan_.segments.size();
     std::size_t waypoints = 0;
     for (const auto& seg : plan_.segments) waypoints += seg.waypoints.size();
-    const std::size_t threads = std::min(segments, s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
-    if (threads < 2 || waypoints < 400) {
-      std::vector<Violation> found;
-      report_.states_checked += replaySegments(0, segments, kinematics_, collision_, every_link_pose_, found);
-      for (const auto& v : found) add(v.time, v.kind, v.message);
-      return;
-    }
-    // Pieces of about equal numbers of waypoints.
+    // Pieces of about equal numbers of waypoints; a short plan is one piece.
+    const std::size_t threads = waypoints < 400 ? 1 : std::min(segments, s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
     std::vector<std::size_t> cuts{0};
     for (std::size_t i = 0, count = 0; i < segments; ++i) {
       count += plan_.segments[i].waypoints.size();
