@@ -7,8 +7,12 @@ import { TransformControls } from 'three/examples/jsm/controls/TransformControls
 
 const offline = window.TANGLE_DATA || null;
 const $ = (id) => document.getElementById(id);
-const HOLDER_COLORS = { left_arm: 0x2f6fd6, right_arm: 0x21a366 };
-const FREE_COLOR = 0xe0462b;
+// Who holds the ring: amber the left arm, purple the right, grey nobody; none of them the
+// handles' green (start) and blue (goal) or the red of a collision.
+const HOLDER_COLORS = { left_arm: 0xe69a00, right_arm: 0x9b4dca };
+const ARM_TINTS = { left_arm: 0xe9cf98, right_arm: 0xcdb4e0 };  // the arms' links, lighter
+const FREE_COLOR = 0x7d8791;
+const holderColor = (arm, index) => HOLDER_COLORS[arm] ?? [0xe69a00, 0x9b4dca, 0x1098ad, 0x5c940d][index % 4];
 const COMPONENT_COLORS = [0x7b3fe4, 0xf29d0b, 0x0aa5a5, 0xd6336c, 0x5c940d, 0x1864ab, 0x862e9c, 0xe8590c];
 
 // ---------------------------------------------------------------- status and API
@@ -112,6 +116,26 @@ function geometryOf(shape) {
   }
 }
 
+// A label that always faces the camera and keeps its size on screen.
+function textSprite(text, color) {
+  const canvas = document.createElement('canvas');
+  canvas.width = 256;
+  canvas.height = 64;
+  const c = canvas.getContext('2d');
+  c.font = 'bold 40px system-ui, sans-serif';
+  c.textAlign = 'center';
+  c.textBaseline = 'middle';
+  c.lineWidth = 8;
+  c.strokeStyle = 'rgba(255,255,255,0.9)';
+  c.strokeText(text, 128, 32);
+  c.fillStyle = '#' + color.toString(16).padStart(6, '0');
+  c.fillText(text, 128, 32);
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false, sizeAttenuation: false }));
+  sprite.scale.set(0.12, 0.03, 1);
+  sprite.renderOrder = 10;
+  return sprite;
+}
+
 // ---------------------------------------------------------------- the scene
 let sceneData = null;
 const robotLinks = new Map();  // link name -> Object3D
@@ -133,11 +157,18 @@ function buildScene(data) {
     scene3.add(m);
   }
   const robotMaterial = new THREE.MeshStandardMaterial({ color: 0xb8c0c8, roughness: 0.6, metalness: 0.1 });
+  // Each gripping arm's links in its own tint, and its name beside its hand.
+  const armOf = new Map();
+  (data.robot.arms || []).forEach((arm, i) => {
+    const material = new THREE.MeshStandardMaterial({ color: ARM_TINTS[arm.name] ?? holderColor(arm.name, i), roughness: 0.6, metalness: 0.1 });
+    for (const l of arm.links) armOf.set(l, { arm, material });
+  });
   for (const link of data.robot.links) {
     const group = new THREE.Group();
     group.name = 'link:' + link.name;
+    const own = armOf.get(link.name);
     for (const s of link.shapes) {
-      const m = new THREE.Mesh(geometryOf(s.shape), robotMaterial);
+      const m = new THREE.Mesh(geometryOf(s.shape), own ? own.material : robotMaterial);
       setPose(m, s.origin);
       group.add(m);
     }
@@ -145,6 +176,14 @@ function buildScene(data) {
     robotLinks.set(link.name, group);
     scene3.add(group);
   }
+  (data.robot.arms || []).forEach((arm, i) => {
+    const hand = robotLinks.get(arm.links[arm.links.length - 1]) || robotLinks.get(arm.links[0]);
+    if (!hand) return;
+    const label = textSprite(arm.name.replace('_arm', ''), holderColor(arm.name, i));
+    label.name = 'label:' + arm.name;
+    label.position.set(0, 0, 0.12);
+    hand.add(label);
+  });
   const ringGeometry = geometryOf(data.object.shape);
   ringMaterial = new THREE.MeshStandardMaterial({ color: FREE_COLOR, roughness: 0.4, metalness: 0.3 });
   ring = new THREE.Mesh(ringGeometry, ringMaterial);
@@ -238,7 +277,7 @@ function loadPlayback(p) {
     const band = document.createElement('div');
     band.style.left = (100 * p.frames.time[startFrame] / d) + '%';
     band.style.width = (100 * ((f < n ? p.frames.time[f] : d) - p.frames.time[startFrame]) / d) + '%';
-    band.style.background = '#' + (h < 0 ? FREE_COLOR : HOLDER_COLORS[p.arms[h]] ?? 0x888888).toString(16).padStart(6, '0');
+    band.style.background = '#' + (h < 0 ? FREE_COLOR : holderColor(p.arms[h], h)).toString(16).padStart(6, '0');
     band.title = h < 0 ? 'nobody holds the ring' : p.arms[h] + ' holds the ring';
     holders.appendChild(band);
     startFrame = f;
@@ -252,6 +291,12 @@ function loadPlayback(p) {
     marks.appendChild(m);
   }
   ring.visible = true;
+  // Playing, the handles and the roadmap would hide the ring: off unless asked back.
+  for (const id of ['show-handles', 'show-roadmap']) {
+    const box = $(id);
+    if (box.checked) { box.checked = false; box.dispatchEvent(new Event('change')); }
+  }
+  if ($('follow').checked) lookFrom(HOME_CAMERA.clone().sub(HOME_TARGET), 0.5);  // close, from where the robot view looks
   setTime(0);
   status(`plan ${p.problem} (${p.strategy}, seed ${p.seed}): ${p.duration.toFixed(1)} s of motion, ` +
          `${p.stats.grasps} grasps, ${p.stats.grasp_switches} switches; planned in ${p.stats.total_time_s.toFixed(2)} s`);
@@ -285,12 +330,37 @@ function setTime(t) {
   lerpPose(ring, fr.object[a], fr.object[b], 0, u);
   const h = fr.holder[u > 0 ? b : a];
   const arm = h >= 0 ? playback.arms[h] : null;
-  ringMaterial.color.setHex(arm ? HOLDER_COLORS[arm] ?? 0x888888 : FREE_COLOR);
+  ringMaterial.color.setHex(arm ? holderColor(arm, h) : FREE_COLOR);
+  if ($('follow').checked) follow();
   $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
   $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
   $('scrub').value = String(Math.round(1000 * time / Math.max(playback.duration, 1e-9)));
   redraw();
 }
+
+// The camera: it follows the object during playback (keeping its offset), and presets look at
+// the object (or the whole robot) from the front, the side or the top.
+const HOME_TARGET = new THREE.Vector3(0.42, 0.02, 1.0), HOME_CAMERA = new THREE.Vector3(1.3, -0.85, 1.45);
+function follow() {
+  if (!ring || !ring.visible) return;
+  const shift = ring.position.clone().sub(orbit.target);
+  orbit.target.add(shift);
+  camera.position.add(shift);
+}
+function lookFrom(direction, distance) {
+  const target = ring && ring.visible ? ring.position.clone() : HOME_TARGET.clone();
+  orbit.target.copy(target);
+  camera.position.copy(target).add(direction.clone().normalize().multiplyScalar(distance));
+  orbit.update();
+  redraw();
+}
+const VIEWS = {
+  front: () => lookFrom(new THREE.Vector3(1, 0, 0.15), 0.45),
+  side: () => lookFrom(new THREE.Vector3(0, -1, 0.15), 0.45),
+  top: () => lookFrom(new THREE.Vector3(0.05, 0, 1), 0.5),
+  robot: () => { orbit.target.copy(HOME_TARGET); camera.position.copy(HOME_CAMERA); orbit.update(); redraw(); },
+};
+for (const [name, fn] of Object.entries(VIEWS)) $('view-' + name).addEventListener('click', fn);
 
 function setPlaying(on) {
   playing = on && !!playback;
@@ -395,6 +465,7 @@ async function busy(button, what, fn) {
 
 $('grow').addEventListener('click', () => busy($('grow'), 'growing the roadmap', async () => {
   const r = await api('/api/grow', { start: poseOf(handles[0]), goal: poseOf(handles[1]) });
+  $('show-roadmap').checked = true;
   drawRoadmap(r.roadmap);
   window.tangle.lastGrow = r;
   status(`grow: ${r.added ? 'added' : 'discarded'} (+${r.vertices_added} vertices, +${r.edges_added} edges, ${r.time_s.toFixed(2)} s); ` +
@@ -474,7 +545,17 @@ window.tangle = {
       roadmap: roadmapData ? { vertices: roadmapData.vertices.length, edges: roadmapData.edges.length, components: roadmapData.component_sizes } : null,
       handles: handles.map((h) => ({ pose: poseOf(h), valid: h.userData.valid })),
       status: $('status').textContent,
+      camera: [camera.position.x, camera.position.y, camera.position.z],
+      target: [orbit.target.x, orbit.target.y, orbit.target.z],
     };
+  },
+  // The arms' labels and the colours their links are drawn in.
+  arms() {
+    return (sceneData?.robot.arms || []).map((a) => {
+      const label = scene3.getObjectByName('label:' + a.name);
+      const link = robotLinks.get(a.links[0]);
+      return { name: a.name, labelled: !!label, color: link && link.children[0] ? link.children[0].material.color.getHex() : null };
+    });
   },
   setTime(t) { setPlaying(false); setTime(t); },
   play() { setPlaying(true); },

@@ -111,8 +111,17 @@ try {
     const drawn1 = await page.evaluate(() => window.tangle.renderCount);
     check(moving.time > 0, `it plays (t = ${moving.time.toFixed(2)} s after 1.2 s)`);
     check(drawn1 > drawn0, `playing, it draws (${drawn1 - drawn0} frames in 0.5 s)`);
+    check(!(await page.isChecked('#show-handles')) && !(await page.isChecked('#show-roadmap')), 'playing, the handles and the roadmap are hidden');
     await page.evaluate((d) => window.tangle.setTime(0.5 * d), planned.duration);
     const a = await page.evaluate(() => window.tangle.state());
+    // The camera follows the ring: it is near the middle of the picture, a few tens of cm away.
+    const onScreen = await page.evaluate((o) => window.tangle.project(o[0], o[1], o[2]), a.object);
+    const away = Math.hypot(a.camera[0] - a.object[0], a.camera[1] - a.object[1], a.camera[2] - a.object[2]);
+    check(Math.abs(onScreen.x - 600) < 120 && Math.abs(onScreen.y - 368) < 120 && away < 0.8,
+          `the camera follows the ring (on screen at ${onScreen.x.toFixed(0)}, ${onScreen.y.toFixed(0)}, ${(away * 100).toFixed(0)} cm away)`);
+    const arms = await page.evaluate(() => window.tangle.arms());
+    check(arms.length === 2 && arms.every((x) => x.labelled) && arms[0].color !== arms[1].color,
+          `the two arms are labelled and drawn in their own colours (${arms.map((x) => x.name + ' #' + x.color.toString(16)).join(', ')})`);
     const shotA = await page.screenshot({ path: join(out, 'plan-half.png') });
     await page.evaluate((d) => window.tangle.setTime(0.85 * d), planned.duration);
     const b = await page.evaluate(() => window.tangle.state());
@@ -144,6 +153,14 @@ try {
     check(Math.abs(atBand.time - 0.25 * planned.duration) < 0.02 * planned.duration, `clicking the band at a quarter seeks there (${atBand.time.toFixed(1)} of ${planned.duration.toFixed(1)} s)`);
   }
 
+  // The view presets: from the top the camera stands above what it looks at.
+  await page.click('#view-top');
+  const top = await page.evaluate(() => window.tangle.state());
+  check(top.camera[2] - top.target[2] > 0.4 && Math.hypot(top.camera[0] - top.target[0], top.camera[1] - top.target[1]) < 0.1,
+        `the top view looks down (${((top.camera[2] - top.target[2]) * 100).toFixed(0)} cm above)`);
+  await page.screenshot({ path: join(out, 'plan-top.png') });
+  // The camera followed the ring; back to the view of the whole robot for the editing below.
+  await page.click('#view-robot');
   // Grow: a start and a goal in free space, far from every vertex: Algorithm 1 adds them as a
   // new component.
   await page.check('#show-handles');

@@ -100,7 +100,14 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
     for (const auto& e : link.collision) shapes.push_back({{"shape", shapeJson(e.shape)}, {"origin", poseJson(e.origin)}});
     links.push_back({{"name", link.name}, {"shapes", std::move(shapes)}, {"pose", poseJson(data.link_poses[l])}});
   }
-  j["robot"] = {{"name", model.name()}, {"links", std::move(links)}};
+  // The gripping arms and the links each moves: the page colours and labels them.
+  nlohmann::json arms = nlohmann::json::array();
+  for (const auto& arm : robot::grippingArms(model)) {
+    nlohmann::json moved = nlohmann::json::array();
+    for (int l : robot::linksMovedBy(model, model.group(arm.group))) moved.push_back(model.links()[static_cast<std::size_t>(l)].name);
+    arms.push_back({{"name", arm.group}, {"links", std::move(moved)}});
+  }
+  j["robot"] = {{"name", model.name()}, {"links", std::move(links)}, {"arms", std::move(arms)}};
   return j;
 }
 
