@@ -12,7 +12,11 @@ const $ = (id) => document.getElementById(id);
 const HOLDER_COLORS = { left_arm: 0xe69a00, right_arm: 0x9b4dca };
 const ARM_TINTS = { left_arm: 0xe9cf98, right_arm: 0xcdb4e0 };  // the arms' links, lighter
 const FREE_COLOR = 0x7d8791;
-const holderColor = (arm, index) => HOLDER_COLORS[arm] ?? [0xe69a00, 0x9b4dca, 0x1098ad, 0x5c940d][index % 4];
+// Another robot's arms get the colours in the order the scene lists them.
+const holderColor = (arm) => {
+  const index = Math.max(0, (sceneData?.robot.arms || []).findIndex((a) => a.name === arm));
+  return HOLDER_COLORS[arm] ?? [0xe69a00, 0x9b4dca, 0x1098ad, 0x5c940d][index % 4];
+};
 const COMPONENT_COLORS = [0x7b3fe4, 0xf29d0b, 0x0aa5a5, 0xd6336c, 0x5c940d, 0x1864ab, 0x862e9c, 0xe8590c];
 
 // ---------------------------------------------------------------- status and API
@@ -159,8 +163,8 @@ function buildScene(data) {
   const robotMaterial = new THREE.MeshStandardMaterial({ color: 0xb8c0c8, roughness: 0.6, metalness: 0.1 });
   // Each gripping arm's links in its own tint, and its name beside its hand.
   const armOf = new Map();
-  (data.robot.arms || []).forEach((arm, i) => {
-    const material = new THREE.MeshStandardMaterial({ color: ARM_TINTS[arm.name] ?? holderColor(arm.name, i), roughness: 0.6, metalness: 0.1 });
+  (data.robot.arms || []).forEach((arm) => {
+    const material = new THREE.MeshStandardMaterial({ color: ARM_TINTS[arm.name] ?? holderColor(arm.name), roughness: 0.6, metalness: 0.1 });
     for (const l of arm.links) armOf.set(l, { arm, material });
   });
   for (const link of data.robot.links) {
@@ -176,10 +180,10 @@ function buildScene(data) {
     robotLinks.set(link.name, group);
     scene3.add(group);
   }
-  (data.robot.arms || []).forEach((arm, i) => {
+  (data.robot.arms || []).forEach((arm) => {
     const hand = robotLinks.get(arm.links[arm.links.length - 1]) || robotLinks.get(arm.links[0]);
     if (!hand) return;
-    const label = textSprite(arm.name.replace('_arm', ''), holderColor(arm.name, i));
+    const label = textSprite(arm.name.replace('_arm', ''), holderColor(arm.name));
     label.name = 'label:' + arm.name;
     label.position.set(0, 0, 0.12);
     hand.add(label);
@@ -277,7 +281,7 @@ function loadPlayback(p) {
     const band = document.createElement('div');
     band.style.left = (100 * p.frames.time[startFrame] / d) + '%';
     band.style.width = (100 * ((f < n ? p.frames.time[f] : d) - p.frames.time[startFrame]) / d) + '%';
-    band.style.background = '#' + (h < 0 ? FREE_COLOR : holderColor(p.arms[h], h)).toString(16).padStart(6, '0');
+    band.style.background = '#' + (h < 0 ? FREE_COLOR : holderColor(p.arms[h])).toString(16).padStart(6, '0');
     band.title = h < 0 ? 'nobody holds the ring' : p.arms[h] + ' holds the ring';
     holders.appendChild(band);
     startFrame = f;
@@ -330,7 +334,7 @@ function setTime(t) {
   lerpPose(ring, fr.object[a], fr.object[b], 0, u);
   const h = fr.holder[u > 0 ? b : a];
   const arm = h >= 0 ? playback.arms[h] : null;
-  ringMaterial.color.setHex(arm ? holderColor(arm, h) : FREE_COLOR);
+  ringMaterial.color.setHex(arm ? holderColor(arm) : FREE_COLOR);
   if ($('follow').checked) follow();
   $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
   $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
