@@ -68,6 +68,14 @@ try {
   await page.waitForTimeout(1000);
   const idle1 = await page.evaluate(() => window.tangle.renderCount);
   check(idle1 - idle0 <= 2, `idle, the page draws no frames (${idle1 - idle0} in 1 s)`);
+  // The idle page's CPU, reported (not asserted: CI is loaded): the renderer's task time over 3 s.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const taskTime = async () => (await cdp.send('Performance.getMetrics')).metrics.find((m) => m.name === 'TaskDuration').value;
+  const task0 = await taskTime();
+  await page.waitForTimeout(3000);
+  const idleShare = (await taskTime() - task0) / 3;
+  console.log(`info idle, the page's main thread is busy ${(100 * idleShare).toFixed(1)} % of the time (3 s)`);
   const st0 = await page.evaluate(() => window.tangle.state());
   check(st0.roadmap && st0.roadmap.vertices > 0, `the roadmap is drawn (${st0.roadmap?.vertices} vertices, components ${st0.roadmap?.components})`);
   check(st0.handles.length === 2 && st0.handles.every((h) => h.valid), 'start and goal handles placed at the first problem, both free');
