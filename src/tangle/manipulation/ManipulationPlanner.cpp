@@ -157,7 +157,8 @@ class HandoverSpace final : public SearchSpace {
     std::atomic<std::size_t> next{0};
     auto work = [&](robot::RobotCollision& collision) {
       for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
-        const auto [arm, grasp] = todo[i];
+        const int arm = todo[i].first;  // plain names: a lambda below uses them
+        const std::size_t grasp = todo[i].second;
         Job& job = jobs[i];
         try {
           (void)measureFollow(collision, from, arm, grasp, at, [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
