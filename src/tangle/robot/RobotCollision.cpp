@@ -199,20 +199,6 @@ std::size_t RobotCollision::stationaryHit() const {
   return stationary_hit_;
 }
 
-void RobotCollision::nearPairs(double margin, std::vector<collision::Contact>& out) const {
-  if (moving_.empty()) throw std::logic_error("nearPairs: no moving links set (setMovingLinks)");
-  out.clear();
-  for (const auto& c : candidates())
-    if (world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) out.push_back({c.a, c.b});
-}
-
-std::optional<RobotContact> RobotCollision::firstContactAmong(const std::vector<collision::Contact>& pairs) const {
-  ++checks_;
-  for (const auto& p : pairs)
-    if (world_->collide(p.a, p.b)) return RobotContact{world_->name(p.a), world_->name(p.b)};
-  return std::nullopt;
-}
-
 bool RobotCollision::statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state) {
   if (moving_.empty()) throw std::logic_error("statesFree: no moving links set (setMovingLinks)");
   const auto& all = candidates();

@@ -53,13 +53,6 @@ class RobotCollision {
   /// \brief setPositions(q) and no contact.
   [[nodiscard]] bool isValid(const Eigen::VectorXd& q);
 
-  /// \brief The pairs firstContact() checks whose bounding boxes come within `margin` [m] of
-  ///        each other (two moving bodies: 2 margin), at the current positions, in
-  ///        firstContact()'s order. While no point of a moving body moves more than `margin`,
-  ///        no other pair can touch. Needs setMovingLinks() (std::logic_error otherwise).
-  void nearPairs(double margin, std::vector<collision::Contact>& out) const;
-  /// \brief The first of `pairs` in contact at the current positions, or nothing.
-  [[nodiscard]] std::optional<RobotContact> firstContactAmong(const std::vector<collision::Contact>& pairs) const;
   /// \brief Whether states 1..steps of a motion are all free (state 0, its start, is the
   ///        caller's), `state(s)` giving state s's positions (all variables); no point of a
   ///        moving body moves more than `step_travel` [m] from one state to the next. The
