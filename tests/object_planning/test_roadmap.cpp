@@ -299,6 +299,37 @@ TEST(RoadmapQuery, ADetourAroundAStretchThatBlocksEveryRoute) {
   EXPECT_GE(r.bridges_planned, 1u);
 }
 
+// A start that reaches no vertex by a straight motion (here: none is near enough, the radius
+// made tiny; in a replan, a state deep in a passage) is linked by a planned, certified motion.
+TEST(RoadmapQuery, AStartNoStraightMotionLinksIsLinkedByAPlannedOne) {
+  const auto problem = scene::loadProblem(kDir / "takeout.yaml");
+  auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(problem.scene->roadmap_file));
+  RoadmapQuery q(roadmap, *problem.scene);
+  const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
+  // Half-way along a stored edge (free: the scene is the one it was stored for).
+  const auto& e = roadmap->edges().at(roadmap->edges().size() / 2);
+  const geometry::Pose start = geometry::interpolate(roadmap->vertices()[e.a].pose, roadmap->vertices()[e.b].pose, 0.5);
+  ASSERT_GT(roadmap->distance(start, roadmap->vertices()[e.a].pose), 0.002);
+  QuerySettings settings;
+  settings.connect_radius = settings.max_connect_radius = 0.001;
+  settings.link_iterations = 0;
+  const auto unlinked = q.query(start, to_frame * problem.goal, settings);
+  EXPECT_EQ(unlinked.status, QueryStatus::StartNotLinked) << unlinked.reason;
+  q.forget();
+  settings.link_iterations = 3000;
+  settings.link_time = 30;  // what is planned, not how fast (sanitizers)
+  settings.time_limit = 120;
+  const auto r = q.query(start, to_frame * problem.goal, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_GE(r.links_planned, 1u);
+  EXPECT_TRUE(r.waypoints.front().isApprox(start, 1e-12));
+  EXPECT_TRUE(r.waypoints.back().isApprox(to_frame * problem.goal, 1e-12));
+  std::vector<geometry::Pose> world;
+  for (const auto& p : r.waypoints) world.push_back(q.fullSpace().frame() * p);
+  const auto check = checkObjectPath(*problem.scene, world);
+  EXPECT_TRUE(check.valid) << check.reason;
+}
+
 // A goal on the table and the way down to it are attached to the table's frame: with the
 // card moved, the path still ends straight down onto the goal (not diagonally from where
 // the card's frame would have put the pose above it).

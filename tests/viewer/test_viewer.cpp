@@ -280,6 +280,57 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   EXPECT_GE(traversal->status, 400);
   EXPECT_EQ(traversal->body.find("root:"), std::string::npos);
 
+  // The joint sliders' forward kinematics: one finite value per variable within its limits.
+  const auto variables = json::parse(sceneRes->body)["robot"]["variables"];
+  ASSERT_GT(variables.size(), 0u);
+  json q = json::array();
+  for (const auto& v : variables) q.push_back(v["value"]);
+  auto fk = client.Post("/api/fk", json{{"q", q}}.dump(), "application/json");
+  ASSERT_TRUE(fk);
+  EXPECT_EQ(fk->status, 200) << fk->body;
+  EXPECT_FALSE(json::parse(fk->body)["links"].empty());
+  json short_q = q, far_q = q;
+  short_q.erase(short_q.size() - 1);
+  std::size_t limited = 0;
+  while (limited < variables.size() && variables[limited]["upper"].is_null()) ++limited;
+  ASSERT_LT(limited, variables.size());
+  far_q[limited] = variables[limited]["upper"].get<double>() + 1.0;
+  for (const auto& [body, status] : {std::pair{json{{"q", short_q}}.dump(), 400}, std::pair{json{{"q", far_q}}.dump(), 422},
+                                     std::pair{std::string(R"({"q": "all"})"), 400}, std::pair{R"({"q": [)" + std::string("1e999") + "]}", 400}}) {
+    auto r = client.Post("/api/fk", body, "application/json");
+    ASSERT_TRUE(r) << body;
+    EXPECT_EQ(r->status, status) << body << " -> " << r->body;
+    EXPECT_TRUE(json::parse(r->body).contains("error")) << r->body;
+  }
+  // Deleting a vertex that is not there, or undoing with nothing done, is refused; deleting one
+  // and undoing it gives the roadmap back.
+  const auto before = json::parse(client.Get("/api/roadmap")->body)["vertices"].size();
+  auto nothing = client.Post("/api/roadmap/undo", "{}", "application/json");
+  ASSERT_TRUE(nothing);
+  EXPECT_EQ(nothing->status, 409) << nothing->body;
+  for (const std::string& body : {json{{"vertex", before}}.dump(), std::string(R"({"vertex": -1})"), std::string(R"({"vertex": "a"})"), std::string("{}")}) {
+    auto r = client.Post("/api/roadmap/delete", body, "application/json");
+    ASSERT_TRUE(r) << body;
+    EXPECT_GE(r->status, 400) << body;
+    EXPECT_LT(r->status, 500) << body;
+  }
+  auto deleted = client.Post("/api/roadmap/delete", R"({"vertex": 0})", "application/json");
+  ASSERT_TRUE(deleted);
+  EXPECT_EQ(deleted->status, 200) << deleted->body;
+  EXPECT_EQ(json::parse(deleted->body)["roadmap"]["vertices"].size(), before - 1);
+  EXPECT_TRUE(server.unsavedChanges());
+  auto undone = client.Post("/api/roadmap/undo", "{}", "application/json");
+  ASSERT_TRUE(undone);
+  EXPECT_EQ(json::parse(undone->body)["roadmap"]["vertices"].size(), before);
+  EXPECT_FALSE(server.unsavedChanges());
+  // No plan runs: progress says so, and Cancel has nothing to cancel.
+  auto progress = client.Get("/api/plan/progress");
+  ASSERT_TRUE(progress);
+  EXPECT_FALSE(json::parse(progress->body)["running"].get<bool>());
+  auto cancel = client.Post("/api/plan/cancel", "{}", "application/json");
+  ASSERT_TRUE(cancel);
+  EXPECT_FALSE(json::parse(cancel->body)["cancelled"].get<bool>());
+
   // Save writes the roadmap (atomically) where the server was told.
   auto saved = client.Post("/api/save", "{}", "application/json");
   ASSERT_TRUE(saved);

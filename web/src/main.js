@@ -194,8 +194,46 @@ function buildScene(data) {
   ring.name = 'object:' + data.object.name;
   ring.visible = false;
   scene3.add(ring);
+  // A halo around the object when it is small on screen (a 7 cm ring from across the room is a
+  // few pixels of tube): an annulus drawn over everything, in the holder's colour.
+  ringGeometry.computeBoundingSphere();
+  objectRadius = ringGeometry.boundingSphere.radius;
+  halo = new THREE.Sprite(new THREE.SpriteMaterial({ map: haloTexture(), transparent: true, depthTest: false, sizeAttenuation: false, opacity: 0.85 }));
+  halo.name = 'object-halo';
+  halo.renderOrder = 10;
+  halo.visible = false;
+  scene3.add(halo);
   redraw();
   return ringGeometry;
+}
+let halo = null, objectRadius = 0.05;
+function haloTexture() {
+  const c = document.createElement('canvas');
+  c.width = c.height = 64;
+  const g = c.getContext('2d');
+  g.strokeStyle = '#ffffff';
+  g.lineWidth = 5;
+  g.beginPath();
+  g.arc(32, 32, 27, 0, 2 * Math.PI);
+  g.stroke();
+  return new THREE.CanvasTexture(c);
+}
+// Shown when the object's diameter on screen is below HALO_BELOW_PX (its tube is then a few
+// pixels thick), a bit larger than the object and at least HALO_MIN_PX.
+const HALO_BELOW_PX = 90, HALO_MIN_PX = 36;
+function objectPixels() {
+  const d = camera.position.distanceTo(ring.position);
+  return 2 * objectRadius / (2 * d * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2)) * renderer.domElement.clientHeight;
+}
+function updateHalo() {
+  if (!halo || !ring) return;
+  const px = ring.visible ? objectPixels() : Infinity;
+  halo.visible = px < HALO_BELOW_PX;
+  if (!halo.visible) return;
+  halo.position.copy(ring.position);
+  halo.material.color.copy(ringMaterial.color);
+  const s = Math.max(1.3 * px, HALO_MIN_PX) / renderer.domElement.clientHeight * 2 * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2);
+  halo.scale.set(s, s, 1);
 }
 
 // ---------------------------------------------------------------- the roadmap
@@ -227,11 +265,106 @@ function drawRoadmap(data) {
   eg.setAttribute('position', new THREE.Float32BufferAttribute(seg, 3));
   eg.setAttribute('color', new THREE.Float32BufferAttribute(segColors, 3));
   roadmapGroup.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.55 })));
+  // Each vertex's orientation: the object's z axis (its component's colour) and x axis (dark),
+  // so that poses at one place (a ring hooked and the same ring flipped) tell apart.
+  const axes = [], axesColors = [], dark = new THREE.Color(0x222222), qv = new THREE.Quaternion(), dir = new THREE.Vector3();
+  data.vertices.forEach((p, i) => {
+    qv.set(p[4], p[5], p[6], p[3]);
+    for (const [axis, length, color] of [[new THREE.Vector3(0, 0, 1), 0.016, colorOf(data.component[i])], [new THREE.Vector3(1, 0, 0), 0.009, dark]]) {
+      dir.copy(axis).applyQuaternion(qv).multiplyScalar(length);
+      axes.push(p[0], p[1], p[2], p[0] + dir.x, p[1] + dir.y, p[2] + dir.z);
+      axesColors.push(color.r, color.g, color.b, color.r, color.g, color.b);
+    }
+  });
+  const ag = new THREE.BufferGeometry();
+  ag.setAttribute('position', new THREE.Float32BufferAttribute(axes, 3));
+  ag.setAttribute('color', new THREE.Float32BufferAttribute(axesColors, 3));
+  const axesLines = new THREE.LineSegments(ag, new THREE.LineBasicMaterial({ vertexColors: true }));
+  axesLines.name = 'roadmap-orientations';
+  roadmapGroup.add(axesLines);
+  if (selected !== null && selected < data.vertices.length) selectVertex(selected); else selectVertex(null);
+  // The components' colours and sizes.
+  $('component-legend').innerHTML = '';
+  data.component_sizes.slice(0, 8).forEach((n, c) => {
+    const sw = document.createElement('span');
+    sw.style.background = '#' + COMPONENT_COLORS[c % COMPONENT_COLORS.length].toString(16).padStart(6, '0');
+    const item = document.createElement('i');
+    item.append(sw, document.createTextNode(String(n)));
+    $('component-legend').append(item);
+  });
+  if (data.component_sizes.length > 8) $('component-legend').append(document.createTextNode(` +${data.component_sizes.length - 8} more`));
   roadmapGroup.visible = $('show-roadmap').checked;
   scene3.add(roadmapGroup);
   redraw();
 }
 $('show-roadmap').addEventListener('change', (e) => { if (roadmapGroup) roadmapGroup.visible = e.target.checked; });
+
+// Hover: what a vertex is; click: select it (Delete removes it, Undo takes back the last Grow or
+// Delete). Picking is in screen space: the vertex drawn nearest the pointer, within 8 px.
+let selected = null, selectedMarker = null;
+function vertexAt(clientX, clientY) {
+  if (!roadmapData || !roadmapGroup || !roadmapGroup.visible) return null;
+  const r = renderer.domElement.getBoundingClientRect(), v = new THREE.Vector3();
+  let best = null, bestD = 8;
+  roadmapData.vertices.forEach((p, i) => {
+    v.set(p[0], p[1], p[2]).project(camera);
+    if (v.z > 1) return;
+    const d = Math.hypot(r.left + (v.x + 1) / 2 * r.width - clientX, r.top + (1 - v.y) / 2 * r.height - clientY);
+    if (d < bestD) { bestD = d; best = i; }
+  });
+  return best;
+}
+function describeVertex(i) {
+  const d = roadmapData, p = d.vertices[i], c = d.component[i];
+  const degree = d.edges.reduce((n, [a, b]) => n + (a === i || b === i ? 1 : 0), 0);
+  return `vertex ${i}${d.labels[i] ? ` '${d.labels[i]}'` : ''}: component ${c + 1} (${d.component_sizes[c]} vertices), ${degree} edges, ` +
+         `at [${p.slice(0, 3).map((x) => x.toFixed(3)).join(', ')}] m`;
+}
+function selectVertex(i) {
+  selected = i;
+  if (selectedMarker) { selectedMarker.parent?.remove(selectedMarker); selectedMarker = null; }
+  $('vertex-row').hidden = i === null;
+  if (i === null) { redraw(); return; }
+  const p = roadmapData.vertices[i];
+  selectedMarker = new THREE.Mesh(new THREE.SphereGeometry(0.004, 12, 8), new THREE.MeshBasicMaterial({ color: 0x111111, wireframe: true }));
+  selectedMarker.position.set(p[0], p[1], p[2]);
+  selectedMarker.name = 'selected-vertex';
+  roadmapGroup.add(selectedMarker);
+  $('vertex-info').textContent = describeVertex(i);
+  redraw();
+}
+let pressedAt = null;
+renderer.domElement.addEventListener('pointerdown', (e) => { pressedAt = [e.clientX, e.clientY]; });
+renderer.domElement.addEventListener('pointerup', (e) => {
+  if (!pressedAt || Math.hypot(e.clientX - pressedAt[0], e.clientY - pressedAt[1]) > 4) return;  // a drag, not a click
+  if (transforms.some((tc) => tc.dragging || tc.axis)) return;  // on a gizmo
+  const i = vertexAt(e.clientX, e.clientY);
+  if (i !== null || selected !== null) selectVertex(i);
+});
+renderer.domElement.addEventListener('pointermove', (e) => {
+  const tip = $('vertex-tip'), i = e.buttons ? null : vertexAt(e.clientX, e.clientY);
+  tip.hidden = i === null;
+  if (i === null) return;
+  tip.textContent = describeVertex(i);
+  tip.style.left = (e.clientX + 12) + 'px';
+  tip.style.top = (e.clientY + 12) + 'px';
+});
+async function roadmapEdit(what, path, body) {
+  await busy($(what), what === 'delete-vertex' ? 'deleting the vertex' : 'undoing', async () => {
+    const r = await api(path, body);
+    drawRoadmap(r.roadmap);
+    $('undo').disabled = r.undo === 0;
+    status(`${what === 'delete-vertex' ? `deleted vertex ${r.deleted}${r.label ? ` '${r.label}'` : ''}` : 'undone'}: ` +
+           `${r.roadmap.vertices.length} vertices, ${componentsText(r.components)} (Save writes it)`);
+  });
+}
+$('delete-vertex').addEventListener('click', () => { const i = selected; selectVertex(null); roadmapEdit('delete-vertex', '/api/roadmap/delete', { vertex: i }); });
+$('undo').addEventListener('click', () => roadmapEdit('undo', '/api/roadmap/undo', {}));
+window.addEventListener('keydown', (e) => {
+  if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT' || offline) return;
+  if ((e.key === 'Delete' || e.key === 'Backspace') && selected !== null) $('delete-vertex').click();
+  if (e.key === 'z' && (e.ctrlKey || e.metaKey)) $('undo').click();
+});
 
 function componentsText(sizes) {
   return `${sizes.length} component${sizes.length === 1 ? '' : 's'} [${sizes.slice(0, 10).join(' ')}${sizes.length > 10 ? ' ...' : ''}]`;
@@ -239,6 +372,8 @@ function componentsText(sizes) {
 
 // ---------------------------------------------------------------- playback
 let playback = null, pathLine = null, playing = false, time = 0;
+// The segment kinds' colours on the timeline (none is a holder's or a handle's colour).
+const KIND_COLORS = { transit: '#a9b8c6', approach: '#f2c14e', grasp: '#2a9d8f', transfer: '#34495e', release: '#e76f51', retreat: '#c9a6b5' };
 const linkOrder = [];
 
 // No plan on screen (after a failed Plan the one before must not go on playing as if it were
@@ -251,9 +386,12 @@ function clearPlayback() {
   if (ring) ring.visible = false;
   $('holders').innerHTML = '';
   $('marks').innerHTML = '';
+  $('kinds').innerHTML = '';
   $('clock').textContent = '0.0 / 0.0 s';
   $('holder').textContent = 'no plan';
   $('scrub').value = '0';
+  jointsData = null;
+  $('joints-note').textContent = '';
   time = 0;
   redraw();
 }
@@ -286,6 +424,19 @@ function loadPlayback(p) {
     holders.appendChild(band);
     startFrame = f;
   }
+  // What each segment does (a thin strip under the holders).
+  const kinds = $('kinds');
+  kinds.innerHTML = '';
+  for (const seg of p.segments || []) {
+    const k = document.createElement('div');
+    k.style.left = (100 * seg.start / d) + '%';
+    k.style.width = Math.max(0.1, 100 * (seg.end - seg.start) / d) + '%';
+    k.style.background = KIND_COLORS[seg.kind] || '#999';
+    k.title = `${seg.kind} (${seg.arm}): ${seg.start.toFixed(2)} - ${seg.end.toFixed(2)} s`;
+    k.dataset.kind = seg.kind;
+    k.addEventListener('click', () => { setPlaying(false); setTime(seg.start); });
+    kinds.appendChild(k);
+  }
   for (const e of p.events) {
     const m = document.createElement('div');
     m.className = e.kind;
@@ -306,6 +457,17 @@ function loadPlayback(p) {
          `${p.stats.grasps} grasps, ${p.stats.grasp_switches} switches; planned in ${p.stats.total_time_s.toFixed(2)} s`);
 }
 $('show-path').addEventListener('change', (e) => { if (pathLine) pathLine.visible = e.target.checked; });
+// To the next (or the last) grasp or release event from the time shown.
+function stepEvent(forward) {
+  if (!playback || !playback.events.length) return;
+  const times = playback.events.map((e) => e.time);
+  const t = forward ? times.find((x) => x > time + 1e-3) : [...times].reverse().find((x) => x < time - 1e-3);
+  setPlaying(false);
+  setTime(t === undefined ? (forward ? playback.duration : 0) : t);
+}
+$('next-event').addEventListener('click', () => stepEvent(true));
+$('prev-event').addEventListener('click', () => stepEvent(false));
+$('kind-legend').innerHTML = Object.entries(KIND_COLORS).map(([k, c]) => `<i><span style="background:${c}"></span>${k}</i>`).join('');
 // Clicking the holders' band seeks to that time.
 $('holders').addEventListener('click', (e) => {
   if (!playback) return;
@@ -339,6 +501,7 @@ function setTime(t) {
   $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
   $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
   $('scrub').value = String(Math.round(1000 * time / Math.max(playback.duration, 1e-9)));
+  updateJoints();
   redraw();
 }
 
@@ -451,6 +614,8 @@ window.addEventListener('keydown', (e) => {
   if (e.key === '1') editHandle(0);
   if (e.key === '2') editHandle(1);
   if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
+  if (e.key === 'n') stepEvent(true);
+  if (e.key === 'p') stepEvent(false);
 });
 $('show-handles').addEventListener('change', (e) => {
   for (const h of handles) h.visible = e.target.checked;
@@ -461,7 +626,7 @@ let problems = [], handlesMoved = false;
 function chosenProblem() { return problems.find((p) => p.name === $('problem').value); }
 
 async function busy(button, what, fn) {
-  const buttons = ['grow', 'save', 'plan'].map($);
+  const buttons = ['grow', 'save', 'plan', 'delete-vertex'].map($);
   buttons.forEach((b) => { b.disabled = true; });
   status(what + '...');
   try { await fn(); } catch (e) { status(`${what}: ${e.message}`, true); } finally { buttons.forEach((b) => { b.disabled = false; }); }
@@ -472,6 +637,7 @@ $('grow').addEventListener('click', () => busy($('grow'), 'growing the roadmap',
   $('show-roadmap').checked = true;
   drawRoadmap(r.roadmap);
   window.tangle.lastGrow = r;
+  if (r.vertices_added > 0 || r.edges_added > 0) $('undo').disabled = false;
   status(`grow: ${r.added ? 'added' : 'discarded'} (+${r.vertices_added} vertices, +${r.edges_added} edges, ${r.time_s.toFixed(2)} s); ` +
          `${r.connected ? 'start and goal linked' : 'NOT linked'}; ${componentsText(r.components)}${r.note ? '\n' + r.note : ''}`);
 }));
@@ -479,20 +645,63 @@ $('save').addEventListener('click', () => busy($('save'), 'saving the roadmap', 
   const r = await api('/api/save', {});
   status(`saved ${r.vertices} vertices, ${r.edges} edges, ${componentsText(r.components)} to ${r.file}`);
 }));
+// The seed and strategy fields, checked before anything is sent.
+function planSettings() {
+  const seed = Number($('seed').value);
+  if (!Number.isInteger(seed) || seed < 1 || seed > 4294967295) throw new Error(`seed: ${$('seed').value} is not a whole number from 1 to 4294967295`);
+  return { seed, strategy: $('strategy').value };
+}
+// While a plan runs: what it does now and for how long (GET /api/plan/progress), and Cancel.
+let progressTimer = null;
+function watchPlanning(on) {
+  $('cancel').hidden = !on;
+  $('cancel').disabled = false;
+  clearInterval(progressTimer);
+  progressTimer = null;
+  if (!on) return;
+  const t0 = performance.now();
+  progressTimer = setInterval(async () => {
+    let p;
+    try { p = await api('/api/plan/progress'); } catch { return; }
+    if (!progressTimer) return;  // finished meanwhile
+    const waited = ((performance.now() - t0) / 1000).toFixed(1);
+    window.tangle.lastProgress = p;
+    status(p.running ? `planning ${p.problem} (${p.elapsed_s.toFixed(1)} s, ${p.lines} steps): ${p.stage}`
+      : `waiting for the server (${waited} s${p.queued ? `, ${p.queued} plans ahead` : ''})...`);
+  }, 300);
+}
+$('cancel').addEventListener('click', async () => {
+  $('cancel').disabled = true;
+  try { await api('/api/plan/cancel', {}); } catch (e) { status(`cancel: ${e.message}`, true); }
+});
 $('plan').addEventListener('click', () => busy($('plan'), 'planning', async () => {
   const p = chosenProblem();
-  const body = !handlesMoved && p ? { problem: p.name } : { start: poseOf(handles[0]), goal: poseOf(handles[1]) };
+  const body = { ...(!handlesMoved && p ? { problem: p.name } : { start: poseOf(handles[0]), goal: poseOf(handles[1]) }), ...planSettings() };
+  const t0 = performance.now();
   let r;
+  watchPlanning(true);
   try {
     r = await api('/api/plan', body);
-    if (r.status !== 'success') throw new Error(`${r.status}: ${r.reason}`);
+    if (r.status !== 'success' && !r.playback) throw new Error(`${r.status}: ${r.reason}`);
   } catch (e) {
     clearPlayback();
     throw e;
+  } finally {
+    watchPlanning(false);
   }
   loadPlayback(r.playback);
   window.tangle.lastPlan = r.plan;
-  if (!r.valid) status(`the validator REJECTS this plan: ${r.violations.map((v) => v.kind + ' at ' + v.time.toFixed(2) + ' s: ' + v.message).join('; ')}`, true);
+  showPlanJoints(jointsFromPlan(r.plan), r.plan.robot_pose);
+  window.tangle.lastAnswer = { status: r.status, valid: r.valid, seed: r.seed, strategy: r.strategy, waited_s: (performance.now() - t0) / 1000 };
+  // The independent validator's verdict, and the whole wait next to the planner's own time.
+  const waited = ((performance.now() - t0) / 1000).toFixed(1);
+  if (!r.valid) {
+    status(`the validator REJECTS this plan (${r.violations.length} violations): ` +
+           r.violations.slice(0, 5).map((v) => v.kind + ' at ' + v.time.toFixed(2) + ' s: ' + v.message).join('; '), true);
+  } else {
+    status(`${$('status').textContent}\nvalidated: valid (${r.states_checked} states checked in ${r.validation_time_s.toFixed(2)} s); ` +
+           `the answer took ${waited} s`);
+  }
   setPlaying(true);
 }));
 $('open').addEventListener('change', async (e) => {
@@ -502,6 +711,7 @@ $('open').addEventListener('change', async (e) => {
     let plan;
     try { plan = JSON.parse(await file.text()); } catch { throw new Error('not a JSON file'); }
     loadPlayback(await api('/api/playback', plan));
+    showPlanJoints(jointsFromPlan(plan), plan.robot_pose);
     // The plan's problem in the list, and its start and goal on the handles.
     const known = problems.find((p) => p.name === plan.problem);
     if (known) {
@@ -513,6 +723,78 @@ $('open').addEventListener('change', async (e) => {
     setPlaying(true);
   });
 });
+
+// ---------------------------------------------------------------- joints: readout and sliders
+// The readout shows the robot's joint values at the time shown (from the plan's waypoints);
+// moving a slider poses the robot there instead (the server's forward kinematics) until the
+// time is changed again.
+let jointsData = null, robotPose = null, sliders = [], fkPending = null;
+function jointsFromPlan(plan) {
+  if (!plan || !Array.isArray(plan.segments) || !Array.isArray(plan.variables)) return null;
+  const t = [], q = [];
+  for (const s of plan.segments) for (const w of s.waypoints || []) { t.push(w.time); q.push(w.q); }
+  return { variables: plan.variables, time: t, q };
+}
+function showPlanJoints(joints, pose) {
+  jointsData = joints;
+  // the plan's {position, orientation [w, x, y, z]} as the API's [x, y, z, qw, qx, qy, qz]
+  robotPose = pose && pose.position && pose.orientation ? [...pose.position, ...pose.orientation] : null;
+  updateJoints();
+}
+function buildJointSliders(variables) {
+  const box = $('joints');
+  box.innerHTML = '';
+  sliders = variables.map((v) => {
+    const row = document.createElement('div');
+    row.className = 'joint';
+    const name = document.createElement('span'), value = document.createElement('span'), input = document.createElement('input');
+    name.textContent = name.title = v.name;
+    value.className = 'value';
+    input.type = 'range';
+    const lo = v.lower ?? -Math.PI, hi = v.upper ?? Math.PI;
+    Object.assign(input, { min: lo, max: hi, step: (hi - lo) / 1000 });
+    input.value = v.value;
+    input.disabled = !!offline;  // no server to pose the robot
+    input.title = offline ? 'the offline report shows the values only' : `${lo.toFixed(3)} .. ${hi.toFixed(3)}`;
+    value.textContent = Number(v.value).toFixed(3);
+    const slider = { name: v.name, input, value, shown: Number(v.value) };
+    input.addEventListener('input', () => { slider.shown = Number(input.value); value.textContent = slider.shown.toFixed(3); poseFromSliders(); });
+    row.append(name, input, value);
+    box.appendChild(row);
+    return slider;
+  });
+}
+// The plan's joint values at `time`, interpolated between its waypoints, onto the sliders.
+function updateJoints() {
+  if (!jointsData || !sliders.length || !$('joints-panel').open) return;
+  const t = jointsData.time;
+  let lo = 0, hi = t.length - 1;
+  while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (t[mid] <= time) lo = mid; else hi = mid; }
+  const u = t[hi] > t[lo] ? Math.min(Math.max((time - t[lo]) / (t[hi] - t[lo]), 0), 1) : 0;
+  const index = new Map(jointsData.variables.map((n, i) => [n, i]));
+  for (const s of sliders) {
+    const i = index.get(s.name);
+    if (i === undefined) continue;
+    const x = jointsData.q[lo][i] + (jointsData.q[hi][i] - jointsData.q[lo][i]) * u;
+    s.input.value = x;
+    s.shown = x;
+    s.value.textContent = x.toFixed(3);
+  }
+  $('joints-note').textContent = `(the plan at ${time.toFixed(2)} s)`;
+}
+$('joints-panel').addEventListener('toggle', updateJoints);
+function poseFromSliders() {
+  setPlaying(false);
+  $('joints-note').textContent = '(the sliders: seek or play to return to the plan)';
+  clearTimeout(fkPending);
+  fkPending = setTimeout(async () => {
+    try {
+      const r = await api('/api/fk', { q: sliders.map((s) => s.shown), ...(robotPose ? { robot_pose: robotPose } : {}) });
+      for (const [name, pose] of Object.entries(r.links)) { const link = robotLinks.get(name); if (link) setPose(link, pose); }
+      redraw();
+    } catch (e) { status(`joint sliders: ${e.message}`, true); }
+  }, 30);
+}
 
 // ---------------------------------------------------------------- the loop
 let last = performance.now(), frameCount = 0, renderCount = 0;
@@ -526,6 +808,7 @@ function loop(now) {
   if (orbit.update()) dirty = true;
   if (dirty) {
     dirty = false;
+    updateHalo();
     renderer.render(scene3, camera);
     ++renderCount;
   }
@@ -541,6 +824,12 @@ window.tangle = {
   lastPlan: null,
   get frameCount() { return frameCount; },
   get renderCount() { return renderCount; },
+  // The object's diameter on screen [px] and whether its halo shows.
+  halo() { return { pixels: ring && ring.visible ? objectPixels() : null, shown: !!halo && halo.visible }; },
+  // Roadmap editing: the vertex selected (or null), select one by index, where vertex i is drawn.
+  get selectedVertex() { return selected; },
+  selectVertex(i) { selectVertex(i); },
+  vertexOnScreen(i) { const p = roadmapData.vertices[i]; return this.project(p[0], p[1], p[2]); },
   state() {
     return {
       time, playing, duration: playback ? playback.duration : 0,
@@ -562,6 +851,16 @@ window.tangle = {
     });
   },
   setTime(t) { setPlaying(false); setTime(t); },
+  // The camera `distance` from a world point, looking at it from the front (+x) and a bit above.
+  lookAt(x, y, z, distance) {
+    $('follow').checked = false;
+    orbit.target.set(x, y, z);
+    camera.position.set(x + distance, y - 0.25 * distance, z + 0.35 * distance);
+    orbit.update();
+    redraw();
+  },
+  // The joint readout: name -> value shown.
+  joints() { return Object.fromEntries(sliders.map((s) => [s.name, s.shown])); },
   play() { setPlaying(true); },
   pause() { setPlaying(false); },
   setHandles(start, goal) { handlesMoved = true; return setHandles(start, goal); },
@@ -609,12 +908,15 @@ async function start() {
     buildScene(offline.scene);
     if (offline.roadmap) drawRoadmap(offline.roadmap);
     else $('show-roadmap').parentElement.style.display = 'none';
+    buildJointSliders(offline.scene.robot.variables || []);
     if (offline.playback) loadPlayback(offline.playback);
+    if (offline.joints) showPlanJoints(offline.joints, null);
     window.tangle.ready = true;
     return;
   }
   const [sceneJson, roadmap, list] = await Promise.all([api('/api/scene'), api('/api/roadmap'), api('/api/problems')]);
   const ringGeometry = buildScene(sceneJson);
+  buildJointSliders(sceneJson.robot.variables || []);
   drawRoadmap(roadmap);
   makeHandles(ringGeometry);
   problems = list;

@@ -159,6 +159,114 @@ try {
     await page.mouse.click(band.x + 0.25 * band.width, band.y + band.height / 2);
     const atBand = await page.evaluate(() => window.tangle.state());
     check(Math.abs(atBand.time - 0.25 * planned.duration) < 0.02 * planned.duration, `clicking the band at a quarter seeks there (${atBand.time.toFixed(1)} of ${planned.duration.toFixed(1)} s)`);
+    // The validator's verdict is on the page, with the seed and strategy the plan was made with.
+    const answer = await page.evaluate(() => window.tangle.lastAnswer);
+    check(/validated: valid \(\d+ states checked/.test(planned.status) && answer.valid && answer.seed === 1 && answer.strategy === 'lazy',
+          `the validator's verdict is shown ("${planned.status.split('\n').find((l) => /validated/.test(l))}", seed ${answer.seed}, ${answer.strategy})`);
+    // Segment kinds on the timeline, and stepping from event to event.
+    const kinds = await page.evaluate(() => [...document.querySelectorAll('#kinds div')].map((d) => d.dataset.kind));
+    check(['transit', 'approach', 'grasp', 'transfer', 'release'].every((k) => kinds.includes(k)), `the timeline shows the segment kinds (${[...new Set(kinds)].join(', ')})`);
+    const events = await page.evaluate(() => { window.tangle.setTime(0); return [...document.querySelectorAll('#marks div')].map((m) => Number(m.title.split(' ')[0])); });
+    await page.click('#next-event');
+    const e1 = (await page.evaluate(() => window.tangle.state())).time;
+    await page.keyboard.press('n');
+    const e2 = (await page.evaluate(() => window.tangle.state())).time;
+    await page.keyboard.press('p');
+    const e3 = (await page.evaluate(() => window.tangle.state())).time;
+    check(Math.abs(e1 - events[0]) < 0.01 && Math.abs(e2 - events[1]) < 0.01 && Math.abs(e3 - events[0]) < 0.01,
+          `next and previous event step between grasps and releases (${e1.toFixed(2)}, ${e2.toFixed(2)}, back to ${e3.toFixed(2)} s)`);
+    // A handover: the new hand has grasped and the old one not yet let go; who holds what is
+    // readable (the arms labelled and tinted, the ring in its holder's colour).
+    const handover = await page.evaluate(() => {
+      const m = [...document.querySelectorAll('#marks div')].map((d) => ({ kind: d.className, t: Number(d.title.split(' ')[0]), title: d.title }));
+      for (let i = 1; i < m.length; ++i)
+        if (m[i].kind === 'grasp') { const r = m.slice(i + 1).find((x) => x.kind === 'release'); if (r && i > 0) return { t: (m[i].t + r.t) / 2, grasp: m[i].title, release: r.title }; }
+      return null;
+    });
+    check(handover !== null, `the plan has a handover (${handover ? handover.grasp + ', then ' + handover.release : 'none'})`);
+    if (handover) {
+      await page.evaluate((t) => window.tangle.setTime(t), handover.t);
+      await page.waitForTimeout(100);
+      await page.screenshot({ path: join(out, 'handover.png') });
+    }
+    // The joint readout follows the time shown: at a waypoint it reads the plan's values.
+    await page.click('#joints-panel summary');
+    const jointCheck = await page.evaluate(() => {
+      const plan = window.tangle.lastPlan, w = plan.segments[Math.floor(plan.segments.length / 2)].waypoints[0];
+      window.tangle.setTime(w.time);
+      const shown = window.tangle.joints();
+      let worst = 0;
+      plan.variables.forEach((n, i) => { worst = Math.max(worst, Math.abs(shown[n] - w.q[i])); });
+      return { worst, n: plan.variables.length, t: w.time };
+    });
+    check(jointCheck.worst < 2e-3, `the joint readout shows the plan's ${jointCheck.n} values at t = ${jointCheck.t.toFixed(2)} s (worst difference ${jointCheck.worst.toExponential(1)})`);
+    // A joint slider poses the robot (the server's forward kinematics): the forearm moves.
+    const links = (await (await fetch(base + 'api/scene')).json()).robot.links.map((l) => l.name);
+    const forearm = ['r_forearm_link', 'r_elbow_flex_link', 'r_forearm_roll_link'].find((n) => links.includes(n));
+    await page.evaluate((n) => { window.tangle.forearm = n; }, forearm);
+    const elbow = await page.evaluate(() => {
+      const before = window.tangle.worldPoint(window.tangle.forearm, 0, 0, 0);
+      const row = [...document.querySelectorAll('#joints .joint')].find((r) => r.firstChild.textContent === 'r_shoulder_lift_joint');
+      if (!row) return null;
+      const input = row.querySelector('input');
+      input.value = String(Number(input.value) + (Number(input.value) + 0.3 < Number(input.max) ? 0.3 : -0.3));
+      input.dispatchEvent(new Event('input'));
+      return before;
+    });
+    await page.waitForTimeout(600);
+    const elbowAfter = await page.evaluate(() => window.tangle.worldPoint(window.tangle.forearm, 0, 0, 0));
+    check(elbow !== null && Math.hypot(elbowAfter[0] - elbow[0], elbowAfter[1] - elbow[1], elbowAfter[2] - elbow[2]) > 0.02,
+          `the r_shoulder_lift_joint slider moves the forearm (${elbow ? (100 * Math.hypot(elbowAfter[0] - elbow[0], elbowAfter[1] - elbow[1], elbowAfter[2] - elbow[2])).toFixed(1) : '-'} cm)`);
+    await page.screenshot({ path: join(out, 'joint-sliders.png') });
+    await page.click('#joints-panel summary');
+    // The halo: the ring is small from the view of the whole robot (it shows), large close up (not).
+    await page.click('#view-robot');
+    const far = await page.evaluate(() => window.tangle.halo());
+    await page.click('#view-front');
+    const near = await page.evaluate(() => window.tangle.halo());
+    check(far.shown && !near.shown, `the ring has a halo when small (${far.pixels.toFixed(0)} px: ${far.shown}), none close up (${near.pixels.toFixed(0)} px: ${near.shown})`);
+  }
+
+  // Progress while planning, and Cancel: CenterHook with the paper's strategy takes a while.
+  await page.selectOption('#problem', 'center_hook');
+  await page.selectOption('#strategy', 'paper');
+  await page.fill('#seed', '2');
+  await page.waitForTimeout(300);
+  await page.click('#plan');
+  const progressing = await page.waitForFunction(() => { const p = window.tangle.lastProgress; return p && p.running && p.lines > 0 ? p : null; }, null, { timeout: 120000 })
+    .then((h) => h.jsonValue()).catch(() => null);
+  check(progressing !== null && /planning center_hook \(\d+\.\d s, \d+ steps\)/.test(await page.evaluate(() => window.tangle.state().status)),
+        `while planning, the page shows the stage and the time ("${(await page.evaluate(() => window.tangle.state().status)).slice(0, 110)}")`);
+  await page.screenshot({ path: join(out, 'plan-progress.png') });
+  check(await page.isVisible('#cancel'), 'a Cancel button shows while planning');
+  await page.click('#cancel');
+  await page.waitForFunction(() => document.getElementById('cancel').hidden, null, { timeout: 120000 });
+  const cancelled = await page.evaluate(() => window.tangle.state().status);
+  check(/cancelled/.test(cancelled) && !(await page.isVisible('#cancel')), `Cancel ends the plan ("${cancelled.slice(0, 100)}")`);
+  await page.selectOption('#strategy', 'lazy');
+  await page.fill('#seed', '1');
+  // CenterHook planned and shown at the moment the ring is nearest the card's middle (between the holes).
+  await page.click('#plan');
+  await page.waitForFunction(() => window.tangle.state().duration > 0 || /planning: /.test(window.tangle.state().status), null, { timeout: 300000 });
+  const hook = await page.evaluate(() => window.tangle.state());
+  check(hook.duration > 0 && /validated: valid/.test(hook.status), `CenterHook plans and validates from the page (${hook.status.split('\n')[0].slice(0, 80)})`);
+  if (hook.duration > 0) {
+    const atHoles = await page.evaluate(() => {
+      const card = window.tangle.worldPoint('card', 0, 0, 0), d = window.tangle.state().duration;
+      let best = 0, bestD = Infinity;
+      for (let k = 0; k <= 400; ++k) {
+        window.tangle.setTime(d * k / 400);
+        const o = window.tangle.state().object;
+        const dist = Math.hypot(o[0] - card[0], o[1] - card[1], o[2] - card[2]);
+        if (dist < bestD) { bestD = dist; best = d * k / 400; }
+      }
+      window.tangle.setTime(best);
+      return { t: best, dist: bestD };
+    });
+    await page.click('#view-front');
+    await page.waitForTimeout(100);
+    await page.screenshot({ path: join(out, 'center-hook-at-holes.png') });
+    check(atHoles.dist < 0.05, `CenterHook shown where the ring passes the holes (t = ${atHoles.t.toFixed(1)} s, ${(100 * atHoles.dist).toFixed(1)} cm from the card's middle)`);
   }
 
   // The view presets: from the top the camera stands above what it looks at.
@@ -182,6 +290,50 @@ try {
   check(grown.roadmap.vertices > before.vertices, `Grow adds vertices (${before.vertices} -> ${grown.roadmap.vertices}): ${grown.status.split('\n')[0]}`);
   check(JSON.stringify(grown.roadmap.components) !== JSON.stringify(before.components), `the components change (${before.components} -> ${grown.roadmap.components})`);
   await page.screenshot({ path: join(out, 'roadmap-grown.png') });
+  // The roadmap's vertices: oriented (axes drawn), a hover says what one is, a click selects it,
+  // Delete removes it and Undo brings it back; Undo also takes back the Grow.
+  // A vertex drawn clear of the panel and the timeline.
+  const where = await page.evaluate((n) => {
+    for (let i = 0; i < n; ++i) {
+      const p = window.tangle.vertexOnScreen(i);
+      if (p.x > 340 && p.x < 1150 && p.y > 60 && p.y < 700) return p;
+    }
+    return window.tangle.vertexOnScreen(0);
+  }, grown.roadmap.vertices);
+  await page.mouse.move(where.x, where.y);
+  await page.waitForTimeout(100);
+  const hover = await page.evaluate(() => ({ shown: !document.getElementById('vertex-tip').hidden, text: document.getElementById('vertex-tip').textContent }));
+  check(hover.shown && /^vertex \d+.*component \d+ \(\d+ vertices\), \d+ edges/.test(hover.text), `hovering a vertex says what it is ("${hover.text}")`);
+  await page.mouse.click(where.x, where.y);
+  const picked = await page.evaluate(() => window.tangle.selectedVertex);
+  check(picked !== null && await page.isVisible('#delete-vertex'), `clicking a vertex selects it (vertex ${picked})`);
+  // Close to the card, where the hooked vertices are: their axes tell the orientations apart.
+  await page.evaluate(() => { const c = window.tangle.worldPoint('card', 0, 0, 0); window.tangle.lookAt(c[0], c[1], c[2], 0.32); });
+  await page.uncheck('#show-handles');
+  await page.waitForTimeout(100);
+  await page.screenshot({ path: join(out, 'roadmap-orientations.png') });
+  await page.check('#show-handles');
+  await page.check('#follow');
+  await page.click('#view-robot');
+  await page.click('#delete-vertex');
+  await page.waitForFunction(() => /^deleted vertex|deleting the vertex: /.test(window.tangle.state().status), null, { timeout: 30000 });
+  const deleted = await page.evaluate(() => window.tangle.state());
+  check(deleted.roadmap.vertices === grown.roadmap.vertices - 1, `Delete removes it (${grown.roadmap.vertices} -> ${deleted.roadmap.vertices} vertices): ${deleted.status}`);
+  await page.click('#undo');
+  await page.waitForFunction(() => /^undone|undoing: /.test(window.tangle.state().status), null, { timeout: 30000 });
+  const undone = await page.evaluate(() => window.tangle.state());
+  check(undone.roadmap.vertices === grown.roadmap.vertices, `Undo brings it back (${undone.roadmap.vertices} vertices)`);
+  await page.evaluate(() => { document.getElementById('status').textContent = ''; });
+  await page.click('#undo');
+  await page.waitForFunction(() => /^undone|undoing: /.test(window.tangle.state().status), null, { timeout: 30000 });
+  const ungrown = await page.evaluate(() => window.tangle.state());
+  check(ungrown.roadmap.vertices === before.vertices, `Undo again takes back the Grow (${ungrown.roadmap.vertices} vertices, as before it)`);
+  // Grow again, for the Save below.
+  await page.evaluate(() => { window.tangle.lastGrow = null; });
+  await page.click('#grow');
+  await page.waitForFunction(() => window.tangle.lastGrow !== null || /growing the roadmap: /.test(window.tangle.state().status), null, { timeout: 120000 });
+  const regrown = await page.evaluate(() => window.tangle.state());
+  grown.roadmap = regrown.roadmap;
 
   // Drag the goal handle with the mouse along its x arrow (TransformControls, as a person does):
   // find the arrow on screen by hovering along the projected x axis, then drag. Start and goal

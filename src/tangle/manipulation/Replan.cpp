@@ -151,33 +151,70 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const 
                                                                           std::shared_ptr<const robot::RobotModel> model, double radius,
                                                                           std::size_t tries) {
   const auto mesh = collision::surfaceMesh(problem.scene->object.shape.shape);
-  if (!mesh || mesh->vertices.empty()) return std::nullopt;
-  std::vector<geometry::Pose> ahead;  // where the object moves after `at` + 0.5 s
+  if (!mesh || mesh->vertices.empty() || tries == 0) return std::nullopt;
+  std::vector<geometry::Pose> ahead, before;  // where the object moves after `at` + 0.5 s; where it was up to `at`
   for (const auto& s : plan.segments)
-    for (const auto& w : s.waypoints)
-      if (w.time > at + 0.5 && (ahead.empty() || !ahead.back().isApprox(w.object, 1e-9))) ahead.push_back(w.object);
-  const std::size_t n = std::min(tries, ahead.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& pose = ahead[i * ahead.size() / n];
-    Eigen::Vector3d top = pose * mesh->vertices.front();
+    for (const auto& w : s.waypoints) {
+      auto& path = w.time > at + 0.5 ? ahead : before;
+      if (w.time <= at + 0.5 && w.time > at) continue;
+      if (path.empty() || !path.back().isApprox(w.object, 1e-9)) path.push_back(w.object);
+    }
+  if (ahead.empty()) return std::nullopt;
+  // The object's surface point farthest along `dir` at `pose`.
+  auto extreme = [&](const geometry::Pose& pose, const Eigen::Vector3d& dir) {
+    Eigen::Vector3d best = pose * mesh->vertices.front();
     for (const auto& v : mesh->vertices)
-      if ((pose * v).z() > top.z()) top = pose * v;
+      if ((pose * v).dot(dir) > best.dot(dir)) best = pose * v;
+    return best;
+  };
+  double reach = 0.0;  // of the object's surface from its frame
+  for (const auto& v : mesh->vertices) reach = std::max(reach, v.norm());
+  std::size_t validations = 0;
+  auto tryAt = [&](const Eigen::Vector3d& centre) -> std::optional<std::shared_ptr<const scene::Scene>> {
     auto changed = std::make_shared<scene::Scene>(*problem.scene);
     scene::Obstacle o;
     o.name = "appeared";
     o.shape.type = "sphere";
     o.shape.shape = collision::Sphere{radius};
     o.pose = geometry::Pose::Identity();
-    o.pose.translation() = top;
+    o.pose.translation() = centre;
     changed->obstacles.push_back(o);
-    if (!object_planning::checkObjectPath(*changed, {problem.start, problem.start}).valid) continue;
-    if (!object_planning::checkObjectPath(*changed, {problem.goal, problem.goal}).valid) continue;
+    if (!object_planning::checkObjectPath(*changed, {problem.start, problem.start}).valid) return std::nullopt;
+    if (!object_planning::checkObjectPath(*changed, {problem.goal, problem.goal}).valid) return std::nullopt;
+    // The object alone first (cheap): it must not have touched the sphere on its way so far
+    // (only the moves that come near it are checked).
+    for (std::size_t k = 1; k < before.size(); ++k) {
+      const double near = reach + radius + 1e-3;
+      if ((before[k - 1].translation() - centre).norm() > near + (before[k].translation() - before[k - 1].translation()).norm() &&
+          (before[k].translation() - centre).norm() > near)
+        continue;
+      if (!object_planning::checkObjectPath(*changed, {before[k - 1], before[k]}).valid) return std::nullopt;
+    }
+    if (validations++ >= 3 * tries) return std::nullopt;
     scene::Problem p = problem;
     p.scene = changed;
     const auto report = validation::validatePlan(plan, p, model);
     const auto first = std::find_if(report.violations.begin(), report.violations.end(), [](const validation::Violation& v) { return v.kind == "collision"; });
-    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos) continue;
+    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos) return std::nullopt;
     return changed;
+  };
+  // First the object's highest point at `tries` poses evenly spread; then, at twice as many,
+  // the point leading the object's motion and those farthest sideways and below (a plan that
+  // comes back the way it went passes above its own path, not beside it).
+  const std::size_t n = std::min(tries, ahead.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (auto found = tryAt(extreme(ahead[i * ahead.size() / n], Eigen::Vector3d::UnitZ()))) return found;
+  const std::size_t m = std::min(2 * tries, ahead.size());
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = i * ahead.size() / m;
+    std::vector<Eigen::Vector3d> dirs;
+    const std::size_t next = std::min(j + 1, ahead.size() - 1), prev = j > 0 ? j - 1 : 0;
+    const Eigen::Vector3d motion = ahead[next].translation() - ahead[prev].translation();
+    if (motion.norm() > 1e-6) dirs.push_back(motion.normalized());
+    for (const auto& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, -1)})
+      dirs.push_back(d);
+    for (const auto& d : dirs)
+      if (auto found = tryAt(extreme(ahead[j], d))) return found;
   }
   return std::nullopt;
 }

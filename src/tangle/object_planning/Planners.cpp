@@ -44,7 +44,8 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
 }
 
 SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner_name, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations) {
+                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations,
+                                  double range) {
   const auto& si = space.spaceInformation();
   ob::ScopedState<> s(si), g(si);
   space.toState(start, s.get());
@@ -52,6 +53,7 @@ SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& p
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g);
   auto planner = makePlanner(planner_name, si);
+  if (range > 0 && planner->params().hasParam("range")) planner->params().setParam("range", std::to_string(range));
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();

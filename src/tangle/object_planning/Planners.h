@@ -38,7 +38,10 @@ struct SingleQueryResult {
 ///        and, when `max_iterations` > 0, at most that many iterations (a bound that gives the
 ///        same answer on a slower machine; the time is then a safety net); `simplify` shortens
 ///        the path with OMPL's simplifier (validity kept).
+///        `range` > 0 sets the RRT planners' step [m of point travel]: a short one finds its way
+///        out of a tight passage, where a long step's motion always ends in a wall.
 SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations = 0);
+                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations = 0,
+                                  double range = 0.0);
 
 }  // namespace tangle::object_planning

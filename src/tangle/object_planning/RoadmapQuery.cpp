@@ -6,6 +6,8 @@
 #include <ompl/util/Console.h>
 
 #include <chrono>
+#include <limits>
+#include <map>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -194,6 +196,7 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
     all.edges_repaired += r.edges_repaired;
     all.bridges_tried += r.bridges_tried;
     all.bridges_planned += r.bridges_planned;
+    all.links_planned += r.links_planned;
     all.length += r.length;
     if (!r.success()) {
       all.status = r.status;
@@ -233,19 +236,48 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
   } else {
     const Roadmap& g = *roadmap_;
     double linked_radius = settings.connect_radius;
-    const auto link = [&](const geometry::Pose& p) {
+    // Vertices linked to `p`, each with the planned motion from `p` to it when not straight.
+    using Links = std::map<std::size_t, std::vector<geometry::Pose>>;
+    std::string link_tried;
+    const auto link = [&](const geometry::Pose& p, Links& planned) {
       std::vector<std::size_t> out;
       for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
         linked_radius = r;
         for (std::size_t v : g.within(p, r, settings.max_connections))
           if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
       }
+      if (!out.empty() || settings.link_iterations == 0) return out;
+      std::size_t tried = 0;
+      for (std::size_t v : g.within(p, std::numeric_limits<double>::infinity(), g.vertices().size())) {
+        if (tried >= settings.link_candidates) break;
+        if (!vertexValid(v)) continue;
+        ++tried;
+        const double budget = std::min(settings.link_time, settings.time_limit - elapsed());
+        if (budget <= 0) break;
+        auto motion = planSingleQuery(*full_, "rrtconnect", p, g.vertices()[v].pose, budget, true, settings.link_iterations, settings.link_range);
+        if (!motion.solved) continue;
+        bool ok = true;
+        for (std::size_t k = 1; ok && k < motion.path.size(); ++k) ok = certified(*full_, motion.path[k - 1], motion.path[k], settings);
+        if (!ok) continue;
+        out.push_back(v);
+        planned[v] = std::move(motion.path);
+        ++result.links_planned;
+      }
+      link_tried = tried > 0 ? ", nor " + std::to_string(tried) + " nearest by a planned motion" : "";
       return out;
     };
-    const auto from = link(start);
-    if (from.empty()) return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the start by a straight motion");
-    const auto to = link(goal);
-    if (to.empty()) return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion");
+    Links start_links, goal_links;
+    const auto from = link(start, start_links);
+    if (from.empty())
+      return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the start by a straight motion" + link_tried);
+    const auto to = link(goal, goal_links);
+    if (to.empty())
+      return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion" + link_tried);
+    auto pathLength = [&](const std::vector<geometry::Pose>& path) {
+      double length = 0.0;
+      for (std::size_t k = 1; k < path.size(); ++k) length += full_->distance(path[k - 1], path[k]);
+      return length;
+    };
 
     // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
     // re-checking the edges of each candidate path, as LazyPRM does. Bridges (detours planned
@@ -260,7 +292,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
             break;
           }
     std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
-    for (auto v : to) goal_cost[v] = penalty[v] * g.distance(g.vertices()[v].pose, goal);
+    for (auto v : to) goal_cost[v] = penalty[v] * (goal_links.count(v) ? pathLength(goal_links.at(v)) : g.distance(g.vertices()[v].pose, goal));
     auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
     // The route (vertices, and the edge or bridge reaching each), or nothing. `stored`: as if
     // nothing but the fixtures were there (every stored edge usable), for finding what to bridge.
@@ -286,7 +318,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
           }
         };
         if (u == source) {
-          for (auto v : from) relax(v, penalty[v] * g.distance(start, g.vertices()[v].pose), SIZE_MAX);
+          for (auto v : from) relax(v, penalty[v] * (start_links.count(v) ? pathLength(start_links.at(v)) : g.distance(start, g.vertices()[v].pose)), SIZE_MAX);
           continue;
         }
         if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
@@ -333,6 +365,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
         if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - elapsed())) all_valid = false;
       if (!all_valid) continue;  // an edge was found blocked: search again without it
       waypoints.push_back(start);
+      if (const auto l = start_links.find(route[0]); l != start_links.end()) waypoints.insert(waypoints.end(), l->second.begin() + 1, l->second.end() - 1);
       waypoints.push_back(g.vertices()[route[0]].pose);
       for (std::size_t i = 1; i < route.size(); ++i) {
         const std::size_t e = through[i];
@@ -351,6 +384,7 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
         }
         waypoints.push_back(g.vertices()[route[i]].pose);
       }
+      if (const auto l = goal_links.find(route.back()); l != goal_links.end()) waypoints.insert(waypoints.end(), l->second.rbegin() + 1, l->second.rend() - 1);
       waypoints.push_back(goal);
       // A start or goal that is itself a roadmap vertex would give a zero-length segment.
       waypoints.erase(std::unique(waypoints.begin(), waypoints.end(),

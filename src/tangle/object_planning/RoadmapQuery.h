@@ -42,6 +42,13 @@ struct QuerySettings {
   std::size_t bridge_iterations = 5000;
   double bridge_time = 1.0;         ///< [s] a safety net behind bridge_iterations
   std::size_t max_bridges = 3;
+  /// When start or goal reaches no vertex by a straight motion (a state deep in a passage, as
+  /// a replan from a reached state starts), plan a motion (certified) to each of the nearest
+  /// `link_candidates` valid vertices, at most `link_iterations` iterations each; 0 turns it off.
+  std::size_t link_iterations = 3000;
+  double link_time = 0.5;           ///< [s] a safety net behind link_iterations
+  std::size_t link_candidates = 4;
+  double link_range = 0.01;         ///< [m of point travel] the planner's step: short, for a way out of a passage
   std::uint32_t seed = 1;           ///< for the shortcut choices
   /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
   /// cost `avoid_factor` times as much to pass, so that another route wins where there is
@@ -75,6 +82,7 @@ struct QueryResult {
   std::size_t edges_repaired = 0;       ///< blocked edges replaced by a planned detour
   std::size_t bridges_tried = 0;        ///< detours around a blocked stretch tried (QuerySettings::bridge_time)
   std::size_t bridges_planned = 0;
+  std::size_t links_planned = 0;        ///< start or goal linked by a planned motion (QuerySettings::link_iterations)
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 

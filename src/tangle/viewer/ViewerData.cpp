@@ -107,7 +107,15 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
     for (int l : robot::linksMovedBy(model, model.group(arm.group))) moved.push_back(model.links()[static_cast<std::size_t>(l)].name);
     arms.push_back({{"name", arm.group}, {"links", std::move(moved)}});
   }
-  j["robot"] = {{"name", model.name()}, {"links", std::move(links)}, {"arms", std::move(arms)}};
+  // The variables (joint sliders on the page): limits (null where continuous) and the shown state.
+  nlohmann::json variables = nlohmann::json::array();
+  for (std::size_t v = 0; v < model.variables().size(); ++v) {
+    const auto& var = model.variables()[v];
+    variables.push_back({{"name", var.name}, {"lower", std::isfinite(var.lower) ? nlohmann::json(var.lower) : nlohmann::json()},
+                         {"upper", std::isfinite(var.upper) ? nlohmann::json(var.upper) : nlohmann::json()},
+                         {"value", static_cast<Eigen::Index>(v) < q.size() ? q[static_cast<Eigen::Index>(v)] : 0.0}});
+  }
+  j["robot"] = {{"name", model.name()}, {"links", std::move(links)}, {"arms", std::move(arms)}, {"variables", std::move(variables)}};
   return j;
 }
 
@@ -203,10 +211,12 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
     // The segment that b starts is the one this stretch belongs to (a ends the previous one).
     holder.push_back(holderOf(u > 0 ? *flat[std::min(k + 1, flat.size() - 1)].s : *flat[k].s));
   }
-  nlohmann::json events = nlohmann::json::array(), path = nlohmann::json::array();
+  nlohmann::json events = nlohmann::json::array(), path = nlohmann::json::array(), segments = nlohmann::json::array();
   const plan::Segment* held = nullptr;  // the last segment in which somebody held the object
   for (const auto& s : plan.segments) {
     if (s.waypoints.empty()) continue;
+    segments.push_back({{"start", rounded(s.waypoints.front().time, 1e-4)}, {"end", rounded(s.waypoints.back().time, 1e-4)},
+                        {"kind", plan::toString(s.kind)}, {"arm", s.arm}});
     // A release is an event where its arm held the object just before (a handover's old hand,
     // a put-down); the grippers opening at the start, with nothing in them, are not.
     const bool released = s.kind == plan::SegmentKind::Release && held != nullptr &&
@@ -227,8 +237,21 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
           {"arms", std::move(arms)},
           {"frames", {{"time", std::move(times)}, {"links", std::move(links)}, {"object", std::move(object)}, {"holder", std::move(holder)}}},
           {"events", std::move(events)},
+          {"segments", std::move(segments)},
           {"path", std::move(path)},
           {"stats", {{"total_time_s", st.total_time_s}, {"grasps", st.grasps}, {"grasp_switches", st.grasp_switches}, {"backtracks", st.backtracks}}}};
+}
+
+nlohmann::json jointsJson(const plan::Plan& plan) {
+  nlohmann::json times = nlohmann::json::array(), values = nlohmann::json::array();
+  for (const auto& s : plan.segments)
+    for (const auto& w : s.waypoints) {
+      times.push_back(rounded(w.time, 1e-4));
+      nlohmann::json q = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < w.q.size(); ++i) q.push_back(rounded(w.q[i]));
+      values.push_back(std::move(q));
+    }
+  return {{"variables", plan.variables}, {"time", std::move(times)}, {"q", std::move(values)}};
 }
 
 std::filesystem::path defaultWebDir() { return util::dataDirectory() / "web/dist"; }
@@ -251,7 +274,7 @@ void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, 
     for (std::size_t i = 0; i < plan.variables.size() && i < static_cast<std::size_t>(plan.segments.front().waypoints.front().q.size()); ++i)
       q[model.variableIndex(plan.variables[i])] = plan.segments.front().waypoints.front().q[static_cast<Eigen::Index>(i)];
   const auto placed = model.placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose());
-  nlohmann::json data = {{"scene", sceneJson(*problem.scene, *placed, q)}, {"playback", std::move(playback)}};
+  nlohmann::json data = {{"scene", sceneJson(*problem.scene, *placed, q)}, {"playback", std::move(playback)}, {"joints", jointsJson(plan)}};
   if (roadmap) data["roadmap"] = roadmapJson(*roadmap, problem.scene->referencePose());
   util::writeFileAtomically(file, offlineHtml(data, web_dir));
 }

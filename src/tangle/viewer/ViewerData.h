@@ -48,6 +48,10 @@ inline constexpr std::size_t kMaxPlaybackFrames = 12000;
 ///        std::invalid_argument when the plan names a variable the robot lacks.
 nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& model, double dt = 0.05);
 
+/// \brief The plan's joint values at its waypoints, `{"variables", "time": [...], "q": [[...]...]}`:
+///        the offline report's joint readout (online, the page reads them from the plan itself).
+nlohmann::json jointsJson(const plan::Plan& plan);
+
 /// \brief The folder of the built viewer (index.html, viewer.js): web/dist of the source tree.
 std::filesystem::path defaultWebDir();
 

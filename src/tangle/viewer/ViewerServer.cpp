@@ -3,6 +3,9 @@
 
 #include <atomic>
 #include <cctype>
+#include <cstdint>
+#include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <mutex>
 #include <random>
@@ -89,7 +92,35 @@ struct ViewerServer::Impl {
   std::mutex plan_mutex;  // one plan at a time
   std::atomic<int> plans_waiting{0};
   std::atomic<bool> stopping{false};
+  std::atomic<bool> cancel_plan{false};  // the running plan's cancel flag (Cancel on the page, or stop())
+  // What the running plan last reported, for GET /api/plan/progress (under progress_mutex).
+  struct Progress {
+    bool running = false;
+    std::string problem, stage;
+    std::size_t lines = 0;
+    std::chrono::steady_clock::time_point started;
+    double last_time_s = -1.0;  // the last plan's planning time (-1: none yet)
+    std::string last_status;
+  };
+  mutable std::mutex progress_mutex;
+  Progress progress;
   std::size_t unsaved_vertices = 0;  // added by Grow since the last Save (under `mutex`)
+  std::size_t unsaved_deletions = 0;  // vertices deleted since the last Save (under `mutex`)
+  // The roadmap before each of the last edits (Grow, Delete), newest last: Undo restores it.
+  // Each edit gives the roadmap a new generation; it is unsaved when that is not the saved one.
+  std::uint64_t generation = 0, saved_generation = 0, generations = 0;
+  struct Snapshot {
+    object_planning::Roadmap roadmap;
+    std::size_t unsaved_vertices, unsaved_deletions;
+    std::uint64_t generation;
+  };
+  std::vector<Snapshot> undo;  // under `mutex`
+  static constexpr std::size_t kUndoDepth = 16;
+  void remember() {
+    if (undo.size() >= kUndoDepth) undo.erase(undo.begin());
+    undo.push_back({ctx.roadmap, unsaved_vertices, unsaved_deletions, generation});
+    generation = ++generations;
+  }
   object_planning::ObjectSpace all, fixtures;
   geometry::Pose frame;
   json scene_json;
@@ -255,11 +286,43 @@ struct ViewerServer::Impl {
       for (const auto& [name, p] : {std::pair{"start", a}, std::pair{"goal", b}})
         if (const auto c = fixtures.inBounds(p) ? fixtures.contactAt(p) : "the roadmap's bounds"; !c.empty())
           throw BadRequest(422, std::string("the ") + name + " pose is not free: the object touches " + c);
+      Snapshot before{ctx.roadmap, unsaved_vertices, unsaved_deletions, generation};
       const auto r = object_planning::growRoadmap(ctx.roadmap, fixtures, a, b, grow, "viewer_start", "viewer_goal", keep);
+      if (r.vertices_added > 0 || r.edges_added > 0) {
+        if (undo.size() >= kUndoDepth) undo.erase(undo.begin());
+        undo.push_back(std::move(before));
+        generation = ++generations;
+      }
       unsaved_vertices += r.vertices_added;
       reply(res, 200, {{"added", r.added}, {"connected", r.connected}, {"planner_ran", r.planner_ran}, {"planner_solved", r.planner_solved},
                        {"vertices_added", r.vertices_added}, {"edges_added", r.edges_added}, {"time_s", r.time_s}, {"components", r.components},
                        {"note", r.note}, {"roadmap", roadmapNow()}});
+    }));
+    // Deletes one vertex (and its edges); the vertices after it are renumbered.
+    http.Post("/api/roadmap/delete", guarded([this](const httplib::Request& req, httplib::Response& res) {
+      const auto body = bodyOf(req);
+      if (!body.contains("vertex") || !body["vertex"].is_number_integer()) throw BadRequest(400, "field 'vertex': expected a vertex index");
+      const auto v = body["vertex"].get<long long>();
+      std::lock_guard lock(mutex);
+      if (v < 0 || static_cast<std::size_t>(v) >= ctx.roadmap.vertices().size())
+        throw BadRequest(422, "field 'vertex': " + std::to_string(v) + " is not a vertex of the roadmap (it has " + std::to_string(ctx.roadmap.vertices().size()) + ")");
+      remember();
+      const std::string label = ctx.roadmap.vertices()[static_cast<std::size_t>(v)].label;
+      ctx.roadmap.removeVerticesIf([&](std::size_t i) { return i == static_cast<std::size_t>(v); });
+      ++unsaved_deletions;
+      reply(res, 200, {{"deleted", v}, {"label", label}, {"undo", undo.size()}, {"components", ctx.roadmap.componentSizes()}, {"roadmap", roadmapNow()}});
+    }));
+    // Undoes the last Grow or Delete (up to kUndoDepth of them).
+    http.Post("/api/roadmap/undo", guarded([this](const httplib::Request& req, httplib::Response& res) {
+      bodyOf(req);
+      std::lock_guard lock(mutex);
+      if (undo.empty()) throw BadRequest(409, "nothing to undo (the roadmap is as loaded, saved or last undone)");
+      ctx.roadmap = std::move(undo.back().roadmap);
+      unsaved_vertices = undo.back().unsaved_vertices;
+      unsaved_deletions = undo.back().unsaved_deletions;
+      generation = undo.back().generation;
+      undo.pop_back();
+      reply(res, 200, {{"undo", undo.size()}, {"components", ctx.roadmap.componentSizes()}, {"roadmap", roadmapNow()}});
     }));
     http.Post("/api/save", guarded([this](const httplib::Request& req, httplib::Response& res) {
       bodyOf(req);
@@ -267,10 +330,55 @@ struct ViewerServer::Impl {
       if (settings.roadmap_file.empty()) throw BadRequest(409, "the scene names no roadmap file: start tangle serve with --roadmap FILE");
       object_planning::saveRoadmap(ctx.roadmap, settings.roadmap_file);
       unsaved_vertices = 0;
+      unsaved_deletions = 0;
+      saved_generation = generation;
       reply(res, 200, {{"file", settings.roadmap_file.string()}, {"vertices", ctx.roadmap.vertices().size()},
                        {"edges", ctx.roadmap.edges().size()}, {"components", ctx.roadmap.componentSizes()}});
     }));
     http.Post("/api/plan", guarded([this](const httplib::Request& req, httplib::Response& res) { plan(bodyOf(req), res); }));
+    // The robot at the joint sliders' values: each shaped link's world pose.
+    http.Post("/api/fk", guarded([this](const httplib::Request& req, httplib::Response& res) {
+      const auto body = bodyOf(req);
+      const auto& vars = ctx.model->variables();
+      if (!body.contains("q") || !body["q"].is_array() || body["q"].size() != vars.size())
+        throw BadRequest(400, "field 'q': expected an array of " + std::to_string(vars.size()) + " joint values (the robot's variables in order)");
+      Eigen::VectorXd q(static_cast<Eigen::Index>(vars.size()));
+      for (std::size_t v = 0; v < vars.size(); ++v) {
+        const auto& x = body["q"][v];
+        if (!x.is_number() || !std::isfinite(x.get<double>()))
+          throw BadRequest(400, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): not a finite number");
+        const double value = x.get<double>();
+        if (value < vars[v].lower - 1e-9 || value > vars[v].upper + 1e-9)
+          throw BadRequest(422, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): " + std::to_string(value) + " is outside the joint's limits [" +
+                                    std::to_string(vars[v].lower) + ", " + std::to_string(vars[v].upper) + "]");
+        q[static_cast<Eigen::Index>(v)] = value;
+      }
+      // Where the plan shown placed the robot, when it moved it.
+      const auto placed = body.contains("robot_pose") ? ctx.model->placedAt(poseField(body, "robot_pose")) : nullptr;
+      robot::RobotData data;
+      robot::forwardKinematics(placed ? *placed : *ctx.model, q, data);
+      json links = json::object();
+      for (std::size_t l = 0; l < ctx.model->links().size(); ++l)
+        if (!ctx.model->links()[l].collision.empty()) links[ctx.model->links()[l].name] = poseJson(data.link_poses[l]);
+      reply(res, 200, {{"links", std::move(links)}});
+    }));
+    // While a plan runs (the page polls this): its last progress line, how many so far, the
+    // time since it began; `queued`: plans waiting behind it.
+    http.Get("/api/plan/progress", guarded([this](const httplib::Request&, httplib::Response& res) {
+      std::lock_guard lock(progress_mutex);
+      const double elapsed = progress.running ? std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.started).count() : 0.0;
+      res.set_header("Cache-Control", "no-store");
+      reply(res, 200, {{"running", progress.running}, {"problem", progress.problem}, {"stage", progress.stage}, {"lines", progress.lines},
+                       {"elapsed_s", elapsed}, {"queued", std::max(0, plans_waiting.load() - (progress.running ? 1 : 0))},
+                       {"last_status", progress.last_status}, {"last_time_s", progress.last_time_s}});
+    }));
+    // Cancels the running plan (it answers `timeout`, "cancelled"); nothing when none runs.
+    http.Post("/api/plan/cancel", guarded([this](const httplib::Request& req, httplib::Response& res) {
+      bodyOf(req);
+      std::lock_guard lock(progress_mutex);
+      if (progress.running) cancel_plan = true;
+      reply(res, 200, {{"cancelled", progress.running}});
+    }));
     http.Post("/api/playback", guarded([this](const httplib::Request& req, httplib::Response& res) {
       const auto body = bodyOf(req);
       plan::Plan p;
@@ -320,15 +428,35 @@ struct ViewerServer::Impl {
     }
     std::lock_guard planning(plan_mutex);
     if (stopping) throw BadRequest(503, "the server is shutting down");
-    ms.search.cancel = &stopping;  // stop() cancels a running plan instead of waiting for it
-    const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms);
+    {
+      std::lock_guard lock(progress_mutex);
+      cancel_plan = stopping.load();  // stop() sets stopping before cancel_plan: a stop now still cancels
+      progress.running = true;
+      progress.problem = problem.name;
+      progress.stage = "planning the object's path";
+      progress.lines = 0;
+      progress.started = std::chrono::steady_clock::now();
+    }
+    ms.search.cancel = &cancel_plan;  // Cancel, and stop() (which sets it), end a running plan instead of waiting for it
+    const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms, [this](const std::string& line) {
+      std::lock_guard lock(progress_mutex);
+      progress.stage = line.substr(0, 400);
+      ++progress.lines;
+    });
+    {
+      std::lock_guard lock(progress_mutex);
+      progress.running = false;
+      progress.last_status = manipulation::toString(r.status);
+      progress.last_time_s = r.plan.stats.total_time_s;
+    }
     json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s},
-                {"validation_time_s", r.plan.stats.validation_time_s}};
+                {"validation_time_s", r.plan.stats.validation_time_s}, {"seed", ms.seed}, {"strategy", manipulation::toString(ms.search.strategy)}};
     if (r.success() || r.status == manipulation::ManipulationStatus::InvalidPlan) {
       out["valid"] = r.validation.valid();
       json violations = json::array();
       for (const auto& v : r.validation.violations) violations.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
       out["violations"] = std::move(violations);
+      out["states_checked"] = r.validation.states_checked;
       out["playback"] = playbackJson(r.plan, *ctx.model);
       out["plan"] = plan::toJson(r.plan);
     }
@@ -361,10 +489,19 @@ std::size_t ViewerServer::unsavedVertices() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->unsaved_vertices;
 }
+std::size_t ViewerServer::unsavedDeletions() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->unsaved_deletions;
+}
+bool ViewerServer::unsavedChanges() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->generation != impl_->saved_generation;
+}
 const std::filesystem::path& ViewerServer::roadmapFile() const { return impl_->settings.roadmap_file; }
 void ViewerServer::run() { impl_->http.listen_after_bind(); }
 void ViewerServer::stop() {
   impl_->stopping = true;
+  impl_->cancel_plan = true;
   impl_->http.stop();
 }
 

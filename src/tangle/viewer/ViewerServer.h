@@ -59,6 +59,10 @@ class ViewerServer {
   [[nodiscard]] const std::string& token() const;
   /// \brief Vertices Grow added since the last Save (what stopping now would lose).
   [[nodiscard]] std::size_t unsavedVertices() const;
+  /// \brief Vertices deleted from the page since the last Save.
+  [[nodiscard]] std::size_t unsavedDeletions() const;
+  /// \brief Whether the roadmap differs from what was last saved (or loaded): Grow, Delete, Undo.
+  [[nodiscard]] bool unsavedChanges() const;
   /// \brief The file Save writes.
   [[nodiscard]] const std::filesystem::path& roadmapFile() const;
   /// \brief Serves until stop() (blocks).
