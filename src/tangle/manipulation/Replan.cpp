@@ -170,7 +170,16 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const 
   double reach = 0.0;  // of the object's surface from its frame
   for (const auto& v : mesh->vertices) reach = std::max(reach, v.norm());
   std::size_t validations = 0;
+  // A sphere twice the obstacle's size as the object: the obstacle then appears in free space,
+  // at least its radius from everything there (not stuck in a hole of the fixture, where no
+  // way past it may exist).
+  auto clearance = std::make_shared<scene::Scene>(*problem.scene);
+  clearance->object.shape.type = "sphere";
+  clearance->object.shape.shape = collision::Sphere{2 * radius};
   auto tryAt = [&](const Eigen::Vector3d& centre) -> std::optional<std::shared_ptr<const scene::Scene>> {
+    geometry::Pose at_centre = geometry::Pose::Identity();
+    at_centre.translation() = centre;
+    if (!object_planning::checkObjectPath(*clearance, {at_centre, at_centre}).valid) return std::nullopt;
     auto changed = std::make_shared<scene::Scene>(*problem.scene);
     scene::Obstacle o;
     o.name = "appeared";

@@ -49,8 +49,11 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
 /// \brief For benchmarks and tests: `problem`'s scene with a sphere of `radius` that appears
 ///        ahead of time `at` on `plan`: on the object's surface (its highest point) at one of the
 ///        poses the plan carries it through after `at` + 0.5 s, such that the validator finds the
-///        plan touching it only after `at`, and the object's start and goal poses are clear of
-///        it. Up to `tries` poses are tried, evenly spread; nothing when none does.
+///        plan touching it only after `at`, the object's start and goal poses are clear of
+///        it, and it is in free space (at least `radius` from every obstacle already there).
+///        The object's highest point at up to `tries` poses evenly spread is tried first, then
+///        at twice as many the point leading its motion and the points farthest along +-x,
+///        +-y and -z; nothing when none does.
 std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const plan::Plan& plan, double at, const scene::Problem& problem,
                                                                           std::shared_ptr<const robot::RobotModel> model, double radius = 0.01,
                                                                           std::size_t tries = 12);

@@ -6,8 +6,10 @@
 #include <ompl/util/Console.h>
 
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -167,7 +169,12 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
   ++result.bridges_tried;
   const double budget = std::min(settings.bridge_time, time_left);
   if (budget <= 0 || settings.bridge_iterations == 0) return false;
+  // The planner's usual step first (open space); then a short one (a detour that squeezes
+  // past the obstacle in a tight place).
   auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true, settings.bridge_iterations);
+  if (!detour.solved && settings.link_range > 0 && time_left - detour.time_s > 0)
+    detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, std::min(settings.bridge_time, time_left - detour.time_s), true,
+                             settings.bridge_iterations, settings.link_range);
   if (!detour.solved) return false;
   double length = 0.0;
   for (std::size_t k = 1; k < detour.path.size(); ++k) {
@@ -239,18 +246,13 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
     // Vertices linked to `p`, each with the planned motion from `p` to it when not straight.
     using Links = std::map<std::size_t, std::vector<geometry::Pose>>;
     std::string link_tried;
-    const auto link = [&](const geometry::Pose& p, Links& planned) {
-      std::vector<std::size_t> out;
-      for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
-        linked_radius = r;
-        for (std::size_t v : g.within(p, r, settings.max_connections))
-          if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
-      }
-      if (!out.empty() || settings.link_iterations == 0) return out;
+    // Planned links from `p` to the nearest valid vertices `accept` takes (at most
+    // link_candidates tried), added to `out` and `planned`; how many were tried.
+    const auto planLinks = [&](const geometry::Pose& p, Links& planned, const std::function<bool(std::size_t)>& accept, std::vector<std::size_t>& out) {
       std::size_t tried = 0;
       for (std::size_t v : g.within(p, std::numeric_limits<double>::infinity(), g.vertices().size())) {
         if (tried >= settings.link_candidates) break;
-        if (!vertexValid(v)) continue;
+        if (!accept(v) || !vertexValid(v)) continue;
         ++tried;
         const double budget = std::min(settings.link_time, settings.time_limit - elapsed());
         if (budget <= 0) break;
@@ -263,16 +265,43 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
         planned[v] = std::move(motion.path);
         ++result.links_planned;
       }
+      return tried;
+    };
+    const auto link = [&](const geometry::Pose& p, Links& planned) {
+      std::vector<std::size_t> out;
+      for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
+        linked_radius = r;
+        for (std::size_t v : g.within(p, r, settings.max_connections))
+          if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
+      }
+      if (!out.empty() || settings.link_iterations == 0) return out;
+      const std::size_t tried = planLinks(p, planned, [](std::size_t) { return true; }, out);
       link_tried = tried > 0 ? ", nor " + std::to_string(tried) + " nearest by a planned motion" : "";
       return out;
     };
     Links start_links, goal_links;
-    const auto from = link(start, start_links);
+    auto from = link(start, start_links);
     if (from.empty())
       return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the start by a straight motion" + link_tried);
-    const auto to = link(goal, goal_links);
+    auto to = link(goal, goal_links);
     if (to.empty())
       return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion" + link_tried);
+    // Start and goal linked only to different components (the scene's other obstacles can
+    // block the links a free state had to the component it belongs to): planned links from
+    // each to the nearest vertices of the other's components.
+    std::size_t cross_links_tried = 0;
+    auto componentsOf = [&](const std::vector<std::size_t>& vs) {
+      std::set<std::size_t> c;
+      for (auto v : vs) c.insert(g.component(v));
+      return c;
+    };
+    if (settings.link_iterations > 0) {
+      const auto cs = componentsOf(from), cg = componentsOf(to);
+      if (std::none_of(cs.begin(), cs.end(), [&](std::size_t c) { return cg.count(c) > 0; })) {
+        cross_links_tried += planLinks(goal, goal_links, [&](std::size_t v) { return cs.count(g.component(v)) > 0; }, to);
+        cross_links_tried += planLinks(start, start_links, [&](std::size_t v) { return cg.count(g.component(v)) > 0; }, from);
+      }
+    }
     auto pathLength = [&](const std::vector<geometry::Pose>& path) {
       double length = 0.0;
       for (std::size_t k = 1; k < path.size(); ++k) length += full_->distance(path[k - 1], path[k]);
@@ -347,17 +376,22 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
       if (!found) {
         // Every route is blocked: plan a detour around the first blocked stretch of the route
         // the stored roadmap would take, between the free vertices on either side of it.
-        if (result.edges_invalidated > 0 && bridged < settings.max_bridges && bridge(search, result, settings, settings.time_limit - elapsed())) {
+        // (Edges found blocked by an earlier query of this scene count: they are known.)
+        const bool blocked = std::any_of(edge_known_.begin(), edge_known_.end(), [](Known k) { return k == Known::Invalid; });
+        if (blocked && bridged < settings.max_bridges && bridge(search, result, settings, settings.time_limit - elapsed())) {
           ++bridged;
           continue;
         }
-        return done(QueryStatus::NoPath, result.edges_invalidated > 0
+        return done(QueryStatus::NoPath, blocked
                                              ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
                                                    std::string(bridged > 0 || result.bridges_tried > 0
                                                                    ? " (" + std::to_string(result.bridges_tried) + " detours around blocked stretches tried, " +
                                                                          std::to_string(result.bridges_planned) + " planned)"
                                                                    : "")
-                                             : "start and goal link to different connected components of the roadmap");
+                                             : "start and goal link to different connected components of the roadmap" +
+                                                   std::string(cross_links_tried > 0 ? " (and " + std::to_string(cross_links_tried) +
+                                                                                           " planned links to the other's component found none)"
+                                                                                     : ""));
       }
       const auto& [route, through] = *found;
       bool all_valid = true;
