@@ -118,7 +118,7 @@ try {
     const moving = await page.evaluate(() => window.tangle.state());
     const drawn1 = await page.evaluate(() => window.tangle.renderCount);
     check(moving.time > 0, `it plays (t = ${moving.time.toFixed(2)} s after 1.2 s)`);
-    check(drawn1 > drawn0, `playing, it draws (${drawn1 - drawn0} frames in 0.5 s)`);
+    check(drawn1 > drawn0, `playing, it draws (${drawn1 - drawn0} frames in 0.5 s: ${((drawn1 - drawn0) / 0.5).toFixed(0)} fps here, headless Chromium with software GL)`);
     check(!(await page.isChecked('#show-handles')) && !(await page.isChecked('#show-roadmap')), 'playing, the handles and the roadmap are hidden');
     await page.evaluate((d) => window.tangle.setTime(0.5 * d), planned.duration);
     const a = await page.evaluate(() => window.tangle.state());
@@ -186,6 +186,7 @@ try {
     check(handover !== null, `the plan has a handover (${handover ? handover.grasp + ', then ' + handover.release : 'none'})`);
     if (handover) {
       await page.evaluate((t) => window.tangle.setTime(t), handover.t);
+      await page.click('#view-front');  // from in front of the robot: both hands at the ring
       await page.waitForTimeout(100);
       await page.screenshot({ path: join(out, 'handover.png') });
     }
