@@ -498,7 +498,11 @@ function setTime(t) {
   const arm = h >= 0 ? playback.arms[h] : null;
   ringMaterial.color.setHex(arm ? holderColor(arm) : FREE_COLOR);
   if ($('follow').checked) follow();
-  $('holder').textContent = arm ? `held by ${arm}` : 'resting (nobody holds it)';
+  // Who holds it, and what the other hand does at a take-over (closing on it, letting go).
+  const seg = (playback.segments || []).find((x) => time >= x.start - 1e-9 && time <= x.end + 1e-9);
+  const doing = { approach: 'approaches', grasp: 'closes on it', release: 'lets go', retreat: 'backs off' };
+  const other = seg && doing[seg.kind] && seg.arm !== arm ? `; ${seg.arm} ${doing[seg.kind]}` : '';
+  $('holder').textContent = (arm ? `held by ${arm}` : 'resting (nobody holds it)') + other;
   $('clock').textContent = `${time.toFixed(1)} / ${playback.duration.toFixed(1)} s`;
   $('scrub').value = String(Math.round(1000 * time / Math.max(playback.duration, 1e-9)));
   updateJoints();
@@ -825,7 +829,7 @@ window.tangle = {
   get frameCount() { return frameCount; },
   get renderCount() { return renderCount; },
   // The object's diameter on screen [px] and whether its halo shows.
-  halo() { return { pixels: ring && ring.visible ? objectPixels() : null, shown: !!halo && halo.visible }; },
+  halo() { updateHalo(); return { pixels: ring && ring.visible ? objectPixels() : null, shown: !!halo && halo.visible }; },
   // Roadmap editing: the vertex selected (or null), select one by index, where vertex i is drawn.
   get selectedVertex() { return selected; },
   selectVertex(i) { selectVertex(i); },

@@ -189,6 +189,8 @@ try {
       await page.click('#view-front');  // from in front of the robot: both hands at the ring
       await page.waitForTimeout(100);
       await page.screenshot({ path: join(out, 'handover.png') });
+      const during = await page.evaluate(() => window.tangle.state().holder);
+      check(/held by \w+; \w+ (closes on it|lets go|approaches|backs off)/.test(during), `mid-handover the timeline says who holds it and what the other hand does ("${during}")`);
     }
     // The joint readout follows the time shown: at a waypoint it reads the plan's values.
     await page.click('#joints-panel summary');

@@ -215,8 +215,10 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
   const plan::Segment* held = nullptr;  // the last segment in which somebody held the object
   for (const auto& s : plan.segments) {
     if (s.waypoints.empty()) continue;
+    nlohmann::json holders = nlohmann::json::array();
+    for (const auto& h : s.held_by) holders.push_back(h.arm);
     segments.push_back({{"start", rounded(s.waypoints.front().time, 1e-4)}, {"end", rounded(s.waypoints.back().time, 1e-4)},
-                        {"kind", plan::toString(s.kind)}, {"arm", s.arm}});
+                        {"kind", plan::toString(s.kind)}, {"arm", s.arm}, {"held_by", std::move(holders)}});
     // A release is an event where its arm held the object just before (a handover's old hand,
     // a put-down); the grippers opening at the start, with nothing in them, are not.
     const bool released = s.kind == plan::SegmentKind::Release && held != nullptr &&
