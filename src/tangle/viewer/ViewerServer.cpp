@@ -116,9 +116,11 @@ struct ViewerServer::Impl {
   };
   std::vector<Snapshot> undo;  // under `mutex`
   static constexpr std::size_t kUndoDepth = 16;
-  void remember() {
+  [[nodiscard]] Snapshot snapshot() const { return {ctx.roadmap, unsaved_vertices, unsaved_deletions, generation}; }
+  // Keeps `before` for Undo; the roadmap is now a new generation.
+  void remember(Snapshot before) {
     if (undo.size() >= kUndoDepth) undo.erase(undo.begin());
-    undo.push_back({ctx.roadmap, unsaved_vertices, unsaved_deletions, generation});
+    undo.push_back(std::move(before));
     generation = ++generations;
   }
   object_planning::ObjectSpace all, fixtures;
@@ -286,13 +288,9 @@ struct ViewerServer::Impl {
       for (const auto& [name, p] : {std::pair{"start", a}, std::pair{"goal", b}})
         if (const auto c = fixtures.inBounds(p) ? fixtures.contactAt(p) : "the roadmap's bounds"; !c.empty())
           throw BadRequest(422, std::string("the ") + name + " pose is not free: the object touches " + c);
-      Snapshot before{ctx.roadmap, unsaved_vertices, unsaved_deletions, generation};
+      auto before = snapshot();
       const auto r = object_planning::growRoadmap(ctx.roadmap, fixtures, a, b, grow, "viewer_start", "viewer_goal", keep);
-      if (r.vertices_added > 0 || r.edges_added > 0) {
-        if (undo.size() >= kUndoDepth) undo.erase(undo.begin());
-        undo.push_back(std::move(before));
-        generation = ++generations;
-      }
+      if (r.vertices_added > 0 || r.edges_added > 0) remember(std::move(before));
       unsaved_vertices += r.vertices_added;
       reply(res, 200, {{"added", r.added}, {"connected", r.connected}, {"planner_ran", r.planner_ran}, {"planner_solved", r.planner_solved},
                        {"vertices_added", r.vertices_added}, {"edges_added", r.edges_added}, {"time_s", r.time_s}, {"components", r.components},
@@ -306,7 +304,7 @@ struct ViewerServer::Impl {
       std::lock_guard lock(mutex);
       if (v < 0 || static_cast<std::size_t>(v) >= ctx.roadmap.vertices().size())
         throw BadRequest(422, "field 'vertex': " + std::to_string(v) + " is not a vertex of the roadmap (it has " + std::to_string(ctx.roadmap.vertices().size()) + ")");
-      remember();
+      remember(snapshot());
       const std::string label = ctx.roadmap.vertices()[static_cast<std::size_t>(v)].label;
       ctx.roadmap.removeVerticesIf([&](std::size_t i) { return i == static_cast<std::size_t>(v); });
       ++unsaved_deletions;
@@ -438,6 +436,13 @@ struct ViewerServer::Impl {
       progress.started = std::chrono::steady_clock::now();
     }
     ms.search.cancel = &cancel_plan;  // Cancel, and stop() (which sets it), end a running plan instead of waiting for it
+    struct Finished {  // however the plan ends (an exception too), progress says it no longer runs
+      Impl& impl;
+      ~Finished() {
+        std::lock_guard lock(impl.progress_mutex);
+        impl.progress.running = false;
+      }
+    } finished{*this};
     const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms, [this](const std::string& line) {
       std::lock_guard lock(progress_mutex);
       progress.stage = line.substr(0, 400);
@@ -445,7 +450,6 @@ struct ViewerServer::Impl {
     });
     {
       std::lock_guard lock(progress_mutex);
-      progress.running = false;
       progress.last_status = manipulation::toString(r.status);
       progress.last_time_s = r.plan.stats.total_time_s;
     }
