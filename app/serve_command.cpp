@@ -71,14 +71,9 @@ void serve(const ServeOptions& o) {
   std::fflush(stdout);
   server.run();
   running = nullptr;
-  if (const auto lost = server.unsavedVertices(); lost > 0)
-    std::fprintf(stderr, "tangle serve: warning: %zu roadmap vertices grown since the last Save were not saved to %s\n", lost,
-                 server.roadmapFile().c_str());
-  if (const auto lost = server.unsavedDeletions(); lost > 0)
-    std::fprintf(stderr, "tangle serve: warning: %zu roadmap vertices deleted since the last Save are still in %s\n", lost,
-                 server.roadmapFile().c_str());
-  if (server.unsavedChanges() && server.unsavedVertices() == 0 && server.unsavedDeletions() == 0)
-    std::fprintf(stderr, "tangle serve: warning: the roadmap was changed (Undo) since the last Save: %s holds it as saved\n", server.roadmapFile().c_str());
+  if (server.unsavedChanges())
+    std::fprintf(stderr, "tangle serve: warning: the roadmap changed since the last Save (%zu vertices grown, %zu deleted, or an Undo) and was not saved to %s\n",
+                 server.unsavedVertices(), server.unsavedDeletions(), server.roadmapFile().c_str());
   std::printf("tangle serve: stopped\n");
 }
 
