@@ -263,6 +263,7 @@ struct PlanBenchOptions {
   PlacementChoice placement;
   TimingChoice timing;
   std::size_t threads = 0;
+  double grow_time = op::QuerySettings{}.grow_time;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -284,6 +285,7 @@ void benchPlan(const PlanBenchOptions& o) {
   settings.placement = o.placement.settings();
   settings.timing = o.timing.settings();
   settings.threads = o.threads;
+  settings.query.grow_time = o.grow_time;
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
               problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
@@ -633,6 +635,7 @@ void addBenchCommands(CLI::App& app) {
   pb.placement.addOptions(bench);
   pb.timing.addOptions(bench);
   addThreadsOption(bench, pb.threads);
+  addGrowTimeOption(bench, pb.grow_time);
   bench->add_option("--json", pb.json, "write the report as JSON (docs/benchmark-format.md)");
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");

@@ -23,6 +23,7 @@ struct ReplanBenchOptions {
   RobotChoice robot;
   TimingChoice timing;
   std::size_t threads = 0;
+  double grow_time = object_planning::QuerySettings{}.grow_time;
 };
 
 double median(std::vector<double> v) {
@@ -56,6 +57,7 @@ void benchReplan(const ReplanBenchOptions& o) {
       settings.search.time_limit = problem.time_limit;
       settings.timing = o.timing.settings();
       settings.threads = o.threads;
+      settings.query.grow_time = o.grow_time;
       nlohmann::json row = {{"problem", problem.name}, {"seed", seed}};
       auto finish = [&](const std::string& note, bool ok) {
         row["valid"] = ok;
@@ -120,6 +122,7 @@ void addReplanBench(CLI::App* bench) {
   o.robot.addOptions(cmd);
   o.timing.addOptions(cmd);
   addThreadsOption(cmd, o.threads);
+  addGrowTimeOption(cmd, o.grow_time);
   cmd->callback([] { benchReplan(o); });
 }
 

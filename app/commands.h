@@ -74,6 +74,10 @@ struct TimingChoice {
 /// --threads: threads that measure follows at once (ManipulationSettings::threads; 0: one per core).
 void addThreadsOption(CLI::App* command, std::size_t& threads);
 
+/// --grow-time: how long level 1 may grow the roadmap in the scene when it connects no start
+/// and goal (QuerySettings::grow_time; 0: never).
+void addGrowTimeOption(CLI::App* command, double& seconds);
+
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own
 /// ranges let NaN through (every comparison with it is false).
 CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);

@@ -28,6 +28,14 @@ void addThreadsOption(CLI::App* command, std::size_t& threads) {
       ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
 }
 
+void addGrowTimeOption(CLI::App* command, double& seconds) {
+  command->add_option("--grow-time", seconds,
+                      "seconds level 1 may grow the roadmap in this scene (the automatic builder) when its routes are blocked or it "
+                      "connects no start and goal (0: never; the roadmap file is not changed)")
+      ->capture_default_str()
+      ->check(finiteIn(0, scene::kMaxTimeLimit));
+}
+
 void TimingChoice::addOptions(CLI::App* command) {
   command->add_option("--timing", timing,
                       "time_optimal (continuous velocities within the velocity and acceleration limits) or velocity_only (each step at the "
@@ -77,6 +85,7 @@ struct PlanOptions {
   std::uint32_t seed = 1;
   std::size_t threads = 0;
   double time_limit = 0.0;
+  double grow_time = object_planning::QuerySettings{}.grow_time;
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
   bool quiet = false;
 };
@@ -128,7 +137,7 @@ struct PlanningInputs {
   manipulation::ManipulationSettings settings;
 };
 PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed, const TimingChoice& timing,
-                              std::size_t threads) {
+                              std::size_t threads, double grow_time) {
   PlanningInputs in{manipulation::loadGraspSetFor(*problem.scene),
                     std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)), {}};
   in.settings.search.strategy = strategy;
@@ -136,6 +145,7 @@ PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strat
   in.settings.search.time_limit = problem.time_limit;
   in.settings.timing = timing.settings();
   in.settings.threads = threads;
+  in.settings.query.grow_time = grow_time;
   return in;
 }
 
@@ -144,6 +154,7 @@ struct ReplanOptions {
   RobotChoice robot;
   TimingChoice timing;
   double at = 0.0, time_limit = 0.0;
+  double grow_time = object_planning::QuerySettings{}.grow_time;
   std::uint32_t seed = 1;
   std::size_t threads = 0;
   bool quiet = false;
@@ -163,7 +174,7 @@ void runReplan(const ReplanOptions& o) {
   robot::requireGrippingArms(*model, problem.rest_state);
   if (old.problem != problem.name) throw scene::SceneError(o.plan, 0, "problem", "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
   if (!(o.at < old.duration())) throw scene::SceneError("--at", 0, "", "the plan's motion ends at " + std::to_string(old.duration()) + " s: nothing is left after " + std::to_string(o.at) + " s");
-  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads);
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -206,7 +217,7 @@ void runPlan(const PlanOptions& o) {
       throw scene::SceneError(problem.file, 0, "robot_placement.joints", e.what());
     }
   }
-  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads);
+  auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
   settings.placement = o.placement.settings();
   settings.put_down.max_paths = o.put_downs;
   const auto t0 = std::chrono::steady_clock::now();
@@ -299,6 +310,7 @@ void addPlanCommands(CLI::App& app) {
   p.placement.addOptions(plan);
   p.timing.addOptions(plan);
   addThreadsOption(plan, p.threads);
+  addGrowTimeOption(plan, p.grow_time);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->callback([] { runPlan(p); });
 
@@ -320,6 +332,7 @@ void addPlanCommands(CLI::App& app) {
   rp.robot.addOptions(replan);
   rp.timing.addOptions(replan);
   addThreadsOption(replan, rp.threads);
+  addGrowTimeOption(replan, rp.grow_time);
   replan->add_flag("-q,--quiet", rp.quiet, "no progress lines");
   replan->callback([] { runReplan(rp); });
 

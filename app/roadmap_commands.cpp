@@ -8,6 +8,7 @@
 
 #include "auto_build.h"
 #include "commands.h"
+#include "tangle/util/Format.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
@@ -120,6 +121,7 @@ void query(const QueryOptions& o) {
                         {"waypoints", r.waypoints.size()}, {"dense_states", r.dense.size()},
                         {"roadmap_vertices_used", r.roadmap_vertices_used}, {"edges_checked", r.edges_checked},
                         {"edges_invalidated", r.edges_invalidated}, {"edges_repaired", r.edges_repaired},
+                        {"grew", r.grew}, {"vertices_grown", r.vertices_grown}, {"grow_time_s", r.grow_time_s},
                         {"roadmap", file.string()}};
     auto& wp = j["waypoints_world"] = nlohmann::json::array();  // x y z qw qx qy qz
     for (const auto& p : r.waypoints) {
@@ -130,8 +132,9 @@ void query(const QueryOptions& o) {
     std::printf("%s\n", j.dump().c_str());
   } else if (r.success()) {
     std::printf("%s: path of %zu waypoints (%zu roadmap vertices), length %.3f m, %zu dense states, %.2f ms "
-                "(%zu edges re-checked, %zu blocked)\n", problem.name.c_str(), r.waypoints.size(), r.roadmap_vertices_used,
-                r.length, r.dense.size(), r.time_s * 1e3, r.edges_checked, r.edges_invalidated);
+                "(%zu edges re-checked, %zu blocked)%s\n", problem.name.c_str(), r.waypoints.size(), r.roadmap_vertices_used,
+                r.length, r.dense.size(), r.time_s * 1e3, r.edges_checked, r.edges_invalidated,
+                r.grew ? util::format("; the roadmap grown in this scene by %zu vertices in %.1f s (not saved)", r.vertices_grown, r.grow_time_s).c_str() : "");
   } else {
     std::fprintf(stderr, "%s: no object path (%s): %s\n", problem.name.c_str(), op::toString(r.status), r.reason.c_str());
   }
@@ -361,7 +364,8 @@ void addRoadmapCommands(CLI::App& app) {
   query_cmd->add_option("--scene", q.scene, "pose the problem in this scene instead (a changed scene)");
   query_cmd->add_flag("--json", q.json, "print the result as one JSON object");
   query_cmd->add_option("--radius", q.query.connect_radius, "link start and goal to vertices this near [m]")->capture_default_str()->check(finiteIn(0, 10, true));
-  query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices")->capture_default_str();
+  query_cmd->add_option("--seed", q.query.seed, "seed of the shortcut choices (and of growing)")->capture_default_str();
+  addGrowTimeOption(query_cmd, q.query.grow_time);
   query_cmd->callback([] { query(q); });
 
   static BuildOptions b;

@@ -96,7 +96,7 @@ Flat flatten(const plan::Plan& plan) {
 
 // The settings of tangle.plan and tangle.replan from their arguments, checked; `problem` gets
 // the time limit.
-manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::string& strategy, double time_limit, scene::Problem& problem) {
+manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::string& strategy, double time_limit, double grow_time, scene::Problem& problem) {
   const auto s = manipulation::strategyFromString(strategy);
   if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
   if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
@@ -106,6 +106,9 @@ manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::st
   settings.search.strategy = *s;
   if (time_limit > 0) problem.time_limit = time_limit;
   settings.search.time_limit = problem.time_limit;
+  if (!(grow_time >= 0) || grow_time > scene::kMaxTimeLimit)
+    throw scene::SceneError("grow_time", 0, "", "expected 0 (never grow the roadmap) or a number of seconds up to 86400");
+  settings.query.grow_time = grow_time;
   return settings;
 }
 
@@ -190,9 +193,9 @@ PYBIND11_MODULE(_tangle, m) {
   m.def(
       "plan",
       [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
-         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale, int threads) {
+         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale, int threads, double grow_time) {
         scene::Problem problem = t.problem;
-        auto settings = settingsFor(seed, strategy, time_limit, problem);
+        auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
         settings.placement.search = place_robot;
         if (put_downs < 0 || put_downs > 16) throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
         settings.put_down.max_paths = static_cast<std::size_t>(put_downs);
@@ -218,6 +221,7 @@ PYBIND11_MODULE(_tangle, m) {
       py::arg("more_grasp_rounds") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasp_rounds),
       py::arg("timing") = "time_optimal", py::arg("velocity_scale") = trajectory::TimingSettings{}.velocity_scale,
       py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale, py::arg("threads") = 0,
+      py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
       "The same seed gives the same plan.");
 
@@ -239,10 +243,10 @@ PYBIND11_MODULE(_tangle, m) {
       });
   m.def(
       "replan",
-      [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy, double time_limit) {
+      [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy, double time_limit, double grow_time) {
         if (!std::isfinite(at)) throw scene::SceneError("at", 0, "", "expected a number of seconds along the plan");
         scene::Problem problem = t.problem;
-        const auto settings = settingsFor(seed, strategy, time_limit, problem);
+        const auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
         manipulation::ReplanResult r;
         {
           py::gil_scoped_release release;
@@ -252,6 +256,7 @@ PYBIND11_MODULE(_tangle, m) {
         return r;
       },
       py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("at"), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
+      py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
       "Plans the rest of `plan` from the robot's state `at` seconds along it, in the task's scene (load the task with scene= the "
       "changed scene); the stitched plan is validated there. The GIL is released meanwhile.");
 

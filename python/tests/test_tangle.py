@@ -142,6 +142,8 @@ def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
         tangle.plan(task, time_limit=float("nan"))
     with pytest.raises(tangle.InputError, match="threads"):
         tangle.plan(task, threads=-1)
+    with pytest.raises(tangle.InputError, match="grow_time"):
+        tangle.plan(task, grow_time=float("inf"))
     with pytest.raises(tangle.InputError, match="resolution"):
         tangle.validate(task, tangle.plan(task, seed=1).plan, resolution=-1.0)
     with pytest.raises(tangle.InputError):

@@ -289,6 +289,7 @@ TEST(RoadmapQuery, ADetourAroundAStretchThatBlocksEveryRoute) {
   const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
   QuerySettings settings;
   settings.max_bridges = 0;
+  settings.grow_time = 0;
   EXPECT_EQ(q.query(to_frame * problem.start, to_frame * problem.goal, settings).status, QueryStatus::NoPath);
   q.forget();
   settings = {};
@@ -297,6 +298,40 @@ TEST(RoadmapQuery, ADetourAroundAStretchThatBlocksEveryRoute) {
   const auto r = q.query(to_frame * problem.start, to_frame * problem.goal, settings);
   ASSERT_TRUE(r.success()) << r.reason;
   EXPECT_GE(r.bridges_planned, 1u);
+}
+
+// With no detour planned (bridges off), the query grows the roadmap in the changed scene
+// with the automatic builder: a path that passes the independent check, the grown roadmap
+// serving the next query, the stored one untouched and back after forget().
+TEST(RoadmapQuery, GrowsTheRoadmapInTheSceneWhenEveryRouteIsBlocked) {
+  const auto problem = scene::loadProblem(kDir / "takeout.yaml", kDir / "changed/pillar_front.yaml");
+  auto stored = std::make_shared<const Roadmap>(loadRoadmap(problem.scene->roadmap_file));
+  const std::size_t vertices = stored->vertices().size(), edges = stored->edges().size();
+  RoadmapQuery q(stored, *problem.scene);
+  const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
+  QuerySettings settings;
+  settings.max_bridges = 0;
+  settings.grow_time = 300;  // what is grown, not how fast (sanitizers)
+  settings.seed = 3;
+  const auto r = q.query(to_frame * problem.start, to_frame * problem.goal, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  EXPECT_TRUE(r.grew);
+  EXPECT_GT(r.vertices_grown, 0u);
+  EXPECT_GT(q.roadmap().vertices().size(), vertices);
+  std::vector<geometry::Pose> world;
+  for (const auto& p : r.waypoints) world.push_back(q.fullSpace().frame() * p);
+  const auto check = checkObjectPath(*problem.scene, world);
+  EXPECT_TRUE(check.valid) << check.reason;
+  // The next query searches the grown roadmap: no growing again.
+  const auto again = q.query(to_frame * problem.start, to_frame * problem.goal, settings);
+  ASSERT_TRUE(again.success()) << again.reason;
+  EXPECT_FALSE(again.grew);
+  EXPECT_EQ(stored->vertices().size(), vertices);
+  EXPECT_EQ(stored->edges().size(), edges);
+  q.forget();
+  EXPECT_EQ(q.roadmap().vertices().size(), vertices);
+  settings.grow_time = 0;
+  EXPECT_EQ(q.query(to_frame * problem.start, to_frame * problem.goal, settings).status, QueryStatus::NoPath);
 }
 
 // A start that reaches no vertex by a straight motion (here: none is near enough, the radius
@@ -313,6 +348,7 @@ TEST(RoadmapQuery, AStartNoStraightMotionLinksIsLinkedByAPlannedOne) {
   QuerySettings settings;
   settings.connect_radius = settings.max_connect_radius = 0.001;
   settings.link_iterations = 0;
+  settings.grow_time = 0;
   const auto unlinked = q.query(start, to_frame * problem.goal, settings);
   EXPECT_EQ(unlinked.status, QueryStatus::StartNotLinked) << unlinked.reason;
   q.forget();

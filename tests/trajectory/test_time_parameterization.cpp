@@ -133,6 +133,42 @@ TEST(TimeOptimal, ACurveWithCornersStaysWithinTheLimitsAndTheWaypointsRange) {
   }
 }
 
+// A segment is timed the faster way: a zigzag of short steps stops at each corner sooner than
+// the spline through them gets round; a gentle arc of many waypoints keeps the spline.
+TEST(TimeSegment, KeepsTheFasterOfTheSplineAndStoppingAtEachWaypoint) {
+  const JointLimits l = limits2(1.5, 3.0, 2.0, 4.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> step(-0.05, 0.05);
+  std::vector<plan::Waypoint> zigzag, arc;
+  for (int k = 0; k < 40; ++k) {
+    plan::Waypoint w;
+    w.q = Eigen::Vector2d(step(rng), step(rng));
+    zigzag.push_back(w);
+    w.q = Eigen::Vector2d(std::cos(0.02 * k), std::sin(0.02 * k));
+    arc.push_back(w);
+  }
+  for (auto* ws : {&zigzag, &arc}) {
+    auto stopping = *ws, curve = *ws, chosen = *ws;
+    trajectory::stopAtEachWaypoint(stopping, 1.0, l, TimingSettings{});
+    trajectory::subdivide(curve, TimingSettings{}.max_step);
+    const bool spline = trajectory::timeOptimal(curve, 1.0, l, TimingSettings{});
+    const bool stops = trajectory::timeSegment(chosen, 1.0, l, TimingSettings{});
+    const double best = spline ? std::min(curve.back().time, stopping.back().time) : stopping.back().time;
+    EXPECT_NEAR(chosen.back().time, best, 1e-12);
+    EXPECT_EQ(stops, !spline || stopping.back().time < curve.back().time);
+    EXPECT_DOUBLE_EQ(chosen.front().time, 1.0);
+    const auto m = measure(chosen, l);
+    EXPECT_LE(m.velocity, 1.0 + 1e-6);
+    EXPECT_LE(m.acceleration, 1.0 + 1e-6);
+  }
+  EXPECT_TRUE(trajectory::timeSegment(zigzag, 0.0, l, TimingSettings{})) << "the zigzag stops at each corner";
+  EXPECT_FALSE(trajectory::timeSegment(arc, 0.0, l, TimingSettings{})) << "the arc keeps the spline";
+  auto forced = arc;
+  EXPECT_TRUE(trajectory::timeSegment(forced, 0.0, l, TimingSettings{}, /*stop_at_each=*/true));
+  ASSERT_EQ(forced.size(), 40u);  // its own waypoints, each reached at rest
+  for (const auto& w : forced) EXPECT_LT(w.qd.norm(), 1e-12);
+}
+
 TEST(TimeOptimal, TooFewWaypointsAreLeftAlone) {
   auto ws = line({0.0, 0.0}, {1.0, 0.5});
   EXPECT_FALSE(trajectory::timeOptimal(ws, 0.0, limits2(1, 1, 1, 1), TimingSettings{}));

@@ -58,10 +58,17 @@ Eigen::VectorXd startConfiguration(const robot::RobotModel& model, const scene::
 
 namespace {
 
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 using util::format;
+
+// What level 1 grew for a path, for the progress line.
+std::string grownNote(const object_planning::QueryResult& r) {
+  return r.grew ? format(" (the roadmap grown in this scene by %zu vertices in %.1f s)", r.vertices_grown, r.grow_time_s) : std::string();
+}
+
 
 // The geometry behind the search: the robot, the scene and the object path.
 class HandoverSpace final : public SearchSpace {
@@ -989,6 +996,13 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   object_planning::RoadmapQuery query(std::move(roadmap), *problem.scene);
   const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
   object_planning::QuerySettings query_settings = settings.query;
+  query_settings.cancel = settings.search.cancel;
+  // Within what is left of the planning time, growing included.
+  auto limitQuery = [&](object_planning::QuerySettings& q) {
+    const double left = std::max(0.0, overall - since(t0));
+    q.time_limit = std::min(settings.query.time_limit, left);
+    q.grow_time = std::min(settings.query.grow_time, left);
+  };
   std::vector<std::vector<geometry::Pose>> tried;  // the waypoints of each object path
   std::string history;                               // per path: how far the arms carried the object, and what stopped them
   std::string last_note;
@@ -999,7 +1013,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   };
   auto objectPath = [&](std::uint32_t seed) {
     query_settings.seed = seed;
-    query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+    limitQuery(query_settings);
     const auto tq = Clock::now();
     auto r = query.query(object_planning::stopsIn(to_frame, problem), query_settings);
     plan.stats.object_planning_time_s += since(tq);
@@ -1135,7 +1149,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         for (std::size_t v = viasPassed(candidate, problem.via, settings.validation); v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
         stops.push_back(to_frame * problem.goal);
         query_settings.seed = settings.seed;
-        query_settings.time_limit = std::min(settings.query.time_limit, std::max(0.0, overall - since(t0)));
+        limitQuery(query_settings);
         const auto tq = Clock::now();
         r = query.query(stops, query_settings);
         plan.stats.object_planning_time_s += since(tq);
@@ -1146,7 +1160,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         why += (why.empty() ? "" : "; ") + format("from %zu states in: %s", candidate.size() - 1, r.reason.c_str());
       }
       report(format("the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
-                    found ? format(": level 1 plans on after a lead-in of %zu states", lead.size() - 1).c_str() : ("; level 1: " + why).c_str()));
+                    found ? (format(": level 1 plans on after a lead-in of %zu states", lead.size() - 1) + grownNote(r)).c_str() : ("; level 1: " + why).c_str()));
       if (!found) return std::nullopt;
       r.dense.erase(r.dense.begin());  // the lead-in's last state again
     }
@@ -1213,6 +1227,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     robot::RobotData data;
     robot::forwardKinematics(*model, rest, data);
     object_planning::QuerySettings qs = query_settings;
+    qs.grow_time = 0.0;  // one of many candidate placements: the next may be served as it is
     qs.avoid.clear();  // the stretch the old grasps could not pass: a new grasp carries it on
     std::size_t asked_of_level_1 = 0, reachable = 0;
     std::string why;
@@ -1286,7 +1301,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       plan.stats.object_paths = tried.size();
       path.clear();
       for (const auto& p : object.dense) path.push_back(frame * p);
-      report(format("object path %zu: %zu states, %.3f m", tried.size(), path.size(), object.length));
+      report(format("object path %zu: %zu states, %.3f m", tried.size(), path.size(), object.length) + grownNote(object));
     }
     again = false;
 

@@ -113,8 +113,8 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
       if (ws.size() < 2) {
         ws.back().qd.setZero();
         ws.back().qdd.setZero();
-      } else if (stop_at_each || !trajectory::timeOptimal(ws, ws.front().time, limits, settings.timing)) {
-        trajectory::stopAtEachWaypoint(ws, ws.front().time, limits, settings.timing);
+      } else {
+        trajectory::timeSegment(ws, ws.front().time, limits, settings.timing, stop_at_each);
       }
     }
     const double end = ws.back().time;

@@ -34,6 +34,8 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
                                 " (at most 1; the rest is uniform sampling)");
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const auto cancelled = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
+  auto running = [&] { return elapsed() < settings.time_limit && !cancelled(); };
   std::mt19937 rng(settings.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
 
@@ -163,8 +165,8 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
 
   report.served = served();
   refreshFrontier();
-  while (!report.served && elapsed() < settings.time_limit) {
-    for (std::size_t k = 0; k < settings.check_every && elapsed() < settings.time_limit; ++k) {
+  while (!report.served && running()) {
+    for (std::size_t k = 0; k < settings.check_every && running(); ++k) {
       const double which = u(rng);
       if (which < settings.walk_share) {
         walk();
@@ -199,7 +201,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
     }
     // Bridge each unserved request's two components with a short planner call between a
     // random vertex of one and the nearest of the other (GrowRoadmap's RunPlanner, automated).
-    for (std::size_t i = 0; i < requests.size() && settings.bridge_time > 0 && elapsed() < settings.time_limit; ++i) {
+    for (std::size_t i = 0; i < requests.size() && settings.bridge_time > 0 && running(); ++i) {
       if (roadmap.sameComponent(ends[i].first, ends[i].second)) continue;
       std::vector<std::size_t> from, to;
       for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
@@ -213,7 +215,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& s
             roadmap.distance(roadmap.vertices()[a].pose, roadmap.vertices()[b].pose))
           b = v;
       const auto found = planSingleQuery(space, "rrtconnect", roadmap.vertices()[a].pose, roadmap.vertices()[b].pose,
-                                         std::min(settings.bridge_time, settings.time_limit - elapsed()), true);
+                                         std::min(settings.bridge_time, settings.time_limit - elapsed()), true, settings.bridge_iterations);
       if (!found.solved) continue;
       std::size_t previous = a;
       for (std::size_t k = 1; k + 1 < found.path.size(); ++k) {

@@ -4,6 +4,7 @@
 ///        walks from the vertices of unserved ends, uniform samples and planner bridges,
 ///        until every given problem is served.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -35,6 +36,11 @@ struct AutoBuildSettings {
   double certify_padding = 0.00005;    ///< ... with the object this much thicker [m] (withPaddedObject)
   std::size_t check_every = 200;  ///< samples between checks of the problems
   double bridge_time = 0.5;       ///< planner time to bridge an unserved problem's components per check [s]
+  /// The bridging planner's iterations (0: no cap, bridge_time alone): with a cap, a bridge
+  /// found or not does not depend on how busy the machine is, so the roadmap is the same for a seed.
+  std::size_t bridge_iterations = 0;
+  /// Set by another thread to stop the builder early (it reports what it has).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// \brief The samplers `settings.sampling` chooses for the scene (std::invalid_argument

@@ -14,8 +14,10 @@
 #include <random>
 #include <stdexcept>
 
+#include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/Planners.h"
+#include "tangle/util/Format.h"
 
 namespace tangle::object_planning {
 
@@ -71,12 +73,18 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
     moved_[v] = true;
   }
   if (placed) roadmap_ = std::move(placed);
+  stored_ = roadmap_;
+  stored_moved_ = moved_;
+  scene_ = std::make_shared<const scene::Scene>(scene);
   forget();
 }
 
 RoadmapQuery::~RoadmapQuery() = default;
 
 void RoadmapQuery::forget() {
+  roadmap_ = stored_;
+  moved_ = stored_moved_;
+  grow_tried_ = false;
   const Known start = others_->hasObstacles() ? Known::Unknown : Known::Valid;
   vertex_known_.assign(roadmap_->vertices().size(), start);
   edge_known_.assign(roadmap_->edges().size(), start);
@@ -225,6 +233,99 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
 }
 
 QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
+  QueryResult first = queryOnce(start, goal, settings);
+  const bool unconnected = first.status == QueryStatus::NoPath || first.status == QueryStatus::StartNotLinked || first.status == QueryStatus::GoalNotLinked;
+  if (first.success() || !unconnected || settings.grow_time <= 0 || grow_tried_) return first;
+  const std::string grown = grow(start, goal, settings, first);
+  if (!first.grew) {
+    first.reason += "; " + grown;
+    return first;
+  }
+  QueryResult r = queryOnce(start, goal, settings);
+  if (!r.success()) r.reason = first.reason + "; " + grown + "; then: " + r.reason;
+  r.grew = true;
+  r.vertices_grown = first.vertices_grown;
+  r.grow_time_s = first.grow_time_s;
+  r.time_s += first.time_s;
+  r.edges_checked += first.edges_checked;
+  r.edges_invalidated += first.edges_invalidated;
+  r.edges_repaired += first.edges_repaired;
+  r.bridges_tried += first.bridges_tried;
+  r.bridges_planned += first.bridges_planned;
+  r.links_planned += first.links_planned;
+  return r;
+}
+
+std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result) {
+  grow_tried_ = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Roadmap& g = *roadmap_;
+  // What this scene leaves of the roadmap: its free vertices, the edges certified here, and
+  // the planned detours and bridges as chains of vertices.
+  auto kept = std::make_shared<Roadmap>(g.provenance());
+  std::vector<std::size_t> index(g.vertices().size(), SIZE_MAX);
+  for (std::size_t v = 0; v < g.vertices().size(); ++v) {
+    if (!vertexValid(v)) continue;
+    const auto& x = g.vertices()[v];
+    index[v] = kept->addVertex(x.pose, x.label);
+    if (!x.frame.empty()) kept->attach(index[v], x.frame, x.local);
+  }
+  auto chain = [&](std::size_t a, std::size_t b, const std::vector<geometry::Pose>& path) {
+    std::size_t previous = index[a];
+    for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+      const std::size_t v = kept->addVertex(path[k]);
+      kept->addEdge(previous, v, kept->distance(kept->vertices()[previous].pose, path[k]));
+      previous = v;
+    }
+    kept->addEdge(previous, index[b], kept->distance(kept->vertices()[previous].pose, kept->vertices()[index[b]].pose));
+  };
+  for (std::size_t e = 0; e < g.edges().size(); ++e) {
+    const auto& edge = g.edges()[e];
+    if (index[edge.a] == SIZE_MAX || index[edge.b] == SIZE_MAX) continue;
+    if (edge_known_[e] == Known::Unknown) {
+      ++result.edges_checked;
+      edge_known_[e] = certified(moved(e) ? *full_ : *others_, g.vertices()[edge.a].pose, g.vertices()[edge.b].pose, settings) ? Known::Valid : Known::Invalid;
+      if (edge_known_[e] == Known::Invalid) ++result.edges_invalidated;
+    }
+    if (edge_known_[e] == Known::Valid) kept->addEdge(index[edge.a], index[edge.b], edge.length);
+    else if (edge_known_[e] == Known::Repaired) chain(edge.a, edge.b, detours_.at(e));
+  }
+  for (const auto& br : bridges_) chain(br.a, br.b, br.path);
+  const std::size_t before = kept->vertices().size();
+
+  AutoBuildSettings build;
+  build.time_limit = settings.grow_time;
+  build.seed = settings.seed;
+  build.bridge_iterations = settings.grow_bridge_iterations;
+  build.cancel = settings.cancel;
+  if (settings.certify_resolution > 0) build.certify_resolution = settings.certify_resolution;
+  AutoBuildReport report;
+  try {
+    const scene::Scene padded = withPaddedObject(*scene_, build.certify_padding);
+    const ObjectSpace certify(padded, Obstacles::All, full_->settings());
+    report = buildRoadmapAutomatically(*kept, *full_, certify, *scene_, {ServeRequest("query", start, goal)}, build);
+  } catch (const std::invalid_argument& e) {
+    return std::string("the roadmap could not be grown here: ") + e.what();
+  }
+  result.grew = true;
+  result.vertices_grown = kept->vertices().size() - before;
+  result.grow_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Every vertex and edge of the grown roadmap is free in this scene: kept ones were checked
+  // here, grown ones certified against everything.
+  roadmap_ = std::move(kept);
+  moved_.assign(roadmap_->vertices().size(), false);
+  vertex_known_.assign(roadmap_->vertices().size(), Known::Valid);
+  edge_known_.assign(roadmap_->edges().size(), Known::Valid);
+  detours_.clear();
+  bridges_.clear();
+  bridge_tried_.clear();
+  const bool stopped = settings.cancel != nullptr && settings.cancel->load();
+  return util::format("the roadmap grown in this scene (%s samplers) by %zu vertices in %.1f s: start and goal %s", report.sampling.c_str(),
+                result.vertices_grown, result.grow_time_s,
+                report.served ? "joined" : stopped ? "still apart when cancelled" : "still apart at the time limit");
+}
+
+QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   QueryResult result;
@@ -463,7 +564,9 @@ class RoadmapPlanner final : public ompl::base::Planner {
   RoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene,
                  QuerySettings settings)
       : ompl::base::Planner(space.spaceInformation(), "TangleRoadmap"), space_(space),
-        query_(std::move(roadmap), scene, space.settings()), settings_(settings) {}
+        query_(std::move(roadmap), scene, space.settings()), settings_(settings) {
+    settings_.grow_time = 0.0;  // OMPL's termination condition bounds a run; growing would not heed it
+  }
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override {
     checkValidity();

@@ -4,6 +4,7 @@
 ///        length with lazy re-checking of edges against the current scene (as LazyPRM),
 ///        simplification that keeps validity, and a path densified at the resolution.
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <optional>
@@ -49,6 +50,16 @@ struct QuerySettings {
   double link_time = 0.5;           ///< [s] a safety net behind link_iterations
   std::size_t link_candidates = 4;
   double link_range = 0.01;         ///< [m of point travel] the planner's step: short, for a way out of a passage
+  /// When start and goal are still not connected (every route blocked and no detour found,
+  /// different components, an end that links to no vertex), grow the roadmap in this scene
+  /// with the automatic builder (AutoBuilder.h: the object's passage samplers, walks from
+  /// the ends, bridges) until they share a component, for at most this long [s]; 0 turns it
+  /// off. Once per RoadmapQuery: the grown roadmap (what this scene leaves free of the
+  /// stored one, and what was grown, every edge certified) serves its later queries; the
+  /// stored roadmap is not changed.
+  double grow_time = 60.0;
+  std::size_t grow_bridge_iterations = 5000;  ///< per bridge of the builder (AutoBuildSettings::bridge_iterations)
+  const std::atomic<bool>* cancel = nullptr;  ///< set by another thread: stop growing
   std::uint32_t seed = 1;           ///< for the shortcut choices
   /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
   /// cost `avoid_factor` times as much to pass, so that another route wins where there is
@@ -83,6 +94,9 @@ struct QueryResult {
   std::size_t bridges_tried = 0;        ///< detours around a blocked stretch tried (QuerySettings::bridge_time)
   std::size_t bridges_planned = 0;
   std::size_t links_planned = 0;        ///< start or goal linked by a planned motion (QuerySettings::link_iterations)
+  bool grew = false;                    ///< the roadmap was grown in this scene (QuerySettings::grow_time)
+  std::size_t vertices_grown = 0;
+  double grow_time_s = 0.0;
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
 };
 
@@ -116,7 +130,8 @@ class RoadmapQuery {
   ///        answer names it ("leg 2 of 3").
   QueryResult query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings = {});
 
-  /// \brief Forgets what lazy checking learnt (edges found valid or blocked, repairs).
+  /// \brief Forgets what lazy checking learnt (edges found valid or blocked, repairs) and
+  ///        what was grown: the stored roadmap again.
   void forget();
 
   [[nodiscard]] const ObjectSpace& fullSpace() const { return *full_; }
@@ -126,6 +141,8 @@ class RoadmapQuery {
 
  private:
   enum class Known : std::uint8_t { Unknown, Valid, Invalid, Repaired };
+  QueryResult queryOnce(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings);
+  std::string grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result);
   bool edgeValid(std::size_t edge, QueryResult& result, const QuerySettings& settings, double time_left);
   bool vertexValid(std::size_t vertex);
   using Route = std::pair<std::vector<std::size_t>, std::vector<std::size_t>>;  // vertices, and the edge (or bridge) into each
@@ -134,11 +151,14 @@ class RoadmapQuery {
   [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
 
   std::shared_ptr<const Roadmap> roadmap_;
+  std::shared_ptr<const Roadmap> stored_;     // as placed in this scene, before any growing
+  std::shared_ptr<const scene::Scene> scene_;  // for growing the roadmap in it
+  bool grow_tried_ = false;
   std::unique_ptr<ObjectSpace> full_;    // everything: links of start and goal, shortcuts
   std::unique_ptr<ObjectSpace> others_;  // non-fixtures: the lazy re-check of stored edges
   std::vector<Known> edge_known_;
   std::vector<Known> vertex_known_;
-  std::vector<bool> moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
+  std::vector<bool> moved_, stored_moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
   std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
   struct Bridge {
     std::size_t a, b;
@@ -151,7 +171,8 @@ class RoadmapQuery {
 
 /// \brief The stored-roadmap query as an OMPL planner ("TangleRoadmap"), so that OMPL's
 ///        benchmark runs it beside OMPL's planners under the same validity checks. The space
-///        information must be an ObjectSpace's over the same scene.
+///        information must be an ObjectSpace's over the same scene. It does not grow the
+///        roadmap (QuerySettings::grow_time): OMPL's termination condition bounds a run.
 ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
                                           const scene::Scene& scene, QuerySettings settings = {});
 

@@ -349,6 +349,23 @@ void stopAtEachWaypoint(std::vector<plan::Waypoint>& ws, double start_time, cons
   }
 }
 
+bool timeSegment(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings, bool stop_at_each) {
+  auto stopping = ws;
+  stopAtEachWaypoint(stopping, start_time, limits, settings);
+  if (!stop_at_each) {
+    auto curve = ws;
+    subdivide(curve, settings.max_step);
+    // Kept only when faster: the spline can bend more than the straight moves at a corner, and
+    // a knot where its speed bound is ~0 makes a step of 2 ds / sqrt(x), without bound.
+    if (timeOptimal(curve, start_time, limits, settings) && curve.back().time <= stopping.back().time) {
+      ws = std::move(curve);
+      return false;
+    }
+  }
+  ws = std::move(stopping);
+  return true;
+}
+
 std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings, const std::set<std::size_t>& exact) {
   settings.check();
   std::set<std::size_t> stopped;
@@ -364,19 +381,7 @@ std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model,
   for (std::size_t i = 0; i < plan.segments.size(); ++i) {
     auto& ws = plan.segments[i].waypoints;
     if (ws.empty()) continue;
-    bool timed = false;
-    if (!exact.contains(i)) {
-      auto sub = ws;
-      subdivide(sub, settings.max_step);
-      if (timeOptimal(sub, t, limits, settings)) {
-        ws = std::move(sub);
-        timed = true;
-      }
-    }
-    if (!timed) {
-      stopAtEachWaypoint(ws, t, limits, settings);
-      if (ws.size() > 1) stopped.insert(i);
-    }
+    if (timeSegment(ws, t, limits, settings, exact.contains(i)) && ws.size() > 1) stopped.insert(i);
     t = ws.back().time;
   }
   return stopped;

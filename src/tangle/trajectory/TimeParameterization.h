@@ -88,14 +88,20 @@ bool timeOptimal(std::vector<plan::Waypoint>& waypoints, double start_time, cons
 ///        move along the rest-to-rest quintic, as short as the limits allow.
 void stopAtEachWaypoint(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits, const TimingSettings& settings);
 
+/// \brief Times one segment from `start_time` the faster of the two ways: time-optimal along
+///        the spline through its waypoints (subdivided at TimingSettings::max_step), or
+///        stopping at each waypoint (always, when `stop_at_each`). True when it stops at each.
+bool timeSegment(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits, const TimingSettings& settings,
+                 bool stop_at_each = false);
+
 /// \brief Cuts a segment's straight moves into steps of at most `max_step` where the object
 ///        does not move (its pose the same at both ends), with at least `min_pieces` pieces in
 ///        a segment of one move. The new waypoints lie on the moves; times are not set.
 void subdivide(std::vector<plan::Waypoint>& waypoints, double max_step, std::size_t min_pieces = 8);
 
 /// \brief Times a whole plan with `settings`: segments listed in `exact` (by index) stop at
-///        each waypoint, the others are subdivided and timed time-optimally (stopping at each
-///        waypoint where that cannot be done). With Timing::VelocityOnly, plan::retime at
+///        each waypoint, the others are timed by timeSegment (time-optimal along the spline,
+///        or stopping at each waypoint where that is faster or cannot be done). With Timing::VelocityOnly, plan::retime at
 ///        `velocity_scale` and no velocities or accelerations.
 /// \returns the segments that stop at each waypoint.
 std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings,
