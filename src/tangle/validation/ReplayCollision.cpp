@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -286,6 +287,11 @@ struct ReplayCollision::Impl {
     geometry::Pose origin = geometry::Pose::Identity();  // links: the element in the link's frame
     geometry::Pose pose = geometry::Pose::Identity();
     int link = -1;        // kinematics index, links only
+    // A box holding the whole body (a primitive's own, a mesh's root bounding volume), in its
+    // frame and placed: pairs whose boxes are apart touch nowhere, so FCL is not asked (its
+    // test of a primitive against a mesh fits a box to the primitive at every call).
+    std::optional<fcl::OBBd> local_box;
+    fcl::OBBd box;
     // Primitive links: points on the surface, in the body's frame; made when a squeeze is
     // first measured (most plans' links are never pressed into the object).
     mutable std::vector<Eigen::Vector3d> samples;
@@ -307,16 +313,32 @@ struct ReplayCollision::Impl {
     b.name = name;
     b.shape = shape;
     std::shared_ptr<fcl::CollisionGeometryd> g;
-    if (const auto* box = std::get_if<collision::Box>(&shape)) g = std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
-    else if (const auto* sphere = std::get_if<collision::Sphere>(&shape)) g = std::make_shared<fcl::Sphered>(sphere->radius);
-    else if (const auto* cyl = std::get_if<collision::Cylinder>(&shape)) g = std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length);
-    else if (const auto* cap = std::get_if<collision::Capsule>(&shape)) g = std::make_shared<fcl::Capsuled>(cap->radius, cap->length);
-    else {
+    auto centred = [&](const Eigen::Vector3d& half) {
+      fcl::OBBd o;
+      o.axis.setIdentity();
+      o.To.setZero();
+      o.extent = half;
+      b.local_box = o;
+    };
+    if (const auto* box = std::get_if<collision::Box>(&shape)) {
+      g = std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
+      centred(0.5 * box->size);
+    } else if (const auto* sphere = std::get_if<collision::Sphere>(&shape)) {
+      g = std::make_shared<fcl::Sphered>(sphere->radius);
+      centred(Eigen::Vector3d::Constant(sphere->radius));
+    } else if (const auto* cyl = std::get_if<collision::Cylinder>(&shape)) {
+      g = std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length);
+      centred({cyl->radius, cyl->radius, 0.5 * cyl->length});
+    } else if (const auto* cap = std::get_if<collision::Capsule>(&shape)) {
+      g = std::make_shared<fcl::Capsuled>(cap->radius, cap->length);
+      centred({cap->radius, cap->radius, 0.5 * cap->length + cap->radius});
+    } else {
       if (const auto* ring = std::get_if<collision::SplitRing>(&shape)) b.mesh = std::make_shared<const geometry::TriangleMesh>(replayRingMesh(ring->params, tolerance));
       else if (const auto* plate = std::get_if<collision::HoledPlate>(&shape)) b.mesh = std::make_shared<const geometry::TriangleMesh>(replayPlateMesh(plate->params, tolerance));
       else b.mesh = std::get<collision::Mesh>(shape).mesh;  // the user's own mesh, as loaded
       if (!b.mesh) throw std::invalid_argument("the validator got body '" + name + "' without a mesh");
       g = bvhOf(*b.mesh);
+      b.local_box = std::static_pointer_cast<fcl::BVHModel<fcl::OBBRSSd>>(g)->getBV(0).bv.obb;  // the root's: holds every triangle
     }
     b.object = std::make_unique<fcl::CollisionObjectd>(g);
     place(b, geometry::Pose::Identity());
@@ -327,11 +349,17 @@ struct ReplayCollision::Impl {
     b.pose = pose;
     b.object->setTransform(pose.rotation(), pose.translation());
     b.object->computeAABB();
+    if (b.local_box) {
+      b.box.axis = pose.rotation() * b.local_box->axis;
+      b.box.To = pose * b.local_box->To;
+      b.box.extent = b.local_box->extent;
+    }
   }
 
   // The pair touches: FCL's test, or one body wholly inside the other where a mesh is involved.
   static bool touch(const Body& a, const Body& b) {
     if (!a.object->getAABB().overlap(b.object->getAABB())) return false;
+    if (a.local_box && b.local_box && !a.box.overlap(b.box)) return false;
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     fcl::collide(a.object.get(), b.object.get(), request, result);
