@@ -4,6 +4,8 @@
 #include <ompl/util/Console.h>
 
 #include <fstream>
+#include <random>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "../TempDir.h"
@@ -58,6 +60,46 @@ TEST(Roadmap, ComponentsAreKeptIncrementally) {
   EXPECT_EQ(r.componentSizes(), (std::vector<std::size_t>{5}));
   r.removeEdgesIf([](const RoadmapEdge& e) { return e.a == 2 && e.b == 3; });
   EXPECT_EQ(r.componentSizes(), (std::vector<std::size_t>{3, 2}));
+}
+
+// Components read from several threads at once (a const roadmap shares): each answers as a
+// breadth-first search does, after edges added in the order that makes the deepest trees.
+TEST(Roadmap, ComponentsReadFromManyThreadsAgreeWithASearch) {
+  Roadmap r;
+  const std::size_t n = 2000;
+  for (std::size_t v = 0; v < n; ++v) r.addVertex(geometry::Pose::Identity());
+  std::mt19937 rng(11);
+  for (std::size_t v = n - 1; v > 1; --v)  // chains from the top down, every tenth pair left apart
+    if (v % 10 != 0) r.addEdge(v, v - 1, 1.0);
+  for (int k = 0; k < 300; ++k) r.addEdge(rng() % n, rng() % n, 1.0);
+  std::vector<std::size_t> label(n, SIZE_MAX);
+  std::size_t labels = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (label[s] != SIZE_MAX) continue;
+    std::vector<std::size_t> open{s};
+    label[s] = labels;
+    while (!open.empty()) {
+      const std::size_t u = open.back();
+      open.pop_back();
+      for (const auto& [v, e] : r.adjacent(u))
+        if (label[v] == SIZE_MAX) label[v] = labels, open.push_back(v);
+    }
+    ++labels;
+  }
+  const Roadmap& shared = r;
+  std::vector<std::size_t> wrong(4, 0);
+  std::vector<std::thread> readers;
+  for (std::size_t t = 0; t < 4; ++t)
+    readers.emplace_back([&, t] {
+      std::mt19937 pick(static_cast<std::uint32_t>(t));
+      for (int k = 0; k < 20000; ++k) {
+        const std::size_t a = pick() % n, b = pick() % n;
+        wrong[t] += shared.sameComponent(a, b) != (label[a] == label[b]);
+      }
+    });
+  for (auto& t : readers) t.join();
+  for (std::size_t t = 0; t < 4; ++t) EXPECT_EQ(wrong[t], 0u) << "thread " << t;
+  EXPECT_EQ(r.componentSizes().size(), labels);
 }
 
 TEST(Roadmap, StoredAndReloadedKeepsItsComponents) {

@@ -40,8 +40,7 @@ bool Roadmap::addEdge(std::size_t a, std::size_t b, double length) {
   edges_.push_back({a, b, length});
   adjacency_[a].emplace_back(b, edges_.size() - 1);
   adjacency_[b].emplace_back(a, edges_.size() - 1);
-  const std::size_t ra = find(a), rb = find(b);
-  if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+  join(a, b);
   return true;
 }
 
@@ -91,11 +90,20 @@ std::vector<std::size_t> Roadmap::within(const geometry::Pose& pose, double radi
 }
 
 std::size_t Roadmap::find(std::size_t v) const {
-  while (parent_[v] != v) {
-    parent_[v] = parent_[parent_[v]];
-    v = parent_[v];
-  }
+  while (parent_[v] != v) v = parent_[v];  // reads only: a const roadmap is safe to share between threads
   return v;
+}
+
+void Roadmap::join(std::size_t a, std::size_t b) {
+  auto root = [&](std::size_t v) {  // with path halving: the trees stay shallow for find()
+    while (parent_[v] != v) {
+      parent_[v] = parent_[parent_[v]];
+      v = parent_[v];
+    }
+    return v;
+  };
+  const std::size_t ra = root(a), rb = root(b);
+  if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
 }
 
 std::size_t Roadmap::component(std::size_t v) const { return find(v); }
@@ -117,9 +125,9 @@ void Roadmap::recomputeComponents() {
     const auto& e = edges_[i];
     adjacency_[e.a].emplace_back(e.b, i);
     adjacency_[e.b].emplace_back(e.a, i);
-    const std::size_t ra = find(e.a), rb = find(e.b);
-    if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+    join(e.a, e.b);
   }
+  for (std::size_t v = 0; v < vertices_.size(); ++v) parent_[v] = find(v);  // flat: one step for find()
 }
 
 void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {

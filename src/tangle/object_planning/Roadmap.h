@@ -89,11 +89,12 @@ class Roadmap {
 
  private:
   std::size_t find(std::size_t v) const;
+  void join(std::size_t a, std::size_t b);
   RoadmapProvenance provenance_;
   std::vector<RoadmapVertex> vertices_;
   std::vector<RoadmapEdge> edges_;
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> adjacency_;
-  mutable std::vector<std::size_t> parent_;  // union-find with path halving
+  std::vector<std::size_t> parent_;  // union-find: halved by join(), flattened by recomputeComponents()
 };
 
 /// \brief Current version of the roadmap file format.
