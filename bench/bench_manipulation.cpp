@@ -26,7 +26,8 @@ struct Level2 {
   plan::PlanStats stats;
   std::vector<geometry::Pose> path;
   std::unique_ptr<manipulation::SearchSpace> space;
-  manipulation::SearchNode first;       // a hold from the start ...
+  manipulation::Candidate first_grasp;  // the first hold's grasp from the start,
+  manipulation::SearchNode first;       // that hold ...
   manipulation::Candidate handover;     // ... and a take-over from it that plans
 
   Level2() {
@@ -50,6 +51,7 @@ struct Level2 {
       const auto id = space->takeOver(root, f);
       if (!id) continue;
       first = {*id, f.arm, f.grasp, 0, f.reach};
+      first_grasp = f;
       if (const auto c = takeOverFrom(first)) {
         handover = *c;
         return;
@@ -95,14 +97,27 @@ void BM_Follow_OneGrasp(benchmark::State& state) {
 }
 BENCHMARK(BM_Follow_OneGrasp)->Iterations(20)->Unit(benchmark::kMillisecond);
 
+// One take-over in a fresh space each time, as the search meets it: the first hold taken and
+// the candidate's follow measured first (not timed), then the handover's arm plans (timed; a
+// space keeps what it planned, so the same take-over again would be answered from it).
 void BM_Handover(benchmark::State& state) {
   auto& l = level2();
-  const auto* c = &l.handover;
+  const auto& c = l.handover;
   std::vector<double> ms;
   std::size_t planned = 0;
   for (auto _ : state) {
+    state.PauseTiming();
+    plan::PlanStats stats;
+    auto space = manipulation::makeHandoverSpace(l.model, l.problem, l.grasps, l.path, l.settings, stats);
+    const manipulation::SearchNode root;
+    (void)space->followLength(root, l.first_grasp.arm, l.first_grasp.grasp, 0);
+    const auto id = space->takeOver(root, l.first_grasp);
+    if (!id) throw std::runtime_error("TakeOut: the first hold does not plan in a fresh space");
+    const manipulation::SearchNode first{*id, l.first.arm, l.first.grasp, 0, l.first.reach};
+    (void)space->followLength(first, c.arm, c.grasp, c.at);
+    state.ResumeTiming();
     const auto t0 = std::chrono::steady_clock::now();
-    planned += l.space->takeOver(l.first, *c).has_value();
+    planned += space->takeOver(first, c).has_value();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());
