@@ -24,6 +24,7 @@ struct ReplanBenchOptions {
   TimingChoice timing;
   std::size_t threads = 0;
   double grow_time = object_planning::QuerySettings{}.grow_time;
+  double time_limit = 0.0;  // for the rest; 0: the problem's
 };
 
 double median(std::vector<double> v) {
@@ -85,6 +86,7 @@ void benchReplan(const ReplanBenchOptions& o) {
       row["obstacle"] = {sphere.x(), sphere.y(), sphere.z()};
       scene::Problem in_changed = problem;
       in_changed.scene = *changed;
+      if (o.time_limit > 0) in_changed.time_limit = settings.search.time_limit = o.time_limit;
       const auto progress = [&](const std::string& m) {
         if (o.verbose) std::fprintf(stderr, "  %s\n", m.c_str());
       };
@@ -123,6 +125,7 @@ void addReplanBench(CLI::App* bench) {
   o.timing.addOptions(cmd);
   addThreadsOption(cmd, o.threads);
   addGrowTimeOption(cmd, o.grow_time);
+  cmd->add_option("--time-limit", o.time_limit, "seconds for each rest (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
   cmd->callback([] { benchReplan(o); });
 }
 
