@@ -21,6 +21,18 @@
 
 namespace tangle::object_planning {
 
+void QueryResult::addCounts(const QueryResult& other) {
+  edges_checked += other.edges_checked;
+  edges_invalidated += other.edges_invalidated;
+  edges_repaired += other.edges_repaired;
+  bridges_tried += other.bridges_tried;
+  bridges_planned += other.bridges_planned;
+  links_planned += other.links_planned;
+  grew = grew || other.grew;
+  vertices_grown += other.vertices_grown;
+  grow_time_s += other.grow_time_s;
+}
+
 const char* toString(QueryStatus status) {
   switch (status) {
     case QueryStatus::Success: return "success";
@@ -205,13 +217,8 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
     s.time_limit = std::max(0.0, settings.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     s.seed = settings.seed + static_cast<std::uint32_t>(leg);
     auto r = query(stops[leg], stops[leg + 1], s);
+    all.addCounts(r);
     all.roadmap_vertices_used += r.roadmap_vertices_used;
-    all.edges_checked += r.edges_checked;
-    all.edges_invalidated += r.edges_invalidated;
-    all.edges_repaired += r.edges_repaired;
-    all.bridges_tried += r.bridges_tried;
-    all.bridges_planned += r.bridges_planned;
-    all.links_planned += r.links_planned;
     all.length += r.length;
     if (!r.success()) {
       all.status = r.status;
@@ -243,16 +250,8 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
   }
   QueryResult r = queryOnce(start, goal, settings);
   if (!r.success()) r.reason = first.reason + "; " + grown + "; then: " + r.reason;
-  r.grew = true;
-  r.vertices_grown = first.vertices_grown;
-  r.grow_time_s = first.grow_time_s;
+  r.addCounts(first);
   r.time_s += first.time_s;
-  r.edges_checked += first.edges_checked;
-  r.edges_invalidated += first.edges_invalidated;
-  r.edges_repaired += first.edges_repaired;
-  r.bridges_tried += first.bridges_tried;
-  r.bridges_planned += first.bridges_planned;
-  r.links_planned += first.links_planned;
   return r;
 }
 

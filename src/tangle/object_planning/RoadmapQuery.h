@@ -98,6 +98,8 @@ struct QueryResult {
   std::size_t vertices_grown = 0;
   double grow_time_s = 0.0;
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
+  /// \brief Adds another query's counts (checked, repaired, bridged, linked, grown) to these.
+  void addCounts(const QueryResult& other);
 };
 
 /// \brief A problem's stops (start, via poses, goal) mapped by `to_frame` (world to the
