@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tangle/manipulation/Replan.h"
+#include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;
@@ -60,4 +61,35 @@ TEST(Replan, AnObstacleAheadAtHalfTimeIsPlannedAroundFromWhereTheRobotIs) {
   EXPECT_EQ(manipulation::replanFrom(first.plan, first.plan.duration() + 1.0, in_changed, model, grasps, roadmap, settings).status,
             manipulation::ManipulationStatus::BadInput);
   EXPECT_EQ(manipulation::replanFrom(first.plan, -1.0, in_changed, model, grasps, roadmap, settings).status, manipulation::ManipulationStatus::BadInput);
+}
+
+// The hold a replan starts in was not chosen: where that hand can carry the object only a little
+// way and no later state hands it over, the other arm takes it right where the rest starts
+// (PutOn seed 3, the sphere where the bench puts it: before, every grasp sequence dead-ended).
+TEST(Replan, TheOtherArmMayTakeTheObjectWhereTheRestStarts) {
+  const auto problem = scene::loadProblem(kSource / "problems/keychain/put_on.yaml");
+  const auto files = scene::robotFor(problem);
+  const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
+  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
+  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  manipulation::ManipulationSettings settings;
+  settings.seed = 3;
+  settings.search.time_limit = 600;  // what is planned, not how fast (sanitizers)
+  const auto first = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
+  ASSERT_TRUE(first.success()) << first.reason;
+  const double at = 0.5 * first.plan.duration();
+  const auto changed = manipulation::sceneWithObstacleAhead(first.plan, at, problem, model);
+  ASSERT_TRUE(changed.has_value());
+  scene::Problem in_changed = problem;
+  in_changed.scene = *changed;
+  in_changed.time_limit = 600;
+  const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings);
+  ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
+  ASSERT_TRUE(r.hold.has_value());
+  const auto& sequence = r.rest.stats.grasp_sequence;
+  ASSERT_GE(sequence.size(), 2u);
+  EXPECT_EQ(sequence[0].substr(0, sequence[0].find(':')), r.hold->arm) << sequence[0];
+  EXPECT_NE(sequence[1].substr(0, sequence[1].find(':')), r.hold->arm) << sequence[1];
+  EXPECT_EQ(sequence[1].substr(sequence[1].rfind('@')), "@0") << sequence[1];
+  EXPECT_TRUE(r.validation.valid());
 }

@@ -91,6 +91,11 @@ class Dfs {
           const std::size_t p = last - span * k / (settings_.earlier_handover_points + 1);
           if (p > node.at && p != handovers.back()) handovers.push_back(p);
         }
+        // The hold the object starts in (a replan from a reached state) was not chosen: the
+        // other arm may take the object over right where it starts, last of all.
+        if (node.at == 0 && settings_.initial_hold && node.arm == settings_.initial_hold->first && node.grasp == settings_.initial_hold->second &&
+            handovers.back() != 0)
+          handovers.push_back(0);
         for (std::size_t p : handovers)
           if (!space_.restsAt(p)) points.emplace_back(p, false);
       }
