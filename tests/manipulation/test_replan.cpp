@@ -12,29 +12,51 @@ using namespace tangle;
 
 namespace {
 const std::filesystem::path kSource = std::filesystem::path(TANGLE_SOURCE_DIR);
+
+// A bundled problem planned for the settings' seed, and the same problem with the sphere the
+// replanning benchmark puts ahead of that plan at half time.
+struct ObstacleAhead {
+  scene::Problem problem, in_changed;
+  std::shared_ptr<const robot::RobotModel> model;
+  manipulation::GraspSet grasps;
+  std::shared_ptr<const object_planning::Roadmap> roadmap;
+  manipulation::ManipulationResult first;
+  double at = 0.0;
+  bool placed = false;
+};
+ObstacleAhead obstacleAhead(const std::filesystem::path& file, const manipulation::ManipulationSettings& settings) {
+  ObstacleAhead o;
+  o.problem = scene::loadProblem(file);
+  const auto files = scene::robotFor(o.problem);
+  o.model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
+  o.grasps = manipulation::loadGraspSetFor(*o.problem.scene);
+  o.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(o.problem.scene->roadmap_file));
+  o.first = manipulation::planManipulation(o.problem, o.model, o.grasps, o.roadmap, settings);
+  if (!o.first.success()) return o;
+  o.at = 0.5 * o.first.plan.duration();
+  const auto changed = manipulation::sceneWithObstacleAhead(o.first.plan, o.at, o.problem, o.model);
+  o.in_changed = o.problem;
+  if ((o.placed = changed.has_value())) o.in_changed.scene = *changed;
+  return o;
 }
+}  // namespace
 
 TEST(Replan, AnObstacleAheadAtHalfTimeIsPlannedAroundFromWhereTheRobotIs) {
-  const auto problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf",
-                                             kSource / "robots/pr2_dual_arm.joint_limits.yaml");
-  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.seed = 2;
-  const auto first = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
-  ASSERT_TRUE(first.success()) << first.reason;
-  const double at = 0.5 * first.plan.duration();
-  const auto changed = manipulation::sceneWithObstacleAhead(first.plan, at, problem, model);
-  ASSERT_TRUE(changed.has_value());
-  scene::Problem in_changed = problem;
-  in_changed.scene = *changed;
+  const auto o = obstacleAhead(kSource / "problems/ring_card/takeout.yaml", settings);
+  ASSERT_TRUE(o.first.success()) << o.first.reason;
+  ASSERT_TRUE(o.placed);
+  const auto& first = o.first;
+  const auto& in_changed = o.in_changed;
+  const auto& model = o.model;
+  const double at = o.at;
   // The old plan runs into it, after `at` only.
   const auto old = validation::validatePlan(first.plan, in_changed, model);
   ASSERT_FALSE(old.valid());
   for (const auto& v : old.violations) EXPECT_GT(v.time, at) << v.kind << ": " << v.message;
 
-  const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings);
+  const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, o.grasps, o.roadmap, settings);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
   EXPECT_FALSE(r.cut_time > at + 1e-9);  // plan time: the cut is at or before the time asked
   EXPECT_TRUE(r.validation.valid());
@@ -58,32 +80,23 @@ TEST(Replan, AnObstacleAheadAtHalfTimeIsPlannedAroundFromWhereTheRobotIs) {
   EXPECT_EQ(r.stitched.segments[r.cut_segment].waypoints.back().qd.norm(), 0.0);
 
   // Bad input: a time past the plan's end, or before its start.
-  EXPECT_EQ(manipulation::replanFrom(first.plan, first.plan.duration() + 1.0, in_changed, model, grasps, roadmap, settings).status,
+  EXPECT_EQ(manipulation::replanFrom(first.plan, first.plan.duration() + 1.0, in_changed, model, o.grasps, o.roadmap, settings).status,
             manipulation::ManipulationStatus::BadInput);
-  EXPECT_EQ(manipulation::replanFrom(first.plan, -1.0, in_changed, model, grasps, roadmap, settings).status, manipulation::ManipulationStatus::BadInput);
+  EXPECT_EQ(manipulation::replanFrom(first.plan, -1.0, in_changed, model, o.grasps, o.roadmap, settings).status, manipulation::ManipulationStatus::BadInput);
 }
 
 // The hold a replan starts in was not chosen: where that hand can carry the object only a little
 // way and no later state hands it over, the other arm takes it right where the rest starts
 // (PutOn seed 3, the sphere where the bench puts it: before, every grasp sequence dead-ended).
 TEST(Replan, TheOtherArmMayTakeTheObjectWhereTheRestStarts) {
-  const auto problem = scene::loadProblem(kSource / "problems/keychain/put_on.yaml");
-  const auto files = scene::robotFor(problem);
-  const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
-  const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.seed = 3;
   settings.search.time_limit = 600;  // what is planned, not how fast (sanitizers)
-  const auto first = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
-  ASSERT_TRUE(first.success()) << first.reason;
-  const double at = 0.5 * first.plan.duration();
-  const auto changed = manipulation::sceneWithObstacleAhead(first.plan, at, problem, model);
-  ASSERT_TRUE(changed.has_value());
-  scene::Problem in_changed = problem;
-  in_changed.scene = *changed;
-  in_changed.time_limit = 600;
-  const auto r = manipulation::replanFrom(first.plan, at, in_changed, model, grasps, roadmap, settings);
+  auto o = obstacleAhead(kSource / "problems/keychain/put_on.yaml", settings);
+  ASSERT_TRUE(o.first.success()) << o.first.reason;
+  ASSERT_TRUE(o.placed);
+  o.in_changed.time_limit = 600;
+  const auto r = manipulation::replanFrom(o.first.plan, o.at, o.in_changed, o.model, o.grasps, o.roadmap, settings);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
   ASSERT_TRUE(r.hold.has_value());
   const auto& sequence = r.rest.stats.grasp_sequence;
