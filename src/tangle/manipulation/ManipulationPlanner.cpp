@@ -69,7 +69,6 @@ std::string grownNote(const object_planning::QueryResult& r) {
   return r.grew ? format(" (the roadmap grown in this scene by %zu vertices in %.1f s)", r.vertices_grown, r.grow_time_s) : std::string();
 }
 
-
 // The geometry behind the search: the robot, the scene and the object path.
 class HandoverSpace final : public SearchSpace {
  public:
