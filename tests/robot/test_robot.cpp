@@ -273,3 +273,42 @@ TEST(RobotModel, ReachBelowBoundsEveryPointAJointMoves) {
   ASSERT_NE(wrist, g.chain.end());
   EXPECT_GT(reachBelow(*m, *wrist), 0.19);
 }
+
+// The links a chain's tip carries whatever its joints do: for both bundled robots, every link
+// listed keeps its pose relative to the tip when the arm's joints change, and every link the
+// arm moves that is not listed changes it.
+TEST(RobotModel, LinksFixedToTipKeepTheirPoseRelativeToTheTip) {
+  std::mt19937 rng(5);
+  for (const char* name : {"pr2_dual_arm", "panda_dual_arm"}) {
+    const auto m = RobotModel::load(kRobots / (std::string(name) + ".urdf"), kRobots / (std::string(name) + ".srdf"));
+    const auto& g = m->group("right_arm");
+    const auto fixed = linksFixedToTip(*m, g);
+    const auto moved = linksMovedBy(*m, g);
+    ASSERT_FALSE(fixed.empty()) << name;
+    EXPECT_NE(std::find(fixed.begin(), fixed.end(), g.tip), fixed.end()) << name << ": the tip itself";
+    for (int l : fixed) EXPECT_NE(std::find(moved.begin(), moved.end(), l), moved.end()) << name << ": a fixed link the arm does not move";
+    EXPECT_LT(fixed.size(), moved.size()) << name;
+    RobotData a, b;
+    const Eigen::VectorXd q0 = m->withState("home", m->neutral());
+    std::vector<double> most(m->links().size(), 0.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q1 = q0;
+      setGroupValues(g, randomWithin(*m, g, rng), q1);
+      forwardKinematics(*m, q0, a);
+      forwardKinematics(*m, q1, b);
+      const auto& ta = a.link_poses[static_cast<std::size_t>(g.tip)];
+      const auto& tb = b.link_poses[static_cast<std::size_t>(g.tip)];
+      for (int l : moved) {
+        const geometry::Pose ra = ta.inverse(Eigen::Isometry) * a.link_poses[static_cast<std::size_t>(l)];
+        const geometry::Pose rb = tb.inverse(Eigen::Isometry) * b.link_poses[static_cast<std::size_t>(l)];
+        most[static_cast<std::size_t>(l)] = std::max(most[static_cast<std::size_t>(l)], (ra.translation() - rb.translation()).norm() + geometry::rotationAngle(ra, rb));
+      }
+    }
+    for (int l : moved) {
+      const bool listed = std::find(fixed.begin(), fixed.end(), l) != fixed.end();
+      const std::string link = m->links()[static_cast<std::size_t>(l)].name;
+      if (listed) EXPECT_LT(most[static_cast<std::size_t>(l)], 1e-9) << name << " " << link;
+      else EXPECT_GT(most[static_cast<std::size_t>(l)], 1e-3) << name << " " << link;
+    }
+  }
+}

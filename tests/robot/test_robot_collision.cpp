@@ -280,3 +280,52 @@ TEST_F(RobotCollisionTest, AnObjectHeldByAnArmThatStaysAnswersAsEveryStateDoes) 
   EXPECT_GT(colliding, 25);
   EXPECT_GE(ring_on_card, 15) << "the ring held through the card touches it whatever the other arm does";
 }
+
+// firstContactOf(the links fixed to the tip) finds the contacts that no other configuration of
+// the arm for the same tip pose avoids: random right-arm configurations near the card with the
+// ring hooked on it; where such a contact is found, every other IK solution for that tip pose
+// has it too, and firstContact() finds a contact there; an arm contact it leaves alone.
+TEST_F(RobotCollisionTest, ContactsOfTheToolsEndStayOnEveryIkBranch) {
+  RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
+  const auto& group = model->group("right_arm");
+  rc.setMovingLinks(linksMovedBy(*model, group));
+  const auto fixed = linksFixedToTip(*model, group);
+  std::mt19937 rng(29);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::VectorXd start(static_cast<Eigen::Index>(group.variables.size()));
+  for (std::size_t i = 0; i < group.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
+  int tool_contacts = 0, arm_only = 0, other_branches = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Eigen::VectorXd g = start;
+    for (Eigen::Index i = 0; i < g.size(); ++i) g[i] += 0.6 * gauss(rng);
+    Eigen::VectorXd full = home;
+    setGroupValues(group, g, full);
+    if (!model->withinLimits(full)) continue;
+    rc.setPositions(full);
+    const auto any = rc.firstContact();
+    const auto tool = rc.firstContactOf(fixed);
+    if (tool) {
+      ++tool_contacts;
+      EXPECT_TRUE(any.has_value()) << "trial " << trial;
+      const auto target = tipPose(*model, group, full);
+      for (int branch = 0; branch < 3; ++branch) {
+        Eigen::VectorXd seed = start;
+        for (Eigen::Index i = 0; i < seed.size(); ++i) seed[i] += 1.0 * gauss(rng);
+        const auto ik = solveIkGlobal(*model, group, target, seed, {}, &full);
+        if (!ik.success()) continue;
+        Eigen::VectorXd other = full;
+        setGroupValues(group, ik.q, other);
+        rc.setPositions(other);
+        if ((ik.q - g).cwiseAbs().maxCoeff() > 0.05) ++other_branches;
+        EXPECT_TRUE(rc.firstContactOf(fixed).has_value()) << "trial " << trial << " branch " << branch << ": " << tool->a << " - " << tool->b;
+        EXPECT_TRUE(rc.firstContact().has_value()) << "trial " << trial << " branch " << branch;
+      }
+    } else if (any) {
+      ++arm_only;
+    }
+  }
+  EXPECT_GT(tool_contacts, 10);
+  EXPECT_GT(other_branches, 10) << "too few other IK branches tried";
+  EXPECT_GT(arm_only, 5) << "no contact of the arm alone among the trials";
+  rc.setMovingLinks({});
+}

@@ -23,6 +23,7 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   // about the tool: how far a point of it moves is at most its frame's shift plus the
   // turn times that radius.
   const std::vector<int> moving = robot::linksMovedBy(model, group);
+  const std::vector<int> fixed_to_tool = robot::linksFixedToTip(model, group);
   std::vector<double> link_radius;
   for (int l : moving) {
     double radius = 0.0;
@@ -112,6 +113,10 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       std::snprintf(why, sizeof why, "state %zu: %s touches %s", k, c->a.c_str(), c->b.c_str());
       r.stop = FollowStop::Collision;
       r.reason = why;
+      // The contact may have been met between the states; at the state itself, does the
+      // tool's end touch what stays?
+      collision.setPositions(full);
+      r.every_branch = collision.firstContactOf(fixed_to_tool).has_value();
       return r;
     }
     r.arm.push_back(ik.q);

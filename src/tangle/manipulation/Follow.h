@@ -51,6 +51,10 @@ struct FollowResult {
   std::size_t followed = 0;  ///< path states reached (0: not even the first)
   bool complete = false;     ///< reached the last state
   std::string reason;        ///< why it stopped, for people
+  /// A collision stop that no IK branch avoids: at the state where it stopped, a body fixed to
+  /// the tool (or the held object) touches one the arm does not move, where the object path
+  /// puts them whatever the arm's configuration. Another branch follows no farther.
+  bool every_branch = false;
   std::vector<Eigen::VectorXd> arm;  ///< the group's values at each followed state
   std::size_t ik_calls = 0;          ///< IK solves made
 };

@@ -580,16 +580,23 @@ class HandoverSpace final : public SearchSpace {
           g.arm.clear();
           g.stop = FollowStop::Collision;
           g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+          // The new gripper where the grasp puts it, against the holding arm or the object?
+          collision.setMovingLinks(robot::linksMovedBy(*model_, group));
+          g.every_branch = collision.firstContactOf(robot::linksFixedToTip(*model_, group)).has_value();
+          collision.setMovingLinks({});
         }
       }
+      const bool every_branch = g.every_branch;
       const bool better = attempt == 0 || g.followed > f.followed;
       if (better) {
         const std::size_t calls = f.ik_calls;
         f = std::move(g);
         f.ik_calls = calls;
       }
-      // Out of reach is out of reach on every branch (the global IK restarted already).
+      // Out of reach is out of reach on every branch (the global IK restarted already); where
+      // the gripper or the object touches the scene, every branch stops there too.
       if (f.complete || (f.followed == 0 && f.stop == FollowStop::Unreachable)) break;
+      if (every_branch) break;
       if (f.followed > 0 && f.stop != FollowStop::Collision) break;
     }
     return f;

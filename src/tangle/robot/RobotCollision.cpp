@@ -139,6 +139,27 @@ std::optional<RobotContact> RobotCollision::firstContact() const {
   return std::nullopt;
 }
 
+std::optional<RobotContact> RobotCollision::firstContactOf(const std::vector<int>& links) const {
+  if (moving_.empty()) throw std::logic_error("firstContactOf: no moving links set (setMovingLinks)");
+  std::vector<collision::BodyId> bodies;
+  for (const auto& lb : link_bodies_)
+    if (std::find(links.begin(), links.end(), lb.link) != links.end()) bodies.push_back(lb.body);
+  if (object_ && held_by_ >= 0 && std::find(links.begin(), links.end(), held_by_) != links.end()) bodies.push_back(*object_);
+  std::sort(bodies.begin(), bodies.end());
+  const auto in = [](const std::vector<collision::BodyId>& set, collision::BodyId b) { return std::binary_search(set.begin(), set.end(), b); };
+  // As in candidates(): the object moves only while a moving link holds it.
+  const bool object_stays = object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
+  for (const auto& c : candidates()) {
+    const bool a_in = in(bodies, c.a), b_in = in(bodies, c.b);
+    if (!a_in && !b_in) continue;
+    const collision::BodyId other = a_in ? c.b : c.a;
+    const bool other_moves = in(moving_, other) && !(object_stays && other == *object_);
+    if (!in(bodies, other) && other_moves) continue;
+    if (world_->collide(c.a, c.b)) return RobotContact{world_->name(c.a), world_->name(c.b)};
+  }
+  return std::nullopt;
+}
+
 std::vector<RobotContact> RobotCollision::allContacts() const {
   std::vector<RobotContact> out;
   for (collision::BodyId a = 0; a < world_->size(); ++a)

@@ -557,20 +557,39 @@ std::vector<double> chainReach(const RobotModel& model, const Group& group, doub
   return reach;
 }
 
-std::vector<int> linksMovedBy(const RobotModel& model, const Group& group) {
-  std::vector<int> moving;
-  for (int ji : group.chain) {
-    std::vector<int> stack{model.joints()[static_cast<std::size_t>(ji)].child_link};
-    while (!stack.empty()) {
-      const int l = stack.back();
-      stack.pop_back();
-      if (std::find(moving.begin(), moving.end(), l) != moving.end()) continue;
-      moving.push_back(l);
-      for (const auto& j : model.joints())
-        if (j.parent_link == l) stack.push_back(j.child_link);
-    }
+namespace {
+// `links` and every link below them, each once, in the order met.
+std::vector<int> linksBelow(const RobotModel& model, std::vector<int> stack) {
+  std::vector<int> below;
+  std::reverse(stack.begin(), stack.end());
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    if (std::find(below.begin(), below.end(), l) != below.end()) continue;
+    below.push_back(l);
+    for (const auto& j : model.joints())
+      if (j.parent_link == l) stack.push_back(j.child_link);
   }
-  return moving;
+  return below;
+}
+}  // namespace
+
+std::vector<int> linksMovedBy(const RobotModel& model, const Group& group) {
+  std::vector<int> roots;
+  for (int ji : group.chain) roots.push_back(model.joints()[static_cast<std::size_t>(ji)].child_link);
+  return linksBelow(model, roots);
+}
+
+std::vector<int> linksFixedToTip(const RobotModel& model, const Group& group) {
+  if (group.tip < 0) throw std::invalid_argument("linksFixedToTip: group '" + group.name + "' is not a chain");
+  // Up from the tip through fixed joints to the child of the chain's last moving joint.
+  int top = group.tip;
+  for (auto it = group.chain.rbegin(); it != group.chain.rend(); ++it) {
+    const auto& j = model.joints()[static_cast<std::size_t>(*it)];
+    top = j.child_link;
+    if (j.variable >= 0 || j.mimic_of >= 0) break;
+  }
+  return linksBelow(model, {top});
 }
 
 double reachBelow(const RobotModel& model, int joint) {

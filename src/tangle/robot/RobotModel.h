@@ -150,6 +150,10 @@ void requireGrippingArms(const RobotModel& model, const std::string& rest_state)
 
 /// \brief The links a chain group's joints move: everything below its first joint.
 std::vector<int> linksMovedBy(const RobotModel& model, const Group& group);
+/// \brief The links whose pose relative to a chain group's tip its variables do not change:
+///        everything below its last moving joint (the tip, the gripper). Where the tip is
+///        put, they are, whatever the IK branch.
+std::vector<int> linksFixedToTip(const RobotModel& model, const Group& group);
 
 /// \brief An upper bound, in every configuration, on the distance from joint `joint`'s origin
 ///        to any point it moves: its links' collision shapes (bounding spheres) and frames
