@@ -29,7 +29,8 @@ add_executable(tangle_tests
   viewer/test_viewer.cpp
   trajectory/test_time_parameterization.cpp
 )
-target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib tangle_options)
+# fcl: the collision tests compare the FCL backend with fcl::collide itself.
+target_link_libraries(tangle_tests PRIVATE tangle::tangle GTest::gtest_main PkgConfig::httplib fcl tangle_options)
 target_compile_definitions(tangle_tests PRIVATE TANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANGLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" TANGLE_CLI="$<TARGET_FILE:tangle_cli>")
 add_dependencies(tangle_tests tangle_cli)  # the determinism test runs the command line
 gtest_discover_tests(tangle_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

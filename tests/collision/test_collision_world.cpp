@@ -1,4 +1,5 @@
 // Backend-agnostic tests of the CollisionWorld interface, run against each backend.
+#include <fcl/fcl.h>
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -311,4 +312,58 @@ TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
   const auto card_shape = makeHoledPlate(card);
   EXPECT_NE(defaultContactTests()->test(ring_shape, through, 0.04, card_shape, geometry::Pose::Identity(), 0.1),
             ExactContact::Unknown);
+}
+
+// The FCL backend's primitive-against-mesh test (its own box for the primitive, not FCL's fit)
+// answers as fcl::collide does: every primitive kind against the card and the ring meshes, at
+// random poses around them, many touching and many not.
+TEST(FclCollisionWorld, PrimitivesAgainstMeshesAnswerAsFclCollide) {
+  const auto card = std::make_shared<const geometry::TriangleMesh>(geometry::makeCard({}));
+  const auto ring = std::make_shared<const geometry::TriangleMesh>(geometry::makeRing({}));
+  auto bvh = [](const geometry::TriangleMesh& m) {
+    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Triangle> triangles;
+    for (const auto& t : m.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(m.vertices.size()));
+    model->addSubModel(m.vertices, triangles);
+    model->endModel();
+    model->computeLocalAABB();
+    return model;
+  };
+  const std::vector<std::pair<Shape, std::shared_ptr<fcl::CollisionGeometryd>>> primitives{
+      {Box{{0.03, 0.01, 0.05}}, std::make_shared<fcl::Boxd>(0.03, 0.01, 0.05)},
+      {Sphere{0.012}, std::make_shared<fcl::Sphered>(0.012)},
+      {Cylinder{0.008, 0.06}, std::make_shared<fcl::Cylinderd>(0.008, 0.06)},
+      {Capsule{0.006, 0.04}, std::make_shared<fcl::Capsuled>(0.006, 0.04)}};
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> coord(-0.07, 0.07), angle(-std::numbers::pi, std::numbers::pi);
+  int touching = 0, apart = 0;
+  for (const auto& mesh : {card, ring}) {
+    const auto reference = bvh(*mesh);
+    for (const auto& [shape, fcl_shape] : primitives) {
+      auto world = makeFclCollisionWorld();
+      const BodyId m = world->addBody("mesh", meshShape(*mesh), at(0.01, -0.02, 0.03));
+      const BodyId p = world->addBody("primitive", shape, at(0, 0, 0));
+      fcl::CollisionObjectd om(reference), op(fcl_shape);
+      for (int trial = 0; trial < 300; ++trial) {
+        const Pose mesh_pose = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), coord(rng), 1.0));
+        const Pose pose = turned(coord(rng) * 0.6, coord(rng) * 0.6, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        world->setPose(m, mesh_pose);
+        world->setPose(p, mesh_pose * pose);
+        om.setTransform(mesh_pose.rotation(), mesh_pose.translation());
+        op.setTransform((mesh_pose * pose).rotation(), (mesh_pose * pose).translation());
+        om.computeAABB();
+        op.computeAABB();
+        fcl::CollisionRequestd request;
+        fcl::CollisionResultd result;
+        fcl::collide(&om, &op, request, result);
+        const bool expected = result.isCollision();
+        EXPECT_EQ(world->collide(m, p), expected) << kindName(shape) << " trial " << trial;
+        EXPECT_EQ(world->collide(p, m), expected) << kindName(shape) << " trial " << trial;
+        (expected ? touching : apart) += 1;
+      }
+    }
+  }
+  EXPECT_GT(touching, 300);
+  EXPECT_GT(apart, 300);
 }

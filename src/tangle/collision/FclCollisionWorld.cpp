@@ -1,5 +1,7 @@
 // The FCL backend of CollisionWorld: primitives map to FCL shapes, meshes to OBBRSS trees.
 #include <fcl/fcl.h>
+#include <fcl/narrowphase/detail/traversal/collision/mesh_shape_collision_traversal_node.h>
+#include <fcl/narrowphase/detail/traversal/collision_node.h>
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +40,57 @@ Geometry makeGeometry(const Shape& shape) {
     }
   };
   return std::visit(Visitor{}, shape);
+}
+
+// A primitive against a mesh, as fcl::collide answers it, without what fcl::collide spends
+// first: the shape's OBBRSS about the mesh fitted by an eigen-decomposition of its corners at
+// every call (a fifth of following's time). The traversal's box tests read only the OBB half,
+// which for a primitive is its own box.
+template <class Primitive>
+bool primitiveTouchesMesh(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Transform3d& mesh_pose, const Primitive& shape,
+                          const fcl::Transform3d& shape_pose) {
+  using Solver = fcl::detail::GJKSolver_libccd<double>;
+  const Solver solver;
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::detail::MeshShapeCollisionTraversalNodeOBBRSS<Primitive, Solver> node;
+  node.model1 = &mesh;
+  node.tf1 = mesh_pose;
+  node.model2 = &shape;
+  node.tf2 = shape_pose;
+  node.nsolver = &solver;
+  fcl::computeBV(shape, shape_pose, node.model2_bv.obb);
+  node.vertices = mesh.vertices;
+  node.tri_indices = mesh.tri_indices;
+  node.request = request;
+  node.result = &result;
+  node.cost_density = mesh.cost_density * shape.cost_density;
+  fcl::detail::collide(&node);
+  return result.isCollision();
+}
+
+// fcl::collide's boolean answer for two bodies; a primitive against a mesh the short way.
+bool fclTouch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  const fcl::CollisionObjectd* mesh = &a;
+  const fcl::CollisionObjectd* other = &b;
+  if (other->getObjectType() == fcl::OT_BVH) std::swap(mesh, other);
+  if (mesh->getObjectType() == fcl::OT_BVH && other->getObjectType() == fcl::OT_GEOM && mesh->getNodeType() == fcl::BV_OBBRSS) {
+    const auto& bvh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*mesh->collisionGeometry());
+    if (bvh.getModelType() == fcl::BVH_MODEL_TRIANGLES) {
+      const auto* g = other->collisionGeometry().get();
+      switch (other->getNodeType()) {
+        case fcl::GEOM_BOX: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Boxd&>(*g), other->getTransform());
+        case fcl::GEOM_SPHERE: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Sphered&>(*g), other->getTransform());
+        case fcl::GEOM_CYLINDER: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Cylinderd&>(*g), other->getTransform());
+        case fcl::GEOM_CAPSULE: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Capsuled&>(*g), other->getTransform());
+        default: break;
+      }
+    }
+  }
+  fcl::CollisionRequestd request;  // one contact, no contact details: boolean query
+  fcl::CollisionResultd result;
+  fcl::collide(&a, &b, request, result);
+  return result.isCollision();
 }
 
 class FclCollisionWorld final : public CollisionWorld {
@@ -110,10 +163,7 @@ class FclCollisionWorld final : public CollisionWorld {
     const auto& ob = *bodies_[b].object;
     if (!oa.getAABB().overlap(ob.getAABB())) return false;  // cheap reject before the narrow phase
     if (const auto exact = exactContact(a, b); exact != ExactContact::Unknown) return exact == ExactContact::Collision;
-    fcl::CollisionRequestd request;  // one contact, no contact details: boolean query
-    fcl::CollisionResultd result;
-    fcl::collide(&oa, &ob, request, result);
-    return result.isCollision();
+    return fclTouch(oa, ob);
   }
 
   bool mayBeWithin(BodyId a, BodyId b, double margin) const override {
