@@ -22,6 +22,27 @@ double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vecto
   return std::min(std::max(d2, dz), 0.0) + std::sqrt(ex * ex + ez * ez);
 }
 
+namespace {
+
+// A point of the ring's centreline: its angle about the axis and the direction there.
+struct ArcPoint {
+  double angle, c, s;
+};
+ArcPoint arcPoint(double angle) noexcept { return {angle, std::cos(angle), std::sin(angle)}; }
+// The middle of an arc: below a half turn the bisector of its ends' directions, which costs a
+// square root where the cosine and sine cost far more (the tests below bisect thousands of times).
+ArcPoint middle(const ArcPoint& lo, const ArcPoint& hi) noexcept {
+  const double angle = 0.5 * (lo.angle + hi.angle);
+  if (hi.angle - lo.angle > 3.0) return arcPoint(angle);
+  const double c = lo.c + hi.c, s = lo.s + hi.s, n = std::sqrt(c * c + s * s);
+  return {angle, c / n, s / n};
+}
+struct Arc {
+  ArcPoint lo, hi;
+};
+
+}  // namespace
+
 ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
                               const geometry::CardParams& plate, const geometry::Pose& plate_pose) noexcept {
   const double R = ring.major_radius, r = ring.minor_radius;
@@ -33,18 +54,18 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
   constexpr double kTolerance = 1e-6;  // [m] below this the distance is taken as touching
 
   // Distance from the centreline point at angle phi to the plate, minus the wire radius.
-  auto excess = [&](double phi) { return plateSignedDistance(plate, o + R * (std::cos(phi) * a + std::sin(phi) * b)) - r; };
+  auto excess = [&](const ArcPoint& p) { return plateSignedDistance(plate, o + R * (p.c * a + p.s * b)) - r; };
 
-  struct Interval { double lo, hi; };
-  std::array<Interval, 96> stack;
+  std::array<Arc, 96> stack;
   std::size_t top = 0;
-  stack[top++] = {phi0, phi1};
+  stack[top++] = {arcPoint(phi0), arcPoint(phi1)};
   bool unknown = false;
   while (top > 0) {
-    const Interval iv = stack[--top];
-    const double mid = 0.5 * (iv.lo + iv.hi);
-    const double f = excess(mid);
-    const double half_length = 0.5 * R * (iv.hi - iv.lo);  // arc length bounds the chord
+    const Arc iv = stack[--top];
+    const ArcPoint mid_point = middle(iv.lo, iv.hi);
+    const double mid = mid_point.angle;
+    const double f = excess(mid_point);
+    const double half_length = 0.5 * R * (iv.hi.angle - iv.lo.angle);  // arc length bounds the chord
     if (f - half_length > 0.0) continue;  // no centreline point of the interval is within r
     if (f <= 0.0) {
       // The ball B(C(mid), r) meets the plate. Away from the caps that ball lies inside the
@@ -59,8 +80,8 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
       continue;
     }
     if (half_length > kTolerance && top + 2 <= stack.size()) {
-      stack[top++] = {iv.lo, mid};
-      stack[top++] = {mid, iv.hi};
+      stack[top++] = {iv.lo, mid_point};
+      stack[top++] = {mid_point, iv.hi};
     } else {
       unknown = true;
     }
@@ -75,16 +96,15 @@ bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& 
   const double R = ring.major_radius, reach = ring.minor_radius + margin;
   const geometry::Pose in_plate = plate_pose.inverse(Eigen::Isometry) * ring_pose;
   const Eigen::Vector3d a = in_plate.linear().col(0), b = in_plate.linear().col(1), o = in_plate.translation();
-  auto excess = [&](double phi) { return plateSignedDistance(plate, o + R * (std::cos(phi) * a + std::sin(phi) * b)) - reach; };
-  struct Interval { double lo, hi; };
-  std::array<Interval, 64> stack;
+  auto excess = [&](const ArcPoint& p) { return plateSignedDistance(plate, o + R * (p.c * a + p.s * b)) - reach; };
+  std::array<Arc, 64> stack;
   std::size_t top = 0;
-  stack[top++] = {ring.gap_angle / 2, 2 * std::numbers::pi - ring.gap_angle / 2};
+  stack[top++] = {arcPoint(ring.gap_angle / 2), arcPoint(2 * std::numbers::pi - ring.gap_angle / 2)};
   while (top > 0) {
-    const Interval iv = stack[--top];
-    const double mid = 0.5 * (iv.lo + iv.hi);
+    const Arc iv = stack[--top];
+    const ArcPoint mid = middle(iv.lo, iv.hi);
     const double f = excess(mid);
-    const double half_length = 0.5 * R * (iv.hi - iv.lo);
+    const double half_length = 0.5 * R * (iv.hi.angle - iv.lo.angle);
     if (f - half_length > 0.0) continue;
     if (f <= 0.0 || top + 2 > stack.size() || half_length < 1e-5) return false;  // near, or unsure
     stack[top++] = {iv.lo, mid};
