@@ -315,9 +315,10 @@ TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
 }
 
 // The FCL backend's primitive-against-mesh test (its own box for the primitive, not FCL's fit)
-// answers as fcl::collide does: every primitive kind against the card and the ring meshes, at
-// random poses around them, many touching and many not.
-TEST(FclCollisionWorld, PrimitivesAgainstMeshesAnswerAsFclCollide) {
+// and its primitive pairs (apart when their own boxes are) answer as fcl::collide does: every
+// primitive kind against the card and the ring meshes and against each other, at random poses
+// around them, many touching and many not.
+TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) {
   const auto card = std::make_shared<const geometry::TriangleMesh>(geometry::makeCard({}));
   const auto ring = std::make_shared<const geometry::TriangleMesh>(geometry::makeRing({}));
   auto bvh = [](const geometry::TriangleMesh& m) {
@@ -364,6 +365,29 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAnswerAsFclCollide) {
       }
     }
   }
-  EXPECT_GT(touching, 300);
-  EXPECT_GT(apart, 300);
+  for (std::size_t i = 0; i < primitives.size(); ++i)
+    for (std::size_t j = i; j < primitives.size(); ++j) {
+      auto world = makeFclCollisionWorld();
+      const BodyId a = world->addBody("a", primitives[i].first, at(0, 0, 0));
+      const BodyId b = world->addBody("b", primitives[j].first, at(0, 0, 0));
+      fcl::CollisionObjectd oa(primitives[i].second), ob(primitives[j].second);
+      for (int trial = 0; trial < 300; ++trial) {
+        const Pose pa = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
+        const Pose pb = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        world->setPose(a, pa);
+        world->setPose(b, pb);
+        oa.setTransform(pa.rotation(), pa.translation());
+        ob.setTransform(pb.rotation(), pb.translation());
+        oa.computeAABB();
+        ob.computeAABB();
+        fcl::CollisionRequestd request;
+        fcl::CollisionResultd result;
+        fcl::collide(&oa, &ob, request, result);
+        const bool expected = result.isCollision();
+        EXPECT_EQ(world->collide(a, b), expected) << kindName(primitives[i].first) << "-" << kindName(primitives[j].first) << " trial " << trial;
+        (expected ? touching : apart) += 1;
+      }
+    }
+  EXPECT_GT(touching, 1000);
+  EXPECT_GT(apart, 1000);
 }

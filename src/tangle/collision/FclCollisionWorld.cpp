@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -69,8 +70,25 @@ bool primitiveTouchesMesh(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Tr
   return result.isCollision();
 }
 
-// fcl::collide's boolean answer for two bodies; a primitive against a mesh the short way.
+// The box of a primitive (world frame), or nothing for other geometry.
+std::optional<fcl::OBBd> primitiveBox(const fcl::CollisionObjectd& o) {
+  fcl::OBBd box;
+  const auto* g = o.collisionGeometry().get();
+  switch (o.getNodeType()) {
+    case fcl::GEOM_BOX: fcl::computeBV(static_cast<const fcl::Boxd&>(*g), o.getTransform(), box); return box;
+    case fcl::GEOM_CYLINDER: fcl::computeBV(static_cast<const fcl::Cylinderd&>(*g), o.getTransform(), box); return box;
+    case fcl::GEOM_CAPSULE: fcl::computeBV(static_cast<const fcl::Capsuled&>(*g), o.getTransform(), box); return box;
+    default: return std::nullopt;
+  }
+}
+
+// fcl::collide's boolean answer for two bodies; a primitive against a mesh the short way, and
+// two primitives whose boxes are apart without GJK (an arm's cylinder near the table's box
+// passes the world-axis box test in many poses that its own box does not).
 bool fclTouch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  if (a.getObjectType() == fcl::OT_GEOM && b.getObjectType() == fcl::OT_GEOM)
+    if (const auto box_a = primitiveBox(a))
+      if (const auto box_b = primitiveBox(b); box_b && !box_a->overlap(*box_b)) return false;
   const fcl::CollisionObjectd* mesh = &a;
   const fcl::CollisionObjectd* other = &b;
   if (other->getObjectType() == fcl::OT_BVH) std::swap(mesh, other);
