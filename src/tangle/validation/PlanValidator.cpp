@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -525,47 +526,57 @@ class Validator {
   }
 
   // Every state between waypoints at the resolution: collision-free. Long plans are replayed
-  // in pieces of whole segments at once, each piece with kinematics and a collision model of
-  // its own; what they find is reported in the plan's order, as one replay would.
+  // in pieces of whole segments, several per thread, each thread with kinematics and a
+  // collision model of its own taking the next piece when done (a piece where the object
+  // passes the fixture costs many times one where the arms move in the open); what they find
+  // is reported in the plan's order, as one replay would.
   void replay() {
     const std::size_t segments = plan_.segments.size();
     std::size_t waypoints = 0;
     for (const auto& seg : plan_.segments) waypoints += seg.waypoints.size();
-    // Pieces of about equal numbers of waypoints; a short plan is one piece.
+    // A short plan is one piece; a long one about eight a thread, of equal numbers of waypoints.
     const std::size_t threads = waypoints < 400 ? 1 : std::min(segments, s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
+    const std::size_t wanted = threads == 1 ? 1 : std::min(segments, 8 * threads);
     std::vector<std::size_t> cuts{0};
     for (std::size_t i = 0, count = 0; i < segments; ++i) {
       count += plan_.segments[i].waypoints.size();
-      if (count * threads >= waypoints * cuts.size() && cuts.size() < threads && i + 1 < segments) cuts.push_back(i + 1);
+      if (count * wanted >= waypoints * cuts.size() && cuts.size() < wanted && i + 1 < segments) cuts.push_back(i + 1);
     }
     cuts.push_back(segments);
     const std::size_t pieces = cuts.size() - 1;
     struct Piece {
       std::vector<Violation> found;
       std::size_t states = 0;
-      std::exception_ptr error;
     };
     std::vector<Piece> results(pieces);
-    auto run = [&](std::size_t p) {
+    std::vector<std::exception_ptr> errors(threads);
+    std::atomic<std::size_t> next{0};
+    auto work = [&](UrdfKinematics& kinematics, ReplayCollision& collision, std::vector<geometry::Pose>& scratch) {
+      for (std::size_t p; (p = next.fetch_add(1)) < pieces;)
+        results[p].states = replaySegments(cuts[p], cuts[p + 1], kinematics, collision, scratch, results[p].found);
+    };
+    auto run = [&](std::size_t t) {
       try {
-        if (p == 0) {
-          results[p].states = replaySegments(cuts[p], cuts[p + 1], kinematics_, collision_, every_link_pose_, results[p].found);
+        if (t == 0) {
+          work(kinematics_, collision_, every_link_pose_);
           return;
         }
         UrdfKinematics kinematics(model_->urdfFile(), variableNames(*model_), model_->jointLimitsFile());
         ReplayCollision collision(*model_, kinematics, *problem_.scene, s_.mesh_tolerance);
         std::vector<geometry::Pose> scratch;
-        results[p].states = replaySegments(cuts[p], cuts[p + 1], kinematics, collision, scratch, results[p].found);
+        work(kinematics, collision, scratch);
       } catch (...) {
-        results[p].error = std::current_exception();
+        errors[t] = std::current_exception();
+        next = pieces;  // the others stop at their next piece
       }
     };
     std::vector<std::thread> pool;
-    for (std::size_t p = 1; p < pieces; ++p) pool.emplace_back(run, p);
+    for (std::size_t t = 1; t < std::min(threads, pieces); ++t) pool.emplace_back(run, t);
     run(0);
     for (auto& t : pool) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
     for (const auto& r : results) {
-      if (r.error) std::rethrow_exception(r.error);
       report_.states_checked += r.states;
       for (const auto& v : r.found) add(v.time, v.kind, v.message);
     }
