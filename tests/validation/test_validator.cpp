@@ -614,3 +614,59 @@ TEST(Validator, GraspsHoldTheirObjectsAndOnesOffTheWireAreRejected) {
   const auto r = check(p);
   EXPECT_TRUE(has(r, "squeeze", from, to) || has(r, "no_contact", from, to)) << list(r);
 }
+
+// The replay skips the object's test against an obstacle it was measured apart from while it
+// has moved less than that gap: along slow straight walks of the ring, turning as it goes, from
+// a few centimetres off the card through it and out (steps of 0.2 and 1 mm), the answers at
+// every pose are those of a replay that forgets every pose before, contacts included.
+TEST(Validator, ItsObjectChecksSkippedByAGapAnswerAsCheckingEveryPose) {
+  const auto& problem = takeout().problem;
+  const auto model = takeout().model;
+  std::vector<std::string> names;
+  for (const auto& v : model->variables()) names.push_back(v.name);
+  validation::UrdfKinematics kdl(model->urdfFile(), names);
+  const validation::ValidationSettings settings;
+  validation::ReplayCollision walking(*model, kdl, *problem.scene, settings.mesh_tolerance);
+  validation::ReplayCollision forgetting(*model, kdl, *problem.scene, settings.mesh_tolerance);
+  std::vector<geometry::Pose> poses;
+  std::vector<int> all(kdl.linkCount());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  kdl.linkPoses(model->withState("tucked", model->withState("home", model->neutral())), model->rootPose(), all, poses);
+  for (auto* r : {&walking, &forgetting}) {
+    r->setLinkPoses(poses);
+    r->setObjectTouchable({});
+  }
+  const geometry::Pose card = problem.scene->referencePose();
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t contacts = 0, changes = 0, steps = 0;
+  for (int walk = 0; walk < 12; ++walk) {
+    const Eigen::Vector3d aim(0.05 * u(rng), 0.03 * u(rng), 0.0);
+    const Eigen::Vector3d heading = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 1.0).normalized();
+    const double step = walk % 2 == 0 ? 2e-4 : 1e-3;
+    const int n = static_cast<int>(0.12 / step);
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    Eigen::Quaterniond turn = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized());
+    bool before = false;
+    for (int k = 0; k <= n; ++k, ++steps) {
+      const Eigen::Vector3d p = aim + (k * step - 0.06) * heading;
+      turn = (turn * Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * step, axis))).normalized();  // 2 mrad a mm
+      const geometry::Pose ring = card * geometry::makePose(p, turn);
+      walking.setObjectPose(ring);
+      forgetting.forgetPoses();
+      forgetting.setObjectPose(ring);
+      const auto a = walking.firstContact();
+      const auto b = forgetting.firstContact();
+      ASSERT_EQ(a.has_value(), b.has_value()) << "walk " << walk << " step " << k;
+      if (a) {
+        EXPECT_EQ(a->a + "-" + a->b, b->a + "-" + b->b) << "walk " << walk << " step " << k;
+      }
+      contacts += a.has_value();
+      changes += k > 0 && a.has_value() != before;
+      before = a.has_value();
+    }
+  }
+  EXPECT_GT(contacts, steps / 10) << "the walks should touch the card";
+  EXPECT_LT(contacts, steps * 9 / 10) << "and be apart from it";
+  EXPECT_GE(changes, 12u) << "the walks should enter and leave contact";
+}

@@ -307,6 +307,33 @@ struct ReplayCollision::Impl {
   mutable std::vector<Eigen::Vector3d> object_vertices;         // the object's mesh at its pose
   mutable bool vertices_current = false;
   mutable std::optional<std::pair<geometry::Pose, std::optional<std::string>>> object_checked;  // a pose and the obstacle it touches
+  // Per obstacle near the object: a pose where the object was apart from it, and by at least
+  // how much. At a pose where no point of the object is that far from where it was there, it is
+  // still apart, unchecked (the object carried past a fixture moves a fraction of a millimetre
+  // a state, and there the mesh test is most of the replay's time).
+  struct Clearance {
+    geometry::Pose pose;
+    double apart = 0.0;
+    std::size_t used = 0;   // poses it answered
+    std::size_t wait = 0;   // poses to check before measuring again, after one that answered none
+    std::size_t backoff = 1;
+  };
+  mutable std::vector<Clearance> clearance;  // by obstacle
+  double object_reach = 0.0;  // no point of the object is farther from its origin
+
+  // The object's pose at `pose` moves no point of it more than this from where `c` saw it.
+  double travelSince(const Clearance& c, const geometry::Pose& pose) const {
+    return (pose.translation() - c.pose.translation()).norm() + geometry::rotationAngle(c.pose, pose) * object_reach;
+  }
+  // A lower bound on the gap between the object and obstacle `o`, which do not touch: FCL's
+  // distance with pairs of bounding volumes left out when they cannot bring it below 1/1.25 of
+  // the nearest found (its rel_err; abs_err so large that only rel_err decides).
+  double gapBound(const Body& o) const {
+    fcl::DistanceRequestd request(false, false, 0.25, 1.0);
+    fcl::DistanceResultd result;
+    fcl::distance(object.object.get(), o.object.get(), request, result);
+    return result.min_distance > 0.0 ? result.min_distance / 1.25 : 0.0;
+  }
 
   Body makeBody(const std::string& name, const collision::Shape& shape, double tolerance) {
     Body b;
@@ -435,7 +462,12 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
   }
   I.object = I.makeBody(scene.object.name, scene.object.shape.shape, mesh_tolerance);
   if (!I.object.mesh) I.object.mesh = collision::surfaceMesh(scene.object.shape.shape);
-  for (const auto& v : I.object.mesh->vertices) I.object_box.extend(v);
+  for (const auto& v : I.object.mesh->vertices) {
+    I.object_box.extend(v);
+    I.object_reach = std::max(I.object_reach, v.norm());
+  }
+  I.object_reach = std::max(I.object_reach, collision::boundingRadius(scene.object.shape.shape)) + mesh_tolerance;
+  I.clearance.assign(I.obstacles.size(), {});
   I.object_box.extend(I.object_box.min() - Eigen::Vector3d::Constant(mesh_tolerance));
   I.object_box.extend(I.object_box.max() + Eigen::Vector3d::Constant(mesh_tolerance));
 }
@@ -449,6 +481,11 @@ void ReplayCollision::setLinkPoses(const std::vector<geometry::Pose>& poses) {
 void ReplayCollision::setObjectPose(const geometry::Pose& pose) {
   Impl::place(impl_->object, pose);
   impl_->vertices_current = false;
+}
+
+void ReplayCollision::forgetPoses() {
+  impl_->object_checked.reset();
+  impl_->clearance.assign(impl_->obstacles.size(), {});
 }
 
 void ReplayCollision::setObjectTouchable(const std::vector<std::string>& links) {
@@ -466,11 +503,32 @@ std::optional<ReplayContact> ReplayCollision::firstContact() const {
   // checked once, not at every state of the arms' moves.
   if (!I.object_checked || I.object_checked->first.matrix() != I.object.pose.matrix()) {
     std::optional<std::string> hit;
-    for (const auto& o : I.obstacles)
+    for (std::size_t i = 0; i < I.obstacles.size(); ++i) {
+      const auto& o = I.obstacles[i];
+      auto& c = I.clearance[i];
+      if (c.apart > 0.0 && I.travelSince(c, I.object.pose) < c.apart) {
+        ++c.used;
+        continue;
+      }
       if (Impl::touch(I.object, o)) {
         hit = o.name;
         break;
       }
+      // Near (their boxes meet), apart: measure by how much, unless the last measure answered
+      // no pose (the gap as small as a state's move), then only after a few poses more.
+      if (!I.object.object->getAABB().overlap(o.object->getAABB())) continue;
+      const bool answered = c.used > 0;
+      c.apart = 0.0;
+      if (c.wait > 0) {
+        --c.wait;
+        continue;
+      }
+      c.backoff = answered ? 1 : std::min<std::size_t>(2 * c.backoff, 64);
+      c.wait = answered ? 0 : c.backoff;
+      c.pose = I.object.pose;
+      c.apart = I.gapBound(o);
+      c.used = 0;
+    }
     I.object_checked = std::pair{I.object.pose, hit};
   }
   if (I.object_checked->second) return ReplayContact{I.object.name, *I.object_checked->second};

@@ -52,8 +52,13 @@ class ReplayCollision {
   /// \brief The links the object may touch now (a holding or closing gripper's).
   void setObjectTouchable(const std::vector<std::string>& links);
 
-  /// \brief The first pair in contact that may not touch, or nothing.
+  /// \brief The first pair in contact that may not touch, or nothing. The object's pairs with
+  ///        the obstacles are not tested again while it has moved less than a gap measured at an
+  ///        earlier pose (the answer is the same: it cannot have reached the obstacle).
   [[nodiscard]] std::optional<ReplayContact> firstContact() const;
+  /// \brief Forgets the poses seen before (the gaps measured, the last pose's answer): the
+  ///        next firstContact() tests every pair.
+  void forgetPoses();
   /// \brief Separation of a link's collision bodies from the object (<= 0 touching; infinity
   ///        for a link without bodies), whatever may touch.
   [[nodiscard]] double distanceToObject(const std::string& link) const;
