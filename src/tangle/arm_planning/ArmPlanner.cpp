@@ -174,7 +174,10 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
       if (!checkMotion(path[i - 1], path[i], settings_.certify_resolution)) return false;
     return true;
   };
-  if (checkMotion(start, goal) && certified({start, goal})) {
+  // The straight motion first, checked once at the finer of the two resolutions: a path of
+  // one motion needs no other check.
+  const double finest = settings_.certify_resolution > 0 ? std::min(settings_.resolution, settings_.certify_resolution) : settings_.resolution;
+  if (checkMotion(start, goal, finest)) {
     r.path = {start, goal};
   } else {
     // Continuous joints: one turn either side of both ends (IK may put them anywhere).
