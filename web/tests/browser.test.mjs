@@ -230,11 +230,36 @@ try {
     check(far.shown && !near.shown, `the ring has a halo when small (${far.pixels.toFixed(0)} px: ${far.shown}), none close up (${near.pixels.toFixed(0)} px: ${near.shown})`);
   }
 
+  // Click on Plan to playing against `tangle plan` + `tangle validate` on the command line,
+  // TakeOut, seed 1, lazy, both on every core: interleaved pairs, the medians and the median of
+  // the pairs' ratios reported (not asserted: CI machines are loaded).
+  {
+    const pairs = [], file = join(work, 'takeout-cli.json');
+    for (let i = 0; i < 5; ++i) {
+      await page.evaluate(() => { window.tangle.pause(); window.tangle.lastAnswer = null; });
+      const t0 = performance.now();
+      await page.click('#plan');
+      await page.waitForFunction(() => window.tangle.lastAnswer && window.tangle.state().playing, null, { timeout: 300000, polling: 10 });
+      const pageS = (performance.now() - t0) / 1000;
+      const t1 = performance.now();
+      execFileSync(tangle, ['plan', 'takeout', '-o', file, '--seed', '1', '-q']);
+      execFileSync(tangle, ['validate', 'takeout', file]);
+      pairs.push({ page: pageS, cli: (performance.now() - t1) / 1000 });
+    }
+    const median = (xs) => { const v = [...xs].sort((a, b) => a - b); return v.length % 2 ? v[(v.length - 1) >> 1] : 0.5 * (v[v.length / 2 - 1] + v[v.length / 2]); };
+    const answer = await page.evaluate(() => window.tangle.lastAnswer);
+    check(answer && answer.valid && answer.seed === 1, `TakeOut planned from the page ${pairs.length} times, valid, seed ${answer?.seed}`);
+    console.log(`info click on Plan to playing, TakeOut: median ${median(pairs.map((p) => p.page)).toFixed(2)} s; tangle plan + validate: median ` +
+                `${median(pairs.map((p) => p.cli)).toFixed(2)} s; page/CLI median of ${pairs.length} interleaved pairs ${median(pairs.map((p) => p.page / p.cli)).toFixed(2)} ` +
+                `(${pairs.map((p) => `${p.page.toFixed(2)}/${p.cli.toFixed(2)}`).join(', ')})`);
+  }
+
   // Progress while planning, and Cancel: CenterHook with the paper's strategy takes a while.
   await page.selectOption('#problem', 'center_hook');
   await page.selectOption('#strategy', 'paper');
   await page.fill('#seed', '2');
   await page.waitForTimeout(300);
+  await page.evaluate(() => { window.tangle.lastProgress = null; });  // what the plans before left
   await page.click('#plan');
   const progressing = await page.waitForFunction(() => { const p = window.tangle.lastProgress; return p && p.running && p.lines > 0 ? p : null; }, null, { timeout: 120000 })
     .then((h) => h.jsonValue()).catch(() => null);

@@ -60,9 +60,15 @@ T optionalField(const json& body, const std::string& field, T fallback) {
   }
 }
 
+// Answers are sent as they are: httplib compresses the exact types "application/json" and
+// "application/javascript" (Brotli first, which Chromium asks for) and a loopback connection
+// gains nothing from it: Brotli of a 2 MB plan answer took 1.7 s of the server's CPU, of the
+// 0.6 MB page bundle 0.8 s. With the charset named, the type is not on httplib's list.
+constexpr const char* kJson = "application/json; charset=utf-8";
+
 void reply(httplib::Response& res, int status, const json& j) {
   res.status = status;
-  res.set_content(j.dump(), "application/json");
+  res.set_content(j.dump(), kJson);
 }
 
 // 128 random bits as hex: the page's proof that it came from this server.
@@ -246,6 +252,8 @@ struct ViewerServer::Impl {
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
     });
     if (!http.set_mount_point("/", settings.web_dir.string())) throw std::runtime_error("cannot serve " + settings.web_dir.string());
+    http.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");  // not compressed (kJson)
+    http.set_file_extension_and_mimetype_mapping("json", kJson);
     http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) { return screen(req, res); });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (!res.body.empty()) return;
