@@ -88,6 +88,7 @@ struct PlanOptions {
   double grow_time = object_planning::QuerySettings{}.grow_time;
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
   bool quiet = false;
+  bool explain = false;
 };
 
 struct ValidateOptions {
@@ -227,6 +228,7 @@ void runPlan(const PlanOptions& o) {
   };
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings, progress);
   const auto& st = r.plan.stats;
+  if (o.explain) std::printf("what level 2 tried:\n%s", manipulation::explainAttempts(r.attempts).c_str());
   if (!r.success()) {
     std::fprintf(stderr, "error: %s: no plan (%s): %s [%.2f s, %zu arm planning calls, %zu backtracks]\n", problem.name.c_str(),
                  manipulation::toString(r.status), r.reason.c_str(), st.total_time_s, st.arm_planner_calls, st.backtracks);
@@ -312,6 +314,9 @@ void addPlanCommands(CLI::App& app) {
   addThreadsOption(plan, p.threads);
   addGrowTimeOption(plan, p.grow_time);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
+  plan->add_flag("--explain", p.explain,
+                 "print what level 2 tried, by take-over state: how many grasps hold the object there and how far, what stops the others, "
+                 "each take-over planned and why one failed");
   plan->callback([] { runPlan(p); });
 
   static ValidateOptions v;

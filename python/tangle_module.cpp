@@ -185,6 +185,18 @@ PYBIND11_MODULE(_tangle, m) {
       .def_readonly("reason", &manipulation::ManipulationResult::reason)
       .def_readonly("plan", &manipulation::ManipulationResult::plan)
       .def_property_readonly("valid", [](const manipulation::ManipulationResult& r) { return r.success() && r.validation.valid(); })
+      .def_property_readonly(
+          "attempts",
+          [](const manipulation::ManipulationResult& r) {
+            py::list out;
+            for (const auto& a : r.attempts)
+              out.append(py::dict(py::arg("object_path") = a.object_path, py::arg("kind") = a.kind, py::arg("arm") = a.arm, py::arg("grasp") = a.grasp,
+                                  py::arg("at") = a.at, py::arg("reach") = a.reach, py::arg("ok") = a.ok, py::arg("reason") = a.reason));
+            return out;
+          },
+          "what level 2 tried, in order: dicts of object_path, kind (follow, let_go, take_over, confirm, finish), arm, grasp, at, reach, ok, reason")
+      .def("explain", [](const manipulation::ManipulationResult& r) { return manipulation::explainAttempts(r.attempts); },
+           "the attempts as text (tangle plan --explain)")
       .def("__bool__", &manipulation::ManipulationResult::success)
       .def("__repr__", [](const manipulation::ManipulationResult& r) {
         return std::string("<tangle.PlanResult ") + manipulation::toString(r.status) + (r.reason.empty() ? "" : ": " + r.reason) + ">";

@@ -67,6 +67,30 @@ def test_a_plan_validates_and_reads_as_arrays(takeout, tmp_path):
     assert all(len(pt["accelerations"]) == len(trajectory["joint_names"]) for pt in trajectory["points"])
 
 
+def test_the_attempts_say_why_grasps_were_not_taken(takeout):
+    result = tangle.plan(takeout, seed=1)
+    assert result.success, result.reason
+    attempts = result.attempts
+    kinds = {a["kind"] for a in attempts}
+    assert {"follow", "take_over", "finish"} <= kinds
+    # The take-overs that worked and were kept are the plan's grasps: as many, in its order
+    # among them (a failed or backtracked one says why, or was left for an earlier choice).
+    taken = [a for a in attempts if a["kind"] == "take_over" and a["ok"]]
+    sequence = result.plan.stats["grasp_sequence"]
+    assert len(taken) >= len(sequence)
+    names = [f'{a["arm"]}:{a["grasp"]}@{a["at"]}' for a in taken]
+    it = iter(names)
+    assert all(step in it for step in sequence), (sequence, names)
+    for a in attempts:
+        if a["kind"] == "take_over" and not a["ok"]:
+            assert a["reason"], a
+        if a["kind"] == "follow" and a["reach"] == a["at"]:
+            assert a["reason"], a  # why a grasp cannot even hold the object there
+    assert any(a["kind"] == "follow" and not a["ok"] for a in attempts)
+    text = result.explain()
+    assert "takes over" in text and "follows 24 grasps" in text, text[:500]
+
+
 def test_the_timing_keeps_to_the_limits_and_velocities_are_continuous(takeout):
     result = tangle.plan(takeout, seed=1)
     assert result.valid, result.reason

@@ -37,12 +37,20 @@ class ScriptedSpace final : public SearchSpace {
     const auto it = lengths_.find({arm, grasp, at});
     return it == lengths_.end() ? 0 : it->second;
   }
-  bool canLetGo(const SearchNode&, std::size_t at) override { return !stuck_.contains(at); }
+  bool canLetGo(const SearchNode&, std::size_t at) override {
+    last_failure_ = "scripted: cannot let go at " + std::to_string(at);
+    return !stuck_.contains(at);
+  }
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     planned.push_back({c.arm, c.grasp, c.at});
+    last_failure_ = "scripted: arm " + std::to_string(c.arm) + " grasp " + std::to_string(c.grasp) + " fails at " + std::to_string(c.at);
     if (failing_.contains({c.arm, c.grasp, c.at})) return std::nullopt;
     if (from.arm >= 0 && stuck_.contains(c.at)) return std::nullopt;  // the old arm cannot let go
     return ++nodes_;
+  }
+  std::string lastFailure() const override { return last_failure_; }
+  std::string followReason(const SearchNode&, int arm, std::size_t grasp, std::size_t at) const override {
+    return lengths_.contains({arm, grasp, at}) ? "scripted" : "not scripted";
   }
   bool finish(const SearchNode&) override {
     ++finished;
@@ -69,6 +77,7 @@ class ScriptedSpace final : public SearchSpace {
   std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
   std::set<std::size_t> stuck_;
   std::size_t nodes_ = 0;
+  std::string last_failure_;
 };
 
 std::vector<std::tuple<int, std::size_t, std::size_t>> holds(const SearchResult& r) {
@@ -127,6 +136,45 @@ TEST(Search, AFailedTakeOverMovesOnToTheNextCandidate) {
   ASSERT_TRUE(r.success()) << r.reason;
   EXPECT_EQ(holds(r), (std::vector<std::tuple<int, std::size_t, std::size_t>>{{1, 0, 0}}));
   EXPECT_EQ(r.backtracks, 0u) << "a failed plan is not a dead end below a choice";
+}
+
+// Every attempt is kept, in order, with the space's reason when it failed: each follow asked
+// (what it carries, whether it progresses), the failed take-over and the one that worked, the
+// let-go check where the holding arm is stuck, the release at the goal.
+TEST(Search, EveryAttemptIsKeptWithTheSpacesReason) {
+  ScriptedSpace space(20);
+  space.follows(0, 0, 0, 10);
+  space.follows(0, 1, 0, 10);
+  space.failsToPlan(0, 0, 0);    // the first take-over fails, the second works
+  space.follows(1, 0, 9, 11);
+  space.cannotLetGoAt(9);        // arm 0 is stuck at its last state
+  space.follows(1, 2, 6, 14);    // an earlier point: arm 1 takes it to the goal
+  SearchSettings settings;
+  settings.earlier_handover_points = 2;  // 9, then 6 and 3
+  const auto r = searchGrasps(space, settings);
+  ASSERT_TRUE(r.success()) << r.reason;
+  std::size_t follows = 0;
+  std::vector<std::tuple<AttemptKind, int, std::size_t, std::size_t, bool>> others;
+  std::vector<std::string> reasons;
+  for (const auto& a : r.attempts) {
+    if (a.kind == AttemptKind::Follow) {
+      ++follows;
+      EXPECT_EQ(a.reason, a.reach > a.at ? "scripted" : "not scripted") << a.arm << " " << a.grasp << " " << a.at;
+      EXPECT_EQ(a.ok, a.reach > a.at) << "every scripted follow here carries past the holder's reach";
+      continue;
+    }
+    others.emplace_back(a.kind, a.arm, a.grasp, a.at, a.ok);
+    reasons.push_back(a.reason);
+  }
+  EXPECT_EQ(follows, r.follows);
+  EXPECT_FALSE(std::any_of(r.attempts.begin(), r.attempts.end(), [](const Attempt& a) { return a.kind == AttemptKind::Follow && a.at == 9; }))
+      << "no follow where the holding arm cannot let go";
+  const std::vector<std::tuple<AttemptKind, int, std::size_t, std::size_t, bool>> expected{
+      {AttemptKind::TakeOver, 0, 0, 0, false}, {AttemptKind::TakeOver, 0, 1, 0, true}, {AttemptKind::LetGo, 0, 1, 9, false},
+      {AttemptKind::TakeOver, 1, 2, 6, true}, {AttemptKind::Finish, 1, 2, 19, true}};
+  EXPECT_EQ(others, expected);
+  EXPECT_EQ(reasons, (std::vector<std::string>{"scripted: arm 0 grasp 0 fails at 0", "", "scripted: cannot let go at 9", "", ""}));
+  EXPECT_STREQ(toString(AttemptKind::LetGo), "let_go");
 }
 
 TEST(Search, OnlyGraspsThatCarryPastTheOldReachAreCandidates) {

@@ -10,6 +10,7 @@
 #include <deque>
 #include <cstdio>
 #include <map>
+#include <regex>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -209,6 +210,7 @@ class HandoverSpace final : public SearchSpace {
     if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
     auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
       report(format("  %s %s at state %zu%s: %s", info.group.c_str(), grasp.name.c_str(), c.at, put_down ? " (put down)" : "", why.c_str()));
+      last_failure_ = why;
       auto& known = failed_take_overs_[c.at];
       ++known.first;
       known.second = why;
@@ -416,13 +418,15 @@ class HandoverSpace final : public SearchSpace {
     std::vector<plan::Segment> segments;
     auto release = fingerSegment(plan::SegmentKind::Release, info, q, openings_, {});
     if (!release) {
-      report("  at the goal the fingers of " + info.group + " cannot open without touching something");
+      last_failure_ = "at the goal the fingers of " + info.group + " cannot open without touching something";
+      report("  " + last_failure_);
       return false;
     }
     segments.push_back(std::move(*release));
     const auto retreat = backOff(info.group, q, robot::groupValues(group, q));
     if (!retreat.success()) {
-      report("  at the goal " + info.group + " cannot back off: " + retreat.reason);
+      last_failure_ = "at the goal " + info.group + " cannot back off: " + retreat.reason;
+      report("  " + last_failure_);
       return false;
     }
     segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
@@ -440,8 +444,8 @@ class HandoverSpace final : public SearchSpace {
       arm_planning::ArmPlanner planner(collision_, job.group, job.rest, settings_.arm);
       for (std::size_t i = 1; i < job.path.size() && ok; ++i) ok = planner.checkMotion(job.path[i - 1], job.path[i], settings_.arm.certify_resolution);
       if (!ok) {
-        report(format("  %s at state %zu: an arm path of its take-over grazes an obstacle between its checked states (certified at %.1f mm)",
-                      grasps_.grasps[node.grasp].name.c_str(), node.at, settings_.arm.certify_resolution * 1e3));
+        last_failure_ = format("an arm path of its take-over grazes an obstacle between its checked states (certified at %.1f mm)", settings_.arm.certify_resolution * 1e3);
+        report(format("  %s at state %zu: %s", grasps_.grasps[node.grasp].name.c_str(), node.at, last_failure_.c_str()));
         break;
       }
     }
@@ -452,7 +456,10 @@ class HandoverSpace final : public SearchSpace {
   bool canLetGo(const SearchNode& node, std::size_t at) override {
     if (at > lastHeld(node)) return true;  // carried there first: the take-over finds out
     const auto key = std::make_pair(node.id, at);
-    if (const auto it = let_go_.find(key); it != let_go_.end()) return it->second;
+    if (const auto it = let_go_.find(key); it != let_go_.end()) {
+      last_failure_ = let_go_why_[key];
+      return it->second;
+    }
     // The object stays where it is (the new hand will hold it there); the old hand opens to one
     // of its openings and backs off with the other arms tucked. The new hand, once there, only
     // adds obstacles, so when this fails every take-over at `at` fails.
@@ -460,13 +467,18 @@ class HandoverSpace final : public SearchSpace {
     const auto& group = model_->group(info.group);
     const geometry::Pose saved = resting_;
     bool can = false;
+    std::string why = "its fingers cannot open without touching something";
     for (double opening : openings_) {
       Eigen::VectorXd q = stateAt(node, at);
       setHolds({}, path_[at]);
       if (!fingerSegment(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
-      if ((can = backOff(info.group, q, robot::groupValues(group, q)).success())) break;
+      const auto back = backOff(info.group, q, robot::groupValues(group, q));
+      if ((can = back.success())) break;
+      why = "the hand cannot back off: " + back.reason;
     }
     resting_ = saved;
+    let_go_why_[key] = can ? std::string() : why;
+    last_failure_ = let_go_why_[key];
     if (!can) report(format("  %s cannot let go and back off at state %zu: no handover there", info.group.c_str(), at));
     let_go_.emplace(key, can);
     return can;
@@ -475,6 +487,12 @@ class HandoverSpace final : public SearchSpace {
   void noCandidates(const SearchNode& node, std::size_t at, std::size_t best) override {
     report(format("  no grasp takes the object at state %zu and carries it past state %zu (farthest: %s)", at, node.reach - (node.reach > 0),
                   best > 0 ? std::to_string(best - 1).c_str() : "none holds it there"));
+  }
+
+  std::string lastFailure() const override { return last_failure_; }
+  std::string followReason(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) const override {
+    const auto it = follows_.find(std::make_tuple(from.id, arm, grasp, at));
+    return it == follows_.end() ? std::string() : it->second.reason;
   }
 
   std::string blockedAt(std::size_t state) const override {
@@ -900,6 +918,8 @@ class HandoverSpace final : public SearchSpace {
   };
   std::vector<std::pair<ArmCall, std::vector<Eigen::VectorXd>>> arm_calls_;  // planArm's successes, and the paths found
   std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
+  std::map<std::pair<std::size_t, std::size_t>, std::string> let_go_why_;  // (node, state) -> why not
+  std::string last_failure_;  // why the last take-over, let-go check, confirmation or finish failed
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   geometry::Pose resting_ = geometry::Pose::Identity();
   Clock::time_point deadline_ = Clock::time_point::max();
@@ -921,6 +941,70 @@ std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::Robo
                                                const ManipulationSettings& settings, plan::PlanStats& stats) {
   static const ProgressFn quiet;
   return std::make_unique<HandoverSpace>(std::move(model), problem, grasps, std::move(path), settings, quiet, stats);
+}
+
+namespace {
+
+// A follow's stop without its state number, so that grasps stopped alike count together.
+std::string stopCause(const std::string& reason) {
+  static const std::regex numbered("^state [0-9]+(: | )");
+  std::string cause = std::regex_replace(reason, numbered, "");
+  if (cause.rfind("is out of reach", 0) == 0) return "out of reach";
+  if (cause.rfind("needs a joint jump", 0) == 0) return "a joint jump";
+  return cause.empty() ? "no reason given" : cause;
+}
+
+}  // namespace
+
+std::string explainAttempts(const std::vector<SearchAttempt>& attempts) {
+  std::string out;
+  std::size_t path = 0;
+  for (std::size_t i = 0; i < attempts.size();) {
+    const auto& a = attempts[i];
+    if (a.object_path != path) {
+      path = a.object_path;
+      out += format("object path %zu:\n", path);
+    }
+    if (a.kind != "follow") {
+      std::string what;
+      if (a.kind == "take_over") what = format("%s %s takes over (to carry it to state %zu)", a.arm.c_str(), a.grasp.c_str(), a.reach - (a.reach > 0));
+      else if (a.kind == "confirm") what = format("%s %s: its take-over's arm paths certified", a.arm.c_str(), a.grasp.c_str());
+      else if (a.kind == "let_go") what = format("%s, holding with %s, lets go and backs off", a.arm.c_str(), a.grasp.c_str());
+      else what = format("%s lets go at the goal and backs off", a.arm.c_str());
+      out += format("  at state %zu: %s: %s\n", a.at, what.c_str(), a.ok ? "ok" : ("FAILED: " + (a.reason.empty() ? std::string("no reason given") : a.reason)).c_str());
+      ++i;
+      continue;
+    }
+    // The follows of one arm at one take-over state, together.
+    std::size_t n = 0, hold = 0, on = 0;
+    const SearchAttempt* farthest = nullptr;
+    std::map<std::string, std::size_t> causes;
+    std::size_t j = i;
+    for (; j < attempts.size() && attempts[j].kind == "follow" && attempts[j].object_path == a.object_path && attempts[j].at == a.at && attempts[j].arm == a.arm; ++j) {
+      const auto& f = attempts[j];
+      ++n;
+      if (f.reach > f.at) ++hold;
+      else ++causes[stopCause(f.reason)];
+      if (f.ok) ++on;
+      if (f.reach > f.at && (farthest == nullptr || f.reach > farthest->reach)) farthest = &f;
+    }
+    out += format("  at state %zu: %s follows %zu grasps: %zu hold the object, %zu carry it past the holding grasp", a.at, a.arm.c_str(), n, hold, on);
+    if (farthest != nullptr) out += format(" (the farthest: %s to state %zu; then %s)", farthest->grasp.c_str(), farthest->reach - 1, stopCause(farthest->reason).c_str());
+    if (!causes.empty()) {
+      std::vector<std::pair<std::size_t, std::string>> ranked;
+      for (const auto& [cause, count] : causes) ranked.emplace_back(count, cause);
+      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+      out += format("; %zu cannot hold it:", n - hold);
+      std::size_t shown = 0;
+      for (std::size_t k = 0; k < ranked.size() && k < 3; ++k, ++shown) out += format("%s %zu %s", k ? "," : "", ranked[k].first, ranked[k].second.c_str());
+      std::size_t rest = 0;
+      for (std::size_t k = shown; k < ranked.size(); ++k) rest += ranked[k].first;
+      if (rest > 0) out += format(", %zu for other reasons", rest);
+    }
+    out += "\n";
+    i = j;
+  }
+  return out;
 }
 
 ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
@@ -1330,6 +1414,9 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     space->setDeadline(deadline + std::chrono::milliseconds(2));
     const std::size_t grasps_searched = all.grasps.size();
     found = searchGrasps(*space, search);
+    for (const auto& a : found.attempts)
+      result.attempts.push_back({tried.size(), toString(a.kind), robot::grippingArms(*model)[static_cast<std::size_t>(a.arm)].group,
+                                 all.grasps[a.grasp].name, a.at, a.reach, a.ok, a.reason});
     plan.stats.backtracks += found.backtracks;
     report(format("grasp search on path %zu: %zu take-overs, at most %zu in a row without progress", tried.size(), found.take_overs, found.longest_stall));
     if (found.success()) break;

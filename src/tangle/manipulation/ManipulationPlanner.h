@@ -120,13 +120,32 @@ std::size_t viasPassed(const std::vector<geometry::Pose>& poses, const std::vect
 const char* toString(ManipulationStatus status);
 
 /// \brief A plan, or why there is none.
+/// \brief One attempt of level 2's search (SearchResult::attempts) by name: together, why each
+///        grasp was or was not taken (`tangle plan --explain`).
+struct SearchAttempt {
+  std::size_t object_path = 1;  ///< which of level 1's object paths the search was on (1: the first)
+  std::string kind;             ///< "follow", "let_go", "take_over", "confirm", "finish"
+  std::string arm;              ///< the arm's group: it follows, takes over, lets go or releases
+  std::string grasp;            ///< its grasp (the one it holds, for let_go and finish)
+  std::size_t at = 0;           ///< path state
+  std::size_t reach = 0;        ///< follow, take_over: the state the grasp carries the object to (exclusive)
+  bool ok = false;              ///< follow: it carries the object past the holding grasp; the rest: it worked
+  std::string reason;           ///< why it stopped or failed, when known
+};
+
 struct ManipulationResult {
   ManipulationStatus status = ManipulationStatus::NoGraspSequence;
   std::string reason;
+  std::vector<SearchAttempt> attempts;  ///< every attempt of the search, on each object path in turn
   plan::Plan plan;  ///< complete on success (and for InvalidPlan); its stats also on failure
   validation::ValidationReport validation;  ///< the validator's verdict, when settings.validate and a plan was found
   [[nodiscard]] bool success() const { return status == ManipulationStatus::Success; }
 };
+
+/// \brief The attempts as text for people, one line per take-over state and arm for its follows
+///        (how many grasps hold the object there, the farthest, what stops the others) and one
+///        per take-over, let-go check, confirmation and release (what failed and why).
+std::string explainAttempts(const std::vector<SearchAttempt>& attempts);
 
 /// \brief Progress messages for people ("handover at state 56: ...").
 using ProgressFn = std::function<void(const std::string&)>;

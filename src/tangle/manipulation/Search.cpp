@@ -25,6 +25,17 @@ const char* toString(SearchStatus status) {
   return "unknown";
 }
 
+const char* toString(AttemptKind kind) {
+  switch (kind) {
+    case AttemptKind::Follow: return "follow";
+    case AttemptKind::LetGo: return "let_go";
+    case AttemptKind::TakeOver: return "take_over";
+    case AttemptKind::Confirm: return "confirm";
+    case AttemptKind::Finish: return "finish";
+  }
+  return "unknown";
+}
+
 namespace {
 
 class Dfs {
@@ -68,7 +79,9 @@ class Dfs {
     }
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
-      if (space_.finish(node)) return true;
+      const bool done = space_.finish(node);
+      tried(AttemptKind::Finish, node.arm, node.grasp, node.reach - 1, node.reach, done);
+      if (done) return true;
       result_.chain.pop_back();
       return false;
     }
@@ -114,6 +127,7 @@ class Dfs {
       // strategy finds that out per grasp, after planning its approach.
       if (settings_.strategy == Strategy::Lazy && node.arm >= 0 && !space_.canLetGo(node, at)) {
         ++result_.no_let_go;
+        tried(AttemptKind::LetGo, node.arm, node.grasp, at, at, false);
         continue;
       }
       std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
@@ -128,6 +142,7 @@ class Dfs {
         if (timedOut()) break;
         ++result_.follows;
         const std::size_t length = space_.followLength(node, arm, g, at);
+        result_.attempts.push_back({AttemptKind::Follow, arm, g, at, at + length, length > 0 && at + length > node.reach, space_.followReason(node, arm, g, at)});
         if (length > 0) best = std::max(best, at + length);
         if (length > 0) holding.push_back({arm, g, at, at + length});
         // Only progress counts: the new grasp must carry the object past the old one's reach.
@@ -144,11 +159,14 @@ class Dfs {
           if (timedOut()) break;
           tookOver();
           const auto id = space_.takeOver(node, c);
+          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, id.has_value());
           if (id && c.reach > node.reach) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
         }
         for (const auto& child : planned) {
           if (timedOut()) break;
-          if (!space_.confirm(child)) continue;
+          const bool confirmed = space_.confirm(child);
+          tried(AttemptKind::Confirm, child.arm, child.grasp, child.at, child.reach, confirmed);
+          if (!confirmed) continue;
           if (expand(child)) return true;
           ++result_.backtracks;
         }
@@ -157,6 +175,7 @@ class Dfs {
           if (timedOut()) break;
           tookOver();
           const auto id = space_.takeOver(node, c);
+          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, id.has_value());
           if (!id) continue;
           if (expand({*id, c.arm, c.grasp, c.at, c.reach})) return true;
           ++result_.backtracks;
@@ -168,6 +187,10 @@ class Dfs {
   }
 
  private:
+  // An attempt other than a follow: when it failed, the space says why.
+  void tried(AttemptKind kind, int arm, std::size_t grasp, std::size_t at, std::size_t reach, bool ok) {
+    result_.attempts.push_back({kind, arm, grasp, at, reach, ok, ok ? std::string() : space_.lastFailure()});
+  }
   void tookOver() {
     ++result_.take_overs;
     result_.longest_stall = std::max(result_.longest_stall, ++since_progress_);

@@ -92,6 +92,33 @@ class SearchSpace {
   ///        `state` and no farther (out of reach, which link touched what, joint jumps);
   ///        empty when the space does not know.
   [[nodiscard]] virtual std::string blockedAt(std::size_t /*state*/) const { return {}; }
+  /// \brief For people: why the last takeOver(), canLetGo(), confirm() or finish() that failed
+  ///        did not work; empty when the space does not say.
+  [[nodiscard]] virtual std::string lastFailure() const { return {}; }
+  /// \brief For people: why the follow measured by followLength(from, arm, grasp, at) stopped
+  ///        where it did; empty when the space does not say.
+  [[nodiscard]] virtual std::string followReason(const SearchNode& /*from*/, int /*arm*/, std::size_t /*grasp*/, std::size_t /*at*/) const { return {}; }
+};
+
+/// \brief What a search attempt was: a grasp followed from a take-over state, the holding arm's
+///        check that it can let go there (lazy), a take-over planned, one confirmed (paper), the
+///        release at the goal.
+enum class AttemptKind { Follow, LetGo, TakeOver, Confirm, Finish };
+
+/// \brief "follow", "let_go", "take_over", "confirm", "finish".
+const char* toString(AttemptKind kind);
+
+/// \brief One thing the search tried, and what came of it: the failed attempts are why a
+///        grasp was not taken (`tangle plan --explain` prints them).
+struct Attempt {
+  AttemptKind kind = AttemptKind::Follow;
+  int arm = 0;            ///< the arm that follows, takes over, lets go or releases (space index)
+  std::size_t grasp = 0;  ///< its grasp (the held one for LetGo and Finish)
+  std::size_t at = 0;     ///< path state
+  std::size_t reach = 0;  ///< Follow, TakeOver: where the grasp carries the object (exclusive; `at`: not even there)
+  /// Follow: it carries the object past the holding grasp's reach (a candidate); the others: it worked.
+  bool ok = false;
+  std::string reason;     ///< the space's why, when it says (a follow's stop, a take-over's failure)
 };
 
 /// \brief Settings of the search.
@@ -139,6 +166,7 @@ struct SearchResult {
   std::size_t farthest = 0;       ///< the farthest path state any chain carried the object to (partial progress)
   std::size_t longest_stall = 0;  ///< most take-overs planned in a row without carrying the object farther
   bool stalled = false;           ///< stopped by SearchSettings::stall_take_overs
+  std::vector<Attempt> attempts;  ///< every follow, let-go check, take-over, confirmation and finish, in order
   [[nodiscard]] bool success() const { return status == SearchStatus::Success; }
 };
 
