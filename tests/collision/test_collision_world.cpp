@@ -336,6 +336,17 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
       {Sphere{0.012}, std::make_shared<fcl::Sphered>(0.012)},
       {Cylinder{0.008, 0.06}, std::make_shared<fcl::Cylinderd>(0.008, 0.06)},
       {Capsule{0.006, 0.04}, std::make_shared<fcl::Capsuled>(0.006, 0.04)}};
+  // fcl::collide's own answer for the two objects placed at the two poses.
+  auto fclAnswer = [](fcl::CollisionObjectd& a, const Pose& pa, fcl::CollisionObjectd& b, const Pose& pb) {
+    a.setTransform(pa.rotation(), pa.translation());
+    b.setTransform(pb.rotation(), pb.translation());
+    a.computeAABB();
+    b.computeAABB();
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(&a, &b, request, result);
+    return result.isCollision();
+  };
   std::mt19937 rng(41);
   std::uniform_real_distribution<double> coord(-0.07, 0.07), angle(-std::numbers::pi, std::numbers::pi);
   int touching = 0, apart = 0;
@@ -351,14 +362,7 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
         const Pose pose = turned(coord(rng) * 0.6, coord(rng) * 0.6, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
         world->setPose(m, mesh_pose);
         world->setPose(p, mesh_pose * pose);
-        om.setTransform(mesh_pose.rotation(), mesh_pose.translation());
-        op.setTransform((mesh_pose * pose).rotation(), (mesh_pose * pose).translation());
-        om.computeAABB();
-        op.computeAABB();
-        fcl::CollisionRequestd request;
-        fcl::CollisionResultd result;
-        fcl::collide(&om, &op, request, result);
-        const bool expected = result.isCollision();
+        const bool expected = fclAnswer(om, mesh_pose, op, mesh_pose * pose);
         EXPECT_EQ(world->collide(m, p), expected) << kindName(shape) << " trial " << trial;
         EXPECT_EQ(world->collide(p, m), expected) << kindName(shape) << " trial " << trial;
         (expected ? touching : apart) += 1;
@@ -376,14 +380,7 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
         const Pose pb = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
         world->setPose(a, pa);
         world->setPose(b, pb);
-        oa.setTransform(pa.rotation(), pa.translation());
-        ob.setTransform(pb.rotation(), pb.translation());
-        oa.computeAABB();
-        ob.computeAABB();
-        fcl::CollisionRequestd request;
-        fcl::CollisionResultd result;
-        fcl::collide(&oa, &ob, request, result);
-        const bool expected = result.isCollision();
+        const bool expected = fclAnswer(oa, pa, ob, pb);
         EXPECT_EQ(world->collide(a, b), expected) << kindName(primitives[i].first) << "-" << kindName(primitives[j].first) << " trial " << trial;
         (expected ? touching : apart) += 1;
       }
