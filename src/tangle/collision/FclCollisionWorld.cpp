@@ -44,9 +44,8 @@ Geometry makeGeometry(const Shape& shape) {
 }
 
 // A primitive against a mesh, as fcl::collide answers it, without what fcl::collide spends
-// first: the shape's OBBRSS about the mesh fitted by an eigen-decomposition of its corners at
-// every call (a fifth of following's time). The traversal's box tests read only the OBB half,
-// which for a primitive is its own box.
+// first: the shape's OBBRSS fitted by an eigen-decomposition of its corners at every call. The
+// traversal's box tests read only the OBB half, which for a primitive is its own box.
 template <class Primitive>
 bool primitiveTouchesMesh(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Transform3d& mesh_pose, const Primitive& shape,
                           const fcl::Transform3d& shape_pose) {

@@ -3,6 +3,7 @@
 #include "tangle/object_planning/PathCheck.h"
 
 #include <array>
+#include <cctype>
 #include <atomic>
 #include <exception>
 #include <thread>
@@ -10,7 +11,6 @@
 #include <deque>
 #include <cstdio>
 #include <map>
-#include <regex>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -947,8 +947,13 @@ namespace {
 
 // A follow's stop without its state number, so that grasps stopped alike count together.
 std::string stopCause(const std::string& reason) {
-  static const std::regex numbered("^state [0-9]+(: | )");
-  std::string cause = std::regex_replace(reason, numbered, "");
+  std::string cause = reason;
+  if (cause.rfind("state ", 0) == 0) {  // "state 12: ..." or "state 12 is ..."
+    std::size_t k = 6;
+    while (k < cause.size() && std::isdigit(static_cast<unsigned char>(cause[k]))) ++k;
+    if (k > 6 && k < cause.size() && cause[k] == ':') ++k;
+    if (k > 6 && k < cause.size() && cause[k] == ' ') cause = cause.substr(k + 1);
+  }
   if (cause.rfind("is out of reach", 0) == 0) return "out of reach";
   if (cause.rfind("needs a joint jump", 0) == 0) return "a joint jump";
   return cause.empty() ? "no reason given" : cause;

@@ -61,9 +61,9 @@ T optionalField(const json& body, const std::string& field, T fallback) {
 }
 
 // Answers are sent as they are: httplib compresses the exact types "application/json" and
-// "application/javascript" (Brotli first, which Chromium asks for) and a loopback connection
-// gains nothing from it: Brotli of a 2 MB plan answer took 1.7 s of the server's CPU, of the
-// 0.6 MB page bundle 0.8 s. With the charset named, the type is not on httplib's list.
+// "application/javascript" (Brotli first, which Chromium asks for), which on a loopback
+// connection gains nothing and costs the server more CPU than planning a short problem. With
+// the charset named, the type is not on httplib's list.
 constexpr const char* kJson = "application/json; charset=utf-8";
 
 void reply(httplib::Response& res, int status, const json& j) {
