@@ -686,6 +686,7 @@ $('plan').addEventListener('click', () => busy($('plan'), 'planning', async () =
   watchPlanning(true);
   try {
     r = await api('/api/plan', body);
+    $('why').textContent = r.explain || 'the server said nothing about its attempts';  // also when no plan came of them
     if (r.status !== 'success' && !r.playback) throw new Error(`${r.status}: ${r.reason}`);
   } catch (e) {
     clearPlayback();

@@ -249,6 +249,14 @@ try {
     const median = (xs) => { const v = [...xs].sort((a, b) => a - b); return v.length % 2 ? v[(v.length - 1) >> 1] : 0.5 * (v[v.length / 2 - 1] + v[v.length / 2]); };
     const answer = await page.evaluate(() => window.tangle.lastAnswer);
     check(answer && answer.valid && answer.seed === 1, `TakeOut planned from the page ${pairs.length} times, valid, seed ${answer?.seed}`);
+    // Why these grasps: the panel says what level 2 tried, as `tangle plan --explain` does.
+    const why = await page.evaluate(() => document.getElementById('why').textContent);
+    const cli = execFileSync(tangle, ['plan', 'takeout', '-o', file, '--seed', '1', '-q', '--explain']).toString();
+    check(/follows 24 grasps/.test(why) && /takes over/.test(why) && cli.includes(why.trim().split('\n')[1]),
+          `the Why panel says what level 2 tried, as --explain does ("${why.split('\n')[1]?.slice(0, 90)}...")`);
+    await page.click('#why-panel summary');
+    await page.screenshot({ path: join(out, 'why-panel.png') });
+    await page.click('#why-panel summary');
     console.log(`info click on Plan to playing, TakeOut: median ${median(pairs.map((p) => p.page)).toFixed(2)} s; tangle plan + validate: median ` +
                 `${median(pairs.map((p) => p.cli)).toFixed(2)} s; page/CLI median of ${pairs.length} interleaved pairs ${median(pairs.map((p) => p.page / p.cli)).toFixed(2)} ` +
                 `(${pairs.map((p) => `${p.page.toFixed(2)}/${p.cli.toFixed(2)}`).join(', ')})`);

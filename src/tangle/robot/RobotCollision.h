@@ -49,9 +49,9 @@ class RobotCollision {
   /// \brief The first pair in contact for the current positions, or nothing.
   [[nodiscard]] std::optional<RobotContact> firstContact() const;
   /// \brief The first pair in contact for the current positions between a body of `links`
-///        (the held object counting as one of the link holding it) and a body of these links
-///        or one outside the moving links: the contacts that stay wherever the moving links
-///        not in `links` are. Needs setMovingLinks(), and `links` among the moving ones.
+  ///        (the held object counting as one of the link holding it) and a body of these links
+  ///        or one outside the moving links: the contacts that stay wherever the moving links
+  ///        not in `links` are. Needs setMovingLinks(), and `links` among the moving ones.
   [[nodiscard]] std::optional<RobotContact> firstContactOf(const std::vector<int>& links) const;
   /// \brief Every pair in contact (for reasons and tests; slower than firstContact()).
   [[nodiscard]] std::vector<RobotContact> allContacts() const;

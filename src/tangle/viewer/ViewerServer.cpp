@@ -462,7 +462,8 @@ struct ViewerServer::Impl {
       progress.last_time_s = r.plan.stats.total_time_s;
     }
     json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s},
-                {"validation_time_s", r.plan.stats.validation_time_s}, {"seed", ms.seed}, {"strategy", manipulation::toString(ms.search.strategy)}};
+                {"validation_time_s", r.plan.stats.validation_time_s}, {"seed", ms.seed}, {"strategy", manipulation::toString(ms.search.strategy)},
+                {"explain", manipulation::explainAttempts(r.attempts)}};
     if (r.success() || r.status == manipulation::ManipulationStatus::InvalidPlan) {
       out["valid"] = r.validation.valid();
       json violations = json::array();
