@@ -961,6 +961,33 @@ std::string stopCause(const std::string& reason) {
 
 }  // namespace
 
+namespace {
+
+// Whether two hands are the same to a depth table: the same shapes, posed alike in the tool frame
+// (to rounding) fully open and at each finger value in `fingers`, and the same finger range.
+bool sameHand(const HandModel& a, const HandModel& b, const std::vector<double>& fingers) {
+  if (a.lowestFinger() != b.lowestFinger() || a.highestFinger() != b.highestFinger()) return false;
+  auto sameShape = [](const collision::Shape& x, const collision::Shape& y) {
+    if (x.index() != y.index()) return false;
+    if (const auto* bx = std::get_if<collision::Box>(&x)) return bx->size == std::get<collision::Box>(y).size;
+    if (const auto* sx = std::get_if<collision::Sphere>(&x)) return sx->radius == std::get<collision::Sphere>(y).radius;
+    if (const auto* cx = std::get_if<collision::Cylinder>(&x)) return cx->radius == std::get<collision::Cylinder>(y).radius && cx->length == std::get<collision::Cylinder>(y).length;
+    if (const auto* px = std::get_if<collision::Capsule>(&x)) return px->radius == std::get<collision::Capsule>(y).radius && px->length == std::get<collision::Capsule>(y).length;
+    return collision::meshOf(x) != nullptr && collision::meshOf(x) == collision::meshOf(y);  // a mesh: the same one
+  };
+  std::vector<double> values = fingers;
+  values.push_back(a.highestFinger());
+  for (double f : values) {
+    const auto ba = a.bodies(f), bb = b.bodies(f);
+    if (ba.size() != bb.size()) return false;
+    for (std::size_t i = 0; i < ba.size(); ++i)
+      if (!sameShape(ba[i].first, bb[i].first) || !ba[i].second.isApprox(bb[i].second, 1e-12)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::string explainAttempts(const std::vector<SearchAttempt>& attempts) {
   std::string out;
   std::size_t path = 0;
@@ -1150,8 +1177,16 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     std::vector<HandDepth> depths;
     hands.reserve(robot::grippingArms(*model).size());
     depths.reserve(hands.capacity());
+    // One depth table per different hand: the arms of a two-armed robot mostly carry the same
+    // one, and a table samples the object's whole surface.
+    std::vector<double> fingers;
+    for (const auto& g : all.grasps) fingers.push_back(g.finger_closed.value_or(all.finger_closed));
     try {
-      for (const auto& arm : robot::grippingArms(*model)) depths.emplace_back(hands.emplace_back(*model, arm), problem.scene->object);
+      for (const auto& arm : robot::grippingArms(*model)) {
+        const HandModel& hand = hands.emplace_back(*model, arm);
+        const bool known = std::any_of(hands.begin(), hands.end() - 1, [&](const HandModel& h) { return sameHand(h, hand, fingers); });
+        if (!known) depths.emplace_back(hand, problem.scene->object);
+      }
     } catch (const std::invalid_argument& e) {
       return done(ManipulationStatus::BadInput, std::string("the robot's hand: ") + e.what());
     }
