@@ -101,6 +101,10 @@ class HandoverSpace final : public SearchSpace {
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
     openings_ = grasps_.finger_openings;
+    for (const auto& arm : arms_) {
+      moved_by_arm_.push_back(robot::linksMovedBy(*model_, model_->group(arm.group)));
+      fixed_to_tool_.push_back(robot::linksFixedToTip(*model_, model_->group(arm.group)));
+    }
     threads_ = settings_.threads > 0 ? settings_.threads : std::max(1u, std::thread::hardware_concurrency());
     stats_.threads = threads_;
     nodes_.push_back(Node{});  // the root: the robot at its start, the object resting at the path's start
@@ -457,8 +461,8 @@ class HandoverSpace final : public SearchSpace {
     if (at > lastHeld(node)) return true;  // carried there first: the take-over finds out
     const auto key = std::make_pair(node.id, at);
     if (const auto it = let_go_.find(key); it != let_go_.end()) {
-      last_failure_ = let_go_why_[key];
-      return it->second;
+      last_failure_ = it->second;
+      return it->second.empty();
     }
     // The object stays where it is (the new hand will hold it there); the old hand opens to one
     // of its openings and backs off with the other arms tucked. The new hand, once there, only
@@ -477,10 +481,9 @@ class HandoverSpace final : public SearchSpace {
       why = "the hand cannot back off: " + back.reason;
     }
     resting_ = saved;
-    let_go_why_[key] = can ? std::string() : why;
-    last_failure_ = let_go_why_[key];
+    last_failure_ = can ? std::string() : why;
     if (!can) report(format("  %s cannot let go and back off at state %zu: no handover there", info.group.c_str(), at));
-    let_go_.emplace(key, can);
+    let_go_.emplace(key, last_failure_);
     return can;
   }
 
@@ -599,8 +602,8 @@ class HandoverSpace final : public SearchSpace {
           g.stop = FollowStop::Collision;
           g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
           // The new gripper where the grasp puts it, against the holding arm or the object?
-          collision.setMovingLinks(robot::linksMovedBy(*model_, group));
-          g.every_branch = collision.firstContactOf(robot::linksFixedToTip(*model_, group)).has_value();
+          collision.setMovingLinks(moved_by_arm_[static_cast<std::size_t>(arm)]);
+          g.every_branch = collision.firstContactOf(fixed_to_tool_[static_cast<std::size_t>(arm)]).has_value();
           collision.setMovingLinks({});
         }
       }
@@ -903,6 +906,7 @@ class HandoverSpace final : public SearchSpace {
   const ProgressFn& progress_;
   plan::PlanStats& stats_;
   std::vector<robot::GripperArm> arms_;
+  std::vector<std::vector<int>> moved_by_arm_, fixed_to_tool_;  // per arm: linksMovedBy, linksFixedToTip of its group
   robot::RobotCollision collision_;
   std::size_t threads_ = 1;                                   // following in parallel (prepareFollows)
   std::vector<std::unique_ptr<robot::RobotCollision>> workers_;  // one per thread that follows
@@ -917,8 +921,7 @@ class HandoverSpace final : public SearchSpace {
     Eigen::Matrix4d object;
   };
   std::vector<std::pair<ArmCall, std::vector<Eigen::VectorXd>>> arm_calls_;  // planArm's successes, and the paths found
-  std::map<std::pair<std::size_t, std::size_t>, bool> let_go_;  // (node, state) -> canLetGo
-  std::map<std::pair<std::size_t, std::size_t>, std::string> let_go_why_;  // (node, state) -> why not
+  std::map<std::pair<std::size_t, std::size_t>, std::string> let_go_;  // (node, state) -> why it cannot let go (empty: it can)
   std::string last_failure_;  // why the last take-over, let-go check, confirmation or finish failed
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   geometry::Pose resting_ = geometry::Pose::Identity();
