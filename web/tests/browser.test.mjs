@@ -262,30 +262,39 @@ try {
                 `(${pairs.map((p) => `${p.page.toFixed(2)}/${p.cli.toFixed(2)}`).join(', ')})`);
   }
 
-  // Progress while planning, and Cancel: CenterHook with the paper's strategy takes a while.
+  // Progress while planning, and Cancel: CenterHook with the paper's strategy takes a few seconds.
+  // Cancel is clicked as soon as progress shows; a plan that ended before Cancel reached the
+  // server (a fast machine) is tried again with the next seed, so the check never races.
   await page.selectOption('#problem', 'center_hook');
   await page.selectOption('#strategy', 'paper');
-  await page.fill('#seed', '2');
-  await page.waitForTimeout(300);
-  await page.evaluate(() => { window.tangle.lastProgress = null; });  // what the plans before left
-  await page.click('#plan');
-  const progressing = await page.waitForFunction(() => { const p = window.tangle.lastProgress; return p && p.running && p.lines > 0 ? p : null; }, null, { timeout: 120000 })
-    .then((h) => h.jsonValue()).catch(() => null);
-  check(progressing !== null && /planning center_hook \(\d+\.\d s, \d+ steps\)/.test(await page.evaluate(() => window.tangle.state().status)),
-        `while planning, the page shows the stage and the time ("${(await page.evaluate(() => window.tangle.state().status)).slice(0, 110)}")`);
-  await page.screenshot({ path: join(out, 'plan-progress.png') });
-  check(await page.isVisible('#cancel'), 'a Cancel button shows while planning');
-  await page.click('#cancel');
-  await page.waitForFunction(() => document.getElementById('cancel').hidden, null, { timeout: 120000 });
-  const cancelled = await page.evaluate(() => window.tangle.state().status);
-  check(/cancelled/.test(cancelled) && !(await page.isVisible('#cancel')), `Cancel ends the plan ("${cancelled.slice(0, 100)}")`);
+  let progressText = '', cancelShown = false, cancelled = '', cancelTries = 0;
+  for (let seed = 2; seed <= 7 && !/cancelled/.test(cancelled); ++seed) {
+    ++cancelTries;
+    await page.fill('#seed', String(seed));
+    await page.evaluate(() => { window.tangle.lastProgress = null; });  // what the plans before left
+    await page.click('#plan');
+    const progressing = await page.waitForFunction(() => { const p = window.tangle.lastProgress; return p && p.running && p.lines > 0 ? p : null; },
+                                                   null, { timeout: 120000, polling: 10 }).then((h) => h.jsonValue()).catch(() => null);
+    progressText = progressing === null ? '' : await page.evaluate(() => window.tangle.state().status);
+    cancelShown = await page.isVisible('#cancel');
+    await page.click('#cancel', { timeout: 5000 }).catch(() => {});  // hidden again when the plan ended meanwhile
+    if (cancelTries === 1) await page.screenshot({ path: join(out, 'plan-progress.png') });
+    await page.waitForFunction(() => !document.getElementById('plan').disabled, null, { timeout: 120000 });
+    cancelled = await page.evaluate(() => window.tangle.state().status);
+  }
+  check(/planning center_hook \(\d+\.\d s, \d+ steps\)/.test(progressText),
+        `while planning, the page shows the stage and the time ("${progressText.slice(0, 110)}")`);
+  check(cancelShown, 'a Cancel button shows while planning');
+  check(/cancelled/.test(cancelled) && !(await page.isVisible('#cancel')),
+        `Cancel ends the plan ("${cancelled.slice(0, 100)}"; ${cancelTries} plans started)`);
   await page.selectOption('#strategy', 'lazy');
   await page.fill('#seed', '1');
   // CenterHook planned and shown at the moment the ring is nearest the card's middle (between the holes).
+  await page.evaluate(() => { window.tangle.lastAnswer = null; });
   await page.click('#plan');
-  await page.waitForFunction(() => window.tangle.state().duration > 0 || /planning: /.test(window.tangle.state().status), null, { timeout: 300000 });
-  const hook = await page.evaluate(() => window.tangle.state());
-  check(hook.duration > 0 && /validated: valid/.test(hook.status), `CenterHook plans and validates from the page (${hook.status.split('\n')[0].slice(0, 80)})`);
+  await page.waitForFunction(() => !document.getElementById('plan').disabled, null, { timeout: 300000 });
+  const hook = await page.evaluate(() => ({ ...window.tangle.state(), answered: window.tangle.lastAnswer !== null }));
+  check(hook.answered && hook.duration > 0 && /validated: valid/.test(hook.status), `CenterHook plans and validates from the page (${hook.status.split('\n')[0].slice(0, 80)})`);
   if (hook.duration > 0) {
     const atHoles = await page.evaluate(() => {
       const card = window.tangle.worldPoint('card', 0, 0, 0), d = window.tangle.state().duration;
