@@ -157,17 +157,34 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
     if (knot.empty() || (ws[k].q - ws[knot.back()].q).norm() > 1e-12) knot.push_back(k);
   if (knot.size() < 3) return false;
   const std::size_t n = knot.size();
-  const auto dims = static_cast<Index>(ws.front().q.size());
-  VectorXd vmax(dims), amax(dims);
-  for (Index j = 0; j < dims; ++j) {
-    vmax[j] = limits.velocity[static_cast<std::size_t>(j)] * settings.velocity_scale * settings.limit_margin;
-    amax[j] = limits.acceleration[static_cast<std::size_t>(j)] * settings.acceleration_scale * settings.limit_margin;
+  // Only the joints that move are timed (an arm's segment moves 7 of a robot's joints): one that
+  // stays has slope, curvature, velocity and acceleration 0 throughout and bounds nothing, but
+  // where it rests outside its limits no timing is right.
+  std::vector<std::size_t> active;
+  const VectorXd& first = ws[knot[0]].q;
+  for (Index j = 0; j < first.size(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    bool moves = false;
+    for (std::size_t i = 1; i < n && !moves; ++i) moves = ws[knot[i]].q[j] != first[j];
+    if (moves) active.push_back(jj);
+    else if (first[j] < limits.lower[jj] || first[j] > limits.upper[jj]) return false;
   }
-  std::vector<VectorXd> q(n);
+  const auto dims = static_cast<Index>(active.size());
+  VectorXd vmax(dims), amax(dims), velocity(dims), acceleration(dims), lower(dims), upper(dims);
+  for (Index j = 0; j < dims; ++j) {
+    const std::size_t jj = active[static_cast<std::size_t>(j)];
+    velocity[j] = limits.velocity[jj] * settings.velocity_scale;
+    acceleration[j] = limits.acceleration[jj] * settings.acceleration_scale;
+    vmax[j] = velocity[j] * settings.limit_margin;
+    amax[j] = acceleration[j] * settings.limit_margin;
+    lower[j] = limits.lower[jj];
+    upper[j] = limits.upper[jj];
+  }
+  std::vector<VectorXd> q(n, VectorXd(dims));
   std::vector<double> s(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    q[i] = ws[knot[i]].q;
-    if (i > 0) s[i] = s[i - 1] + (q[i] - q[i - 1]).norm();
+    for (Index j = 0; j < dims; ++j) q[i][j] = ws[knot[i]].q[static_cast<Index>(active[static_cast<std::size_t>(j)])];
+    if (i > 0) s[i] = s[i - 1] + (ws[knot[i]].q - ws[knot[i - 1]].q).norm();  // all joints: the same sums to the last bit
   }
   const auto slope = pchipSlopes(q, s);
   // At each knot the curve's slope, and its second derivative on the piece that leaves it (the
@@ -256,14 +273,23 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
   };
   // Where a joint rests at a limit, the mean acceleration of the knot where it leaves makes the
   // quintic on the resting piece swing past the limit: such a piece gets that joint's
-  // accelerations 0 at both its knots (it then stays put).
+  // accelerations 0 at both its knots (it then stays put). The quintics may also pass the
+  // velocity and acceleration limits where the curve does not: the pass that changes nothing
+  // measures by how much, and the whole segment is slowed (time scaled by c: velocities / c,
+  // accelerations / c^2).
+  double worst_v = 0.0, worst_a = 0.0;
+  std::vector<char> past(static_cast<std::size_t>(dims));
   for (int pass = 0;; ++pass) {
     bool outside = false;
+    worst_v = worst_a = 0.0;
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      std::vector<bool> past(static_cast<std::size_t>(dims), false);
+      std::fill(past.begin(), past.end(), 0);
       sampled(k, [&](const JointState& st) {
-        for (Index j = 0; j < dims; ++j)
-          if (st.q[j] < limits.lower[static_cast<std::size_t>(j)] || st.q[j] > limits.upper[static_cast<std::size_t>(j)]) past[static_cast<std::size_t>(j)] = true;
+        for (Index j = 0; j < dims; ++j) {
+          if (st.q[j] < lower[j] || st.q[j] > upper[j]) past[static_cast<std::size_t>(j)] = 1;
+          worst_v = std::max(worst_v, std::abs(st.qd[j]) / velocity[j]);
+          worst_a = std::max(worst_a, std::abs(st.qdd[j]) / acceleration[j]);
+        }
       });
       for (Index j = 0; j < dims; ++j)
         if (past[static_cast<std::size_t>(j)]) outside = true, qdd[k][j] = qdd[k + 1][j] = 0.0;
@@ -271,17 +297,6 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
     if (!outside) break;
     if (pass == 2) return false;
   }
-  // The quintics may also pass the velocity and acceleration limits where the curve does not:
-  // the whole segment is slowed (time scaled by c: velocities / c, accelerations / c^2).
-  double worst_v = 0.0, worst_a = 0.0;
-  for (std::size_t k = 0; k + 1 < n; ++k)
-    sampled(k, [&](const JointState& st) {
-      for (Index j = 0; j < dims; ++j) {
-        const auto jj = static_cast<std::size_t>(j);
-        worst_v = std::max(worst_v, std::abs(st.qd[j]) / (limits.velocity[jj] * settings.velocity_scale));
-        worst_a = std::max(worst_a, std::abs(st.qdd[j]) / (limits.acceleration[jj] * settings.acceleration_scale));
-      }
-    });
   // A margin for the peaks between the samples (their error is of the order 1/64^2).
   const double c = std::max({1.0, worst_v * 1.001, std::sqrt(worst_a * 1.002)});
   if (c > 1.0) {
@@ -291,13 +306,18 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
       qdd[k] /= c * c;
     }
   }
-  // Written back; a repeated waypoint takes its knot's values.
+  // Written back (the joints that stay at rest); a repeated waypoint takes its knot's values.
   std::size_t i = 0;
   for (std::size_t k = 0; k < ws.size(); ++k) {
     while (i + 1 < n && knot[i + 1] <= k) ++i;
     ws[k].time = t[i];
-    ws[k].qd = qd[i];
-    ws[k].qdd = qdd[i];
+    ws[k].qd = VectorXd::Zero(first.size());
+    ws[k].qdd = VectorXd::Zero(first.size());
+    for (Index j = 0; j < dims; ++j) {
+      const auto jj = static_cast<Index>(active[static_cast<std::size_t>(j)]);
+      ws[k].qd[jj] = qd[i][j];
+      ws[k].qdd[jj] = qdd[i][j];
+    }
   }
   return true;
 }
