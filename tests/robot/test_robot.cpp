@@ -312,3 +312,76 @@ TEST(RobotModel, LinksFixedToTipKeepTheirPoseRelativeToTheTip) {
     }
   }
 }
+
+// Forward kinematics turns the columns of a pose for a joint along x, y or z instead of
+// multiplying by a rotation matrix: every link pose, the tips and the Jacobian's tip are the
+// same numbers, to the last bit, as parent * origin * motion with Eigen's AngleAxis (the plans
+// stay the same); in both bundled robots and in a robot whose axes point anywhere, both signs.
+TEST(ForwardKinematics, TheSameNumbersAsTheMatrixProducts) {
+  const test::TempDir dir("tangle_fk_tests");
+  std::ofstream(dir / "tilted.urdf") << R"(<robot name="tilted">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0.1 0.2 0.3" rpy="0.3 -0.2 0.5"/>
+    <axis xyz="0.6 0.8 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.4" rpy="0 0.7 0"/>
+    <axis xyz="0 0 -1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="prismatic"><parent link="b"/><child link="c"/><origin xyz="0.2 0 0" rpy="0.1 0 0"/>
+    <axis xyz="1 1 1"/><limit lower="-0.5" upper="0.5" effort="1" velocity="1"/></joint>
+  <joint name="j4" type="continuous"><parent link="c"/><child link="d"/><origin xyz="0 0.1 0" rpy="0 0 1.2"/>
+    <axis xyz="-1 0 0"/></joint>
+  <joint name="j5" type="revolute"><parent link="d"/><child link="e"/><origin xyz="0 0 0.1" rpy="0.4 0.4 0.4"/>
+    <axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+  std::ofstream(dir / "tilted.srdf") << R"(<robot name="tilted"><group name="arm"><chain base_link="base" tip_link="e"/></group></robot>)";
+  std::vector<std::shared_ptr<const RobotModel>> models{model(), RobotModel::load(kRobots / "panda_dual_arm.urdf", kRobots / "panda_dual_arm.srdf"),
+                                                        RobotModel::load(dir / "tilted.urdf", dir / "tilted.srdf")};
+  std::mt19937 rng(11);
+  for (const auto& m : models) {
+    // The reference: parent * origin * (rotation about, or shift along, the axis), matrices.
+    auto reference = [&](const Eigen::VectorXd& q) {
+      std::vector<geometry::Pose> poses(m->links().size());
+      poses[0] = m->rootPose();
+      for (const auto& j : m->joints()) {
+        const double v = j.variable >= 0 ? q[j.variable] : j.mimic_of >= 0 ? j.mimic_multiplier * q[j.mimic_of] + j.mimic_offset : 0.0;
+        geometry::Pose motion = geometry::Pose::Identity();
+        if (j.type == JointType::Revolute || j.type == JointType::Continuous) motion.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+        if (j.type == JointType::Prismatic) motion.translation() = v * j.axis;
+        poses[static_cast<std::size_t>(j.child_link)] = poses[static_cast<std::size_t>(j.parent_link)] * j.origin * motion;
+      }
+      return poses;
+    };
+    auto random = [&] {
+      Eigen::VectorXd q(static_cast<Eigen::Index>(m->variables().size()));
+      for (std::size_t i = 0; i < m->variables().size(); ++i) {
+        const auto& v = m->variables()[i];
+        q[static_cast<Eigen::Index>(i)] = std::uniform_real_distribution<double>(v.continuous ? -kPi : v.lower, v.continuous ? kPi : v.upper)(rng);
+      }
+      return q;
+    };
+    RobotData data, updated;
+    std::vector<char> changed;
+    Eigen::VectorXd previous = random();
+    forwardKinematics(*m, previous, updated);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::VectorXd q = random();
+      const auto expected = reference(q);
+      forwardKinematics(*m, q, data);
+      updateForwardKinematics(*m, q, previous, updated, changed);
+      previous = q;
+      for (std::size_t l = 0; l < expected.size(); ++l) {
+        ASSERT_TRUE(data.link_poses[l].matrix() == expected[l].matrix()) << m->name() << " link " << m->links()[l].name << "\n"
+                                                                          << data.link_poses[l].matrix() << "\n" << expected[l].matrix();
+        ASSERT_TRUE(updated.link_poses[l].matrix() == expected[l].matrix()) << m->name() << " link " << m->links()[l].name << " (updated)";
+      }
+      for (const auto& g : m->groups()) {
+        if (g.chain.empty()) continue;
+        const auto& tip = expected[static_cast<std::size_t>(g.tip)];
+        EXPECT_TRUE(tipPose(*m, g, q).matrix() == tip.matrix()) << m->name() << " " << g.name;
+        geometry::Pose jt;
+        Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;
+        tipJacobian(*m, g, q, jt, jacobian);
+        EXPECT_TRUE(jt.matrix() == tip.matrix()) << m->name() << " " << g.name << " (the Jacobian's tip)";
+      }
+    }
+  }
+}

@@ -404,15 +404,31 @@ inline double jointValue(const Joint& j, const Eigen::VectorXd& q) {
   return 0.0;
 }
 
-inline geometry::Pose jointMotion(const Joint& j, double value) {
-  geometry::Pose m = geometry::Pose::Identity();
+// t * (the joint's motion by `value`), in place. About an axis along x, y or z it turns two
+// columns (the numbers of Eigen's AngleAxis and the product, to the last bit, without the
+// products by 0); any other axis takes the whole product.
+inline void moveBy(const Joint& j, double value, geometry::Pose& t) {
   switch (j.type) {
     case JointType::Revolute:
-    case JointType::Continuous: m.linear() = Eigen::AngleAxisd(value, j.axis).toRotationMatrix(); break;
-    case JointType::Prismatic: m.translation() = value * j.axis; break;
-    case JointType::Fixed: break;
+    case JointType::Continuous: {
+      const Eigen::Vector3d& a = j.axis;
+      const int k = a[1] == 0.0 && a[2] == 0.0 ? 0 : a[0] == 0.0 && a[2] == 0.0 ? 1 : a[0] == 0.0 && a[1] == 0.0 ? 2 : -1;
+      if (k < 0 || std::abs(a[k]) != 1.0) {
+        t.linear() = t.linear() * Eigen::AngleAxisd(value, a).toRotationMatrix();
+        return;
+      }
+      const double c = std::cos(value), s = std::sin(value) * a[k], one = (1.0 - c) + c;
+      auto l = t.linear();
+      const int u = (k + 1) % 3, v = (k + 2) % 3;
+      const Eigen::Vector3d cu = l.col(u), cv = l.col(v);
+      l.col(u) = cu * c + cv * s;
+      l.col(v) = cu * (-s) + cv * c;
+      l.col(k) *= one;
+      return;
+    }
+    case JointType::Prismatic: t.translation() = t.linear() * (value * j.axis) + t.translation(); return;
+    case JointType::Fixed: return;
   }
-  return m;
 }
 
 }  // namespace
@@ -421,8 +437,11 @@ void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotD
   data.link_poses.resize(model.links().size());
   data.link_poses[0] = model.rootPose();
   for (const auto& j : model.joints())
-    data.link_poses[static_cast<std::size_t>(j.child_link)] =
-        data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, jointValue(j, q));
+  {
+    auto& child = data.link_poses[static_cast<std::size_t>(j.child_link)];
+    child = data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
+    moveBy(j, jointValue(j, q), child);
+  }
 }
 
 bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous, RobotData& data,
@@ -432,7 +451,9 @@ bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, 
   for (const auto& j : model.joints()) {
     const double value = jointValue(j, q);
     if (!changed[static_cast<std::size_t>(j.parent_link)] && value == jointValue(j, previous)) continue;
-    data.link_poses[static_cast<std::size_t>(j.child_link)] = data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin * jointMotion(j, value);
+    auto& child = data.link_poses[static_cast<std::size_t>(j.child_link)];
+    child = data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
+    moveBy(j, value, child);
     changed[static_cast<std::size_t>(j.child_link)] = 1;
     any = true;
   }
@@ -445,7 +466,8 @@ geometry::Pose baseOf(const RobotModel& model, const Group& group, const Eigen::
   geometry::Pose base = model.rootPose();
   for (int ji : group.above) {
     const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
-    base = base * j.origin * jointMotion(j, jointValue(j, q));
+    base = base * j.origin;
+    moveBy(j, jointValue(j, q), base);
   }
   return base;
 }
@@ -455,7 +477,8 @@ geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen:
   geometry::Pose t = baseOf(model, group, q);
   for (int ji : group.chain) {
     const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
-    t = t * j.origin * jointMotion(j, jointValue(j, q));
+    t = t * j.origin;
+    moveBy(j, jointValue(j, q), t);
   }
   return t;
 }
@@ -481,7 +504,7 @@ void tipJacobian(const RobotModel& model, const Group& group, const Eigen::Vecto
       prismatic[static_cast<std::size_t>(k)] = j.type == JointType::Prismatic;
       ++k;
     }
-    t = t * jointMotion(j, jointValue(j, q));
+    moveBy(j, jointValue(j, q), t);
   }
   tip = t;
   for (Eigen::Index c = 0; c < n; ++c) {
