@@ -2,11 +2,13 @@
 
 #include <limits>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include "../TempDir.h"
 #include "tangle/geometry/MeshIO.h"
@@ -281,4 +283,32 @@ TEST(Support, ABoxRestsOnATableFaceWithItsCentreOverIt) {
   // A face turned upside down is still a top face (the box's -z side is up then).
   EXPECT_TRUE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())))).has_value());
   EXPECT_FALSE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())))).has_value());
+}
+
+// What is derived from a mesh once (FCL's tree) is made once however many threads ask, shared
+// by every later user, kept per type; a copy of the mesh starts without it (it may be changed).
+TEST(DerivedCache, MadeOnceForAllThreadsAndNotCopied) {
+  TriangleMesh mesh;
+  mesh.addTriangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  std::atomic<int> made{0};
+  auto make = [&] {
+    ++made;
+    return std::make_shared<const int>(42);
+  };
+  std::vector<std::shared_ptr<const int>> got(8);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < got.size(); ++i) threads.emplace_back([&, i] { got[i] = mesh.derived.get<int>(make); });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(made.load(), 1);
+  for (const auto& g : got) EXPECT_EQ(g.get(), got.front().get());
+  EXPECT_EQ(*mesh.derived.get<double>([] { return std::make_shared<const double>(1.5); }), 1.5) << "another type is its own";
+  EXPECT_EQ(mesh.derived.get<int>(make).get(), got.front().get());
+  EXPECT_EQ(made.load(), 1);
+  TriangleMesh copy = mesh;
+  copy.vertices[0].x() = 0.5;
+  EXPECT_NE(copy.derived.get<int>(make).get(), got.front().get());
+  EXPECT_EQ(made.load(), 2);
+  copy = mesh;
+  EXPECT_NE(copy.derived.get<int>(make).get(), got.front().get()) << "assigned: empty again";
+  EXPECT_EQ(made.load(), 3);
 }

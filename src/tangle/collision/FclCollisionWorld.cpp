@@ -27,17 +27,24 @@ Geometry makeGeometry(const Shape& shape) {
     Geometry operator()(const Mesh& s) const { return meshGeometry(s.mesh.get()); }
     Geometry operator()(const SplitRing& s) const { return meshGeometry(s.mesh.get()); }
     Geometry operator()(const HoledPlate& s) const { return meshGeometry(s.mesh.get()); }
+    // The tree is built once per mesh and kept with it: every world with the mesh (each
+    // thread's, each planner's) shares it; FCL's queries only read it.
+    struct Tree {
+      Geometry geometry;
+    };
     static Geometry meshGeometry(const geometry::TriangleMesh* mesh) {
       if (mesh == nullptr || mesh->triangles.empty()) throw std::invalid_argument("mesh shape without triangles");
-      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Triangle> triangles;
-      triangles.reserve(mesh->triangles.size());
-      for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
-      model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh->vertices.size()));
-      model->addSubModel(mesh->vertices, triangles);
-      model->endModel();
-      model->computeLocalAABB();
-      return model;
+      return mesh->derived.get<Tree>([mesh] {
+        auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        std::vector<fcl::Triangle> triangles;
+        triangles.reserve(mesh->triangles.size());
+        for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+        model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh->vertices.size()));
+        model->addSubModel(mesh->vertices, triangles);
+        model->endModel();
+        model->computeLocalAABB();
+        return std::make_shared<const Tree>(Tree{model});
+      })->geometry;
     }
   };
   return std::visit(Visitor{}, shape);

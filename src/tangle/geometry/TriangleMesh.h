@@ -8,12 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "tangle/geometry/DerivedCache.h"
+
 namespace tangle::geometry {
 
 /// \brief An indexed triangle mesh; triangles wound counter-clockwise seen from outside.
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  /// What collision backends build from the mesh (FCL's bounding-volume tree), once for every
+  /// world that has it; a mesh must not change once shared (shapes hold it const).
+  DerivedCache derived;
 
   /// \brief Appends a triangle given by three positions (welding happens later).
   void addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
