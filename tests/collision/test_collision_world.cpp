@@ -388,3 +388,45 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
   EXPECT_GT(touching, 1000);
   EXPECT_GT(apart, 1000);
 }
+
+// The world's boxes are each shape's own box turned with it (tighter than the box of its
+// bounding sphere): they still hold the shape, so no pair within a margin is said apart. Every
+// kind of shape against every kind, the meshes as planes with holes and rings, 200 random
+// poses each: wherever FCL's distance is at most the margin, mayBeWithin says so, also with the
+// margin just above that distance; and the boxes do reject pairs that the spheres' would not.
+TEST(FclCollisionWorld, TheShapesBoxesHoldThem) {
+  const std::vector<std::pair<std::string, Shape>> shapes{{"box", Box{{0.03, 0.01, 0.05}}},
+                                                          {"sphere", Sphere{0.012}},
+                                                          {"cylinder", Cylinder{0.008, 0.09}},
+                                                          {"capsule", Capsule{0.006, 0.04}},
+                                                          {"card", meshShape(geometry::makeCard({}))},
+                                                          {"ring", meshShape(geometry::makeRing({}))}};
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> coord(-0.08, 0.08), angle(-std::numbers::pi, std::numbers::pi);
+  int near = 0, sphere_boxes_only = 0;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    for (std::size_t j = i; j < shapes.size(); ++j) {
+      auto world = makeFclCollisionWorld();
+      const BodyId a = world->addBody("a", shapes[i].second, at(0, 0, 0));
+      const BodyId b = world->addBody("b", shapes[j].second, at(0, 0, 0));
+      for (int trial = 0; trial < 200; ++trial) {
+        const Pose pa = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
+        const Pose pb = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        world->setPose(a, pa);
+        world->setPose(b, pb);
+        const double d = std::max(0.0, world->distance(a, b).distance);
+        const std::string what = shapes[i].first + " and " + shapes[j].first + ", trial " + std::to_string(trial) + ", " + std::to_string(d) + " m apart";
+        EXPECT_TRUE(world->mayBeWithin(a, b, d * 1.0001 + 1e-9)) << what;
+        for (double margin : {0.0, 0.002, 0.02})
+          if (d <= margin) {
+            ++near;
+            EXPECT_TRUE(world->mayBeWithin(a, b, margin)) << what << ", margin " << margin;
+          }
+        // What the box of the bounding sphere would have said (FCL's), for the count.
+        const double gap = (pa.translation() - pb.translation()).cwiseAbs().maxCoeff() - world->boundingRadius(a) - world->boundingRadius(b);
+        if (gap <= 0.002 && !world->mayBeWithin(a, b, 0.002)) ++sphere_boxes_only;
+      }
+    }
+  EXPECT_GT(near, 500) << "the poses bring many pairs near";
+  EXPECT_GT(sphere_boxes_only, 100) << "the shapes' own boxes reject pairs the spheres' boxes keep";
+}

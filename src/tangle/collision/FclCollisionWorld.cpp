@@ -131,6 +131,7 @@ class FclCollisionWorld final : public CollisionWorld {
     body.geometry = makeGeometry(shape);
     body.radius = collision::boundingRadius(shape);
     body.object = std::make_unique<fcl::CollisionObjectd>(body.geometry);
+    setLocalBox(body);
     const BodyId id = bodies_.size();
     bodies_.push_back(std::move(body));
     by_name_.emplace(name, id);
@@ -143,8 +144,13 @@ class FclCollisionWorld final : public CollisionWorld {
   void setPose(BodyId id, const geometry::Pose& pose) noexcept override {
     Body& body = bodies_[id];
     body.pose = pose;
-    body.object->setTransform(pose.rotation(), pose.translation());
-    body.object->computeAABB();
+    body.object->setTransform(pose.linear(), pose.translation());
+    // The world box of the shape's own box (FCL's is the box of its bounding sphere): tighter
+    // for a long cylinder or a flat card, so fewer pairs reach the narrow phase.
+    const Eigen::Vector3d centre = pose * body.local_centre;
+    const Eigen::Vector3d half = pose.linear().cwiseAbs() * body.local_half;
+    body.box_min = centre - half;
+    body.box_max = centre + half;
   }
 
   const geometry::Pose& pose(BodyId id) const override { return bodies_.at(id).pose; }
@@ -183,20 +189,15 @@ class FclCollisionWorld final : public CollisionWorld {
   }
 
   bool collide(BodyId a, BodyId b) const override {
-    const auto& oa = *bodies_[a].object;
-    const auto& ob = *bodies_[b].object;
-    if (!oa.getAABB().overlap(ob.getAABB())) return false;  // cheap reject before the narrow phase
+    if (!boxesWithin(bodies_[a], bodies_[b], 0.0)) return false;  // cheap reject before the narrow phase
     if (const auto exact = exactContact(a, b); exact != ExactContact::Unknown) return exact == ExactContact::Collision;
-    return fclTouch(oa, ob);
+    return fclTouch(*bodies_[a].object, *bodies_[b].object);
   }
 
   bool mayBeWithin(BodyId a, BodyId b, double margin) const override {
-    const auto& ba = bodies_[a].object->getAABB();
-    const auto& bb = bodies_[b].object->getAABB();
-    for (int k = 0; k < 3; ++k)
-      if (ba.min_[k] > bb.max_[k] + margin || bb.min_[k] > ba.max_[k] + margin) return false;
     const Body& x = bodies_[a];
     const Body& y = bodies_[b];
+    if (!boxesWithin(x, y, margin)) return false;
     return !tests_->separated(x.shape, x.pose, x.radius, y.shape, y.pose, y.radius, margin);
   }
 
@@ -247,6 +248,8 @@ class FclCollisionWorld final : public CollisionWorld {
       b.geometry = body.geometry;  // shared, immutable
       b.radius = body.radius;
       b.object = std::make_unique<fcl::CollisionObjectd>(b.geometry);
+      b.local_centre = body.local_centre;
+      b.local_half = body.local_half;
       b.enabled = body.enabled;
       b.is_static = body.is_static;
       copy->bodies_.push_back(std::move(b));
@@ -265,10 +268,26 @@ class FclCollisionWorld final : public CollisionWorld {
     Geometry geometry;
     std::unique_ptr<fcl::CollisionObjectd> object;
     geometry::Pose pose = geometry::Pose::Identity();
+    Eigen::Vector3d local_centre = Eigen::Vector3d::Zero(), local_half = Eigen::Vector3d::Zero();  // the shape's box, own frame
+    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();          // and in the world at `pose`
     double radius = 0.0;
     bool enabled = true;
     bool is_static = false;
   };
+
+  // The shape's own box from FCL's (built with the object); padded past the narrow phase's
+  // tolerances, so that no pair it would call touching is rejected by the boxes.
+  static void setLocalBox(Body& body) {
+    constexpr double kPad = 1e-5;
+    const auto& box = body.geometry->aabb_local;
+    body.local_centre = 0.5 * (box.min_ + box.max_);
+    body.local_half = 0.5 * (box.max_ - box.min_) + Eigen::Vector3d::Constant(kPad);
+  }
+  static bool boxesWithin(const Body& x, const Body& y, double margin) noexcept {
+    for (int k = 0; k < 3; ++k)
+      if (x.box_min[k] > y.box_max[k] + margin || y.box_min[k] > x.box_max[k] + margin) return false;
+    return true;
+  }
 
   ExactContact exactContact(BodyId a, BodyId b) const noexcept {
     const Body& ba = bodies_[a];
