@@ -38,6 +38,7 @@ add_library(tangle_core
   tangle/manipulation/Follow.cpp
   tangle/manipulation/Search.cpp
   tangle/manipulation/ManipulationPlanner.cpp
+  tangle/manipulation/TakeOverSteps.cpp
   tangle/manipulation/RobotPlacement.cpp
   tangle/manipulation/PutDown.cpp
   tangle/manipulation/Replan.cpp

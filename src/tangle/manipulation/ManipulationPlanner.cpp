@@ -20,6 +20,7 @@
 #include "tangle/manipulation/PutDown.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
+#include "tangle/manipulation/TakeOverSteps.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/scene/SceneError.h"
 #include "tangle/validation/PlanValidator.h"
@@ -101,6 +102,8 @@ class HandoverSpace final : public SearchSpace {
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
     openings_ = grasps_.finger_openings;
+    object_.emplace(*model_, arms_, grasps_, collision_);
+    steps_.emplace(model_, arms_, grasps_, collision_, *object_, motions_, tucked_);
     for (const auto& arm : arms_) {
       moved_by_arm_.push_back(robot::linksMovedBy(*model_, model_->group(arm.group)));
       fixed_to_tool_.push_back(robot::linksFixedToTip(*model_, model_->group(arm.group)));
@@ -201,7 +204,6 @@ class HandoverSpace final : public SearchSpace {
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     const auto& f = follows_.at(std::make_tuple(from.id, c.arm, c.grasp, c.at));
     const auto& info = arms_[static_cast<std::size_t>(c.arm)];
-    const auto& group = model_->group(info.group);
     const Grasp& grasp = grasps_.grasps[c.grasp];
     pending_.clear();
     const bool root = from.arm < 0;
@@ -220,30 +222,28 @@ class HandoverSpace final : public SearchSpace {
       known.second = why;
       return std::nullopt;
     };
-    setHolds(old_hold, path_[c.at]);
+    auto add = [&](StepResult& step) {
+      for (auto& s : step.segments) segments.push_back(std::move(s));
+    };
+    object_->place(old_hold, path_[c.at]);
 
     // Where the object rests, the holding hand puts it down (it stays where the hand leaves
     // it), lets go and backs off; it tucks away unless it takes the object again itself.
     if (put_down) {
-      const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
-      const auto& old_group = model_->group(old_info.group);
       if (carry) {
         auto moved = carryTo(from, c.at, q, old_hold);
         if (!moved) return fail(last_carry_failure_);
         segments.push_back(std::move(*moved));
       }
-      setHolds({}, objectPose(q, old_hold));
+      object_->place({}, object_->poseAt(q, old_hold));
       old_hold.clear();
-      auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, {});
-      if (!release) return fail("its fingers cannot open where it puts the object down without touching something");
-      segments.push_back(std::move(*release));
-      const auto retreat = backOff(old_info.group, q, robot::groupValues(old_group, q));
-      if (!retreat.success()) return fail("the hand cannot back off from the object it put down: " + retreat.reason);
-      segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, {}));
+      if (auto r = steps_->release(from.arm, q, {}); r.ok()) add(r);
+      else return fail("its fingers cannot open where it puts the object down without touching something");
+      if (auto r = steps_->retreat(from.arm, q, {}); r.ok()) add(r);
+      else return fail("the hand cannot back off from the object it put down: " + r.reason);
       if (c.arm != from.arm) {
-        auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
-        if (!away.success()) return fail("the arm that put it down cannot tuck away: " + away.reason);
-        segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, {}));
+        if (auto r = steps_->transit(from.arm, q, tucked_, {}); r.ok()) add(r);
+        else return fail("the arm that put it down cannot tuck away: " + r.reason);
       }
     }
 
@@ -251,59 +251,36 @@ class HandoverSpace final : public SearchSpace {
     if (root) {
       for (int other = 0; other < arms(); ++other) {
         if (other == c.arm) continue;
-        const auto& og = model_->group(arms_[static_cast<std::size_t>(other)].group);
-        Eigen::VectorXd goal = robot::groupValues(og, tucked_);
-        if ((robot::groupValues(og, q) - goal).cwiseAbs().maxCoeff() > 1e-9) {
-          auto r = planArm(og.name, q, robot::groupValues(og, q), goal);
-          if (!r.success()) return fail("tucking " + og.name + ": " + r.reason);
-          segments.push_back(armSegment(plan::SegmentKind::Transit, og, q, r.path, {}));
-        }
+        if (auto r = steps_->tuck(other, q, {}); r.ok()) add(r);
+        else return fail("tucking " + arms_[static_cast<std::size_t>(other)].group + ": " + r.reason);
       }
-      for (const auto& a : arms_) {
-        if (std::abs(q[a.finger] - grasps_.finger_open) <= 1e-9) continue;
-        auto open = fingerSegment(plan::SegmentKind::Release, a, q, {grasps_.finger_open}, {});
-        if (!open) return fail("the gripper of " + a.group + " cannot open where it starts");
-        segments.push_back(std::move(*open));
+      for (int a = 0; a < arms(); ++a) {
+        if (auto r = steps_->open(a, q, {}); r.ok()) add(r);
+        else return fail("the gripper of " + arms_[static_cast<std::size_t>(a)].group + " cannot open where it starts");
       }
-    } else if (std::abs(q[info.finger] - grasps_.finger_open) > 1e-9) {
-      auto open = fingerSegment(plan::SegmentKind::Release, info, q, {grasps_.finger_open}, old_hold);
-      if (!open) return fail("its gripper cannot open where it waits");
-      segments.push_back(std::move(*open));
+    } else if (auto r = steps_->open(c.arm, q, old_hold); r.ok()) {
+      add(r);
+    } else {
+      return fail("its gripper cannot open where it waits");
     }
 
-    // The approach, found backwards: a straight retreat from the grasp along the tool's axis.
-    const Eigen::VectorXd grasp_q = f.arm.front();
-    Eigen::VectorXd at_grasp = q;
-    robot::setGroupValues(group, grasp_q, at_grasp);
-    // The open hand at the grasp, where the approach ends: the follow measured it closed, and a
-    // back-off checks the states it moves to, not the one it starts from.
-    collision_.setPositions(at_grasp);
-    if (const auto hit = collision_.firstContact()) return fail("the open hand at the grasp touches something (" + hit->a + " touches " + hit->b + ")");
-    const auto back = backOff(info.group, at_grasp, grasp_q);
-    if (!back.success()) return fail("no straight approach: " + back.reason);
-    auto transit = planArm(info.group, q, robot::groupValues(group, q), back.path.back());
-    if (!transit.success()) return fail("no transit to the pre-grasp: " + transit.reason);
-    segments.push_back(armSegment(plan::SegmentKind::Transit, group, q, transit.path, old_hold));
-    std::vector<Eigen::VectorXd> approach(back.path.rbegin(), back.path.rend());
-    segments.push_back(armSegment(plan::SegmentKind::Approach, group, q, approach, old_hold));
-    auto close = fingerSegment(plan::SegmentKind::Grasp, info, q, {grasps_.closedFor(grasp)}, old_hold);
-    if (!close) return fail("its fingers cannot close on the object without touching something else");
-    segments.push_back(std::move(*close));
+    // The approach, found backwards (a straight retreat from the grasp along the tool's axis),
+    // and the transit to where it starts; the fingers close.
+    if (auto r = steps_->approach(c.arm, q, f.arm.front(), old_hold); r.ok()) add(r);
+    else return fail(r.reason);
+    if (auto r = steps_->close(c.arm, grasp, q, old_hold); r.ok()) add(r);
+    else return fail("its fingers cannot close on the object without touching something else");
     const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};
 
     // The old arm lets go, backs off along its own approach axis and tucks away.
     if (!root && !put_down) {
       const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
-      const auto& old_group = model_->group(old_info.group);
-      auto release = fingerSegment(plan::SegmentKind::Release, old_info, q, openings_, new_hold);
-      if (!release) return fail("the old arm's fingers cannot open without touching something");
-      segments.push_back(std::move(*release));
-      const auto retreat = backOff(old_info.group, q, robot::groupValues(old_group, q));
-      if (!retreat.success()) return fail("the old arm cannot back off: " + retreat.reason);
-      segments.push_back(armSegment(plan::SegmentKind::Retreat, old_group, q, retreat.path, new_hold));
-      auto away = planArm(old_info.group, q, retreat.path.back(), robot::groupValues(old_group, tucked_));
-      if (away.success()) {
-        segments.push_back(armSegment(plan::SegmentKind::Transit, old_group, q, away.path, new_hold));
+      if (auto r = steps_->release(from.arm, q, new_hold); r.ok()) add(r);
+      else return fail("the old arm's fingers cannot open without touching something");
+      if (auto r = steps_->retreat(from.arm, q, new_hold); r.ok()) add(r);
+      else return fail("the old arm cannot back off: " + r.reason);
+      if (auto away = steps_->transit(from.arm, q, tucked_, new_hold); away.ok()) {
+        add(away);
       } else if (const auto why = clearOfFollow(q, info, new_hold, c.at, f); !why.empty()) {
         return fail("the old arm cannot tuck away: " + away.reason + "; nor stay where it backed off: " + why);
       } else {
@@ -372,29 +349,23 @@ class HandoverSpace final : public SearchSpace {
     pending_.clear();
     Eigen::VectorXd q = start_;
     std::vector<plan::Segment> segments;
-    setHolds(hold, path_[0]);
+    object_->place(hold, path_[0]);
     // The other arms open their hands and tuck away, as the follow was measured with them.
     for (int other = 0; other < arms(); ++other) {
       if (other == arm) continue;
       const auto& oa = arms_[static_cast<std::size_t>(other)];
-      const auto& og = model_->group(oa.group);
-      if (std::abs(q[oa.finger] - grasps_.finger_open) > 1e-9) {
-        auto open = fingerSegment(plan::SegmentKind::Release, oa, q, {grasps_.finger_open}, hold);
-        if (!open) {
-          report("  the gripper of " + oa.group + " cannot open where it is");
-          return std::nullopt;
-        }
-        segments.push_back(std::move(*open));
+      auto open = steps_->open(other, q, hold);
+      if (!open.ok()) {
+        report("  the gripper of " + oa.group + " cannot open where it is");
+        return std::nullopt;
       }
-      const Eigen::VectorXd goal = robot::groupValues(og, tucked_);
-      if ((robot::groupValues(og, q) - goal).cwiseAbs().maxCoeff() > 1e-9) {
-        auto r = planArm(og.name, q, robot::groupValues(og, q), goal);
-        if (!r.success()) {
-          report("  tucking " + og.name + " while " + info.group + " holds the object: " + r.reason);
-          return std::nullopt;
-        }
-        segments.push_back(armSegment(plan::SegmentKind::Transit, og, q, r.path, hold));
+      auto tuck = steps_->tuck(other, q, hold);
+      if (!tuck.ok()) {
+        report("  tucking " + oa.group + " while " + info.group + " holds the object: " + tuck.reason);
+        return std::nullopt;
       }
+      for (auto* step : {&open, &tuck})
+        for (auto& s : step->segments) segments.push_back(std::move(s));
     }
     Node node;
     node.q = q;
@@ -414,26 +385,23 @@ class HandoverSpace final : public SearchSpace {
 
   bool finish(const SearchNode& node) override {
     const auto& info = arms_[static_cast<std::size_t>(node.arm)];
-    const auto& group = model_->group(info.group);
     Eigen::VectorXd q = stateAt(node, path_.size() - 1);
     // The object rests where the hand leaves it (the goal, within the IK tolerance).
-    collision_.detachObject();
-    collision_.setObjectPose(objectPose(q, {{info.group, grasps_.grasps[node.grasp].name}}));
-    std::vector<plan::Segment> segments;
-    auto release = fingerSegment(plan::SegmentKind::Release, info, q, openings_, {});
-    if (!release) {
+    object_->place({}, object_->poseAt(q, {{info.group, grasps_.grasps[node.grasp].name}}));
+    auto release = steps_->release(node.arm, q, {});
+    if (!release.ok()) {
       last_failure_ = "at the goal the fingers of " + info.group + " cannot open without touching something";
       report("  " + last_failure_);
       return false;
     }
-    segments.push_back(std::move(*release));
-    const auto retreat = backOff(info.group, q, robot::groupValues(group, q));
-    if (!retreat.success()) {
+    auto retreat = steps_->retreat(node.arm, q, {});
+    if (!retreat.ok()) {
       last_failure_ = "at the goal " + info.group + " cannot back off: " + retreat.reason;
       report("  " + last_failure_);
       return false;
     }
-    segments.push_back(armSegment(plan::SegmentKind::Retreat, group, q, retreat.path, {}));
+    std::vector<plan::Segment> segments = std::move(release.segments);
+    for (auto& s : retreat.segments) segments.push_back(std::move(s));
     finish_[node.id] = std::move(segments);
     return true;
   }
@@ -444,7 +412,7 @@ class HandoverSpace final : public SearchSpace {
     const auto t0 = Clock::now();
     bool ok = true;
     for (const auto& job : jobs) {
-      setHolds(job.holds, job.resting);
+      object_->place(job.holds, job.resting);
       arm_planning::ArmPlanner planner(collision_, job.group, job.rest, settings_.arm);
       for (std::size_t i = 1; i < job.path.size() && ok; ++i) ok = planner.checkMotion(job.path[i - 1], job.path[i], settings_.arm.certify_resolution);
       if (!ok) {
@@ -469,18 +437,16 @@ class HandoverSpace final : public SearchSpace {
     // adds obstacles, so when this fails every take-over at `at` fails.
     const auto& info = arms_[static_cast<std::size_t>(node.arm)];
     const auto& group = model_->group(info.group);
-    const geometry::Pose saved = resting_;
     bool can = false;
     std::string why = "its fingers cannot open without touching something";
     for (double opening : openings_) {
       Eigen::VectorXd q = stateAt(node, at);
-      setHolds({}, path_[at]);
-      if (!fingerSegment(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
-      const auto back = backOff(info.group, q, robot::groupValues(group, q));
+      object_->place({}, path_[at]);
+      if (!steps_->fingers(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
+      const auto back = steps_->backOff(info.group, q, robot::groupValues(group, q));
       if ((can = back.success())) break;
       why = "the hand cannot back off: " + back.reason;
     }
-    resting_ = saved;
     last_failure_ = can ? std::string() : why;
     if (!can) report(format("  %s cannot let go and back off at state %zu: no handover there", info.group.c_str(), at));
     let_go_.emplace(key, last_failure_);
@@ -545,7 +511,7 @@ class HandoverSpace final : public SearchSpace {
         // A hold the object starts in begins exactly where the robot is (the follow's first
         // state is IK there, within its tolerance).
         if (!(n.held_at_start && k == n.at)) robot::setGroupValues(group, n.follow->arm[k - n.at], q);
-        transfer.waypoints.push_back({0.0, q, objectPose(q, transfer.held_by), {}, {}});
+        transfer.waypoints.push_back({0.0, q, object_->poseAt(q, transfer.held_by), {}, {}});
       }
       out.push_back(std::move(transfer));
     }
@@ -677,23 +643,12 @@ class HandoverSpace final : public SearchSpace {
     throw std::out_of_range("no grasp " + name);
   }
 
-  // A straight back-off along the tool's axis (approaches are found as back-offs from the
-  // grasp): the grasp file's distance, else half, else a quarter of it; the first that works.
-  arm_planning::ArmPlanResult backOff(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from) {
-    arm_planning::ArmPlanResult r;
-    for (double d : {grasps_.pre_grasp_distance, grasps_.pre_grasp_distance / 2, grasps_.pre_grasp_distance / 4}) {
-      r = straightArm(group, rest, from, -d);
-      if (r.success()) break;
-    }
-    return r;
-  }
-
   // An arm that cannot tuck away may stay where it is (where it backed off) when the new
   // holder's whole follow from `at` passes it without a contact: the follow was measured with
   // it tucked. Empty when it does; else where it does not.
   std::string clearOfFollow(const Eigen::VectorXd& q, const robot::GripperArm& holder, const std::vector<plan::Hold>& holds, std::size_t at,
                             const FollowResult& f) {
-    setHolds(holds, path_[at]);
+    object_->place(holds, path_[at]);
     const auto& group = model_->group(holder.group);
     Eigen::VectorXd s = q;
     for (std::size_t k = 0; k < f.arm.size(); ++k) {
@@ -723,7 +678,7 @@ class HandoverSpace final : public SearchSpace {
     const auto& info = arms_[static_cast<std::size_t>(from.arm)];
     const auto& group = model_->group(info.group);
     const Grasp& grasp = grasps_.grasps[from.grasp];
-    setHolds(holds, path_[to]);
+    object_->place(holds, path_[to]);
     // The arm there: the first of a few IK solutions that touches nothing but the object.
     auto ik = settings_.follow.ik;
     std::optional<Eigen::VectorXd> there;
@@ -755,7 +710,7 @@ class HandoverSpace final : public SearchSpace {
       const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(step.cwiseAbs().maxCoeff() / 0.05)));
       for (std::size_t k = 1; k <= n; ++k) fine.push_back(r.path[i - 1] + step * (static_cast<double>(k) / static_cast<double>(n)));
     }
-    return armSegment(plan::SegmentKind::Transfer, group, q, fine, holds);
+    return steps_->armSegment(plan::SegmentKind::Transfer, group, q, fine, holds);
   }
 
   // The robot when node `n`'s arm has carried the object to path state `k`.
@@ -764,78 +719,6 @@ class HandoverSpace final : public SearchSpace {
     Eigen::VectorXd q = node.q;
     if (n.arm >= 0) robot::setGroupValues(model_->group(arms_[static_cast<std::size_t>(n.arm)].group), node.follow->arm[k - node.at], q);
     return q;
-  }
-
-  geometry::Pose objectPose(const Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) const {
-    if (holds.empty()) return resting_;
-    return robot::tipPose(*model_, model_->group(holds.front().arm), q) * graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry);
-  }
-
-  // Segments move one arm (or one gripper) from the robot state `q`, which they advance.
-  plan::Segment armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q, const std::vector<Eigen::VectorXd>& path,
-                           const std::vector<plan::Hold>& holds) {
-    plan::Segment s;
-    s.kind = kind;
-    s.arm = group.name;
-    s.held_by = holds;
-    if (holds.empty()) resting_ = collision_.objectPose().value_or(resting_);
-    for (const auto& values : path) {
-      robot::setGroupValues(group, values, q);
-      s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
-    }
-    return s;
-  }
-
-  // Puts the object in the hand of the first holder, or at `resting` when nobody holds it.
-  void setHolds(const std::vector<plan::Hold>& holds, const geometry::Pose& resting) {
-    holds_ = holds;
-    collision_.detachObject();
-    if (holds.empty()) {
-      collision_.setObjectPose(resting);
-      return;
-    }
-    const auto& a = arms_[static_cast<std::size_t>(armIndex(holds.front().arm))];
-    collision_.attachObject(model_->group(a.group).tip_link, graspNamed(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
-  }
-
-  // A gripper closes or opens to the first of `targets` it reaches without touching anything
-  // but the object (which it may touch: it takes or lets go of it); the segment, or nothing.
-  std::optional<plan::Segment> fingerSegment(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q,
-                                             const std::vector<double>& targets, const std::vector<plan::Hold>& holds) {
-    const geometry::Pose object = holds.empty() ? collision_.objectPose().value_or(resting_) : objectPose(q, holds);
-    if (holds.empty()) resting_ = object;
-    const auto& carrier = holds.empty() ? arm : arms_[static_cast<std::size_t>(armIndex(holds.front().arm))];
-    std::vector<std::string> allowed = carrier.gripper_links;
-    allowed.insert(allowed.end(), arm.gripper_links.begin(), arm.gripper_links.end());
-    const auto& tip = model_->group(carrier.group);
-    collision_.detachObject();
-    collision_.attachObject(tip.tip_link, robot::tipPose(*model_, tip, q).inverse(Eigen::Isometry) * object, allowed);
-    std::optional<double> reached;
-    for (double to : targets) {
-      const double from = q[arm.finger];
-      const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(to - from) / 0.0005)));
-      Eigen::VectorXd moving = q;
-      bool free = true;
-      for (std::size_t k = 1; k <= steps && free; ++k) {
-        moving[arm.finger] = from + (to - from) * static_cast<double>(k) / static_cast<double>(steps);
-        collision_.setPositions(moving);
-        free = !collision_.firstContact().has_value();
-      }
-      if (free) {
-        reached = to;
-        break;
-      }
-    }
-    setHolds(holds, object);
-    if (!reached) return std::nullopt;
-    plan::Segment s;
-    s.kind = kind;
-    s.arm = arm.group;
-    s.held_by = holds;
-    s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
-    q[arm.finger] = *reached;
-    s.waypoints.push_back({0.0, q, objectPose(q, holds), {}, {}});
-    return s;
   }
 
   // The arm planner's settings with no more time than the search has left.
@@ -857,21 +740,22 @@ class HandoverSpace final : public SearchSpace {
   arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
     const auto arm_settings = armSettingsNow();
     if (!arm_settings) return outOfTime();
-    const geometry::Pose object = collision_.objectPose().value_or(resting_);
+    const geometry::Pose object = object_->pose();
+    const auto& holds = object_->holds();
     // A call asked before in the same world (the other arm tucking at the start, before every
     // first grasp) is answered with the path found then: planned again, it costs as much and
     // finds a path no better.
     auto same = [&](const ArmCall& a) {
       return a.group == group && a.rest == rest && a.from == from && a.to == to && a.object == object.matrix() &&
-             a.holds.size() == holds_.size() &&
-             std::equal(a.holds.begin(), a.holds.end(), holds_.begin(), [](const plan::Hold& x, const plan::Hold& y) { return x.arm == y.arm && x.grasp == y.grasp; });
+             a.holds.size() == holds.size() &&
+             std::equal(a.holds.begin(), a.holds.end(), holds.begin(), [](const plan::Hold& x, const plan::Hold& y) { return x.arm == y.arm && x.grasp == y.grasp; });
     };
     for (const auto& [call, path] : arm_calls_)
       if (same(call)) {
         arm_planning::ArmPlanResult r;
         r.status = arm_planning::ArmPlanStatus::Success;
         r.path = path;
-        if (defer_certification_) pending_.push_back({group, rest, r.path, holds_, object});
+        if (defer_certification_) pending_.push_back({group, rest, r.path, holds, object});
         return r;
       }
     const auto t0 = Clock::now();
@@ -879,8 +763,8 @@ class HandoverSpace final : public SearchSpace {
     if (defer_certification_) s.certify_resolution = 0;
     arm_planning::ArmPlanner planner(collision_, group, rest, s);
     auto r = planner.plan(from, to);
-    if (defer_certification_ && r.success()) pending_.push_back({group, rest, r.path, holds_, object});
-    if (r.success()) arm_calls_.push_back({{group, rest, from, to, holds_, object.matrix()}, r.path});
+    if (defer_certification_ && r.success()) pending_.push_back({group, rest, r.path, holds, object});
+    if (r.success()) arm_calls_.push_back({{group, rest, from, to, holds, object.matrix()}, r.path});
     ++stats_.arm_planner_calls;
     stats_.arm_planning_time_s += since(t0);
     return r;
@@ -908,6 +792,20 @@ class HandoverSpace final : public SearchSpace {
   std::vector<robot::GripperArm> arms_;
   std::vector<std::vector<int>> moved_by_arm_, fixed_to_tool_;  // per arm: linksMovedBy, linksFixedToTip of its group
   robot::RobotCollision collision_;
+  // The take-over's steps ask for arm motions through the planner's own (reused answers, the
+  // search's time, deferred certification), in collision_, where object_ keeps the object.
+  struct Motions final : ArmMotions {
+    HandoverSpace& space;
+    explicit Motions(HandoverSpace& s) : space(s) {}
+    arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) override {
+      return space.planArm(group, rest, from, to);
+    }
+    arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, double distance) override {
+      return space.straightArm(group, rest, from, distance);
+    }
+  } motions_{*this};
+  std::optional<HeldObject> object_;
+  std::optional<TakeOverSteps> steps_;
   std::size_t threads_ = 1;                                   // following in parallel (prepareFollows)
   std::vector<std::unique_ptr<robot::RobotCollision>> workers_;  // one per thread that follows
   Eigen::VectorXd start_, tucked_;
@@ -924,7 +822,6 @@ class HandoverSpace final : public SearchSpace {
   std::map<std::pair<std::size_t, std::size_t>, std::string> let_go_;  // (node, state) -> why it cannot let go (empty: it can)
   std::string last_failure_;  // why the last take-over, let-go check, confirmation or finish failed
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
-  geometry::Pose resting_ = geometry::Pose::Identity();
   Clock::time_point deadline_ = Clock::time_point::max();
   std::vector<double> openings_;  // the grasp file's, widest first: a fixture near the object may leave room for a narrow one only
   std::vector<bool> rests_;       // per path state: the object rests there stably (PutDown.h)
@@ -933,7 +830,6 @@ class HandoverSpace final : public SearchSpace {
   bool defer_certification_ = false;
   std::map<std::size_t, std::pair<std::size_t, std::string>> failed_take_overs_;  // state -> (count, the last reason)
   std::vector<UncheckedPath> pending_;  // of the take-over being planned
-  std::vector<plan::Hold> holds_;       // who holds the object in collision_ (setHolds)
   std::string last_carry_failure_;
 };
 
