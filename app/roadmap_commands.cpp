@@ -315,7 +315,7 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   op::Roadmap roadmap(op::provenanceFor(space, *scene));
   op::seedOmpl(settings.seed);  // the builder's planner bridges
   const scene::Scene padded = op::withPaddedObject(*scene, settings.certify_padding);
-  const op::ObjectSpace certify(padded, op::Obstacles::All);
+  op::ObjectSpace certify(padded, op::Obstacles::All);
   if (!quiet) std::fprintf(stderr, "samplers: %s\n", op::choosePassageSampling(*scene, settings).name.c_str());
   op::AutoBuildReport report;
   try {

@@ -45,7 +45,7 @@ void serve(const ServeOptions& o) {
   std::error_code missing;
   if (!std::filesystem::exists(settings.roadmap_file, missing)) {
     // A scene without a roadmap yet: the person grows one here (Grow), and Save writes the file.
-    const object_planning::ObjectSpace space(*ctx.scene, object_planning::Obstacles::Fixtures);
+    object_planning::ObjectSpace space(*ctx.scene, object_planning::Obstacles::Fixtures);
     ctx.roadmap = object_planning::Roadmap(object_planning::provenanceFor(space, *ctx.scene));
     std::printf("tangle serve: %s does not exist yet: an empty roadmap (Grow adds to it, Save writes it)\n", settings.roadmap_file.c_str());
   } else {

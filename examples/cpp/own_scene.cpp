@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto scene = scene::loadScene(argv[1]);  // a bad file throws scene::SceneError naming it and the field
-  const op::ObjectSpace space(*scene, op::Obstacles::All);
+  op::ObjectSpace space(*scene, op::Obstacles::All);
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);  // the roadmap lives in the reference frame
   const op::ServeRequest request("own", to_frame * scene->worldPose(argv[2]), to_frame * scene->worldPose(argv[3]));
 
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   op::seedOmpl(settings.seed);  // the builder's bridging planner draws from OMPL's stream
   op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
                                             scene->reference_frame, space.settings().resolution, space.objectRadius()});
-  const op::ObjectSpace certify(op::withPaddedObject(*scene, settings.certify_padding), op::Obstacles::All);
+  op::ObjectSpace certify(op::withPaddedObject(*scene, settings.certify_padding), op::Obstacles::All);
   const auto built = op::buildRoadmapAutomatically(roadmap, space, certify, *scene, {request}, settings);
   std::printf("samplers: %s; %zu vertices, %zu edges after %.1f s: %s\n", built.sampling.c_str(), built.vertices, built.edges,
               built.time_s, built.served ? "served" : "not served");

@@ -139,7 +139,7 @@ TEST(OwnTask, TheCoatHangerClassLoadsAndItsHangerIsHooked) {
   const auto scene = scene::loadScene(dir / "scene.yaml");
   EXPECT_EQ(manipulation::loadGraspSetFor(*scene).grasps.size(), 32u);
 
-  const object_planning::ObjectSpace space(*scene, object_planning::Obstacles::All);
+  object_planning::ObjectSpace space(*scene, object_planning::Obstacles::All);
   const auto& hung = scene->poses.at("hung_a");
   ASSERT_EQ(hung.frame, "rail");
   const geometry::Pose reference = scene->referencePose();

@@ -43,14 +43,14 @@ object:
 
 const Eigen::Quaterniond kLying(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
 
-AutoBuildReport build(Roadmap& r, const scene::Scene& scene, const ObjectSpace& space, const ServeRequest& request,
+AutoBuildReport build(Roadmap& r, const scene::Scene& scene, ObjectSpace& space, const ServeRequest& request,
                       const AutoBuildSettings& settings) {
   const scene::Scene padded = withPaddedObject(scene, settings.certify_padding);
-  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  ObjectSpace certify(padded, Obstacles::Fixtures);
   return buildRoadmapAutomatically(r, space, certify, scene, {request}, settings);
 }
 
-Roadmap emptyRoadmap(const scene::Scene& scene, const ObjectSpace& space) {
+Roadmap emptyRoadmap(const scene::Scene& scene, ObjectSpace& space) {
   return Roadmap(RoadmapProvenance{geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame,
                                    space.settings().resolution, space.objectRadius()});
 }

@@ -504,7 +504,7 @@ TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   settings.time_limit = 30;
   settings.seed = 3;
   const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
-  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  ObjectSpace certify(padded, Obstacles::Fixtures);
   const auto report = buildRoadmapAutomatically(r, space, certify, *scene, {{"around", front, back}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
   EXPECT_LT(report.time_s, 30.0);
@@ -529,7 +529,7 @@ TEST(AutoBuilder, AnEndInCollisionIsNamed) {
   ObjectSpace space(*scene, Obstacles::Fixtures);
   AutoBuildSettings settings;
   const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
-  const ObjectSpace certify(padded, Obstacles::Fixtures);
+  ObjectSpace certify(padded, Obstacles::Fixtures);
   Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
   try {
     (void)buildRoadmapAutomatically(r, space, certify, *scene, {{"bad", at(0, 0, -0.06), at(0, 0, 0)}}, settings);
@@ -553,7 +553,7 @@ TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
   settings.time_limit = 240;  // a few seconds in Release; room for the sanitizers
   settings.seed = 1;
   const scene::Scene padded = withPaddedObject(scene, settings.certify_padding);
-  const ObjectSpace certify(padded, Obstacles::All);
+  ObjectSpace certify(padded, Obstacles::All);
   const auto report = buildRoadmapAutomatically(r, space, certify, scene, {{"takeout", to_frame * problem.start, to_frame * problem.goal}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
   ASSERT_GT(r.edges().size(), 10u);

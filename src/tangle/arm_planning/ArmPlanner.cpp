@@ -46,17 +46,17 @@ void toState(const Eigen::VectorXd& q, ob::State* s) {
 
 class Validity final : public ob::StateValidityChecker {
  public:
-  Validity(const ob::SpaceInformationPtr& si, const ArmPlanner& p, Eigen::Index n) : ob::StateValidityChecker(si), p_(p), n_(n) {}
+  Validity(const ob::SpaceInformationPtr& si, ArmPlanner& p, Eigen::Index n) : ob::StateValidityChecker(si), p_(p), n_(n) {}
   bool isValid(const ob::State* s) const override { return p_.isValid(fromState(s, n_)); }
 
  private:
-  const ArmPlanner& p_;
+  ArmPlanner& p_;  // OMPL asks through const methods; the planner's scratch is its own
   Eigen::Index n_;
 };
 
 class Motion final : public ob::MotionValidator {
  public:
-  Motion(const ob::SpaceInformationPtr& si, const ArmPlanner& p, Eigen::Index n) : ob::MotionValidator(si), p_(p), n_(n) {}
+  Motion(const ob::SpaceInformationPtr& si, ArmPlanner& p, Eigen::Index n) : ob::MotionValidator(si), p_(p), n_(n) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     const bool ok = p_.checkMotion(fromState(a, n_), fromState(b, n_));
     (ok ? valid_ : invalid_)++;
@@ -79,7 +79,7 @@ class Motion final : public ob::MotionValidator {
   }
 
  private:
-  const ArmPlanner& p_;
+  ArmPlanner& p_;  // OMPL asks through const methods; the planner's scratch is its own
   Eigen::Index n_;
 };
 
@@ -116,13 +116,13 @@ ArmPlanner::ArmPlanner(robot::RobotCollision& collision, const std::string& grou
 
 ArmPlanner::~ArmPlanner() { collision_.setMovingLinks({}); }
 
-bool ArmPlanner::isValid(const Eigen::VectorXd& values) const {
+bool ArmPlanner::isValid(const Eigen::VectorXd& values) {
   robot::setGroupValues(group_, values, full_);
   if (!collision_.model().withinLimits(full_)) return false;
   return collision_.isValid(full_);
 }
 
-std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) const {
+std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) {
   robot::setGroupValues(group_, values, full_);
   if (!collision_.model().withinLimits(full_)) return "joint limits";
   collision_.setPositions(full_);
@@ -130,9 +130,9 @@ std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) const {
   return c ? c->a + " with " + c->b : "";
 }
 
-bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const { return checkMotion(a, b, settings_.resolution); }
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return checkMotion(a, b, settings_.resolution); }
 
-bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) const {
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) {
   double travel = 0;  // a bound on how far any arm point moves
   for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach_[static_cast<std::size_t>(i)];
   const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / resolution)));

@@ -71,19 +71,19 @@ class ArmPlanner {
   ArmPlanResult straight(const Eigen::VectorXd& start, double distance);
 
   /// \brief Whether the group at `values` (rest fixed) is collision-free.
-  [[nodiscard]] bool isValid(const Eigen::VectorXd& values) const;
+  [[nodiscard]] bool isValid(const Eigen::VectorXd& values);
   /// \brief Checks the straight joint-space motion at the resolution.
-  [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
   /// \brief Checks it at another resolution [m] (the certifying one).
-  [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) const;
-  [[nodiscard]] std::string contactAt(const Eigen::VectorXd& values) const;
+  [[nodiscard]] bool checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution);
+  [[nodiscard]] std::string contactAt(const Eigen::VectorXd& values);
   [[nodiscard]] const robot::Group& group() const { return group_; }
 
  private:
   robot::RobotCollision& collision_;
   const robot::Group& group_;
-  mutable Eigen::VectorXd full_;
-  mutable Eigen::VectorXd motion_q_;  // checkMotion's scratch
+  Eigen::VectorXd full_;      // the whole robot's positions (rest, the group's set per check)
+  Eigen::VectorXd motion_q_;  // checkMotion's scratch
   ArmPlanningSettings settings_;
   std::vector<double> reach_;  // per group variable: how far a point it moves travels per unit (robot::reachBelow)
   std::vector<bool> continuous_;

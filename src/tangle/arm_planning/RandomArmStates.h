@@ -11,7 +11,7 @@ namespace tangle::arm_planning {
 
 /// \brief `count` collision-free configurations of the planner's group whose tool lies within
 ///        `radius` of `centre` (world), drawn by sampling joint values uniformly.
-inline std::vector<Eigen::VectorXd> randomStatesNear(const ArmPlanner& planner, const robot::RobotModel& model,
+inline std::vector<Eigen::VectorXd> randomStatesNear(ArmPlanner& planner, const robot::RobotModel& model,
                                                      const Eigen::VectorXd& rest, const Eigen::Vector3d& centre,
                                                      double radius, std::size_t count, std::uint32_t seed) {
   std::mt19937 rng(seed);

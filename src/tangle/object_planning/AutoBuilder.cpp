@@ -18,7 +18,7 @@ PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuild
   return generalPassageSampling(scene, settings.scales, settings.general);
 }
 
-AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const ObjectSpace& certify,
+AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, ObjectSpace& certify,
                                           const scene::Scene& scene, const std::vector<ServeRequest>& requests,
                                           const AutoBuildSettings& settings,
                                           const std::function<void(const AutoBuildReport&)>& progress) {

@@ -79,7 +79,7 @@ struct AutoBuildReport {
 ///        object padded, withPaddedObject) at `settings.certify_resolution`. A start or goal
 ///        in collision, or shares (walk and samplers) that add up to more than 1, is
 ///        std::invalid_argument saying so.
-AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, const ObjectSpace& space, const ObjectSpace& certify,
+AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, ObjectSpace& certify,
                                           const scene::Scene& scene, const std::vector<ServeRequest>& requests,
                                           const AutoBuildSettings& settings,
                                           const std::function<void(const AutoBuildReport&)>& progress = {});

@@ -9,7 +9,7 @@
 
 namespace tangle::object_planning {
 
-std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& pose,
+std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, ObjectSpace& space, const geometry::Pose& pose,
                                           double radius, std::size_t limit) {
   std::vector<std::size_t> out;
   for (std::size_t v : roadmap.within(pose, radius, limit))
@@ -17,7 +17,7 @@ std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, const ObjectSp
   return out;
 }
 
-std::size_t connectVertex(Roadmap& roadmap, const ObjectSpace& space, std::size_t vertex, double radius,
+std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius,
                           std::size_t limit) {
   const geometry::Pose pose = roadmap.vertices()[vertex].pose;
   std::size_t added = 0;
@@ -29,7 +29,7 @@ std::size_t connectVertex(Roadmap& roadmap, const ObjectSpace& space, std::size_
   return added;
 }
 
-GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
+GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
                        const GrowSettings& settings, const std::string& start_label, const std::string& goal_label,
                        bool keep) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -95,7 +95,7 @@ GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometr
   return finish();
 }
 
-RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene) {
+RevalidateReport revalidate(Roadmap& roadmap, ObjectSpace& space, const scene::Scene& scene) {
   RevalidateReport report;
   std::vector<bool> bad_vertex(roadmap.vertices().size());
   for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
@@ -108,7 +108,7 @@ RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const sc
   return report;
 }
 
-RoadmapProvenance provenanceFor(const ObjectSpace& space, const scene::Scene& scene) {
+RoadmapProvenance provenanceFor(ObjectSpace& space, const scene::Scene& scene) {
   return {geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame, space.settings().resolution,
           space.objectRadius()};
 }

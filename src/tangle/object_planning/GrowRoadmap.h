@@ -35,17 +35,17 @@ struct GrowReport {
 };
 
 /// \brief Vertices within `radius` of `pose` that a valid straight motion reaches, nearest first.
-std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& pose,
+std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, ObjectSpace& space, const geometry::Pose& pose,
                                           double radius, std::size_t limit);
 
 /// \brief Links a roadmap vertex to its linkable neighbours; returns the edges added.
-std::size_t connectVertex(Roadmap& roadmap, const ObjectSpace& space, std::size_t vertex, double radius,
+std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius,
                           std::size_t limit);
 
 /// \brief One step of Algorithm 1 on `roadmap` (reference frame, checked by `space`, which
 ///        should hold the fixtures). Start and goal must be valid (std::invalid_argument).
 ///        `keep` adds the pair even when it would be discarded (an alternative route).
-GrowReport growRoadmap(Roadmap& roadmap, const ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
+GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pose& start, const geometry::Pose& goal,
                        const GrowSettings& settings, const std::string& start_label = {},
                        const std::string& goal_label = {}, bool keep = false);
 
@@ -57,10 +57,10 @@ struct RevalidateReport {
 
 /// \brief Re-checks every vertex and edge against `space` (the scene's fixtures), drops what
 ///        fails, and records the scene's geometry as the roadmap's new provenance.
-RevalidateReport revalidate(Roadmap& roadmap, const ObjectSpace& space, const scene::Scene& scene);
+RevalidateReport revalidate(Roadmap& roadmap, ObjectSpace& space, const scene::Scene& scene);
 
 /// \brief What a roadmap checked in `space` (on `scene`'s fixtures) records of it: an empty
 ///        roadmap for the scene starts with this.
-RoadmapProvenance provenanceFor(const ObjectSpace& space, const scene::Scene& scene);
+RoadmapProvenance provenanceFor(ObjectSpace& space, const scene::Scene& scene);
 
 }  // namespace tangle::object_planning

@@ -14,18 +14,18 @@ namespace {
 
 class ValidityChecker final : public ob::StateValidityChecker {
  public:
-  ValidityChecker(const ob::SpaceInformationPtr& si, const ObjectSpace& space)
+  ValidityChecker(const ob::SpaceInformationPtr& si, ObjectSpace& space)
       : ob::StateValidityChecker(si), space_(space) {}
   bool isValid(const ob::State* state) const override { return space_.isValid(space_.toPose(state)); }
 
  private:
-  const ObjectSpace& space_;
+  ObjectSpace& space_;  // OMPL asks through const methods; the space's world is its scratch
 };
 
 // OMPL's bridge to our discretised motion check, so every planner checks motions the same way.
 class MotionValidator final : public ob::MotionValidator {
  public:
-  MotionValidator(const ob::SpaceInformationPtr& si, const ObjectSpace& space) : ob::MotionValidator(si), space_(space) {}
+  MotionValidator(const ob::SpaceInformationPtr& si, ObjectSpace& space) : ob::MotionValidator(si), space_(space) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = space_.isValid(space_.toPose(s2)) && space_.checkMotion(space_.toPose(s1), space_.toPose(s2)).valid;
@@ -58,7 +58,7 @@ class MotionValidator final : public ob::MotionValidator {
   }
 
  private:
-  const ObjectSpace& space_;
+  ObjectSpace& space_;  // OMPL asks through const methods; the space's world is its scratch
 };
 
 bool wanted(const scene::Obstacle& o, Obstacles which) {
@@ -124,24 +124,24 @@ double ObjectSpace::distance(const geometry::Pose& a, const geometry::Pose& b) c
   return geometry::maxPointDisplacement(a, b, radius_);
 }
 
-bool ObjectSpace::isValid(const geometry::Pose& pose) const {
+bool ObjectSpace::isValid(const geometry::Pose& pose) {
   ++state_checks_;
   if (obstacle_count_ == 0) return true;
   world_->setPose(object_, pose);
   return !world_->firstContact(object_).has_value();
 }
 
-std::string ObjectSpace::contactAt(const geometry::Pose& pose) const {
+std::string ObjectSpace::contactAt(const geometry::Pose& pose) {
   world_->setPose(object_, pose);
   const auto contact = world_->firstContact(object_);
   return contact ? world_->name(contact->b) : std::string();
 }
 
-collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b) const {
+collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b) {
   return checkMotion(a, b, settings_.resolution);
 }
 
-collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution) const {
+collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("ObjectSpace::checkMotion: the resolution must be positive");
   if (geometry::rotationAngle(a, b) > settings_.max_rotation) {
     collision::MotionCheckResult too_far;

@@ -34,7 +34,7 @@ enum class Obstacles {
 
 /// \brief The object in SE(3) with validity and motion checks from the collision layer.
 ///        Poses are in the reference frame. Holds a collision world as scratch, so one
-///        ObjectSpace serves one thread.
+///        ObjectSpace serves one thread: the checks, which move the object in it, are not const.
 class ObjectSpace {
  public:
   ObjectSpace(const scene::Scene& scene, Obstacles obstacles, ObjectSpaceSettings settings = {});
@@ -55,14 +55,14 @@ class ObjectSpace {
   /// \brief Upper bound on the travel of any object point from a to b [m]: |dt| + radius * angle.
   [[nodiscard]] double distance(const geometry::Pose& a, const geometry::Pose& b) const;
   /// \brief True when the object at `pose` touches no obstacle.
-  [[nodiscard]] bool isValid(const geometry::Pose& pose) const;
+  [[nodiscard]] bool isValid(const geometry::Pose& pose);
   /// \brief Name of the obstacle the object touches at `pose`, empty when free.
-  [[nodiscard]] std::string contactAt(const geometry::Pose& pose) const;
+  [[nodiscard]] std::string contactAt(const geometry::Pose& pose);
   /// \brief Checks the straight motion at the resolution.
-  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b) const;
+  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b);
   /// \brief Checks the straight motion at another resolution [m], e.g. finer, to certify an
   ///        edge that the usual resolution passed (a discrete check can step over a graze).
-  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution) const;
+  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution);
   /// \brief Whether the pose lies within the space's bounds.
   [[nodiscard]] bool inBounds(const geometry::Pose& pose) const;
 
@@ -81,7 +81,7 @@ class ObjectSpace {
   collision::BodyId object_ = 0;
   std::shared_ptr<ompl::base::SE3StateSpace> space_;
   ompl::base::SpaceInformationPtr si_;
-  mutable std::size_t state_checks_ = 0;
+  std::size_t state_checks_ = 0;
 };
 
 }  // namespace tangle::object_planning

@@ -26,7 +26,7 @@ namespace tangle::object_planning {
 /// \brief What a sampler may read while the builder runs.
 struct SamplingContext {
   const Roadmap& roadmap;
-  const ObjectSpace& space;
+  ObjectSpace& space;
   /// A vertex to grow from, drawn by the builder (mostly from the components of unserved ends).
   std::function<std::size_t()> pick_base;
 };

@@ -43,7 +43,7 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   throw std::invalid_argument("unknown planner '" + name + "' (expected one of: " + names + ")");
 }
 
-SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner_name, const geometry::Pose& start,
+SingleQueryResult planSingleQuery(ObjectSpace& space, const std::string& planner_name, const geometry::Pose& start,
                                   const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations,
                                   double range) {
   const auto& si = space.spaceInformation();

@@ -40,7 +40,7 @@ struct SingleQueryResult {
 ///        the path with OMPL's simplifier (validity kept).
 ///        `range` > 0 sets the RRT planners' step [m of point travel]: a short one finds its way
 ///        out of a tight passage, where a long step's motion always ends in a wall.
-SingleQueryResult planSingleQuery(const ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
+SingleQueryResult planSingleQuery(ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
                                   const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations = 0,
                                   double range = 0.0);
 

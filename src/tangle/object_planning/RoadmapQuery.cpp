@@ -125,7 +125,7 @@ namespace {
 // A motion the query adds or trusts: checked at the roadmap's resolution (which finds most
 // collisions early) and, when that passes, again at the certifying one, so that a graze the
 // coarse steps would step over never reaches a path.
-bool certified(const ObjectSpace& space, const geometry::Pose& a, const geometry::Pose& b, const QuerySettings& settings) {
+bool certified(ObjectSpace& space, const geometry::Pose& a, const geometry::Pose& b, const QuerySettings& settings) {
   if (!space.checkMotion(a, b).valid) return false;
   return settings.certify_resolution <= 0 || settings.certify_resolution >= space.settings().resolution ||
          space.checkMotion(a, b, settings.certify_resolution).valid;
@@ -301,7 +301,7 @@ std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose
   AutoBuildReport report;
   try {
     const scene::Scene padded = withPaddedObject(*scene_, build.certify_padding);
-    const ObjectSpace certify(padded, Obstacles::All, full_->settings());
+    ObjectSpace certify(padded, Obstacles::All, full_->settings());
     report = buildRoadmapAutomatically(*kept, *full_, certify, *scene_, {ServeRequest("query", start, goal)}, build);
   } catch (const std::invalid_argument& e) {
     return std::string("the roadmap could not be grown here: ") + e.what();
@@ -560,7 +560,7 @@ namespace {
 
 class RoadmapPlanner final : public ompl::base::Planner {
  public:
-  RoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene,
+  RoadmapPlanner(ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene,
                  QuerySettings settings)
       : ompl::base::Planner(space.spaceInformation(), "TangleRoadmap"), space_(space),
         query_(std::move(roadmap), scene, space.settings()), settings_(settings) {
@@ -595,14 +595,14 @@ class RoadmapPlanner final : public ompl::base::Planner {
   }
 
  private:
-  const ObjectSpace& space_;
+  ObjectSpace& space_;
   RoadmapQuery query_;
   QuerySettings settings_;
 };
 
 }  // namespace
 
-ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
+ompl::base::PlannerPtr makeRoadmapPlanner(ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
                                           const scene::Scene& scene, QuerySettings settings) {
   return std::make_shared<RoadmapPlanner>(space, std::move(roadmap), scene, settings);
 }

@@ -136,6 +136,8 @@ class RoadmapQuery {
   ///        what was grown: the stored roadmap again.
   void forget();
 
+  /// \brief The space of every obstacle (this query's: its checks use its collision world).
+  [[nodiscard]] ObjectSpace& fullSpace() { return *full_; }
   [[nodiscard]] const ObjectSpace& fullSpace() const { return *full_; }
   /// \brief The roadmap as placed in this scene: vertices attached to another obstacle's
   ///        frame (RoadmapVertex::frame) where that obstacle is.
@@ -175,7 +177,7 @@ class RoadmapQuery {
 ///        benchmark runs it beside OMPL's planners under the same validity checks. The space
 ///        information must be an ObjectSpace's over the same scene. It does not grow the
 ///        roadmap (QuerySettings::grow_time): OMPL's termination condition bounds a run.
-ompl::base::PlannerPtr makeRoadmapPlanner(const ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
+ompl::base::PlannerPtr makeRoadmapPlanner(ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap,
                                           const scene::Scene& scene, QuerySettings settings = {});
 
 }  // namespace tangle::object_planning

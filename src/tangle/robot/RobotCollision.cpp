@@ -124,7 +124,7 @@ void RobotCollision::setMovingLinks(const std::vector<int>& links) {
   stationary_valid_ = false;
 }
 
-std::optional<RobotContact> RobotCollision::firstContact() const {
+std::optional<RobotContact> RobotCollision::firstContact() {
   ++checks_;
   if (moving_.empty()) {
     if (const auto c = world_->firstContact()) return RobotContact{world_->name(c->a), world_->name(c->b)};
@@ -139,7 +139,7 @@ std::optional<RobotContact> RobotCollision::firstContact() const {
   return std::nullopt;
 }
 
-std::optional<RobotContact> RobotCollision::firstContactOf(const std::vector<int>& links) const {
+std::optional<RobotContact> RobotCollision::firstContactOf(const std::vector<int>& links) {
   if (moving_.empty()) throw std::logic_error("firstContactOf: no moving links set (setMovingLinks)");
   std::vector<collision::BodyId> bodies;
   for (const auto& lb : link_bodies_)
@@ -182,7 +182,7 @@ bool RobotCollision::isValid(const Eigen::VectorXd& q) {
   return !firstContact().has_value();
 }
 
-const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() const {
+const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() {
   if (candidates_valid_) return candidates_;
   candidates_.clear();
   // The object in moving_ moves only while a moving link holds it; resting, or held by an
@@ -210,7 +210,7 @@ const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() const
 // A little more than a margin: exact tests call a pair touching within a tolerance.
 constexpr double kBoxSlack = 1e-5;
 
-std::size_t RobotCollision::stationaryHit() const {
+std::size_t RobotCollision::stationaryHit() {
   if (stationary_valid_) return stationary_hit_;
   const auto& list = candidates();
   stationary_hit_ = list.size();

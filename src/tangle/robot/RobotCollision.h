@@ -47,12 +47,12 @@ class RobotCollision {
   void setMovingLinks(const std::vector<int>& links);
 
   /// \brief The first pair in contact for the current positions, or nothing.
-  [[nodiscard]] std::optional<RobotContact> firstContact() const;
+  [[nodiscard]] std::optional<RobotContact> firstContact();
   /// \brief The first pair in contact for the current positions between a body of `links`
   ///        (the held object counting as one of the link holding it) and a body of these links
   ///        or one outside the moving links: the contacts that stay wherever the moving links
   ///        not in `links` are. Needs setMovingLinks(), and `links` among the moving ones.
-  [[nodiscard]] std::optional<RobotContact> firstContactOf(const std::vector<int>& links) const;
+  [[nodiscard]] std::optional<RobotContact> firstContactOf(const std::vector<int>& links);
   /// \brief Every pair in contact (for reasons and tests; slower than firstContact()).
   [[nodiscard]] std::vector<RobotContact> allContacts() const;
   /// \brief setPositions(q) and no contact.
@@ -85,10 +85,10 @@ class RobotCollision {
     collision::BodyId a, b;
     int movers;
   };
-  [[nodiscard]] const std::vector<Candidate>& candidates() const;
+  [[nodiscard]] const std::vector<Candidate>& candidates();
   // Index in candidates() of the first pair of two bodies that do not move in contact (the
   // resting object against a fixed body), or its size: known until the object moves.
-  [[nodiscard]] std::size_t stationaryHit() const;
+  [[nodiscard]] std::size_t stationaryHit();
   void applyAllowed();
   std::shared_ptr<const RobotModel> model_;
   std::unique_ptr<collision::CollisionWorld> world_;
@@ -103,15 +103,15 @@ class RobotCollision {
   std::vector<collision::BodyId> moving_;  // empty: all pairs; sorted
   std::vector<int> moving_links_;          // the links of moving_, sorted
   std::vector<std::vector<Candidate>> near_;  // statesFree()'s scratch, per depth
-  mutable std::vector<Candidate> candidates_;  // built when first needed after a change
-  mutable bool candidates_valid_ = false;
-  mutable std::size_t stationary_hit_ = 0;
-  mutable bool stationary_valid_ = false;
+  std::vector<Candidate> candidates_;  // built when first needed after a change
+  bool candidates_valid_ = false;
+  std::size_t stationary_hit_ = 0;
+  bool stationary_valid_ = false;
   RobotData data_;
   Eigen::VectorXd positions_;  // of data_ (empty: not known, as after setLinkPoses)
   std::vector<char> changed_;  // per link: moved by the last setPositions
   bool links_allowed_ = false;
-  mutable std::size_t checks_ = 0;
+  std::size_t checks_ = 0;
 };
 
 }  // namespace tangle::robot
