@@ -113,8 +113,7 @@ void query(const QueryOptions& o) {
   auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(file));
   op::RoadmapQuery q(roadmap, *problem.scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const geometry::Pose to_frame = q.fullSpace().frame().inverse(Eigen::Isometry);
-  const auto r = q.query(op::stopsIn(to_frame, problem), o.query);
+  const auto r = q.queryInWorld(problem, o.query);
   if (o.json) {
     nlohmann::json j = {{"problem", problem.name}, {"success", r.success()}, {"status", op::toString(r.status)},
                         {"reason", r.reason}, {"time_s", r.time_s}, {"load_s", load_s}, {"length_m", r.length},
@@ -124,8 +123,7 @@ void query(const QueryOptions& o) {
                         {"grew", r.grew}, {"vertices_grown", r.vertices_grown}, {"grow_time_s", r.grow_time_s},
                         {"roadmap", file.string()}};
     auto& wp = j["waypoints_world"] = nlohmann::json::array();  // x y z qw qx qy qz
-    for (const auto& p : r.waypoints) {
-      const geometry::Pose w = q.fullSpace().frame() * p;
+    for (const auto& w : r.waypoints) {
       const Eigen::Quaterniond qq = geometry::orientationOf(w);
       wp.push_back({w.translation().x(), w.translation().y(), w.translation().z(), qq.w(), qq.x(), qq.y(), qq.z()});
     }

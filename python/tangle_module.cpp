@@ -307,18 +307,15 @@ PYBIND11_MODULE(_tangle, m) {
       "object_path",
       [](const Task& t, std::uint32_t seed) {
         object_planning::RoadmapQuery query(t.roadmap, *t.problem.scene);
-        const geometry::Pose frame = query.fullSpace().frame();
         object_planning::QuerySettings s;
         s.seed = seed;
         object_planning::QueryResult r;
         {
           py::gil_scoped_release release;
-          r = query.query(object_planning::stopsIn(frame.inverse(Eigen::Isometry), t.problem), s);
+          r = query.queryInWorld(t.problem, s);
         }
         if (!r.success()) throw std::runtime_error("no object path: " + r.reason);
-        std::vector<geometry::Pose> world;
-        for (const auto& p : r.dense) world.push_back(frame * p);
-        return poseRows(world);
+        return poseRows(r.dense);
       },
       py::arg("task"), py::kw_only(), py::arg("seed") = 1,
       "Level 1 alone: the object path from the stored roadmap, dense, as world poses (n, 7); RuntimeError when there is none.");

@@ -19,10 +19,9 @@ struct FollowTest : ::testing::Test {
     problem = scene::loadProblem(dir / "takeout.yaml");
     auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
     object_planning::RoadmapQuery query(roadmap, *problem.scene);
-    const geometry::Pose frame = query.fullSpace().frame();
-    const auto object = query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal);
+    const auto object = query.queryInWorld({problem.start, problem.goal});
     ASSERT_TRUE(object.success());
-    for (const auto& p : object.dense) path.push_back(frame * p);
+    path = object.dense;
     model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
                                     std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
     grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);

@@ -78,11 +78,9 @@ TEST(RobotPlacement, ARobotOutOfReachIsMovedWhereItsArmsReachAndThePlanValidates
 TEST(RobotPlacement, WhereTheArmsReachTheWholePathTheRobotStays) {
   const auto s = takeout();
   object_planning::RoadmapQuery query(s.roadmap, *s.problem.scene);
-  const geometry::Pose frame = query.fullSpace().frame();
-  const auto object = query.query(frame.inverse(Eigen::Isometry) * s.problem.start, frame.inverse(Eigen::Isometry) * s.problem.goal);
+  const auto object = query.queryInWorld(s.problem);
   ASSERT_TRUE(object.success());
-  std::vector<geometry::Pose> path;
-  for (const auto& p : object.dense) path.push_back(frame * p);
+  const std::vector<geometry::Pose>& path = object.dense;
   manipulation::RobotPlacementSettings settings;
   settings.search = true;
   const auto r = manipulation::searchRobotPlacement(s.problem, *s.model, s.grasps, path, settings, 1);

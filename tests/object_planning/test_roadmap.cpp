@@ -325,6 +325,40 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledQueries,
 
 // The pillar in front of hole A blocks every stored route (a vertex inside it): the query
 // plans a certified detour around the blocked stretch rather than answering no_path.
+// A query in world poses answers as one in the reference frame, its poses mapped: every bundled
+// ring-card problem, also with poses to route around (given in the world to the one, in the
+// reference frame to the other), and in a scene where the card stands elsewhere.
+TEST(RoadmapQuery, InTheWorldAnswersAsInTheReferenceFrame) {
+  auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
+  for (const std::string scene_file : {"", "changed/card_moved.yaml"}) {
+    for (const char* name : kProblems) {
+      const auto problem = scene::loadProblem(kDir / (std::string(name) + ".yaml"), scene_file.empty() ? std::filesystem::path() : kDir / scene_file);
+      for (bool avoiding : {false, true}) {
+        RoadmapQuery in_frame(roadmap, *problem.scene), in_world(roadmap, *problem.scene);
+        const geometry::Pose frame = in_frame.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
+        QuerySettings local, world;
+        if (avoiding) {
+          const geometry::Pose middle = geometry::interpolate(problem.start, problem.goal, 0.5);
+          world.avoid = {middle};
+          local.avoid = {to_frame * middle};
+        }
+        const auto a = in_frame.query(stopsIn(to_frame, problem), local);
+        const auto b = in_world.queryInWorld(problem, world);
+        ASSERT_EQ(a.status, b.status) << name << " " << scene_file;
+        ASSERT_EQ(a.waypoints.size(), b.waypoints.size()) << name;
+        ASSERT_EQ(a.dense.size(), b.dense.size()) << name;
+        for (std::size_t i = 0; i < a.dense.size(); ++i) EXPECT_TRUE(b.dense[i].isApprox(frame * a.dense[i], 1e-12)) << name << " state " << i;
+        for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_TRUE(b.waypoints[i].isApprox(frame * a.waypoints[i], 1e-12)) << name;
+        EXPECT_DOUBLE_EQ(a.length, b.length);
+        if (b.success()) {
+          EXPECT_TRUE(b.dense.front().isApprox(problem.start, 1e-9)) << name;
+          EXPECT_TRUE(b.dense.back().isApprox(problem.goal, 1e-9)) << name;
+        }
+      }
+    }
+  }
+}
+
 TEST(RoadmapQuery, ADetourAroundAStretchThatBlocksEveryRoute) {
   const auto problem = scene::loadProblem(kDir / "takeout.yaml", kDir / "changed/pillar_front.yaml");
   RoadmapQuery q(std::make_shared<const Roadmap>(loadRoadmap(problem.scene->roadmap_file)), *problem.scene);

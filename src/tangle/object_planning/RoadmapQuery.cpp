@@ -206,6 +206,21 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
   return true;
 }
 
+QueryResult RoadmapQuery::queryInWorld(const std::vector<geometry::Pose>& stops, QuerySettings settings) {
+  const geometry::Pose& frame = full_->frame();
+  const geometry::Pose to_frame = frame.inverse(Eigen::Isometry);
+  std::vector<geometry::Pose> in_frame;
+  in_frame.reserve(stops.size());
+  for (const auto& p : stops) in_frame.push_back(to_frame * p);
+  for (auto& p : settings.avoid) p = to_frame * p;
+  QueryResult r = query(in_frame, settings);
+  for (auto& p : r.waypoints) p = frame * p;
+  for (auto& p : r.dense) p = frame * p;
+  return r;
+}
+
+QueryResult RoadmapQuery::queryInWorld(const scene::Problem& problem, const QuerySettings& settings) { return queryInWorld(problem.stops(), settings); }
+
 QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings) {
   if (stops.size() < 2) throw std::invalid_argument("RoadmapQuery::query: needs a start and a goal");
   if (stops.size() == 2) return query(stops.front(), stops.back(), settings);

@@ -79,7 +79,8 @@ enum class QueryStatus { Success, InvalidStart, InvalidGoal, StartNotLinked, Goa
 /// \brief A status's name ("success", "no_path", ...).
 const char* toString(QueryStatus status);
 
-/// \brief The answer of a query; poses in the reference frame.
+/// \brief The answer of a query; poses in the reference frame (RoadmapQuery::query) or the
+///        world (RoadmapQuery::queryInWorld).
 struct QueryResult {
   QueryStatus status = QueryStatus::NoPath;
   std::string reason;                   ///< for people, when not successful
@@ -131,6 +132,12 @@ class RoadmapQuery {
   ///        simplified on its own, so the path passes every via pose exactly). A failing leg's
   ///        answer names it ("leg 2 of 3").
   QueryResult query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings = {});
+  /// \brief query() in the world (the scene's frame, as problem files and level 2 give poses):
+  ///        the stops, `settings.avoid` and the answer's waypoints and dense states are world
+  ///        poses; the roadmap's reference frame is this query's business.
+  QueryResult queryInWorld(const std::vector<geometry::Pose>& stops, QuerySettings settings = {});
+  /// \brief queryInWorld() through a problem's start, via poses and goal.
+  QueryResult queryInWorld(const scene::Problem& problem, const QuerySettings& settings = {});
 
   /// \brief Forgets what lazy checking learnt (edges found valid or blocked, repairs) and
   ///        what was grown: the stored roadmap again.
