@@ -117,7 +117,7 @@ TEST_P(TinyTimeLimit, IsATimeoutWithinTheLimit) {
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
   auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
-  const double limit = 0.1;  // every problem needs more (the fastest TakeOut run: 0.16 s)
+  const double limit = 0.003;  // every problem needs more (the fastest runs, ChangeHole and TakeOut on two threads: 0.04 s)
   settings.search.time_limit = limit;
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
   EXPECT_EQ(r.status, manipulation::ManipulationStatus::Timeout) << manipulation::toString(r.status) << ": " << r.reason;
