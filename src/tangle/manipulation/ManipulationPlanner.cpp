@@ -18,9 +18,9 @@
 #include <utility>
 
 #include "tangle/manipulation/PutDown.h"
+#include "tangle/manipulation/TakeOverSteps.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
-#include "tangle/manipulation/TakeOverSteps.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/scene/SceneError.h"
 #include "tangle/validation/PlanValidator.h"
@@ -101,7 +101,6 @@ class HandoverSpace final : public SearchSpace {
     defer_certification_ = settings_.search.strategy == Strategy::Paper && settings_.arm.certify_resolution > 0;
     start_ = startConfiguration(*model_, problem_);
     tucked_ = model_->withState(problem_.rest_state, start_);
-    openings_ = grasps_.finger_openings;
     object_.emplace(*model_, arms_, grasps_, collision_);
     steps_.emplace(model_, arms_, grasps_, collision_, *object_, motions_, tucked_);
     for (const auto& arm : arms_) {
@@ -439,7 +438,7 @@ class HandoverSpace final : public SearchSpace {
     const auto& group = model_->group(info.group);
     bool can = false;
     std::string why = "its fingers cannot open without touching something";
-    for (double opening : openings_) {
+    for (double opening : grasps_.finger_openings) {  // widest first: a fixture near the object may leave room for a narrow one only
       Eigen::VectorXd q = stateAt(node, at);
       object_->place({}, path_[at]);
       if (!steps_->fingers(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
@@ -631,18 +630,6 @@ class HandoverSpace final : public SearchSpace {
     if (progress_) progress_(message);
   }
 
-  int armIndex(const std::string& group) const {
-    for (std::size_t i = 0; i < arms_.size(); ++i)
-      if (arms_[i].group == group) return static_cast<int>(i);
-    throw std::out_of_range("no arm " + group);
-  }
-
-  const Grasp& graspNamed(const std::string& name) const {
-    for (const auto& g : grasps_.grasps)
-      if (g.name == name) return g;
-    throw std::out_of_range("no grasp " + name);
-  }
-
   // An arm that cannot tuck away may stay where it is (where it backed off) when the new
   // holder's whole follow from `at` passes it without a contact: the follow was measured with
   // it tucked. Empty when it does; else where it does not.
@@ -823,7 +810,6 @@ class HandoverSpace final : public SearchSpace {
   std::string last_failure_;  // why the last take-over, let-go check, confirmation or finish failed
   std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   Clock::time_point deadline_ = Clock::time_point::max();
-  std::vector<double> openings_;  // the grasp file's, widest first: a fixture near the object may leave room for a narrow one only
   std::vector<bool> rests_;       // per path state: the object rests there stably (PutDown.h)
   std::optional<Candidate> farthest_;
   std::map<std::size_t, std::vector<geometry::Pose>> pieces_;  // carried put-down state -> the path before it
