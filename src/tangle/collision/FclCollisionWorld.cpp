@@ -146,7 +146,7 @@ class FclCollisionWorld final : public CollisionWorld {
     body.pose = pose;
     body.object->setTransform(pose.linear(), pose.translation());
     // The world box of the shape's own box (FCL's is the box of its bounding sphere): tighter
-    // for a long cylinder or a flat card, so fewer pairs reach the narrow phase.
+    // for a long cylinder or a flat plate, so fewer pairs reach the narrow phase.
     const Eigen::Vector3d centre = pose * body.local_centre;
     const Eigen::Vector3d half = pose.linear().cwiseAbs() * body.local_half;
     body.box_min = centre - half;
