@@ -7,7 +7,7 @@ SHARED_DIR ?= build-shared
 FUZZ_DIR  ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all setup configure build test demo asan-test shared-check bench fuzz valgrind clean
+.PHONY: all setup configure build test demo asan-test shared-check bench fuzz valgrind clean format format-check
 
 all: build
 
@@ -83,6 +83,15 @@ fuzz:
 valgrind: build
 	@valgrind --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite \
 	  $(BUILD_DIR)/tangle plan change_hole -o $(BUILD_DIR)/valgrind_plan.json -q
+
+# One clang-format for the whole tree (.clang-format): format rewrites, format-check only says.
+format:
+	@scripts/setup.sh --format > /dev/null
+	@scripts/format.sh
+
+format-check:
+	@scripts/setup.sh --format > /dev/null
+	@scripts/format.sh --check
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(FUZZ_DIR) $(SHARED_DIR)

@@ -2,8 +2,8 @@
 # Installs every Debian package that tangle's build and tests need, and builds the viewer
 # (web/: three.js, esbuild and playwright-core from npm, pinned by web/package-lock.json).
 # Idempotent: when everything is present it only checks (a second or two).
-# Usage: scripts/setup.sh [--browser | --fuzz]   (--browser also installs Chromium for the viewer
-# tests, --fuzz clang and libFuzzer)
+# Usage: scripts/setup.sh [--browser | --fuzz | --format]   (--browser also installs Chromium for
+# the viewer tests, --fuzz clang and libFuzzer, --format clang-format for scripts/format.sh)
 set -euo pipefail
 
 packages=(
@@ -21,6 +21,7 @@ packages=(
 case "${1:-}" in
   --browser) packages+=(chromium) ;;
   --fuzz) packages+=(clang libclang-rt-14-dev) ;;  # libFuzzer's runtime
+  --format) packages+=(clang-format) ;;              # Debian 12's: version 14, what the tree is formatted with
 esac
 # Node.js builds the viewer. A machine may have it from elsewhere (NodeSource's nodejs
 # bundles npm): only ask Debian for what is missing.
