@@ -3,29 +3,27 @@
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "auto_build.h"
 #include "commands.h"
-#include <nlohmann/json.hpp>
-
 #include "tangle/benchmark/PlanBenchmark.h"
-#include "tangle/util/AtomicFile.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/util/AtomicFile.h"
 
 namespace tangle::app {
 namespace op = object_planning;
@@ -74,9 +72,10 @@ std::vector<benchmark::ObjectRecord> runObjectBenchmark(const ObjectBenchOptions
         benchmark.addPlanner(op::makePlanner(name, space.spaceInformation()));
       }
     }
-    ompl::tools::Benchmark::Request request(o.time_limit, 4096.0, static_cast<unsigned>(o.runs), 0.5, true, false, false);
-    std::fprintf(stderr, "== object level, %s: %zu planners x %d runs, %.0f s limit ==\n", problem.name.c_str(), o.planners.size(), o.runs,
-                 o.time_limit);
+    ompl::tools::Benchmark::Request request(o.time_limit, 4096.0, static_cast<unsigned>(o.runs), 0.5, true, false,
+                                            false);
+    std::fprintf(stderr, "== object level, %s: %zu planners x %d runs, %.0f s limit ==\n", problem.name.c_str(),
+                 o.planners.size(), o.runs, o.time_limit);
     benchmark.benchmark(request);
     std::string log = o.log;
     const auto dot = log.rfind('.');
@@ -116,16 +115,22 @@ void benchObject(const ObjectBenchOptions& o) {
   ompl::RNG::setSeed(o.seed);
   std::vector<std::string> logs;
   const auto rows = runObjectBenchmark(o, logs);
-  std::printf("\nObject level: stored roadmap vs OMPL single-query planners from scratch (%d runs, %.0f s limit)\n", o.runs, o.time_limit);
+  std::printf("\nObject level: stored roadmap vs OMPL single-query planners from scratch (%d runs, %.0f s limit)\n",
+              o.runs, o.time_limit);
   std::printf("%-14s %-16s %8s %14s %18s\n", "problem", "planner", "solved", "median time", "median if solved");
   for (const auto& r : rows)
-    std::printf("%-14s %-16s %4zu/%-3zu %12.4f s %16.4f s\n", r.problem.c_str(), r.planner.c_str(), r.solved, r.runs, r.median_s,
-                r.median_solved_s);
-  std::printf("(median time counts a failure as the full limit; OMPL logs:%s; read them with ompl_benchmark_statistics)\n",
-              logList(logs).c_str());
+    std::printf("%-14s %-16s %4zu/%-3zu %12.4f s %16.4f s\n", r.problem.c_str(), r.planner.c_str(), r.solved, r.runs,
+                r.median_s, r.median_solved_s);
+  std::printf(
+      "(median time counts a failure as the full limit; OMPL logs:%s; read them with ompl_benchmark_statistics)\n",
+      logList(logs).c_str());
   if (!o.json.empty()) {
-    nlohmann::json j = {{"format", "tangle-bench"}, {"version", 1}, {"machine", benchmark::toJson(benchmark::thisMachine(), {}, {})["machine"]},
-                        {"results", nlohmann::json::array()}, {"runs", nlohmann::json::array()}, {"object_results", benchmark::objectJson(rows)}};
+    nlohmann::json j = {{"format", "tangle-bench"},
+                        {"version", 1},
+                        {"machine", benchmark::toJson(benchmark::thisMachine(), {}, {})["machine"]},
+                        {"results", nlohmann::json::array()},
+                        {"runs", nlohmann::json::array()},
+                        {"object_results", benchmark::objectJson(rows)}};
     util::writeFileAtomically(o.json, j.dump(1) + "\n");
   }
 }
@@ -138,7 +143,8 @@ struct RoadmapBenchOptions {
 // Success of the stored roadmap over many seeds, in each class's scene and the changed scenes
 // its manifest lists; each path re-checked by the independent object-path check.
 void benchRoadmap(const RoadmapBenchOptions& o) {
-  std::printf("%-12s %-26s %-20s %9s %9s %12s %12s\n", "class", "scene", "problem", "success", "verified", "median ms", "max ms");
+  std::printf("%-12s %-26s %-20s %9s %9s %12s %12s\n", "class", "scene", "problem", "success", "verified", "median ms",
+              "max ms");
   int all = 0, all_ok = 0;
   for (const auto& c : problemClasses()) {
     if (!o.only_class.empty() && c.name != o.only_class) continue;
@@ -166,9 +172,11 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
         }
         all += o.seeds;
         all_ok += verified;
-        const std::string label = scene_file.empty() ? c.scene_file.filename().string() : std::filesystem::relative(scene_file, c.folder).string();
-        std::printf("%-12s %-26s %-20s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", c.name.c_str(), label.c_str(), entry.name.c_str(), ok, o.seeds,
-                    verified, o.seeds, median(times), *std::max_element(times.begin(), times.end()));
+        const std::string label = scene_file.empty() ? c.scene_file.filename().string()
+                                                     : std::filesystem::relative(scene_file, c.folder).string();
+        std::printf("%-12s %-26s %-20s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", c.name.c_str(), label.c_str(),
+                    entry.name.c_str(), ok, o.seeds, verified, o.seeds, median(times),
+                    *std::max_element(times.begin(), times.end()));
         std::fflush(stdout);
       }
     }
@@ -190,15 +198,17 @@ struct BuildBenchOptions {
 void benchBuild(const BuildBenchOptions& o) {
   std::string scene_file = o.scene;
   if (scene_file.empty()) {
-    if (problemClasses().empty()) throw scene::SceneError("--scene", 0, "", "no scene given and no bundled problem class found");
+    if (problemClasses().empty())
+      throw scene::SceneError("--scene", 0, "", "no scene given and no bundled problem class found");
     scene_file = problemClasses().front().scene_file.string();
   }
   const auto problem_files = problemsOfScene(scene_file, "a class folder with a manifest.yaml");
   const int last_seed = o.first_seed + o.runs - 1;
   std::printf("automatic builder (%s samplers), %d runs (seeds %d..%d), at most %.0f s each\n",
-              op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name.c_str(), o.runs, o.first_seed, last_seed,
-              o.build.time_limit);
-  std::printf("%5s %8s %9s %9s %9s %10s %9s %11s\n", "seed", "served", "time s", "vertices", "edges", "largest", "queries", "median ms");
+              op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name.c_str(), o.runs, o.first_seed,
+              last_seed, o.build.time_limit);
+  std::printf("%5s %8s %9s %9s %9s %10s %9s %11s\n", "seed", "served", "time s", "vertices", "edges", "largest",
+              "queries", "median ms");
   std::vector<double> times;
   int served = 0, answered_all = 0;
   nlohmann::json rows = nlohmann::json::array();
@@ -226,28 +236,42 @@ void benchBuild(const BuildBenchOptions& o) {
         std::vector<geometry::Pose> world;
         for (const auto& w : r.waypoints) world.push_back(frame * w);
         const auto check = op::checkObjectPath(*problem.scene, world);
-        if (!check.valid) std::fprintf(stderr, "seed %d, %s: the path fails the independent check: %s\n", seed, name, check.reason.c_str());
+        if (!check.valid)
+          std::fprintf(stderr, "seed %d, %s: the path fails the independent check: %s\n", seed, name,
+                       check.reason.c_str());
         answered += check.valid;
       }
     }
     answered_all += answered == static_cast<int>(problem_files.size());
     const auto sizes = built.roadmap.componentSizes();
-    std::printf("%5d %8s %9.1f %9zu %9zu %10zu %7d/%zu %11.2f\n", seed, built.report.served ? "yes" : "NO", built.report.time_s,
-                built.report.vertices, built.report.edges, sizes.empty() ? 0 : sizes.front(), answered, problem_files.size(),
-                median(query_ms));
+    std::printf("%5d %8s %9.1f %9zu %9zu %10zu %7d/%zu %11.2f\n", seed, built.report.served ? "yes" : "NO",
+                built.report.time_s, built.report.vertices, built.report.edges, sizes.empty() ? 0 : sizes.front(),
+                answered, problem_files.size(), median(query_ms));
     std::fflush(stdout);
-    rows.push_back({{"seed", seed}, {"served", built.report.served}, {"time_s", built.report.time_s},
-                    {"vertices", built.report.vertices}, {"edges", built.report.edges},
-                    {"largest_component", sizes.empty() ? 0 : sizes.front()}, {"components", sizes.size()},
-                    {"unserved", built.report.unserved}, {"queries_answered", answered}, {"query_median_ms", median(query_ms)}});
+    rows.push_back({{"seed", seed},
+                    {"served", built.report.served},
+                    {"time_s", built.report.time_s},
+                    {"vertices", built.report.vertices},
+                    {"edges", built.report.edges},
+                    {"largest_component", sizes.empty() ? 0 : sizes.front()},
+                    {"components", sizes.size()},
+                    {"unserved", built.report.unserved},
+                    {"queries_answered", answered},
+                    {"query_median_ms", median(query_ms)}});
   }
-  std::printf("served %d of %d within %.0f s; median time %.1f s (an unserved run counts as the limit); "
-              "%d of %d roadmaps answered all %zu problems with checked paths\n",
-              served, o.runs, o.build.time_limit, median(times), answered_all, o.runs, problem_files.size());
+  std::printf(
+      "served %d of %d within %.0f s; median time %.1f s (an unserved run counts as the limit); "
+      "%d of %d roadmaps answered all %zu problems with checked paths\n",
+      served, o.runs, o.build.time_limit, median(times), answered_all, o.runs, problem_files.size());
   if (!o.json.empty())
-    util::writeFileAtomically(o.json, nlohmann::json{{"format", "tangle-build-benchmark"}, {"version", 1},
-                                                    {"sampling", op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name},
-                                                    {"time_limit_s", o.build.time_limit}, {"runs", rows}}.dump(1) + "\n");
+    util::writeFileAtomically(
+        o.json, nlohmann::json{{"format", "tangle-build-benchmark"},
+                               {"version", 1},
+                               {"sampling", op::choosePassageSampling(*scene::loadScene(scene_file), o.build).name},
+                               {"time_limit_s", o.build.time_limit},
+                               {"runs", rows}}
+                        .dump(1) +
+                    "\n");
   if (answered_all != o.runs) setExitCode(1);
 }
 
@@ -257,7 +281,7 @@ struct PlanBenchOptions {
   std::string strategy = "both", json, csv, plot;
   double time_limit = 0.0;
   bool quiet = false;
-  int object_runs = 0;         // > 0: the object level joins the report
+  int object_runs = 0;  // > 0: the object level joins the report
   double object_time = 30.0;
   RobotChoice robot;
   PlacementChoice placement;
@@ -268,9 +292,12 @@ struct PlanBenchOptions {
 
 void benchPlan(const PlanBenchOptions& o) {
   std::vector<manipulation::Strategy> strategies;
-  if (o.strategy == "both") strategies = {manipulation::Strategy::Lazy, manipulation::Strategy::Paper};
-  else if (const auto s = manipulation::strategyFromString(o.strategy)) strategies = {*s};
-  else throw std::runtime_error("--strategy: expected lazy, paper or both, got '" + o.strategy + "'");
+  if (o.strategy == "both")
+    strategies = {manipulation::Strategy::Lazy, manipulation::Strategy::Paper};
+  else if (const auto s = manipulation::strategyFromString(o.strategy))
+    strategies = {*s};
+  else
+    throw std::runtime_error("--strategy: expected lazy, paper or both, got '" + o.strategy + "'");
   if (o.runs == 0) throw std::runtime_error("--runs: at least 1");
   std::vector<std::string> names = o.problems;
   if (names.empty())
@@ -287,8 +314,9 @@ void benchPlan(const PlanBenchOptions& o) {
   settings.threads = o.threads;
   settings.query.grow_time = o.grow_time;
   const auto machine = benchmark::thisMachine();
-  std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n", problems.size(),
-              problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs, strategies.size(), strategies.size() == 1 ? "y" : "ies");
+  std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n",
+              problems.size(), problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs,
+              strategies.size(), strategies.size() == 1 ? "y" : "ies");
   std::printf("machine: %s, %u cores; build %s\n\n", machine.cpu.c_str(), machine.cores, machine.build_type.c_str());
   std::fflush(stdout);
   std::vector<benchmark::RunRecord> runs;
@@ -297,7 +325,8 @@ void benchPlan(const PlanBenchOptions& o) {
     const auto robot_files = o.robot.filesFor(p);
     const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
     const auto grasps = manipulation::loadGraspSetFor(*p.scene);
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
+    auto roadmap =
+        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
     for (auto strategy : strategies)
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
         runs.push_back(benchmark::runOnce(p, model, grasps, roadmap, strategy, seed, settings));
@@ -305,8 +334,9 @@ void benchPlan(const PlanBenchOptions& o) {
         if (!o.quiet) {
           const std::size_t done = runs.size(), width = 30, filled = done * width / total;
           std::fprintf(stderr, "\r[%s%s] %3zu/%zu %-14s %-5s seed %-3u %6.2f s %s%s", std::string(filled, '#').c_str(),
-                       std::string(width - filled, '.').c_str(), done, total, p.name.c_str(), manipulation::toString(strategy), seed, r.time_s,
-                       r.valid ? "valid" : "FAILED", done == total ? "\n" : "");
+                       std::string(width - filled, '.').c_str(), done, total, p.name.c_str(),
+                       manipulation::toString(strategy), seed, r.time_s, r.valid ? "valid" : "FAILED",
+                       done == total ? "\n" : "");
           if (!r.valid) std::fprintf(stderr, "\n  %s seed %u: %s\n", p.name.c_str(), seed, r.reason.c_str());
         }
       }
@@ -322,8 +352,8 @@ void benchPlan(const PlanBenchOptions& o) {
     ob.runs = o.object_runs;
     ob.time_limit = o.object_time;
     object_rows = runObjectBenchmark(ob, logs);
-    std::printf("\n%s(%d runs a planner, %.0f s limit; OMPL logs:%s)\n", benchmark::objectTable(object_rows).c_str(), o.object_runs, o.object_time,
-                logList(logs).c_str());
+    std::printf("\n%s(%d runs a planner, %.0f s limit; OMPL logs:%s)\n", benchmark::objectTable(object_rows).c_str(),
+                o.object_runs, o.object_time, logList(logs).c_str());
   }
   if (strategies.size() == 2) {
     std::printf("\nlazy against paper, median planning time, same runs:\n");
@@ -332,9 +362,9 @@ void benchPlan(const PlanBenchOptions& o) {
       for (const auto& s : summaries)
         if (s.problem == p.name) (s.strategy == "lazy" ? lazy : paper) = &s;
       if (lazy && paper && lazy->time_s.median > 0)
-        std::printf("  %-14s lazy %.2f s, paper %.2f s: lazy %.1fx faster; arm planning calls %.0f vs %.0f\n", p.name.c_str(),
-                    lazy->time_s.median, paper->time_s.median, paper->time_s.median / lazy->time_s.median, lazy->arm_planner_calls,
-                    paper->arm_planner_calls);
+        std::printf("  %-14s lazy %.2f s, paper %.2f s: lazy %.1fx faster; arm planning calls %.0f vs %.0f\n",
+                    p.name.c_str(), lazy->time_s.median, paper->time_s.median,
+                    paper->time_s.median / lazy->time_s.median, lazy->arm_planner_calls, paper->arm_planner_calls);
     }
   }
   if (!o.json.empty()) {
@@ -349,7 +379,6 @@ void benchPlan(const PlanBenchOptions& o) {
   std::printf("\n%zu of %zu runs planned and validated\n", valid, runs.size());
   if (valid != runs.size()) setExitCode(1);
 }
-
 
 struct SceneBenchOptions {
   std::vector<std::string> scenes;  // changed scene files; default: every class's manifest list
@@ -384,8 +413,9 @@ benchmark::RunRecord failedRecord(const SceneTask& t, std::string reason) {
 // Runs every task, `jobs` at a time, each in a child process of its own (the planner is
 // single-threaded and its state is per call, so separate processes are the simple way to use
 // every core); a child sends its record back as one JSON line. Records come back in task order.
-std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, unsigned jobs, const manipulation::ManipulationSettings& settings,
-                                           const RobotChoice& robot, bool quiet) {
+std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, unsigned jobs,
+                                           const manipulation::ManipulationSettings& settings, const RobotChoice& robot,
+                                           bool quiet) {
   std::vector<benchmark::RunRecord> records(tasks.size());
   std::map<std::string, std::shared_ptr<const robot::RobotModel>> models;
   std::map<std::filesystem::path, std::shared_ptr<const op::Roadmap>> roadmaps;
@@ -396,7 +426,8 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
     auto& roadmap = roadmaps[t.problem.scene->roadmap_file];
     if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(t.problem.scene->roadmap_file));
     try {
-      auto r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap, t.strategy, t.seed, settings);
+      auto r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap,
+                                  t.strategy, t.seed, settings);
       r.scene = t.scene_label;
       return r;
     } catch (const std::exception& e) {
@@ -408,8 +439,8 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
     ++done;
     if (quiet) return;
     const auto& r = records[i];
-    std::fprintf(stderr, "%4zu/%zu %-24s %-14s seed %-3u %7.2f s  %s\n", done, tasks.size(), r.scene.c_str(), r.problem.c_str(), r.seed, r.time_s,
-                 r.valid ? "valid" : r.reason.substr(0, 160).c_str());
+    std::fprintf(stderr, "%4zu/%zu %-24s %-14s seed %-3u %7.2f s  %s\n", done, tasks.size(), r.scene.c_str(),
+                 r.problem.c_str(), r.seed, r.time_s, r.valid ? "valid" : r.reason.substr(0, 160).c_str());
   };
   if (jobs <= 1) {
     for (std::size_t i = 0; i < tasks.size(); ++i) {
@@ -450,7 +481,8 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
     }
     std::vector<pollfd> polls;
     for (const auto& c : running) polls.push_back({c.fd, POLLIN, 0});
-    if (poll(polls.data(), polls.size(), -1) < 0 && errno != EINTR) throw std::runtime_error("bench scenes: poll failed");
+    if (poll(polls.data(), polls.size(), -1) < 0 && errno != EINTR)
+      throw std::runtime_error("bench scenes: poll failed");
     for (std::size_t k = running.size(); k-- > 0;) {
       if (!(polls[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       auto& c = running[k];
@@ -467,7 +499,8 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
       try {
         r = benchmark::runFromJson(nlohmann::json::parse(c.out));
       } catch (const std::exception&) {
-        r = failedRecord(tasks[c.task], "error: the run's process ended without a record (status " + std::to_string(status) + ")");
+        r = failedRecord(tasks[c.task],
+                         "error: the run's process ended without a record (status " + std::to_string(status) + ")");
       }
       report(c.task);
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
@@ -510,7 +543,8 @@ void benchScenes(const SceneBenchOptions& o) {
       for (const auto& s : c.changed_scenes) {
         SceneEntry e{s, s.stem().string(), {}};
         for (const auto& entry : c.problems)
-          if (o.problems.empty() || std::find(o.problems.begin(), o.problems.end(), entry.name) != o.problems.end()) e.problems.push_back(entry.file);
+          if (o.problems.empty() || std::find(o.problems.begin(), o.problems.end(), entry.name) != o.problems.end())
+            e.problems.push_back(entry.file);
         scenes.push_back(std::move(e));
       }
   }
@@ -544,27 +578,32 @@ void benchScenes(const SceneBenchOptions& o) {
         problem = scene::loadProblem(pf, s.file);
       } catch (const scene::SceneError& e) {
         problem.name = pf.stem().string();
-        if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end()) problem_names.push_back(problem.name);
+        if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end())
+          problem_names.push_back(problem.name);
         for (std::uint32_t seed = 1; seed <= o.runs; ++seed)
-          unposed.push_back(failedRecord({problem, s.label, *strategy, seed}, std::string("bad_input: the problem does not hold in this scene: ") + e.what()));
+          unposed.push_back(
+              failedRecord({problem, s.label, *strategy, seed},
+                           std::string("bad_input: the problem does not hold in this scene: ") + e.what()));
         std::fprintf(stderr, "%s in %s: %s\n", problem.name.c_str(), s.label.c_str(), e.what());
         continue;
       }
       if (o.time_limit > 0) problem.time_limit = o.time_limit;
-      if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end()) problem_names.push_back(problem.name);
+      if (std::find(problem_names.begin(), problem_names.end(), problem.name) == problem_names.end())
+        problem_names.push_back(problem.name);
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) tasks.push_back({problem, s.label, *strategy, seed});
     }
   }
-  if (tasks.empty() && unposed.empty()) throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
+  if (tasks.empty() && unposed.empty())
+    throw scene::SceneError("--scene", 0, "", "no changed scenes to plan in (the manifests list none)");
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = scene::kMaxTimeLimit;  // each problem's own limit governs
   settings.placement = o.placement.settings();
   settings.threads = o.threads > 0 ? o.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency() / o.jobs);
   const auto machine = benchmark::thisMachine();
-  std::printf("tangle bench scenes: %zu scenes, %zu runs (seeds 1..%zu, %s, %u at a time); every plan validated\n", scenes.size(), tasks.size(),
-              o.runs, o.strategy.c_str(), o.jobs);
-  std::printf("machine: %s, %u cores; build %s; tangle %s; %s\n\n", machine.cpu.c_str(), machine.cores, machine.build_type.c_str(),
-              machine.version.c_str(), machine.date.c_str());
+  std::printf("tangle bench scenes: %zu scenes, %zu runs (seeds 1..%zu, %s, %u at a time); every plan validated\n",
+              scenes.size(), tasks.size(), o.runs, o.strategy.c_str(), o.jobs);
+  std::printf("machine: %s, %u cores; build %s; tangle %s; %s\n\n", machine.cpu.c_str(), machine.cores,
+              machine.build_type.c_str(), machine.version.c_str(), machine.date.c_str());
   std::fflush(stdout);
   auto runs = runTasks(tasks, o.jobs, settings, o.robot, o.quiet);
   runs.insert(runs.end(), unposed.begin(), unposed.end());
@@ -590,7 +629,8 @@ void benchScenes(const SceneBenchOptions& o) {
       if (n > 0) {
         std::snprintf(cell, sizeof cell, "%d/%d %.1fs", ok, n, median(times));
         if (const auto b = before.find({s.label, p}); b != before.end())
-          std::snprintf(cell + std::strlen(cell), sizeof cell - std::strlen(cell), " (%d/%d)", b->second.first, b->second.second);
+          std::snprintf(cell + std::strlen(cell), sizeof cell - std::strlen(cell), " (%d/%d)", b->second.first,
+                        b->second.second);
       }
       std::printf(" %-22s", cell);
     }
@@ -610,12 +650,17 @@ void benchScenes(const SceneBenchOptions& o) {
     before_runs += b.second;
   }
   std::printf("\n%zu of %zu runs planned and validated (%.1f %%)", valid, runs.size(), 100.0 * valid / runs.size());
-  if (before_runs) std::printf("; before: %zu of %zu (%.1f %%)", before_valid, before_runs, 100.0 * before_valid / before_runs);
-  std::printf("\n%zu failed: median %.2f s to the answer, %zu of them at the time limit; %zu plans the validator rejected\n",
-              failure_times.size(), median(failure_times), timeouts, rejected);
+  if (before_runs)
+    std::printf("; before: %zu of %zu (%.1f %%)", before_valid, before_runs, 100.0 * before_valid / before_runs);
+  std::printf(
+      "\n%zu failed: median %.2f s to the answer, %zu of them at the time limit; %zu plans the validator rejected\n",
+      failure_times.size(), median(failure_times), timeouts, rejected);
   for (const auto& r : runs)
-    if (!r.valid) std::printf("  %s %s seed %u (%.1f s): %s\n", r.scene.c_str(), r.problem.c_str(), r.seed, r.time_s, r.reason.substr(0, 300).c_str());
-  if (!o.json.empty()) util::writeFileAtomically(o.json, benchmark::toJson(machine, benchmark::summarize(runs), runs).dump(1) + "\n");
+    if (!r.valid)
+      std::printf("  %s %s seed %u (%.1f s): %s\n", r.scene.c_str(), r.problem.c_str(), r.seed, r.time_s,
+                  r.reason.substr(0, 300).c_str());
+  if (!o.json.empty())
+    util::writeFileAtomically(o.json, benchmark::toJson(machine, benchmark::summarize(runs), runs).dump(1) + "\n");
   if (!o.csv.empty()) util::writeFileAtomically(o.csv, benchmark::toCsv(runs));
   if (rejected > 0) setExitCode(1);  // a reported success the validator rejects is a bug
 }
@@ -623,14 +668,19 @@ void benchScenes(const SceneBenchOptions& o) {
 }  // namespace
 
 void addBenchCommands(CLI::App& app) {
-  auto* bench = app.add_subcommand("bench", "Plan each problem N times (seeds 1..N), validate every plan, compare with the paper's Table I; "
-                                            "subcommands: the object level and roadmap queries");
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Plan each problem N times (seeds 1..N), validate every plan, compare with the paper's Table I; "
+      "subcommands: the object level and roadmap queries");
   bench->require_subcommand(0, 1);
   static PlanBenchOptions pb;
   bench->add_option("PROBLEM", pb.problems, "problems (default: every bundled one, tangle problems)");
-  bench->add_option("--runs", pb.runs, "runs per problem and strategy, seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  bench->add_option("--runs", pb.runs, "runs per problem and strategy, seeds 1..N")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   bench->add_option("--strategy", pb.strategy, "lazy, paper or both")->capture_default_str();
-  bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  bench->add_option("--time-limit", pb.time_limit, "seconds per run (default: the problem's)")
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   pb.robot.addOptions(bench);
   pb.placement.addOptions(bench);
   pb.timing.addOptions(bench);
@@ -640,14 +690,17 @@ void addBenchCommands(CLI::App& app) {
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
   bench->add_flag("-q,--quiet", pb.quiet, "no progress bar");
-  bench->add_option("--object-runs", pb.object_runs, "also run the object level (stored roadmap vs OMPL from scratch) this many times")
+  bench
+      ->add_option("--object-runs", pb.object_runs,
+                   "also run the object level (stored roadmap vs OMPL from scratch) this many times")
       ->capture_default_str();
   bench->add_option("--object-time", pb.object_time, "time limit of an object-level run [s]")->capture_default_str();
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) benchPlan(pb);
   });
   static ObjectBenchOptions o;
-  auto* object = bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
+  auto* object =
+      bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
   object->add_option("PROBLEM", o.problems, "problem files or names (default: every bundled one)");
   object->add_option("--runs", o.runs, "runs per planner and problem")->capture_default_str();
   object->add_option("--time", o.time_limit, "time limit per run [s]")->capture_default_str();
@@ -658,21 +711,31 @@ void addBenchCommands(CLI::App& app) {
   object->callback([] { benchObject(o); });
 
   static RoadmapBenchOptions r;
-  auto* roadmap = bench->add_subcommand("roadmap", "Stored-roadmap queries over many seeds, in the bundled and changed scenes");
-  roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")->capture_default_str()->check(CLI::Range(1, 100000));
+  auto* roadmap =
+      bench->add_subcommand("roadmap", "Stored-roadmap queries over many seeds, in the bundled and changed scenes");
+  roadmap->add_option("--seeds", r.seeds, "seeds per problem and scene")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   roadmap->add_option("--class", r.only_class, "only this problem class");
   roadmap->callback([] { benchRoadmap(r); });
 
   static SceneBenchOptions sc;
-  auto* scenes = bench->add_subcommand("scenes", "Plan the problems in changed scenes (the manifests' changed_scenes, or --scene), seeds 1..N, "
-                                                 "every plan validated: the table of scene x problem");
+  auto* scenes = bench->add_subcommand(
+      "scenes",
+      "Plan the problems in changed scenes (the manifests' changed_scenes, or --scene), seeds 1..N, "
+      "every plan validated: the table of scene x problem");
   scenes->add_option("--scene", sc.scenes, "changed scene files (default: every class manifest's changed_scenes)");
   scenes->add_option("--problem", sc.problems, "only these problems (names, or files with --scene)");
-  scenes->add_option("--runs", sc.runs, "runs per scene and problem, seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+  scenes->add_option("--runs", sc.runs, "runs per scene and problem, seeds 1..N")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
   scenes->add_option("--strategy", sc.strategy, "lazy or paper")->capture_default_str();
-  scenes->add_option("--time-limit", sc.time_limit, "seconds per run (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  scenes->add_option("--time-limit", sc.time_limit, "seconds per run (default: the problem's)")
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   scenes->add_option("--jobs", sc.jobs, "runs at a time, each in its own process")->capture_default_str();
-  scenes->add_option("--threads", sc.threads, "threads of each run that measure follows at once (0: the cores shared among the jobs)")
+  scenes
+      ->add_option("--threads", sc.threads,
+                   "threads of each run that measure follows at once (0: the cores shared among the jobs)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
   scenes->add_option("--before", sc.before, "a report (--json) of an earlier run: its valid counts beside each cell");
@@ -684,13 +747,24 @@ void addBenchCommands(CLI::App& app) {
   scenes->callback([] { benchScenes(sc); });
 
   static BuildBenchOptions b;
-  auto* build = bench->add_subcommand("build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");
+  auto* build = bench->add_subcommand(
+      "build", "The automatic roadmap builder from empty, seeds 1..N: time until every problem is served");
   build->add_option("--runs", b.runs, "runs, seeds F..F+N-1")->capture_default_str()->check(CLI::Range(1, 100000));
-  build->add_option("--first-seed", b.first_seed, "F: the first run's seed")->capture_default_str()->check(CLI::Range(1, 1000000000));
-  build->add_option("--time", b.build.time_limit, "time limit per run [s]")->capture_default_str()->check(finiteIn(0, scene::kMaxTimeLimit, true));
-  build->add_option("--sampling", b.build.sampling, "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a plate, either one the object) or general")
-      ->capture_default_str()->check(CLI::IsMember({"auto", "general"}));
-  build->add_option("--scene", b.scene, "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
+  build->add_option("--first-seed", b.first_seed, "F: the first run's seed")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000000));
+  build->add_option("--time", b.build.time_limit, "time limit per run [s]")
+      ->capture_default_str()
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  build
+      ->add_option("--sampling", b.build.sampling,
+                   "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a "
+                   "plate, either one the object) or general")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "general"}));
+  build->add_option(
+      "--scene", b.scene,
+      "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
   build->add_option("--json", b.json, "write one record per run as JSON");
   build->callback([] { benchBuild(b); });
   addReplanBench(bench);

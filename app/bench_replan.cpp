@@ -37,10 +37,13 @@ void benchReplan(const ReplanBenchOptions& o) {
   std::vector<std::string> names = o.problems;
   if (names.empty())
     for (const auto& f : bundledProblemFiles()) names.push_back(f.string());
-  std::printf("tangle bench replan: %zu problems x %zu seeds: plan, a %.0f mm sphere appears ahead of the object at half time, "
-              "replan the rest from there, validate the stitched plan in the changed scene\n\n",
-              names.size(), o.runs, 2e3 * o.radius);
-  std::printf("| problem | seed | cut at [s] | held by | replanned | replan time [s] | rest [s of motion] | note |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "tangle bench replan: %zu problems x %zu seeds: plan, a %.0f mm sphere appears ahead of the object at half time, "
+      "replan the rest from there, validate the stitched plan in the changed scene\n\n",
+      names.size(), o.runs, 2e3 * o.radius);
+  std::printf(
+      "| problem | seed | cut at [s] | held by | replanned | replan time [s] | rest [s of motion] | note "
+      "|\n|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   nlohmann::json rows = nlohmann::json::array();
   std::size_t total = 0, valid = 0;
@@ -50,7 +53,8 @@ void benchReplan(const ReplanBenchOptions& o) {
     const auto files = o.robot.filesFor(problem);
     const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
     const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+    auto roadmap =
+        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
     for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
       ++total;
       manipulation::ManipulationSettings settings;
@@ -67,7 +71,8 @@ void benchReplan(const ReplanBenchOptions& o) {
                     row.contains("cut_s") ? std::to_string(row["cut_s"].get<double>()).substr(0, 6).c_str() : "-",
                     row.value("held_by", std::string("-")).c_str(), ok ? "valid" : "no",
                     row.contains("replan_s") ? std::to_string(row["replan_s"].get<double>()).substr(0, 5).c_str() : "-",
-                    row.contains("rest_s") ? std::to_string(row["rest_s"].get<double>()).substr(0, 5).c_str() : "-", note.substr(0, 160).c_str());
+                    row.contains("rest_s") ? std::to_string(row["rest_s"].get<double>()).substr(0, 5).c_str() : "-",
+                    note.substr(0, 160).c_str());
         std::fflush(stdout);
         rows.push_back(row);
       };
@@ -105,19 +110,26 @@ void benchReplan(const ReplanBenchOptions& o) {
       finish(r.success() ? "" : r.reason, r.success());
     }
   }
-  std::printf("\n%zu of %zu replanned and validated; replanning time median %.2f s (min %.2f, max %.2f)\n", valid, total, median(times),
-              times.empty() ? 0.0 : *std::min_element(times.begin(), times.end()), times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
-  if (!o.json.empty()) util::writeFileAtomically(o.json, nlohmann::json{{"runs", rows}, {"valid", valid}, {"total", total}}.dump(1) + "\n");
+  std::printf("\n%zu of %zu replanned and validated; replanning time median %.2f s (min %.2f, max %.2f)\n", valid,
+              total, median(times), times.empty() ? 0.0 : *std::min_element(times.begin(), times.end()),
+              times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
+  if (!o.json.empty())
+    util::writeFileAtomically(o.json,
+                              nlohmann::json{{"runs", rows}, {"valid", valid}, {"total", total}}.dump(1) + "\n");
 }
 
 }  // namespace
 
 void addReplanBench(CLI::App* bench) {
   static ReplanBenchOptions o;
-  auto* cmd = bench->add_subcommand("replan", "Plan, let an obstacle appear ahead of the object at half time, replan the rest from there, "
-                                              "validate the stitched plan in the changed scene (seeds 1..N)");
+  auto* cmd = bench->add_subcommand(
+      "replan",
+      "Plan, let an obstacle appear ahead of the object at half time, replan the rest from there, "
+      "validate the stitched plan in the changed scene (seeds 1..N)");
   cmd->add_option("PROBLEM", o.problems, "problems (default: every bundled one)");
-  cmd->add_option("--runs", o.runs, "seeds 1..N")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+  cmd->add_option("--runs", o.runs, "seeds 1..N")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
   cmd->add_option("--radius", o.radius, "the sphere's radius [m]")->capture_default_str()->check(finiteIn(0.001, 0.1));
   cmd->add_option("--json", o.json, "write every run as JSON");
   cmd->add_flag("-v,--verbose", o.verbose, "the replanning's progress lines");
@@ -125,7 +137,8 @@ void addReplanBench(CLI::App* bench) {
   o.timing.addOptions(cmd);
   addThreadsOption(cmd, o.threads);
   addGrowTimeOption(cmd, o.grow_time);
-  cmd->add_option("--time-limit", o.time_limit, "seconds for each rest (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  cmd->add_option("--time-limit", o.time_limit, "seconds for each rest (default: the problem's)")
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   cmd->callback([] { benchReplan(o); });
 }
 

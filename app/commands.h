@@ -3,14 +3,13 @@
 // and their callbacks; a callback sets the exit code through setExitCode().
 
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "tangle/manipulation/RobotPlacement.h"
-#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/scene/ProblemCatalog.h"
+#include "tangle/trajectory/TimeParameterization.h"
 
 namespace tangle::app {
 

@@ -1,8 +1,8 @@
 // The tangle command line: one subcommand per job. Errors print one line and exit non-zero.
-#include <CLI/CLI.hpp>
 #include <ompl/util/Console.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>

@@ -16,36 +16,51 @@ namespace tangle::app {
 
 void PlacementChoice::addOptions(CLI::App* command) {
   command->add_flag("--place-robot", search,
-                    "search where the robot stands (moved and turned on the floor) and its torso, for the arms to reach the object path");
-  command->add_option("--place-robot-shift", shift, "how far it may move, along x and along y [m]")->capture_default_str()->check(finiteIn(0, 5));
-  command->add_option("--place-robot-turn", turn_deg, "how far it may turn, either way [deg]")->capture_default_str()->check(finiteIn(0, 180));
-  command->add_option("--place-robot-joints", joints, "joints no arm moves to search within their limits (default: all of them, a torso)");
+                    "search where the robot stands (moved and turned on the floor) and its torso, for the arms to "
+                    "reach the object path");
+  command->add_option("--place-robot-shift", shift, "how far it may move, along x and along y [m]")
+      ->capture_default_str()
+      ->check(finiteIn(0, 5));
+  command->add_option("--place-robot-turn", turn_deg, "how far it may turn, either way [deg]")
+      ->capture_default_str()
+      ->check(finiteIn(0, 180));
+  command->add_option("--place-robot-joints", joints,
+                      "joints no arm moves to search within their limits (default: all of them, a torso)");
 }
 
 void addThreadsOption(CLI::App* command, std::size_t& threads) {
-  command->add_option("--threads", threads, "threads that measure the grasps' follows at once (0: one per core); the plan is the same for any number")
+  command
+      ->add_option(
+          "--threads", threads,
+          "threads that measure the grasps' follows at once (0: one per core); the plan is the same for any number")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
 }
 
 void addGrowTimeOption(CLI::App* command, double& seconds) {
-  command->add_option("--grow-time", seconds,
-                      "seconds level 1 may grow the roadmap in this scene (the automatic builder) when its routes are blocked or it "
-                      "connects no start and goal (0: never; the roadmap file is not changed)")
+  command
+      ->add_option("--grow-time", seconds,
+                   "seconds level 1 may grow the roadmap in this scene (the automatic builder) when its routes are "
+                   "blocked or it "
+                   "connects no start and goal (0: never; the roadmap file is not changed)")
       ->capture_default_str()
       ->check(finiteIn(0, scene::kMaxTimeLimit));
 }
 
 void TimingChoice::addOptions(CLI::App* command) {
-  command->add_option("--timing", timing,
-                      "time_optimal (continuous velocities within the velocity and acceleration limits) or velocity_only (each step at the "
-                      "slowest joint's velocity limit, no accelerations)")
+  command
+      ->add_option("--timing", timing,
+                   "time_optimal (continuous velocities within the velocity and acceleration limits) or velocity_only "
+                   "(each step at the "
+                   "slowest joint's velocity limit, no accelerations)")
       ->capture_default_str()
       ->check(CLI::IsMember({"time_optimal", "velocity_only"}));
   command->add_option("--velocity-scale", velocity_scale, "fraction of every joint's velocity limit the timing uses")
       ->capture_default_str()
       ->check(finiteIn(0, 1, true));
-  command->add_option("--acceleration-scale", acceleration_scale, "fraction of every joint's acceleration limit the timing uses")
+  command
+      ->add_option("--acceleration-scale", acceleration_scale,
+                   "fraction of every joint's acceleration limit the timing uses")
       ->capture_default_str()
       ->check(finiteIn(0, 1, true));
 }
@@ -101,9 +116,10 @@ struct ValidateOptions {
 
 // Outputs are checked before any planning: none may be an input or another output, and each
 // must be writable where it is named.
-void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs, const scene::Problem& problem,
-                  const std::vector<std::filesystem::path>& more_inputs = {}) {
-  std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file, problem.scene->object.grasps_file};
+void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs,
+                  const scene::Problem& problem, const std::vector<std::filesystem::path>& more_inputs = {}) {
+  std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file,
+                                            problem.scene->object.grasps_file};
   inputs.insert(inputs.end(), more_inputs.begin(), more_inputs.end());
   auto same = [](const std::filesystem::path& a, const std::filesystem::path& b) {
     std::error_code ec;
@@ -114,13 +130,16 @@ void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const auto& [flag, file] = outputs[i];
     for (const auto& in : inputs)
-      if (same(file, in)) throw scene::SceneError(file, 0, flag, "would overwrite an input of the problem (" + in.string() + ")");
+      if (same(file, in))
+        throw scene::SceneError(file, 0, flag, "would overwrite an input of the problem (" + in.string() + ")");
     for (std::size_t j = 0; j < i; ++j)
-      if (same(file, outputs[j].second)) throw scene::SceneError(file, 0, flag, "is also the file of " + outputs[j].first);
+      if (same(file, outputs[j].second))
+        throw scene::SceneError(file, 0, flag, "is also the file of " + outputs[j].first);
     std::error_code ec;
     if (std::filesystem::is_directory(file, ec)) throw scene::SceneError(file, 0, flag, "is a folder, not a file");
     const auto parent = std::filesystem::absolute(file).parent_path();
-    if (!std::filesystem::is_directory(parent, ec)) throw scene::SceneError(file, 0, flag, "no such folder: " + parent.string());
+    if (!std::filesystem::is_directory(parent, ec))
+      throw scene::SceneError(file, 0, flag, "no such folder: " + parent.string());
   }
 }
 
@@ -137,10 +156,12 @@ struct PlanningInputs {
   std::shared_ptr<const object_planning::Roadmap> roadmap;
   manipulation::ManipulationSettings settings;
 };
-PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed, const TimingChoice& timing,
-                              std::size_t threads, double grow_time) {
-  PlanningInputs in{manipulation::loadGraspSetFor(*problem.scene),
-                    std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)), {}};
+PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed,
+                              const TimingChoice& timing, std::size_t threads, double grow_time) {
+  PlanningInputs in{
+      manipulation::loadGraspSetFor(*problem.scene),
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)),
+      {}};
   in.settings.search.strategy = strategy;
   in.settings.seed = seed;
   in.settings.search.time_limit = problem.time_limit;
@@ -173,30 +194,37 @@ void runReplan(const ReplanOptions& o) {
   const auto robot_files = o.robot.filesFor(problem);
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   robot::requireGrippingArms(*model, problem.rest_state);
-  if (old.problem != problem.name) throw scene::SceneError(o.plan, 0, "problem", "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
-  if (!(o.at < old.duration())) throw scene::SceneError("--at", 0, "", "the plan's motion ends at " + std::to_string(old.duration()) + " s: nothing is left after " + std::to_string(o.at) + " s");
+  if (old.problem != problem.name)
+    throw scene::SceneError(o.plan, 0, "problem",
+                            "the plan is for problem '" + old.problem + "', not '" + problem.name + "'");
+  if (!(o.at < old.duration()))
+    throw scene::SceneError("--at", 0, "",
+                            "the plan's motion ends at " + std::to_string(old.duration()) +
+                                " s: nothing is left after " + std::to_string(o.at) + " s");
   auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
-      std::fprintf(stderr, "[%6.2f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
+      std::fprintf(stderr, "[%6.2f s] %s\n",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
   };
   const auto r = manipulation::replanFrom(old, o.at, problem, model, grasps, roadmap, settings, progress);
   // The plan does not fit the problem, the robot or its own holds: bad input (exit 2).
   if (r.status == manipulation::ManipulationStatus::BadInput) throw scene::SceneError(o.plan, 0, "", r.reason);
   if (!r.success()) {
-    std::fprintf(stderr, "error: %s: no rest from t = %.3f s (%s): %s [%.2f s]\n", problem.name.c_str(), r.cut_time, manipulation::toString(r.status),
-                 r.reason.c_str(), r.planning_time_s);
+    std::fprintf(stderr, "error: %s: no rest from t = %.3f s (%s): %s [%.2f s]\n", problem.name.c_str(), r.cut_time,
+                 manipulation::toString(r.status), r.reason.c_str(), r.planning_time_s);
     setExitCode(1);
     return;
   }
   plan::savePlan(r.rest, o.output);
   if (!o.stitched.empty()) plan::savePlan(r.stitched, o.stitched);
-  std::printf("%s: replanned from t = %.3f s (segment %zu, the object %s) in %.2f s: %zu segments, %.1f s of motion -> %s; "
-              "the stitched plan is valid in %s (%.1f s of motion)%s%s\n",
-              problem.name.c_str(), r.cut_time, r.cut_segment, r.hold ? ("held by " + r.hold->arm).c_str() : "resting", r.planning_time_s,
-              r.rest.segments.size(), r.rest.duration(), o.output.c_str(), problem.scene->name.c_str(), r.stitched.duration(),
-              o.stitched.empty() ? "" : " -> ", o.stitched.c_str());
+  std::printf(
+      "%s: replanned from t = %.3f s (segment %zu, the object %s) in %.2f s: %zu segments, %.1f s of motion -> %s; "
+      "the stitched plan is valid in %s (%.1f s of motion)%s%s\n",
+      problem.name.c_str(), r.cut_time, r.cut_segment, r.hold ? ("held by " + r.hold->arm).c_str() : "resting",
+      r.planning_time_s, r.rest.segments.size(), r.rest.duration(), o.output.c_str(), problem.scene->name.c_str(),
+      r.stitched.duration(), o.stitched.empty() ? "" : " -> ", o.stitched.c_str());
 }
 
 void runPlan(const PlanOptions& o) {
@@ -224,14 +252,16 @@ void runPlan(const PlanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
-      std::fprintf(stderr, "[%6.2f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
+      std::fprintf(stderr, "[%6.2f s] %s\n",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.c_str());
   };
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings, progress);
   const auto& st = r.plan.stats;
   if (o.explain) std::printf("what level 2 tried:\n%s", manipulation::explainAttempts(r.attempts).c_str());
   if (!r.success()) {
-    std::fprintf(stderr, "error: %s: no plan (%s): %s [%.2f s, %zu arm planning calls, %zu backtracks]\n", problem.name.c_str(),
-                 manipulation::toString(r.status), r.reason.c_str(), st.total_time_s, st.arm_planner_calls, st.backtracks);
+    std::fprintf(stderr, "error: %s: no plan (%s): %s [%.2f s, %zu arm planning calls, %zu backtracks]\n",
+                 problem.name.c_str(), manipulation::toString(r.status), r.reason.c_str(), st.total_time_s,
+                 st.arm_planner_calls, st.backtracks);
     setExitCode(1);
     return;
   }
@@ -240,17 +270,21 @@ void runPlan(const PlanOptions& o) {
     std::filesystem::create_directories(o.trajectories);
     for (const auto& arm : robot::grippingArms(*model)) {
       std::vector<std::string> joints;
-      for (int v : model->group(arm.group).variables) joints.push_back(model->variables()[static_cast<std::size_t>(v)].name);
+      for (int v : model->group(arm.group).variables)
+        joints.push_back(model->variables()[static_cast<std::size_t>(v)].name);
       joints.push_back(model->variables()[static_cast<std::size_t>(arm.finger)].name);
       const auto file = std::filesystem::path(o.trajectories) / (problem.name + "_" + arm.group + ".json");
       util::writeFileAtomically(file, plan::jointTrajectory(r.plan, joints).dump(1) + "\n");
     }
   }
   if (!o.html.empty()) viewer::writePlanReport(o.html, r.plan, problem, *model, roadmap.get());
-  std::printf("%s: planned in %.2f s (object %.3f s, following %.2f s, arm planning %.2f s): %zu grasps, %zu switches, %zu backtracks, "
-              "%zu arm planning calls, %zu IK calls; %zu waypoints, %.1f s of motion -> %s\n",
-              problem.name.c_str(), st.total_time_s, st.object_planning_time_s, st.following_time_s, st.arm_planning_time_s, st.grasps,
-              st.grasp_switches, st.backtracks, st.arm_planner_calls, st.ik_calls, r.plan.waypointCount(), r.plan.duration(), o.output.c_str());
+  std::printf(
+      "%s: planned in %.2f s (object %.3f s, following %.2f s, arm planning %.2f s): %zu grasps, %zu switches, %zu "
+      "backtracks, "
+      "%zu arm planning calls, %zu IK calls; %zu waypoints, %.1f s of motion -> %s\n",
+      problem.name.c_str(), st.total_time_s, st.object_planning_time_s, st.following_time_s, st.arm_planning_time_s,
+      st.grasps, st.grasp_switches, st.backtracks, st.arm_planner_calls, st.ik_calls, r.plan.waypointCount(),
+      r.plan.duration(), o.output.c_str());
 }
 
 void runValidate(const ValidateOptions& o) {
@@ -278,11 +312,15 @@ void runValidate(const ValidateOptions& o) {
     for (const auto& v : report.violations) vs.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
     std::printf("%s\n", j.dump(1).c_str());
   } else if (report.valid()) {
-    std::printf("valid: %s, %zu segments, %.1f s of motion, %zu states checked; joints at most %.3f of their velocity limits, %.3f of their acceleration limits\n",
-                o.plan.c_str(), plan.segments.size(), plan.duration(), report.states_checked, report.max_velocity_ratio, report.max_acceleration_ratio);
+    std::printf(
+        "valid: %s, %zu segments, %.1f s of motion, %zu states checked; joints at most %.3f of their velocity limits, "
+        "%.3f of their acceleration limits\n",
+        o.plan.c_str(), plan.segments.size(), plan.duration(), report.states_checked, report.max_velocity_ratio,
+        report.max_acceleration_ratio);
   } else {
     std::printf("invalid: %s: %zu violations\n", o.plan.c_str(), report.violation_count);
-    for (const auto& v : report.violations) std::printf("  t = %8.3f s  %-12s %s\n", v.time, v.kind.c_str(), v.message.c_str());
+    for (const auto& v : report.violations)
+      std::printf("  t = %8.3f s  %-12s %s\n", v.time, v.kind.c_str(), v.message.c_str());
     if (report.violation_count > report.violations.size())
       std::printf("  (%zu more not shown)\n", report.violation_count - report.violations.size());
   }
@@ -294,17 +332,23 @@ void runValidate(const ValidateOptions& o) {
 void addPlanCommands(CLI::App& app) {
   static PlanOptions p;
   auto* plan = app.add_subcommand("plan", "Plan a problem with both levels and write the plan file");
-  plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (tangle problems lists them)")->required();
+  plan->add_option("PROBLEM", p.problem, "problem file, or a bundled problem's name (tangle problems lists them)")
+      ->required();
   plan->add_option("-o,--output", p.output, "plan file to write (JSON, docs/plan-format.md)")->required();
   plan->add_option("--scene", p.scene, "plan in this scene instead of the problem's (a changed scene)");
   plan->add_option("--seed", p.seed, "random seed (IK restarts, OMPL, shortcuts)")->capture_default_str();
-  plan->add_option("--strategy", p.strategy, "lazy (follow first, plan the chosen grasp) or paper (plan every candidate first)")
+  plan->add_option("--strategy", p.strategy,
+                   "lazy (follow first, plan the chosen grasp) or paper (plan every candidate first)")
       ->capture_default_str();
-  plan->add_option("--time-limit", p.time_limit, "seconds for the whole plan (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
-  plan->add_option("--trajectories", p.trajectories, "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
-  plan->add_option("--html", p.html, "also write a self-contained HTML file that plays the plan in a browser (no server)");
+  plan->add_option("--time-limit", p.time_limit, "seconds for the whole plan (default: the problem's)")
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  plan->add_option("--trajectories", p.trajectories,
+                   "also write one ROS JointTrajectory-shaped JSON per arm into this folder");
+  plan->add_option("--html", p.html,
+                   "also write a self-contained HTML file that plays the plan in a browser (no server)");
   plan->add_option("--put-downs", p.put_downs,
-                   "object paths through a placement on a table that level 2 may ask for, to put the object down and take it again "
+                   "object paths through a placement on a table that level 2 may ask for, to put the object down and "
+                   "take it again "
                    "(0: never; a one-armed robot changes grasps only so)")
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
@@ -315,25 +359,34 @@ void addPlanCommands(CLI::App& app) {
   addGrowTimeOption(plan, p.grow_time);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
   plan->add_flag("--explain", p.explain,
-                 "print what level 2 tried, by take-over state: how many grasps hold the object there and how far, what stops the others, "
+                 "print what level 2 tried, by take-over state: how many grasps hold the object there and how far, "
+                 "what stops the others, "
                  "each take-over planned and why one failed");
   plan->callback([] { runPlan(p); });
 
   static ValidateOptions v;
   static ReplanOptions rp;
-  auto* replan = app.add_subcommand("replan", "Plan the rest of a plan from where the robot is at a time along it, in a changed scene; "
-                                              "the plan up to there and the rest, stitched, validated in that scene");
-  replan->add_option("PROBLEM", rp.problem, "the problem the plan was made for (file, or a bundled problem's name)")->required();
+  auto* replan =
+      app.add_subcommand("replan",
+                         "Plan the rest of a plan from where the robot is at a time along it, in a changed scene; "
+                         "the plan up to there and the rest, stitched, validated in that scene");
+  replan->add_option("PROBLEM", rp.problem, "the problem the plan was made for (file, or a bundled problem's name)")
+      ->required();
   replan->add_option("PLAN", rp.plan, "the plan being executed")->required();
-  replan->add_option("--at", rp.at, "seconds along the plan: the rest starts at its last free or carrying waypoint at or before this")
+  replan
+      ->add_option("--at", rp.at,
+                   "seconds along the plan: the rest starts at its last free or carrying waypoint at or before this")
       ->required()
       ->check(finiteIn(0, 1e9));
   replan->add_option("--scene", rp.scene, "the changed scene (an obstacle appeared); default: the problem's");
-  replan->add_option("-o,--output", rp.output, "the rest, from the reached state (time 0 there), as a plan file")->required();
-  replan->add_option("--stitched", rp.stitched, "also write the whole plan: the old one up to the reached state, then the rest");
+  replan->add_option("-o,--output", rp.output, "the rest, from the reached state (time 0 there), as a plan file")
+      ->required();
+  replan->add_option("--stitched", rp.stitched,
+                     "also write the whole plan: the old one up to the reached state, then the rest");
   replan->add_option("--seed", rp.seed, "random seed")->capture_default_str();
   replan->add_option("--strategy", rp.strategy, "lazy or paper")->capture_default_str();
-  replan->add_option("--time-limit", rp.time_limit, "seconds for the rest (default: the problem's)")->check(finiteIn(0, scene::kMaxTimeLimit, true));
+  replan->add_option("--time-limit", rp.time_limit, "seconds for the rest (default: the problem's)")
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   rp.robot.addOptions(replan);
   rp.timing.addOptions(replan);
   addThreadsOption(replan, rp.threads);
@@ -341,7 +394,8 @@ void addPlanCommands(CLI::App& app) {
   replan->add_flag("-q,--quiet", rp.quiet, "no progress lines");
   replan->callback([] { runReplan(rp); });
 
-  auto* validate = app.add_subcommand("validate", "Check a plan independently: collisions, limits, continuity, holding, start and goal");
+  auto* validate = app.add_subcommand(
+      "validate", "Check a plan independently: collisions, limits, continuity, holding, start and goal");
   validate->add_option("PROBLEM", v.problem, "problem file, or a bundled problem's name")->required();
   validate->add_option("PLAN", v.plan, "plan file")->required();
   validate->add_option("--scene", v.scene, "the scene the plan was made in, if not the problem's");
@@ -349,7 +403,10 @@ void addPlanCommands(CLI::App& app) {
       ->capture_default_str()
       ->check(finiteIn(1e-4, 0.05));
   validate->add_flag("--json", v.json, "print the report as JSON");
-  validate->add_option("--threads", v.threads, "threads that replay the plan's states at once (0: one per core); the report is the same for any number")
+  validate
+      ->add_option(
+          "--threads", v.threads,
+          "threads that replay the plan's states at once (0: one per core); the report is the same for any number")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{0}, std::size_t{256}));
   v.robot.addOptions(validate);

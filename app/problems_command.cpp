@@ -27,9 +27,12 @@ std::vector<std::filesystem::path> problemsOfScene(const std::filesystem::path& 
   // A class folder outside the data folder (a user's own) counts too.
   const auto folder = std::filesystem::absolute(scene_file).parent_path();
   std::error_code ec;
-  if (std::filesystem::is_regular_file(folder / "manifest.yaml", ec)) classes.push_back(scene::loadProblemClass(folder));
+  if (std::filesystem::is_regular_file(folder / "manifest.yaml", ec))
+    classes.push_back(scene::loadProblemClass(folder));
   const auto c = scene::classOfScene(scene_file, classes);
-  if (!c) throw scene::SceneError(scene_file, 0, "", "this scene's folder has no manifest.yaml naming its problems: list them with " + flag);
+  if (!c)
+    throw scene::SceneError(scene_file, 0, "",
+                            "this scene's folder has no manifest.yaml naming its problems: list them with " + flag);
   std::vector<std::filesystem::path> files;
   for (const auto& p : c->problems) files.push_back(p.file);
   return files;
@@ -43,12 +46,15 @@ std::filesystem::path resolveProblem(const std::string& arg) {
 }
 
 void RobotChoice::addOptions(CLI::App* command) {
-  command->add_option("--robot", name, "a bundled robot by name (tangle robot list); default: the problem's or scene's robot");
+  command->add_option("--robot", name,
+                      "a bundled robot by name (tangle robot list); default: the problem's or scene's robot");
   auto* u = command->add_option("--urdf", urdf, "robot URDF (with --srdf), instead of a bundled robot");
   auto* s = command->add_option("--srdf", srdf, "robot SRDF (with --urdf)");
   u->needs(s);
   s->needs(u);
-  auto* l = command->add_option("--joint-limits", joint_limits, "acceleration (and velocity) limits in MoveIt's joint_limits.yaml format (with --urdf)");
+  auto* l =
+      command->add_option("--joint-limits", joint_limits,
+                          "acceleration (and velocity) limits in MoveIt's joint_limits.yaml format (with --urdf)");
   u->excludes("--robot");
   s->excludes("--robot");
   l->needs(u);
@@ -122,13 +128,22 @@ void runProblems(bool json) {
   if (json) {
     nlohmann::json out = {{"data_directory", util::dataDirectory().string()}, {"classes", nlohmann::json::array()}};
     for (const auto& c : classes) {
-      nlohmann::json jc = {{"name", c.name}, {"description", c.description}, {"folder", c.folder.string()},
-                           {"scene", c.scene_file.string()}, {"problems", nlohmann::json::array()}};
+      nlohmann::json jc = {{"name", c.name},
+                           {"description", c.description},
+                           {"folder", c.folder.string()},
+                           {"scene", c.scene_file.string()},
+                           {"problems", nlohmann::json::array()}};
       for (const auto& p : c.problems) {
-        nlohmann::json jp = {{"name", p.name}, {"class", c.name}, {"file", p.file.string()}, {"scene", p.scene_file.string()}, {"robot", robotName(p)}};
+        nlohmann::json jp = {{"name", p.name},
+                             {"class", c.name},
+                             {"file", p.file.string()},
+                             {"scene", p.scene_file.string()},
+                             {"robot", robotName(p)}};
         if (p.reference)
-          jp["reference"] = {{"source", p.reference->source}, {"time_mean_s", p.reference->time_mean_s},
-                             {"time_std_s", p.reference->time_std_s}, {"grasp_count", p.reference->grasp_count}};
+          jp["reference"] = {{"source", p.reference->source},
+                             {"time_mean_s", p.reference->time_mean_s},
+                             {"time_std_s", p.reference->time_std_s},
+                             {"grasp_count", p.reference->grasp_count}};
         jc["problems"].push_back(jp);
       }
       jc["changed_scenes"] = nlohmann::json::array();
@@ -146,14 +161,16 @@ void runProblems(bool json) {
       ++n;
     }
   }
-  std::printf("%zu problems in %zu classes under %s\n", n, classes.size(), (util::dataDirectory() / "problems").c_str());
+  std::printf("%zu problems in %zu classes under %s\n", n, classes.size(),
+              (util::dataDirectory() / "problems").c_str());
 }
 
 }  // namespace
 
 void addProblemsCommand(CLI::App& app) {
   static bool json = false;
-  auto* cmd = app.add_subcommand("problems", "List the bundled problem classes and problems (each a folder under problems/ with a manifest.yaml)");
+  auto* cmd = app.add_subcommand(
+      "problems", "List the bundled problem classes and problems (each a folder under problems/ with a manifest.yaml)");
   cmd->add_flag("--json", json, "print them as JSON");
   cmd->callback([] { runProblems(json); });
 }

@@ -8,7 +8,6 @@
 namespace tangle::app {
 namespace {
 
-
 struct RobotOptions {
   RobotChoice robot;
   std::string group, state;
@@ -28,7 +27,8 @@ struct RobotOptions {
       }
     }
     const auto arms = robot::grippingArms(m);
-    if (arms.empty()) throw scene::SceneError("--group", 0, "", "robot " + m.name() + " has no arm with a gripper: name a chain group");
+    if (arms.empty())
+      throw scene::SceneError("--group", 0, "", "robot " + m.name() + " has no arm with a gripper: name a chain group");
     return m.group(arms.front().group);
   }
 };
@@ -61,11 +61,12 @@ Eigen::VectorXd startPositions(const robot::RobotModel& m, const RobotOptions& o
 
 void info(const RobotOptions& o) {
   const auto m = o.load();
-  std::printf("robot %s: %zu links, %zu joints, %zu variables\n", m->name().c_str(), m->links().size(), m->joints().size(),
-              m->variables().size());
+  std::printf("robot %s: %zu links, %zu joints, %zu variables\n", m->name().c_str(), m->links().size(),
+              m->joints().size(), m->variables().size());
   for (const auto& v : m->variables())
-    std::printf("  %-26s %s [%8.4f, %8.4f]  velocity %.3f\n", v.name.c_str(), v.continuous ? "continuous" : "limits    ",
-                v.continuous ? -INFINITY : v.lower, v.continuous ? INFINITY : v.upper, v.velocity);
+    std::printf("  %-26s %s [%8.4f, %8.4f]  velocity %.3f\n", v.name.c_str(),
+                v.continuous ? "continuous" : "limits    ", v.continuous ? -INFINITY : v.lower,
+                v.continuous ? INFINITY : v.upper, v.velocity);
   for (const auto& g : m->groups()) {
     std::printf("group %-14s %zu variables", g.name.c_str(), g.variables.size());
     if (!g.tip_link.empty()) std::printf(", chain %s -> %s", g.base_link.c_str(), g.tip_link.c_str());
@@ -78,8 +79,8 @@ void info(const RobotOptions& o) {
 
 void printPose(const char* what, const geometry::Pose& p) {
   const auto q = geometry::orientationOf(p);
-  std::printf("%s position [%.6f, %.6f, %.6f] orientation [%.6f, %.6f, %.6f, %.6f] (w, x, y, z)\n", what, p.translation().x(),
-              p.translation().y(), p.translation().z(), q.w(), q.x(), q.y(), q.z());
+  std::printf("%s position [%.6f, %.6f, %.6f] orientation [%.6f, %.6f, %.6f, %.6f] (w, x, y, z)\n", what,
+              p.translation().x(), p.translation().y(), p.translation().z(), q.w(), q.x(), q.y(), q.z());
 }
 
 void fk(const RobotOptions& o) {
@@ -89,9 +90,11 @@ void fk(const RobotOptions& o) {
   Eigen::VectorXd q = startPositions(*m, o);
   if (!o.values.empty()) {
     if (o.values.size() != g.variables.size())
-      throw scene::SceneError("VALUES", 0, "", "group " + g.name + " has " + std::to_string(g.variables.size()) + " variables, got " +
-                               std::to_string(o.values.size()) + " values");
-    robot::setGroupValues(g, Eigen::Map<const Eigen::VectorXd>(o.values.data(), static_cast<Eigen::Index>(o.values.size())), q);
+      throw scene::SceneError("VALUES", 0, "",
+                              "group " + g.name + " has " + std::to_string(g.variables.size()) + " variables, got " +
+                                  std::to_string(o.values.size()) + " values");
+    robot::setGroupValues(
+        g, Eigen::Map<const Eigen::VectorXd>(o.values.data(), static_cast<Eigen::Index>(o.values.size())), q);
   }
   if (!m->withinLimits(q)) std::fprintf(stderr, "warning: the positions are outside the joint limits\n");
   printPose((g.tip_link + ":").c_str(), robot::tipPose(*m, g, q));
@@ -108,14 +111,15 @@ void ik(const RobotOptions& o) {
   s.time_limit = 0.05;
   const auto r = robot::solveIkGlobal(*m, g, target, robot::groupValues(g, q), s, &q);
   if (!r.success()) {
-    std::fprintf(stderr, "no IK solution for %s (%s): %s\n", g.name.c_str(), robot::toString(r.status), r.reason.c_str());
+    std::fprintf(stderr, "no IK solution for %s (%s): %s\n", g.name.c_str(), robot::toString(r.status),
+                 r.reason.c_str());
     setExitCode(1);
     return;
   }
   std::printf("%s:", g.name.c_str());
   for (Eigen::Index i = 0; i < r.q.size(); ++i) std::printf(" %.6f", r.q[i]);
-  std::printf("\n(position error %.2g m, orientation error %.2g rad, %d restarts)\n", r.position_error, r.orientation_error,
-              r.restarts);
+  std::printf("\n(position error %.2g m, orientation error %.2g rad, %d restarts)\n", r.position_error,
+              r.orientation_error, r.restarts);
 }
 
 }  // namespace

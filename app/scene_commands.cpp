@@ -23,8 +23,10 @@ void printPose(const geometry::Pose& p) {
 void sceneInfo(const std::string& file) {
   const auto scene = scene::loadScene(file);
   std::printf("scene %s (%s)\n", scene->name.c_str(), scene->file.c_str());
-  if (scene->robot) std::printf("robot: %s + %s\n", scene->robot->urdf.c_str(), scene->robot->srdf.c_str());
-  else std::printf("robot: none\n");
+  if (scene->robot)
+    std::printf("robot: %s + %s\n", scene->robot->urdf.c_str(), scene->robot->srdf.c_str());
+  else
+    std::printf("robot: none\n");
   std::printf("reference frame: %s\n", scene->reference_frame.empty() ? "world" : scene->reference_frame.c_str());
   for (const auto& o : scene->obstacles) {
     std::printf("obstacle %-8s %-6s%s ", o.name.c_str(), o.shape.type.c_str(), o.fixture ? " (fixture)" : "");
@@ -71,8 +73,9 @@ void exportMesh(const std::string& scene_file, const std::string& body, const st
 void checkPose(const std::string& scene_file, const std::string& frame, const std::vector<double>& v) {
   requirePoseNumbers(v, "POSE");
   const auto scene = scene::loadScene(scene_file);
-  const geometry::Pose pose = scene->framePose(frame.empty() ? scene->reference_frame : frame) *
-                              geometry::poseFromXyzWxyz(std::array<double, 3>{v[0], v[1], v[2]}, std::array<double, 4>{v[3], v[4], v[5], v[6]});
+  const geometry::Pose pose =
+      scene->framePose(frame.empty() ? scene->reference_frame : frame) *
+      geometry::poseFromXyzWxyz(std::array<double, 3>{v[0], v[1], v[2]}, std::array<double, 4>{v[3], v[4], v[5], v[6]});
   auto ow = scene::buildObjectWorld(*scene);
   ow.world->setPose(ow.object, pose);
   bool free = true;
@@ -113,7 +116,8 @@ void addSceneCommands(CLI::App& app) {
   mesh->add_option("-o,--output", mesh_out, "output file (.stl or .obj)")->required();
   mesh->callback([] { exportMesh(mesh_scene, mesh_body, mesh_out); });
 
-  auto* pose = scene_cmd->add_subcommand("pose", "Check an object pose against every obstacle (exit 3 when in collision)");
+  auto* pose =
+      scene_cmd->add_subcommand("pose", "Check an object pose against every obstacle (exit 3 when in collision)");
   static std::string pose_scene, pose_frame;
   static std::vector<double> pose_values;
   pose->add_option("SCENE", pose_scene, "scene file")->required();

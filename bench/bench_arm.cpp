@@ -27,7 +27,8 @@ void BM_ArmPlanning_AroundCard(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   Setup s;
   arm_planning::ArmPlanner planner(s.collision, "right_arm", s.rest);
-  const auto states = arm_planning::randomStatesNear(planner, *s.model, s.rest, s.scene->referencePose().translation(), 0.3, 80, 11);
+  const auto states =
+      arm_planning::randomStatesNear(planner, *s.model, s.rest, s.scene->referencePose().translation(), 0.3, 80, 11);
   std::vector<double> ms;
   std::size_t i = 0, solved = 0;
   for (auto _ : state) {
@@ -46,7 +47,8 @@ BENCHMARK(BM_ArmPlanning_AroundCard)->Iterations(40)->Unit(benchmark::kMilliseco
 void BM_RobotCollisionCheck(benchmark::State& state) {
   Setup s;
   arm_planning::ArmPlanner planner(s.collision, "right_arm", s.rest);
-  const auto states = arm_planning::randomStatesNear(planner, *s.model, s.rest, s.scene->referencePose().translation(), 0.3, 64, 12);
+  const auto states =
+      arm_planning::randomStatesNear(planner, *s.model, s.rest, s.scene->referencePose().translation(), 0.3, 64, 12);
   Eigen::VectorXd full = s.rest;
   std::size_t i = 0;
   for (auto _ : state) {

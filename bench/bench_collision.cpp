@@ -59,9 +59,9 @@ void BM_RingVsCard_NearContactInHook(benchmark::State& state) {
   std::vector<geometry::Pose> poses;
   for (int k = 0; k < 4096; ++k) {
     const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
-    poses.push_back(geometry::makePose(hooked.translation() + 0.002 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
-                                       Eigen::Quaterniond(hooked.rotation()) *
-                                           Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * u(rng), axis))));
+    poses.push_back(geometry::makePose(
+        hooked.translation() + 0.002 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
+        Eigen::Quaterniond(hooked.rotation()) * Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * u(rng), axis))));
   }
   checkPoses(state, ow, poses);
 }
@@ -75,8 +75,9 @@ void BM_RingVsScene_Workspace(benchmark::State& state) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<geometry::Pose> poses;
   for (int k = 0; k < 4096; ++k)
-    poses.push_back(geometry::makePose(Eigen::Vector3d(0.55 + 0.2 * u(rng), 0.25 * u(rng), 0.85 + 0.12 * u(rng)),
-                                       Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())));
+    poses.push_back(
+        geometry::makePose(Eigen::Vector3d(0.55 + 0.2 * u(rng), 0.25 * u(rng), 0.85 + 0.12 * u(rng)),
+                           Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())));
   std::size_t i = 0;
   for (auto _ : state) {
     ow.world->setPose(ow.object, poses[i++ & 4095]);
@@ -92,8 +93,9 @@ void BM_RingMotionCheck_5cm(benchmark::State& state) {
   auto ow = scene::buildObjectWorld(*scene, scene::ObstacleSet::FixturesOnly);
   const geometry::Pose card = scene->referencePose();
   const geometry::Pose from = card * geometry::makePose(Eigen::Vector3d(0, 0, -0.06), Eigen::Quaterniond::Identity());
-  const geometry::Pose to = card * geometry::makePose(Eigen::Vector3d(0.05, 0, -0.06),
-                                                      Eigen::Quaterniond(Eigen::AngleAxisd(0.52, Eigen::Vector3d::UnitZ())));
+  const geometry::Pose to =
+      card * geometry::makePose(Eigen::Vector3d(0.05, 0, -0.06),
+                                Eigen::Quaterniond(Eigen::AngleAxisd(0.52, Eigen::Vector3d::UnitZ())));
   std::size_t states = 0;
   for (auto _ : state) {
     const auto r = collision::checkMotion(*ow.world, ow.object, from, to);

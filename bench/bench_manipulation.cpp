@@ -32,10 +32,12 @@ struct Level2 {
 
   Level2() {
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+    auto roadmap =
+        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
     object_planning::RoadmapQuery query(roadmap, *problem.scene);
     const geometry::Pose frame = query.fullSpace().frame();
-    const auto r = query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal);
+    const auto r =
+        query.query(frame.inverse(Eigen::Isometry) * problem.start, frame.inverse(Eigen::Isometry) * problem.goal);
     if (!r.success()) throw std::runtime_error("TakeOut has no object path: " + r.reason);
     for (const auto& p : r.dense) path.push_back(frame * p);
     space = manipulation::makeHandoverSpace(model, problem, grasps, path, settings, stats);
@@ -62,11 +64,13 @@ struct Level2 {
 
   std::optional<manipulation::Candidate> takeOverFrom(const manipulation::SearchNode& node) {
     const std::size_t last = node.reach - 1;
-    for (std::size_t at : {last, last - (last - node.at) / 4, last - (last - node.at) / 2, last - 3 * (last - node.at) / 4}) {
+    for (std::size_t at :
+         {last, last - (last - node.at) / 4, last - (last - node.at) / 2, last - 3 * (last - node.at) / 4}) {
       if (at == 0 || !space->canLetGo(node, at)) continue;
       std::vector<manipulation::Candidate> cs;
       for (std::size_t g = 0; g < grasps.grasps.size(); ++g)
-        if (const auto n = space->followLength(node, 1 - node.arm, g, at); at + n > node.reach) cs.push_back({1 - node.arm, g, at, at + n});
+        if (const auto n = space->followLength(node, 1 - node.arm, g, at); at + n > node.reach)
+          cs.push_back({1 - node.arm, g, at, at + n});
       std::sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.reach > b.reach; });
       for (const auto& c : cs)
         if (space->takeOver(node, c)) return c;
@@ -93,7 +97,8 @@ void BM_Follow_OneGrasp(benchmark::State& state) {
     state.ResumeTiming();
     states += space->followLength(manipulation::SearchNode{}, l.first.arm, l.first.grasp, 0);
   }
-  state.counters["states_followed"] = benchmark::Counter(static_cast<double>(states), benchmark::Counter::kAvgIterations);
+  state.counters["states_followed"] =
+      benchmark::Counter(static_cast<double>(states), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Follow_OneGrasp)->Iterations(20)->Unit(benchmark::kMillisecond);
 

@@ -14,7 +14,8 @@ const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "p
 void BM_RoadmapQuery(benchmark::State& state, const char* name) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto problem = scene::loadProblem(kDir / (std::string(name) + ".yaml"));
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   object_planning::RoadmapQuery query(roadmap, *problem.scene);
   const geometry::Pose to_frame = query.fullSpace().frame().inverse(Eigen::Isometry);
   const geometry::Pose start = to_frame * problem.start, goal = to_frame * problem.goal;

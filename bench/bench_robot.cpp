@@ -15,7 +15,8 @@ namespace {
 const std::filesystem::path kRobots = std::filesystem::path(TANGLE_SOURCE_DIR) / "robots";
 
 struct Samples {
-  std::shared_ptr<const RobotModel> model = RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf");
+  std::shared_ptr<const RobotModel> model =
+      RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf");
   const Group& arm = model->group("right_arm");
   std::vector<Eigen::VectorXd> q;           // group values
   std::vector<geometry::Pose> targets;      // reachable: FK of q
@@ -63,8 +64,9 @@ void BM_InverseKinematics(benchmark::State& state, bool warm) {
   for (auto _ : state) {
     const std::size_t k = i++ % s.targets.size();
     settings.seed = static_cast<std::uint32_t>(k);
-    const auto r = warm ? solveIkLocal(*s.model, s.arm, s.targets[k], s.near_seeds[k], settings)
-                        : solveIkGlobal(*s.model, s.arm, s.targets[k], groupValues(s.arm, s.model->neutral()), settings);
+    const auto r = warm
+                       ? solveIkLocal(*s.model, s.arm, s.targets[k], s.near_seeds[k], settings)
+                       : solveIkGlobal(*s.model, s.arm, s.targets[k], groupValues(s.arm, s.model->neutral()), settings);
     solved += r.success();
     ++runs;
   }

@@ -21,7 +21,8 @@ inline std::filesystem::path scratchFile(const char* name) {
 
 inline std::filesystem::path writeInput(const char* name, const std::uint8_t* data, std::size_t size) {
   const auto file = scratchFile(name);
-  std::ofstream(file, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  std::ofstream(file, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return file;
 }
 

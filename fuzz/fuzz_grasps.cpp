@@ -9,9 +9,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::shared_ptr<const tangle::scene::Scene> scene = [] {
-    for (const char* f : {"scene.yaml", "ring_grasps.yaml", "roadmap.json", "takeout.yaml", "flip_reinsert.yaml", "change_hole.yaml", "center_hook.yaml"})
-      std::filesystem::copy_file(std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card" / f, tangle::fuzz::scratchFile(f),
-                                 std::filesystem::copy_options::overwrite_existing);
+    for (const char* f : {"scene.yaml", "ring_grasps.yaml", "roadmap.json", "takeout.yaml", "flip_reinsert.yaml",
+                          "change_hole.yaml", "center_hook.yaml"})
+      std::filesystem::copy_file(std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card" / f,
+                                 tangle::fuzz::scratchFile(f), std::filesystem::copy_options::overwrite_existing);
     return tangle::scene::loadScene(tangle::fuzz::scratchFile("scene.yaml"));
   }();
   const auto grasps = tangle::fuzz::writeInput("input_grasps.yaml", data, size);

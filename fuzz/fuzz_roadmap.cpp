@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto roadmap = tangle::object_planning::loadRoadmap(file);
     (void)roadmap.componentSizes();
-    for (std::size_t v = 0; v < roadmap.vertices().size() && v < 8; ++v) (void)roadmap.within(roadmap.vertices()[v].pose, 0.1, 4);
+    for (std::size_t v = 0; v < roadmap.vertices().size() && v < 8; ++v)
+      (void)roadmap.within(roadmap.vertices()[v].pose, 0.1, 4);
   } catch (const tangle::scene::SceneError&) {
   }
   return 0;

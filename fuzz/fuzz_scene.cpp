@@ -9,8 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool neighbours = [] {
     // The files a scene or problem names, beside the input: the bundled ones.
     for (const char* f : {"scene.yaml", "ring_grasps.yaml", "roadmap.json", "key_configurations.yaml"})
-      std::filesystem::copy_file(std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card" / f, tangle::fuzz::scratchFile(f),
-                                 std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::copy_file(std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card" / f,
+                                 tangle::fuzz::scratchFile(f), std::filesystem::copy_options::overwrite_existing);
     return true;
   }();
   (void)neighbours;

@@ -2,6 +2,7 @@
 // object level; plan both levels (the GIL released); validate; read a plan's states as numpy
 // arrays; write plan files. Errors in files or arguments are tangle.InputError (a ValueError)
 // with the command line's message.
+#include <ompl/util/Console.h>
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,7 +11,6 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/manipulation/Replan.h"
@@ -55,16 +55,21 @@ std::filesystem::path problemFile(const std::string& name_or_file) {
 
 Task loadTask(const std::string& problem, const std::string& scene, const std::string& robot, const std::string& urdf,
               const std::string& srdf, const std::string& joint_limits) {
-  if (!joint_limits.empty() && urdf.empty()) throw scene::SceneError(joint_limits, 0, "", "joint_limits goes with urdf and srdf (a bundled robot brings its own)");
-  if (urdf.empty() != srdf.empty()) throw scene::SceneError(urdf.empty() ? srdf : urdf, 0, "", "urdf and srdf go together");
-  if (!urdf.empty() && !robot.empty()) throw scene::SceneError(urdf, 0, "", "give a robot name or urdf and srdf, not both");
+  if (!joint_limits.empty() && urdf.empty())
+    throw scene::SceneError(joint_limits, 0, "",
+                            "joint_limits goes with urdf and srdf (a bundled robot brings its own)");
+  if (urdf.empty() != srdf.empty())
+    throw scene::SceneError(urdf.empty() ? srdf : urdf, 0, "", "urdf and srdf go together");
+  if (!urdf.empty() && !robot.empty())
+    throw scene::SceneError(urdf, 0, "", "give a robot name or urdf and srdf, not both");
   Task t;
   t.problem = scene::loadProblem(problemFile(problem), scene);
   const auto files = urdf.empty() ? scene::robotFor(t.problem, robot) : scene::RobotFiles{urdf, srdf, joint_limits};
   t.robot = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   robot::requireGrippingArms(*t.robot, t.problem.rest_state);
   t.grasps = manipulation::loadGraspSetFor(*t.problem.scene);
-  t.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
+  t.roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
   return t;
 }
 
@@ -79,8 +84,9 @@ struct Flat {
 Flat flatten(const plan::Plan& plan) {
   const auto n = static_cast<Eigen::Index>(plan.waypointCount());
   const auto dims = static_cast<Eigen::Index>(plan.variables.size());
-  Flat f{Eigen::VectorXd(n), Eigen::MatrixXd(n, dims), Eigen::MatrixXd::Zero(n, dims), Eigen::MatrixXd::Zero(n, dims), Eigen::MatrixXd(n, 7),
-         Eigen::VectorXi(n)};
+  Flat f{
+      Eigen::VectorXd(n),    Eigen::MatrixXd(n, dims), Eigen::MatrixXd::Zero(n, dims), Eigen::MatrixXd::Zero(n, dims),
+      Eigen::MatrixXd(n, 7), Eigen::VectorXi(n)};
   Eigen::Index k = 0;
   for (std::size_t s = 0; s < plan.segments.size(); ++s)
     for (const auto& w : plan.segments[s].waypoints) {
@@ -96,7 +102,8 @@ Flat flatten(const plan::Plan& plan) {
 
 // The settings of tangle.plan and tangle.replan from their arguments, checked; `problem` gets
 // the time limit.
-manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::string& strategy, double time_limit, double grow_time, scene::Problem& problem) {
+manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::string& strategy, double time_limit,
+                                               double grow_time, scene::Problem& problem) {
   const auto s = manipulation::strategyFromString(strategy);
   if (!s) throw scene::SceneError("strategy", 0, "", "expected lazy or paper, got '" + strategy + "'");
   if (!(time_limit >= 0) || time_limit > scene::kMaxTimeLimit)
@@ -107,7 +114,8 @@ manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::st
   if (time_limit > 0) problem.time_limit = time_limit;
   settings.search.time_limit = problem.time_limit;
   if (!(grow_time >= 0) || grow_time > scene::kMaxTimeLimit)
-    throw scene::SceneError("grow_time", 0, "", "expected 0 (never grow the roadmap) or a number of seconds up to 86400");
+    throw scene::SceneError("grow_time", 0, "",
+                            "expected 0 (never grow the roadmap) or a number of seconds up to 86400");
   settings.query.grow_time = grow_time;
   return settings;
 }
@@ -130,20 +138,24 @@ PYBIND11_MODULE(_tangle, m) {
                                for (const auto& x : t.robot->variables()) v.push_back(x.name);
                                return v;
                              })
-      .def_property_readonly("start", [](const Task& t) { return poseRow(t.problem.start); }, "object start [x y z qw qx qy qz], world")
+      .def_property_readonly(
+          "start", [](const Task& t) { return poseRow(t.problem.start); }, "object start [x y z qw qx qy qz], world")
       .def_property_readonly("goal", [](const Task& t) { return poseRow(t.problem.goal); })
       .def_property_readonly("grasp_count", [](const Task& t) { return t.grasps.grasps.size(); })
       .def_property_readonly("roadmap_vertices", [](const Task& t) { return t.roadmap->vertices().size(); })
       .def_property_readonly("time_limit", [](const Task& t) { return t.problem.time_limit; })
       .def("__repr__", [](const Task& t) {
-        return "<tangle.Task " + t.problem.name + ": robot " + t.robot->name() + ", " + std::to_string(t.grasps.grasps.size()) + " grasps, " +
-               std::to_string(t.roadmap->vertices().size()) + " roadmap vertices>";
+        return "<tangle.Task " + t.problem.name + ": robot " + t.robot->name() + ", " +
+               std::to_string(t.grasps.grasps.size()) + " grasps, " + std::to_string(t.roadmap->vertices().size()) +
+               " roadmap vertices>";
       });
 
-  m.def("load", &loadTask, py::arg("problem"), py::kw_only(), py::arg("scene") = "", py::arg("robot") = "", py::arg("urdf") = "",
-        py::arg("srdf") = "", py::arg("joint_limits") = "",
-        "Loads a problem (a bundled name such as 'takeout' or 'ring_card/takeout', or a problem file), optionally in another scene, "
-        "with its robot (the problem's; or a bundled robot's name; or urdf and srdf, and optionally a MoveIt joint_limits.yaml), "
+  m.def("load", &loadTask, py::arg("problem"), py::kw_only(), py::arg("scene") = "", py::arg("robot") = "",
+        py::arg("urdf") = "", py::arg("srdf") = "", py::arg("joint_limits") = "",
+        "Loads a problem (a bundled name such as 'takeout' or 'ring_card/takeout', or a problem file), optionally in "
+        "another scene, "
+        "with its robot (the problem's; or a bundled robot's name; or urdf and srdf, and optionally a MoveIt "
+        "joint_limits.yaml), "
         "grasps and roadmap.");
 
   py::class_<plan::Plan>(m, "Plan", "A plan: segments of waypoints (docs/plan-format.md)")
@@ -154,72 +166,106 @@ PYBIND11_MODULE(_tangle, m) {
       .def_readonly("seed", &plan::Plan::seed)
       .def_property_readonly("duration", &plan::Plan::duration, "[s] of motion")
       .def_property_readonly("waypoint_count", &plan::Plan::waypointCount)
-      .def_property_readonly("times", [](const plan::Plan& p) { return flatten(p).times; }, "every waypoint's time [s], shape (n,)")
-      .def_property_readonly("q", [](const plan::Plan& p) { return flatten(p).q; }, "joint values, shape (n, variables)")
-      .def_property_readonly("qd", [](const plan::Plan& p) { return flatten(p).qd; }, "joint velocities, shape (n, variables) (zero where the plan gives none)")
-      .def_property_readonly("qdd", [](const plan::Plan& p) { return flatten(p).qdd; }, "joint accelerations, shape (n, variables)")
-      .def_property_readonly("object", [](const plan::Plan& p) { return flatten(p).object; }, "object poses [x y z qw qx qy qz], shape (n, 7)")
-      .def_property_readonly("segment_of", [](const plan::Plan& p) { return flatten(p).segment; }, "each waypoint's segment index, shape (n,)")
+      .def_property_readonly(
+          "times", [](const plan::Plan& p) { return flatten(p).times; }, "every waypoint's time [s], shape (n,)")
+      .def_property_readonly(
+          "q", [](const plan::Plan& p) { return flatten(p).q; }, "joint values, shape (n, variables)")
+      .def_property_readonly(
+          "qd", [](const plan::Plan& p) { return flatten(p).qd; },
+          "joint velocities, shape (n, variables) (zero where the plan gives none)")
+      .def_property_readonly(
+          "qdd", [](const plan::Plan& p) { return flatten(p).qdd; }, "joint accelerations, shape (n, variables)")
+      .def_property_readonly(
+          "object", [](const plan::Plan& p) { return flatten(p).object; },
+          "object poses [x y z qw qx qy qz], shape (n, 7)")
+      .def_property_readonly(
+          "segment_of", [](const plan::Plan& p) { return flatten(p).segment; },
+          "each waypoint's segment index, shape (n,)")
       .def_property_readonly("segment_kinds",
                              [](const plan::Plan& p) {
                                std::vector<std::string> k;
                                for (const auto& s : p.segments) k.emplace_back(plan::toString(s.kind));
                                return k;
                              })
-      .def_property_readonly("robot_pose", [](const plan::Plan& p) -> py::object {
-        if (!p.robot_pose) return py::none();
-        return py::cast(poseRow(*p.robot_pose));
-      })
-      .def_property_readonly("stats", [](const plan::Plan& p) { return py::module_::import("json").attr("loads")(plan::toJson(p).at("stats").dump()); })
-      .def("to_json", [](const plan::Plan& p) { return plan::toJson(p).dump(); }, "the plan file's text")
-      .def("save", [](const plan::Plan& p, const std::filesystem::path& file) { plan::savePlan(p, file); }, py::arg("file"),
-           "writes the plan file (atomically)")
-      .def("joint_trajectory",
-           [](const plan::Plan& p, const std::vector<std::string>& joints) { return plan::jointTrajectory(p, joints).dump(); }, py::arg("joints"),
-           "the named joints as a ROS JointTrajectory-shaped JSON text");
-  m.def("load_plan", [](const std::filesystem::path& file) { return plan::loadPlan(file); }, py::arg("file"));
+      .def_property_readonly("robot_pose",
+                             [](const plan::Plan& p) -> py::object {
+                               if (!p.robot_pose) return py::none();
+                               return py::cast(poseRow(*p.robot_pose));
+                             })
+      .def_property_readonly("stats",
+                             [](const plan::Plan& p) {
+                               return py::module_::import("json").attr("loads")(plan::toJson(p).at("stats").dump());
+                             })
+      .def(
+          "to_json", [](const plan::Plan& p) { return plan::toJson(p).dump(); }, "the plan file's text")
+      .def(
+          "save", [](const plan::Plan& p, const std::filesystem::path& file) { plan::savePlan(p, file); },
+          py::arg("file"), "writes the plan file (atomically)")
+      .def(
+          "joint_trajectory",
+          [](const plan::Plan& p, const std::vector<std::string>& joints) {
+            return plan::jointTrajectory(p, joints).dump();
+          },
+          py::arg("joints"), "the named joints as a ROS JointTrajectory-shaped JSON text");
+  m.def(
+      "load_plan", [](const std::filesystem::path& file) { return plan::loadPlan(file); }, py::arg("file"));
 
   py::class_<manipulation::ManipulationResult>(m, "PlanResult")
       .def_property_readonly("success", &manipulation::ManipulationResult::success)
-      .def_property_readonly("status", [](const manipulation::ManipulationResult& r) { return std::string(manipulation::toString(r.status)); })
+      .def_property_readonly(
+          "status",
+          [](const manipulation::ManipulationResult& r) { return std::string(manipulation::toString(r.status)); })
       .def_readonly("reason", &manipulation::ManipulationResult::reason)
       .def_readonly("plan", &manipulation::ManipulationResult::plan)
-      .def_property_readonly("valid", [](const manipulation::ManipulationResult& r) { return r.success() && r.validation.valid(); })
+      .def_property_readonly(
+          "valid", [](const manipulation::ManipulationResult& r) { return r.success() && r.validation.valid(); })
       .def_property_readonly(
           "attempts",
           [](const manipulation::ManipulationResult& r) {
             py::list out;
             for (const auto& a : r.attempts)
-              out.append(py::dict(py::arg("object_path") = a.object_path, py::arg("kind") = a.kind, py::arg("arm") = a.arm, py::arg("grasp") = a.grasp,
-                                  py::arg("at") = a.at, py::arg("reach") = a.reach, py::arg("ok") = a.ok, py::arg("reason") = a.reason));
+              out.append(py::dict(py::arg("object_path") = a.object_path, py::arg("kind") = a.kind,
+                                  py::arg("arm") = a.arm, py::arg("grasp") = a.grasp, py::arg("at") = a.at,
+                                  py::arg("reach") = a.reach, py::arg("ok") = a.ok, py::arg("reason") = a.reason));
             return out;
           },
-          "what level 2 tried, in order: dicts of object_path, kind (follow, let_go, take_over, confirm, finish), arm, grasp, at, reach, ok, reason")
-      .def("explain", [](const manipulation::ManipulationResult& r) { return manipulation::explainAttempts(r.attempts); },
-           "the attempts as text (tangle plan --explain)")
+          "what level 2 tried, in order: dicts of object_path, kind (follow, let_go, take_over, confirm, finish), arm, "
+          "grasp, at, reach, ok, reason")
+      .def(
+          "explain",
+          [](const manipulation::ManipulationResult& r) { return manipulation::explainAttempts(r.attempts); },
+          "the attempts as text (tangle plan --explain)")
       .def("__bool__", &manipulation::ManipulationResult::success)
       .def("__repr__", [](const manipulation::ManipulationResult& r) {
-        return std::string("<tangle.PlanResult ") + manipulation::toString(r.status) + (r.reason.empty() ? "" : ": " + r.reason) + ">";
+        return std::string("<tangle.PlanResult ") + manipulation::toString(r.status) +
+               (r.reason.empty() ? "" : ": " + r.reason) + ">";
       });
 
   m.def(
       "plan",
-      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot, int put_downs, int more_grasps,
-         int more_grasp_rounds, const std::string& timing, double velocity_scale, double acceleration_scale, int threads, double grow_time) {
+      [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot,
+         int put_downs, int more_grasps, int more_grasp_rounds, const std::string& timing, double velocity_scale,
+         double acceleration_scale, int threads, double grow_time) {
         scene::Problem problem = t.problem;
         auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
         settings.placement.search = place_robot;
-        if (put_downs < 0 || put_downs > 16) throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
+        if (put_downs < 0 || put_downs > 16)
+          throw scene::SceneError("put_downs", 0, "", "expected 0 to 16 object paths through a placement");
         settings.put_down.max_paths = static_cast<std::size_t>(put_downs);
-        if (more_grasps < 0 || more_grasps > 1024) throw scene::SceneError("more_grasps", 0, "", "expected 0 to 1024 generated grasps a batch");
-        if (more_grasp_rounds < 0 || more_grasp_rounds > 16) throw scene::SceneError("more_grasp_rounds", 0, "", "expected 0 to 16 batches");
+        if (more_grasps < 0 || more_grasps > 1024)
+          throw scene::SceneError("more_grasps", 0, "", "expected 0 to 1024 generated grasps a batch");
+        if (more_grasp_rounds < 0 || more_grasp_rounds > 16)
+          throw scene::SceneError("more_grasp_rounds", 0, "", "expected 0 to 16 batches");
         settings.more_grasps = static_cast<std::size_t>(more_grasps);
         settings.more_grasp_rounds = static_cast<std::size_t>(more_grasp_rounds);
         if (timing != "time_optimal" && timing != "velocity_only")
           throw scene::SceneError("timing", 0, "", "expected time_optimal or velocity_only, got '" + timing + "'");
-        settings.timing.timing = timing == "time_optimal" ? trajectory::Timing::TimeOptimal : trajectory::Timing::VelocityOnly;
-        if (!(velocity_scale > 0 && velocity_scale <= 1)) throw scene::SceneError("velocity_scale", 0, "", "expected a number in (0, 1]");
-        if (!(acceleration_scale > 0 && acceleration_scale <= 1)) throw scene::SceneError("acceleration_scale", 0, "", "expected a number in (0, 1]");
+        settings.timing.timing =
+            timing == "time_optimal" ? trajectory::Timing::TimeOptimal : trajectory::Timing::VelocityOnly;
+        if (!(velocity_scale > 0 && velocity_scale <= 1))
+          throw scene::SceneError("velocity_scale", 0, "", "expected a number in (0, 1]");
+        if (!(acceleration_scale > 0 && acceleration_scale <= 1))
+          throw scene::SceneError("acceleration_scale", 0, "", "expected a number in (0, 1]");
         settings.timing.velocity_scale = velocity_scale;
         settings.timing.acceleration_scale = acceleration_scale;
         if (threads < 0 || threads > 256) throw scene::SceneError("threads", 0, "", "expected 0 (one per core) to 256");
@@ -228,34 +274,42 @@ PYBIND11_MODULE(_tangle, m) {
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
       py::arg("task"), py::kw_only(), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
-      py::arg("place_robot") = false, py::arg("put_downs") = static_cast<int>(manipulation::PutDownSettings{}.max_paths),
+      py::arg("place_robot") = false,
+      py::arg("put_downs") = static_cast<int>(manipulation::PutDownSettings{}.max_paths),
       py::arg("more_grasps") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasps),
       py::arg("more_grasp_rounds") = static_cast<int>(manipulation::ManipulationSettings{}.more_grasp_rounds),
       py::arg("timing") = "time_optimal", py::arg("velocity_scale") = trajectory::TimingSettings{}.velocity_scale,
       py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale, py::arg("threads") = 0,
       py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
-      "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a success. "
+      "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a "
+      "success. "
       "The same seed gives the same plan.");
 
-  py::class_<manipulation::ReplanResult>(m, "ReplanResult", "The rest of a plan planned again from a reached state (tangle.replan)")
+  py::class_<manipulation::ReplanResult>(m, "ReplanResult",
+                                         "The rest of a plan planned again from a reached state (tangle.replan)")
       .def_property_readonly("success", &manipulation::ReplanResult::success)
-      .def_property_readonly("status", [](const manipulation::ReplanResult& r) { return std::string(manipulation::toString(r.status)); })
+      .def_property_readonly(
+          "status", [](const manipulation::ReplanResult& r) { return std::string(manipulation::toString(r.status)); })
       .def_readonly("reason", &manipulation::ReplanResult::reason)
       .def_readonly("cut_time", &manipulation::ReplanResult::cut_time, "[s] in the old plan: where the rest begins")
-      .def_property_readonly("held_by", [](const manipulation::ReplanResult& r) -> py::object {
-        if (!r.hold) return py::none();
-        return py::str(r.hold->arm);
-      })
+      .def_property_readonly("held_by",
+                             [](const manipulation::ReplanResult& r) -> py::object {
+                               if (!r.hold) return py::none();
+                               return py::str(r.hold->arm);
+                             })
       .def_readonly("rest", &manipulation::ReplanResult::rest, "from the reached state (time 0) to the goal")
-      .def_readonly("stitched", &manipulation::ReplanResult::stitched, "the old plan up to the reached state, then the rest")
+      .def_readonly("stitched", &manipulation::ReplanResult::stitched,
+                    "the old plan up to the reached state, then the rest")
       .def_readonly("planning_time", &manipulation::ReplanResult::planning_time_s)
       .def("__bool__", &manipulation::ReplanResult::success)
       .def("__repr__", [](const manipulation::ReplanResult& r) {
-        return std::string("<tangle.ReplanResult ") + manipulation::toString(r.status) + (r.reason.empty() ? "" : ": " + r.reason) + ">";
+        return std::string("<tangle.ReplanResult ") + manipulation::toString(r.status) +
+               (r.reason.empty() ? "" : ": " + r.reason) + ">";
       });
   m.def(
       "replan",
-      [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy, double time_limit, double grow_time) {
+      [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy,
+         double time_limit, double grow_time) {
         if (!std::isfinite(at)) throw scene::SceneError("at", 0, "", "expected a number of seconds along the plan");
         scene::Problem problem = t.problem;
         const auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
@@ -267,15 +321,17 @@ PYBIND11_MODULE(_tangle, m) {
         if (r.status == manipulation::ManipulationStatus::BadInput) throw scene::SceneError("plan", 0, "", r.reason);
         return r;
       },
-      py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("at"), py::arg("seed") = 1, py::arg("strategy") = "lazy", py::arg("time_limit") = 0.0,
-      py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
-      "Plans the rest of `plan` from the robot's state `at` seconds along it, in the task's scene (load the task with scene= the "
+      py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("at"), py::arg("seed") = 1, py::arg("strategy") = "lazy",
+      py::arg("time_limit") = 0.0, py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
+      "Plans the rest of `plan` from the robot's state `at` seconds along it, in the task's scene (load the task with "
+      "scene= the "
       "changed scene); the stitched plan is validated there. The GIL is released meanwhile.");
 
   // The independent validator, on a plan in memory or on a plan file (read by the validator's
   // own reader, not load_plan's).
   auto validate = [](const Task& t, const auto& plan, double resolution) {
-    if (!(resolution > 1e-5) || resolution > 1.0) throw scene::SceneError("resolution", 0, "", "expected a number of metres in (1e-5, 1]");
+    if (!(resolution > 1e-5) || resolution > 1.0)
+      throw scene::SceneError("resolution", 0, "", "expected a number of metres in (1e-5, 1]");
     validation::ValidationSettings s;
     s.resolution = resolution;
     validation::ValidationReport r;
@@ -284,15 +340,18 @@ PYBIND11_MODULE(_tangle, m) {
       r = validation::validatePlan(plan, t.problem, t.robot, s);
     }
     py::list violations;
-    for (const auto& v : r.violations) violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
-    return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count, py::arg("states_checked") = r.states_checked,
-                    py::arg("max_velocity_ratio") = r.max_velocity_ratio, py::arg("max_acceleration_ratio") = r.max_acceleration_ratio,
-                    py::arg("violations") = violations);
+    for (const auto& v : r.violations)
+      violations.append(py::dict(py::arg("time") = v.time, py::arg("kind") = v.kind, py::arg("message") = v.message));
+    return py::dict(py::arg("valid") = r.valid(), py::arg("violation_count") = r.violation_count,
+                    py::arg("states_checked") = r.states_checked, py::arg("max_velocity_ratio") = r.max_velocity_ratio,
+                    py::arg("max_acceleration_ratio") = r.max_acceleration_ratio, py::arg("violations") = violations);
   };
   m.def(
-      "validate", [validate](const Task& t, const plan::Plan& p, double resolution) { return validate(t, p, resolution); }, py::arg("task"),
-      py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
-      "The independent validator: {'valid', 'violation_count', 'states_checked', 'max_velocity_ratio', 'max_acceleration_ratio', "
+      "validate",
+      [validate](const Task& t, const plan::Plan& p, double resolution) { return validate(t, p, resolution); },
+      py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.003,
+      "The independent validator: {'valid', 'violation_count', 'states_checked', 'max_velocity_ratio', "
+      "'max_acceleration_ratio', "
       "'violations': [{'time', 'kind', 'message'}]}.");
   m.def(
       "validate",
@@ -318,5 +377,6 @@ PYBIND11_MODULE(_tangle, m) {
         return poseRows(r.dense);
       },
       py::arg("task"), py::kw_only(), py::arg("seed") = 1,
-      "Level 1 alone: the object path from the stored roadmap, dense, as world poses (n, 7); RuntimeError when there is none.");
+      "Level 1 alone: the object path from the stored roadmap, dense, as world poses (n, 7); RuntimeError when there "
+      "is none.");
 }

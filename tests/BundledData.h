@@ -11,8 +11,9 @@ namespace tangle::test {
 inline const std::filesystem::path kRingCard = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
 
 inline std::shared_ptr<const robot::RobotModel> bundledRobot() {
-  static const auto model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
-                                                    std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
+  static const auto model =
+      robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
+                              std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
   return model;
 }
 

@@ -31,12 +31,13 @@ int main(int argc, char** argv) {
   settings.time_limit = argc > 4 ? std::stod(argv[4]) : 120.0;
   settings.seed = argc > 5 ? static_cast<std::uint32_t>(std::stoul(argv[5])) : 1;
   op::seedOmpl(settings.seed);  // the builder's bridging planner draws from OMPL's stream
-  op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution), op::fixturePoses(*scene),
-                                            scene->reference_frame, space.settings().resolution, space.objectRadius()});
+  op::Roadmap roadmap(op::RoadmapProvenance{op::geometryFingerprint(*scene, space.settings().resolution),
+                                            op::fixturePoses(*scene), scene->reference_frame,
+                                            space.settings().resolution, space.objectRadius()});
   op::ObjectSpace certify(op::withPaddedObject(*scene, settings.certify_padding), op::Obstacles::All);
   const auto built = op::buildRoadmapAutomatically(roadmap, space, certify, *scene, {request}, settings);
-  std::printf("samplers: %s; %zu vertices, %zu edges after %.1f s: %s\n", built.sampling.c_str(), built.vertices, built.edges,
-              built.time_s, built.served ? "served" : "not served");
+  std::printf("samplers: %s; %zu vertices, %zu edges after %.1f s: %s\n", built.sampling.c_str(), built.vertices,
+              built.edges, built.time_s, built.served ? "served" : "not served");
   if (!built.served) return 1;
 
   op::RoadmapQuery query(std::make_shared<const op::Roadmap>(roadmap), *scene);

@@ -19,13 +19,15 @@ int main(int argc, char** argv) {
   const auto robot_files = scene::robotFor(problem);  // the problem's robot, else its scene's
   const auto robot = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-  const auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  const auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
 
   manipulation::ManipulationSettings settings;  // plain values with defaults
   settings.seed = argc > 2 ? static_cast<std::uint32_t>(std::stoul(argv[2])) : 1;
   const auto result = manipulation::planManipulation(problem, robot, grasps, roadmap, settings);
   if (!result.success()) {
-    std::printf("%s: no plan (%s): %s\n", problem.name.c_str(), manipulation::toString(result.status), result.reason.c_str());
+    std::printf("%s: no plan (%s): %s\n", problem.name.c_str(), manipulation::toString(result.status),
+                result.reason.c_str());
     return 1;
   }
   const auto report = validation::validatePlan(result.plan, problem, robot);  // independent of the planner

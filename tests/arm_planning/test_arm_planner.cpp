@@ -24,7 +24,8 @@ struct ArmPlanning : ::testing::Test {
 };
 
 // Re-checks a path at 1 mm of arm travel with the collision layer directly.
-bool pathIsFree(robot::RobotCollision& rc, const robot::Group& g, Eigen::VectorXd full, const std::vector<Eigen::VectorXd>& path) {
+bool pathIsFree(robot::RobotCollision& rc, const robot::Group& g, Eigen::VectorXd full,
+                const std::vector<Eigen::VectorXd>& path) {
   for (std::size_t i = 1; i < path.size(); ++i) {
     const int steps = static_cast<int>(std::ceil((path[i] - path[i - 1]).cwiseAbs().sum() * 1.0 / 0.001)) + 1;
     for (int k = 0; k <= steps; ++k) {

@@ -13,8 +13,8 @@ using namespace tangle;
 
 namespace {
 
-benchmark::RunRecord run(const std::string& problem, const std::string& strategy, std::uint32_t seed, double t, bool valid,
-                         std::size_t grasps) {
+benchmark::RunRecord run(const std::string& problem, const std::string& strategy, std::uint32_t seed, double t,
+                         bool valid, std::size_t grasps) {
   benchmark::RunRecord r;
   r.problem = problem;
   r.strategy = strategy;
@@ -43,8 +43,9 @@ TEST(BenchReport, StatsOfValues) {
 }
 
 TEST(BenchReport, FailuresAreCountedNotDroppedAndTheJsonReadsBack) {
-  const std::vector<benchmark::RunRecord> runs{run("takeout", "lazy", 1, 0.5, true, 4), run("takeout", "lazy", 2, 0.7, true, 3),
-                                               run("takeout", "lazy", 3, 0.1, false, 0), run("takeout", "paper", 1, 1.5, true, 4)};
+  const std::vector<benchmark::RunRecord> runs{
+      run("takeout", "lazy", 1, 0.5, true, 4), run("takeout", "lazy", 2, 0.7, true, 3),
+      run("takeout", "lazy", 3, 0.1, false, 0), run("takeout", "paper", 1, 1.5, true, 4)};
   const auto summaries = benchmark::summarize(runs);
   ASSERT_EQ(summaries.size(), 2u);
   EXPECT_EQ(summaries[0].strategy, "lazy");
@@ -68,7 +69,8 @@ TEST(BenchReport, FailuresAreCountedNotDroppedAndTheJsonReadsBack) {
   for (const char* k : {"mean", "std", "median", "min", "max"}) EXPECT_TRUE(r["time_s"].contains(k)) << k;
   EXPECT_TRUE(r["grasp_switches"].contains("mean"));
   EXPECT_TRUE(r["grasp_switches"].contains("max"));
-  for (const char* k : {"object", "following", "arm_planning", "validation"}) EXPECT_TRUE(r["breakdown_s"].contains(k)) << k;
+  for (const char* k : {"object", "following", "arm_planning", "validation"})
+    EXPECT_TRUE(r["breakdown_s"].contains(k)) << k;
   EXPECT_DOUBLE_EQ(r["paper"]["time_mean_s"].get<double>(), 85.6);
   EXPECT_EQ(j["runs"].size(), 4u);
   EXPECT_FALSE(j["runs"][2]["valid"].get<bool>());
@@ -92,7 +94,8 @@ TEST(BenchReport, ARealRunIsValidAndATooShortLimitIsAFailure) {
   const auto model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
                                              std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   const auto ok = benchmark::runOnce(problem, model, grasps, roadmap, manipulation::Strategy::Lazy, 1, settings);
   EXPECT_TRUE(ok.success && ok.valid) << ok.reason;

@@ -45,7 +45,7 @@ TEST_P(CollisionWorldTest, PrimitivePairs) {
   world->setPose(sphere, at(0.16, 0, 0));
   EXPECT_FALSE(world->collide(box, sphere));
   EXPECT_FALSE(world->collide(capsule, cylinder));  // capsule top at 0.12, cylinder bottom at 0.15
-  world->setPose(capsule, at(0.5, 0, 0.09));           // capsule top at 0.21
+  world->setPose(capsule, at(0.5, 0, 0.09));        // capsule top at 0.21
   EXPECT_TRUE(world->collide(capsule, cylinder));
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
   world->setPose(capsule, turned(0.5, 0, 0.12, std::numbers::pi / 2, x));  // lying along y, z in [0.10, 0.14]
@@ -96,7 +96,8 @@ TEST_P(CollisionWorldTest, AllowedMatrixAndEnabledFlags) {
 TEST_P(CollisionWorldTest, StaticBodiesMeetOnlyMovingOnes) {
   std::vector<BodyId> boxes;
   for (int i = 0; i < 10000; ++i) {
-    boxes.push_back(world->addBody("box" + std::to_string(i), Box{{0.02, 0.02, 0.02}}, at(0.01 * (i % 100), 0.01 * (i / 100), 0)));
+    boxes.push_back(
+        world->addBody("box" + std::to_string(i), Box{{0.02, 0.02, 0.02}}, at(0.01 * (i % 100), 0.01 * (i / 100), 0)));
     world->setStatic(boxes.back(), true);
   }
   EXPECT_TRUE(world->allowed(boxes[0], boxes[1]));
@@ -259,8 +260,10 @@ TEST(JointMotion, ResolutionBoundsEveryJoint) {
   EXPECT_NEAR(hit.invalid_at, 0.5, 0.03);
 }
 
-INSTANTIATE_TEST_SUITE_P(Fcl, CollisionWorldTest, ::testing::Values(Factory([] { return makeFclCollisionWorld(); }),
-                                                           Factory([] { return makeFclCollisionWorld(std::make_shared<ContactTests>()); })));
+INSTANTIATE_TEST_SUITE_P(Fcl, CollisionWorldTest,
+                         ::testing::Values(Factory([] { return makeFclCollisionWorld(); }), Factory([] {
+                                             return makeFclCollisionWorld(std::make_shared<ContactTests>());
+                                           })));
 
 namespace {
 ExactContact alwaysTouching(const Shape&, const geometry::Pose&, const Shape&, const geometry::Pose&) noexcept {
@@ -277,10 +280,11 @@ TEST(ContactTests, ARegisteredPairTestDecidesThePairInBothOrders) {
   auto world = makeFclCollisionWorld(tests);
   const BodyId s = world->addBody("s", Sphere{0.05}, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));
   const BodyId t = world->addBody("t", Sphere{0.05}, makePose({0.101, 0, 0}, Eigen::Quaterniond::Identity()));
-  const BodyId b = world->addBody("b", Box{{0.1, 0.1, 0.1}}, makePose({0.0, 0.0, 0.09}, Eigen::Quaterniond::Identity()));
-  EXPECT_FALSE(world->collide(s, t));  // no entry: FCL
-  EXPECT_TRUE(world->collide(s, b));   // the entry, sphere first
-  EXPECT_TRUE(world->collide(b, s));   // the entry, box first
+  const BodyId b =
+      world->addBody("b", Box{{0.1, 0.1, 0.1}}, makePose({0.0, 0.0, 0.09}, Eigen::Quaterniond::Identity()));
+  EXPECT_FALSE(world->collide(s, t));          // no entry: FCL
+  EXPECT_TRUE(world->collide(s, b));           // the entry, sphere first
+  EXPECT_TRUE(world->collide(b, s));           // the entry, box first
   EXPECT_TRUE(world->clone()->collide(b, s));  // clones share the table
   // A distance bound that proves every body far away makes every pair free.
   auto far = std::make_shared<ContactTests>();
@@ -298,14 +302,17 @@ TEST(ContactTests, ARegisteredPairTestDecidesThePairInBothOrders) {
 TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
   const geometry::RingParams ring;
   const geometry::CardParams card;
-  const geometry::Pose through = makePose({card.holes[0].center.x() - ring.major_radius, 0, 0},
-                                          Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
-  for (const auto& tests : {defaultContactTests(), std::shared_ptr<const ContactTests>(std::make_shared<ContactTests>())}) {
+  const geometry::Pose through =
+      makePose({card.holes[0].center.x() - ring.major_radius, 0, 0},
+               Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
+  for (const auto& tests :
+       {defaultContactTests(), std::shared_ptr<const ContactTests>(std::make_shared<ContactTests>())}) {
     auto world = makeFclCollisionWorld(tests);
     const BodyId r = world->addBody("ring", makeSplitRing(ring), through);
     const BodyId c = world->addBody("card", makeHoledPlate(card), geometry::Pose::Identity());
     EXPECT_FALSE(world->collide(r, c));
-    world->setPose(r, makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));  // the ring's wire through the card's bridge
+    world->setPose(r,
+                   makePose({0, 0, 0}, Eigen::Quaterniond::Identity()));  // the ring's wire through the card's bridge
     EXPECT_TRUE(world->collide(r, c));
   }
   const auto ring_shape = makeSplitRing(ring);
@@ -358,8 +365,10 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
       const BodyId p = world->addBody("primitive", shape, at(0, 0, 0));
       fcl::CollisionObjectd om(reference), op(fcl_shape);
       for (int trial = 0; trial < 300; ++trial) {
-        const Pose mesh_pose = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), coord(rng), 1.0));
-        const Pose pose = turned(coord(rng) * 0.6, coord(rng) * 0.6, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        const Pose mesh_pose =
+            turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), coord(rng), 1.0));
+        const Pose pose = turned(coord(rng) * 0.6, coord(rng) * 0.6, coord(rng) * 0.3, angle(rng),
+                                 Eigen::Vector3d(1.0, coord(rng), coord(rng)));
         world->setPose(m, mesh_pose);
         world->setPose(p, mesh_pose * pose);
         const bool expected = fclAnswer(om, mesh_pose, op, mesh_pose * pose);
@@ -376,12 +385,15 @@ TEST(FclCollisionWorld, PrimitivesAgainstMeshesAndPrimitivesAnswerAsFclCollide) 
       const BodyId b = world->addBody("b", primitives[j].first, at(0, 0, 0));
       fcl::CollisionObjectd oa(primitives[i].second), ob(primitives[j].second);
       for (int trial = 0; trial < 300; ++trial) {
-        const Pose pa = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
-        const Pose pb = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        const Pose pa = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng),
+                               Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
+        const Pose pb = turned(coord(rng) * 0.3, coord(rng) * 0.3, coord(rng) * 0.3, angle(rng),
+                               Eigen::Vector3d(1.0, coord(rng), coord(rng)));
         world->setPose(a, pa);
         world->setPose(b, pb);
         const bool expected = fclAnswer(oa, pa, ob, pb);
-        EXPECT_EQ(world->collide(a, b), expected) << kindName(primitives[i].first) << "-" << kindName(primitives[j].first) << " trial " << trial;
+        EXPECT_EQ(world->collide(a, b), expected)
+            << kindName(primitives[i].first) << "-" << kindName(primitives[j].first) << " trial " << trial;
         (expected ? touching : apart) += 1;
       }
     }
@@ -410,12 +422,15 @@ TEST(FclCollisionWorld, TheShapesBoxesHoldThem) {
       const BodyId a = world->addBody("a", shapes[i].second, at(0, 0, 0));
       const BodyId b = world->addBody("b", shapes[j].second, at(0, 0, 0));
       for (int trial = 0; trial < 200; ++trial) {
-        const Pose pa = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
-        const Pose pb = turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
+        const Pose pa =
+            turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(coord(rng), 1.0, coord(rng)));
+        const Pose pb =
+            turned(coord(rng), coord(rng), coord(rng), angle(rng), Eigen::Vector3d(1.0, coord(rng), coord(rng)));
         world->setPose(a, pa);
         world->setPose(b, pb);
         const double d = std::max(0.0, world->distance(a, b).distance);
-        const std::string what = shapes[i].first + " and " + shapes[j].first + ", trial " + std::to_string(trial) + ", " + std::to_string(d) + " m apart";
+        const std::string what = shapes[i].first + " and " + shapes[j].first + ", trial " + std::to_string(trial) +
+                                 ", " + std::to_string(d) + " m apart";
         EXPECT_TRUE(world->mayBeWithin(a, b, d * 1.0001 + 1e-9)) << what;
         for (double margin : {0.0, 0.002, 0.02})
           if (d <= margin) {
@@ -423,7 +438,8 @@ TEST(FclCollisionWorld, TheShapesBoxesHoldThem) {
             EXPECT_TRUE(world->mayBeWithin(a, b, margin)) << what << ", margin " << margin;
           }
         // What the box of the bounding sphere would have said (FCL's), for the count.
-        const double gap = (pa.translation() - pb.translation()).cwiseAbs().maxCoeff() - world->boundingRadius(a) - world->boundingRadius(b);
+        const double gap = (pa.translation() - pb.translation()).cwiseAbs().maxCoeff() - world->boundingRadius(a) -
+                           world->boundingRadius(b);
         if (gap <= 0.002 && !world->mayBeWithin(a, b, 0.002)) ++sphere_boxes_only;
       }
     }

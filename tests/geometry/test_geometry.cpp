@@ -1,11 +1,10 @@
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -31,7 +30,8 @@ std::filesystem::path tempDir() {
 
 TEST(Pose, InterpolationHitsEndpointsAndHalfway) {
   const Pose a = poseFromXyzWxyz({0, 0, 0}, {1, 0, 0, 0});
-  const Pose b = makePose(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
+  const Pose b =
+      makePose(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
   EXPECT_TRUE(interpolate(a, b, 0).isApprox(a));
   EXPECT_TRUE(interpolate(a, b, 1).isApprox(b));
   const Pose m = interpolate(a, b, 0.5);
@@ -251,7 +251,8 @@ TEST(MeshSampling, RaysHitTheNearFaceAndSurfacePointsLieOnTheSurface) {
 }
 
 TEST(Support, ConvexHullAndDepthInside) {
-  const std::vector<Eigen::Vector2d> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}};  // an inner and an edge point
+  const std::vector<Eigen::Vector2d> square{{0, 0}, {1, 0},     {1, 1},
+                                            {0, 1}, {0.5, 0.5}, {0.5, 0}};  // an inner and an edge point
   const auto hull = convexHull(square);
   ASSERT_EQ(hull.size(), 4u);
   EXPECT_NEAR(depthInside(hull, {0.5, 0.5}), 0.5, 1e-12);
@@ -273,16 +274,24 @@ TEST(Support, ABoxRestsOnATableFaceWithItsCentreOverIt) {
   EXPECT_TRUE(r.stable) << r.reason;
   EXPECT_NEAR(r.margin, 0.01, 1e-9);  // the nearer of the half sides, 10 mm
   // Floating 5 cm over it, or with its centre beyond the table's near edge (x = 0.35): not resting.
-  EXPECT_FALSE(restingOn(box, com, makePose({0.65, 0.0, 0.775}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3).stable);
-  const auto over = restingOn(box, com, makePose({0.345, 0.0, 0.7252}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3);
+  EXPECT_FALSE(
+      restingOn(box, com, makePose({0.65, 0.0, 0.775}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3)
+          .stable);
+  const auto over =
+      restingOn(box, com, makePose({0.345, 0.0, 0.7252}, Eigen::Quaterniond::Identity()), *face, 1e-3, 5e-4, 2e-3);
   EXPECT_FALSE(over.stable);
   EXPECT_NE(over.reason.find("centre of mass"), std::string::npos) << over.reason;
   // A box standing on its edge (turned 45 deg about x) touches along a line only.
-  const Pose edge = makePose({0.65, 0.0, 0.72 + 0.0112}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitX())));
+  const Pose edge =
+      makePose({0.65, 0.0, 0.72 + 0.0112}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitX())));
   EXPECT_FALSE(restingOn(box, com, edge, *face, 1e-3, 5e-4, 2e-3).stable);
   // A face turned upside down is still a top face (the box's -z side is up then).
-  EXPECT_TRUE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())))).has_value());
-  EXPECT_FALSE(topFace("t", {0.6, 1.0, 0.04}, makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())))).has_value());
+  EXPECT_TRUE(topFace("t", {0.6, 1.0, 0.04},
+                      makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()))))
+                  .has_value());
+  EXPECT_FALSE(topFace("t", {0.6, 1.0, 0.04},
+                       makePose({0, 0, 0.7}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))))
+                   .has_value());
 }
 
 // What is derived from a mesh once (FCL's tree) is made once however many threads ask, shared
@@ -301,7 +310,8 @@ TEST(DerivedCache, MadeOnceForAllThreadsAndNotCopied) {
   for (auto& t : threads) t.join();
   EXPECT_EQ(made.load(), 1);
   for (const auto& g : got) EXPECT_EQ(g.get(), got.front().get());
-  EXPECT_EQ(*mesh.derived.get<double>([] { return std::make_shared<const double>(1.5); }), 1.5) << "another type is its own";
+  EXPECT_EQ(*mesh.derived.get<double>([] { return std::make_shared<const double>(1.5); }), 1.5)
+      << "another type is its own";
   EXPECT_EQ(mesh.derived.get<int>(make).get(), got.front().get());
   EXPECT_EQ(made.load(), 1);
   TriangleMesh copy = mesh;

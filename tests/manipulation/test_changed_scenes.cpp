@@ -22,14 +22,16 @@ struct Planned {
   manipulation::ManipulationResult result;
 };
 
-Planned planIn(const std::string& problem_name, const std::string& scene_file, manipulation::ManipulationSettings settings = {}) {
+Planned planIn(const std::string& problem_name, const std::string& scene_file,
+               manipulation::ManipulationSettings settings = {}) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   Planned p{scene::loadProblem(kDir / (problem_name + ".yaml"), kDir / "changed" / scene_file), {}};
   // What is planned, not how fast (the sanitizers are ten times slower).
   p.problem.time_limit = 600;
   settings.search.time_limit = p.problem.time_limit;
   const auto grasps = manipulation::loadGraspSet(p.problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.problem.scene->roadmap_file));
   p.result = manipulation::planManipulation(p.problem, robotModel(), grasps, roadmap, settings);
   return p;
 }
@@ -83,7 +85,8 @@ TEST(ChangedScenes, AFailureNamesThePathAndTheStateThatStoppedIt) {
   settings.max_object_paths = 1;
   const auto p = planIn("center_hook", "extra_obstacle.yaml", settings);
   ASSERT_EQ(p.result.status, manipulation::ManipulationStatus::NoGraspSequence) << p.result.reason;
-  EXPECT_NE(p.result.reason.find("path 1 (806 states, 24 grasps): dead end at state"), std::string::npos) << p.result.reason;
+  EXPECT_NE(p.result.reason.find("path 1 (806 states, 24 grasps): dead end at state"), std::string::npos)
+      << p.result.reason;
   EXPECT_EQ(p.result.plan.stats.object_paths, 1u);
 }
 

@@ -8,9 +8,9 @@
 #include <ompl/util/Console.h>
 
 #include <cstdlib>
-#include <stdexcept>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
@@ -52,7 +52,8 @@ const std::filesystem::path& scratch() {
 
 std::string plannedFile(const std::string& problem, int run, const std::string& more = "--seed 7") {
   const auto file = scratch() / (problem + "_" + std::to_string(run) + ".json");
-  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " " + more + " --time-limit 600 -q -o " + file.string() + " > /dev/null";
+  const std::string cmd = std::string(TANGLE_CLI) + " plan " + problem + " " + more + " --time-limit 600 -q -o " +
+                          file.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return file.string();
 }
@@ -87,7 +88,8 @@ TEST(SamePlanTwiceWhenItStalls, AChangedSceneWhoseFirstGraspsDoNotDo) {
 // The follows of a take-over point measured on one thread or on several: the same plan, the
 // same counts (only the times and the thread count itself differ).
 TEST(SamePlanOnAnyThreads, OneThreadOrThree) {
-  const auto a = plannedFile("flip_reinsert", 5, "--seed 3 --threads 1"), b = plannedFile("flip_reinsert", 6, "--seed 3 --threads 3");
+  const auto a = plannedFile("flip_reinsert", 5, "--seed 3 --threads 1"),
+             b = plannedFile("flip_reinsert", 6, "--seed 3 --threads 3");
   auto read = [](const std::string& file) {
     std::ifstream in(file);
     auto j = nlohmann::json::parse(in);
@@ -106,23 +108,29 @@ TEST(SamePlanOnAnyThreads, OneThreadOrThree) {
   std::filesystem::remove(b);
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, SamePlanTwice, ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
+INSTANTIATE_TEST_SUITE_P(Problems, SamePlanTwice,
+                         ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
 
 class TinyTimeLimit : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TinyTimeLimit, IsATimeoutWithinTheLimit) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto problem = scene::loadProblem(kSource / "problems/ring_card" / (GetParam() + ".yaml"));
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
-  const double limit = 0.003;  // every problem needs more (the fastest runs, ChangeHole and TakeOut on two threads: 0.04 s)
+  const double limit =
+      0.003;  // every problem needs more (the fastest runs, ChangeHole and TakeOut on two threads: 0.04 s)
   settings.search.time_limit = limit;
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
-  EXPECT_EQ(r.status, manipulation::ManipulationStatus::Timeout) << manipulation::toString(r.status) << ": " << r.reason;
+  EXPECT_EQ(r.status, manipulation::ManipulationStatus::Timeout)
+      << manipulation::toString(r.status) << ": " << r.reason;
   // The partial progress: how far the grasps got, or that the object level itself ran out.
-  EXPECT_TRUE(r.reason.find("out of time at state") != std::string::npos || r.reason.find("object path") == 0) << r.reason;
+  EXPECT_TRUE(r.reason.find("out of time at state") != std::string::npos || r.reason.find("object path") == 0)
+      << r.reason;
   EXPECT_GT(r.plan.stats.total_time_s, 0.0);
 }
 
@@ -131,9 +139,11 @@ TEST_P(TinyTimeLimit, IsATimeoutWithinTheLimit) {
 TEST(InProcess, ThreeRunsGiveOnePlan) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.search.time_limit = 600;
   settings.seed = 3;
@@ -150,4 +160,5 @@ TEST(InProcess, ThreeRunsGiveOnePlan) {
   EXPECT_TRUE(plans[0] == plans[2]) << "run 3 differs from run 1";
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, TinyTimeLimit, ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));
+INSTANTIATE_TEST_SUITE_P(Problems, TinyTimeLimit,
+                         ::testing::Values("takeout", "flip_reinsert", "change_hole", "center_hook"));

@@ -17,7 +17,8 @@ struct FollowTest : ::testing::Test {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     const std::filesystem::path dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "problems/ring_card";
     problem = scene::loadProblem(dir / "takeout.yaml");
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+    auto roadmap =
+        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
     object_planning::RoadmapQuery query(roadmap, *problem.scene);
     const auto object = query.queryInWorld({problem.start, problem.goal});
     ASSERT_TRUE(object.success());
@@ -44,7 +45,9 @@ TEST_F(FollowTest, FollowedStatesHoldTheObjectWithoutJumpsOrContacts) {
   std::size_t best = 0;
   for (const auto& g : grasps.grasps) {
     robot::RobotCollision rc(model, *problem.scene, path[0]);
-    const auto f = manipulation::followPath(rc, "left_arm", gripper, g, path, 0, rest, robot::groupValues(arm, model->withState("home", model->neutral())), settings);
+    const auto f =
+        manipulation::followPath(rc, "left_arm", gripper, g, path, 0, rest,
+                                 robot::groupValues(arm, model->withState("home", model->neutral())), settings);
     best = std::max(best, f.followed);
     EXPECT_EQ(f.arm.size(), f.followed);
     EXPECT_FALSE(f.reason.empty()) << g.name;
@@ -80,7 +83,8 @@ TEST_F(FollowTest, AStopOnEveryBranchIsNotPassedFromAnotherBranch) {
   for (const auto& g : grasps.grasps) {
     for (std::size_t from : {std::size_t{0}, path.size() / 3}) {
       robot::RobotCollision rc(model, *problem.scene, path[0]);
-      const auto f = manipulation::followPath(rc, "left_arm", gripper, g, path, from, rest, robot::groupValues(arm, rest));
+      const auto f =
+          manipulation::followPath(rc, "left_arm", gripper, g, path, from, rest, robot::groupValues(arm, rest));
       if (!f.every_branch) continue;
       EXPECT_EQ(f.stop, manipulation::FollowStop::Collision) << g.name;
       ++stops;
@@ -88,11 +92,13 @@ TEST_F(FollowTest, AStopOnEveryBranchIsNotPassedFromAnotherBranch) {
         Eigen::VectorXd seed(static_cast<Eigen::Index>(arm.variables.size()));
         for (Eigen::Index i = 0; i < seed.size(); ++i) {
           const auto& v = model->variables()[static_cast<std::size_t>(arm.variables[static_cast<std::size_t>(i)])];
-          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
+          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower,
+                                                           v.continuous ? M_PI : v.upper)(rng);
         }
         const auto other = manipulation::followPath(rc, "left_arm", gripper, g, path, from, rest, seed);
         ++branches;
-        EXPECT_LE(other.followed, f.followed) << g.name << " from state " << from << " (" << f.reason << "; the other: " << other.reason << ")";
+        EXPECT_LE(other.followed, f.followed)
+            << g.name << " from state " << from << " (" << f.reason << "; the other: " << other.reason << ")";
       }
     }
   }

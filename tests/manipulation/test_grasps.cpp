@@ -46,7 +46,8 @@ TEST(GraspSet, TheBundledSetHasThePapersTwentyFourGrasps) {
 TEST(GraspSet, EveryGraspHoldsTheWireBetweenTheFingersWithThePalmClear) {
   const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
   const auto set = manipulation::loadGraspSet(scene->object.grasps_file);
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   Eigen::VectorXd q = model->withState("home", model->neutral());  // the right hand up in free space
   const geometry::Pose tool = robot::tipPose(*model, model->group("right_arm"), q);
   auto contacts = [&](double finger, const manipulation::Grasp& g) {
@@ -70,7 +71,8 @@ TEST(GraspSet, EveryGraspHoldsTheWireBetweenTheFingersWithThePalmClear) {
 TEST(GraspSet, BadFileIsNamed) {
   const test::TempDir dir("tangle_bad_grasps");
   const auto file = dir / "tangle_bad_grasps.yaml";
-  std::ofstream(file) << "format: tangle-grasps\nversion: 1\nobject: ring\ngrasps:\n  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n"
+  std::ofstream(file) << "format: tangle-grasps\nversion: 1\nobject: ring\ngrasps:\n  - {name: a, position: [0, 0, 0], "
+                         "orientation: [1, 0, 0, 0]}\n"
                          "  - {name: a, position: [0, 0, 0], orientation: [1, 0, 0, 0]}\n";
   try {
     (void)manipulation::loadGraspSet(file);
@@ -91,7 +93,8 @@ TEST(GraspFit, SignedDistancesOfShapes) {
   EXPECT_NEAR(collision::signedDistance(collision::Capsule{0.05, 0.2}, {0, 0, 0.2}), 0.05, 1e-12);
   const auto ring = collision::makeSplitRing({0.035, 0.0025, 0.2618});
   EXPECT_LT(collision::signedDistance(ring, {0, 0.035, 0}), -0.002) << "the wire's centre is inside";
-  EXPECT_NEAR(collision::signedDistance(ring, {0, 0.040, 0}), 0.0025, 2e-4) << "5 mm off the centreline: 2.5 mm outside";
+  EXPECT_NEAR(collision::signedDistance(ring, {0, 0.040, 0}), 0.0025, 2e-4)
+      << "5 mm off the centreline: 2.5 mm outside";
   EXPECT_GT(collision::signedDistance(ring, {0, 0, 0}), 0.03) << "the ring's centre is empty";
   EXPECT_GT(collision::signedDistance(ring, {0.035, 0, 0}), 0.001) << "the missing arc holds no wire";
 }
@@ -122,7 +125,8 @@ TEST(GraspFit, GraspsOfAnotherRingAreRefused) {
 // the same seed gives the same set.
 TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
   const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   const auto arms = robot::grippingArms(*model);
   ASSERT_FALSE(arms.empty());
   const manipulation::HandModel hand(*model, arms.front());
@@ -151,7 +155,9 @@ TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
     const Eigen::Vector3d p = g.object_T_tool.translation();
     EXPECT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - ring.major_radius, p.z()), 0.0, ring.minor_radius) << g.name;
     const Eigen::Vector3d tangent = Eigen::Vector3d(-p.y(), p.x(), 0).normalized();
-    EXPECT_LT(std::abs(g.object_T_tool.linear().col(1).dot(tangent)), std::sin(std::atan(settings.friction_coefficient))) << g.name;
+    EXPECT_LT(std::abs(g.object_T_tool.linear().col(1).dot(tangent)),
+              std::sin(std::atan(settings.friction_coefficient)))
+        << g.name;
     auto touched = [&](double finger) {
       robot::RobotCollision rc(model, *scene, tool * g.object_T_tool.inverse(Eigen::Isometry));
       q[arms.front().finger] = finger;
@@ -177,12 +183,14 @@ TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
   }
   const auto again = manipulation::generateGrasps(scene->object, *model, arms.front(), settings);
   ASSERT_EQ(again.grasps.size(), set.grasps.size());
-  for (std::size_t i = 0; i < set.grasps.size(); ++i) EXPECT_TRUE(again.grasps[i].object_T_tool.isApprox(set.grasps[i].object_T_tool));
+  for (std::size_t i = 0; i < set.grasps.size(); ++i)
+    EXPECT_TRUE(again.grasps[i].object_T_tool.isApprox(set.grasps[i].object_T_tool));
 }
 
 // An object the hand cannot span: one error naming the object and saying why.
 TEST(GraspGeneration, AnObjectTooBigForTheHandIsAnErrorThatSaysWhy) {
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   scene::ManipulatedObject ball;
   ball.name = "ball";
   ball.shape.type = "sphere";

@@ -74,10 +74,12 @@ poses:
   in_hole_b: {position: [0.035, -0.007, 0.0], orientation: [1, 0, 0, 0]}
   table_right: {frame: table, position: [-0.29, -0.20, 0.0243], orientation: [0.70711, 0.0, 0.70711, 0.0]}
 )";
-  std::ofstream(dir / "take_out.yaml") << "format: tangle-problem\nversion: 1\nname: take_out\nscene: scene.yaml\n"
-                                          "start: in_hole_a\ngoal: table_right\nrobot_start: {state: home}\ntime_limit: 120\n";
-  std::ofstream(dir / "change_hole.yaml") << "format: tangle-problem\nversion: 1\nname: change_hole\nscene: scene.yaml\n"
-                                             "start: in_hole_a\ngoal: in_hole_b\nrobot_start: {state: home}\ntime_limit: 120\n";
+  std::ofstream(dir / "take_out.yaml")
+      << "format: tangle-problem\nversion: 1\nname: take_out\nscene: scene.yaml\n"
+         "start: in_hole_a\ngoal: table_right\nrobot_start: {state: home}\ntime_limit: 120\n";
+  std::ofstream(dir / "change_hole.yaml")
+      << "format: tangle-problem\nversion: 1\nname: change_hole\nscene: scene.yaml\n"
+         "start: in_hole_a\ngoal: in_hole_b\nrobot_start: {state: home}\ntime_limit: 120\n";
   std::ofstream(dir / "manifest.yaml") << "format: tangle-problem-class\nversion: 1\nname: pencil_card\n"
                                           "description: a pencil through a card's hole\nscene: scene.yaml\n"
                                           "problems: [take_out.yaml, change_hole.yaml]\n";

@@ -2,9 +2,9 @@
 // move (the placement search), plans from a place its arms reach, and the plan validates
 // against the problem as asked; where the arms reach everything the search leaves it alone.
 #include <gtest/gtest.h>
+#include <ompl/util/Console.h>
 
 #include <nlohmann/json.hpp>
-#include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/manipulation/RobotPlacement.h"
@@ -30,13 +30,15 @@ Setup takeout() {
   s.problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
   s.model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   s.grasps = manipulation::loadGraspSet(s.problem.scene->object.grasps_file);
-  s.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(s.problem.scene->roadmap_file));
+  s.roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(s.problem.scene->roadmap_file));
   return s;
 }
 
 // 45 cm back, 10 cm to the left and turned 20 deg: the arms no longer carry the ring off the card.
 geometry::Pose farAway() {
-  return geometry::makePose(Eigen::Vector3d(-0.45, 0.1, 0), Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ())));
+  return geometry::makePose(Eigen::Vector3d(-0.45, 0.1, 0),
+                            Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ())));
 }
 
 }  // namespace
@@ -50,7 +52,8 @@ TEST(RobotPlacement, ARobotOutOfReachIsMovedWhereItsArmsReachAndThePlanValidates
   settings.search.time_limit = 600;
   const auto stays = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
   ASSERT_FALSE(stays.success()) << "the robot reaches TakeOut from 45 cm back: the test needs a farther place";
-  EXPECT_EQ(stays.status, manipulation::ManipulationStatus::NoGraspSequence) << stays.reason;  // answered, not timed out
+  EXPECT_EQ(stays.status, manipulation::ManipulationStatus::NoGraspSequence)
+      << stays.reason;  // answered, not timed out
 
   settings.placement.search = true;
   const auto moved = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
@@ -61,7 +64,8 @@ TEST(RobotPlacement, ARobotOutOfReachIsMovedWhereItsArmsReachAndThePlanValidates
   EXPECT_GT(shift.translation().norm(), 0.01) << "the robot did not move";
   EXPECT_NEAR(shift.translation().z(), 0.0, 1e-12) << "it stays on its floor";
   EXPECT_NEAR(shift.linear()(2, 2), 1.0, 1e-12) << "it is not tilted";
-  EXPECT_LE(std::hypot(shift.translation().x(), shift.translation().y()), std::sqrt(2.0) * settings.placement.max_shift + 1e-9);
+  EXPECT_LE(std::hypot(shift.translation().x(), shift.translation().y()),
+            std::sqrt(2.0) * settings.placement.max_shift + 1e-9);
   EXPECT_NE(moved.plan.stats.placement.find("the robot stands"), std::string::npos) << moved.plan.stats.placement;
   // The torso: where the search put it, within its limits, the same all plan long.
   const int torso = s.model->variableIndex("torso_lift_joint");
@@ -71,7 +75,8 @@ TEST(RobotPlacement, ARobotOutOfReachIsMovedWhereItsArmsReachAndThePlanValidates
   for (const auto& seg : moved.plan.segments)
     for (const auto& w : seg.waypoints) ASSERT_DOUBLE_EQ(w.q[torso], lift);
   // The validator checks it again from the file, against the problem as asked.
-  const auto again = validation::validatePlan(plan::planFromJson(plan::toJson(moved.plan), "round trip"), s.problem, s.model);
+  const auto again =
+      validation::validatePlan(plan::planFromJson(plan::toJson(moved.plan), "round trip"), s.problem, s.model);
   EXPECT_TRUE(again.valid()) << (again.violations.empty() ? "" : again.violations.front().message);
 }
 
@@ -94,7 +99,9 @@ TEST(RobotPlacement, WhereTheArmsReachTheWholePathTheRobotStays) {
   const auto f = manipulation::searchRobotPlacement(far, *s.model, s.grasps, path, settings, 1);
   EXPECT_TRUE(f.moved()) << f.summary();
   EXPECT_GT(f.evaluated, 1u);
-  EXPECT_GT(std::make_pair(f.chosen.reached, f.chosen.arm_reaches), std::make_pair(f.asked.reached, f.asked.arm_reaches)) << f.summary();
+  EXPECT_GT(std::make_pair(f.chosen.reached, f.chosen.arm_reaches),
+            std::make_pair(f.asked.reached, f.asked.arm_reaches))
+      << f.summary();
   // Joints an arm moves are not the placement's to choose.
   settings.joints = {"r_elbow_flex_joint"};
   EXPECT_THROW((void)manipulation::placementJoints(*s.model, settings), std::invalid_argument);
@@ -111,7 +118,8 @@ TEST(RobotPlacement, WhereTheArmsReachTheWholePathTheRobotStays) {
 // best placement and the plan made there validates. Work-bounded: the same on a slow machine.
 TEST(RobotPlacement, ADeadEndMovesTheRobotToTheNextBestPlacement) {
   auto s = takeout();
-  s.problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml", kSource / "problems/ring_card/robot_elsewhere/robot_back_45.yaml");
+  s.problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml",
+                                 kSource / "problems/ring_card/robot_elsewhere/robot_back_45.yaml");
   s.problem.time_limit = 600;  // the plan ends in work, not time (a sanitizer build is 10x slower)
   manipulation::ManipulationSettings settings;
   settings.seed = 2;
@@ -120,7 +128,8 @@ TEST(RobotPlacement, ADeadEndMovesTheRobotToTheNextBestPlacement) {
   const auto r = manipulation::planManipulation(s.problem, s.model, s.grasps, s.roadmap, settings);
   ASSERT_TRUE(r.success()) << manipulation::toString(r.status) << ": " << r.reason;
   EXPECT_TRUE(r.validation.valid());
-  EXPECT_NE(r.plan.stats.placement.find("dead-ended there, so it stands at placement "), std::string::npos) << r.plan.stats.placement;
+  EXPECT_NE(r.plan.stats.placement.find("dead-ended there, so it stands at placement "), std::string::npos)
+      << r.plan.stats.placement;
   // The first placement was where level 2 dead-ended (with fallbacks = 0 it ends there: the
   // reason names the stretch; measured in docs/elsewhere_placed_nofallback.txt).
   EXPECT_NE(r.plan.stats.placement.find("the robot stands"), std::string::npos);

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../TempDir.h"
 #include "../BundledData.h"
+#include "../TempDir.h"
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
@@ -28,7 +28,8 @@ manipulation::ManipulationResult planProblem(const scene::Problem& problem, std:
   settings.search.time_limit = problem.time_limit;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   return manipulation::planManipulation(problem, robotModel(), grasps, roadmap, settings);
 }
 
@@ -39,7 +40,8 @@ class BundledProblem : public ::testing::TestWithParam<std::string> {};
 TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
   // "CLASS/PROBLEM" or "CLASS/PROBLEM@SEED"
   const auto at = GetParam().find('@');
-  const std::uint32_t seed = at == std::string::npos ? 1 : static_cast<std::uint32_t>(std::stoul(GetParam().substr(at + 1)));
+  const std::uint32_t seed =
+      at == std::string::npos ? 1 : static_cast<std::uint32_t>(std::stoul(GetParam().substr(at + 1)));
   auto problem = scene::loadProblem(kDir.parent_path() / (GetParam().substr(0, at) + ".yaml"));
   // A test of what is planned, not how fast: under the sanitizers, beside the browser test,
   // CenterHook's 60 s limit was reached (Release plans it in about 2 s).
@@ -58,7 +60,10 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
   EXPECT_GT(st.ik_calls, 0u);
   // Every segment continues where the one before ended.
   for (std::size_t i = 1; i < r.plan.segments.size(); ++i)
-    EXPECT_LT((r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(), 1e-9) << i;
+    EXPECT_LT(
+        (r.plan.segments[i].waypoints.front().q - r.plan.segments[i - 1].waypoints.back().q).cwiseAbs().maxCoeff(),
+        1e-9)
+        << i;
 }
 
 // Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps,
@@ -66,9 +71,10 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
 // seconds in Release (keychain TakeOff seed 1: 45 s, a stall, then generated grasps; the
 // classes' README.md files have seeds 1-10).
 INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem,
-                         ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole", "ring_card/center_hook",
-                                           "keychain/take_off@7", "keychain/put_on", "keychain/turn_over",
-                                           "coat_hanger/lift_off@8", "coat_hanger/turn_around", "coat_hanger/move_past@3"),
+                         ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole",
+                                           "ring_card/center_hook", "keychain/take_off@7", "keychain/put_on",
+                                           "keychain/turn_over", "coat_hanger/lift_off@8", "coat_hanger/turn_around",
+                                           "coat_hanger/move_past@3"),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            std::string name = param.param;
                            std::replace(name.begin(), name.end(), '/', '_');
@@ -100,7 +106,8 @@ TEST(PlanFile, ReadsBackWhatWasWrittenAndExportsTrajectories) {
   ASSERT_EQ(traj["joint_names"].size(), 2u);
   double last = -1;
   for (const auto& p : traj["points"]) {
-    const double t = p["time_from_start"]["sec"].template get<double>() + 1e-9 * p["time_from_start"]["nanosec"].template get<double>();
+    const double t = p["time_from_start"]["sec"].template get<double>() +
+                     1e-9 * p["time_from_start"]["nanosec"].template get<double>();
     EXPECT_GT(t, last);
     last = t;
     EXPECT_EQ(p["positions"].size(), 2u);
@@ -142,7 +149,8 @@ TEST(SecondRobot, ThePandaArmsPlanFlipReinsertAndTheValidatorAcceptsIt) {
   settings.search.time_limit = problem.time_limit;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   const auto r = manipulation::planManipulation(problem, panda, grasps, roadmap, settings);
   ASSERT_TRUE(r.success()) << r.reason;
   EXPECT_EQ(r.plan.robot, "panda_dual_arm");

@@ -2,7 +2,6 @@
 // states of an object path rest so, and a one-armed robot that takes the ring off the card by
 // putting it down once, checked by the validator (which refuses an object left in the air).
 #include <gtest/gtest.h>
-
 #include <ompl/util/Console.h>
 
 #include "tangle/collision/Shape.h"
@@ -44,8 +43,10 @@ TEST(PutDown, TheRingRestsFlatAndPlacementsNearTheTableGoalAreStableAndFree) {
   for (const auto& p : places) {
     EXPECT_EQ(p.surface, "table");
     EXPECT_LE(p.distance, settings.max_distance);
-    const auto face = std::find_if(faces.begin(), faces.end(), [&](const geometry::SupportFace& f) { return f.name == p.surface; });
-    const auto rest = geometry::restingOn(*mesh, com, p.pose, *face, 1e-3, settings.contact_tolerance, settings.min_margin);
+    const auto face =
+        std::find_if(faces.begin(), faces.end(), [&](const geometry::SupportFace& f) { return f.name == p.surface; });
+    const auto rest =
+        geometry::restingOn(*mesh, com, p.pose, *face, 1e-3, settings.contact_tolerance, settings.min_margin);
     EXPECT_TRUE(rest.stable) << p.describe() << ": " << rest.reason;
     world.world->setPose(world.object, p.pose);
     EXPECT_FALSE(world.world->firstContact(world.object).has_value()) << p.describe();
@@ -56,7 +57,8 @@ TEST(PutDown, AnObjectPathRestsWhereTheRingLiesOnTheTableOnly) {
   const auto problem = takeout();
   // The goal lies on the table; 5 cm above it nothing carries the ring; at the start it hangs
   // on the card, which has no upward face to rest on.
-  const geometry::Pose above = geometry::makePose(problem.goal.translation() + Eigen::Vector3d(0, 0, 0.05), Eigen::Quaterniond(problem.goal.linear()));
+  const geometry::Pose above = geometry::makePose(problem.goal.translation() + Eigen::Vector3d(0, 0, 0.05),
+                                                  Eigen::Quaterniond(problem.goal.linear()));
   const auto rests = manipulation::restingStates(*problem.scene, {problem.start, above, problem.goal}, {});
   EXPECT_EQ(rests, (std::vector<bool>{false, false, true}));
 }
@@ -68,7 +70,8 @@ TEST(PutDown, AOneArmedRobotTakesTheRingOffByPuttingItDownAndThePlanValidates) {
   const auto model = robot::RobotModel::load(kSource / "robots/pr2_one_arm.urdf", kSource / "robots/pr2_one_arm.srdf");
   ASSERT_EQ(robot::grippingArms(*model).size(), 1u);
   const auto grasps = manipulation::loadGraspSet(problem.scene->object.grasps_file);
-  const auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+  const auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
   settings.seed = 6;  // seeds 1-6 here: 6 plans, 1-5 dead-end (docs/bench_one_arm.* has the rates)
   settings.search.time_limit = 600;

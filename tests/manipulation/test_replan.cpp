@@ -30,7 +30,8 @@ ObstacleAhead obstacleAhead(const std::filesystem::path& file, const manipulatio
   const auto files = scene::robotFor(o.problem);
   o.model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   o.grasps = manipulation::loadGraspSetFor(*o.problem.scene);
-  o.roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(o.problem.scene->roadmap_file));
+  o.roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(o.problem.scene->roadmap_file));
   o.first = manipulation::planManipulation(o.problem, o.model, o.grasps, o.roadmap, settings);
   if (!o.first.success()) return o;
   o.at = 0.5 * o.first.plan.duration();
@@ -76,13 +77,17 @@ TEST(Replan, AnObstacleAheadAtHalfTimeIsPlannedAroundFromWhereTheRobotIs) {
   // The stitched plan: the old one up to the cut, stopping there, then the rest; and it is
   // valid where the old one was not.
   EXPECT_TRUE(validation::validatePlan(r.stitched, in_changed, model).valid());
-  EXPECT_NEAR(r.stitched.duration(), r.stitched.segments[r.cut_segment].waypoints.back().time + r.rest.duration(), 1e-9);
+  EXPECT_NEAR(r.stitched.duration(), r.stitched.segments[r.cut_segment].waypoints.back().time + r.rest.duration(),
+              1e-9);
   EXPECT_EQ(r.stitched.segments[r.cut_segment].waypoints.back().qd.norm(), 0.0);
 
   // Bad input: a time past the plan's end, or before its start.
-  EXPECT_EQ(manipulation::replanFrom(first.plan, first.plan.duration() + 1.0, in_changed, model, o.grasps, o.roadmap, settings).status,
+  EXPECT_EQ(manipulation::replanFrom(first.plan, first.plan.duration() + 1.0, in_changed, model, o.grasps, o.roadmap,
+                                     settings)
+                .status,
             manipulation::ManipulationStatus::BadInput);
-  EXPECT_EQ(manipulation::replanFrom(first.plan, -1.0, in_changed, model, o.grasps, o.roadmap, settings).status, manipulation::ManipulationStatus::BadInput);
+  EXPECT_EQ(manipulation::replanFrom(first.plan, -1.0, in_changed, model, o.grasps, o.roadmap, settings).status,
+            manipulation::ManipulationStatus::BadInput);
 }
 
 // The hold a replan starts in was not chosen: where that hand can carry the object only a little

@@ -17,7 +17,8 @@ namespace {
 // grasp, at); anything not scripted follows 0 states. Nodes are numbered as created.
 class ScriptedSpace final : public SearchSpace {
  public:
-  explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3, int arms = 2) : states_(states), grasps_(grasps), arms_(arms) {}
+  explicit ScriptedSpace(std::size_t states, std::size_t grasps = 3, int arms = 2)
+      : states_(states), grasps_(grasps), arms_(arms) {}
   void follows(int arm, std::size_t grasp, std::size_t at, std::size_t length) { lengths_[{arm, grasp, at}] = length; }
   void failsToPlan(int arm, std::size_t grasp, std::size_t at) { failing_.insert({arm, grasp, at}); }
   void cannotLetGoAt(std::size_t at) { stuck_.insert(at); }
@@ -43,7 +44,8 @@ class ScriptedSpace final : public SearchSpace {
   }
   std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
     planned.push_back({c.arm, c.grasp, c.at});
-    last_failure_ = "scripted: arm " + std::to_string(c.arm) + " grasp " + std::to_string(c.grasp) + " fails at " + std::to_string(c.at);
+    last_failure_ = "scripted: arm " + std::to_string(c.arm) + " grasp " + std::to_string(c.grasp) + " fails at " +
+                    std::to_string(c.at);
     if (failing_.contains({c.arm, c.grasp, c.at})) return std::nullopt;
     if (from.arm >= 0 && stuck_.contains(c.at)) return std::nullopt;  // the old arm cannot let go
     return ++nodes_;
@@ -108,7 +110,7 @@ TEST(Search, OneGraspThatFollowsToTheEndIsAPlan) {
 TEST(Search, TriesTheLongestFollowFirstAndHandsOverAtItsLastState) {
   ScriptedSpace space(20);
   space.follows(0, 0, 0, 5);
-  space.follows(0, 1, 0, 8);  // the longest: chosen first
+  space.follows(0, 1, 0, 8);   // the longest: chosen first
   space.follows(1, 0, 7, 13);  // hands over at state 7, the last one grasp 1 reached
   const auto r = searchGrasps(space, noEarlierPoints());
   ASSERT_TRUE(r.success()) << r.reason;
@@ -145,10 +147,10 @@ TEST(Search, EveryAttemptIsKeptWithTheSpacesReason) {
   ScriptedSpace space(20);
   space.follows(0, 0, 0, 10);
   space.follows(0, 1, 0, 10);
-  space.failsToPlan(0, 0, 0);    // the first take-over fails, the second works
+  space.failsToPlan(0, 0, 0);  // the first take-over fails, the second works
   space.follows(1, 0, 9, 11);
-  space.cannotLetGoAt(9);        // arm 0 is stuck at its last state
-  space.follows(1, 2, 6, 14);    // an earlier point: arm 1 takes it to the goal
+  space.cannotLetGoAt(9);      // arm 0 is stuck at its last state
+  space.follows(1, 2, 6, 14);  // an earlier point: arm 1 takes it to the goal
   SearchSettings settings;
   settings.earlier_handover_points = 2;  // 9, then 6 and 3
   const auto r = searchGrasps(space, settings);
@@ -167,20 +169,25 @@ TEST(Search, EveryAttemptIsKeptWithTheSpacesReason) {
     reasons.push_back(a.reason);
   }
   EXPECT_EQ(follows, r.follows);
-  EXPECT_FALSE(std::any_of(r.attempts.begin(), r.attempts.end(), [](const Attempt& a) { return a.kind == AttemptKind::Follow && a.at == 9; }))
-      << "no follow where the holding arm cannot let go";
+  EXPECT_FALSE(std::any_of(r.attempts.begin(), r.attempts.end(), [](const Attempt& a) {
+    return a.kind == AttemptKind::Follow && a.at == 9;
+  })) << "no follow where the holding arm cannot let go";
   const std::vector<std::tuple<AttemptKind, int, std::size_t, std::size_t, bool>> expected{
-      {AttemptKind::TakeOver, 0, 0, 0, false}, {AttemptKind::TakeOver, 0, 1, 0, true}, {AttemptKind::LetGo, 0, 1, 9, false},
-      {AttemptKind::TakeOver, 1, 2, 6, true}, {AttemptKind::Finish, 1, 2, 19, true}};
+      {AttemptKind::TakeOver, 0, 0, 0, false},
+      {AttemptKind::TakeOver, 0, 1, 0, true},
+      {AttemptKind::LetGo, 0, 1, 9, false},
+      {AttemptKind::TakeOver, 1, 2, 6, true},
+      {AttemptKind::Finish, 1, 2, 19, true}};
   EXPECT_EQ(others, expected);
-  EXPECT_EQ(reasons, (std::vector<std::string>{"scripted: arm 0 grasp 0 fails at 0", "", "scripted: cannot let go at 9", "", ""}));
+  EXPECT_EQ(reasons, (std::vector<std::string>{"scripted: arm 0 grasp 0 fails at 0", "", "scripted: cannot let go at 9",
+                                               "", ""}));
   EXPECT_STREQ(toString(AttemptKind::LetGo), "let_go");
 }
 
 TEST(Search, OnlyGraspsThatCarryPastTheOldReachAreCandidates) {
   ScriptedSpace space(20);
   space.follows(0, 0, 0, 10);
-  space.follows(1, 0, 9, 1);   // reaches state 9 only: no progress, never tried
+  space.follows(1, 0, 9, 1);  // reaches state 9 only: no progress, never tried
   space.follows(1, 1, 9, 11);
   const auto r = searchGrasps(space, noEarlierPoints());
   ASSERT_TRUE(r.success());
@@ -378,7 +385,7 @@ TEST(Search, ThePaperStrategyConfirmsOnlyTheTakeOversItFollows) {
   ScriptedSpace space(20);
   space.follows(0, 0, 0, 20);  // the longest: planned, then not confirmed (a graze found late)
   space.follows(0, 1, 0, 20);
-  space.follows(1, 2, 0, 5);   // planned (it holds), never followed: never confirmed
+  space.follows(1, 2, 0, 5);  // planned (it holds), never followed: never confirmed
   space.failsToConfirm(0, 0, 0);
   const auto r = searchGrasps(space, noEarlierPoints(Strategy::Paper));
   ASSERT_TRUE(r.success()) << r.reason;

@@ -46,7 +46,8 @@ struct StepsTest : ::testing::Test {
     robot::RobotCollision check(model, *problem.scene, problem.start);
     if (!s.held_by.empty()) {
       const auto& a = arms[static_cast<std::size_t>(arm(s.held_by.front().arm))];
-      check.attachObject(model->group(a.group).tip_link, graspNamed(s.held_by.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
+      check.attachObject(model->group(a.group).tip_link,
+                         graspNamed(s.held_by.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
     }
     for (const auto& w : s.waypoints) {
       EXPECT_TRUE(model->withinLimits(w.q));
@@ -69,7 +70,8 @@ struct StepsTest : ::testing::Test {
     for (const auto& grasp : grasps.grasps) {
       robot::IkSettings ik;
       ik.seed = 3;
-      const auto r = robot::solveIkGlobal(*model, g, problem.start * grasp.object_T_tool, robot::groupValues(g, tucked), ik, &tucked);
+      const auto r = robot::solveIkGlobal(*model, g, problem.start * grasp.object_T_tool, robot::groupValues(g, tucked),
+                                          ik, &tucked);
       if (!r.success()) continue;
       Eigen::VectorXd q = tucked;
       robot::setGroupValues(g, r.q, q);
@@ -108,7 +110,8 @@ TEST_F(StepsTest, HeldObjectIsInTheHandOrWhereItWasLeft) {
     Eigen::VectorXd q = tucked;
     const auto& g = group(right);
     Eigen::VectorXd values = robot::groupValues(g, q);
-    for (Eigen::Index i = 0; i < values.size(); ++i) values[i] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      values[i] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
     robot::setGroupValues(g, values, q);
     object->place(hold, problem.start);
     collision->setPositions(q);
@@ -139,7 +142,10 @@ TEST_F(StepsTest, TuckAndTransitMoveOneArmOrSayWhyNot) {
   EXPECT_EQ(s.kind, plan::SegmentKind::Transit);
   EXPECT_EQ(s.arm, "right_arm");
   EXPECT_LT((s.waypoints.front().q - before).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((robot::groupValues(group(right), s.waypoints.back().q) - robot::groupValues(group(right), tucked)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((robot::groupValues(group(right), s.waypoints.back().q) - robot::groupValues(group(right), tucked))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
   EXPECT_LT((s.waypoints.back().q - q).cwiseAbs().maxCoeff(), 1e-12) << "the state advanced to its end";
   const auto& moved = group(right).variables;
   for (const auto& w : s.waypoints)
@@ -162,7 +168,8 @@ TEST_F(StepsTest, TuckAndTransitMoveOneArmOrSayWhyNot) {
     Eigen::VectorXd values = robot::groupValues(group(right), q);
     for (Eigen::Index i = 0; i < values.size(); ++i) {
       const auto& v = model->variables()[static_cast<std::size_t>(group(right).variables[static_cast<std::size_t>(i)])];
-      values[i] = std::uniform_real_distribution<double>(v.continuous ? -3.0 : v.lower, v.continuous ? 3.0 : v.upper)(rng);
+      values[i] =
+          std::uniform_real_distribution<double>(v.continuous ? -3.0 : v.lower, v.continuous ? 3.0 : v.upper)(rng);
     }
     robot::setGroupValues(group(right), values, bad);
     if (!check.isValid(bad)) break;
@@ -252,13 +259,15 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
   const std::vector<plan::Hold> hold{{"right_arm", grasp->name}};
   object->place(hold, problem.start);
   const geometry::Pose held = object->poseAt(q, hold);
-  EXPECT_LT((held.translation() - problem.start.translation()).norm(), 1e-4) << "the grasp holds the ring where it rests";
+  EXPECT_LT((held.translation() - problem.start.translation()).norm(), 1e-4)
+      << "the grasp holds the ring where it rests";
 
   object->place({}, held);
   const auto released = steps->release(right, q, {});
   ASSERT_TRUE(released.ok()) << released.reason;
   const double opening = q[arms[static_cast<std::size_t>(right)].finger];
-  EXPECT_NE(std::find(grasps.finger_openings.begin(), grasps.finger_openings.end(), opening), grasps.finger_openings.end());
+  EXPECT_NE(std::find(grasps.finger_openings.begin(), grasps.finger_openings.end(), opening),
+            grasps.finger_openings.end());
   const geometry::Pose grasped_tool = robot::tipPose(*model, g, q);
   const auto retreated = steps->retreat(right, q, {});
   ASSERT_TRUE(retreated.ok()) << retreated.reason;
@@ -267,7 +276,8 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
   const Eigen::Vector3d away = grasped_tool.inverse(Eigen::Isometry) * robot::tipPose(*model, g, q).translation();
   EXPECT_LT(away.x(), -grasps.pre_grasp_distance / 4 + 1e-4);
   EXPECT_LT(away.tail<2>().norm(), 1e-4);
-  for (const auto& w : retreated.segments.front().waypoints) EXPECT_TRUE(w.object.isApprox(held, 1e-12)) << "the ring stays";
+  for (const auto& w : retreated.segments.front().waypoints)
+    EXPECT_TRUE(w.object.isApprox(held, 1e-12)) << "the ring stays";
   expectFree(retreated.segments.front());
 
   // The grasp state moved into the card: the open hand there touches it.
@@ -278,7 +288,8 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
   Eigen::VectorXd values = grasp_values;
   for (int trial = 0; trial < 2000; ++trial) {
     values = grasp_values;
-    for (Eigen::Index i = 0; i < values.size(); ++i) values[i] += std::uniform_real_distribution<double>(-0.4, 0.4)(rng);
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      values[i] += std::uniform_real_distribution<double>(-0.4, 0.4)(rng);
     robot::setGroupValues(g, values, inside);
     if (model->withinLimits(inside) && !check.isValid(inside)) break;
   }
@@ -306,6 +317,7 @@ TEST_F(StepsTest, TheHoldingArmsSegmentCarriesTheObject) {
   const auto s = steps->armSegment(plan::SegmentKind::Transfer, g, q, path, hold);
   ASSERT_EQ(s.waypoints.size(), path.size());
   for (const auto& w : s.waypoints)
-    EXPECT_TRUE(w.object.isApprox(robot::tipPose(*model, g, w.q) * grasp.object_T_tool.inverse(Eigen::Isometry), 1e-12));
+    EXPECT_TRUE(
+        w.object.isApprox(robot::tipPose(*model, g, w.q) * grasp.object_T_tool.inverse(Eigen::Isometry), 1e-12));
   EXPECT_EQ(robot::groupValues(g, q), path.back());
 }

@@ -51,8 +51,8 @@ AutoBuildReport build(Roadmap& r, const scene::Scene& scene, ObjectSpace& space,
 }
 
 Roadmap emptyRoadmap(const scene::Scene& scene, ObjectSpace& space) {
-  return Roadmap(RoadmapProvenance{geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame,
-                                   space.settings().resolution, space.objectRadius()});
+  return Roadmap(RoadmapProvenance{geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene),
+                                   scene.reference_frame, space.settings().resolution, space.objectRadius()});
 }
 
 }  // namespace
@@ -83,8 +83,11 @@ TEST(PassageSamplers, APlateOnAFixedRingIsSampledInThreadingCoordinates) {
   ObjectSpace space(*scene, Obstacles::Fixtures);
   const auto& ring_fixture = *scene->findObstacle("keyring");
   const geometry::Pose ring_pose = scene->referencePose().inverse(Eigen::Isometry) * ring_fixture.pose;
-  const RingThreading against_plate(*ring_fixture.shape.ring, {{geometry::Pose::Identity(), *scene->object.shape.card}});
-  auto ringInPlate = [&](const geometry::Pose& object) { return geometry::Pose(object.inverse(Eigen::Isometry) * ring_pose); };
+  const RingThreading against_plate(*ring_fixture.shape.ring,
+                                    {{geometry::Pose::Identity(), *scene->object.shape.card}});
+  auto ringInPlate = [&](const geometry::Pose& object) {
+    return geometry::Pose(object.inverse(Eigen::Isometry) * ring_pose);
+  };
   // On the ring: its centreline passes through the plate's hole.
   const auto& hole = scene->object.shape.card->holes.at(0);
   auto onTheRing = [&](const geometry::Pose& object) {
@@ -107,7 +110,8 @@ TEST(PassageSamplers, APlateOnAFixedRingIsSampledInThreadingCoordinates) {
   for (int i = 0; i < 2000; ++i) {
     const auto pose = crossing->sample(rng, context);
     ASSERT_TRUE(pose.has_value());
-    ASSERT_TRUE(against_plate.threading(ringInPlate(*pose)).has_value()) << "sample " << i << " does not cross the plate's plane";
+    ASSERT_TRUE(against_plate.threading(ringInPlate(*pose)).has_value())
+        << "sample " << i << " does not cross the plate's plane";
     free += space.isValid(*pose) && onTheRing(*pose) ? 1 : 0;
     // Uniform poses within the ring's reach, for comparison.
     geometry::Pose near = *uniform->sample(rng, context);
@@ -116,7 +120,8 @@ TEST(PassageSamplers, APlateOnAFixedRingIsSampledInThreadingCoordinates) {
     uniform_free += space.isValid(near) && onTheRing(near) ? 1 : 0;
   }
   EXPECT_GT(free, 100) << "of 2000 crossing samples";
-  EXPECT_GT(free, 5 * std::max(uniform_free, 1)) << "free on the ring: crossing " << free << ", uniform near the ring " << uniform_free;
+  EXPECT_GT(free, 5 * std::max(uniform_free, 1))
+      << "free on the ring: crossing " << free << ", uniform near the ring " << uniform_free;
   int steps = 0;
   for (int walk = 0; walk < 50; ++walk) {
     const WalkStep step = sampling.walk->start(hung, rng);
@@ -151,7 +156,8 @@ TEST(PassageSamplers, SamplesKeepTheirPromises) {
     world->setPose(peg, pose);
     return world->distance(peg, card).distance;
   };
-  for (const auto& sampler : {gaussianSampler(*scene, scales), contactSampler(*scene, scales), bridgeSampler(*scene, scales)}) {
+  for (const auto& sampler :
+       {gaussianSampler(*scene, scales), contactSampler(*scene, scales), bridgeSampler(*scene, scales)}) {
     int drawn = 0;
     for (int i = 0; i < 100000 && drawn < 20; ++i) {
       const auto pose = sampler->sample(rng, context);
@@ -159,7 +165,8 @@ TEST(PassageSamplers, SamplesKeepTheirPromises) {
       ++drawn;
       ASSERT_TRUE(space.isValid(*pose)) << sampler->name();
       if (std::string(sampler->name()) == "contact") {
-        EXPECT_LT(distanceToCard(*pose), (scales.retraction_steps + 2) * scales.contact_gap) << "a contact sample far from the card";
+        EXPECT_LT(distanceToCard(*pose), (scales.retraction_steps + 2) * scales.contact_gap)
+            << "a contact sample far from the card";
       }
     }
     EXPECT_EQ(drawn, 20) << sampler->name() << " drew too few poses";
@@ -228,9 +235,13 @@ TEST(PassageSamplers, SharesOverOneAreRefused) {
 TEST(PassageSamplers, PaddingGrowsEveryKindOfObject) {
   const auto ring_scene = scene::loadScene(kDir / "scene.yaml");
   const std::vector<collision::Shape> shapes = {
-      collision::Box{{0.02, 0.03, 0.04}}, collision::Sphere{0.02}, collision::Cylinder{0.01, 0.05}, collision::Capsule{0.01, 0.05},
+      collision::Box{{0.02, 0.03, 0.04}},
+      collision::Sphere{0.02},
+      collision::Cylinder{0.01, 0.05},
+      collision::Capsule{0.01, 0.05},
       collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeSphere(0.02, 48))},
-      collision::makeSplitRing({}), collision::makeHoledPlate({})};
+      collision::makeSplitRing({}),
+      collision::makeHoledPlate({})};
   const double pad = 0.001;
   std::mt19937 rng(3);
   for (const auto& shape : shapes) {

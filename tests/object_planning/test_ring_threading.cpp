@@ -17,7 +17,8 @@ const std::filesystem::path kDir = std::filesystem::path(TANGLE_SOURCE_DIR) / "p
 constexpr double kR = 0.035;
 
 double poseError(const geometry::Pose& a, const geometry::Pose& b) {
-  return (a.translation() - b.translation()).norm() + kR * Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+  return (a.translation() - b.translation()).norm() +
+         kR * Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
 
 TEST(RingThreading, CrossesThePlaneWhereAsked) {

@@ -1,12 +1,11 @@
 // The stored roadmap: components, files, provenance, GrowRoadmap's decisions, queries.
 #include <gtest/gtest.h>
-
 #include <ompl/util/Console.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
-#include <nlohmann/json.hpp>
 
 #include "../TempDir.h"
 #include "tangle/object_planning/AutoBuilder.h"
@@ -161,7 +160,8 @@ TEST(Roadmap, EveryBundledEdgePassesTheIndependentCheck) {
   const geometry::Pose frame = scene->referencePose();
   std::size_t failed = 0;
   for (const auto& e : r.edges()) {
-    const auto check = checkObjectPath(*fixtures_only, {frame * r.vertices()[e.a].pose, frame * r.vertices()[e.b].pose});
+    const auto check =
+        checkObjectPath(*fixtures_only, {frame * r.vertices()[e.a].pose, frame * r.vertices()[e.b].pose});
     if (!check.valid) {
       ++failed;
       ADD_FAILURE() << "edge " << e.a << " - " << e.b << ": " << check.reason;
@@ -186,7 +186,11 @@ TEST(Roadmap, BadFilesGiveOneClearError) {
     std::ifstream in(good);
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
-  struct Case { const char* name; std::string text; const char* expect; };
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* expect;
+  };
   nlohmann::json j = nlohmann::json::parse(text);
   auto edited = [&](auto edit) {
     nlohmann::json copy = j;
@@ -198,8 +202,14 @@ TEST(Roadmap, BadFilesGiveOneClearError) {
       {"empty", "", "not valid JSON"},
       {"wrong_format", edited([](auto& x) { x["format"] = "something"; }), "tangle-roadmap"},
       {"wrong_version", edited([](auto& x) { x["version"] = 99; }), "reads version 1"},
-      {"dangling_edge", edited([](auto& x) { x["edges"].push_back({0, 77, 0.1}); }), "does not exist"},
-      {"bad_pose", edited([](auto& x) { x["vertices"][1]["pose"] = {1, 2}; }), "vertices[1].pose"},
+      {"dangling_edge", edited([](auto& x) {
+         x["edges"].push_back({0, 77, 0.1});
+       }),
+       "does not exist"},
+      {"bad_pose", edited([](auto& x) {
+         x["vertices"][1]["pose"] = {1, 2};
+       }),
+       "vertices[1].pose"},
       {"not_unit", edited([](auto& x) { x["vertices"][2]["pose"][3] = 3.0; }), "norm 1"},
       {"text_number", edited([](auto& x) { x["vertices"][0]["pose"][0] = "nan"; }), "expected a number"},
       {"negative_length", edited([](auto& x) { x["edges"][0][2] = -1.0; }), "negative length"},
@@ -259,7 +269,8 @@ TEST(Roadmap, StaleRoadmapIsRefused) {
 TEST(GrowRoadmap, FollowsAlgorithmOne) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   ObjectSpace space(*scene, Obstacles::Fixtures);
-  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(
+      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
   GrowSettings settings;
   settings.planner_time = 2.0;
   const auto keys = loadKeyConfigurations(kDir / "key_configurations.yaml", *scene);
@@ -288,8 +299,9 @@ TEST(GrowRoadmap, FollowsAlgorithmOne) {
   auto kept = growRoadmap(r, space, pose("a_gap_up"), pose("a_slide_1"), settings, "", "", true);
   EXPECT_TRUE(kept.added);
   // A start in collision is misuse.
-  EXPECT_THROW(growRoadmap(r, space, scene->referencePose().inverse(Eigen::Isometry) * scene->worldPose("hooked_a") *
-                                         geometry::makePose(Eigen::Vector3d(0, 0.035, 0), Eigen::Quaterniond::Identity()),
+  EXPECT_THROW(growRoadmap(r, space,
+                           scene->referencePose().inverse(Eigen::Isometry) * scene->worldPose("hooked_a") *
+                               geometry::makePose(Eigen::Vector3d(0, 0.035, 0), Eigen::Quaterniond::Identity()),
                            pose("a_gap_up"), settings),
                std::invalid_argument);
 }
@@ -319,9 +331,11 @@ TEST_P(BundledQueries, EveryProblemSolvesAndThePathPassesTheIndependentCheck) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledQueries,
-                         ::testing::Values("", "changed/card_moved.yaml", "changed/card_turned.yaml", "changed/extra_obstacle.yaml",
-                                           "changed/card_away_10.yaml", "changed/card_up_10.yaml", "changed/card_turned_-45.yaml",
-                                           "changed/card_tilted_back_15.yaml", "changed/table_up_5.yaml", "changed/box_arm_path.yaml"));
+                         ::testing::Values("", "changed/card_moved.yaml", "changed/card_turned.yaml",
+                                           "changed/extra_obstacle.yaml", "changed/card_away_10.yaml",
+                                           "changed/card_up_10.yaml", "changed/card_turned_-45.yaml",
+                                           "changed/card_tilted_back_15.yaml", "changed/table_up_5.yaml",
+                                           "changed/box_arm_path.yaml"));
 
 // The pillar in front of hole A blocks every stored route (a vertex inside it): the query
 // plans a certified detour around the blocked stretch rather than answering no_path.
@@ -332,7 +346,8 @@ TEST(RoadmapQuery, InTheWorldAnswersAsInTheReferenceFrame) {
   auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
   for (const std::string scene_file : {"", "changed/card_moved.yaml"}) {
     for (const char* name : kProblems) {
-      const auto problem = scene::loadProblem(kDir / (std::string(name) + ".yaml"), scene_file.empty() ? std::filesystem::path() : kDir / scene_file);
+      const auto problem = scene::loadProblem(kDir / (std::string(name) + ".yaml"),
+                                              scene_file.empty() ? std::filesystem::path() : kDir / scene_file);
       for (bool avoiding : {false, true}) {
         RoadmapQuery in_frame(roadmap, *problem.scene), in_world(roadmap, *problem.scene);
         const geometry::Pose frame = in_frame.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
@@ -347,8 +362,10 @@ TEST(RoadmapQuery, InTheWorldAnswersAsInTheReferenceFrame) {
         ASSERT_EQ(a.status, b.status) << name << " " << scene_file;
         ASSERT_EQ(a.waypoints.size(), b.waypoints.size()) << name;
         ASSERT_EQ(a.dense.size(), b.dense.size()) << name;
-        for (std::size_t i = 0; i < a.dense.size(); ++i) EXPECT_TRUE(b.dense[i].isApprox(frame * a.dense[i], 1e-12)) << name << " state " << i;
-        for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_TRUE(b.waypoints[i].isApprox(frame * a.waypoints[i], 1e-12)) << name;
+        for (std::size_t i = 0; i < a.dense.size(); ++i)
+          EXPECT_TRUE(b.dense[i].isApprox(frame * a.dense[i], 1e-12)) << name << " state " << i;
+        for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+          EXPECT_TRUE(b.waypoints[i].isApprox(frame * a.waypoints[i], 1e-12)) << name;
         EXPECT_DOUBLE_EQ(a.length, b.length);
         if (b.success()) {
           EXPECT_TRUE(b.dense.front().isApprox(problem.start, 1e-9)) << name;
@@ -529,7 +546,8 @@ TEST(KeyConfigurations, BadPairIsNamed) {
 TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   ObjectSpace space(*scene, Obstacles::Fixtures);
-  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(
+      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
   // In front of the card's middle to behind it: the card is in the way.
   const geometry::Pose front = at(0, 0, -0.06), back = at(0, 0, 0.06);
   ASSERT_TRUE(space.isValid(front) && space.isValid(back));
@@ -564,12 +582,14 @@ TEST(AutoBuilder, AnEndInCollisionIsNamed) {
   AutoBuildSettings settings;
   const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
   ObjectSpace certify(padded, Obstacles::Fixtures);
-  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(
+      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
   try {
     (void)buildRoadmapAutomatically(r, space, certify, *scene, {{"bad", at(0, 0, -0.06), at(0, 0, 0)}}, settings);
     FAIL() << "a goal in the card was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("the goal of 'bad' is in collision with 'card'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the goal of 'bad' is in collision with 'card'"), std::string::npos)
+        << e.what();
   }
   EXPECT_TRUE(r.vertices().empty()) << "nothing added before the check";
 }
@@ -582,18 +602,21 @@ TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
   const auto& scene = *problem.scene;
   ObjectSpace space(scene, Obstacles::All);
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
-  Roadmap r(RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(
+      RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002, space.objectRadius()});
   AutoBuildSettings settings;
   settings.time_limit = 240;  // a few seconds in Release; room for the sanitizers
   settings.seed = 1;
   const scene::Scene padded = withPaddedObject(scene, settings.certify_padding);
   ObjectSpace certify(padded, Obstacles::All);
-  const auto report = buildRoadmapAutomatically(r, space, certify, scene, {{"takeout", to_frame * problem.start, to_frame * problem.goal}}, settings);
+  const auto report = buildRoadmapAutomatically(
+      r, space, certify, scene, {{"takeout", to_frame * problem.start, to_frame * problem.goal}}, settings);
   ASSERT_TRUE(report.served) << "not served in " << report.time_s << " s";
   ASSERT_GT(r.edges().size(), 10u);
   std::size_t failed = 0;
   for (const auto& e : r.edges()) {
-    const std::vector<geometry::Pose> segment{space.frame() * r.vertices()[e.a].pose, space.frame() * r.vertices()[e.b].pose};
+    const std::vector<geometry::Pose> segment{space.frame() * r.vertices()[e.a].pose,
+                                              space.frame() * r.vertices()[e.b].pose};
     const auto check = checkObjectPath(scene, segment);
     if (!check.valid) {
       ++failed;
@@ -622,7 +645,8 @@ TEST(RoadmapQuery, CenterHookTakesTheRingOffTheCardForEverySeed) {
   const geometry::Pose to_card = problem.scene->referencePose().inverse(Eigen::Isometry);
   const double outer = 0.035 + 0.0025;
   auto leavesTheCard = [&](const QueryResult& r) {
-    return std::any_of(r.dense.begin(), r.dense.end(), [&](const geometry::Pose& p) { return std::abs(p.translation().z()) > outer; });
+    return std::any_of(r.dense.begin(), r.dense.end(),
+                       [&](const geometry::Pose& p) { return std::abs(p.translation().z()) > outer; });
   };
   std::size_t slide_stays = 0;
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
@@ -633,7 +657,9 @@ TEST(RoadmapQuery, CenterHookTakesTheRingOffTheCardForEverySeed) {
     ASSERT_TRUE(r.success()) << seed << ": " << r.reason;
     EXPECT_TRUE(leavesTheCard(r)) << "seed " << seed;
     const geometry::Pose via = to_card * problem.via.front();
-    EXPECT_TRUE(std::any_of(r.waypoints.begin(), r.waypoints.end(), [&](const geometry::Pose& w) { return w.isApprox(via, 1e-12); })) << seed;
+    EXPECT_TRUE(std::any_of(r.waypoints.begin(), r.waypoints.end(), [&](const geometry::Pose& w) {
+      return w.isApprox(via, 1e-12);
+    })) << seed;
     const auto rs = query.query(stopsIn(to_card, slide), s);
     ASSERT_TRUE(rs.success()) << seed << ": " << rs.reason;
     slide_stays += leavesTheCard(rs) ? 0 : 1;

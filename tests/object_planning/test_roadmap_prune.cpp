@@ -11,7 +11,9 @@ using namespace tangle::object_planning;
 
 namespace {
 
-geometry::Pose at(double x, double y) { return geometry::makePose(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity()); }
+geometry::Pose at(double x, double y) {
+  return geometry::makePose(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity());
+}
 
 // A (0) to B (1): a short way through 2, a longer one through 3 and 4; a spur 5 off vertex 2
 // and 6 off the spur; a labelled vertex 7 and a vertex 8, both alone.
@@ -26,14 +28,16 @@ Roadmap twoWays() {
   g.addVertex(at(1, -1));
   g.addVertex(at(5, 5), "key");
   g.addVertex(at(6, 6));
-  for (auto [a, b] : std::vector<std::pair<std::size_t, std::size_t>>{{0, 2}, {2, 1}, {0, 3}, {3, 4}, {4, 1}, {2, 5}, {5, 6}})
+  for (auto [a, b] :
+       std::vector<std::pair<std::size_t, std::size_t>>{{0, 2}, {2, 1}, {0, 3}, {3, 4}, {4, 1}, {2, 5}, {5, 6}})
     g.addEdge(a, b, g.distance(g.vertices()[a].pose, g.vertices()[b].pose));
   return g;
 }
 
 std::set<std::string> positions(const Roadmap& g) {  // "x,y" of every vertex: indices change
   std::set<std::string> out;
-  for (const auto& v : g.vertices()) out.insert(std::to_string(v.pose.translation().x()) + "," + std::to_string(v.pose.translation().y()));
+  for (const auto& v : g.vertices())
+    out.insert(std::to_string(v.pose.translation().x()) + "," + std::to_string(v.pose.translation().y()));
   return out;
 }
 

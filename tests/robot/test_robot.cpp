@@ -49,7 +49,8 @@ TEST(RobotModel, LoadsArmsGroupsStates) {
   const auto& torso = m->variables()[static_cast<std::size_t>(m->variableIndex("torso_lift_joint"))];
   EXPECT_DOUBLE_EQ(torso.lower, 0.0);
   EXPECT_DOUBLE_EQ(torso.upper, 0.33);
-  EXPECT_DOUBLE_EQ(m->withState("home", m->neutral())[m->variableIndex("torso_lift_joint")], 0.3);  // the torso group's home
+  EXPECT_DOUBLE_EQ(m->withState("home", m->neutral())[m->variableIndex("torso_lift_joint")],
+                   0.3);  // the torso group's home
   const auto& pan = m->variables()[static_cast<std::size_t>(m->variableIndex("r_shoulder_pan_joint"))];
   EXPECT_DOUBLE_EQ(pan.lower, -2.2854);
   EXPECT_DOUBLE_EQ(pan.upper, 0.7146);
@@ -106,14 +107,16 @@ TEST(ForwardKinematics, TheTorsoLiftsAndThePlacementCarriesTheRobot) {
   const geometry::Pose high = tipPose(*m, arm, q);
   q[m->variableIndex("torso_lift_joint")] = 0.1;
   EXPECT_TRUE(tipPose(*m, arm, q).translation().isApprox(high.translation() - Eigen::Vector3d(0, 0, 0.2), 1e-12));
-  const geometry::Pose where = geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0), Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())));
+  const geometry::Pose where = geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0),
+                                                  Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())));
   const auto placed = m->placedAt(where);
   EXPECT_TRUE(m->rootPose().isApprox(geometry::Pose::Identity()));
   EXPECT_TRUE(tipPose(*placed, arm, q).isApprox(where * tipPose(*m, arm, q), 1e-12));
   RobotData a, b;
   forwardKinematics(*m, q, a);
   forwardKinematics(*placed, q, b);
-  for (std::size_t l = 0; l < a.link_poses.size(); ++l) EXPECT_TRUE(b.link_poses[l].isApprox(where * a.link_poses[l], 1e-12));
+  for (std::size_t l = 0; l < a.link_poses.size(); ++l)
+    EXPECT_TRUE(b.link_poses[l].isApprox(where * a.link_poses[l], 1e-12));
   geometry::Pose tip;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 7), Jp(6, 7);
   tipJacobian(*m, arm, q, tip, J);
@@ -214,7 +217,8 @@ TEST(InverseKinematics, UnreachableSaysWhy) {
 TEST(RobotModel, BrokenFilesAreNamed) {
   const test::TempDir dir("tangle_robot_tests");
   std::ofstream(dir / "broken.urdf") << "<robot name='x'><link name='a'/><joint name='j' type='revolute'>";
-  std::ofstream(dir / "bad.srdf") << "<robot name='pr2_dual_arm'><group name='g'><chain base_link='torso_lift_link' tip_link='nowhere'/></group></robot>";
+  std::ofstream(dir / "bad.srdf") << "<robot name='pr2_dual_arm'><group name='g'><chain base_link='torso_lift_link' "
+                                     "tip_link='nowhere'/></group></robot>";
   const auto srdf = kRobots / "pr2_dual_arm.srdf", urdf = kRobots / "pr2_dual_arm.urdf";
   auto expectError = [](const auto& call, const std::string& part) {
     try {
@@ -244,7 +248,8 @@ TEST(RobotModel, ReachBelowBoundsEveryPointAJointMoves) {
       setGroupValues(g, randomWithin(*m, g, rng), q);
       for (std::size_t v = 0; v < m->variables().size(); ++v)
         if (!m->variables()[v].continuous)
-          q[static_cast<Eigen::Index>(v)] = std::uniform_real_distribution<double>(m->variables()[v].lower, m->variables()[v].upper)(rng);
+          q[static_cast<Eigen::Index>(v)] =
+              std::uniform_real_distribution<double>(m->variables()[v].lower, m->variables()[v].upper)(rng);
       forwardKinematics(*m, q, data);
       for (const int ji : g.chain) {
         const auto& j = m->joints()[static_cast<std::size_t>(ji)];
@@ -259,7 +264,8 @@ TEST(RobotModel, ReachBelowBoundsEveryPointAJointMoves) {
           for (const auto& e : m->links()[static_cast<std::size_t>(l)].collision) {
             const double far = (data.link_poses[static_cast<std::size_t>(l)] * e.origin.translation() - origin).norm() +
                                collision::boundingRadius(e.shape);
-            EXPECT_LE(far, reach + 1e-12) << name << " " << j.name << " link " << m->links()[static_cast<std::size_t>(l)].name;
+            EXPECT_LE(far, reach + 1e-12)
+                << name << " " << j.name << " link " << m->links()[static_cast<std::size_t>(l)].name;
             slack = std::min(slack, reach - far);
           }
       }
@@ -269,7 +275,9 @@ TEST(RobotModel, ReachBelowBoundsEveryPointAJointMoves) {
   // The PR2's wrist roll moves its fingers: at least the tool's 0.18 m plus the pads beyond it.
   const auto m = model();
   const auto& g = m->group("right_arm");
-  const auto wrist = std::find_if(g.chain.begin(), g.chain.end(), [&](int ji) { return m->joints()[static_cast<std::size_t>(ji)].name == "r_wrist_roll_joint"; });
+  const auto wrist = std::find_if(g.chain.begin(), g.chain.end(), [&](int ji) {
+    return m->joints()[static_cast<std::size_t>(ji)].name == "r_wrist_roll_joint";
+  });
   ASSERT_NE(wrist, g.chain.end());
   EXPECT_GT(reachBelow(*m, *wrist), 0.19);
 }
@@ -286,7 +294,9 @@ TEST(RobotModel, LinksFixedToTipKeepTheirPoseRelativeToTheTip) {
     const auto moved = linksMovedBy(*m, g);
     ASSERT_FALSE(fixed.empty()) << name;
     EXPECT_NE(std::find(fixed.begin(), fixed.end(), g.tip), fixed.end()) << name << ": the tip itself";
-    for (int l : fixed) EXPECT_NE(std::find(moved.begin(), moved.end(), l), moved.end()) << name << ": a fixed link the arm does not move";
+    for (int l : fixed)
+      EXPECT_NE(std::find(moved.begin(), moved.end(), l), moved.end())
+          << name << ": a fixed link the arm does not move";
     EXPECT_LT(fixed.size(), moved.size()) << name;
     RobotData a, b;
     const Eigen::VectorXd q0 = m->withState("home", m->neutral());
@@ -301,14 +311,18 @@ TEST(RobotModel, LinksFixedToTipKeepTheirPoseRelativeToTheTip) {
       for (int l : moved) {
         const geometry::Pose ra = ta.inverse(Eigen::Isometry) * a.link_poses[static_cast<std::size_t>(l)];
         const geometry::Pose rb = tb.inverse(Eigen::Isometry) * b.link_poses[static_cast<std::size_t>(l)];
-        most[static_cast<std::size_t>(l)] = std::max(most[static_cast<std::size_t>(l)], (ra.translation() - rb.translation()).norm() + geometry::rotationAngle(ra, rb));
+        most[static_cast<std::size_t>(l)] =
+            std::max(most[static_cast<std::size_t>(l)],
+                     (ra.translation() - rb.translation()).norm() + geometry::rotationAngle(ra, rb));
       }
     }
     for (int l : moved) {
       const bool listed = std::find(fixed.begin(), fixed.end(), l) != fixed.end();
       const std::string link = m->links()[static_cast<std::size_t>(l)].name;
-      if (listed) EXPECT_LT(most[static_cast<std::size_t>(l)], 1e-9) << name << " " << link;
-      else EXPECT_GT(most[static_cast<std::size_t>(l)], 1e-3) << name << " " << link;
+      if (listed)
+        EXPECT_LT(most[static_cast<std::size_t>(l)], 1e-9) << name << " " << link;
+      else
+        EXPECT_GT(most[static_cast<std::size_t>(l)], 1e-3) << name << " " << link;
     }
   }
 }
@@ -332,9 +346,11 @@ TEST(ForwardKinematics, TheSameNumbersAsTheMatrixProducts) {
   <joint name="j5" type="revolute"><parent link="d"/><child link="e"/><origin xyz="0 0 0.1" rpy="0.4 0.4 0.4"/>
     <axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
 </robot>)";
-  std::ofstream(dir / "tilted.srdf") << R"(<robot name="tilted"><group name="arm"><chain base_link="base" tip_link="e"/></group></robot>)";
-  std::vector<std::shared_ptr<const RobotModel>> models{model(), RobotModel::load(kRobots / "panda_dual_arm.urdf", kRobots / "panda_dual_arm.srdf"),
-                                                        RobotModel::load(dir / "tilted.urdf", dir / "tilted.srdf")};
+  std::ofstream(dir / "tilted.srdf")
+      << R"(<robot name="tilted"><group name="arm"><chain base_link="base" tip_link="e"/></group></robot>)";
+  std::vector<std::shared_ptr<const RobotModel>> models{
+      model(), RobotModel::load(kRobots / "panda_dual_arm.urdf", kRobots / "panda_dual_arm.srdf"),
+      RobotModel::load(dir / "tilted.urdf", dir / "tilted.srdf")};
   std::mt19937 rng(11);
   for (const auto& m : models) {
     // The reference: parent * origin * (rotation about, or shift along, the axis), matrices.
@@ -342,11 +358,15 @@ TEST(ForwardKinematics, TheSameNumbersAsTheMatrixProducts) {
       std::vector<geometry::Pose> poses(m->links().size());
       poses[0] = m->rootPose();
       for (const auto& j : m->joints()) {
-        const double v = j.variable >= 0 ? q[j.variable] : j.mimic_of >= 0 ? j.mimic_multiplier * q[j.mimic_of] + j.mimic_offset : 0.0;
+        const double v = j.variable >= 0   ? q[j.variable]
+                         : j.mimic_of >= 0 ? j.mimic_multiplier * q[j.mimic_of] + j.mimic_offset
+                                           : 0.0;
         geometry::Pose motion = geometry::Pose::Identity();
-        if (j.type == JointType::Revolute || j.type == JointType::Continuous) motion.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+        if (j.type == JointType::Revolute || j.type == JointType::Continuous)
+          motion.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
         if (j.type == JointType::Prismatic) motion.translation() = v * j.axis;
-        poses[static_cast<std::size_t>(j.child_link)] = poses[static_cast<std::size_t>(j.parent_link)] * j.origin * motion;
+        poses[static_cast<std::size_t>(j.child_link)] =
+            poses[static_cast<std::size_t>(j.parent_link)] * j.origin * motion;
       }
       return poses;
     };
@@ -354,7 +374,8 @@ TEST(ForwardKinematics, TheSameNumbersAsTheMatrixProducts) {
       Eigen::VectorXd q(static_cast<Eigen::Index>(m->variables().size()));
       for (std::size_t i = 0; i < m->variables().size(); ++i) {
         const auto& v = m->variables()[i];
-        q[static_cast<Eigen::Index>(i)] = std::uniform_real_distribution<double>(v.continuous ? -kPi : v.lower, v.continuous ? kPi : v.upper)(rng);
+        q[static_cast<Eigen::Index>(i)] =
+            std::uniform_real_distribution<double>(v.continuous ? -kPi : v.lower, v.continuous ? kPi : v.upper)(rng);
       }
       return q;
     };
@@ -369,9 +390,12 @@ TEST(ForwardKinematics, TheSameNumbersAsTheMatrixProducts) {
       updateForwardKinematics(*m, q, previous, updated, changed);
       previous = q;
       for (std::size_t l = 0; l < expected.size(); ++l) {
-        ASSERT_TRUE(data.link_poses[l].matrix() == expected[l].matrix()) << m->name() << " link " << m->links()[l].name << "\n"
-                                                                          << data.link_poses[l].matrix() << "\n" << expected[l].matrix();
-        ASSERT_TRUE(updated.link_poses[l].matrix() == expected[l].matrix()) << m->name() << " link " << m->links()[l].name << " (updated)";
+        ASSERT_TRUE(data.link_poses[l].matrix() == expected[l].matrix())
+            << m->name() << " link " << m->links()[l].name << "\n"
+            << data.link_poses[l].matrix() << "\n"
+            << expected[l].matrix();
+        ASSERT_TRUE(updated.link_poses[l].matrix() == expected[l].matrix())
+            << m->name() << " link " << m->links()[l].name << " (updated)";
       }
       for (const auto& g : m->groups()) {
         if (g.chain.empty()) continue;

@@ -55,7 +55,8 @@ TEST_F(RobotCollisionTest, NamedStatesAreFreeWithTheRingHooked) {
 TEST_F(RobotCollisionTest, ArmThroughTheTableIsCaught) {
   RobotCollision rc(model, *scene);
   Eigen::VectorXd q = home;
-  for (const char* j : {"r_shoulder_pan_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint", "r_wrist_flex_joint"}) set(q, j, 0.0);
+  for (const char* j : {"r_shoulder_pan_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint", "r_wrist_flex_joint"})
+    set(q, j, 0.0);
   set(q, "r_shoulder_lift_joint", 0.5);  // straight out, 29 deg down: through the table top
   rc.setPositions(q);
   EXPECT_TRUE(has(rc.allContacts(), "table", "r_"));
@@ -68,8 +69,9 @@ TEST_F(RobotCollisionTest, CrossedArmsAreCaught) {
   set(q, "l_shoulder_pan_joint", -0.7);
   rc.setPositions(q);
   bool arms = false;
-  for (const auto& c : rc.allContacts()) arms = arms || (c.a.rfind("r_", 0) == 0 && c.b.rfind("l_", 0) == 0) ||
-                                                (c.a.rfind("l_", 0) == 0 && c.b.rfind("r_", 0) == 0);
+  for (const auto& c : rc.allContacts())
+    arms = arms || (c.a.rfind("r_", 0) == 0 && c.b.rfind("l_", 0) == 0) ||
+           (c.a.rfind("l_", 0) == 0 && c.b.rfind("r_", 0) == 0);
   EXPECT_TRUE(arms);
 }
 
@@ -79,13 +81,15 @@ TEST_F(RobotCollisionTest, HeldRingTouchesItsGripperButNotTheOtherArm) {
   const auto& right = model->group("right_arm");
   IkSettings s;
   s.time_limit = 0.2;
-  const auto put = solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.4, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
-                                 groupValues(right, home), s, &home);
+  const auto put =
+      solveIkGlobal(*model, right, geometry::poseFromXyzWxyz({0.4, -0.05, 1.0}, {0.7071068, 0, 0.7071068, 0}),
+                    groupValues(right, home), s, &home);
   ASSERT_TRUE(put.success()) << put.reason;
   Eigen::VectorXd q = home;
   setGroupValues(right, put.q, q);
   rc.setPositions(q);
-  const std::vector<std::string> right_gripper{"r_gripper_l_finger_link", "r_gripper_r_finger_link", "r_wrist_roll_link"};
+  const std::vector<std::string> right_gripper{"r_gripper_l_finger_link", "r_gripper_r_finger_link",
+                                               "r_wrist_roll_link"};
   rc.attachObject("r_gripper_tool_frame", heldRing(), right_gripper);
   EXPECT_FALSE(rc.firstContact().has_value()) << "held: contact with its own gripper is allowed";
   // The fingers really are on the wire: released where it is, the same contact counts.
@@ -121,7 +125,8 @@ TEST(BundledRobots, NamedStatesAreFreeInEveryBundledScene) {
           EXPECT_TRUE(model->withinLimits(q)) << r.name << " " << state;
           rc.setPositions(q);
           const auto hit = rc.firstContact();
-          EXPECT_FALSE(hit.has_value()) << r.name << " " << state << " in " << c.name << "/" << problem.name << ": " << hit->a << " touches " << hit->b;
+          EXPECT_FALSE(hit.has_value()) << r.name << " " << state << " in " << c.name << "/" << problem.name << ": "
+                                        << hit->a << " touches " << hit->b;
         }
       }
   }
@@ -135,7 +140,8 @@ TEST(BundledRobots, ThePandaArmsFollowFrankasNumbers) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model->variables().size()));
   for (const auto& [group, y] : {std::pair{"right_arm", -0.25}, std::pair{"left_arm", 0.25}}) {
     const auto tool = tipPose(*model, model->group(group), zero);
-    EXPECT_LT((tool.translation() - Eigen::Vector3d(0.088, y, 0.80 + 0.926 - 0.1034)).norm(), 1e-9) << group << " " << tool.translation().transpose();
+    EXPECT_LT((tool.translation() - Eigen::Vector3d(0.088, y, 0.80 + 0.926 - 0.1034)).norm(), 1e-9)
+        << group << " " << tool.translation().transpose();
     EXPECT_LT((tool.linear().col(0) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9) << "approach straight down";
   }
 }
@@ -151,7 +157,8 @@ TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
   std::mt19937 rng(17);
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::VectorXd start(static_cast<Eigen::Index>(group.variables.size()));
-  for (std::size_t i = 0; i < group.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
+  for (std::size_t i = 0; i < group.variables.size(); ++i)
+    start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
   int colliding = 0, free = 0;
   std::size_t states_every = 0, states_skipping = 0;
   for (int trial = 0; trial < 150; ++trial) {
@@ -181,10 +188,11 @@ TEST_F(RobotCollisionTest, SkippingFarStretchesAnswersAsEveryStateDoes) {
       elsewhere[model->variableIndex(j)] += 0.5 * gauss(rng);
     rc.setPositions(elsewhere);
     const std::size_t before = rc.checks();
-    const bool skipping = rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
-      setGroupValues(group, a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a), full);
-      return full;
-    });
+    const bool skipping =
+        rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
+          setGroupValues(group, a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a), full);
+          return full;
+        });
     states_skipping += rc.checks() - before;
     EXPECT_EQ(skipping, every) << "trial " << trial << ", " << steps << " states";
     (every ? free : colliding) += 1;
@@ -235,12 +243,14 @@ TEST_F(RobotCollisionTest, AMotionCheckDoesNotDependOnWhereTheRobotStoodBefore) 
 TEST_F(RobotCollisionTest, AnObjectHeldByAnArmThatStaysAnswersAsEveryStateDoes) {
   const auto& left = model->group("left_arm");
   const auto& right = model->group("right_arm");
-  const auto card = *std::find_if(scene->obstacles.begin(), scene->obstacles.end(), [](const auto& o) { return o.name == "card"; });
+  const auto card =
+      *std::find_if(scene->obstacles.begin(), scene->obstacles.end(), [](const auto& o) { return o.name == "card"; });
   std::mt19937 rng(23);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const std::vector<double> reach = chainReach(*model, right);
   Eigen::VectorXd start(static_cast<Eigen::Index>(right.variables.size()));
-  for (std::size_t i = 0; i < right.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[right.variables[i]];
+  for (std::size_t i = 0; i < right.variables.size(); ++i)
+    start[static_cast<Eigen::Index>(i)] = home[right.variables[i]];
   int free = 0, colliding = 0, ring_on_card = 0;
   for (int trial = 0; trial < 80; ++trial) {
     RobotCollision rc(model, *scene, scene->worldPose("hooked_a"));
@@ -263,11 +273,13 @@ TEST_F(RobotCollisionTest, AnObjectHeldByAnArmThatStaysAnswersAsEveryStateDoes) 
     for (Eigen::Index i = 0; i < a.size(); ++i) travel += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
     const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(travel / 0.002)));
     bool every = true;
-    for (std::size_t s = 1; s <= steps && every; ++s) every = rc.isValid(at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a)));
+    for (std::size_t s = 1; s <= steps && every; ++s)
+      every = rc.isValid(at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a)));
     rc.setPositions(at(a));
-    const bool skipping = rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
-      return at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a));
-    });
+    const bool skipping =
+        rc.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
+          return at(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a));
+        });
     EXPECT_EQ(skipping, every) << "trial " << trial << ", " << steps << " states";
     if (!skipping) {
       const auto c = rc.firstContact();  // at the state statesFree stopped at
@@ -293,7 +305,8 @@ TEST_F(RobotCollisionTest, ContactsOfTheToolsEndStayOnEveryIkBranch) {
   std::mt19937 rng(29);
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::VectorXd start(static_cast<Eigen::Index>(group.variables.size()));
-  for (std::size_t i = 0; i < group.variables.size(); ++i) start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
+  for (std::size_t i = 0; i < group.variables.size(); ++i)
+    start[static_cast<Eigen::Index>(i)] = home[group.variables[i]];
   int tool_contacts = 0, arm_only = 0, other_branches = 0;
   for (int trial = 0; trial < 1000; ++trial) {
     Eigen::VectorXd g = start;
@@ -317,7 +330,8 @@ TEST_F(RobotCollisionTest, ContactsOfTheToolsEndStayOnEveryIkBranch) {
         setGroupValues(group, ik.q, other);
         rc.setPositions(other);
         if ((ik.q - g).cwiseAbs().maxCoeff() > 0.05) ++other_branches;
-        EXPECT_TRUE(rc.firstContactOf(fixed).has_value()) << "trial " << trial << " branch " << branch << ": " << tool->a << " - " << tool->b;
+        EXPECT_TRUE(rc.firstContactOf(fixed).has_value())
+            << "trial " << trial << " branch " << branch << ": " << tool->a << " - " << tool->b;
         EXPECT_TRUE(rc.firstContact().has_value()) << "trial " << trial << " branch " << branch;
       }
     } else if (any) {

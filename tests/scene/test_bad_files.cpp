@@ -3,12 +3,12 @@
 // hold NaN; each is one scene::SceneError naming the file. Through the command line: exit 2,
 // one line, and no output file written. The cases are the table in docs/robustness.md.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
@@ -43,7 +43,8 @@ std::filesystem::path write(const std::string& name, const std::string& text) {
 
 // A small valid plan file's text: two waypoints of the bundled robot.
 std::string validPlanText() {
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   plan::Plan p;
   p.problem = "takeout";
   p.robot = model->name();
@@ -51,7 +52,8 @@ std::string validPlanText() {
   plan::Segment s;
   s.kind = plan::SegmentKind::Transit;
   s.arm = "left_arm";
-  s.waypoints = {{0.0, model->neutral(), geometry::Pose::Identity(), {}, {}}, {1.0, model->neutral(), geometry::Pose::Identity(), {}, {}}};
+  s.waypoints = {{0.0, model->neutral(), geometry::Pose::Identity(), {}, {}},
+                 {1.0, model->neutral(), geometry::Pose::Identity(), {}, {}}};
   p.segments = {s};
   return plan::toJson(p).dump(1);
 }
@@ -76,7 +78,8 @@ void expectOneError(const Case& c, const std::string& ext, Load load) {
     ADD_FAILURE() << c.name << ": loaded";
   } catch (const scene::SceneError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find(file.filename().string()), std::string::npos) << c.name << ": the message names the file: " << what;
+    EXPECT_NE(what.find(file.filename().string()), std::string::npos)
+        << c.name << ": the message names the file: " << what;
     EXPECT_NE(what.find(c.says), std::string::npos) << c.name << ": expected '" << c.says << "' in: " << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << c.name << ": one line: " << what;
   } catch (const std::exception& e) {
@@ -96,15 +99,15 @@ TEST(BadFiles, PlanFiles) {
   EXPECT_NO_THROW(plan::planFromJson(nlohmann::json::parse(good), "good"));
   EXPECT_NO_THROW(validation::readPlanRecord(nlohmann::json::parse(good), "good"));
   const std::vector<Case> cases{
-           {"truncated", good.substr(0, good.size() / 2), "not JSON"},
-           {"empty", "", "not JSON"},
-           {"not_json", "segments: []", "not JSON"},
-           {"wrong_format", edited(good, "\"tangle-plan\"", "\"tangle-scene\""), "format"},
-           {"wrong_version", edited(good, "\"version\": 1", "\"version\": 7"), "version"},
-           {"unknown_kind", edited(good, "\"transit\"", "\"teleport\""), "unknown kind 'teleport'"},
-           {"short_waypoint", edited(good, "\"q\": [", "\"q\": [0.0, "), "q: expected"},
-           {"text_for_a_number", edited(good, "\"time\": 1.0", "\"time\": \"soon\""), "time"},
-       };
+      {"truncated", good.substr(0, good.size() / 2), "not JSON"},
+      {"empty", "", "not JSON"},
+      {"not_json", "segments: []", "not JSON"},
+      {"wrong_format", edited(good, "\"tangle-plan\"", "\"tangle-scene\""), "format"},
+      {"wrong_version", edited(good, "\"version\": 1", "\"version\": 7"), "version"},
+      {"unknown_kind", edited(good, "\"transit\"", "\"teleport\""), "unknown kind 'teleport'"},
+      {"short_waypoint", edited(good, "\"q\": [", "\"q\": [0.0, "), "q: expected"},
+      {"text_for_a_number", edited(good, "\"time\": 1.0", "\"time\": \"soon\""), "time"},
+  };
   // The planner's reader and the validator's own refuse the same files, each naming the field.
   for (const auto& c : cases) expectOneError(c, ".json", [](const auto& f) { plan::loadPlan(f); });
   for (const auto& c : cases) expectOneError(c, ".json", [](const auto& f) { validation::loadPlanRecord(f); });
@@ -145,7 +148,8 @@ TEST(BadFiles, RobotDescriptions) {
            {"not_xml", "robot: pr2", ""},
            {"missing_parent_link", edited(urdf, "<parent link=\"base_link\"/>", "<parent link=\"no_such_link\"/>"), ""},
            {"nan_origin", edited(urdf, "<origin xyz=\"0 0 0.1\"", "<origin xyz=\"0 nan 0.1\""), "nan"},
-           {"zero_box", edited(urdf, "<box size=\"0.67 0.67 0.3\"/>", "<box size=\"0.67 0 0.3\"/>"), "must be positive"},
+           {"zero_box", edited(urdf, "<box size=\"0.67 0.67 0.3\"/>", "<box size=\"0.67 0 0.3\"/>"),
+            "must be positive"},
        })
     expectOneError(c, ".urdf", [&](const auto& f) { robot::RobotModel::load(f, srdf); });
   const std::string semantic = read(srdf);
@@ -153,18 +157,32 @@ TEST(BadFiles, RobotDescriptions) {
   ASSERT_NE(pos, std::string::npos);
   for (const auto& c : std::vector<Case>{
            {"srdf_unknown_link", edited(semantic, "<chain base_link=\"", "<chain base_link=\"no_such_"), ""},
-           {"srdf_state_of_unknown_group", edited(semantic, "<group_state name=\"home\" group=\"arms\">", "<group_state name=\"home\" group=\"legs\">"), "legs"},
-           {"srdf_state_of_unknown_joint", edited(semantic, "<joint name=\"r_shoulder_pan_joint\" value=\"-0.4\"/>", "<joint name=\"r_knee\" value=\"-0.4\"/>"), "r_knee"},
-           {"srdf_unknown_subgroup", edited(semantic, "<group name=\"arms\"><group name=\"right_arm\"/>", "<group name=\"arms\"><group name=\"tail\"/>"), "tail"},
-           {"srdf_end_effector_of_unknown_group", edited(semantic, "group=\"right_gripper\" parent_group=\"right_arm\"", "group=\"claw\" parent_group=\"right_arm\""), "claw"},
+           {"srdf_state_of_unknown_group",
+            edited(semantic, "<group_state name=\"home\" group=\"arms\">",
+                   "<group_state name=\"home\" group=\"legs\">"),
+            "legs"},
+           {"srdf_state_of_unknown_joint",
+            edited(semantic, "<joint name=\"r_shoulder_pan_joint\" value=\"-0.4\"/>",
+                   "<joint name=\"r_knee\" value=\"-0.4\"/>"),
+            "r_knee"},
+           {"srdf_unknown_subgroup",
+            edited(semantic, "<group name=\"arms\"><group name=\"right_arm\"/>",
+                   "<group name=\"arms\"><group name=\"tail\"/>"),
+            "tail"},
+           {"srdf_end_effector_of_unknown_group",
+            edited(semantic, "group=\"right_gripper\" parent_group=\"right_arm\"",
+                   "group=\"claw\" parent_group=\"right_arm\""),
+            "claw"},
        })
-    expectOneError(c, ".srdf", [&](const auto& f) { robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", f); });
+    expectOneError(c, ".srdf",
+                   [&](const auto& f) { robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", f); });
   // A mimic joint that follows no joint: the URDF is named (it escaped as std::out_of_range).
   const auto mimic = urdf.find("<mimic joint=\"");
   ASSERT_NE(mimic, std::string::npos);
   std::string bad_mimic = urdf;
   bad_mimic.replace(mimic, 14, "<mimic joint=\"no_such_finger_");
-  expectOneError({"mimic_unknown_joint", bad_mimic, "no_such_finger_"}, ".urdf", [&](const auto& f) { robot::RobotModel::load(f, srdf); });
+  expectOneError({"mimic_unknown_joint", bad_mimic, "no_such_finger_"}, ".urdf",
+                 [&](const auto& f) { robot::RobotModel::load(f, srdf); });
 }
 
 TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {

@@ -34,16 +34,20 @@ std::string errorOf(auto&& f) {
 void writeClass(const std::filesystem::path& folder, const std::string& name, const std::string& problem_name) {
   std::filesystem::create_directories(folder);
   const auto ring = kSource / "problems/ring_card";
-  write(folder / "scene.yaml", "format: tangle-scene\nversion: 1\nname: copy\nrobot: pr2_dual_arm\nreference_frame: card\nroadmap: " +
-                                   (ring / "roadmap.json").string() +
-                                   "\nobstacles:\n  - name: card\n    fixture: true\n    shape: {type: card, width: 0.16, height: 0.08, thickness: 0.004,"
-                                   " holes: [{center: [-0.035, 0.0], radius: 0.012}, {center: [0.035, 0.0], radius: 0.012}]}\n"
-                                   "    pose: {position: [0.50, 0.0, 1.050], orientation: [0.5, 0.5, 0.5, 0.5]}\n"
-                                   "object:\n  name: ring\n  grasps: " + (ring / "ring_grasps.yaml").string() +
-                                   "\n  shape: {type: ring, major_radius: 0.035, minor_radius: 0.0025, gap_angle: 0.2618}\n");
+  write(folder / "scene.yaml",
+        "format: tangle-scene\nversion: 1\nname: copy\nrobot: pr2_dual_arm\nreference_frame: card\nroadmap: " +
+            (ring / "roadmap.json").string() +
+            "\nobstacles:\n  - name: card\n    fixture: true\n    shape: {type: card, width: 0.16, height: 0.08, "
+            "thickness: 0.004,"
+            " holes: [{center: [-0.035, 0.0], radius: 0.012}, {center: [0.035, 0.0], radius: 0.012}]}\n"
+            "    pose: {position: [0.50, 0.0, 1.050], orientation: [0.5, 0.5, 0.5, 0.5]}\n"
+            "object:\n  name: ring\n  grasps: " +
+            (ring / "ring_grasps.yaml").string() +
+            "\n  shape: {type: ring, major_radius: 0.035, minor_radius: 0.0025, gap_angle: 0.2618}\n");
   write(folder / "a.yaml", "format: tangle-problem\nversion: 1\nname: " + problem_name +
                                "\nscene: scene.yaml\nstart: {position: [0, 0, 0.1]}\ngoal: {position: [0, 0, 0.2]}\n");
-  write(folder / "manifest.yaml", "format: tangle-problem-class\nversion: 1\nname: " + name + "\nscene: scene.yaml\nproblems: [a.yaml]\n");
+  write(folder / "manifest.yaml",
+        "format: tangle-problem-class\nversion: 1\nname: " + name + "\nscene: scene.yaml\nproblems: [a.yaml]\n");
 }
 
 }  // namespace
@@ -100,7 +104,8 @@ TEST(Catalog, AUsersOwnClassFolderAndAnAmbiguousName) {
 TEST(Catalog, ABadManifestNamesItsFile) {
   test::TempDir dir("tangle_catalog");
   writeClass(dir / "c", "c", "p");
-  write(dir / "c/manifest.yaml", "format: tangle-problem-class\nversion: 1\nname: c\nscene: scene.yaml\nproblems: [missing.yaml]\n");
+  write(dir / "c/manifest.yaml",
+        "format: tangle-problem-class\nversion: 1\nname: c\nscene: scene.yaml\nproblems: [missing.yaml]\n");
   const auto e = errorOf([&] { (void)scene::discoverProblemClasses(dir.path()); });
   EXPECT_NE(e.find("manifest.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("missing.yaml"), std::string::npos) << e;
@@ -137,7 +142,8 @@ TEST(Robots, BundledRobotsAreFoundAndNamedInScenesAndProblems) {
 TEST(Robots, PackageUrisResolveAgainstTheSearchPath) {
   test::TempDir dir("tangle_package");
   std::filesystem::create_directories(dir / "my_robot/meshes");
-  std::filesystem::copy_file(std::filesystem::path(TANGLE_TEST_DATA) / "tetrahedron.dae", dir / "my_robot/meshes/tetra.dae");
+  std::filesystem::copy_file(std::filesystem::path(TANGLE_TEST_DATA) / "tetrahedron.dae",
+                             dir / "my_robot/meshes/tetra.dae");
   const std::vector<std::filesystem::path> search{dir.path()};
   EXPECT_EQ(util::resolvePackageUri("package://my_robot/meshes/tetra.dae", search), dir / "my_robot/meshes/tetra.dae");
   EXPECT_TRUE(util::resolvePackageUri("package://other/meshes/tetra.dae", search).empty());
@@ -145,25 +151,29 @@ TEST(Robots, PackageUrisResolveAgainstTheSearchPath) {
   EXPECT_TRUE(util::resolvePackageUri("file:///etc/hosts", search).empty());
   // Through the robot loader: a URDF whose link mesh is a package:// URI, found by TANGLE_PACKAGE_PATH.
   std::filesystem::create_directories(dir / "description");  // not beside the package: only the search path finds it
-  write(dir / "description/r.urdf", R"(<robot name="r"><link name="base"><collision><geometry><mesh filename="package://my_robot/meshes/tetra.dae"/></geometry></collision></link></robot>)");
+  write(
+      dir / "description/r.urdf",
+      R"(<robot name="r"><link name="base"><collision><geometry><mesh filename="package://my_robot/meshes/tetra.dae"/></geometry></collision></link></robot>)");
   write(dir / "description/r.srdf", R"(<robot name="r"></robot>)");
   ::setenv("TANGLE_PACKAGE_PATH", dir.path().c_str(), 1);
   const auto model = robot::RobotModel::load(dir / "description/r.urdf", dir / "description/r.srdf");
   ::unsetenv("TANGLE_PACKAGE_PATH");
   ASSERT_EQ(model->links().size(), 1u);
   EXPECT_EQ(model->links()[0].collision.size(), 1u);
-  const auto e = errorOf([&] { (void)robot::RobotModel::load(dir / "description/r.urdf", dir / "description/r.srdf"); });
+  const auto e =
+      errorOf([&] { (void)robot::RobotModel::load(dir / "description/r.urdf", dir / "description/r.srdf"); });
   EXPECT_NE(e.find("package://my_robot"), std::string::npos) << e;
   EXPECT_NE(e.find("TANGLE_PACKAGE_PATH"), std::string::npos) << e;
 }
 
 TEST(Robots, LevelTwoNeedsAGrippingArmAndWithTwoARestState) {
-  const auto model = robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
   EXPECT_NO_THROW(robot::requireGrippingArms(*model, "tucked"));
   auto e = errorOf([&] { robot::requireGrippingArms(*model, "folded"); });
   EXPECT_NE(e.find("pr2_dual_arm.srdf"), std::string::npos) << e;
   EXPECT_NE(e.find("folded"), std::string::npos) << e;
-  EXPECT_NE(e.find("tucked"), std::string::npos) << e;  // the known states
+  EXPECT_NE(e.find("tucked"), std::string::npos) << e;               // the known states
   e = errorOf([&] { robot::requireGrippingArms(*model, "open"); });  // a gripper's state: sets no arm joint
   EXPECT_NE(e.find("every arm joint"), std::string::npos) << e;
   // One end effector: a one-armed robot, which needs no rest state; none: refused naming the SRDF.

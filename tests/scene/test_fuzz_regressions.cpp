@@ -30,9 +30,13 @@ std::size_t replay(const std::string& target, Load load) {
 }
 }  // namespace
 
-TEST(FuzzRegressions, RoadmapInputsAreSceneErrors) { EXPECT_GE(replay("roadmap", [](const auto& f) { object_planning::loadRoadmap(f); }), 1u); }
+TEST(FuzzRegressions, RoadmapInputsAreSceneErrors) {
+  EXPECT_GE(replay("roadmap", [](const auto& f) { object_planning::loadRoadmap(f); }), 1u);
+}
 
-TEST(FuzzRegressions, PlanInputsAreSceneErrors) { EXPECT_GE(replay("plan", [](const auto& f) { plan::loadPlan(f); }), 1u); }
+TEST(FuzzRegressions, PlanInputsAreSceneErrors) {
+  EXPECT_GE(replay("plan", [](const auto& f) { plan::loadPlan(f); }), 1u);
+}
 
 TEST(FuzzRegressions, SceneInputsAreSceneErrors) {
   // Each is tried as a scene and as a problem (the fuzz target does both).

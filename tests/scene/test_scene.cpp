@@ -68,8 +68,8 @@ TEST_F(BundledScene, HookedRingIsFreeAndEveryStraightMoveOutCollides) {
 TEST_F(BundledScene, HookedRingCanMoveALittle) {
   // Not jammed: lifting the ring off the bottom of the hole is valid.
   const geometry::Pose start = scene->worldPose("hooked_a");
-  const geometry::Pose up = geometry::makePose(start.translation() + Eigen::Vector3d(0, 0, 0.003),
-                                                 geometry::orientationOf(start));
+  const geometry::Pose up =
+      geometry::makePose(start.translation() + Eigen::Vector3d(0, 0, 0.003), geometry::orientationOf(start));
   EXPECT_TRUE(collision::checkMotion(*ow.world, ow.object, start, up).valid);
 }
 
@@ -84,8 +84,10 @@ TEST_F(BundledScene, RingThroughBothHolesIsValidAndLinked) {
   for (int i = 0; i < 3600; ++i) {
     const double phi = ring.gap_angle / 2 + (2 * std::numbers::pi - ring.gap_angle) * i / 3600.0;
     const double phi2 = ring.gap_angle / 2 + (2 * std::numbers::pi - ring.gap_angle) * (i + 1) / 3600.0;
-    const Eigen::Vector3d a = in_card * Eigen::Vector3d(ring.major_radius * std::cos(phi), ring.major_radius * std::sin(phi), 0);
-    const Eigen::Vector3d b = in_card * Eigen::Vector3d(ring.major_radius * std::cos(phi2), ring.major_radius * std::sin(phi2), 0);
+    const Eigen::Vector3d a =
+        in_card * Eigen::Vector3d(ring.major_radius * std::cos(phi), ring.major_radius * std::sin(phi), 0);
+    const Eigen::Vector3d b =
+        in_card * Eigen::Vector3d(ring.major_radius * std::cos(phi2), ring.major_radius * std::sin(phi2), 0);
     if ((a.z() > 0) != (b.z() > 0)) {
       const double x = a.x();
       if (std::abs(x + 0.035) < 0.012) ++crossings_a;

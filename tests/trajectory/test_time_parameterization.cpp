@@ -220,12 +220,16 @@ TEST(TimingSettings, OutOfRangeNumbersAreRefused) {
 }
 
 TEST(JointLimitsFile, TheBundledPr2HasAccelerationLimitsForEveryArmJoint) {
-  const auto model = robot::RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf", kRobots / "pr2_dual_arm.joint_limits.yaml");
+  const auto model = robot::RobotModel::load(kRobots / "pr2_dual_arm.urdf", kRobots / "pr2_dual_arm.srdf",
+                                             kRobots / "pr2_dual_arm.joint_limits.yaml");
   for (const char* arm : {"right_arm", "left_arm"})
-    for (int v : model->group(arm).variables) EXPECT_GT(model->variables()[static_cast<std::size_t>(v)].acceleration, 0.0);
+    for (int v : model->group(arm).variables)
+      EXPECT_GT(model->variables()[static_cast<std::size_t>(v)].acceleration, 0.0);
   // Velocities stay the URDF's.
-  EXPECT_DOUBLE_EQ(model->variables()[static_cast<std::size_t>(model->variableIndex("r_shoulder_pan_joint"))].velocity, 2.088);
-  EXPECT_DOUBLE_EQ(model->variables()[static_cast<std::size_t>(model->variableIndex("r_shoulder_pan_joint"))].acceleration, 3.0);
+  EXPECT_DOUBLE_EQ(model->variables()[static_cast<std::size_t>(model->variableIndex("r_shoulder_pan_joint"))].velocity,
+                   2.088);
+  EXPECT_DOUBLE_EQ(
+      model->variables()[static_cast<std::size_t>(model->variableIndex("r_shoulder_pan_joint"))].acceleration, 3.0);
 }
 
 TEST(JointLimitsFile, ABrokenFileIsOneErrorNamingIt) {
@@ -241,9 +245,12 @@ TEST(JointLimitsFile, ABrokenFileIsOneErrorNamingIt) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
-  expectError("joint_limits:\n  no_such_joint: {has_acceleration_limits: true, max_acceleration: 1}\n", "no_such_joint");
-  expectError("joint_limits:\n  r_elbow_flex_joint: {has_acceleration_limits: true, max_acceleration: -1}\n", "max_acceleration");
-  expectError("joint_limits:\n  r_elbow_flex_joint: {has_acceleration_limits: true, max_acceleration: .nan}\n", "max_acceleration");
+  expectError("joint_limits:\n  no_such_joint: {has_acceleration_limits: true, max_acceleration: 1}\n",
+              "no_such_joint");
+  expectError("joint_limits:\n  r_elbow_flex_joint: {has_acceleration_limits: true, max_acceleration: -1}\n",
+              "max_acceleration");
+  expectError("joint_limits:\n  r_elbow_flex_joint: {has_acceleration_limits: true, max_acceleration: .nan}\n",
+              "max_acceleration");
   expectError("joint_limits:\n  r_elbow_flex_joint: {has_acceleration_limits: true}\n", "max_acceleration");
   expectError("joint_limits:\n  r_elbow_flex_joint: {max_accel: 2}\n", "max_accel");
   expectError("default_velocity_scaling_factor: 0.1\njoint_limits: {}\n", "default_velocity_scaling_factor");

@@ -2,20 +2,19 @@
 // (a teleport, a drop, a collision, a joint-limit breach, a mismatched grasp) is rejected with
 // a violation of that kind at the right time.
 #include <gtest/gtest.h>
+#include <ompl/util/Console.h>
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <random>
-#include <ompl/util/Console.h>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/robot/InverseKinematics.h"
-#include "tangle/scene/SceneLoader.h"
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
 #include "tangle/validation/ReplayCollision.h"
 #include "tangle/validation/UrdfKinematics.h"
@@ -40,7 +39,8 @@ const Planned& takeout() {
     r.model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
                                       std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
     const auto grasps = manipulation::loadGraspSet(r.problem.scene->object.grasps_file);
-    auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(r.problem.scene->roadmap_file));
+    auto roadmap =
+        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(r.problem.scene->roadmap_file));
     const manipulation::ManipulationSettings settings;
     const auto result = manipulation::planManipulation(r.problem, r.model, grasps, roadmap, settings);
     if (!result.success()) throw std::runtime_error("TakeOut did not plan: " + result.reason);
@@ -62,7 +62,9 @@ std::string list(const validation::ValidationReport& r) {
   return s;
 }
 
-validation::ValidationReport check(const plan::Plan& plan) { return validation::validatePlan(plan, takeout().problem, takeout().model); }
+validation::ValidationReport check(const plan::Plan& plan) {
+  return validation::validatePlan(plan, takeout().problem, takeout().model);
+}
 
 // The first segment of a kind (and, optionally, moving a given arm).
 plan::Segment& segment(plan::Plan& plan, plan::SegmentKind kind, std::size_t skip = 0) {
@@ -77,7 +79,8 @@ plan::Segment& segment(plan::Plan& plan, plan::SegmentKind kind, std::size_t ski
 std::pair<double, double> regrip(plan::Plan& p, const std::string& name, const geometry::Pose& tool_T_moved) {
   const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
   const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
-  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
+  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(),
+                               [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
   const plan::PlanGrasp moved{name, g.object_T_tool * tool_T_moved, grasps.closedFor(g)};
   p.grasps.push_back(moved);
   const auto& group = takeout().model->group(hold.arm);
@@ -86,7 +89,8 @@ std::pair<double, double> regrip(plan::Plan& p, const std::string& name, const g
     for (auto& h : s.held_by)
       if (h.arm == hold.arm && h.grasp == hold.grasp) {
         h.grasp = name;
-        for (auto& w : s.waypoints) w.object = robot::tipPose(*takeout().model, group, w.q) * moved.object_T_tool.inverse(Eigen::Isometry);
+        for (auto& w : s.waypoints)
+          w.object = robot::tipPose(*takeout().model, group, w.q) * moved.object_T_tool.inverse(Eigen::Isometry);
         from = std::min(from, s.waypoints.front().time);
         to = std::max(to, s.waypoints.back().time);
       }
@@ -128,8 +132,9 @@ TEST(Validator, RejectsACollision) {
   const auto& group = model.group(s.arm);
   robot::IkSettings ik;
   ik.time_limit = 0.5;
-  const auto inside = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
-                                           robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+  const auto inside =
+      robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
+                           robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
   ASSERT_TRUE(inside.success()) << inside.reason;
   const std::size_t k = s.waypoints.size() / 2;
   robot::setGroupValues(group, inside.q, s.waypoints[k].q);
@@ -148,8 +153,9 @@ TEST(Validator, TheReportIsTheSameOnAnyNumberOfThreads) {
   for (std::size_t skip : {0, 1, 2}) {
     auto& s = segment(p, plan::SegmentKind::Transit, skip);
     const auto& group = model.group(s.arm);
-    const auto inside = robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
-                                             robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+    const auto inside =
+        robot::solveIkGlobal(model, group, takeout().problem.scene->referencePose(),
+                             robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
     ASSERT_TRUE(inside.success()) << inside.reason;
     robot::setGroupValues(group, inside.q, s.waypoints[s.waypoints.size() / 2].q);
   }
@@ -189,7 +195,9 @@ TEST(Validator, TheTimedPlanKeepsItsLimitsAndAFasterOneIsRejected) {
   plan::Plan p = plan;
   std::size_t longest = 0;
   for (std::size_t i = 0; i < p.segments.size(); ++i)
-    if (p.segments[i].kind == plan::SegmentKind::Transit && p.segments[i].waypoints.size() > p.segments[longest].waypoints.size()) longest = i;
+    if (p.segments[i].kind == plan::SegmentKind::Transit &&
+        p.segments[i].waypoints.size() > p.segments[longest].waypoints.size())
+      longest = i;
   const double t0 = p.segments[longest].waypoints.front().time, t1 = p.segments[longest].waypoints.back().time;
   for (std::size_t i = longest; i < p.segments.size(); ++i)
     for (auto& w : p.segments[i].waypoints) {
@@ -203,7 +211,8 @@ TEST(Validator, TheTimedPlanKeepsItsLimitsAndAFasterOneIsRejected) {
     }
   const auto fast = check(p);
   EXPECT_FALSE(fast.valid());
-  EXPECT_TRUE(has(fast, "velocity", t0, t0 + 0.5 * (t1 - t0)) || has(fast, "acceleration", t0, t0 + 0.5 * (t1 - t0))) << list(fast);
+  EXPECT_TRUE(has(fast, "velocity", t0, t0 + 0.5 * (t1 - t0)) || has(fast, "acceleration", t0, t0 + 0.5 * (t1 - t0)))
+      << list(fast);
   EXPECT_GT(fast.max_acceleration_ratio, 1.0);
 }
 
@@ -231,7 +240,8 @@ TEST(Validator, BetweenTimedWaypointsItReplaysTheQuintic) {
 TEST(Validator, RejectsAMismatchedGrasp) {
   plan::Plan p = takeout().plan;
   auto& s = segment(p, plan::SegmentKind::Transfer);
-  s.held_by.front().grasp = s.held_by.front().grasp == "aligned_150_regular" ? "aligned_210_regular" : "aligned_150_regular";
+  s.held_by.front().grasp =
+      s.held_by.front().grasp == "aligned_150_regular" ? "aligned_210_regular" : "aligned_150_regular";
   const auto r = check(p);
   EXPECT_FALSE(r.valid());
   EXPECT_TRUE(has(r, "grasp", s.waypoints.front().time, s.waypoints.back().time)) << list(r);
@@ -271,8 +281,10 @@ TEST(Validator, RejectsAPlanForAnotherRobotOrProblem) {
 TEST(Validator, RejectsADeletedSegment) {
   plan::Plan p = takeout().plan;
   std::size_t index = 0;
-  while (index < p.segments.size() && !(p.segments[index].kind == plan::SegmentKind::Transit && index > 0 && p.segments[index].waypoints.size() > 2 &&
-                                        (p.segments[index].waypoints.front().q - p.segments[index].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
+  while (index < p.segments.size() &&
+         !(p.segments[index].kind == plan::SegmentKind::Transit && index > 0 &&
+           p.segments[index].waypoints.size() > 2 &&
+           (p.segments[index].waypoints.front().q - p.segments[index].waypoints.back().q).cwiseAbs().maxCoeff() > 0.3))
     ++index;
   ASSERT_LT(index, p.segments.size()) << "no transit that moves far";
   const double t = p.segments[index + 1].waypoints.front().time;
@@ -320,7 +332,8 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
     const auto& group = model.group(s.arm);
     robot::IkSettings ik;
     ik.time_limit = 0.5;
-    const auto r = robot::solveIkGlobal(model, group, target, robot::groupValues(group, s.waypoints.front().q), ik, &s.waypoints.front().q);
+    const auto r = robot::solveIkGlobal(model, group, target, robot::groupValues(group, s.waypoints.front().q), ik,
+                                        &s.waypoints.front().q);
     if (!r.success()) throw std::runtime_error("no IK there: " + r.reason);
     robot::setGroupValues(group, r.q, s.waypoints[s.waypoints.size() / 2].q);
   };
@@ -341,8 +354,11 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
          s.waypoints[1].q[model.group(s.held_by.front().arm).variables.front()] += 0.2;
        }},
       {"a joint past its limit", "joint_limits",
-       [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints.back().q[model.variableIndex("r_elbow_flex_joint")] = 0.3; }},
-      {"the object let go in mid-air", "drop", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transfer, 1).held_by.clear(); }},
+       [&](plan::Plan& p) {
+         segment(p, plan::SegmentKind::Transit).waypoints.back().q[model.variableIndex("r_elbow_flex_joint")] = 0.3;
+       }},
+      {"the object let go in mid-air", "drop",
+       [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transfer, 1).held_by.clear(); }},
       {"a segment deleted and the times shifted", "seam",
        [&](plan::Plan& p) {
          const std::size_t i = farTransit(p);
@@ -351,9 +367,12 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
          for (std::size_t k = i; k < p.segments.size(); ++k)
            for (auto& w : p.segments[k].waypoints) w.time -= gap;
        }},
-      {"the final pose moved 2 cm", "goal", [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
-      {"a NaN joint value", "format", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
-      {"time going backwards", "teleport", [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
+      {"the final pose moved 2 cm", "goal",
+       [&](plan::Plan& p) { p.segments.back().waypoints.back().object.translation().y() += 0.02; }},
+      {"a NaN joint value", "format",
+       [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].q[0] = std::nan(""); }},
+      {"time going backwards", "teleport",
+       [&](plan::Plan& p) { segment(p, plan::SegmentKind::Transit).waypoints[1].time -= 5.0; }},
       {"an arm waypoint into the table", "collision",
        [&](plan::Plan& p) {
          const bool right = segment(p, plan::SegmentKind::Transit, 1).arm == "right_arm";
@@ -361,12 +380,15 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
                                        Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()))));
        },
        "table"},
-      {"an arm waypoint into the card", "collision", [&](plan::Plan& p) { armInto(p, takeout().problem.scene->referencePose()); }, "card"},
+      {"an arm waypoint into the card", "collision",
+       [&](plan::Plan& p) { armInto(p, takeout().problem.scene->referencePose()); }, "card"},
       {"a segment deleted, the times kept", "seam",
        [&](plan::Plan& p) { p.segments.erase(p.segments.begin() + static_cast<std::ptrdiff_t>(farTransit(p))); }},
       {"two segments swapped", "seam", [&](plan::Plan& p) { std::swap(p.segments[1], p.segments[2]); }},
       {"fingers closed 5 mm off the wire", "squeeze|no_contact",
-       [&](plan::Plan& p) { regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity())); }},
+       [&](plan::Plan& p) {
+         regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()));
+       }},
   };
   // The table of the trust issue's note: what was broken, the kind expected, what was said first.
   std::printf("| broken | expected | first violation of that kind |\n|---|---|---|\n");
@@ -379,12 +401,15 @@ TEST(Validator, BrokenPlansAreRejectedWithTheRightKind) {
     EXPECT_FALSE(r.valid()) << c.what;
     const validation::Violation* first = nullptr;
     for (const auto& v : r.violations)
-      if (first == nullptr && ("|" + c.kind + "|").find("|" + v.kind + "|") != std::string::npos && v.message.find(c.names) != std::string::npos)
+      if (first == nullptr && ("|" + c.kind + "|").find("|" + v.kind + "|") != std::string::npos &&
+          v.message.find(c.names) != std::string::npos)
         first = &v;
-    EXPECT_NE(first, nullptr) << c.what << ": expected a '" << c.kind << "' violation naming '" << c.names << "', got:\n" << list(r);
+    EXPECT_NE(first, nullptr) << c.what << ": expected a '" << c.kind << "' violation naming '" << c.names
+                              << "', got:\n"
+                              << list(r);
     if (first != nullptr)
-      std::printf("| %s | %s | %s at t = %.3f s: %.160s (%zu violations) |\n", c.what.c_str(), c.kind.c_str(), first->kind.c_str(), first->time,
-                  first->message.c_str(), r.violations.size());
+      std::printf("| %s | %s | %s at t = %.3f s: %.160s (%zu violations) |\n", c.what.c_str(), c.kind.c_str(),
+                  first->kind.c_str(), first->time, first->message.c_str(), r.violations.size());
   }
 }
 
@@ -394,8 +419,10 @@ TEST(Validator, APlanGraspThatTouchesNothingIsRejected) {
   plan::Plan p = takeout().plan;
   const auto grasps = manipulation::loadGraspSet(takeout().problem.scene->object.grasps_file);
   const auto hold = segment(p, plan::SegmentKind::Transfer).held_by.front();
-  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
-  const auto [from, to] = regrip(p, "hover", geometry::makePose(Eigen::Vector3d(-0.03, 0, 0), Eigen::Quaterniond::Identity()));
+  const auto g = *std::find_if(grasps.grasps.begin(), grasps.grasps.end(),
+                               [&](const manipulation::Grasp& x) { return x.name == hold.grasp; });
+  const auto [from, to] =
+      regrip(p, "hover", geometry::makePose(Eigen::Vector3d(-0.03, 0, 0), Eigen::Quaterniond::Identity()));
   const auto& hover = p.grasps.back();
   const auto r = check(p);
   EXPECT_TRUE(has(r, "no_contact", from, to)) << list(r);
@@ -420,7 +447,8 @@ TEST(Validator, ViaPosesArePassedInOrder) {
   auto problem = t.problem;
   problem.via = {passed.front(), passed.back()};
   problem.via_labels = {"first", "last"};
-  EXPECT_TRUE(validation::validatePlan(t.plan, problem, t.model).valid()) << list(validation::validatePlan(t.plan, problem, t.model));
+  EXPECT_TRUE(validation::validatePlan(t.plan, problem, t.model).valid())
+      << list(validation::validatePlan(t.plan, problem, t.model));
   problem.via = {passed.back(), passed.front()};
   const auto reversed = validation::validatePlan(t.plan, problem, t.model);
   EXPECT_TRUE(has(reversed, "via")) << list(reversed);
@@ -441,7 +469,8 @@ TEST(Validator, TheRobotStandsOnItsFloorAndItsTorsoStaysPut) {
   const auto up = check(lifted);
   EXPECT_TRUE(has(up, "robot_pose")) << list(up);
   plan::Plan tilted = t.plan;
-  tilted.robot_pose = geometry::makePose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())));
+  tilted.robot_pose =
+      geometry::makePose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())));
   EXPECT_TRUE(has(check(tilted), "robot_pose"));
   plan::Plan moved = t.plan;
   moved.robot_pose = geometry::makePose(Eigen::Vector3d(0.05, 0, 0), Eigen::Quaterniond::Identity());
@@ -468,8 +497,10 @@ TEST(Validator, TheRobotStandsOnItsFloorAndItsTorsoStaysPut) {
 TEST(Validator, ItsOwnKinematicsAgreeWithThePlannersOnEveryLink) {
   for (const std::string name : {"pr2_dual_arm", "panda_dual_arm"}) {
     const auto dir = std::filesystem::path(TANGLE_SOURCE_DIR) / "robots";
-    const auto model = robot::RobotModel::load(dir / (name + ".urdf"), dir / (name + ".srdf"))
-                           ->placedAt(geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0.05), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()))));
+    const auto model =
+        robot::RobotModel::load(dir / (name + ".urdf"), dir / (name + ".srdf"))
+            ->placedAt(geometry::makePose(Eigen::Vector3d(0.3, -0.2, 0.05),
+                                          Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()))));
     std::vector<std::string> names;
     for (const auto& v : model->variables()) names.push_back(v.name);
     validation::UrdfKinematics kdl(model->urdfFile(), names);
@@ -496,8 +527,10 @@ TEST(Validator, ItsOwnKinematicsAgreeWithThePlannersOnEveryLink) {
       std::vector<geometry::Pose> theirs;
       kdl.linkPoses(q, model->rootPose(), order, theirs);
       for (std::size_t l = 0; l < model->links().size(); ++l) {
-        EXPECT_LT((ours.link_poses[l].translation() - theirs[l].translation()).norm(), 1e-9) << name << " " << model->links()[l].name;
-        EXPECT_LT(geometry::rotationAngle(ours.link_poses[l], theirs[l]), 1e-9) << name << " " << model->links()[l].name;
+        EXPECT_LT((ours.link_poses[l].translation() - theirs[l].translation()).norm(), 1e-9)
+            << name << " " << model->links()[l].name;
+        EXPECT_LT(geometry::rotationAngle(ours.link_poses[l], theirs[l]), 1e-9)
+            << name << " " << model->links()[l].name;
       }
     }
   }
@@ -531,7 +564,8 @@ TEST(Validator, ItsOwnMeshesLieOnTheShapes) {
     holes += 0.5 * n * h.radius * h.radius * std::sin(2.0 * M_PI / n);  // the inscribed polygon
   }
   EXPECT_NEAR(top, card.width * card.height - holes, 1e-10);
-  EXPECT_THROW(validation::replayPlateMesh(geometry::CardParams{0.16, 0.08, 0.004, {{{0.0, 0.0}, 0.02}, {{0.03, 0.0}, 0.02}}, 16}, tolerance),
+  EXPECT_THROW(validation::replayPlateMesh(
+                   geometry::CardParams{0.16, 0.08, 0.004, {{{0.0, 0.0}, 0.02}, {{0.03, 0.0}, 0.02}}, 16}, tolerance),
                std::invalid_argument);
 }
 
@@ -558,11 +592,13 @@ TEST(Validator, ItsOwnCollisionAgreesWithThePlanners) {
     Eigen::VectorXd q = model->neutral();
     for (std::size_t i = 0; i < model->variables().size(); ++i) {
       const auto& v = model->variables()[i];
-      q[static_cast<Eigen::Index>(i)] = v.continuous ? 3.0 * u(rng) : v.lower + 0.5 * (u(rng) + 1.0) * (v.upper - v.lower);
+      q[static_cast<Eigen::Index>(i)] =
+          v.continuous ? 3.0 * u(rng) : v.lower + 0.5 * (u(rng) + 1.0) * (v.upper - v.lower);
     }
     // The ring within a few centimetres of the card's holes, turned at random.
     const Eigen::Quaterniond turn = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized());
-    const geometry::Pose ring = card * geometry::makePose(Eigen::Vector3d(0.06 * u(rng), 0.05 * u(rng), 0.03 * u(rng)), turn);
+    const geometry::Pose ring =
+        card * geometry::makePose(Eigen::Vector3d(0.06 * u(rng), 0.05 * u(rng), 0.03 * u(rng)), turn);
     std::vector<geometry::Pose> poses, by_model;
     kdl.linkPoses(q, model->rootPose(), all, poses);
     for (const int k : order) by_model.push_back(poses[static_cast<std::size_t>(k)]);
@@ -577,7 +613,8 @@ TEST(Validator, ItsOwnCollisionAgreesWithThePlanners) {
     object_hits += a && (a->a == problem.scene->object.name || a->b == problem.scene->object.name);
     if (a.has_value() != b.has_value()) {
       ++differ;
-      std::printf("trial %zu: planner %s, validator %s\n", trial, a ? (a->a + "-" + a->b).c_str() : "free", b ? (b->a + "-" + b->b).c_str() : "free");
+      std::printf("trial %zu: planner %s, validator %s\n", trial, a ? (a->a + "-" + a->b).c_str() : "free",
+                  b ? (b->a + "-" + b->b).c_str() : "free");
     }
   }
   EXPECT_GT(robot_hits, 50u) << "the trials cover robot contacts";
@@ -610,7 +647,8 @@ TEST(Validator, GraspsHoldTheirObjectsAndOnesOffTheWireAreRejected) {
 
   // The first hold's grasp moved 5 mm along its closing direction, the object carried with it.
   plan::Plan p = takeout().plan;
-  const auto [from, to] = regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()));
+  const auto [from, to] =
+      regrip(p, "off_the_wire", geometry::makePose(Eigen::Vector3d(0, 0.005, 0), Eigen::Quaterniond::Identity()));
   const auto r = check(p);
   EXPECT_TRUE(has(r, "squeeze", from, to) || has(r, "no_contact", from, to)) << list(r);
 }

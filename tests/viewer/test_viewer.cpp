@@ -34,7 +34,8 @@ std::shared_ptr<const robot::RobotModel> robotModel() {
 std::filesystem::path fakeWebDir(const std::string& script) {
   static const test::TempDir folder("tangle_web");  // this process's own, removed at exit
   const auto dir = folder.path();
-  std::ofstream(dir / "index.html") << "<html><body><p>viewer</p>\n<script src=\"viewer.js\"></script>\n</body></html>\n";
+  std::ofstream(dir / "index.html")
+      << "<html><body><p>viewer</p>\n<script src=\"viewer.js\"></script>\n</body></html>\n";
   std::ofstream(dir / "viewer.js") << script;
   return dir;
 }
@@ -76,11 +77,13 @@ viewer::ServerContext contextFor(const scene::Problem& problem) {
 }  // namespace
 
 TEST(ViewerData, PosesAreSevenFiniteNumbersWithAUnitQuaternion) {
-  const geometry::Pose p = geometry::makePose({0.1, -0.2, 1.3}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
+  const geometry::Pose p =
+      geometry::makePose({0.1, -0.2, 1.3}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
   const auto back = viewer::poseFromJson(viewer::poseJson(p), "pose");
   EXPECT_LT((back.translation() - p.translation()).norm(), 1e-5);
   EXPECT_LT(Eigen::AngleAxisd(back.rotation().transpose() * p.rotation()).angle(), 1e-4);
-  for (const char* bad : {R"([1, 2, 3])", R"("pose")", R"([0, 0, 0, 1, 0, 0, "x"])", R"([0, 0, 0, 2, 0, 0, 0])", R"([0, 0, 1e999, 1, 0, 0, 0])"}) {
+  for (const char* bad : {R"([1, 2, 3])", R"("pose")", R"([0, 0, 0, 1, 0, 0, "x"])", R"([0, 0, 0, 2, 0, 0, 0])",
+                          R"([0, 0, 1e999, 1, 0, 0, 0])"}) {
     const json j = json::parse(bad, nullptr, false);
     EXPECT_THROW(viewer::poseFromJson(j, "start"), std::invalid_argument) << bad;
   }
@@ -219,7 +222,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
     auto other_port = bare.Get("/api/scene", {{"Host", "127.0.0.1:1"}});
     ASSERT_TRUE(other_port);
     EXPECT_EQ(other_port->status, 403);
-    auto origin = bare.Post("/api/save", {{"Origin", "http://evil.example"}, {"X-Tangle-Token", server.token()}}, "{}", "application/json");
+    auto origin = bare.Post("/api/save", {{"Origin", "http://evil.example"}, {"X-Tangle-Token", server.token()}}, "{}",
+                            "application/json");
     ASSERT_TRUE(origin);
     EXPECT_EQ(origin->status, 403);
     auto same_origin = bare.Get("/api/scene", {{"Origin", "http://127.0.0.1:" + std::to_string(server.port())}});
@@ -237,8 +241,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
     auto ranges = bare.Get("/", {{"Range", "bytes=0-,0-,0-,0-"}});
     ASSERT_TRUE(ranges);
     EXPECT_EQ(ranges->status, 416);
-    auto chunked = bare.Post("/api/check", {{"X-Tangle-Token", server.token()}, {"Transfer-Encoding", "chunked"}}, "5\r\n{}   \r\n0\r\n\r\n",
-                             "application/json");
+    auto chunked = bare.Post("/api/check", {{"X-Tangle-Token", server.token()}, {"Transfer-Encoding", "chunked"}},
+                             "5\r\n{}   \r\n0\r\n\r\n", "application/json");
     if (chunked) {  // else the connection was closed: also a refusal
       EXPECT_EQ(chunked->status, 411);
     }
@@ -295,8 +299,9 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   while (limited < variables.size() && variables[limited]["upper"].is_null()) ++limited;
   ASSERT_LT(limited, variables.size());
   far_q[limited] = variables[limited]["upper"].get<double>() + 1.0;
-  for (const auto& [body, status] : {std::pair{json{{"q", short_q}}.dump(), 400}, std::pair{json{{"q", far_q}}.dump(), 422},
-                                     std::pair{std::string(R"({"q": "all"})"), 400}, std::pair{R"({"q": [)" + std::string("1e999") + "]}", 400}}) {
+  for (const auto& [body, status] :
+       {std::pair{json{{"q", short_q}}.dump(), 400}, std::pair{json{{"q", far_q}}.dump(), 422},
+        std::pair{std::string(R"({"q": "all"})"), 400}, std::pair{R"({"q": [)" + std::string("1e999") + "]}", 400}}) {
     auto r = client.Post("/api/fk", body, "application/json");
     ASSERT_TRUE(r) << body;
     EXPECT_EQ(r->status, status) << body << " -> " << r->body;
@@ -308,7 +313,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   auto nothing = client.Post("/api/roadmap/undo", "{}", "application/json");
   ASSERT_TRUE(nothing);
   EXPECT_EQ(nothing->status, 409) << nothing->body;
-  for (const std::string& body : {json{{"vertex", before}}.dump(), std::string(R"({"vertex": -1})"), std::string(R"({"vertex": "a"})"), std::string("{}")}) {
+  for (const std::string& body : {json{{"vertex", before}}.dump(), std::string(R"({"vertex": -1})"),
+                                  std::string(R"({"vertex": "a"})"), std::string("{}")}) {
     auto r = client.Post("/api/roadmap/delete", body, "application/json");
     ASSERT_TRUE(r) << body;
     EXPECT_GE(r->status, 400) << body;
@@ -335,7 +341,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   auto saved = client.Post("/api/save", "{}", "application/json");
   ASSERT_TRUE(saved);
   EXPECT_EQ(saved->status, 200) << saved->body;
-  EXPECT_EQ(object_planning::loadRoadmap(settings.roadmap_file).vertices().size(), json::parse(saved->body)["vertices"].get<std::size_t>());
+  EXPECT_EQ(object_planning::loadRoadmap(settings.roadmap_file).vertices().size(),
+            json::parse(saved->body)["vertices"].get<std::size_t>());
 
   // 1,000 bad requests from 8 clients at once while another asks good questions: every bad one
   // gets a 4xx, every good one a 200.
@@ -358,7 +365,8 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
     c.set_default_headers(with_token);
     while (flooding) {
       ++good_asked;
-      if (auto r = c.Post("/api/check", R"({"pose": )" + hooked + "}", "application/json"); r && r->status == 200) ++good_200;
+      if (auto r = c.Post("/api/check", R"({"pose": )" + hooked + "}", "application/json"); r && r->status == 200)
+        ++good_200;
     }
   });
   for (auto& c : clients) c.join();
@@ -405,18 +413,23 @@ TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
       c.set_read_timeout(1800, 0);
       c.set_default_headers(with_token);
       auto r = c.Post("/api/plan", R"({"problem": "change_hole", "seed": 1})", "application/json");
-      if (r && r->status == 200 && json::parse(r->body)["status"] == "success") ++planned;
-      else if (r && r->status == 503) ++busy;
-      else ++other;
+      if (r && r->status == 200 && json::parse(r->body)["status"] == "success")
+        ++planned;
+      else if (r && r->status == 503)
+        ++busy;
+      else
+        ++other;
     });
   // Meanwhile the scene and a collision check are answered, before the plans are done.
   int scene_status = 0, check_status = 0, planned_before = -1;
   {
-    while (busy.load() == 0 && planned.load() + other.load() < kPlans) std::this_thread::yield();  // the queue is full now
+    while (busy.load() == 0 && planned.load() + other.load() < kPlans)
+      std::this_thread::yield();  // the queue is full now
     httplib::Client c("127.0.0.1", server.port());
     c.set_default_headers(with_token);
     auto scene_answer = c.Get("/api/scene");
-    auto check = c.Post("/api/check", R"({"pose": )" + viewer::poseJson(problem.start).dump() + "}", "application/json");
+    auto check =
+        c.Post("/api/check", R"({"pose": )" + viewer::poseJson(problem.start).dump() + "}", "application/json");
     planned_before = planned.load();
     scene_status = scene_answer ? scene_answer->status : -1;
     check_status = check ? check->status : -1;

@@ -19,13 +19,20 @@ namespace ob = ompl::base;
 
 const char* toString(ArmPlanStatus status) {
   switch (status) {
-    case ArmPlanStatus::Success: return "success";
-    case ArmPlanStatus::InvalidStart: return "invalid_start";
-    case ArmPlanStatus::InvalidGoal: return "invalid_goal";
-    case ArmPlanStatus::NoPath: return "no_path";
-    case ArmPlanStatus::Timeout: return "timeout";
-    case ArmPlanStatus::IkFailed: return "ik_failed";
-    case ArmPlanStatus::Jump: return "jump";
+    case ArmPlanStatus::Success:
+      return "success";
+    case ArmPlanStatus::InvalidStart:
+      return "invalid_start";
+    case ArmPlanStatus::InvalidGoal:
+      return "invalid_goal";
+    case ArmPlanStatus::NoPath:
+      return "no_path";
+    case ArmPlanStatus::Timeout:
+      return "timeout";
+    case ArmPlanStatus::IkFailed:
+      return "ik_failed";
+    case ArmPlanStatus::Jump:
+      return "jump";
   }
   return "unknown";
 }
@@ -46,7 +53,8 @@ void toState(const Eigen::VectorXd& q, ob::State* s) {
 
 class Validity final : public ob::StateValidityChecker {
  public:
-  Validity(const ob::SpaceInformationPtr& si, ArmPlanner& p, Eigen::Index n) : ob::StateValidityChecker(si), p_(p), n_(n) {}
+  Validity(const ob::SpaceInformationPtr& si, ArmPlanner& p, Eigen::Index n)
+      : ob::StateValidityChecker(si), p_(p), n_(n) {}
   bool isValid(const ob::State* s) const override { return p_.isValid(fromState(s, n_)); }
 
  private:
@@ -130,7 +138,9 @@ std::string ArmPlanner::contactAt(const Eigen::VectorXd& values) {
   return c ? c->a + " with " + c->b : "";
 }
 
-bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return checkMotion(a, b, settings_.resolution); }
+bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return checkMotion(a, b, settings_.resolution);
+}
 
 bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resolution) {
   double travel = 0;  // a bound on how far any arm point moves
@@ -142,18 +152,21 @@ bool ArmPlanner::checkMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
   robot::setGroupValues(group_, a, full_);
   if (!collision_.model().withinLimits(full_)) {
     Eigen::VectorXd q(a.size());
-    return collision::checkDiscretized(steps, [&](double t) {
-      q = a + t * (b - a);
-      return !isValid(q);
-    }).valid;
+    return collision::checkDiscretized(steps,
+                                       [&](double t) {
+                                         q = a + t * (b - a);
+                                         return !isValid(q);
+                                       })
+        .valid;
   }
   // The states every `resolution` of travel, the stretches far from everything skipped whole.
   motion_q_.resize(a.size());
-  return collision_.statesFree(steps, travel / static_cast<double>(steps), [&](std::size_t s) -> const Eigen::VectorXd& {
-    motion_q_ = a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a);
-    robot::setGroupValues(group_, motion_q_, full_);
-    return full_;
-  });
+  return collision_.statesFree(steps, travel / static_cast<double>(steps),
+                               [&](std::size_t s) -> const Eigen::VectorXd& {
+                                 motion_q_ = a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a);
+                                 robot::setGroupValues(group_, motion_q_, full_);
+                                 return full_;
+                               });
 }
 
 ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) {
@@ -176,7 +189,8 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
   };
   // The straight motion first, checked once at the finer of the two resolutions: a path of
   // one motion needs no other check.
-  const double finest = settings_.certify_resolution > 0 ? std::min(settings_.resolution, settings_.certify_resolution) : settings_.resolution;
+  const double finest = settings_.certify_resolution > 0 ? std::min(settings_.resolution, settings_.certify_resolution)
+                                                         : settings_.resolution;
   if (checkMotion(start, goal, finest)) {
     r.path = {start, goal};
   } else {
@@ -202,16 +216,21 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
     // is a safety net (and the search's deadline). RRTConnect asks the condition once an iteration.
     std::size_t iterations = 0;
     const double budget = std::max(0.0, settings_.time_limit - elapsed());
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(budget));
+    const auto deadline =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(budget));
     const ob::PlannerTerminationCondition ptc([&] {
-      return (settings_.max_iterations > 0 && ++iterations > settings_.max_iterations) || std::chrono::steady_clock::now() > deadline;
+      return (settings_.max_iterations > 0 && ++iterations > settings_.max_iterations) ||
+             std::chrono::steady_clock::now() > deadline;
     });
     const ob::PlannerStatus status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION)
-      return fail(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? ArmPlanStatus::Timeout
-                                                                                                             : ArmPlanStatus::NoPath,
-                  group_.name + ": " + settings_.planner + " found no path in " + std::to_string(std::min(iterations, settings_.max_iterations)) +
-                      " iterations, " + std::to_string(elapsed()) + " s (" + status.asString() + ")");
+      return fail(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
+                      ? ArmPlanStatus::Timeout
+                      : ArmPlanStatus::NoPath,
+                  group_.name + ": " + settings_.planner + " found no path in " +
+                      std::to_string(std::min(iterations, settings_.max_iterations)) + " iterations, " +
+                      std::to_string(elapsed()) + " s (" + status.asString() + ")");
     auto& path = *pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     const auto ts = std::chrono::steady_clock::now();
     if (settings_.simplify && std::chrono::steady_clock::now() < deadline) {  // out of time: the path as found
@@ -222,7 +241,8 @@ ArmPlanResult ArmPlanner::plan(const Eigen::VectorXd& start, const Eigen::Vector
     r.simplify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.path.push_back(fromState(path.getState(i), start.size()));
     if (!certified(r.path))
-      return fail(ArmPlanStatus::NoPath, group_.name + ": the path grazes an obstacle between its checked states (certified at " +
+      return fail(ArmPlanStatus::NoPath, group_.name +
+                                             ": the path grazes an obstacle between its checked states (certified at " +
                                              std::to_string(settings_.certify_resolution * 1000) + " mm)");
   }
   r.status = ArmPlanStatus::Success;

@@ -1,7 +1,5 @@
 #include "tangle/benchmark/PlanBenchmark.h"
 
-#include "tangle/scene/ProblemCatalog.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tangle/scene/ProblemCatalog.h"
 #include "tangle/validation/PlanValidator.h"
 
 #ifndef TANGLE_BUILD_TYPE
@@ -63,7 +62,8 @@ std::vector<Summary> summarize(const std::vector<RunRecord>& runs) {
   std::vector<Summary> out;
   std::vector<std::vector<const RunRecord*>> groups;
   for (const auto& r : runs) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const Summary& s) { return s.problem == r.problem && s.strategy == r.strategy; });
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const Summary& s) { return s.problem == r.problem && s.strategy == r.strategy; });
     if (it == out.end()) {
       out.push_back({});
       out.back().problem = r.problem;
@@ -94,7 +94,9 @@ std::vector<Summary> summarize(const std::vector<RunRecord>& runs) {
       }
     }
     const double n = static_cast<double>(std::max<std::size_t>(1, s.runs));
-    for (double* x : {&s.object_s, &s.following_s, &s.arm_planning_s, &s.validation_s, &s.arm_planner_calls, &s.ik_calls, &s.backtracks}) *x /= n;
+    for (double* x : {&s.object_s, &s.following_s, &s.arm_planning_s, &s.validation_s, &s.arm_planner_calls,
+                      &s.ik_calls, &s.backtracks})
+      *x /= n;
     s.time_s = statsOf(times);
     s.grasps = statsOf(grasps);
     s.grasp_switches = statsOf(switches);
@@ -121,9 +123,9 @@ Machine thisMachine() {
   return m;
 }
 
-RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const manipulation::GraspSet& grasps,
-                  std::shared_ptr<const object_planning::Roadmap> roadmap, manipulation::Strategy strategy, std::uint32_t seed,
-                  const manipulation::ManipulationSettings& base) {
+RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                  const manipulation::GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap,
+                  manipulation::Strategy strategy, std::uint32_t seed, const manipulation::ManipulationSettings& base) {
   manipulation::ManipulationSettings settings = base;
   settings.search.strategy = strategy;
   settings.seed = seed;
@@ -170,17 +172,37 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
 
 namespace {
 
-nlohmann::json statsJson(const Stats& s) { return {{"mean", s.mean}, {"std", s.std}, {"median", s.median}, {"min", s.min}, {"max", s.max}}; }
+nlohmann::json statsJson(const Stats& s) {
+  return {{"mean", s.mean}, {"std", s.std}, {"median", s.median}, {"min", s.min}, {"max", s.max}};
+}
 
 }  // namespace
 
 nlohmann::json runJson(const RunRecord& r) {
-  return {{"problem", r.problem}, {"scene", r.scene}, {"strategy", r.strategy}, {"seed", r.seed}, {"success", r.success}, {"valid", r.valid},
-          {"reason", r.reason}, {"time_s", r.time_s}, {"grasps", r.grasps}, {"grasp_switches", r.grasp_switches},
-          {"backtracks", r.backtracks}, {"arm_planner_calls", r.arm_planner_calls}, {"ik_calls", r.ik_calls}, {"threads", r.threads},
-          {"breakdown_s", {{"object", r.object_s}, {"following", r.following_s}, {"arm_planning", r.arm_planning_s}, {"validation", r.validation_s}}},
-          {"motion", {{"execution_s", r.execution_s}, {"stopping_segments", r.stopping_segments}, {"max_velocity_ratio", r.max_velocity_ratio},
-                      {"max_acceleration_ratio", r.max_acceleration_ratio}}}};
+  return {{"problem", r.problem},
+          {"scene", r.scene},
+          {"strategy", r.strategy},
+          {"seed", r.seed},
+          {"success", r.success},
+          {"valid", r.valid},
+          {"reason", r.reason},
+          {"time_s", r.time_s},
+          {"grasps", r.grasps},
+          {"grasp_switches", r.grasp_switches},
+          {"backtracks", r.backtracks},
+          {"arm_planner_calls", r.arm_planner_calls},
+          {"ik_calls", r.ik_calls},
+          {"threads", r.threads},
+          {"breakdown_s",
+           {{"object", r.object_s},
+            {"following", r.following_s},
+            {"arm_planning", r.arm_planning_s},
+            {"validation", r.validation_s}}},
+          {"motion",
+           {{"execution_s", r.execution_s},
+            {"stopping_segments", r.stopping_segments},
+            {"max_velocity_ratio", r.max_velocity_ratio},
+            {"max_acceleration_ratio", r.max_acceleration_ratio}}}};
 }
 
 RunRecord runFromJson(const nlohmann::json& j) {
@@ -214,27 +236,38 @@ RunRecord runFromJson(const nlohmann::json& j) {
   return r;
 }
 
-nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries, const std::vector<RunRecord>& runs) {
+nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries,
+                      const std::vector<RunRecord>& runs) {
   nlohmann::json j;
   j["format"] = "tangle-bench";
   j["version"] = 1;
-  j["machine"] = {{"cpu", machine.cpu}, {"cores", machine.cores}, {"build_type", machine.build_type}, {"date", machine.date},
+  j["machine"] = {{"cpu", machine.cpu},
+                  {"cores", machine.cores},
+                  {"build_type", machine.build_type},
+                  {"date", machine.date},
                   {"tangle", machine.version}};
   auto& results = j["results"] = nlohmann::json::array();
   for (const auto& s : summaries) {
-    nlohmann::json r = {{"problem", s.problem},
-                        {"strategy", s.strategy},
-                        {"runs", s.runs},
-                        {"successes", s.successes},
-                        {"valid", s.valid},
-                        {"time_s", statsJson(s.time_s)},
-                        {"grasps", {{"mean", s.grasps.mean}, {"max", s.grasps.max}}},
-                        {"grasp_switches", {{"mean", s.grasp_switches.mean}, {"max", s.grasp_switches.max}}},
-                        {"breakdown_s",
-                         {{"object", s.object_s}, {"following", s.following_s}, {"arm_planning", s.arm_planning_s}, {"validation", s.validation_s}}},
-                        {"counts", {{"arm_planner_calls", s.arm_planner_calls}, {"ik_calls", s.ik_calls}, {"backtracks", s.backtracks}}}};
+    nlohmann::json r = {
+        {"problem", s.problem},
+        {"strategy", s.strategy},
+        {"runs", s.runs},
+        {"successes", s.successes},
+        {"valid", s.valid},
+        {"time_s", statsJson(s.time_s)},
+        {"grasps", {{"mean", s.grasps.mean}, {"max", s.grasps.max}}},
+        {"grasp_switches", {{"mean", s.grasp_switches.mean}, {"max", s.grasp_switches.max}}},
+        {"breakdown_s",
+         {{"object", s.object_s},
+          {"following", s.following_s},
+          {"arm_planning", s.arm_planning_s},
+          {"validation", s.validation_s}}},
+        {"counts",
+         {{"arm_planner_calls", s.arm_planner_calls}, {"ik_calls", s.ik_calls}, {"backtracks", s.backtracks}}}};
     if (const auto p = paperRow(s.problem))
-      r["paper"] = {{"time_mean_s", p->time_mean_s}, {"time_std_s", p->time_std_s}, {"grasps", p->grasps},
+      r["paper"] = {{"time_mean_s", p->time_mean_s},
+                    {"time_std_s", p->time_std_s},
+                    {"grasps", p->grasps},
                     {"speedup", s.time_s.mean > 0 ? p->time_mean_s / s.time_s.mean : 0.0}};
     results.push_back(std::move(r));
   }
@@ -245,14 +278,16 @@ nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summar
 
 std::string toCsv(const std::vector<RunRecord>& runs) {
   std::ostringstream o;
-  o << "problem,scene,strategy,seed,success,valid,time_s,object_s,following_s,arm_planning_s,validation_s,grasps,grasp_switches,backtracks,"
+  o << "problem,scene,strategy,seed,success,valid,time_s,object_s,following_s,arm_planning_s,validation_s,grasps,grasp_"
+       "switches,backtracks,"
        "arm_planner_calls,ik_calls,reason\n";
   for (const auto& r : runs) {
     std::string reason = r.reason;
     std::replace(reason.begin(), reason.end(), '"', '\'');
-    o << r.problem << ',' << r.scene << ',' << r.strategy << ',' << r.seed << ',' << r.success << ',' << r.valid << ',' << r.time_s << ',' << r.object_s << ','
-      << r.following_s << ',' << r.arm_planning_s << ',' << r.validation_s << ',' << r.grasps << ',' << r.grasp_switches << ','
-      << r.backtracks << ',' << r.arm_planner_calls << ',' << r.ik_calls << ",\"" << reason << "\"\n";
+    o << r.problem << ',' << r.scene << ',' << r.strategy << ',' << r.seed << ',' << r.success << ',' << r.valid << ','
+      << r.time_s << ',' << r.object_s << ',' << r.following_s << ',' << r.arm_planning_s << ',' << r.validation_s
+      << ',' << r.grasps << ',' << r.grasp_switches << ',' << r.backtracks << ',' << r.arm_planner_calls << ','
+      << r.ik_calls << ",\"" << reason << "\"\n";
   }
   return o.str();
 }
@@ -260,19 +295,22 @@ std::string toCsv(const std::vector<RunRecord>& runs) {
 std::string table(const Machine& machine, const std::vector<Summary>& summaries) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "machine: %s, %u cores; build %s; tangle %s; %s\n", machine.cpu.c_str(), machine.cores,
-                machine.build_type.c_str(), machine.version.c_str(), machine.date.c_str());
+  std::snprintf(line, sizeof line, "machine: %s, %u cores; build %s; tangle %s; %s\n", machine.cpu.c_str(),
+                machine.cores, machine.build_type.c_str(), machine.version.c_str(), machine.date.c_str());
   o << line;
-  o << "                          ------------------- tangle -------------------   ----- reference (paper, Table I) -----\n";
-  std::snprintf(line, sizeof line, "%-14s %-7s %7s %8s %7s %8s %7s %8s   %8s %7s %11s %7s\n", "problem", "strategy", "success", "mean s", "std s",
-                "median s", "grasps", "switches", "mean s", "std s", "grasp count", "ratio");
+  o << "                          ------------------- tangle -------------------   ----- reference (paper, Table I) "
+       "-----\n";
+  std::snprintf(line, sizeof line, "%-14s %-7s %7s %8s %7s %8s %7s %8s   %8s %7s %11s %7s\n", "problem", "strategy",
+                "success", "mean s", "std s", "median s", "grasps", "switches", "mean s", "std s", "grasp count",
+                "ratio");
   o << line;
   for (const auto& s : summaries) {
     const auto p = paperRow(s.problem);
     char success[32];
     std::snprintf(success, sizeof success, "%zu/%zu", s.valid, s.runs);
-    std::snprintf(line, sizeof line, "%-14s %-7s %7s %8.2f %7.2f %8.2f %7.2f %8.2f   ", s.problem.c_str(), s.strategy.c_str(), success,
-                  s.time_s.mean, s.time_s.std, s.time_s.median, s.grasps.mean, s.grasp_switches.mean);
+    std::snprintf(line, sizeof line, "%-14s %-7s %7s %8.2f %7.2f %8.2f %7.2f %8.2f   ", s.problem.c_str(),
+                  s.strategy.c_str(), success, s.time_s.mean, s.time_s.std, s.time_s.median, s.grasps.mean,
+                  s.grasp_switches.mean);
     o << line;
     if (p)
       std::snprintf(line, sizeof line, "%8.1f %7.1f %11.0f %6.0fx\n", p->time_mean_s, p->time_std_s, p->grasps,
@@ -281,17 +319,21 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
       std::snprintf(line, sizeof line, "%8s %7s %11s %7s\n", "-", "-", "-", "-");
     o << line;
   }
-  o << "grasps: grasps used, the first included; switches: handovers and put-downs. The paper's column is headed \"Avg grasp count\" and its\n"
-       "caption says \"number of grasp switches\"; it does not say which it counts. The ratio (reference mean / our mean) mixes\n"
-       "hardware, implementation and collision models (a 2013 MoveIt stack against ours); like with like is lazy against\n"
+  o << "grasps: grasps used, the first included; switches: handovers and put-downs. The paper's column is headed \"Avg "
+       "grasp count\" and its\n"
+       "caption says \"number of grasp switches\"; it does not say which it counts. The ratio (reference mean / our "
+       "mean) mixes\n"
+       "hardware, implementation and collision models (a 2013 MoveIt stack against ours); like with like is lazy "
+       "against\n"
        "paper strategy in this run.\n";
   o << "\nwhere the time goes (means per run, seconds; calls per run)\n";
-  std::snprintf(line, sizeof line, "%-14s %-7s %8s %10s %9s %11s %10s %9s %10s\n", "problem", "strategy", "object", "following", "arm plan",
-                "validation", "arm calls", "IK calls", "backtracks");
+  std::snprintf(line, sizeof line, "%-14s %-7s %8s %10s %9s %11s %10s %9s %10s\n", "problem", "strategy", "object",
+                "following", "arm plan", "validation", "arm calls", "IK calls", "backtracks");
   o << line;
   for (const auto& s : summaries) {
-    std::snprintf(line, sizeof line, "%-14s %-7s %8.3f %10.3f %9.3f %11.3f %10.1f %9.0f %10.1f\n", s.problem.c_str(), s.strategy.c_str(),
-                  s.object_s, s.following_s, s.arm_planning_s, s.validation_s, s.arm_planner_calls, s.ik_calls, s.backtracks);
+    std::snprintf(line, sizeof line, "%-14s %-7s %8.3f %10.3f %9.3f %11.3f %10.1f %9.0f %10.1f\n", s.problem.c_str(),
+                  s.strategy.c_str(), s.object_s, s.following_s, s.arm_planning_s, s.validation_s, s.arm_planner_calls,
+                  s.ik_calls, s.backtracks);
     o << line;
   }
   return o.str();
@@ -304,7 +346,8 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
   std::vector<std::string> problems, strategies;
   for (const auto& s : summaries) {
     if (std::find(problems.begin(), problems.end(), s.problem) == problems.end()) problems.push_back(s.problem);
-    if (std::find(strategies.begin(), strategies.end(), s.strategy) == strategies.end()) strategies.push_back(s.strategy);
+    if (std::find(strategies.begin(), strategies.end(), s.strategy) == strategies.end())
+      strategies.push_back(s.strategy);
   }
   const char* colours[] = {"#3b7dd8", "#e08a1e", "#4caf50", "#9c27b0"};
   auto ylog = [&](double t) {
@@ -313,11 +356,13 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
     return bottom - (v - lo) / (hi - lo) * (bottom - top);
   };
   std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='12'>\n";
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'>\n";
   o << "<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='" << left << "' y='22' font-size='15'>tangle bench: planning time per problem (log scale) and grasps used</text>\n";
-  o << "<text x='" << left << "' y='40' fill='#555'>" << machine.cpu << ", " << machine.cores << " cores, " << machine.build_type << ", "
-    << machine.date << "; red diamonds: the paper's Table I</text>\n";
+  o << "<text x='" << left
+    << "' y='22' font-size='15'>tangle bench: planning time per problem (log scale) and grasps used</text>\n";
+  o << "<text x='" << left << "' y='40' fill='#555'>" << machine.cpu << ", " << machine.cores << " cores, "
+    << machine.build_type << ", " << machine.date << "; red diamonds: the paper's Table I</text>\n";
   for (const char* t : {"0.01", "0.1", "1", "10", "100", "1000"}) {
     const double y = ylog(std::stod(t));
     o << "<line x1='" << left << "' x2='" << mid << "' y1='" << y << "' y2='" << y << "' stroke='#ddd'/>\n";
@@ -327,7 +372,8 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
   const double box = slot / static_cast<double>(strategies.size() + 1) * 0.7;
   for (std::size_t p = 0; p < problems.size(); ++p) {
     const double x0 = left + slot * static_cast<double>(p);
-    o << "<text x='" << x0 + slot / 2 << "' y='" << bottom + 18 << "' text-anchor='middle'>" << problems[p] << "</text>\n";
+    o << "<text x='" << x0 + slot / 2 << "' y='" << bottom + 18 << "' text-anchor='middle'>" << problems[p]
+      << "</text>\n";
     for (std::size_t k = 0; k < strategies.size(); ++k) {
       std::vector<double> t;
       for (const auto& r : runs)
@@ -341,52 +387,60 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
       };
       const double cx = x0 + slot * static_cast<double>(k + 1) / static_cast<double>(strategies.size() + 1);
       const char* c = colours[k % 4];
-      o << "<line x1='" << cx << "' x2='" << cx << "' y1='" << ylog(t.front()) << "' y2='" << ylog(t.back()) << "' stroke='" << c << "'/>\n";
+      o << "<line x1='" << cx << "' x2='" << cx << "' y1='" << ylog(t.front()) << "' y2='" << ylog(t.back())
+        << "' stroke='" << c << "'/>\n";
       o << "<rect x='" << cx - box / 2 << "' y='" << ylog(q(0.75)) << "' width='" << box << "' height='"
-        << std::max(1.0, ylog(q(0.25)) - ylog(q(0.75))) << "' fill='" << c << "' fill-opacity='0.35' stroke='" << c << "'/>\n";
-      o << "<line x1='" << cx - box / 2 << "' x2='" << cx + box / 2 << "' y1='" << ylog(q(0.5)) << "' y2='" << ylog(q(0.5)) << "' stroke='" << c
-        << "' stroke-width='2'/>\n";
+        << std::max(1.0, ylog(q(0.25)) - ylog(q(0.75))) << "' fill='" << c << "' fill-opacity='0.35' stroke='" << c
+        << "'/>\n";
+      o << "<line x1='" << cx - box / 2 << "' x2='" << cx + box / 2 << "' y1='" << ylog(q(0.5)) << "' y2='"
+        << ylog(q(0.5)) << "' stroke='" << c << "' stroke-width='2'/>\n";
     }
     if (const auto row = paperRow(problems[p])) {
       const double y = ylog(row->time_mean_s), cx = x0 + slot / 2;
-      o << "<path d='M" << cx << ' ' << y - 6 << " L" << cx + 6 << ' ' << y << " L" << cx << ' ' << y + 6 << " L" << cx - 6 << ' ' << y
-        << " Z' fill='#d32f2f'/>\n";
+      o << "<path d='M" << cx << ' ' << y - 6 << " L" << cx + 6 << ' ' << y << " L" << cx << ' ' << y + 6 << " L"
+        << cx - 6 << ' ' << y << " Z' fill='#d32f2f'/>\n";
     }
   }
   // Grasps: mean bar and max tick per problem and strategy; the paper's count as a diamond.
   double gmax = 1;
-  for (const auto& s : summaries) gmax = std::max({gmax, s.grasps.max, paperRow(s.problem) ? paperRow(s.problem)->grasps : 0.0});
+  for (const auto& s : summaries)
+    gmax = std::max({gmax, s.grasps.max, paperRow(s.problem) ? paperRow(s.problem)->grasps : 0.0});
   gmax = std::ceil(gmax / 5.0) * 5.0;
   auto yg = [&](double g) { return bottom - g / gmax * (bottom - top); };
   for (double g = 0; g <= gmax + 1e-9; g += 5) {
-    o << "<line x1='" << right_left << "' x2='" << right_right << "' y1='" << yg(g) << "' y2='" << yg(g) << "' stroke='#ddd'/>\n";
-    o << "<text x='" << right_left - 6 << "' y='" << yg(g) + 4 << "' text-anchor='end'>" << static_cast<int>(g) << "</text>\n";
+    o << "<line x1='" << right_left << "' x2='" << right_right << "' y1='" << yg(g) << "' y2='" << yg(g)
+      << "' stroke='#ddd'/>\n";
+    o << "<text x='" << right_left - 6 << "' y='" << yg(g) + 4 << "' text-anchor='end'>" << static_cast<int>(g)
+      << "</text>\n";
   }
-  o << "<text x='" << (right_left + right_right) / 2 << "' y='" << top - 6 << "' text-anchor='middle'>grasps used (mean, max)</text>\n";
+  o << "<text x='" << (right_left + right_right) / 2 << "' y='" << top - 6
+    << "' text-anchor='middle'>grasps used (mean, max)</text>\n";
   const double gslot = (right_right - right_left) / static_cast<double>(std::max<std::size_t>(1, problems.size()));
   const double bar = gslot / static_cast<double>(strategies.size() + 1) * 0.7;
   for (std::size_t p = 0; p < problems.size(); ++p) {
     const double x0 = right_left + gslot * static_cast<double>(p);
-    o << "<text x='" << x0 + gslot / 2 << "' y='" << bottom + 18 << "' text-anchor='middle' font-size='10'>" << problems[p] << "</text>\n";
+    o << "<text x='" << x0 + gslot / 2 << "' y='" << bottom + 18 << "' text-anchor='middle' font-size='10'>"
+      << problems[p] << "</text>\n";
     for (std::size_t k = 0; k < strategies.size(); ++k)
       for (const auto& s : summaries)
         if (s.problem == problems[p] && s.strategy == strategies[k]) {
           const double cx = x0 + gslot * static_cast<double>(k + 1) / static_cast<double>(strategies.size() + 1);
           const char* c = colours[k % 4];
-          o << "<rect x='" << cx - bar / 2 << "' y='" << yg(s.grasps.mean) << "' width='" << bar << "' height='" << bottom - yg(s.grasps.mean)
-            << "' fill='" << c << "' fill-opacity='0.6'/>\n";
-          o << "<line x1='" << cx - bar / 2 << "' x2='" << cx + bar / 2 << "' y1='" << yg(s.grasps.max) << "' y2='" << yg(s.grasps.max)
-            << "' stroke='" << c << "' stroke-width='2'/>\n";
+          o << "<rect x='" << cx - bar / 2 << "' y='" << yg(s.grasps.mean) << "' width='" << bar << "' height='"
+            << bottom - yg(s.grasps.mean) << "' fill='" << c << "' fill-opacity='0.6'/>\n";
+          o << "<line x1='" << cx - bar / 2 << "' x2='" << cx + bar / 2 << "' y1='" << yg(s.grasps.max) << "' y2='"
+            << yg(s.grasps.max) << "' stroke='" << c << "' stroke-width='2'/>\n";
         }
     if (const auto row = paperRow(problems[p])) {
       const double y = yg(row->grasps), cx = x0 + gslot / 2;
-      o << "<path d='M" << cx << ' ' << y - 5 << " L" << cx + 5 << ' ' << y << " L" << cx << ' ' << y + 5 << " L" << cx - 5 << ' ' << y
-        << " Z' fill='#d32f2f'/>\n";
+      o << "<path d='M" << cx << ' ' << y - 5 << " L" << cx + 5 << ' ' << y << " L" << cx << ' ' << y + 5 << " L"
+        << cx - 5 << ' ' << y << " Z' fill='#d32f2f'/>\n";
     }
   }
   for (std::size_t k = 0; k < strategies.size(); ++k) {
     const double x = left + 120.0 * static_cast<double>(k);
-    o << "<rect x='" << x << "' y='" << H - 40 << "' width='14' height='14' fill='" << colours[k % 4] << "' fill-opacity='0.6'/>\n";
+    o << "<rect x='" << x << "' y='" << H - 40 << "' width='14' height='14' fill='" << colours[k % 4]
+      << "' fill-opacity='0.6'/>\n";
     o << "<text x='" << x + 20 << "' y='" << H - 28 << "'>" << strategies[k] << "</text>\n";
   }
   o << "</svg>\n";
@@ -396,8 +450,12 @@ std::string svgPlot(const Machine& machine, const std::vector<RunRecord>& runs, 
 nlohmann::json objectJson(const std::vector<ObjectRecord>& records) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : records)
-    out.push_back({{"problem", r.problem}, {"planner", r.planner}, {"runs", r.runs}, {"solved", r.solved},
-                   {"time_s", {{"median", r.median_s}, {"median_solved", r.median_solved_s}}}, {"time_limit_s", r.time_limit_s}});
+    out.push_back({{"problem", r.problem},
+                   {"planner", r.planner},
+                   {"runs", r.runs},
+                   {"solved", r.solved},
+                   {"time_s", {{"median", r.median_s}, {"median_solved", r.median_solved_s}}},
+                   {"time_limit_s", r.time_limit_s}});
   return out;
 }
 
@@ -420,10 +478,14 @@ std::string objectTable(const std::vector<ObjectRecord>& records) {
     std::snprintf(buf, sizeof buf, "%-14s", problem.c_str());
     out += buf;
     for (const auto& planner : planners) {
-      const auto it = std::find_if(records.begin(), records.end(), [&](const auto& r) { return r.problem == problem && r.planner == planner; });
-      if (it == records.end()) std::snprintf(buf, sizeof buf, " %18s", "-");
-      else if (it->median_s < 1.0) std::snprintf(buf, sizeof buf, " %6zu/%-3zu %5.1f ms", it->solved, it->runs, it->median_s * 1e3);
-      else std::snprintf(buf, sizeof buf, " %6zu/%-3zu %6.1f s", it->solved, it->runs, it->median_s);
+      const auto it = std::find_if(records.begin(), records.end(),
+                                   [&](const auto& r) { return r.problem == problem && r.planner == planner; });
+      if (it == records.end())
+        std::snprintf(buf, sizeof buf, " %18s", "-");
+      else if (it->median_s < 1.0)
+        std::snprintf(buf, sizeof buf, " %6zu/%-3zu %5.1f ms", it->solved, it->runs, it->median_s * 1e3);
+      else
+        std::snprintf(buf, sizeof buf, " %6zu/%-3zu %6.1f s", it->solved, it->runs, it->median_s);
       out += buf;
     }
     out += "\n";

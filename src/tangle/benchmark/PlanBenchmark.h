@@ -19,13 +19,13 @@ namespace tangle::benchmark {
 /// \brief One planning run.
 struct RunRecord {
   std::string problem;
-  std::string scene;      ///< the scene's name (a changed scene, or the problem's own)
+  std::string scene;  ///< the scene's name (a changed scene, or the problem's own)
   std::string strategy;
   std::uint32_t seed = 0;
-  bool success = false;   ///< the planner returned a plan
-  bool valid = false;     ///< and the independent validator accepted it
-  std::string reason;     ///< why not, when not
-  double time_s = 0.0;    ///< planning, both levels
+  bool success = false;  ///< the planner returned a plan
+  bool valid = false;    ///< and the independent validator accepted it
+  std::string reason;    ///< why not, when not
+  double time_s = 0.0;   ///< planning, both levels
   double object_s = 0.0, following_s = 0.0, arm_planning_s = 0.0, validation_s = 0.0;
   std::size_t grasps = 0, grasp_switches = 0, backtracks = 0, arm_planner_calls = 0, ik_calls = 0;
   std::size_t threads = 1;  ///< threads that measured follows at once
@@ -57,7 +57,7 @@ struct Summary {
   Stats time_s;
   Stats grasps, grasp_switches;
   double object_s = 0.0, following_s = 0.0, arm_planning_s = 0.0, validation_s = 0.0;  ///< means
-  double arm_planner_calls = 0.0, ik_calls = 0.0, backtracks = 0.0;                     ///< means
+  double arm_planner_calls = 0.0, ik_calls = 0.0, backtracks = 0.0;                    ///< means
 };
 
 /// \brief Summaries per (problem, strategy), in the order they first appear.
@@ -74,9 +74,9 @@ struct Machine {
 Machine thisMachine();
 
 /// \brief One run: plan `problem` with `strategy` and `seed`, validate the plan.
-RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const manipulation::GraspSet& grasps,
-                  std::shared_ptr<const object_planning::Roadmap> roadmap, manipulation::Strategy strategy, std::uint32_t seed,
-                  const manipulation::ManipulationSettings& base);
+RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+                  const manipulation::GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap,
+                  manipulation::Strategy strategy, std::uint32_t seed, const manipulation::ManipulationSettings& base);
 
 /// \brief One run as the report's "runs" entry (docs/benchmark-format.md), and back
 ///        (nlohmann::json::exception when a field is missing or of the wrong type).
@@ -84,7 +84,8 @@ nlohmann::json runJson(const RunRecord& run);
 RunRecord runFromJson(const nlohmann::json& run);
 
 /// \brief The report as JSON: {"machine": {...}, "results": [summary...], "runs": [run...]}.
-nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries, const std::vector<RunRecord>& runs);
+nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summaries,
+                      const std::vector<RunRecord>& runs);
 /// \brief One line per run, with a header.
 std::string toCsv(const std::vector<RunRecord>& runs);
 /// \brief The table shaped like the paper's Table I, ours beside the paper's, with the ratio.

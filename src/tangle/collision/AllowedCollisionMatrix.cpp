@@ -7,13 +7,17 @@ std::pair<std::string, std::string> AllowedCollisionMatrix::ordered(const std::s
 }
 
 void AllowedCollisionMatrix::setAllowed(const std::string& a, const std::string& b, bool allowed) {
-  if (allowed) pairs_.insert(ordered(a, b));
-  else pairs_.erase(ordered(a, b));
+  if (allowed)
+    pairs_.insert(ordered(a, b));
+  else
+    pairs_.erase(ordered(a, b));
 }
 
 void AllowedCollisionMatrix::setAllowedAll(const std::string& a, bool allowed) {
-  if (allowed) everything_.insert(a);
-  else everything_.erase(a);
+  if (allowed)
+    everything_.insert(a);
+  else
+    everything_.erase(a);
 }
 
 bool AllowedCollisionMatrix::allowed(const std::string& a, const std::string& b) const {

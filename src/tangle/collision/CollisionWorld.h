@@ -28,8 +28,8 @@ struct Contact {
 /// \brief Result of a distance query between two bodies.
 struct DistanceResult {
   double distance = std::numeric_limits<double>::infinity();  ///< <= 0 when in contact
-  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();           ///< nearest point on a (world)
-  Eigen::Vector3d point_b = Eigen::Vector3d::Zero();           ///< nearest point on b (world)
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();          ///< nearest point on a (world)
+  Eigen::Vector3d point_b = Eigen::Vector3d::Zero();          ///< nearest point on b (world)
 };
 
 /// \brief A set of posed bodies and the pairs allowed to touch. Geometry is shared and
@@ -92,6 +92,7 @@ std::shared_ptr<const ContactTests> defaultContactTests();
 
 /// \brief The FCL backend (meshes as OBBRSS bounding-volume hierarchies); pairs the `tests`
 ///        table decides never reach FCL.
-std::unique_ptr<CollisionWorld> makeFclCollisionWorld(std::shared_ptr<const ContactTests> tests = defaultContactTests());
+std::unique_ptr<CollisionWorld> makeFclCollisionWorld(
+    std::shared_ptr<const ContactTests> tests = defaultContactTests());
 
 }  // namespace tangle::collision

@@ -24,8 +24,8 @@ using PairContactTest = ExactContact (*)(const Shape& a, const geometry::Pose& a
                                          const geometry::Pose& b_pose) noexcept;
 /// \brief True when the two posed shapes are certainly more than `margin` [m] apart (false
 ///        when unsure).
-using PairSeparationTest = bool (*)(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose,
-                                    double margin) noexcept;
+using PairSeparationTest = bool (*)(const Shape& a, const geometry::Pose& a_pose, const Shape& b,
+                                    const geometry::Pose& b_pose, double margin) noexcept;
 /// \brief A lower bound of the distance from `point` (in the shape's frame) to the shape
 ///        (exact is best; negative inside).
 using DistanceBound = double (*)(const Shape& shape, const Eigen::Vector3d& point) noexcept;
@@ -69,8 +69,8 @@ class ContactTests {
   /// \brief True when the registered tests show the two shapes more than `margin` apart: the
   ///        pair's separation test, or a bound showing either body's bounding sphere that
   ///        far clear of the other shape. False when unsure.
-  [[nodiscard]] bool separated(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b, const geometry::Pose& b_pose,
-                               double b_radius, double margin) const noexcept;
+  [[nodiscard]] bool separated(const Shape& a, const geometry::Pose& a_pose, double a_radius, const Shape& b,
+                               const geometry::Pose& b_pose, double b_radius, double margin) const noexcept;
 
  private:
   struct PairEntry {

@@ -34,17 +34,19 @@ Geometry makeGeometry(const Shape& shape) {
     };
     static Geometry meshGeometry(const geometry::TriangleMesh* mesh) {
       if (mesh == nullptr || mesh->triangles.empty()) throw std::invalid_argument("mesh shape without triangles");
-      return mesh->derived.get<Tree>([mesh] {
-        auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-        std::vector<fcl::Triangle> triangles;
-        triangles.reserve(mesh->triangles.size());
-        for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
-        model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh->vertices.size()));
-        model->addSubModel(mesh->vertices, triangles);
-        model->endModel();
-        model->computeLocalAABB();
-        return std::make_shared<const Tree>(Tree{model});
-      })->geometry;
+      return mesh->derived
+          .get<Tree>([mesh] {
+            auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+            std::vector<fcl::Triangle> triangles;
+            triangles.reserve(mesh->triangles.size());
+            for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+            model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh->vertices.size()));
+            model->addSubModel(mesh->vertices, triangles);
+            model->endModel();
+            model->computeLocalAABB();
+            return std::make_shared<const Tree>(Tree{model});
+          })
+          ->geometry;
     }
   };
   return std::visit(Visitor{}, shape);
@@ -54,8 +56,8 @@ Geometry makeGeometry(const Shape& shape) {
 // first: the shape's OBBRSS fitted by an eigen-decomposition of its corners at every call. The
 // traversal's box tests read only the OBB half, which for a primitive is its own box.
 template <class Primitive>
-bool primitiveTouchesMesh(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Transform3d& mesh_pose, const Primitive& shape,
-                          const fcl::Transform3d& shape_pose) {
+bool primitiveTouchesMesh(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Transform3d& mesh_pose,
+                          const Primitive& shape, const fcl::Transform3d& shape_pose) {
   using Solver = fcl::detail::GJKSolver_libccd<double>;
   const Solver solver;
   fcl::CollisionRequestd request;
@@ -81,10 +83,17 @@ std::optional<fcl::OBBd> primitiveBox(const fcl::CollisionObjectd& o) {
   fcl::OBBd box;
   const auto* g = o.collisionGeometry().get();
   switch (o.getNodeType()) {
-    case fcl::GEOM_BOX: fcl::computeBV(static_cast<const fcl::Boxd&>(*g), o.getTransform(), box); return box;
-    case fcl::GEOM_CYLINDER: fcl::computeBV(static_cast<const fcl::Cylinderd&>(*g), o.getTransform(), box); return box;
-    case fcl::GEOM_CAPSULE: fcl::computeBV(static_cast<const fcl::Capsuled&>(*g), o.getTransform(), box); return box;
-    default: return std::nullopt;
+    case fcl::GEOM_BOX:
+      fcl::computeBV(static_cast<const fcl::Boxd&>(*g), o.getTransform(), box);
+      return box;
+    case fcl::GEOM_CYLINDER:
+      fcl::computeBV(static_cast<const fcl::Cylinderd&>(*g), o.getTransform(), box);
+      return box;
+    case fcl::GEOM_CAPSULE:
+      fcl::computeBV(static_cast<const fcl::Capsuled&>(*g), o.getTransform(), box);
+      return box;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -98,16 +107,26 @@ bool fclTouch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   const fcl::CollisionObjectd* mesh = &a;
   const fcl::CollisionObjectd* other = &b;
   if (other->getObjectType() == fcl::OT_BVH) std::swap(mesh, other);
-  if (mesh->getObjectType() == fcl::OT_BVH && other->getObjectType() == fcl::OT_GEOM && mesh->getNodeType() == fcl::BV_OBBRSS) {
+  if (mesh->getObjectType() == fcl::OT_BVH && other->getObjectType() == fcl::OT_GEOM &&
+      mesh->getNodeType() == fcl::BV_OBBRSS) {
     const auto& bvh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*mesh->collisionGeometry());
     if (bvh.getModelType() == fcl::BVH_MODEL_TRIANGLES) {
       const auto* g = other->collisionGeometry().get();
       switch (other->getNodeType()) {
-        case fcl::GEOM_BOX: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Boxd&>(*g), other->getTransform());
-        case fcl::GEOM_SPHERE: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Sphered&>(*g), other->getTransform());
-        case fcl::GEOM_CYLINDER: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Cylinderd&>(*g), other->getTransform());
-        case fcl::GEOM_CAPSULE: return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Capsuled&>(*g), other->getTransform());
-        default: break;
+        case fcl::GEOM_BOX:
+          return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Boxd&>(*g),
+                                      other->getTransform());
+        case fcl::GEOM_SPHERE:
+          return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Sphered&>(*g),
+                                      other->getTransform());
+        case fcl::GEOM_CYLINDER:
+          return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Cylinderd&>(*g),
+                                      other->getTransform());
+        case fcl::GEOM_CAPSULE:
+          return primitiveTouchesMesh(bvh, mesh->getTransform(), static_cast<const fcl::Capsuled&>(*g),
+                                      other->getTransform());
+        default:
+          break;
       }
     }
   }
@@ -268,8 +287,9 @@ class FclCollisionWorld final : public CollisionWorld {
     Geometry geometry;
     std::unique_ptr<fcl::CollisionObjectd> object;
     geometry::Pose pose = geometry::Pose::Identity();
-    Eigen::Vector3d local_centre = Eigen::Vector3d::Zero(), local_half = Eigen::Vector3d::Zero();  // the shape's box, own frame
-    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();          // and in the world at `pose`
+    Eigen::Vector3d local_centre = Eigen::Vector3d::Zero(),
+                    local_half = Eigen::Vector3d::Zero();                                  // the shape's box, own frame
+    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();  // and in the world at `pose`
     double radius = 0.0;
     bool enabled = true;
     bool is_static = false;
@@ -406,7 +426,9 @@ HoledPlate makeHoledPlate(const geometry::CardParams& params) {
 std::shared_ptr<const geometry::TriangleMesh> surfaceMesh(const Shape& shape) {
   struct Visitor {
     using Ptr = std::shared_ptr<const geometry::TriangleMesh>;
-    static Ptr own(geometry::TriangleMesh mesh) { return std::make_shared<const geometry::TriangleMesh>(std::move(mesh)); }
+    static Ptr own(geometry::TriangleMesh mesh) {
+      return std::make_shared<const geometry::TriangleMesh>(std::move(mesh));
+    }
     Ptr operator()(const Box& s) const { return own(geometry::makeBox(s.size)); }
     Ptr operator()(const Sphere& s) const { return own(geometry::makeSphere(s.radius)); }
     Ptr operator()(const Cylinder& s) const { return own(geometry::makeCylinder(s.radius, s.length)); }

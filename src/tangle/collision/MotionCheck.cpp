@@ -8,8 +8,8 @@ std::size_t motionSegments(const geometry::Pose& from, const geometry::Pose& to,
   return static_cast<std::size_t>(std::ceil(travel / settings.resolution));
 }
 
-MotionCheckResult checkMotion(CollisionWorld& world, BodyId body, const geometry::Pose& from,
-                              const geometry::Pose& to, const MotionCheckSettings& settings) {
+MotionCheckResult checkMotion(CollisionWorld& world, BodyId body, const geometry::Pose& from, const geometry::Pose& to,
+                              const MotionCheckSettings& settings) {
   const std::size_t segments = motionSegments(from, to, world.boundingRadius(body), settings);
   std::optional<Contact> contact;
   MotionCheckResult result = checkDiscretized(segments, [&](double t) {

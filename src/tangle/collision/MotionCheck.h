@@ -22,7 +22,7 @@ struct MotionCheckSettings {
 /// \brief Outcome of a motion check.
 struct MotionCheckResult {
   bool valid = true;
-  double invalid_at = 1.0;       ///< fraction of the motion where a collision was found
+  double invalid_at = 1.0;  ///< fraction of the motion where a collision was found
   std::size_t states_checked = 0;
   std::optional<Contact> contact;  ///< the pair in contact, when invalid
 };
@@ -62,8 +62,8 @@ std::size_t motionSegments(const geometry::Pose& from, const geometry::Pose& to,
 
 /// \brief Checks the straight SE(3) motion (lerp + slerp) of `body` against the world.
 ///        The body is left at the last state checked; the caller owns the world as scratch.
-MotionCheckResult checkMotion(CollisionWorld& world, BodyId body, const geometry::Pose& from,
-                              const geometry::Pose& to, const MotionCheckSettings& settings = {});
+MotionCheckResult checkMotion(CollisionWorld& world, BodyId body, const geometry::Pose& from, const geometry::Pose& to,
+                              const MotionCheckSettings& settings = {});
 
 /// \brief Checks a straight joint-space motion: no joint moves more than `resolution_rad`
 ///        between two checked states. `invalid(q)` returns true when q is invalid.

@@ -89,8 +89,8 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
   return unknown ? ExactContact::Unknown : ExactContact::Free;
 }
 
-bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose, const geometry::CardParams& plate,
-                        const geometry::Pose& plate_pose, double margin) noexcept {
+bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
+                        const geometry::CardParams& plate, const geometry::Pose& plate_pose, double margin) noexcept {
   // Every point of the ring (the caps too) lies within r of its centreline arc: the ring is
   // more than `margin` from the plate when no centreline point comes within r + margin.
   const double R = ring.major_radius, reach = ring.minor_radius + margin;
@@ -115,15 +115,19 @@ bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& 
 
 namespace {
 
-bool ringPlateApart(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose, double margin) noexcept {
+bool ringPlateApart(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose,
+                    double margin) noexcept {
   return ringPlateSeparated(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose, margin);
 }
 
-ExactContact ringPlatePair(const Shape& a, const geometry::Pose& a_pose, const Shape& b, const geometry::Pose& b_pose) noexcept {
+ExactContact ringPlatePair(const Shape& a, const geometry::Pose& a_pose, const Shape& b,
+                           const geometry::Pose& b_pose) noexcept {
   return ringPlateContact(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose);
 }
 
-double plateBound(const Shape& s, const Eigen::Vector3d& p) noexcept { return plateSignedDistance(std::get<HoledPlate>(s).params, p); }
+double plateBound(const Shape& s, const Eigen::Vector3d& p) noexcept {
+  return plateSignedDistance(std::get<HoledPlate>(s).params, p);
+}
 
 // Distance to the full torus: the missing arc only removes material.
 double ringBound(const Shape& s, const Eigen::Vector3d& p) noexcept {

@@ -23,8 +23,8 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
 
 /// \brief True when the ring is certainly more than `margin` [m] from the plate (false when
 ///        unsure): no point of its centreline arc comes within the wire radius plus `margin`.
-bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose, const geometry::CardParams& plate,
-                        const geometry::Pose& plate_pose, double margin) noexcept;
+bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
+                        const geometry::CardParams& plate, const geometry::Pose& plate_pose, double margin) noexcept;
 
 /// \brief Registers the ring-plate test and the distance bounds of both shapes (the plate's
 ///        exact, the ring's to its full torus) in `tests`.

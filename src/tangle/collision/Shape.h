@@ -13,20 +13,38 @@
 namespace tangle::collision {
 
 /// \brief An axis-aligned box of the given full size [m].
-struct Box { Eigen::Vector3d size{0.1, 0.1, 0.1}; };
+struct Box {
+  Eigen::Vector3d size{0.1, 0.1, 0.1};
+};
 /// \brief A sphere [m].
-struct Sphere { double radius = 0.05; };
+struct Sphere {
+  double radius = 0.05;
+};
 /// \brief A cylinder along z, `length` its full height [m].
-struct Cylinder { double radius = 0.05; double length = 0.1; };
+struct Cylinder {
+  double radius = 0.05;
+  double length = 0.1;
+};
 /// \brief A capsule along z: a cylinder of `length` with hemispherical caps of `radius`.
-struct Capsule { double radius = 0.05; double length = 0.1; };
+struct Capsule {
+  double radius = 0.05;
+  double length = 0.1;
+};
 /// \brief A triangle mesh, shared and immutable.
-struct Mesh { std::shared_ptr<const geometry::TriangleMesh> mesh; };
+struct Mesh {
+  std::shared_ptr<const geometry::TriangleMesh> mesh;
+};
 /// \brief A split ring (torus with a missing arc). Its mesh serves the general tests; the
 ///        exact test against a HoledPlate is registered in ContactTests (RingPlateContact.h).
-struct SplitRing { geometry::RingParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };
+struct SplitRing {
+  geometry::RingParams params;
+  std::shared_ptr<const geometry::TriangleMesh> mesh;
+};
 /// \brief A plate with round holes (the card); mesh as for SplitRing.
-struct HoledPlate { geometry::CardParams params; std::shared_ptr<const geometry::TriangleMesh> mesh; };
+struct HoledPlate {
+  geometry::CardParams params;
+  std::shared_ptr<const geometry::TriangleMesh> mesh;
+};
 
 /// \brief Any collision shape.
 using Shape = std::variant<Box, Sphere, Cylinder, Capsule, Mesh, SplitRing, HoledPlate>;

@@ -1,11 +1,11 @@
 #include "tangle/geometry/MeshIO.h"
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <memory>
 #include <system_error>
@@ -42,11 +42,10 @@ void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& par
 
 TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw MeshIOError("mesh file not found: " + file.string());
+  if (!std::filesystem::is_regular_file(file, ec)) throw MeshIOError("mesh file not found: " + file.string());
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw MeshIOError("cannot read mesh " + file.string() + ": " + importer.GetErrorString());
   TriangleMesh mesh;
@@ -59,17 +58,20 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& 
 void saveMesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
   const std::string ext = lowerExtension(file);
   std::string format;
-  if (ext == ".stl") format = "stlb";
-  else if (ext == ".obj") format = "objnomtl";
-  else throw MeshIOError("cannot write " + file.string() + ": extension must be .stl or .obj");
+  if (ext == ".stl")
+    format = "stlb";
+  else if (ext == ".obj")
+    format = "objnomtl";
+  else
+    throw MeshIOError("cannot write " + file.string() + ": extension must be .stl or .obj");
 
   // Build a one-mesh aiScene; its destructor frees what we allocate here.
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode();
   scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene->mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene->mNumMeshes = 1;
-  scene->mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene->mMeshes = new aiMesh* [1] { new aiMesh() };
   scene->mRootNode->mNumMeshes = 1;
   scene->mRootNode->mMeshes = new unsigned[1]{0};
   aiMesh* out = scene->mMeshes[0];
@@ -79,7 +81,8 @@ void saveMesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
   out->mVertices = new aiVector3D[mesh.vertices.size()];
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const auto& v = mesh.vertices[i];
-    out->mVertices[i] = aiVector3D(static_cast<ai_real>(v.x()), static_cast<ai_real>(v.y()), static_cast<ai_real>(v.z()));
+    out->mVertices[i] =
+        aiVector3D(static_cast<ai_real>(v.x()), static_cast<ai_real>(v.y()), static_cast<ai_real>(v.z()));
   }
   out->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
   out->mFaces = new aiFace[mesh.triangles.size()];

@@ -10,7 +10,8 @@ SurfacePoints::SurfacePoints(const TriangleMesh& mesh, const Pose& pose) { add(m
 void SurfacePoints::add(const TriangleMesh& mesh, const Pose& pose) {
   double total = area();
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d p0 = pose * mesh.vertices[t[0]], p1 = pose * mesh.vertices[t[1]], p2 = pose * mesh.vertices[t[2]];
+    const Eigen::Vector3d p0 = pose * mesh.vertices[t[0]], p1 = pose * mesh.vertices[t[1]],
+                          p2 = pose * mesh.vertices[t[2]];
     const Eigen::Vector3d cross = (p1 - p0).cross(p2 - p0);
     const double a = 0.5 * cross.norm();
     if (!(a > 0)) continue;
@@ -27,7 +28,8 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> SurfacePoints::sample(std::mt19937& 
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double pick = u(rng) * cumulative_.back();
   const auto i = std::min<std::size_t>(
-      static_cast<std::size_t>(std::lower_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin()), cumulative_.size() - 1);
+      static_cast<std::size_t>(std::lower_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin()),
+      cumulative_.size() - 1);
   double s = u(rng), t = u(rng);
   if (s + t > 1) {
     s = 1 - s;
@@ -62,7 +64,8 @@ std::optional<RayHit> castRay(const TriangleMesh& mesh, const Eigen::Vector3d& o
 TriangleMesh offsetAlongNormals(const TriangleMesh& mesh, double distance) {
   std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Eigen::Vector3d n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     for (auto i : t) normals[i] += n;  // area-weighted: |n| is twice the area
   }
   TriangleMesh out = mesh;

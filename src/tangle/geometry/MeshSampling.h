@@ -35,7 +35,7 @@ class SurfacePoints {
 
 /// \brief A hit of a ray on a mesh.
 struct RayHit {
-  double distance = 0.0;          ///< along the (unit) direction
+  double distance = 0.0;  ///< along the (unit) direction
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< outward normal of the hit triangle
 };

@@ -13,8 +13,7 @@ Pose makePose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orienta
 }
 
 Pose poseFromXyzWxyz(const std::array<double, 3>& xyz, const std::array<double, 4>& wxyz) {
-  return makePose(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]),
-                  Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]));
+  return makePose(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]), Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]));
 }
 
 Eigen::Quaterniond orientationOf(const Pose& pose) {

@@ -40,13 +40,15 @@ TriangleMesh makeRing(const RingParams& p, bool enclosing) {
   // sections' angle apart) and shrinks by cos(d/2); around the wire a facet lies cos(pi/m)
   // inside its vertices' circle. The wire's radius at the vertices makes up for both.
   const double c = std::cos(arc / n / 2);
-  const double wire = enclosing ? (p.minor_radius + p.major_radius * (1 - c)) / (c * std::cos(kPi / m)) : p.minor_radius;
+  const double wire =
+      enclosing ? (p.minor_radius + p.major_radius * (1 - c)) / (c * std::cos(kPi / m)) : p.minor_radius;
 
   auto point = [&](int i, int j) {
     const double phi = closed ? 2 * kPi * (i % n) / n : phi0 + arc * i / n;
     const double psi = 2 * kPi * (j % m) / m;
     const Eigen::Vector3d er(std::cos(phi), std::sin(phi), 0.0);
-    return Eigen::Vector3d(p.major_radius * er + wire * (std::cos(psi) * er + std::sin(psi) * Eigen::Vector3d::UnitZ()));
+    return Eigen::Vector3d(p.major_radius * er +
+                           wire * (std::cos(psi) * er + std::sin(psi) * Eigen::Vector3d::UnitZ()));
   };
   auto centre = [&](int i) {
     const double phi = phi0 + arc * i / n;
@@ -84,8 +86,8 @@ void validate(const CardParams& p) {
     // Each hole owns a cell bounded by the card and the midlines to its neighbours.
     const double x0 = k == 0 ? -p.width / 2 : (holes[k - 1].center.x() + h.center.x()) / 2;
     const double x1 = k + 1 == holes.size() ? p.width / 2 : (holes[k + 1].center.x() + h.center.x()) / 2;
-    require(h.center.x() - h.radius > x0 && h.center.x() + h.radius < x1 &&
-                h.center.y() - h.radius > -p.height / 2 && h.center.y() + h.radius < p.height / 2,
+    require(h.center.x() - h.radius > x0 && h.center.x() + h.radius < x1 && h.center.y() - h.radius > -p.height / 2 &&
+                h.center.y() + h.radius < p.height / 2,
             "card hole " + std::to_string(k) + " does not fit inside the card and apart from its neighbours");
   }
 }
@@ -128,7 +130,8 @@ TriangleMesh lathe(const std::vector<Eigen::Vector2d>& profile, int segments) {
 }
 
 void requirePositive(double value, const char* what) {
-  if (!(value > 0) || !std::isfinite(value)) throw std::invalid_argument(std::string(what) + " must be positive and finite");
+  if (!(value > 0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string(what) + " must be positive and finite");
 }
 
 }  // namespace
@@ -143,7 +146,8 @@ TriangleMesh makeSphere(double radius, int segments) { return makeCapsule(radius
 
 TriangleMesh makeCapsule(double radius, double length, int segments) {
   requirePositive(radius, "radius");
-  if (!(length >= 0) || !std::isfinite(length)) throw std::invalid_argument("capsule length must be finite and not negative");
+  if (!(length >= 0) || !std::isfinite(length))
+    throw std::invalid_argument("capsule length must be finite and not negative");
   const int rings = std::max(2, segments / 4);  // per hemisphere
   std::vector<Eigen::Vector2d> profile;
   for (int i = 0; i <= rings; ++i) {
@@ -181,10 +185,22 @@ TriangleMesh makeCard(const CardParams& p) {
     // card's rim (they get a wall), inner sides are shared with the neighbouring cell.
     std::vector<Eigen::Vector2d> boundary;
     std::vector<bool> outer;  // outer[i]: the side from boundary[i] to boundary[i+1]
-    for (int i = 0; i < k; ++i) { boundary.emplace_back(lerp(x0, x1, i, k), y0); outer.push_back(true); }
-    for (int i = 0; i < k; ++i) { boundary.emplace_back(x1, lerp(y0, y1, i, k)); outer.push_back(right_outer); }
-    for (int i = k; i > 0; --i) { boundary.emplace_back(lerp(x0, x1, i, k), y1); outer.push_back(true); }
-    for (int i = k; i > 0; --i) { boundary.emplace_back(x0, lerp(y0, y1, i, k)); outer.push_back(left_outer); }
+    for (int i = 0; i < k; ++i) {
+      boundary.emplace_back(lerp(x0, x1, i, k), y0);
+      outer.push_back(true);
+    }
+    for (int i = 0; i < k; ++i) {
+      boundary.emplace_back(x1, lerp(y0, y1, i, k));
+      outer.push_back(right_outer);
+    }
+    for (int i = k; i > 0; --i) {
+      boundary.emplace_back(lerp(x0, x1, i, k), y1);
+      outer.push_back(true);
+    }
+    for (int i = k; i > 0; --i) {
+      boundary.emplace_back(x0, lerp(y0, y1, i, k));
+      outer.push_back(left_outer);
+    }
 
     const std::size_t count = boundary.size();
     std::vector<Eigen::Vector2d> rim(count);

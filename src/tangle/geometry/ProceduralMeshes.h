@@ -12,11 +12,11 @@ namespace tangle::geometry {
 /// \brief A torus with a missing arc. Frame: centre at the origin, ring in the x-y plane,
 ///        the missing arc centred on the +x axis.
 struct RingParams {
-  double major_radius = 0.035;  ///< R, centre of the wire to the ring centre [m]
-  double minor_radius = 0.0025; ///< r, wire radius [m]
-  double gap_angle = 0.2618;    ///< g, angle of the missing arc [rad]; 0 gives a closed torus
-  int major_segments = 64;      ///< segments along the full circle (the arc gets its share)
-  int minor_segments = 12;      ///< segments around the wire
+  double major_radius = 0.035;   ///< R, centre of the wire to the ring centre [m]
+  double minor_radius = 0.0025;  ///< r, wire radius [m]
+  double gap_angle = 0.2618;     ///< g, angle of the missing arc [rad]; 0 gives a closed torus
+  int major_segments = 64;       ///< segments along the full circle (the arc gets its share)
+  int minor_segments = 12;       ///< segments around the wire
 };
 
 /// \brief A circular hole through the card, centre in the card's x-y plane.

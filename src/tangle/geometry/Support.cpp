@@ -1,11 +1,10 @@
 #include "tangle/geometry/Support.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
-#include <Eigen/Geometry>
 
 namespace tangle::geometry {
 
@@ -32,8 +31,12 @@ Eigen::Vector3d centreOfMass(const TriangleMesh& mesh) {
 
 std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
   // Andrew's monotone chain.
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  p.erase(std::unique(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).squaredNorm() < 1e-24; }), p.end());
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end(),
+                      [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).squaredNorm() < 1e-24; }),
+          p.end());
   if (p.size() < 3) return p;
   auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -101,7 +104,8 @@ std::vector<Eigen::Vector2d> SupportFace::clip(std::vector<Eigen::Vector2d> poly
   return polygon;
 }
 
-std::optional<SupportFace> topFace(const std::string& name, const Eigen::Vector3d& size, const Pose& pose, double tolerance) {
+std::optional<SupportFace> topFace(const std::string& name, const Eigen::Vector3d& size, const Pose& pose,
+                                   double tolerance) {
   const Eigen::Matrix3d r = pose.linear();
   for (int axis = 0; axis < 3; ++axis) {
     const Eigen::Vector3d a = r.col(axis);
@@ -120,8 +124,8 @@ std::optional<SupportFace> topFace(const std::string& name, const Eigen::Vector3
   return std::nullopt;
 }
 
-Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Pose& pose, const SupportFace& face, double max_gap,
-                  double contact_tolerance, double min_margin) {
+Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Pose& pose, const SupportFace& face,
+                  double max_gap, double contact_tolerance, double min_margin) {
   Resting r;
   if (mesh.vertices.empty()) {
     r.reason = "the object has no vertices";
@@ -137,8 +141,8 @@ Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Po
   r.gap = lowest - face.z;
   char buf[200];
   if (r.gap < -contact_tolerance || r.gap > max_gap) {
-    std::snprintf(buf, sizeof buf, "its lowest point is %.1f mm %s the top of %s", std::abs(r.gap) * 1e3, r.gap < 0 ? "into" : "over",
-                  face.name.c_str());
+    std::snprintf(buf, sizeof buf, "its lowest point is %.1f mm %s the top of %s", std::abs(r.gap) * 1e3,
+                  r.gap < 0 ? "into" : "over", face.name.c_str());
     r.reason = buf;
     return r;
   }
@@ -156,8 +160,10 @@ Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Po
     if (!std::isfinite(r.margin))
       std::snprintf(buf, sizeof buf, "it touches %s along a line or at a point only", face.name.c_str());
     else
-      std::snprintf(buf, sizeof buf, "its centre of mass is %.1f mm %s the edge of what carries it on %s (at least %.1f mm inside is stable)",
-                    std::abs(r.margin) * 1e3, r.margin < 0 ? "beyond" : "inside", face.name.c_str(), min_margin * 1e3);
+      std::snprintf(
+          buf, sizeof buf,
+          "its centre of mass is %.1f mm %s the edge of what carries it on %s (at least %.1f mm inside is stable)",
+          std::abs(r.margin) * 1e3, r.margin < 0 ? "beyond" : "inside", face.name.c_str(), min_margin * 1e3);
     r.reason = buf;
     return r;
   }

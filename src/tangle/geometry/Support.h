@@ -41,22 +41,23 @@ struct SupportFace {
 
 /// \brief The upward faces of a box placed at `pose` (size: full sides), if one of its axes is
 ///        vertical within `tolerance` [rad]; else nothing.
-std::optional<SupportFace> topFace(const std::string& name, const Eigen::Vector3d& size, const Pose& pose, double tolerance = 1e-3);
+std::optional<SupportFace> topFace(const std::string& name, const Eigen::Vector3d& size, const Pose& pose,
+                                   double tolerance = 1e-3);
 
 /// \brief How a posed mesh rests on a face.
 struct Resting {
   bool stable = false;
-  std::string reason;            ///< why not, for people
-  double gap = 0.0;              ///< [m] the lowest point over the face (negative: into it)
-  std::size_t contacts = 0;      ///< vertices within the contact tolerance of the lowest, over the face
-  double margin = 0.0;           ///< [m] the centre of mass inside the contacts' polygon cut to the face
+  std::string reason;        ///< why not, for people
+  double gap = 0.0;          ///< [m] the lowest point over the face (negative: into it)
+  std::size_t contacts = 0;  ///< vertices within the contact tolerance of the lowest, over the face
+  double margin = 0.0;       ///< [m] the centre of mass inside the contacts' polygon cut to the face
 };
 
 /// \brief Whether `mesh` at `pose` rests on `face`: its lowest point within [-contact_tolerance,
 ///        max_gap] of the face, and its centre of mass (`com`, mesh frame) over the polygon of
 ///        the vertices within `contact_tolerance` of the lowest, cut to the face, at least
 ///        `min_margin` inside it.
-Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Pose& pose, const SupportFace& face, double max_gap,
-                  double contact_tolerance, double min_margin);
+Resting restingOn(const TriangleMesh& mesh, const Eigen::Vector3d& com, const Pose& pose, const SupportFace& face,
+                  double max_gap, double contact_tolerance, double min_margin);
 
 }  // namespace tangle::geometry

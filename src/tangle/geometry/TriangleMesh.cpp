@@ -1,11 +1,8 @@
 #include "tangle/geometry/TriangleMesh.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Geometry>
-
-#include <cmath>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -13,8 +10,7 @@
 
 namespace tangle::geometry {
 
-void TriangleMesh::addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                               const Eigen::Vector3d& c) {
+void TriangleMesh::addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const auto base = static_cast<std::uint32_t>(vertices.size());
   vertices.push_back(a);
   vertices.push_back(b);
@@ -86,8 +82,7 @@ MeshCheck checkMesh(const TriangleMesh& mesh) {
 
 double signedVolume(const TriangleMesh& mesh) {
   double six_v = 0.0;
-  for (const auto& t : mesh.triangles)
-    six_v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
+  for (const auto& t : mesh.triangles) six_v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
   return six_v / 6.0;
 }
 
@@ -113,7 +108,8 @@ namespace tangle::geometry {
 namespace {
 
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
-Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -134,7 +130,8 @@ Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3
 }
 
 // Whether the ray p + t d (t > 0) crosses triangle abc (Moeller-Trumbore).
-bool rayCrosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+bool rayCrosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                const Eigen::Vector3d& c) {
   const Eigen::Vector3d e1 = b - a, e2 = c - a, h = d.cross(e2);
   const double det = e1.dot(h);
   if (std::abs(det) < 1e-15) return false;

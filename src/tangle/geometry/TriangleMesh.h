@@ -29,9 +29,9 @@ void weldVertices(TriangleMesh& mesh, double tolerance = 1e-9);
 
 /// \brief Result of the topology check of a mesh.
 struct MeshCheck {
-  bool closed = false;       ///< every edge is shared by exactly two triangles
-  bool consistent = false;   ///< each shared edge is traversed once in each direction
-  std::string reason;        ///< why not, for people
+  bool closed = false;      ///< every edge is shared by exactly two triangles
+  bool consistent = false;  ///< each shared edge is traversed once in each direction
+  std::string reason;       ///< why not, for people
 };
 
 /// \brief Checks that the mesh is closed (watertight) and consistently wound.

@@ -5,9 +5,10 @@
 
 namespace tangle::manipulation {
 
-FollowResult followPath(robot::RobotCollision& collision, const std::string& group_name, const std::vector<std::string>& gripper_links,
-                        const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
-                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings,
+FollowResult followPath(robot::RobotCollision& collision, const std::string& group_name,
+                        const std::vector<std::string>& gripper_links, const Grasp& grasp,
+                        const std::vector<geometry::Pose>& object_path, std::size_t from, const Eigen::VectorXd& rest,
+                        const Eigen::VectorXd& seed, const FollowSettings& settings,
                         std::chrono::steady_clock::time_point deadline) {
   const auto& model = collision.model();
   const auto& group = model.group(group_name);
@@ -31,7 +32,8 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       radius = std::max(radius, e.origin.translation().norm() + collision::boundingRadius(e.shape));
     link_radius.push_back(radius);
   }
-  const double object_radius = grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius();
+  const double object_radius =
+      grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius();
   // A bound on how far any point of a moving body gets from where it is at one state while
   // the arm moves straight in joint space to the next: each joint's turn times its reach
   // (links below it, and the held object about the tool). The pairs whose boxes stay
@@ -82,7 +84,8 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     if (k != from) {
       const double jump = (ik.q - previous).cwiseAbs().maxCoeff();
       if (jump > settings.max_joint_jump) {
-        std::snprintf(why, sizeof why, "state %zu needs a joint jump of %.3f rad (limit %.3f)", k, jump, settings.max_joint_jump);
+        std::snprintf(why, sizeof why, "state %zu needs a joint jump of %.3f rad (limit %.3f)", k, jump,
+                      settings.max_joint_jump);
         r.stop = FollowStop::Jump;
         r.reason = why;
         return r;
@@ -99,7 +102,8 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       const double step_travel = jointTravel(previous, ik.q) / static_cast<double>(steps);
       const auto state = [&](std::size_t s) -> const Eigen::VectorXd& {
         if (s == steps) return next;
-        robot::setGroupValues(group, previous + (ik.q - previous) * (static_cast<double>(s) / static_cast<double>(steps)), full);
+        robot::setGroupValues(
+            group, previous + (ik.q - previous) * (static_cast<double>(s) / static_cast<double>(steps)), full);
         return full;
       };
       if (!collision.statesFree(steps, step_travel, state)) contact = collision.firstContact();

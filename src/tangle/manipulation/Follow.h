@@ -65,9 +65,10 @@ struct FollowResult {
 ///        `rest` holds every other variable (the other arm, the fingers). `seed` seeds the
 ///        first IK (group values); later states are warm-started from the previous one. Past
 ///        `deadline` it stops (FollowStop::OutOfTime) with what it followed so far.
-FollowResult followPath(robot::RobotCollision& collision, const std::string& group, const std::vector<std::string>& gripper_links,
-                        const Grasp& grasp, const std::vector<geometry::Pose>& object_path, std::size_t from,
-                        const Eigen::VectorXd& rest, const Eigen::VectorXd& seed, const FollowSettings& settings = {},
+FollowResult followPath(robot::RobotCollision& collision, const std::string& group,
+                        const std::vector<std::string>& gripper_links, const Grasp& grasp,
+                        const std::vector<geometry::Pose>& object_path, std::size_t from, const Eigen::VectorXd& rest,
+                        const Eigen::VectorXd& seed, const FollowSettings& settings = {},
                         std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 }  // namespace tangle::manipulation

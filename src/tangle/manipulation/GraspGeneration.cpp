@@ -5,9 +5,9 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <tuple>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include "tangle/collision/CollisionWorld.h"
 #include "tangle/geometry/MeshSampling.h"
@@ -47,9 +47,11 @@ double HandModel::opening(double finger) const {
   auto world = collision::makeFclCollisionWorld();
   std::vector<collision::BodyId> hand;
   std::size_t k = 0;
-  for (const auto& [shape, pose] : bodies(finger)) hand.push_back(world->addBody("hand" + std::to_string(k++), shape, pose));
+  for (const auto& [shape, pose] : bodies(finger))
+    hand.push_back(world->addBody("hand" + std::to_string(k++), shape, pose));
   auto fits = [&](double width) {
-    const auto id = world->addBody("probe" + std::to_string(k++), collision::Box{{0.001, width, 0.001}}, geometry::Pose::Identity());
+    const auto id = world->addBody("probe" + std::to_string(k++), collision::Box{{0.001, width, 0.001}},
+                                   geometry::Pose::Identity());
     bool free = true;
     for (auto b : hand) free = free && !world->collide(id, b);
     world->setEnabled(id, false);
@@ -168,11 +170,13 @@ std::vector<double> HandDepth::perBody(const geometry::Pose& object_T_tool, doub
 
 std::string GraspGenerationReport::summary() const {
   char text[512];
-  std::snprintf(text, sizeof text,
-                "%zu surface pairs, %zu antipodal (%zu too wide for the open hand, %zu too thin), %zu grasp frames tried: "
-                "%zu with the open hand in the object, %zu where the pads could not both press on it, %zu with the closed hand deeper "
-                "in it than the limit, %zu like a kept one, %zu kept",
-                pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, one_sided, too_deep, similar, kept);
+  std::snprintf(
+      text, sizeof text,
+      "%zu surface pairs, %zu antipodal (%zu too wide for the open hand, %zu too thin), %zu grasp frames tried: "
+      "%zu with the open hand in the object, %zu where the pads could not both press on it, %zu with the closed hand "
+      "deeper "
+      "in it than the limit, %zu like a kept one, %zu kept",
+      pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, one_sided, too_deep, similar, kept);
   return text;
 }
 
@@ -193,7 +197,8 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& axis) {
 // `squeeze` into the object, and how deep it presses there; `shut` if it presses at most a
 // tenth more there (depth grows as the fingers close): across a straight part, where `shut`
 // is the width less the squeeze, no search.
-std::pair<double, double> closeUntil(const HandDepth& depth, const geometry::Pose& tool, double shut, double open, double squeeze) {
+std::pair<double, double> closeUntil(const HandDepth& depth, const geometry::Pose& tool, double shut, double open,
+                                     double squeeze) {
   if (const double d = depth(tool, shut); d <= 1.1 * squeeze) return {shut, d};
   if (const double d = depth(tool, open); d > squeeze) return {open, d};
   double pressing = shut, free = open, deepest = 0.0;
@@ -217,8 +222,9 @@ bool bothPadsPress(const HandDepth& depth, const geometry::Pose& tool, double fi
 
 // The tool moved along its y (the closing direction) by at most the pair's width so that,
 // closed until the hand presses `squeeze`, both pads press alike; nothing if no such place.
-std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth, const HandModel& hand, const geometry::Pose& tool,
-                                                          double open, double squeeze, double width) {
+std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth, const HandModel& hand,
+                                                          const geometry::Pose& tool, double open, double squeeze,
+                                                          double width) {
   auto at = [&](double s) {
     geometry::Pose moved = tool;
     moved.translation() += s * tool.linear().col(1);
@@ -240,8 +246,9 @@ std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth
 
 }  // namespace
 
-GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model, const robot::GripperArm& arm,
-                        const GraspGenerationSettings& settings, GraspGenerationReport* report_out) {
+GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
+                        const robot::GripperArm& arm, const GraspGenerationSettings& settings,
+                        GraspGenerationReport* report_out) {
   GraspGenerationReport report;
   const HandModel hand(model, arm);
   const double max_opening = hand.maxOpening();
@@ -298,11 +305,13 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   // pair, more where the object widens or curves between the pads (a bend of a wire, the far
   // side of a key's hole).
   const HandDepth depth(hand, object, settings.seed);
-  const std::size_t approach_steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
+  const std::size_t approach_steps =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
   auto approachTouches = [&](const geometry::Pose& tool) {
     for (std::size_t s = 0; s <= approach_steps; ++s) {
       geometry::Pose back = geometry::Pose::Identity();
-      back.translation().x() = -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
+      back.translation().x() =
+          -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
       if (handTouches(tool * back)) return true;
     }
     return false;
@@ -344,9 +353,12 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
     const Eigen::Vector3d e1 = perpendicular(pair.closing), e2 = pair.closing.cross(e1);
     const double offset = 2 * std::numbers::pi * u(rng);
     std::size_t kept_here = 0;
-    for (std::size_t k = 0; k < settings.approaches && kept_here < settings.grasps_per_point && set.grasps.size() < settings.max_grasps; ++k) {
+    for (std::size_t k = 0;
+         k < settings.approaches && kept_here < settings.grasps_per_point && set.grasps.size() < settings.max_grasps;
+         ++k) {
       ++report.candidates;
-      const double theta = offset + 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(settings.approaches);
+      const double theta =
+          offset + 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(settings.approaches);
       const Eigen::Vector3d x = std::cos(theta) * e1 + std::sin(theta) * e2;
       geometry::Pose tool = geometry::Pose::Identity();
       tool.linear().col(0) = x;
@@ -405,13 +417,15 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   report.kept = set.grasps.size();
   if (report_out != nullptr) *report_out = report;
   if (set.grasps.empty()) {
-    std::string why = report.antipodal == 0   ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
-                      : pairs.empty()         ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
-                                                    " mm open, less 2 x clearance) or too thin"
-                      : report.too_deep > 0 ? "the open hand touches the object at every grasp or on its approach, or the closed one presses deeper into it than max_depth"
-                                              : "the open hand touches the object at every grasp or on its approach";
-    throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0, "grasps",
-                            "no grasp for '" + object.name + "': " + why + "; " + report.summary());
+    std::string why =
+        report.antipodal == 0 ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
+        : pairs.empty()       ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
+                              " mm open, less 2 x clearance) or too thin"
+        : report.too_deep > 0 ? "the open hand touches the object at every grasp or on its approach, or the closed one "
+                                "presses deeper into it than max_depth"
+                              : "the open hand touches the object at every grasp or on its approach";
+    throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0,
+                            "grasps", "no grasp for '" + object.name + "': " + why + "; " + report.summary());
   }
   // Closed values are each grasp's own; the set's is the narrowest, for readers that need one.
   set.finger_closed = set.finger_open;

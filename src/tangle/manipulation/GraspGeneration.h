@@ -79,33 +79,33 @@ class HandDepth {
 struct GraspGenerationSettings {
   std::size_t surface_samples = 3000;  ///< points of the surface tried as one side of a pair
   std::size_t max_grasps = 32;
-  double friction_coefficient = 0.4;   ///< each normal within atan(mu) of the closing line
-  std::size_t approaches = 8;          ///< approach directions tried about each pair's closing line
-  std::size_t grasps_per_point = 2;    ///< of those, most kept at one pair
-  double squeeze = 0.0005;             ///< [m] how far closed fingers press into the object, at the deepest point
-  double clearance = 0.003;            ///< [m] per side, open fingers beside the object at the grasp
+  double friction_coefficient = 0.4;  ///< each normal within atan(mu) of the closing line
+  std::size_t approaches = 8;         ///< approach directions tried about each pair's closing line
+  std::size_t grasps_per_point = 2;   ///< of those, most kept at one pair
+  double squeeze = 0.0005;            ///< [m] how far closed fingers press into the object, at the deepest point
+  double clearance = 0.003;           ///< [m] per side, open fingers beside the object at the grasp
   /// [m] the closed hand presses into the object at most this deep anywhere (the squeeze at
   /// the pair, more where the object widens or curves under a straight pad): well inside the
   /// validator's limit, for the two measure it differently (sampled points here, its own meshes there).
   double max_depth = 0.0012;
-  double min_width = 0.001;            ///< [m] thinner pairs are skipped (a sharp edge)
-  double pre_grasp_distance = 0.08;    ///< [m] the straight approach, checked against the object
-  double min_position_gap = 0.008;     ///< [m] kept grasps differ by this much in position ...
-  double min_angle_gap = 0.5;          ///< [rad] ... or in orientation
+  double min_width = 0.001;          ///< [m] thinner pairs are skipped (a sharp edge)
+  double pre_grasp_distance = 0.08;  ///< [m] the straight approach, checked against the object
+  double min_position_gap = 0.008;   ///< [m] kept grasps differ by this much in position ...
+  double min_angle_gap = 0.5;        ///< [rad] ... or in orientation
   std::uint32_t seed = 1;
 };
 
 /// \brief What the generator tried, for a person to read (and an empty set's error).
 struct GraspGenerationReport {
-  std::size_t pairs = 0;         ///< surface points whose ray through the object left it
-  std::size_t antipodal = 0;     ///< of those, within the friction cone
-  std::size_t too_wide = 0;      ///< wider than the open hand allows
-  std::size_t too_thin = 0;      ///< thinner than min_width, or the fingers cannot close that far
-  std::size_t candidates = 0;    ///< grasp frames tried (pairs x approaches)
-  std::size_t hand_in_object = 0;   ///< the open hand touched the object at the grasp or on the approach
-  std::size_t one_sided = 0;     ///< the pads could not both press on the object, centred or not
-  std::size_t too_deep = 0;      ///< the closed hand pressed deeper into the object than max_depth
-  std::size_t similar = 0;       ///< too close to a kept grasp
+  std::size_t pairs = 0;           ///< surface points whose ray through the object left it
+  std::size_t antipodal = 0;       ///< of those, within the friction cone
+  std::size_t too_wide = 0;        ///< wider than the open hand allows
+  std::size_t too_thin = 0;        ///< thinner than min_width, or the fingers cannot close that far
+  std::size_t candidates = 0;      ///< grasp frames tried (pairs x approaches)
+  std::size_t hand_in_object = 0;  ///< the open hand touched the object at the grasp or on the approach
+  std::size_t one_sided = 0;       ///< the pads could not both press on the object, centred or not
+  std::size_t too_deep = 0;        ///< the closed hand pressed deeper into the object than max_depth
+  std::size_t similar = 0;         ///< too close to a kept grasp
   std::size_t kept = 0;
   [[nodiscard]] std::string summary() const;
 };
@@ -113,9 +113,11 @@ struct GraspGenerationReport {
 /// \brief Generates a grasp set for `object` and `arm`'s hand. The set's finger_open is the
 ///        widest kept grasp's width plus the clearance, each grasp's finger_closed where the
 ///        closing fingers first press the squeeze into the object (its width less twice the
-///        squeeze across a straight wire; wider where it bends between the pads). An empty result is a scene::SceneError naming the object and
-///        saying why (the report's counts: gripper too small, no antipodal pairs, ...).
-GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model, const robot::GripperArm& arm,
-                        const GraspGenerationSettings& settings, GraspGenerationReport* report = nullptr);
+///        squeeze across a straight wire; wider where it bends between the pads). An empty result is a
+///        scene::SceneError naming the object and saying why (the report's counts: gripper too small, no antipodal
+///        pairs, ...).
+GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
+                        const robot::GripperArm& arm, const GraspGenerationSettings& settings,
+                        GraspGenerationReport* report = nullptr);
 
 }  // namespace tangle::manipulation

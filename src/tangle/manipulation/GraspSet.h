@@ -54,7 +54,8 @@ void requireGraspsFit(const GraspSet& grasps, const scene::ManipulatedObject& ob
 
 /// \brief Writes a grasp set in the format loadGraspSet reads (atomically; `header` lines
 ///        become comments at the top).
-void saveGraspSet(const GraspSet& grasps, const std::filesystem::path& file, const std::vector<std::string>& header = {});
+void saveGraspSet(const GraspSet& grasps, const std::filesystem::path& file,
+                  const std::vector<std::string>& header = {});
 
 /// \brief The grasp file a scene's object names, read and checked against the object.
 GraspSet loadGraspSetFor(const scene::Scene& scene);

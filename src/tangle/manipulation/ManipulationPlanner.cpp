@@ -1,40 +1,46 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
-#include "tangle/util/Format.h"
-#include "tangle/object_planning/PathCheck.h"
 
 #include <array>
-#include <cctype>
 #include <atomic>
-#include <exception>
-#include <thread>
+#include <cctype>
 #include <chrono>
-#include <deque>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <map>
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 #include <utility>
 
 #include "tangle/manipulation/PutDown.h"
 #include "tangle/manipulation/TakeOverSteps.h"
+#include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/util/Format.h"
 #include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
 
 const char* toString(ManipulationStatus status) {
   switch (status) {
-    case ManipulationStatus::Success: return "success";
-    case ManipulationStatus::BadInput: return "bad_input";
-    case ManipulationStatus::NoObjectPath: return "no_object_path";
-    case ManipulationStatus::NoGraspSequence: return "no_grasp_sequence";
-    case ManipulationStatus::Timeout: return "timeout";
-    case ManipulationStatus::InvalidPlan: return "invalid_plan";
+    case ManipulationStatus::Success:
+      return "success";
+    case ManipulationStatus::BadInput:
+      return "bad_input";
+    case ManipulationStatus::NoObjectPath:
+      return "no_object_path";
+    case ManipulationStatus::NoGraspSequence:
+      return "no_grasp_sequence";
+    case ManipulationStatus::Timeout:
+      return "timeout";
+    case ManipulationStatus::InvalidPlan:
+      return "invalid_plan";
   }
   return "unknown";
 }
@@ -43,8 +49,9 @@ std::size_t viasPassed(const std::vector<geometry::Pose>& poses, const std::vect
                        const validation::ValidationSettings& tolerances) {
   std::size_t passed = 0, w = 0;
   while (passed < via.size()) {
-    while (w < poses.size() && !((poses[w].translation() - via[passed].translation()).norm() <= tolerances.position_tolerance &&
-                                 geometry::rotationAngle(poses[w], via[passed]) <= tolerances.angle_tolerance))
+    while (w < poses.size() &&
+           !((poses[w].translation() - via[passed].translation()).norm() <= tolerances.position_tolerance &&
+             geometry::rotationAngle(poses[w], via[passed]) <= tolerances.angle_tolerance))
       ++w;
     if (w == poses.size()) break;
     ++passed;
@@ -60,7 +67,6 @@ Eigen::VectorXd startConfiguration(const robot::RobotModel& model, const scene::
 
 namespace {
 
-
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -68,7 +74,9 @@ using util::format;
 
 // What level 1 grew for a path, for the progress line.
 std::string grownNote(const object_planning::QueryResult& r) {
-  return r.grew ? format(" (the roadmap grown in this scene by %zu vertices in %.1f s)", r.vertices_grown, r.grow_time_s) : std::string();
+  return r.grew
+             ? format(" (the roadmap grown in this scene by %zu vertices in %.1f s)", r.vertices_grown, r.grow_time_s)
+             : std::string();
 }
 
 // The geometry behind the search: the robot, the scene and the object path.
@@ -78,8 +86,8 @@ class HandoverSpace final : public SearchSpace {
   // planned motion, not along the path: where level 1's path through a placement begins (the
   // object is put down there, PutDown.h).
   HandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem, const GraspSet& grasps,
-                std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress, plan::PlanStats& stats,
-                std::vector<std::size_t> carries = {})
+                std::vector<geometry::Pose> path, const ManipulationSettings& settings, const ProgressFn& progress,
+                plan::PlanStats& stats, std::vector<std::size_t> carries = {})
       : model_(model->placedAt(problem.robotPose())),  // where the problem says the robot stands
         problem_(problem),
         grasps_(grasps),
@@ -90,9 +98,13 @@ class HandoverSpace final : public SearchSpace {
         arms_(robot::grippingArms(*model_)),
         collision_(model_, *problem.scene, path_.front()),
         rests_(restingStates(*problem.scene, path_, settings.put_down)) {
-    if (arms_.empty()) throw std::invalid_argument("manipulation planning needs an arm with a gripper; robot " + model_->name() + " has none");
+    if (arms_.empty())
+      throw std::invalid_argument("manipulation planning needs an arm with a gripper; robot " + model_->name() +
+                                  " has none");
     for (std::size_t j : carries) {
-      if (j == 0 || j >= path_.size()) throw std::invalid_argument("a carried put-down at path state " + std::to_string(j) + " of " + std::to_string(path_.size()));
+      if (j == 0 || j >= path_.size())
+        throw std::invalid_argument("a carried put-down at path state " + std::to_string(j) + " of " +
+                                    std::to_string(path_.size()));
       rests_[j] = true;  // a placement: stable by construction
       pieces_.emplace(j, std::vector<geometry::Pose>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(j)));
     }
@@ -127,17 +139,18 @@ class HandoverSpace final : public SearchSpace {
     const auto key = std::make_tuple(from.id, arm, grasp, at);
     if (const auto it = follows_.find(key); it != follows_.end()) return it->second.followed;
     const auto t0 = Clock::now();
-    FollowResult f = measureFollow(collision_, from, arm, grasp, at, [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
-      auto& known = raw_follows_[std::make_tuple(arm, grasp, at, attempt)];
-      if (const FollowResult* hit = knownFollow(known, rest)) {
-        FollowResult copy = *hit;
-        copy.ik_calls = 0;  // counted when it was computed
-        return copy;
-      }
-      auto g = followFrom(collision_, arm, grasp, at, rest, seed);
-      known.emplace_back(rest, g);
-      return g;
-    });
+    FollowResult f = measureFollow(collision_, from, arm, grasp, at,
+                                   [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
+                                     auto& known = raw_follows_[std::make_tuple(arm, grasp, at, attempt)];
+                                     if (const FollowResult* hit = knownFollow(known, rest)) {
+                                       FollowResult copy = *hit;
+                                       copy.ik_calls = 0;  // counted when it was computed
+                                       return copy;
+                                     }
+                                     auto g = followFrom(collision_, arm, grasp, at, rest, seed);
+                                     known.emplace_back(rest, g);
+                                     return g;
+                                   });
     stats_.following_time_s += since(t0);
     stats_.ik_calls += f.ik_calls;
     ++stats_.follow_calls;
@@ -149,7 +162,8 @@ class HandoverSpace final : public SearchSpace {
   // The follows the search is about to ask for, computed at once on every core: each on a
   // collision model of its own, none writing anything shared; the follows found are then
   // stored in the order asked, so followLength() answers as if it had computed them itself.
-  void prepareFollows(const SearchNode& from, std::size_t at, const std::vector<std::pair<int, std::size_t>>& asked) override {
+  void prepareFollows(const SearchNode& from, std::size_t at,
+                      const std::vector<std::pair<int, std::size_t>>& asked) override {
     std::vector<std::pair<int, std::size_t>> todo;
     for (const auto& [arm, grasp] : asked)
       if (!follows_.count(std::make_tuple(from.id, arm, grasp, at))) todo.emplace_back(arm, grasp);
@@ -166,7 +180,8 @@ class HandoverSpace final : public SearchSpace {
       std::exception_ptr error;
     };
     std::vector<Job> jobs(todo.size());
-    while (workers_.size() < threads) workers_.push_back(std::make_unique<robot::RobotCollision>(model_, *problem_.scene, path_.front()));
+    while (workers_.size() < threads)
+      workers_.push_back(std::make_unique<robot::RobotCollision>(model_, *problem_.scene, path_.front()));
     std::atomic<std::size_t> next{0};
     auto work = [&](robot::RobotCollision& collision) {
       for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
@@ -174,12 +189,14 @@ class HandoverSpace final : public SearchSpace {
         const std::size_t grasp = todo[i].second;
         Job& job = jobs[i];
         try {
-          (void)measureFollow(collision, from, arm, grasp, at, [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
-            if (const auto it = raw_follows_.find(std::make_tuple(arm, grasp, at, attempt)); it != raw_follows_.end())
-              if (const FollowResult* hit = knownFollow(it->second, rest)) return *hit;
-            job.fresh.push_back({attempt, rest, followFrom(collision, arm, grasp, at, rest, seed)});
-            return job.fresh.back().follow;
-          });
+          (void)measureFollow(collision, from, arm, grasp, at,
+                              [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
+                                if (const auto it = raw_follows_.find(std::make_tuple(arm, grasp, at, attempt));
+                                    it != raw_follows_.end())
+                                  if (const FollowResult* hit = knownFollow(it->second, rest)) return *hit;
+                                job.fresh.push_back({attempt, rest, followFrom(collision, arm, grasp, at, rest, seed)});
+                                return job.fresh.back().follow;
+                              });
         } catch (...) {
           job.error = std::current_exception();
         }
@@ -194,7 +211,8 @@ class HandoverSpace final : public SearchSpace {
       for (auto& x : jobs[i].fresh) {
         stats_.ik_calls += x.follow.ik_calls;
         x.follow.ik_calls = 0;  // counted here: followLength() finds it known
-        raw_follows_[std::make_tuple(todo[i].first, todo[i].second, at, x.attempt)].emplace_back(std::move(x.rest), std::move(x.follow));
+        raw_follows_[std::make_tuple(todo[i].first, todo[i].second, at, x.attempt)].emplace_back(std::move(x.rest),
+                                                                                                 std::move(x.follow));
       }
     }
     stats_.following_time_s += since(t0);
@@ -214,7 +232,8 @@ class HandoverSpace final : public SearchSpace {
     std::vector<plan::Hold> old_hold;
     if (!root) old_hold.push_back({arms_[static_cast<std::size_t>(from.arm)].group, grasps_.grasps[from.grasp].name});
     auto fail = [&](const std::string& why) -> std::optional<std::size_t> {
-      report(format("  %s %s at state %zu%s: %s", info.group.c_str(), grasp.name.c_str(), c.at, put_down ? " (put down)" : "", why.c_str()));
+      report(format("  %s %s at state %zu%s: %s", info.group.c_str(), grasp.name.c_str(), c.at,
+                    put_down ? " (put down)" : "", why.c_str()));
       last_failure_ = why;
       auto& known = failed_take_overs_[c.at];
       ++known.first;
@@ -236,13 +255,19 @@ class HandoverSpace final : public SearchSpace {
       }
       object_->place({}, object_->poseAt(q, old_hold));
       old_hold.clear();
-      if (auto r = steps_->release(from.arm, q, {}); r.ok()) add(r);
-      else return fail("its fingers cannot open where it puts the object down without touching something");
-      if (auto r = steps_->retreat(from.arm, q, {}); r.ok()) add(r);
-      else return fail("the hand cannot back off from the object it put down: " + r.reason);
+      if (auto r = steps_->release(from.arm, q, {}); r.ok())
+        add(r);
+      else
+        return fail("its fingers cannot open where it puts the object down without touching something");
+      if (auto r = steps_->retreat(from.arm, q, {}); r.ok())
+        add(r);
+      else
+        return fail("the hand cannot back off from the object it put down: " + r.reason);
       if (c.arm != from.arm) {
-        if (auto r = steps_->transit(from.arm, q, tucked_, {}); r.ok()) add(r);
-        else return fail("the arm that put it down cannot tuck away: " + r.reason);
+        if (auto r = steps_->transit(from.arm, q, tucked_, {}); r.ok())
+          add(r);
+        else
+          return fail("the arm that put it down cannot tuck away: " + r.reason);
       }
     }
 
@@ -250,12 +275,16 @@ class HandoverSpace final : public SearchSpace {
     if (root) {
       for (int other = 0; other < arms(); ++other) {
         if (other == c.arm) continue;
-        if (auto r = steps_->tuck(other, q, {}); r.ok()) add(r);
-        else return fail("tucking " + arms_[static_cast<std::size_t>(other)].group + ": " + r.reason);
+        if (auto r = steps_->tuck(other, q, {}); r.ok())
+          add(r);
+        else
+          return fail("tucking " + arms_[static_cast<std::size_t>(other)].group + ": " + r.reason);
       }
       for (int a = 0; a < arms(); ++a) {
-        if (auto r = steps_->open(a, q, {}); r.ok()) add(r);
-        else return fail("the gripper of " + arms_[static_cast<std::size_t>(a)].group + " cannot open where it starts");
+        if (auto r = steps_->open(a, q, {}); r.ok())
+          add(r);
+        else
+          return fail("the gripper of " + arms_[static_cast<std::size_t>(a)].group + " cannot open where it starts");
       }
     } else if (auto r = steps_->open(c.arm, q, old_hold); r.ok()) {
       add(r);
@@ -265,26 +294,35 @@ class HandoverSpace final : public SearchSpace {
 
     // The approach, found backwards (a straight retreat from the grasp along the tool's axis),
     // and the transit to where it starts; the fingers close.
-    if (auto r = steps_->approach(c.arm, q, f.arm.front(), old_hold); r.ok()) add(r);
-    else return fail(r.reason);
-    if (auto r = steps_->close(c.arm, grasp, q, old_hold); r.ok()) add(r);
-    else return fail("its fingers cannot close on the object without touching something else");
+    if (auto r = steps_->approach(c.arm, q, f.arm.front(), old_hold); r.ok())
+      add(r);
+    else
+      return fail(r.reason);
+    if (auto r = steps_->close(c.arm, grasp, q, old_hold); r.ok())
+      add(r);
+    else
+      return fail("its fingers cannot close on the object without touching something else");
     const std::vector<plan::Hold> new_hold{{info.group, grasp.name}};
 
     // The old arm lets go, backs off along its own approach axis and tucks away.
     if (!root && !put_down) {
       const auto& old_info = arms_[static_cast<std::size_t>(from.arm)];
-      if (auto r = steps_->release(from.arm, q, new_hold); r.ok()) add(r);
-      else return fail("the old arm's fingers cannot open without touching something");
-      if (auto r = steps_->retreat(from.arm, q, new_hold); r.ok()) add(r);
-      else return fail("the old arm cannot back off: " + r.reason);
+      if (auto r = steps_->release(from.arm, q, new_hold); r.ok())
+        add(r);
+      else
+        return fail("the old arm's fingers cannot open without touching something");
+      if (auto r = steps_->retreat(from.arm, q, new_hold); r.ok())
+        add(r);
+      else
+        return fail("the old arm cannot back off: " + r.reason);
       if (auto away = steps_->transit(from.arm, q, tucked_, new_hold); away.ok()) {
         add(away);
       } else if (const auto why = clearOfFollow(q, info, new_hold, c.at, f); !why.empty()) {
         return fail("the old arm cannot tuck away: " + away.reason + "; nor stay where it backed off: " + why);
       } else {
-        report(format("  %s stays where it backed off at state %zu: it cannot tuck away (%s), and %s's follow passes it", old_info.group.c_str(), c.at,
-                      away.reason.c_str(), info.group.c_str()));
+        report(
+            format("  %s stays where it backed off at state %zu: it cannot tuck away (%s), and %s's follow passes it",
+                   old_info.group.c_str(), c.at, away.reason.c_str(), info.group.c_str()));
       }
     }
 
@@ -299,8 +337,8 @@ class HandoverSpace final : public SearchSpace {
     pending_.clear();
     nodes_.push_back(std::move(node));
     if (!farthest_ || c.reach > farthest_->reach) farthest_ = c;
-    report(format("%s %s takes the object at state %zu and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
-                  c.at, c.reach - 1, path_.size() - 1));
+    report(format("%s %s takes the object at state %zu and can carry it to state %zu of %zu", info.group.c_str(),
+                  grasp.name.c_str(), c.at, c.reach - 1, path_.size() - 1));
     return nodes_.size() - 1;
   }
 
@@ -320,8 +358,9 @@ class HandoverSpace final : public SearchSpace {
     const Eigen::VectorXd now = robot::groupValues(g, start_);
     const auto t0 = Clock::now();
     collision_.detachObject();
-    FollowResult& f = held_follows_.emplace_back(
-        followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp_index], path_, 0, rest, now, settings_.follow, deadline_));
+    FollowResult& f =
+        held_follows_.emplace_back(followPath(collision_, info.group, info.gripper_links, grasps_.grasps[grasp_index],
+                                              path_, 0, rest, now, settings_.follow, deadline_));
     stats_.following_time_s += since(t0);
     stats_.ik_calls += f.ik_calls;
     ++stats_.follow_calls;
@@ -335,7 +374,9 @@ class HandoverSpace final : public SearchSpace {
       }
       f.arm.front() = now;
       std::size_t kept = 1;
-      while (kept < f.arm.size() && (f.arm[kept] - f.arm[kept - 1]).cwiseAbs().maxCoeff() <= settings_.follow.max_joint_jump) ++kept;
+      while (kept < f.arm.size() &&
+             (f.arm[kept] - f.arm[kept - 1]).cwiseAbs().maxCoeff() <= settings_.follow.max_joint_jump)
+        ++kept;
       if (kept < f.arm.size()) {
         f.arm.resize(kept);
         f.complete = false;
@@ -377,8 +418,8 @@ class HandoverSpace final : public SearchSpace {
     node.unchecked = std::move(pending_);
     pending_.clear();
     nodes_.push_back(std::move(node));
-    report(format("%s %s holds the object where it starts and can carry it to state %zu of %zu", info.group.c_str(), grasp.name.c_str(),
-                  f.followed > 0 ? f.followed - 1 : 0, path_.size() - 1));
+    report(format("%s %s holds the object where it starts and can carry it to state %zu of %zu", info.group.c_str(),
+                  grasp.name.c_str(), f.followed > 0 ? f.followed - 1 : 0, path_.size() - 1));
     return std::make_pair(nodes_.size() - 1, f.followed);
   }
 
@@ -413,10 +454,14 @@ class HandoverSpace final : public SearchSpace {
     for (const auto& job : jobs) {
       object_->place(job.holds, job.resting);
       arm_planning::ArmPlanner planner(collision_, job.group, job.rest, settings_.arm);
-      for (std::size_t i = 1; i < job.path.size() && ok; ++i) ok = planner.checkMotion(job.path[i - 1], job.path[i], settings_.arm.certify_resolution);
+      for (std::size_t i = 1; i < job.path.size() && ok; ++i)
+        ok = planner.checkMotion(job.path[i - 1], job.path[i], settings_.arm.certify_resolution);
       if (!ok) {
-        last_failure_ = format("an arm path of its take-over grazes an obstacle between its checked states (certified at %.1f mm)", settings_.arm.certify_resolution * 1e3);
-        report(format("  %s at state %zu: %s", grasps_.grasps[node.grasp].name.c_str(), node.at, last_failure_.c_str()));
+        last_failure_ =
+            format("an arm path of its take-over grazes an obstacle between its checked states (certified at %.1f mm)",
+                   settings_.arm.certify_resolution * 1e3);
+        report(
+            format("  %s at state %zu: %s", grasps_.grasps[node.grasp].name.c_str(), node.at, last_failure_.c_str()));
         break;
       }
     }
@@ -438,7 +483,8 @@ class HandoverSpace final : public SearchSpace {
     const auto& group = model_->group(info.group);
     bool can = false;
     std::string why = "its fingers cannot open without touching something";
-    for (double opening : grasps_.finger_openings) {  // widest first: a fixture near the object may leave room for a narrow one only
+    for (double opening :
+         grasps_.finger_openings) {  // widest first: a fixture near the object may leave room for a narrow one only
       Eigen::VectorXd q = stateAt(node, at);
       object_->place({}, path_[at]);
       if (!steps_->fingers(plan::SegmentKind::Release, info, q, {opening}, {})) continue;
@@ -453,8 +499,8 @@ class HandoverSpace final : public SearchSpace {
   }
 
   void noCandidates(const SearchNode& node, std::size_t at, std::size_t best) override {
-    report(format("  no grasp takes the object at state %zu and carries it past state %zu (farthest: %s)", at, node.reach - (node.reach > 0),
-                  best > 0 ? std::to_string(best - 1).c_str() : "none holds it there"));
+    report(format("  no grasp takes the object at state %zu and carries it past state %zu (farthest: %s)", at,
+                  node.reach - (node.reach > 0), best > 0 ? std::to_string(best - 1).c_str() : "none holds it there"));
   }
 
   std::string lastFailure() const override { return last_failure_; }
@@ -468,9 +514,12 @@ class HandoverSpace final : public SearchSpace {
     std::map<std::string, std::size_t> causes;
     std::size_t n = 0;
     for (const auto& [key, f] : follows_) {
-      if (f.complete || f.stop == FollowStop::OutOfTime || f.followed == 0 || std::get<3>(key) + f.followed != state) continue;
+      if (f.complete || f.stop == FollowStop::OutOfTime || f.followed == 0 || std::get<3>(key) + f.followed != state)
+        continue;
       ++n;
-      std::string cause = f.stop == FollowStop::Unreachable ? "out of the arm's reach" : f.stop == FollowStop::Jump ? "a joint jump" : "a collision";
+      std::string cause = f.stop == FollowStop::Unreachable ? "out of the arm's reach"
+                          : f.stop == FollowStop::Jump      ? "a joint jump"
+                                                            : "a collision";
       if (f.stop == FollowStop::Collision) {
         const auto colon = f.reason.rfind(": ");
         if (colon != std::string::npos) cause = f.reason.substr(colon + 2);
@@ -481,13 +530,15 @@ class HandoverSpace final : public SearchSpace {
       // No grasp stopped there: the take-overs there failed (a put-down carried there, say).
       const auto it = failed_take_overs_.find(state);
       if (it == failed_take_overs_.end()) return {};
-      return format("%zu take-over%s there failed, the last: %s", it->second.first, it->second.first == 1 ? "" : "s", it->second.second.c_str());
+      return format("%zu take-over%s there failed, the last: %s", it->second.first, it->second.first == 1 ? "" : "s",
+                    it->second.second.c_str());
     }
     std::vector<std::pair<std::size_t, std::string>> sorted;
     for (const auto& [cause, count] : causes) sorted.emplace_back(count, cause);
     std::sort(sorted.rbegin(), sorted.rend());
     std::string out = format("%zu grasp%s stopped at state %zu: ", n, n == 1 ? "" : "s", state);
-    for (std::size_t i = 0; i < sorted.size() && i < 4; ++i) out += (i ? ", " : "") + sorted[i].second + format(" (%zu)", sorted[i].first);
+    for (std::size_t i = 0; i < sorted.size() && i < 4; ++i)
+      out += (i ? ", " : "") + sorted[i].second + format(" (%zu)", sorted[i].first);
     if (sorted.size() > 4) out += ", ...";
     return out;
   }
@@ -498,7 +549,8 @@ class HandoverSpace final : public SearchSpace {
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const Node& n = nodes_[chain[i].id];
       out.insert(out.end(), n.segments.begin(), n.segments.end());
-      const std::size_t end = std::min(i + 1 < chain.size() ? chain[i + 1].at : chain[i].reach - 1, n.at + n.follow->arm.size() - 1);
+      const std::size_t end =
+          std::min(i + 1 < chain.size() ? chain[i + 1].at : chain[i].reach - 1, n.at + n.follow->arm.size() - 1);
       plan::Segment transfer;
       transfer.kind = plan::SegmentKind::Transfer;
       const auto& info = arms_[static_cast<std::size_t>(n.arm)];
@@ -525,8 +577,8 @@ class HandoverSpace final : public SearchSpace {
   // own, or a worker's: nothing else is written). IK branches in order, `follow(attempt,
   // rest, seed)` giving each one's follow; the longest wins.
   template <class FollowFn>
-  FollowResult measureFollow(robot::RobotCollision& collision, const SearchNode& from, int arm, std::size_t grasp, std::size_t at,
-                             FollowFn&& follow) const {
+  FollowResult measureFollow(robot::RobotCollision& collision, const SearchNode& from, int arm, std::size_t grasp,
+                             std::size_t at, FollowFn&& follow) const {
     Eigen::VectorXd rest = stateAt(from, std::min(at, lastHeld(from)));
     for (int other = 0; other < arms(); ++other) {
       if (other == arm) continue;
@@ -537,7 +589,8 @@ class HandoverSpace final : public SearchSpace {
     rest[info.finger] = grasps_.closedFor(grasps_.grasps[grasp]);
     const auto& group = model_->group(info.group);
     FollowResult f;
-    std::mt19937 rng(settings_.seed * 7919u + static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
+    std::mt19937 rng(settings_.seed * 7919u +
+                     static_cast<unsigned>(grasp * 131 + at * 17 + static_cast<std::size_t>(arm)));
     for (std::size_t attempt = 0; attempt < std::max<std::size_t>(1, settings_.first_state_attempts); ++attempt) {
       if (attempt > 0 && Clock::now() > deadline_) break;  // the search is out of time: no more IK branches
       // The arm's own values first, then random ones within the limits: other IK branches.
@@ -545,7 +598,8 @@ class HandoverSpace final : public SearchSpace {
       if (attempt > 0)
         for (Eigen::Index i = 0; i < seed.size(); ++i) {
           const auto& v = model_->variables()[static_cast<std::size_t>(group.variables[static_cast<std::size_t>(i)])];
-          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower, v.continuous ? M_PI : v.upper)(rng);
+          seed[i] = std::uniform_real_distribution<double>(v.continuous ? -M_PI : v.lower,
+                                                           v.continuous ? M_PI : v.upper)(rng);
         }
       FollowResult g = follow(attempt, rest, seed);
       f.ik_calls += g.ik_calls;
@@ -558,14 +612,15 @@ class HandoverSpace final : public SearchSpace {
         both[info.finger] = grasps_.finger_open;
         const auto& holder = arms_[static_cast<std::size_t>(from.arm)];
         collision.detachObject();
-        collision.attachObject(model_->group(holder.group).tip_link, grasps_.grasps[from.grasp].object_T_tool.inverse(Eigen::Isometry),
-                               holder.gripper_links);
+        collision.attachObject(model_->group(holder.group).tip_link,
+                               grasps_.grasps[from.grasp].object_T_tool.inverse(Eigen::Isometry), holder.gripper_links);
         collision.setPositions(both);
         if (const auto c = collision.firstContact()) {
           g.followed = 0;
           g.arm.clear();
           g.stop = FollowStop::Collision;
-          g.reason = "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
+          g.reason =
+              "state " + std::to_string(at) + ": no room beside the holding arm (" + c->a + " touches " + c->b + ")";
           // The new gripper where the grasp puts it, against the holding arm or the object?
           collision.setMovingLinks(moved_by_arm_[static_cast<std::size_t>(arm)]);
           g.every_branch = collision.firstContactOf(fixed_to_tool_[static_cast<std::size_t>(arm)]).has_value();
@@ -590,20 +645,22 @@ class HandoverSpace final : public SearchSpace {
 
   // Following depends only on the robot's rest state (the other arms tucked: the same at every
   // node but the root), the hold, the state and the IK seed: measured once, whatever node asks.
-  static const FollowResult* knownFollow(const std::vector<std::pair<Eigen::VectorXd, FollowResult>>& known, const Eigen::VectorXd& rest) {
+  static const FollowResult* knownFollow(const std::vector<std::pair<Eigen::VectorXd, FollowResult>>& known,
+                                         const Eigen::VectorXd& rest) {
     for (const auto& [r, f] : known)
       if (r == rest) return &f;
     return nullptr;
   }
 
-  FollowResult followFrom(robot::RobotCollision& collision, int arm, std::size_t grasp, std::size_t at, const Eigen::VectorXd& rest,
-                          const Eigen::VectorXd& seed) const {
+  FollowResult followFrom(robot::RobotCollision& collision, int arm, std::size_t grasp, std::size_t at,
+                          const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) const {
     const auto& info = arms_[static_cast<std::size_t>(arm)];
     collision.detachObject();
     // A follow ends before a carried put-down: level 1 certified no motion into it.
     const auto piece = pieces_.upper_bound(at);
     const auto& along = piece == pieces_.end() ? path_ : piece->second;
-    return followPath(collision, info.group, info.gripper_links, grasps_.grasps[grasp], along, at, rest, seed, settings_.follow, deadline_);
+    return followPath(collision, info.group, info.gripper_links, grasps_.grasps[grasp], along, at, rest, seed,
+                      settings_.follow, deadline_);
   }
 
   // An arm path planned without its certifying check, and the world it was planned in.
@@ -633,15 +690,16 @@ class HandoverSpace final : public SearchSpace {
   // An arm that cannot tuck away may stay where it is (where it backed off) when the new
   // holder's whole follow from `at` passes it without a contact: the follow was measured with
   // it tucked. Empty when it does; else where it does not.
-  std::string clearOfFollow(const Eigen::VectorXd& q, const robot::GripperArm& holder, const std::vector<plan::Hold>& holds, std::size_t at,
-                            const FollowResult& f) {
+  std::string clearOfFollow(const Eigen::VectorXd& q, const robot::GripperArm& holder,
+                            const std::vector<plan::Hold>& holds, std::size_t at, const FollowResult& f) {
     object_->place(holds, path_[at]);
     const auto& group = model_->group(holder.group);
     Eigen::VectorXd s = q;
     for (std::size_t k = 0; k < f.arm.size(); ++k) {
       robot::setGroupValues(group, f.arm[k], s);
       collision_.setPositions(s);
-      if (const auto c = collision_.firstContact()) return format("at state %zu %s touches %s", at + k, c->a.c_str(), c->b.c_str());
+      if (const auto c = collision_.firstContact())
+        return format("at state %zu %s touches %s", at + k, c->a.c_str(), c->b.c_str());
     }
     return {};
   }
@@ -661,7 +719,8 @@ class HandoverSpace final : public SearchSpace {
   // The holding arm of `from` carries the object from where it holds it (`q`, advanced) to
   // path state `to` with a planned motion (the object attached; IK with the same grasp at the
   // goal): a transfer segment, or nothing (last_carry_failure_ says why).
-  std::optional<plan::Segment> carryTo(const SearchNode& from, std::size_t to, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
+  std::optional<plan::Segment> carryTo(const SearchNode& from, std::size_t to, Eigen::VectorXd& q,
+                                       const std::vector<plan::Hold>& holds) {
     const auto& info = arms_[static_cast<std::size_t>(from.arm)];
     const auto& group = model_->group(info.group);
     const Grasp& grasp = grasps_.grasps[from.grasp];
@@ -672,14 +731,16 @@ class HandoverSpace final : public SearchSpace {
     last_carry_failure_ = "the holding arm cannot reach where the object is put down";
     for (std::uint32_t attempt = 0; attempt < 4 && !there; ++attempt) {
       ik.seed = settings_.seed * 7919u + static_cast<std::uint32_t>(to) * 31u + attempt;
-      const auto goal = robot::solveIkGlobal(*model_, group, path_[to] * grasp.object_T_tool, robot::groupValues(group, q), ik, &q);
+      const auto goal =
+          robot::solveIkGlobal(*model_, group, path_[to] * grasp.object_T_tool, robot::groupValues(group, q), ik, &q);
       ++stats_.ik_calls;
       if (!goal.success()) continue;
       Eigen::VectorXd at = q;
       robot::setGroupValues(group, goal.q, at);
       collision_.setPositions(at);
       if (const auto c = collision_.firstContact()) {
-        last_carry_failure_ = "where the object is put down the holding arm touches something (" + c->a + " touches " + c->b + ")";
+        last_carry_failure_ =
+            "where the object is put down the holding arm touches something (" + c->a + " touches " + c->b + ")";
         continue;
       }
       there = goal.q;
@@ -695,7 +756,8 @@ class HandoverSpace final : public SearchSpace {
     for (std::size_t i = 1; i < r.path.size(); ++i) {
       const Eigen::VectorXd step = r.path[i] - r.path[i - 1];
       const auto n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(step.cwiseAbs().maxCoeff() / 0.05)));
-      for (std::size_t k = 1; k <= n; ++k) fine.push_back(r.path[i - 1] + step * (static_cast<double>(k) / static_cast<double>(n)));
+      for (std::size_t k = 1; k <= n; ++k)
+        fine.push_back(r.path[i - 1] + step * (static_cast<double>(k) / static_cast<double>(n)));
     }
     return steps_->armSegment(plan::SegmentKind::Transfer, group, q, fine, holds);
   }
@@ -704,7 +766,9 @@ class HandoverSpace final : public SearchSpace {
   Eigen::VectorXd stateAt(const SearchNode& n, std::size_t k) const {
     const Node& node = nodes_[n.id];
     Eigen::VectorXd q = node.q;
-    if (n.arm >= 0) robot::setGroupValues(model_->group(arms_[static_cast<std::size_t>(n.arm)].group), node.follow->arm[k - node.at], q);
+    if (n.arm >= 0)
+      robot::setGroupValues(model_->group(arms_[static_cast<std::size_t>(n.arm)].group), node.follow->arm[k - node.at],
+                            q);
     return q;
   }
 
@@ -724,7 +788,8 @@ class HandoverSpace final : public SearchSpace {
     return r;
   }
 
-  arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+  arm_planning::ArmPlanResult planArm(const std::string& group, const Eigen::VectorXd& rest,
+                                      const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
     const auto arm_settings = armSettingsNow();
     if (!arm_settings) return outOfTime();
     const geometry::Pose object = object_->pose();
@@ -735,7 +800,8 @@ class HandoverSpace final : public SearchSpace {
     auto same = [&](const ArmCall& a) {
       return a.group == group && a.rest == rest && a.from == from && a.to == to && a.object == object.matrix() &&
              a.holds.size() == holds.size() &&
-             std::equal(a.holds.begin(), a.holds.end(), holds.begin(), [](const plan::Hold& x, const plan::Hold& y) { return x.arm == y.arm && x.grasp == y.grasp; });
+             std::equal(a.holds.begin(), a.holds.end(), holds.begin(),
+                        [](const plan::Hold& x, const plan::Hold& y) { return x.arm == y.arm && x.grasp == y.grasp; });
     };
     for (const auto& [call, path] : arm_calls_)
       if (same(call)) {
@@ -757,7 +823,8 @@ class HandoverSpace final : public SearchSpace {
     return r;
   }
 
-  arm_planning::ArmPlanResult straightArm(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, double distance) {
+  arm_planning::ArmPlanResult straightArm(const std::string& group, const Eigen::VectorXd& rest,
+                                          const Eigen::VectorXd& from, double distance) {
     const auto arm_settings = armSettingsNow();
     if (!arm_settings) return outOfTime();
     const auto t0 = Clock::now();
@@ -784,16 +851,18 @@ class HandoverSpace final : public SearchSpace {
   struct Motions final : ArmMotions {
     HandoverSpace& space;
     explicit Motions(HandoverSpace& s) : space(s) {}
-    arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, const Eigen::VectorXd& to) override {
+    arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
+                                     const Eigen::VectorXd& to) override {
       return space.planArm(group, rest, from, to);
     }
-    arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from, double distance) override {
+    arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest,
+                                         const Eigen::VectorXd& from, double distance) override {
       return space.straightArm(group, rest, from, distance);
     }
   } motions_{*this};
   std::optional<HeldObject> object_;
   std::optional<TakeOverSteps> steps_;
-  std::size_t threads_ = 1;                                   // following in parallel (prepareFollows)
+  std::size_t threads_ = 1;                                      // following in parallel (prepareFollows)
   std::vector<std::unique_ptr<robot::RobotCollision>> workers_;  // one per thread that follows
   Eigen::VectorXd start_, tucked_;
   std::vector<Node> nodes_;
@@ -806,24 +875,28 @@ class HandoverSpace final : public SearchSpace {
     Eigen::Matrix4d object;
   };
   std::vector<std::pair<ArmCall, std::vector<Eigen::VectorXd>>> arm_calls_;  // planArm's successes, and the paths found
-  std::map<std::pair<std::size_t, std::size_t>, std::string> let_go_;  // (node, state) -> why it cannot let go (empty: it can)
+  std::map<std::pair<std::size_t, std::size_t>, std::string>
+      let_go_;                // (node, state) -> why it cannot let go (empty: it can)
   std::string last_failure_;  // why the last take-over, let-go check, confirmation or finish failed
-  std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>, std::vector<std::pair<Eigen::VectorXd, FollowResult>>> raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
+  std::map<std::tuple<int, std::size_t, std::size_t, std::size_t>,
+           std::vector<std::pair<Eigen::VectorXd, FollowResult>>>
+      raw_follows_;  // (arm, grasp, state, attempt) -> (rest, follow)
   Clock::time_point deadline_ = Clock::time_point::max();
-  std::vector<bool> rests_;       // per path state: the object rests there stably (PutDown.h)
+  std::vector<bool> rests_;  // per path state: the object rests there stably (PutDown.h)
   std::optional<Candidate> farthest_;
   std::map<std::size_t, std::vector<geometry::Pose>> pieces_;  // carried put-down state -> the path before it
   bool defer_certification_ = false;
   std::map<std::size_t, std::pair<std::size_t, std::string>> failed_take_overs_;  // state -> (count, the last reason)
-  std::vector<UncheckedPath> pending_;  // of the take-over being planned
+  std::vector<UncheckedPath> pending_;                                            // of the take-over being planned
   std::string last_carry_failure_;
 };
 
 }  // namespace
 
-std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem,
-                                               const GraspSet& grasps, std::vector<geometry::Pose> path,
-                                               const ManipulationSettings& settings, plan::PlanStats& stats) {
+std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model,
+                                               const scene::Problem& problem, const GraspSet& grasps,
+                                               std::vector<geometry::Pose> path, const ManipulationSettings& settings,
+                                               plan::PlanStats& stats) {
   static const ProgressFn quiet;
   return std::make_unique<HandoverSpace>(std::move(model), problem, grasps, std::move(path), settings, quiet, stats);
 }
@@ -856,8 +929,12 @@ bool sameHand(const HandModel& a, const HandModel& b, const std::vector<double>&
     if (x.index() != y.index()) return false;
     if (const auto* bx = std::get_if<collision::Box>(&x)) return bx->size == std::get<collision::Box>(y).size;
     if (const auto* sx = std::get_if<collision::Sphere>(&x)) return sx->radius == std::get<collision::Sphere>(y).radius;
-    if (const auto* cx = std::get_if<collision::Cylinder>(&x)) return cx->radius == std::get<collision::Cylinder>(y).radius && cx->length == std::get<collision::Cylinder>(y).length;
-    if (const auto* px = std::get_if<collision::Capsule>(&x)) return px->radius == std::get<collision::Capsule>(y).radius && px->length == std::get<collision::Capsule>(y).length;
+    if (const auto* cx = std::get_if<collision::Cylinder>(&x))
+      return cx->radius == std::get<collision::Cylinder>(y).radius &&
+             cx->length == std::get<collision::Cylinder>(y).length;
+    if (const auto* px = std::get_if<collision::Capsule>(&x))
+      return px->radius == std::get<collision::Capsule>(y).radius &&
+             px->length == std::get<collision::Capsule>(y).length;
     return collision::meshOf(x) != nullptr && collision::meshOf(x) == collision::meshOf(y);  // a mesh: the same one
   };
   std::vector<double> values = fingers;
@@ -884,11 +961,18 @@ std::string explainAttempts(const std::vector<SearchAttempt>& attempts) {
     }
     if (a.kind != "follow") {
       std::string what;
-      if (a.kind == "take_over") what = format("%s %s takes over (to carry it to state %zu)", a.arm.c_str(), a.grasp.c_str(), a.reach - (a.reach > 0));
-      else if (a.kind == "confirm") what = format("%s %s: its take-over's arm paths certified", a.arm.c_str(), a.grasp.c_str());
-      else if (a.kind == "let_go") what = format("%s, holding with %s, lets go and backs off", a.arm.c_str(), a.grasp.c_str());
-      else what = format("%s lets go at the goal and backs off", a.arm.c_str());
-      out += format("  at state %zu: %s: %s\n", a.at, what.c_str(), a.ok ? "ok" : ("FAILED: " + (a.reason.empty() ? std::string("no reason given") : a.reason)).c_str());
+      if (a.kind == "take_over")
+        what = format("%s %s takes over (to carry it to state %zu)", a.arm.c_str(), a.grasp.c_str(),
+                      a.reach - (a.reach > 0));
+      else if (a.kind == "confirm")
+        what = format("%s %s: its take-over's arm paths certified", a.arm.c_str(), a.grasp.c_str());
+      else if (a.kind == "let_go")
+        what = format("%s, holding with %s, lets go and backs off", a.arm.c_str(), a.grasp.c_str());
+      else
+        what = format("%s lets go at the goal and backs off", a.arm.c_str());
+      out +=
+          format("  at state %zu: %s: %s\n", a.at, what.c_str(),
+                 a.ok ? "ok" : ("FAILED: " + (a.reason.empty() ? std::string("no reason given") : a.reason)).c_str());
       ++i;
       continue;
     }
@@ -897,23 +981,31 @@ std::string explainAttempts(const std::vector<SearchAttempt>& attempts) {
     const SearchAttempt* farthest = nullptr;
     std::map<std::string, std::size_t> causes;
     std::size_t j = i;
-    for (; j < attempts.size() && attempts[j].kind == "follow" && attempts[j].object_path == a.object_path && attempts[j].at == a.at && attempts[j].arm == a.arm; ++j) {
+    for (; j < attempts.size() && attempts[j].kind == "follow" && attempts[j].object_path == a.object_path &&
+           attempts[j].at == a.at && attempts[j].arm == a.arm;
+         ++j) {
       const auto& f = attempts[j];
       ++n;
-      if (f.reach > f.at) ++hold;
-      else ++causes[stopCause(f.reason)];
+      if (f.reach > f.at)
+        ++hold;
+      else
+        ++causes[stopCause(f.reason)];
       if (f.ok) ++on;
       if (f.reach > f.at && (farthest == nullptr || f.reach > farthest->reach)) farthest = &f;
     }
-    out += format("  at state %zu: %s follows %zu grasps: %zu hold the object, %zu carry it past the holding grasp", a.at, a.arm.c_str(), n, hold, on);
-    if (farthest != nullptr) out += format(" (the farthest: %s to state %zu; then %s)", farthest->grasp.c_str(), farthest->reach - 1, stopCause(farthest->reason).c_str());
+    out += format("  at state %zu: %s follows %zu grasps: %zu hold the object, %zu carry it past the holding grasp",
+                  a.at, a.arm.c_str(), n, hold, on);
+    if (farthest != nullptr)
+      out += format(" (the farthest: %s to state %zu; then %s)", farthest->grasp.c_str(), farthest->reach - 1,
+                    stopCause(farthest->reason).c_str());
     if (!causes.empty()) {
       std::vector<std::pair<std::size_t, std::string>> ranked;
       for (const auto& [cause, count] : causes) ranked.emplace_back(count, cause);
       std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
       out += format("; %zu cannot hold it:", n - hold);
       std::size_t shown = 0;
-      for (std::size_t k = 0; k < ranked.size() && k < 3; ++k, ++shown) out += format("%s %zu %s", k ? "," : "", ranked[k].first, ranked[k].second.c_str());
+      for (std::size_t k = 0; k < ranked.size() && k < 3; ++k, ++shown)
+        out += format("%s %zu %s", k ? "," : "", ranked[k].first, ranked[k].second.c_str());
       std::size_t rest = 0;
       for (std::size_t k = shown; k < ranked.size(); ++k) rest += ranked[k].first;
       if (rest > 0) out += format(", %zu for other reasons", rest);
@@ -924,9 +1016,9 @@ std::string explainAttempts(const std::vector<SearchAttempt>& attempts) {
   return out;
 }
 
-ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
-                                    std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
-                                    const ProgressFn& progress) {
+ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model,
+                                    const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap,
+                                    const ManipulationSettings& settings, const ProgressFn& progress) {
   robot::requireGrippingArms(*model, asked.rest_state);
   requireGraspsFit(grasps, asked.scene->object);
   settings.timing.check();
@@ -963,20 +1055,28 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       if (settings.start_hold) {
         // Held: the object rides with the holding hand, which may touch it.
         const auto arms = robot::grippingArms(*model);
-        const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
-        const auto g = std::find_if(grasps.grasps.begin(), grasps.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
-        if (arm == arms.end()) return "the arm holding the object at the start, '" + settings.start_hold->arm + "', is no gripping arm of robot " + model->name();
-        if (g == grasps.grasps.end()) return "the grasp holding the object at the start, '" + settings.start_hold->grasp + "', is not in the grasp set";
+        const auto arm = std::find_if(arms.begin(), arms.end(),
+                                      [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
+        const auto g = std::find_if(grasps.grasps.begin(), grasps.grasps.end(),
+                                    [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
+        if (arm == arms.end())
+          return "the arm holding the object at the start, '" + settings.start_hold->arm +
+                 "', is no gripping arm of robot " + model->name();
+        if (g == grasps.grasps.end())
+          return "the grasp holding the object at the start, '" + settings.start_hold->grasp +
+                 "', is not in the grasp set";
         const auto& group = model->group(arm->group);
         const geometry::Pose held = robot::tipPose(*model, group, start) * g->object_T_tool.inverse(Eigen::Isometry);
-        const double off = (held.translation() - problem.start.translation()).norm(), turned = geometry::rotationAngle(held, problem.start);
+        const double off = (held.translation() - problem.start.translation()).norm(),
+                     turned = geometry::rotationAngle(held, problem.start);
         if (off > settings.validation.position_tolerance || turned > settings.validation.angle_tolerance)
-          return format("%s with grasp %s does not hold the object at the problem's start (%.2f mm, %.2f deg off)", arm->group.c_str(), g->name.c_str(),
-                        1e3 * off, turned * 180.0 / M_PI);
+          return format("%s with grasp %s does not hold the object at the problem's start (%.2f mm, %.2f deg off)",
+                        arm->group.c_str(), g->name.c_str(), 1e3 * off, turned * 180.0 / M_PI);
         check.attachObject(group.tip_link, g->object_T_tool.inverse(Eigen::Isometry), arm->gripper_links);
       }
       check.setPositions(start);
-      if (const auto c = check.firstContact()) return "the robot's start configuration is in collision: " + c->a + " touches " + c->b;
+      if (const auto c = check.firstContact())
+        return "the robot's start configuration is in collision: " + c->a + " touches " + c->b;
     } catch (const std::out_of_range& e) {
       return std::string("robot start: ") + e.what();
     }
@@ -996,7 +1096,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
 
   const double overall = std::min(settings.search.time_limit, problem.time_limit);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(overall));
-  const std::size_t max_paths = settings.search.strategy == Strategy::Paper ? 1 : std::max<std::size_t>(1, settings.max_object_paths);
+  const std::size_t max_paths =
+      settings.search.strategy == Strategy::Paper ? 1 : std::max<std::size_t>(1, settings.max_object_paths);
   ManipulationSettings used = settings;
   used.follow.ik.seed = settings.seed;
 
@@ -1011,7 +1112,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     q.grow_time = std::min(settings.query.grow_time, left);
   };
   std::vector<std::vector<geometry::Pose>> tried;  // the waypoints of each object path
-  std::string history;                               // per path: how far the arms carried the object, and what stopped them
+  std::string history;  // per path: how far the arms carried the object, and what stopped them
   std::string last_note;
   auto note = [&](const std::string& text) {
     if (text == last_note) return;  // asked again at a later stall, answered the same
@@ -1029,7 +1130,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   auto seen = [&](const std::vector<geometry::Pose>& waypoints) {
     return std::any_of(tried.begin(), tried.end(), [&](const std::vector<geometry::Pose>& w) {
       return w.size() == waypoints.size() &&
-             std::equal(w.begin(), w.end(), waypoints.begin(), [](const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-9); });
+             std::equal(w.begin(), w.end(), waypoints.begin(),
+                        [](const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-9); });
     });
   };
   std::string then;  // what was tried during or after a path's search, noted after that path's entry
@@ -1039,10 +1141,12 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   // Level 1 asked again: a path that routes around the stretch from `stuck` on (added to
   // those routed around before); nothing when it has no other.
   std::vector<geometry::Pose> path;
-  std::vector<std::size_t> carries, next_carries;  // carried put-downs (HandoverSpace) of the current path, and of `next`
+  std::vector<std::size_t> carries,
+      next_carries;  // carried put-downs (HandoverSpace) of the current path, and of `next`
   auto alternative = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
     const std::size_t avoided = query_settings.avoid.size();
-    for (std::size_t k = stuck; k < path.size() && k < stuck + settings.avoid_states; k += 4) query_settings.avoid.push_back(to_frame * path[k]);
+    for (std::size_t k = stuck; k < path.size() && k < stuck + settings.avoid_states; k += 4)
+      query_settings.avoid.push_back(to_frame * path[k]);
     auto r = objectPath(settings.seed + static_cast<std::uint32_t>(tried.size()));
     next_carries.clear();
     if (r.success() && !seen(r.waypoints)) return r;
@@ -1069,7 +1173,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     try {
       for (const auto& arm : robot::grippingArms(*model)) {
         const HandModel& hand = hands.emplace_back(*model, arm);
-        const bool known = std::any_of(hands.begin(), hands.end() - 1, [&](const HandModel& h) { return sameHand(h, hand, fingers); });
+        const bool known =
+            std::any_of(hands.begin(), hands.end() - 1, [&](const HandModel& h) { return sameHand(h, hand, fingers); });
         if (!known) depths.emplace_back(hand, problem.scene->object);
       }
     } catch (const std::invalid_argument& e) {
@@ -1079,32 +1184,42 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     const std::size_t before = all.grasps.size();
     std::erase_if(all.grasps, [&](const Grasp& g) {
       const double closed = g.finger_closed.value_or(all.finger_closed);
-      return std::any_of(depths.begin(), depths.end(), [&](const HandDepth& d) { return d(g.object_T_tool, closed) > limit; });
+      return std::any_of(depths.begin(), depths.end(),
+                         [&](const HandDepth& d) { return d(g.object_T_tool, closed) > limit; });
     });
     if (all.grasps.size() < before) {
-      alsoTried(format("%zu of the %zu given grasps left out: the closed hand of %s presses more than %.1f mm into the object there (tangle grasps check shows each)",
-                       before - all.grasps.size(), before, model->name().c_str(), 1e3 * limit));
+      alsoTried(
+          format("%zu of the %zu given grasps left out: the closed hand of %s presses more than %.1f mm into the "
+                 "object there (tangle grasps check shows each)",
+                 before - all.grasps.size(), before, model->name().c_str(), 1e3 * limit));
       report(then);
     }
     if (all.grasps.empty())
-      return done(ManipulationStatus::BadInput, format("no given grasp fits the hand of robot %s: the closed hand presses more than %.1f mm into the object at each "
-                                                       "(tangle grasps check shows each; tangle grasps generate writes a set for this hand)",
-                                                       model->name().c_str(), 1e3 * limit));
+      return done(ManipulationStatus::BadInput,
+                  format("no given grasp fits the hand of robot %s: the closed hand presses more than %.1f mm into the "
+                         "object at each "
+                         "(tangle grasps check shows each; tangle grasps generate writes a set for this hand)",
+                         model->name().c_str(), 1e3 * limit));
   }
   // The hold the object starts in, as arm and grasp indices (the grasps generated later are
   // appended: the index stays). badStart checked the arm and that the grasp holds the object.
   std::optional<std::pair<int, std::size_t>> initial_hold;
   if (settings.start_hold) {
     const auto arms = robot::grippingArms(*model);
-    const auto arm = std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
-    const auto g = std::find_if(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
+    const auto arm = std::find_if(arms.begin(), arms.end(),
+                                  [&](const robot::GripperArm& a) { return a.group == settings.start_hold->arm; });
+    const auto g = std::find_if(all.grasps.begin(), all.grasps.end(),
+                                [&](const Grasp& x) { return x.name == settings.start_hold->grasp; });
     if (g == all.grasps.end())
-      return done(ManipulationStatus::BadInput, "the grasp holding the object at the start, '" + settings.start_hold->grasp +
-                                                    "', presses deeper into the object than the validator allows for this hand");
-    initial_hold = std::make_pair(static_cast<int>(arm - arms.begin()), static_cast<std::size_t>(g - all.grasps.begin()));
+      return done(ManipulationStatus::BadInput,
+                  "the grasp holding the object at the start, '" + settings.start_hold->grasp +
+                      "', presses deeper into the object than the validator allows for this hand");
+    initial_hold =
+        std::make_pair(static_cast<int>(arm - arms.begin()), static_cast<std::size_t>(g - all.grasps.begin()));
   }
   const std::size_t own_grasps = all.grasps.size();
-  const std::size_t grasp_rounds = settings.search.strategy == Strategy::Paper || settings.more_grasps == 0 ? 0 : settings.more_grasp_rounds;
+  const std::size_t grasp_rounds =
+      settings.search.strategy == Strategy::Paper || settings.more_grasps == 0 ? 0 : settings.more_grasp_rounds;
   std::size_t rounds_done = 0;
   auto addGeneratedGrasps = [&] {
     const std::size_t round = rounds_done++;
@@ -1115,11 +1230,13 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       const auto more = generateGrasps(problem.scene->object, *model, robot::grippingArms(*model).front(), gs);
       for (auto g : more.grasps) {
         g.name = (round == 0 ? std::string("generated_") : "generated_r" + std::to_string(round + 1) + "_") + g.name;
-        while (std::any_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; })) g.name += "_";
+        while (std::any_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; }))
+          g.name += "_";
         if (!g.finger_closed) g.finger_closed = more.finger_closed;
         all.grasps.push_back(std::move(g));
       }
-      alsoTried(format("%zu more grasps generated from the object's shape%s", more.grasps.size(), round == 0 ? "" : format(" (round %zu)", round + 1).c_str()));
+      alsoTried(format("%zu more grasps generated from the object's shape%s", more.grasps.size(),
+                       round == 0 ? "" : format(" (round %zu)", round + 1).c_str()));
       return true;
     } catch (const scene::SceneError& e) {
       alsoTried(std::string("no more grasps: ") + e.what());
@@ -1161,7 +1278,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         if (Clock::now() > deadline) break;
         if (candidate.size() > 1 && !object_planning::checkObjectPath(*problem.scene, candidate).valid) continue;
         std::vector<geometry::Pose> stops{to_frame * candidate.back()};
-        for (std::size_t v = viasPassed(candidate, problem.via, settings.validation); v < problem.via.size(); ++v) stops.push_back(to_frame * problem.via[v]);
+        for (std::size_t v = viasPassed(candidate, problem.via, settings.validation); v < problem.via.size(); ++v)
+          stops.push_back(to_frame * problem.via[v]);
         stops.push_back(to_frame * problem.goal);
         query_settings.seed = settings.seed;
         limitQuery(query_settings);
@@ -1174,8 +1292,10 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
         }
         why += (why.empty() ? "" : "; ") + format("from %zu states in: %s", candidate.size() - 1, r.reason.c_str());
       }
-      report(format("the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
-                    found ? (format(": level 1 plans on after a lead-in of %zu states", lead.size() - 1) + grownNote(r)).c_str() : ("; level 1: " + why).c_str()));
+      report(format(
+          "the given object path is blocked at state %zu (%s)%s", check.segment, check.reason.c_str(),
+          found ? (format(": level 1 plans on after a lead-in of %zu states", lead.size() - 1) + grownNote(r)).c_str()
+                : ("; level 1: " + why).c_str()));
       if (!found) return std::nullopt;
       r.dense.erase(r.dense.begin());  // the lead-in's last state again
     }
@@ -1191,7 +1311,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   auto object = givenPath().value_or(object_planning::QueryResult{});
   if (!object.success()) object = objectPath(settings.seed);
   if (!object.success())
-    return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout : ManipulationStatus::NoObjectPath,
+    return done(object.status == object_planning::QueryStatus::Timeout ? ManipulationStatus::Timeout
+                                                                       : ManipulationStatus::NoObjectPath,
                 "object path: " + object.reason);
   RobotPlacementResult placement;  // ranked: where else the robot may stand if level 2 dead-ends
   if (placing.search) {
@@ -1209,7 +1330,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       problem = placedProblem(problem, placement.chosen);
       model = model->placedAt(problem.robotPose());
     }
-    if (const auto bad = badStart()) return done(ManipulationStatus::BadInput, *bad + " (" + plan.stats.placement + ")");
+    if (const auto bad = badStart())
+      return done(ManipulationStatus::BadInput, *bad + " (" + plan.stats.placement + ")");
   }
   // A path through a stable placement near where the grasps got stuck (at `stuck`): the path
   // as it is up to the state before, from which the holding arm carries the object to the
@@ -1221,13 +1343,16 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   const bool lazy = settings.search.strategy == Strategy::Lazy;
   std::unique_ptr<HandoverSpace> space;
   auto putDownPath = [&](std::size_t stuck) -> std::optional<object_planning::QueryResult> {
-    if (!lazy || put_down_paths >= settings.put_down.max_paths || tried.size() >= max_paths || path.empty()) return std::nullopt;
+    if (!lazy || put_down_paths >= settings.put_down.max_paths || tried.size() >= max_paths || path.empty())
+      return std::nullopt;
     ++put_down_paths;
     const std::size_t k = std::min(stuck > 0 ? stuck - 1 : 0, path.size() - 1);
     std::vector<geometry::Pose> stops;
     std::size_t from = 0, passed = 0;  // the vias the path passes by state k
     for (const auto& v : problem.via) {
-      while (from < path.size() && !(path[from].translation().isApprox(v.translation(), 1e-9) && geometry::rotationAngle(path[from], v) < 1e-6)) ++from;
+      while (from < path.size() && !(path[from].translation().isApprox(v.translation(), 1e-9) &&
+                                     geometry::rotationAngle(path[from], v) < 1e-6))
+        ++from;
       if (from > k) break;
       ++passed;
     }
@@ -1243,22 +1368,25 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     robot::forwardKinematics(*model, rest, data);
     object_planning::QuerySettings qs = query_settings;
     qs.grow_time = 0.0;  // one of many candidate placements: the next may be served as it is
-    qs.avoid.clear();  // the stretch the old grasps could not pass: a new grasp carries it on
+    qs.avoid.clear();    // the stretch the old grasps could not pass: a new grasp carries it on
     std::size_t asked_of_level_1 = 0, reachable = 0;
     std::string why;
     plan.stats.object_planning_time_s += since(t_place);
     for (const auto& place : places) {
       if (asked_of_level_1 >= settings.put_down.tried || Clock::now() > deadline) break;
       if (std::any_of(put_down_places.begin(), put_down_places.end(), [&](const geometry::Pose& p) {
-            return (p.translation() - place.pose.translation()).norm() < 0.01 && geometry::rotationAngle(p, place.pose) < 0.1;
+            return (p.translation() - place.pose.translation()).norm() < 0.01 &&
+                   geometry::rotationAngle(p, place.pose) < 0.1;
           }))
         continue;
       // The hand that carried the object farthest puts it down there, and an arm takes it again.
       const auto& holder = space ? space->farthestHold() : std::nullopt;
-      if (holder && !reach.reachesWith(*model, collision, data, static_cast<std::size_t>(holder->arm), place.pose, rest, holder->grasp, /*opens=*/true))
+      if (holder && !reach.reachesWith(*model, collision, data, static_cast<std::size_t>(holder->arm), place.pose, rest,
+                                       holder->grasp, /*opens=*/true))
         continue;
       bool reached = false;
-      for (std::size_t a = 0; a < reach.arms().size() && !reached; ++a) reached = reach.reaches(*model, collision, data, a, place.pose, rest);
+      for (std::size_t a = 0; a < reach.arms().size() && !reached; ++a)
+        reached = reach.reaches(*model, collision, data, a, place.pose, rest);
       if (!reached) continue;
       put_down_places.push_back(place.pose);
       ++reachable;
@@ -1279,17 +1407,21 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       for (std::size_t i = 0; i <= k; ++i) combined.dense.push_back(to_frame * path[i]);
       combined.dense.insert(combined.dense.end(), r.dense.begin(), r.dense.end());
       combined.waypoints.insert(combined.waypoints.begin(), to_frame * path.front());
-      for (std::size_t i = 0; i < k; ++i) combined.length += query.fullSpace().distance(to_frame * path[i], to_frame * path[i + 1]);
+      for (std::size_t i = 0; i < k; ++i)
+        combined.length += query.fullSpace().distance(to_frame * path[i], to_frame * path[i + 1]);
       next_carries.clear();
       for (std::size_t c : carries)
         if (c <= k) next_carries.push_back(c);
       next_carries.push_back(k + 1);
-      alsoTried(format("a path that puts the object down %s (carried there from state %zu)", place.describe().c_str(), k));
+      alsoTried(
+          format("a path that puts the object down %s (carried there from state %zu)", place.describe().c_str(), k));
       return combined;
     }
     if (why.empty())
-      why = places.empty() ? format("no stable placement on a support face within %.2f m of state %zu", settings.put_down.max_distance, k)
-                           : format("none of %zu stable placements near state %zu that an arm reaches with a grasp", places.size(), k);
+      why = places.empty() ? format("no stable placement on a support face within %.2f m of state %zu",
+                                    settings.put_down.max_distance, k)
+                           : format("none of %zu stable placements near state %zu that an arm reaches with a grasp",
+                                    places.size(), k);
     alsoTried("no put-down: " + why);
     return std::nullopt;
   };
@@ -1316,7 +1448,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       plan.stats.object_paths = tried.size();
       path.clear();
       for (const auto& p : object.dense) path.push_back(frame * p);
-      report(format("object path %zu: %zu states, %.3f m", tried.size(), path.size(), object.length) + grownNote(object));
+      report(format("object path %zu: %zu states, %.3f m", tried.size(), path.size(), object.length) +
+             grownNote(object));
     }
     again = false;
 
@@ -1340,16 +1473,21 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     const std::size_t grasps_searched = all.grasps.size();
     found = searchGrasps(*space, search);
     for (const auto& a : found.attempts)
-      result.attempts.push_back({tried.size(), toString(a.kind), robot::grippingArms(*model)[static_cast<std::size_t>(a.arm)].group,
+      result.attempts.push_back({tried.size(), toString(a.kind),
+                                 robot::grippingArms(*model)[static_cast<std::size_t>(a.arm)].group,
                                  all.grasps[a.grasp].name, a.at, a.reach, a.ok, a.reason});
     plan.stats.backtracks += found.backtracks;
-    report(format("grasp search on path %zu: %zu take-overs, at most %zu in a row without progress", tried.size(), found.take_overs, found.longest_stall));
+    report(format("grasp search on path %zu: %zu take-overs, at most %zu in a row without progress", tried.size(),
+                  found.take_overs, found.longest_stall));
     if (found.success()) break;
     const std::size_t stuck = std::min(found.farthest + 1, path.size() - 1);
     const std::string blocked = space->blockedAt(stuck);
     const bool timeout = found.status == SearchStatus::Timeout;
     note(format("path %zu (%zu states, %zu grasps): %s at state %zu%s", tried.size(), path.size(), grasps_searched,
-                found.stalled ? "stalled" : timeout ? "out of time" : "dead end", stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
+                found.stalled ? "stalled"
+                : timeout     ? "out of time"
+                              : "dead end",
+                stuck, blocked.empty() ? "" : (", " + blocked).c_str()));
     const bool more = !timeout && (next || again || prepareNext(stuck));  // a timeout: the time is up (or cancelled)
     if (!then.empty()) note(then);
     then.clear();
@@ -1359,8 +1497,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       problem = placedProblem(asked, other);
       model = model->placedAt(problem.robotPose());
       if (!badStart()) {
-        note("the robot moved to placement " + std::to_string(placement_used + 1) + " of " + std::to_string(placement.ranked.size()) + ": " +
-             other.describe());
+        note("the robot moved to placement " + std::to_string(placement_used + 1) + " of " +
+             std::to_string(placement.ranked.size()) + ": " + other.describe());
         plan.stats.placement = placement.summary() + "; level 2 dead-ended there, so it stands at placement " +
                                std::to_string(placement_used + 1) + ": " + other.describe();
         report(plan.stats.placement);
@@ -1375,7 +1513,8 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     }
     if (!more) break;
     report(format("the arms cannot carry the object past state %zu of path %zu%s: %s", stuck, tried.size(),
-                  blocked.empty() ? "" : (" (" + blocked + ")").c_str(), again ? "more grasps" : "level 1 routes around it"));
+                  blocked.empty() ? "" : (" (" + blocked + ")").c_str(),
+                  again ? "more grasps" : "level 1 routes around it"));
     if (next) {
       object = std::move(*next);
       carries = next_carries;
@@ -1384,10 +1523,17 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   }
   if (!found.success()) {
     if (found.status == SearchStatus::Timeout)
-      return done(ManipulationStatus::Timeout, (settings.search.cancel && settings.search.cancel->load() ? std::string("cancelled") : format("no sequence of grasps found within the time limit (%.1f s)", overall)) + ": " + history);
+      return done(ManipulationStatus::Timeout,
+                  (settings.search.cancel && settings.search.cancel->load()
+                       ? std::string("cancelled")
+                       : format("no sequence of grasps found within the time limit (%.1f s)", overall)) +
+                      ": " + history);
     if (found.stalled)
-      return done(ManipulationStatus::NoGraspSequence,
-                  format("no chain of grasps carried the object farther in %zu take-overs, and nothing is left to try: ", settings.stall_take_overs * settings.idle_stalls) + history);
+      return done(
+          ManipulationStatus::NoGraspSequence,
+          format("no chain of grasps carried the object farther in %zu take-overs, and nothing is left to try: ",
+                 settings.stall_take_overs * settings.idle_stalls) +
+              history);
     return done(ManipulationStatus::NoGraspSequence, "every sequence of grasps ends in a dead end: " + history);
   }
   plan.robot_pose = problem.robotPose();
@@ -1396,15 +1542,17 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
     const std::size_t g = found.chain[i].grasp;
     if (g < own_grasps) continue;
     const auto& grasp = all.grasps[g];
-    if (std::none_of(plan.grasps.begin(), plan.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == grasp.name; }))
+    if (std::none_of(plan.grasps.begin(), plan.grasps.end(),
+                     [&](const plan::PlanGrasp& x) { return x.name == grasp.name; }))
       plan.grasps.push_back({grasp.name, grasp.object_T_tool, all.closedFor(grasp)});
   }
   plan.stats.grasps = found.chain.size() - 1;
   plan.stats.grasp_switches = plan.stats.grasps - 1;
   for (std::size_t i = 2; i < found.chain.size(); ++i) plan.stats.put_downs += space->restsAt(found.chain[i].at);
   for (std::size_t i = 1; i < found.chain.size(); ++i)
-    plan.stats.grasp_sequence.push_back(robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
-                                        all.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
+    plan.stats.grasp_sequence.push_back(
+        robot::grippingArms(*model)[static_cast<std::size_t>(found.chain[i].arm)].group + ":" +
+        all.grasps[found.chain[i].grasp].name + "@" + std::to_string(found.chain[i].at));
   const plan::Plan untimed = plan;
   std::set<std::size_t> exact = trajectory::timePlan(plan, *model, settings.timing);
   auto result_ok = done(ManipulationStatus::Success, "");
@@ -1427,8 +1575,10 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
       }
     if (exact.size() == before) break;
     const auto& first = result_ok.validation.violations.front();
-    report(format("timing: the validator finds %zu violations on the smooth curves (the first at t = %.3f s: %s: %s); %zu segments stop at each waypoint instead",
-                  result_ok.validation.violation_count, first.time, first.kind.c_str(), first.message.c_str(), exact.size()));
+    report(format(
+        "timing: the validator finds %zu violations on the smooth curves (the first at t = %.3f s: %s: %s); %zu "
+        "segments stop at each waypoint instead",
+        result_ok.validation.violation_count, first.time, first.kind.c_str(), first.message.c_str(), exact.size()));
     const auto stats = result_ok.plan.stats;
     result_ok.plan = untimed;
     result_ok.plan.stats = stats;
@@ -1439,8 +1589,10 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   if (const auto& verdict = result_ok.validation; !verdict.valid()) {
     const auto& v = verdict.violations.front();
     result_ok.status = ManipulationStatus::InvalidPlan;
-    result_ok.reason = format("the planned plan fails the independent validator (a planner bug): %zu violations, the first at t = %.3f s: %s: %s",
-                              verdict.violation_count, v.time, v.kind.c_str(), v.message.c_str());
+    result_ok.reason = format(
+        "the planned plan fails the independent validator (a planner bug): %zu violations, the first at t = %.3f s: "
+        "%s: %s",
+        verdict.violation_count, v.time, v.kind.c_str(), v.message.c_str());
   }
   return result_ok;
 }

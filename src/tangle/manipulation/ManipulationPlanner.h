@@ -20,9 +20,9 @@
 #include "tangle/object_planning/Roadmap.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/plan/Plan.h"
-#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/Scene.h"
+#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
@@ -88,7 +88,7 @@ struct ManipulationSettings {
   /// The object path that led to the start (world poses, ending at it): where the given path
   /// is blocked, level 1 may also be asked from a state back along it.
   std::vector<geometry::Pose> object_path_before;
-  std::uint32_t seed = 1;             ///< IK restarts, the query's shortcuts, OMPL's planners
+  std::uint32_t seed = 1;  ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Threads that measure the follows of a take-over point at once (every grasp of every arm
   /// there); 0: one per core. The plan is the same for any number.
   std::size_t threads = 0;
@@ -102,9 +102,10 @@ struct ManipulationSettings {
 ///        object path, world poses): what planManipulation searches. For tools and
 ///        benchmarks that drive single steps (a follow, one handover). `problem`, `grasps`,
 ///        `settings` and `stats` must outlive it.
-std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model, const scene::Problem& problem,
-                                               const GraspSet& grasps, std::vector<geometry::Pose> path,
-                                               const ManipulationSettings& settings, plan::PlanStats& stats);
+std::unique_ptr<SearchSpace> makeHandoverSpace(std::shared_ptr<const robot::RobotModel> model,
+                                               const scene::Problem& problem, const GraspSet& grasps,
+                                               std::vector<geometry::Pose> path, const ManipulationSettings& settings,
+                                               plan::PlanStats& stats);
 
 /// InvalidPlan: the search found a plan that the independent validator rejects (a planner bug;
 /// the plan is kept in the result for inspection, the reason holds the first violation).
@@ -136,8 +137,8 @@ struct SearchAttempt {
 struct ManipulationResult {
   ManipulationStatus status = ManipulationStatus::NoGraspSequence;
   std::string reason;
-  std::vector<SearchAttempt> attempts;  ///< every attempt of the search, on each object path in turn
-  plan::Plan plan;  ///< complete on success (and for InvalidPlan); its stats also on failure
+  std::vector<SearchAttempt> attempts;      ///< every attempt of the search, on each object path in turn
+  plan::Plan plan;                          ///< complete on success (and for InvalidPlan); its stats also on failure
   validation::ValidationReport validation;  ///< the validator's verdict, when settings.validate and a plan was found
   [[nodiscard]] bool success() const { return status == ManipulationStatus::Success; }
 };

@@ -1,13 +1,12 @@
 #include "tangle/manipulation/PutDown.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <utility>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 
 #include "tangle/collision/Shape.h"
 
@@ -16,7 +15,8 @@ namespace tangle::manipulation {
 std::string ObjectPlacement::describe() const {
   char buf[200];
   const auto& t = pose.translation();
-  std::snprintf(buf, sizeof buf, "on %s at (%.3f, %.3f, %.3f), %.1f mm inside its support", surface.c_str(), t.x(), t.y(), t.z(), margin * 1e3);
+  std::snprintf(buf, sizeof buf, "on %s at (%.3f, %.3f, %.3f), %.1f mm inside its support", surface.c_str(), t.x(),
+                t.y(), t.z(), margin * 1e3);
   return buf;
 }
 
@@ -38,7 +38,8 @@ double lowestOf(const geometry::TriangleMesh& mesh, const Eigen::Matrix3d& r) {
 
 // How `mesh` turned by `r` rests on a plane under it: the centre of mass's margin inside its
 // contacts' polygon.
-double restingMargin(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& com, const Eigen::Matrix3d& r, double tolerance) {
+double restingMargin(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& com, const Eigen::Matrix3d& r,
+                     double tolerance) {
   const double lowest = lowestOf(mesh, r);
   std::vector<Eigen::Vector2d> contacts;
   for (const auto& v : mesh.vertices) {
@@ -50,7 +51,8 @@ double restingMargin(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& 
 
 }  // namespace
 
-std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& com, const PutDownSettings& settings) {
+std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& com,
+                                                 const PutDownSettings& settings) {
   std::vector<Eigen::Vector3d> downs;
   auto add = [&](Eigen::Vector3d d, double within) {
     if (!(d.norm() > 1e-12)) return;
@@ -78,7 +80,8 @@ std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& m
   // The faces' own normals, largest faces first: a flat side rests on its face.
   std::vector<std::pair<double, Eigen::Vector3d>> normals;
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Eigen::Vector3d n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     if (n.norm() > 0) normals.emplace_back(n.norm(), n);
   }
   std::stable_sort(normals.begin(), normals.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -98,14 +101,17 @@ std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& m
   for (const auto& [margin, r] : stable) {
     if (out.size() >= settings.orientations) break;
     const Eigen::Vector3d down = r.transpose() * -Eigen::Vector3d::UnitZ();
-    if (std::any_of(kept.begin(), kept.end(), [&](const Eigen::Vector3d& k) { return k.dot(down) > std::cos(10.0 * M_PI / 180.0); })) continue;
+    if (std::any_of(kept.begin(), kept.end(),
+                    [&](const Eigen::Vector3d& k) { return k.dot(down) > std::cos(10.0 * M_PI / 180.0); }))
+      continue;
     kept.push_back(down);
     out.push_back(r);
   }
   return out;
 }
 
-std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const geometry::Pose& near, const PutDownSettings& settings) {
+std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const geometry::Pose& near,
+                                              const PutDownSettings& settings) {
   const auto mesh = collision::surfaceMesh(scene.object.shape.shape);
   if (!mesh || mesh->vertices.empty()) return {};
   const Eigen::Vector3d com = geometry::centreOfMass(*mesh);
@@ -125,7 +131,7 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
     const double c = std::cos(face.yaw), s = std::sin(face.yaw);
     for (const auto& r0 : orientations) {
       const double lowest = lowestOf(*mesh, r0);  // a turn about the vertical keeps it
-      std::vector<Eigen::Vector2d> spots;  // face coordinates of the centre of mass
+      std::vector<Eigen::Vector2d> spots;         // face coordinates of the centre of mass
       for (double u = -face.half.x(); u <= face.half.x() + 1e-9; u += grid)
         for (double v = -face.half.y(); v <= face.half.y() + 1e-9; v += grid) spots.emplace_back(u, v);
       const Eigen::Vector2d inner = face.half - Eigen::Vector2d::Constant(settings.edge_inset);
@@ -141,8 +147,8 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
       }
       for (const auto& spot : spots) {
         // The centre of mass over the spot, the lowest point `clearance` over the face.
-        const Eigen::Vector3d over(face.centre.x() + c * spot.x() - s * spot.y(), face.centre.y() + s * spot.x() + c * spot.y(),
-                                   face.z + settings.clearance - lowest);
+        const Eigen::Vector3d over(face.centre.x() + c * spot.x() - s * spot.y(),
+                                   face.centre.y() + s * spot.x() + c * spot.y(), face.z + settings.clearance - lowest);
         if ((over - near.translation()).norm() > reach) continue;
         for (std::size_t k = 0; k < yaws; ++k) {
           const double yaw = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(yaws);
@@ -158,13 +164,15 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
       }
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
   if (candidates.size() > settings.scored) candidates.resize(settings.scored);
   auto world = scene::buildObjectWorld(scene);
   std::vector<ObjectPlacement> out;
   for (const auto& cand : candidates) {
-    const auto rest = geometry::restingOn(*mesh, com, cand.pose, faces[cand.face], settings.clearance + settings.contact_tolerance,
-                                          settings.contact_tolerance, settings.min_margin);
+    const auto rest =
+        geometry::restingOn(*mesh, com, cand.pose, faces[cand.face], settings.clearance + settings.contact_tolerance,
+                            settings.contact_tolerance, settings.min_margin);
     if (!rest.stable) continue;
     world.world->setPose(world.object, cand.pose);
     if (world.world->firstContact(world.object)) continue;
@@ -173,7 +181,8 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
   return out;
 }
 
-std::vector<bool> restingStates(const scene::Scene& scene, const std::vector<geometry::Pose>& path, const PutDownSettings& settings) {
+std::vector<bool> restingStates(const scene::Scene& scene, const std::vector<geometry::Pose>& path,
+                                const PutDownSettings& settings) {
   std::vector<bool> rests(path.size(), false);
   const auto faces = supportFaces(scene);
   if (faces.empty()) return rests;
@@ -186,7 +195,9 @@ std::vector<bool> restingStates(const scene::Scene& scene, const std::vector<geo
       const double height = path[i].translation().z() - face.z;
       if (height > radius + settings.max_gap || height < -radius) continue;  // nowhere near it
       if (!face.covers(path[i].translation().head<2>(), -radius)) continue;
-      if (geometry::restingOn(*mesh, com, path[i], face, settings.max_gap, settings.contact_tolerance, settings.min_margin).stable) {
+      if (geometry::restingOn(*mesh, com, path[i], face, settings.max_gap, settings.contact_tolerance,
+                              settings.min_margin)
+              .stable) {
         rests[i] = true;
         break;
       }

@@ -6,11 +6,10 @@
 ///        an object path rest so, and placements near a state where the arms got stuck, for
 ///        level 1 to route the object through. A one-armed robot changes grasps only so.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "tangle/geometry/Pose.h"
 #include "tangle/geometry/Support.h"
@@ -21,12 +20,12 @@ namespace tangle::manipulation {
 struct PutDownSettings {
   /// Object paths through a placement level 2 asks level 1 for in one plan, when its grasps
   /// cannot carry the object farther (first for a one-armed robot, after the other paths for
-  /// two arms; the lazy strategy; within ManipulationSettings::max_object_paths). 0: never. Path states that rest anyway are put-down points
-  /// whatever this says.
+  /// two arms; the lazy strategy; within ManipulationSettings::max_object_paths). 0: never. Path states that rest
+  /// anyway are put-down points whatever this says.
   std::size_t max_paths = 2;
-  std::size_t orientations = 6;       ///< stable resting orientations kept, most stable first
-  std::size_t yaws = 12;              ///< turns about the vertical tried per orientation
-  double grid = 0.03;                 ///< [m] between positions tried on a face
+  std::size_t orientations = 6;  ///< stable resting orientations kept, most stable first
+  std::size_t yaws = 12;         ///< turns about the vertical tried per orientation
+  double grid = 0.03;            ///< [m] between positions tried on a face
   /// [m] Also positions along each edge of a face with the centre of mass this far inside it:
   /// an object over the edge leaves the fingers room under it (the bundled table goals do so).
   double edge_inset = 0.015;
@@ -61,10 +60,12 @@ std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& m
 
 /// \brief Stable, collision-free placements on the scene's support faces within
 ///        `settings.max_distance` of `near`, nearest first (position, and a little rotation).
-std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const geometry::Pose& near, const PutDownSettings& settings);
+std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const geometry::Pose& near,
+                                              const PutDownSettings& settings);
 
 /// \brief For each state of `path` (world poses): whether the object rests there stably on a
 ///        support face (within `settings.max_gap` over it), so a hand may let go of it there.
-std::vector<bool> restingStates(const scene::Scene& scene, const std::vector<geometry::Pose>& path, const PutDownSettings& settings);
+std::vector<bool> restingStates(const scene::Scene& scene, const std::vector<geometry::Pose>& path,
+                                const PutDownSettings& settings);
 
 }  // namespace tangle::manipulation

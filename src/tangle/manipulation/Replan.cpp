@@ -1,5 +1,4 @@
 #include "tangle/manipulation/Replan.h"
-#include "tangle/util/Format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,13 +7,15 @@
 #include "tangle/collision/Shape.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/trajectory/TimeParameterization.h"
+#include "tangle/util/Format.h"
 
 namespace tangle::manipulation {
 
 using util::format;
 
-ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                        const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
+ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem,
+                        std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
+                        std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
                         const ProgressFn& progress) {
   ReplanResult r;
   auto bad = [&](const std::string& why) {
@@ -24,11 +25,14 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   };
   if (plan.segments.empty()) return bad("the plan has no segments");
   if (!std::isfinite(at) || at < 0.0 || at >= plan.duration())
-    return bad(format("the time to replan from, %g s, is not within the plan's motion [0, %.3f) s", at, plan.duration()));
+    return bad(
+        format("the time to replan from, %g s, is not within the plan's motion [0, %.3f) s", at, plan.duration()));
   if (plan.robot != model->name()) return bad("the plan is for robot " + plan.robot + ", not " + model->name());
-  if (plan.variables.size() != model->variables().size()) return bad("the plan's variables are not robot " + model->name() + "'s");
+  if (plan.variables.size() != model->variables().size())
+    return bad("the plan's variables are not robot " + model->name() + "'s");
   for (std::size_t v = 0; v < plan.variables.size(); ++v)
-    if (plan.variables[v] != model->variables()[v].name) return bad("the plan's variable " + plan.variables[v] + " is not robot " + model->name() + "'s");
+    if (plan.variables[v] != model->variables()[v].name)
+      return bad("the plan's variable " + plan.variables[v] + " is not robot " + model->name() + "'s");
 
   // Where the robot stops: the last waypoint at or before `at` of a transit or a transfer (the
   // plan's first waypoint, at the latest).
@@ -42,9 +46,11 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   const auto& cut = plan.segments[cut_i].waypoints[cut_k];
   r.cut_time = cut.time;
   r.cut_segment = cut_i;
-  if (!plan.segments[cut_i].held_by.empty() && !(cut_i == 0 && cut_k == 0)) r.hold = plan.segments[cut_i].held_by.front();
+  if (!plan.segments[cut_i].held_by.empty() && !(cut_i == 0 && cut_k == 0))
+    r.hold = plan.segments[cut_i].held_by.front();
   if (progress)
-    progress(format("replanning from t = %.3f s (segment %zu, %s; the object %s)", cut.time, cut_i, plan::toString(plan.segments[cut_i].kind),
+    progress(format("replanning from t = %.3f s (segment %zu, %s; the object %s)", cut.time, cut_i,
+                    plan::toString(plan.segments[cut_i].kind),
                     r.hold ? ("held by " + r.hold->arm + " with " + r.hold->grasp).c_str() : "resting"));
 
   // The task from there: the object where it is, the robot as it is, the via poses not passed.
@@ -53,7 +59,8 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   rest.start_label = "reached";
   rest.robot_start.state.clear();
   rest.robot_start.joints.clear();
-  for (std::size_t v = 0; v < plan.variables.size(); ++v) rest.robot_start.joints[plan.variables[v]] = cut.q[static_cast<Eigen::Index>(v)];
+  for (std::size_t v = 0; v < plan.variables.size(); ++v)
+    rest.robot_start.joints[plan.variables[v]] = cut.q[static_cast<Eigen::Index>(v)];
   rest.robot_pose = plan.robot_pose ? *plan.robot_pose : problem.robotPose();
   rest.robot_placement.reset();
   // The object path executed up to the cut, and the one it was to follow from there (each pose
@@ -123,15 +130,18 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
       st.segments.push_back(std::move(seg));
     }
     for (const auto& g : planned.plan.grasps)
-      if (std::none_of(st.grasps.begin(), st.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == g.name; })) st.grasps.push_back(g);
+      if (std::none_of(st.grasps.begin(), st.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == g.name; }))
+        st.grasps.push_back(g);
     st.stats = planned.plan.stats;
     return st;
   };
   r.stitched = stitch(false);
   r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
   if (!r.validation.valid() && timed) {
-    const double from = r.stitched.segments[cut_i].waypoints.front().time, to = r.stitched.segments[cut_i].waypoints.back().time;
-    if (std::any_of(r.validation.violations.begin(), r.validation.violations.end(), [&](const auto& v) { return v.time >= from - 1e-9 && v.time <= to + 1e-9; })) {
+    const double from = r.stitched.segments[cut_i].waypoints.front().time,
+                 to = r.stitched.segments[cut_i].waypoints.back().time;
+    if (std::any_of(r.validation.violations.begin(), r.validation.violations.end(),
+                    [&](const auto& v) { return v.time >= from - 1e-9 && v.time <= to + 1e-9; })) {
       r.stitched = stitch(true);
       r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
     }
@@ -141,15 +151,16 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
   } else {
     const auto& v = r.validation.violations.front();
     r.status = ManipulationStatus::InvalidPlan;
-    r.reason = format("the stitched plan fails the independent validator: %zu violations, the first at t = %.3f s: %s: %s", r.validation.violation_count,
-                      v.time, v.kind.c_str(), v.message.c_str());
+    r.reason =
+        format("the stitched plan fails the independent validator: %zu violations, the first at t = %.3f s: %s: %s",
+               r.validation.violation_count, v.time, v.kind.c_str(), v.message.c_str());
   }
   return r;
 }
 
-std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const plan::Plan& plan, double at, const scene::Problem& problem,
-                                                                          std::shared_ptr<const robot::RobotModel> model, double radius,
-                                                                          std::size_t tries) {
+std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(
+    const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+    double radius, std::size_t tries) {
   const auto mesh = collision::surfaceMesh(problem.scene->object.shape.shape);
   if (!mesh || mesh->vertices.empty() || tries == 0) return std::nullopt;
   std::vector<geometry::Pose> ahead, before;  // where the object moves after `at` + 0.5 s; where it was up to `at`
@@ -194,7 +205,8 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const 
     // (only the moves that come near it are checked).
     for (std::size_t k = 1; k < before.size(); ++k) {
       const double near = reach + radius + 1e-3;
-      if ((before[k - 1].translation() - centre).norm() > near + (before[k].translation() - before[k - 1].translation()).norm() &&
+      if ((before[k - 1].translation() - centre).norm() >
+              near + (before[k].translation() - before[k - 1].translation()).norm() &&
           (before[k].translation() - centre).norm() > near)
         continue;
       if (!object_planning::checkObjectPath(*changed, {before[k - 1], before[k]}).valid) return std::nullopt;
@@ -203,8 +215,10 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const 
     scene::Problem p = problem;
     p.scene = changed;
     const auto report = validation::validatePlan(plan, p, model);
-    const auto first = std::find_if(report.violations.begin(), report.violations.end(), [](const validation::Violation& v) { return v.kind == "collision"; });
-    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos) return std::nullopt;
+    const auto first = std::find_if(report.violations.begin(), report.violations.end(),
+                                    [](const validation::Violation& v) { return v.kind == "collision"; });
+    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos)
+      return std::nullopt;
     return changed;
   };
   // First the object's highest point at `tries` poses evenly spread; then, at twice as many,
@@ -220,7 +234,8 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const 
     const std::size_t next = std::min(j + 1, ahead.size() - 1), prev = j > 0 ? j - 1 : 0;
     const Eigen::Vector3d motion = ahead[next].translation() - ahead[prev].translation();
     if (motion.norm() > 1e-6) dirs.push_back(motion.normalized());
-    for (const auto& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, -1)})
+    for (const auto& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                          Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, -1)})
       dirs.push_back(d);
     for (const auto& d : dirs)
       if (auto found = tryAt(extreme(ahead[j], d))) return found;

@@ -26,14 +26,14 @@ namespace tangle::manipulation {
 struct ReplanResult {
   ManipulationStatus status = ManipulationStatus::BadInput;
   std::string reason;
-  double cut_time = 0.0;          ///< [s] in the old plan: where the rest begins (the robot stopped there)
-  std::size_t cut_segment = 0;    ///< the old plan's segment that was cut
-  std::optional<plan::Hold> hold;  ///< who held the object there (none: it rested)
-  scene::Problem rest_problem;    ///< what was planned: the changed scene, from the reached state
-  plan::Plan rest;                ///< from the reached state (time 0) to the goal
-  plan::Plan stitched;            ///< the old plan up to the cut (stopping there), then the rest
+  double cut_time = 0.0;                    ///< [s] in the old plan: where the rest begins (the robot stopped there)
+  std::size_t cut_segment = 0;              ///< the old plan's segment that was cut
+  std::optional<plan::Hold> hold;           ///< who held the object there (none: it rested)
+  scene::Problem rest_problem;              ///< what was planned: the changed scene, from the reached state
+  plan::Plan rest;                          ///< from the reached state (time 0) to the goal
+  plan::Plan stitched;                      ///< the old plan up to the cut (stopping there), then the rest
   validation::ValidationReport validation;  ///< the stitched plan against `problem` in its scene
-  double planning_time_s = 0.0;   ///< the rest's planning (both levels)
+  double planning_time_s = 0.0;             ///< the rest's planning (both levels)
   [[nodiscard]] bool success() const { return status == ManipulationStatus::Success && validation.valid(); }
 };
 
@@ -42,9 +42,10 @@ struct ReplanResult {
 ///        via poses the plan's). A time outside [0, duration), a plan for another robot or
 ///        problem, or one whose waypoints are not timed as they were executed, is BadInput
 ///        with the reason; no plan is a value, not an exception.
-ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                        const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings = {},
-                        const ProgressFn& progress = {});
+ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem,
+                        std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
+                        std::shared_ptr<const object_planning::Roadmap> roadmap,
+                        const ManipulationSettings& settings = {}, const ProgressFn& progress = {});
 
 /// \brief For benchmarks and tests: `problem`'s scene with a sphere of `radius` that appears
 ///        ahead of time `at` on `plan`: on the object's surface (its highest point) at one of the
@@ -54,8 +55,8 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
 ///        The object's highest point at up to `tries` poses evenly spread is tried first, then
 ///        at twice as many the point leading its motion and the points farthest along +-x,
 ///        +-y and -z; nothing when none does.
-std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(const plan::Plan& plan, double at, const scene::Problem& problem,
-                                                                          std::shared_ptr<const robot::RobotModel> model, double radius = 0.01,
-                                                                          std::size_t tries = 12);
+std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(
+    const plan::Plan& plan, double at, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+    double radius = 0.01, std::size_t tries = 12);
 
 }  // namespace tangle::manipulation

@@ -1,5 +1,4 @@
 #include "tangle/manipulation/RobotPlacement.h"
-#include "tangle/util/Format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
+#include "tangle/util/Format.h"
 
 namespace tangle::manipulation {
 
@@ -30,8 +30,8 @@ struct Scorer {
   std::vector<geometry::Pose> states;  // the sampled object poses
   GraspReach reach;
 
-  Scorer(const scene::Problem& p, const robot::RobotModel& m, const GraspSet& g, const std::vector<geometry::Pose>& path,
-         const RobotPlacementSettings& s, std::uint32_t seed)
+  Scorer(const scene::Problem& p, const robot::RobotModel& m, const GraspSet& g,
+         const std::vector<geometry::Pose>& path, const RobotPlacementSettings& s, std::uint32_t seed)
       : problem(p), model(m), reach(m, g, s.grasps_tried, s.ik_restarts, seed) {
     const std::size_t n = std::max<std::size_t>(2, s.path_samples);
     for (std::size_t i = 0; i < n && !path.empty(); ++i) states.push_back(path[i * (path.size() - 1) / (n - 1)]);
@@ -63,7 +63,8 @@ struct Scorer {
 
 }  // namespace
 
-GraspReach::GraspReach(const robot::RobotModel& model, const GraspSet& grasps, std::size_t grasps_tried, int ik_restarts, std::uint32_t seed)
+GraspReach::GraspReach(const robot::RobotModel& model, const GraspSet& grasps, std::size_t grasps_tried,
+                       int ik_restarts, std::uint32_t seed)
     : grasps_(grasps), arms_(robot::grippingArms(model)) {
   const std::size_t k = std::min(grasps.grasps.size(), std::max<std::size_t>(1, grasps_tried));
   for (std::size_t i = 0; i < k; ++i) tried_.push_back(i * grasps.grasps.size() / k);
@@ -83,15 +84,17 @@ GraspReach::GraspReach(const robot::RobotModel& model, const GraspSet& grasps, s
   ik_.seed = seed;
 }
 
-bool GraspReach::reaches(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
-                         const geometry::Pose& object, const Eigen::VectorXd& rest) {
+bool GraspReach::reaches(const robot::RobotModel& placed, robot::RobotCollision& collision,
+                         const robot::RobotData& data, std::size_t a, const geometry::Pose& object,
+                         const Eigen::VectorXd& rest) {
   for (std::size_t g : tried_)
     if (reachesWith(placed, collision, data, a, object, rest, g)) return true;
   return false;
 }
 
-bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision, const robot::RobotData& data, std::size_t a,
-                             const geometry::Pose& object, const Eigen::VectorXd& rest, std::size_t g, bool opens) {
+bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollision& collision,
+                             const robot::RobotData& data, std::size_t a, const geometry::Pose& object,
+                             const Eigen::VectorXd& rest, std::size_t g, bool opens) {
   const auto& group = placed.group(arms_[a].group);
   const auto& j = placed.joints()[static_cast<std::size_t>(first_joint_[a])];
   const Eigen::Vector3d shoulder = (data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin).translation();
@@ -124,17 +127,21 @@ bool GraspReach::reachesWith(const robot::RobotModel& placed, robot::RobotCollis
 
 std::string RobotPlacement::describe() const {
   const auto& r = robot_pose.linear();
-  std::string s = format("at x %+.3f m, y %+.3f m, heading %+.1f deg", robot_pose.translation().x(), robot_pose.translation().y(),
-                         std::atan2(r(1, 0), r(0, 0)) * 180.0 / M_PI);
+  std::string s = format("at x %+.3f m, y %+.3f m, heading %+.1f deg", robot_pose.translation().x(),
+                         robot_pose.translation().y(), std::atan2(r(1, 0), r(0, 0)) * 180.0 / M_PI);
   for (const auto& [name, value] : joints) s += format(", %s %.3f", name.c_str(), value);
   if (!start_free) return s + ": the robot's start configuration touches something there";
-  return s + format(": %zu of %zu path states in reach (%zu arm reaches of %zu)", reached, samples, arm_reaches, samples * arms);
+  return s + format(": %zu of %zu path states in reach (%zu arm reaches of %zu)", reached, samples, arm_reaches,
+                    samples * arms);
 }
 
 std::string RobotPlacementResult::summary() const {
-  if (!moved()) return format("the robot stays where the problem puts it (%s; %zu placements scored)", asked.describe().c_str(), evaluated);
-  return format("the robot stands %.3f m and %.1f deg from where the problem puts it: %s; there: %s (%zu placements scored)", chosen.shift,
-                chosen.turn * 180.0 / M_PI, chosen.describe().c_str(), asked.describe().c_str(), evaluated);
+  if (!moved())
+    return format("the robot stays where the problem puts it (%s; %zu placements scored)", asked.describe().c_str(),
+                  evaluated);
+  return format(
+      "the robot stands %.3f m and %.1f deg from where the problem puts it: %s; there: %s (%zu placements scored)",
+      chosen.shift, chosen.turn * 180.0 / M_PI, chosen.describe().c_str(), asked.describe().c_str(), evaluated);
 }
 
 std::vector<int> placementJoints(const robot::RobotModel& model, const RobotPlacementSettings& settings) {
@@ -146,7 +153,8 @@ std::vector<int> placementJoints(const robot::RobotModel& model, const RobotPlac
   std::vector<int> searched;
   if (settings.joints.empty()) {
     for (std::size_t i = 0; i < planned.size(); ++i)
-      if (!planned[i] && std::isfinite(model.variables()[i].lower) && std::isfinite(model.variables()[i].upper)) searched.push_back(static_cast<int>(i));
+      if (!planned[i] && std::isfinite(model.variables()[i].lower) && std::isfinite(model.variables()[i].upper))
+        searched.push_back(static_cast<int>(i));
     return searched;
   }
   for (const auto& name : settings.joints) {
@@ -157,8 +165,10 @@ std::vector<int> placementJoints(const robot::RobotModel& model, const RobotPlac
       throw std::invalid_argument(e.what());
     }
     if (planned[static_cast<std::size_t>(v)])
-      throw std::invalid_argument("joint '" + name + "' is moved by an arm or its gripper; a placement sets only other joints");
-    if (!std::isfinite(model.variables()[static_cast<std::size_t>(v)].lower) || !std::isfinite(model.variables()[static_cast<std::size_t>(v)].upper))
+      throw std::invalid_argument("joint '" + name +
+                                  "' is moved by an arm or its gripper; a placement sets only other joints");
+    if (!std::isfinite(model.variables()[static_cast<std::size_t>(v)].lower) ||
+        !std::isfinite(model.variables()[static_cast<std::size_t>(v)].upper))
       throw std::invalid_argument("joint '" + name + "' has no finite limits to search within");
     searched.push_back(v);
   }
@@ -172,11 +182,12 @@ scene::Problem placedProblem(const scene::Problem& problem, const RobotPlacement
   return placed;
 }
 
-RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const robot::RobotModel& model, const GraspSet& grasps,
-                                          const std::vector<geometry::Pose>& path, const RobotPlacementSettings& settings,
-                                          std::uint32_t seed) {
+RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const robot::RobotModel& model,
+                                          const GraspSet& grasps, const std::vector<geometry::Pose>& path,
+                                          const RobotPlacementSettings& settings, std::uint32_t seed) {
   if (path.empty()) throw std::invalid_argument("robot placement: the object path is empty");
-  if (!(settings.max_shift >= 0) || !(settings.max_turn >= 0) || !std::isfinite(settings.max_shift) || !std::isfinite(settings.max_turn))
+  if (!(settings.max_shift >= 0) || !(settings.max_turn >= 0) || !std::isfinite(settings.max_shift) ||
+      !std::isfinite(settings.max_turn))
     throw std::invalid_argument("robot placement: max_shift and max_turn must be finite and not negative");
   Scorer scorer(problem, model, grasps, path, settings, seed);
   const Eigen::VectorXd start = startConfiguration(model, problem);
@@ -193,7 +204,8 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
   result.chosen = result.asked;
   result.evaluated = 1;
   const std::size_t all = scorer.states.size();
-  if (result.asked.start_free && result.asked.reached == all && result.asked.arm_reaches == all * scorer.reach.arms().size()) {
+  if (result.asked.start_free && result.asked.reached == all &&
+      result.asked.arm_reaches == all * scorer.reach.arms().size()) {
     result.ik_calls = scorer.reach.ikCalls();
     return result;
   }
@@ -201,8 +213,11 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (std::size_t c = 0; c < settings.candidates; ++c) {
     RobotPlacement p;
-    const double dx = settings.max_shift * unit(rng), dy = settings.max_shift * unit(rng), turn = settings.max_turn * unit(rng);
-    p.robot_pose = asked_pose * geometry::makePose(Eigen::Vector3d(dx, dy, 0), Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
+    const double dx = settings.max_shift * unit(rng), dy = settings.max_shift * unit(rng),
+                 turn = settings.max_turn * unit(rng);
+    p.robot_pose =
+        asked_pose * geometry::makePose(Eigen::Vector3d(dx, dy, 0),
+                                        Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
     p.shift = std::hypot(dx, dy);
     p.turn = turn;
     Eigen::VectorXd q = start;

@@ -18,20 +18,28 @@ std::optional<Strategy> strategyFromString(const std::string& name) {
 
 const char* toString(SearchStatus status) {
   switch (status) {
-    case SearchStatus::Success: return "success";
-    case SearchStatus::NoSolution: return "no_solution";
-    case SearchStatus::Timeout: return "timeout";
+    case SearchStatus::Success:
+      return "success";
+    case SearchStatus::NoSolution:
+      return "no_solution";
+    case SearchStatus::Timeout:
+      return "timeout";
   }
   return "unknown";
 }
 
 const char* toString(AttemptKind kind) {
   switch (kind) {
-    case AttemptKind::Follow: return "follow";
-    case AttemptKind::LetGo: return "let_go";
-    case AttemptKind::TakeOver: return "take_over";
-    case AttemptKind::Confirm: return "confirm";
-    case AttemptKind::Finish: return "finish";
+    case AttemptKind::Follow:
+      return "follow";
+    case AttemptKind::LetGo:
+      return "let_go";
+    case AttemptKind::TakeOver:
+      return "take_over";
+    case AttemptKind::Confirm:
+      return "confirm";
+    case AttemptKind::Finish:
+      return "finish";
   }
   return "unknown";
 }
@@ -106,8 +114,8 @@ class Dfs {
         }
         // The hold the object starts in (a replan from a reached state) was not chosen: the
         // other arm may take the object over right where it starts, last of all.
-        if (node.at == 0 && settings_.initial_hold && node.arm == settings_.initial_hold->first && node.grasp == settings_.initial_hold->second &&
-            handovers.back() != 0)
+        if (node.at == 0 && settings_.initial_hold && node.arm == settings_.initial_hold->first &&
+            node.grasp == settings_.initial_hold->second && handovers.back() != 0)
           handovers.push_back(0);
         for (std::size_t p : handovers)
           if (!space_.restsAt(p)) points.emplace_back(p, false);
@@ -142,18 +150,21 @@ class Dfs {
         if (timedOut()) break;
         ++result_.follows;
         const std::size_t length = space_.followLength(node, arm, g, at);
-        result_.attempts.push_back({AttemptKind::Follow, arm, g, at, at + length, length > 0 && at + length > node.reach, space_.followReason(node, arm, g, at)});
+        result_.attempts.push_back({AttemptKind::Follow, arm, g, at, at + length,
+                                    length > 0 && at + length > node.reach, space_.followReason(node, arm, g, at)});
         if (length > 0) best = std::max(best, at + length);
         if (length > 0) holding.push_back({arm, g, at, at + length});
         // Only progress counts: the new grasp must carry the object past the old one's reach.
         if (length > 0 && at + length > node.reach) candidates.push_back({arm, g, at, at + length});
       }
       if (candidates.empty()) space_.noCandidates(node, at, best);
-      std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
       if (settings_.strategy == Strategy::Paper) {
         // As the paper: plan the take-over for every grasp that can hold the object here, then
         // follow the planned ones and go down them, longest first (and only those that progress).
-        std::stable_sort(holding.begin(), holding.end(), [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
+        std::stable_sort(holding.begin(), holding.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.reach > b.reach; });
         std::vector<SearchNode> planned;
         for (const auto& c : holding) {
           if (timedOut()) break;
@@ -217,7 +228,8 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
   if (settings.initial_hold) {
     // The hold the object starts in is the chain's first node; it is not chosen, only followed.
     const auto [arm, grasp] = *settings.initial_hold;
-    if (arm < 0 || arm >= space.arms() || grasp >= space.grasps()) throw std::invalid_argument("searchGrasps: the initial hold names no arm or grasp of the space");
+    if (arm < 0 || arm >= space.arms() || grasp >= space.grasps())
+      throw std::invalid_argument("searchGrasps: the initial hold names no arm or grasp of the space");
     ++result.follows;
     const auto held = space.startHeld(arm, grasp);
     if (!held || held->second == 0) {
@@ -237,21 +249,27 @@ SearchResult searchGrasps(SearchSpace& space, const SearchSettings& settings) {
   result.chain.clear();
   if (dfs.cancelled()) {
     result.status = SearchStatus::Timeout;
-    result.reason = "cancelled (the farthest a chain of grasps carried the object: state " + std::to_string(result.farthest) + ")";
+    result.reason =
+        "cancelled (the farthest a chain of grasps carried the object: state " + std::to_string(result.farthest) + ")";
   } else if (dfs.stalled()) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "stalled: no chain of grasps carried the object past state %zu of %zu in %zu take-overs", result.farthest,
-                  space.pathStates() - 1, settings.stall_take_overs);
+    std::snprintf(buf, sizeof buf,
+                  "stalled: no chain of grasps carried the object past state %zu of %zu in %zu take-overs",
+                  result.farthest, space.pathStates() - 1, settings.stall_take_overs);
     result.reason = buf;
   } else if (dfs.timedOut()) {
     result.status = SearchStatus::Timeout;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "no sequence of grasps found within %.3f s (the farthest a chain of grasps carried the object: state %zu of %zu)",
+    std::snprintf(buf, sizeof buf,
+                  "no sequence of grasps found within %.3f s (the farthest a chain of grasps carried the object: state "
+                  "%zu of %zu)",
                   settings.time_limit, result.farthest, space.pathStates() - 1);
     result.reason = buf;
   } else {
     result.status = SearchStatus::NoSolution;
-    result.reason = "every sequence of grasps ends in a dead end (no grasp of the free arm can take the object and carry it further)";
+    result.reason =
+        "every sequence of grasps ends in a dead end (no grasp of the free arm can take the object and carry it "
+        "further)";
   }
   return result;
 }

@@ -31,7 +31,7 @@ std::optional<Strategy> strategyFromString(const std::string& name);
 /// \brief A node of the search: the object held since path state `at` by `arm` with `grasp`
 ///        (arm < 0: the root, nobody holds it yet), followed up to `reach` (exclusive).
 struct SearchNode {
-  std::size_t id = 0;   ///< the space's handle of the robot state after the take-over
+  std::size_t id = 0;  ///< the space's handle of the robot state after the take-over
   int arm = -1;
   std::size_t grasp = 0;
   std::size_t at = 0;
@@ -61,7 +61,8 @@ class SearchSpace {
   virtual std::size_t followLength(const SearchNode& from, int arm, std::size_t grasp, std::size_t at) = 0;
   /// \brief Told which followLength() calls come next, (arm, grasp) at path state `at`, so the
   ///        space may measure them at once (in parallel); each call then answers as it would have.
-  virtual void prepareFollows(const SearchNode& /*from*/, std::size_t /*at*/, const std::vector<std::pair<int, std::size_t>>& /*asked*/) {}
+  virtual void prepareFollows(const SearchNode& /*from*/, std::size_t /*at*/,
+                              const std::vector<std::pair<int, std::size_t>>& /*asked*/) {}
   /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat); the
   ///        new node's id, or nothing when an arm motion cannot be planned.
   virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
@@ -76,7 +77,9 @@ class SearchSpace {
   ///        tucked away first), and how many path states that hold follows from there (0: it
   ///        cannot carry it); nothing when the space cannot (the default) or the other arms
   ///        cannot tuck.
-  virtual std::optional<std::pair<std::size_t, std::size_t>> startHeld(int /*arm*/, std::size_t /*grasp*/) { return std::nullopt; }
+  virtual std::optional<std::pair<std::size_t, std::size_t>> startHeld(int /*arm*/, std::size_t /*grasp*/) {
+    return std::nullopt;
+  }
   /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
   ///        the other arms tucked away (a necessary condition of every take-over there, and a
   ///        cheap one). The lazy strategy asks it before following any grasp there.
@@ -97,7 +100,10 @@ class SearchSpace {
   [[nodiscard]] virtual std::string lastFailure() const { return {}; }
   /// \brief For people: why the follow measured by followLength(from, arm, grasp, at) stopped
   ///        where it did; empty when the space does not say.
-  [[nodiscard]] virtual std::string followReason(const SearchNode& /*from*/, int /*arm*/, std::size_t /*grasp*/, std::size_t /*at*/) const { return {}; }
+  [[nodiscard]] virtual std::string followReason(const SearchNode& /*from*/, int /*arm*/, std::size_t /*grasp*/,
+                                                 std::size_t /*at*/) const {
+    return {};
+  }
 };
 
 /// \brief What a search attempt was: a grasp followed from a take-over state, the holding arm's
@@ -118,14 +124,14 @@ struct Attempt {
   std::size_t reach = 0;  ///< Follow, TakeOver: where the grasp carries the object (exclusive; `at`: not even there)
   /// Follow: it carries the object past the holding grasp's reach (a candidate); the others: it worked.
   bool ok = false;
-  std::string reason;     ///< the space's why, when it says (a follow's stop, a take-over's failure)
+  std::string reason;  ///< the space's why, when it says (a follow's stop, a take-over's failure)
 };
 
 /// \brief Settings of the search.
 struct SearchSettings {
   Strategy strategy = Strategy::Lazy;
-  double time_limit = 60.0;       ///< [s] overall
-  std::size_t max_grasps = 40;    ///< deepest chain of grasps tried
+  double time_limit = 60.0;     ///< [s] overall
+  std::size_t max_grasps = 40;  ///< deepest chain of grasps tried
   /// When no take-over works at the last followed state, also try handing over this many
   /// evenly spaced earlier states of the same transfer (0: only the last).
   std::size_t earlier_handover_points = 3;

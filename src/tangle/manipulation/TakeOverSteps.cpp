@@ -21,19 +21,20 @@ StepResult StepResult::failure(std::string why) {
 DirectArmMotions::DirectArmMotions(robot::RobotCollision& collision, arm_planning::ArmPlanningSettings settings)
     : collision_(collision), settings_(std::move(settings)) {}
 
-arm_planning::ArmPlanResult DirectArmMotions::plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
-                                                   const Eigen::VectorXd& to) {
+arm_planning::ArmPlanResult DirectArmMotions::plan(const std::string& group, const Eigen::VectorXd& rest,
+                                                   const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
   arm_planning::ArmPlanner planner(collision_, group, rest, settings_);
   return planner.plan(from, to);
 }
 
-arm_planning::ArmPlanResult DirectArmMotions::straight(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
-                                                       double distance) {
+arm_planning::ArmPlanResult DirectArmMotions::straight(const std::string& group, const Eigen::VectorXd& rest,
+                                                       const Eigen::VectorXd& from, double distance) {
   arm_planning::ArmPlanner planner(collision_, group, rest, settings_);
   return planner.straight(from, distance);
 }
 
-HeldObject::HeldObject(const robot::RobotModel& model, std::vector<robot::GripperArm> arms, const GraspSet& grasps, robot::RobotCollision& collision)
+HeldObject::HeldObject(const robot::RobotModel& model, std::vector<robot::GripperArm> arms, const GraspSet& grasps,
+                       robot::RobotCollision& collision)
     : model_(model), arms_(std::move(arms)), grasps_(grasps), collision_(collision) {
   resting_ = collision_.objectPose().value_or(resting_);
 }
@@ -59,17 +60,20 @@ void HeldObject::place(const std::vector<plan::Hold>& holds, const geometry::Pos
     return;
   }
   const auto& a = arm(holds.front().arm);
-  collision_.attachObject(model_.group(a.group).tip_link, grasp(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
+  collision_.attachObject(model_.group(a.group).tip_link,
+                          grasp(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry), a.gripper_links);
 }
 
 geometry::Pose HeldObject::pose() const { return collision_.objectPose().value_or(resting_); }
 
 geometry::Pose HeldObject::poseAt(const Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) const {
   if (holds.empty()) return resting_;
-  return robot::tipPose(model_, model_.group(holds.front().arm), q) * grasp(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry);
+  return robot::tipPose(model_, model_.group(holds.front().arm), q) *
+         grasp(holds.front().grasp).object_T_tool.inverse(Eigen::Isometry);
 }
 
-void HeldObject::touchableBy(const robot::GripperArm& gripper, const Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
+void HeldObject::touchableBy(const robot::GripperArm& gripper, const Eigen::VectorXd& q,
+                             const std::vector<plan::Hold>& holds) {
   const geometry::Pose object = poseAt(q, holds);
   const auto& carrier = holds.empty() ? gripper : arm(holds.front().arm);
   std::vector<std::string> allowed = carrier.gripper_links;
@@ -79,11 +83,19 @@ void HeldObject::touchableBy(const robot::GripperArm& gripper, const Eigen::Vect
   collision_.attachObject(tip.tip_link, robot::tipPose(model_, tip, q).inverse(Eigen::Isometry) * object, allowed);
 }
 
-TakeOverSteps::TakeOverSteps(std::shared_ptr<const robot::RobotModel> model, std::vector<robot::GripperArm> arms, const GraspSet& grasps,
-                             robot::RobotCollision& collision, HeldObject& object, ArmMotions& motions, Eigen::VectorXd tucked)
-    : model_(std::move(model)), arms_(std::move(arms)), grasps_(grasps), collision_(collision), object_(object), motions_(motions), tucked_(std::move(tucked)) {}
+TakeOverSteps::TakeOverSteps(std::shared_ptr<const robot::RobotModel> model, std::vector<robot::GripperArm> arms,
+                             const GraspSet& grasps, robot::RobotCollision& collision, HeldObject& object,
+                             ArmMotions& motions, Eigen::VectorXd tucked)
+    : model_(std::move(model)),
+      arms_(std::move(arms)),
+      grasps_(grasps),
+      collision_(collision),
+      object_(object),
+      motions_(motions),
+      tucked_(std::move(tucked)) {}
 
-arm_planning::ArmPlanResult TakeOverSteps::backOff(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from) {
+arm_planning::ArmPlanResult TakeOverSteps::backOff(const std::string& group, const Eigen::VectorXd& rest,
+                                                   const Eigen::VectorXd& from) {
   arm_planning::ArmPlanResult r;
   for (double d : {grasps_.pre_grasp_distance, grasps_.pre_grasp_distance / 2, grasps_.pre_grasp_distance / 4}) {
     r = motions_.straight(group, rest, from, -d);
@@ -92,7 +104,8 @@ arm_planning::ArmPlanResult TakeOverSteps::backOff(const std::string& group, con
   return r;
 }
 
-plan::Segment TakeOverSteps::armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q, const std::vector<Eigen::VectorXd>& path,
+plan::Segment TakeOverSteps::armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q,
+                                        const std::vector<Eigen::VectorXd>& path,
                                         const std::vector<plan::Hold>& holds) {
   plan::Segment s;
   s.kind = kind;
@@ -105,8 +118,9 @@ plan::Segment TakeOverSteps::armSegment(plan::SegmentKind kind, const robot::Gro
   return s;
 }
 
-std::optional<plan::Segment> TakeOverSteps::fingers(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q,
-                                                    const std::vector<double>& targets, const std::vector<plan::Hold>& holds) {
+std::optional<plan::Segment> TakeOverSteps::fingers(plan::SegmentKind kind, const robot::GripperArm& arm,
+                                                    Eigen::VectorXd& q, const std::vector<double>& targets,
+                                                    const std::vector<plan::Hold>& holds) {
   // Checked with the object where `holds` have it now (resting where it was left, or in the hand).
   const geometry::Pose object = object_.poseAt(q, holds);
   object_.touchableBy(arm, q, holds);
@@ -138,7 +152,8 @@ std::optional<plan::Segment> TakeOverSteps::fingers(plan::SegmentKind kind, cons
   return s;
 }
 
-StepResult TakeOverSteps::transit(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& to, const std::vector<plan::Hold>& holds) {
+StepResult TakeOverSteps::transit(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& to,
+                                  const std::vector<plan::Hold>& holds) {
   const auto& group = model_->group(arms_.at(static_cast<std::size_t>(arm)).group);
   const auto r = motions_.plan(group.name, q, robot::groupValues(group, q), robot::groupValues(group, to));
   if (!r.success()) return StepResult::failure(r.reason);
@@ -147,7 +162,8 @@ StepResult TakeOverSteps::transit(int arm, Eigen::VectorXd& q, const Eigen::Vect
 
 StepResult TakeOverSteps::tuck(int arm, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& group = model_->group(arms_.at(static_cast<std::size_t>(arm)).group);
-  if ((robot::groupValues(group, q) - robot::groupValues(group, tucked_)).cwiseAbs().maxCoeff() <= 1e-9) return StepResult::success();
+  if ((robot::groupValues(group, q) - robot::groupValues(group, tucked_)).cwiseAbs().maxCoeff() <= 1e-9)
+    return StepResult::success();
   return transit(arm, q, tucked_, holds);
 }
 
@@ -162,14 +178,17 @@ StepResult TakeOverSteps::open(int arm, Eigen::VectorXd& q, const std::vector<pl
 StepResult TakeOverSteps::close(int arm, const Grasp& grasp, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& a = arms_.at(static_cast<std::size_t>(arm));
   auto s = fingers(plan::SegmentKind::Grasp, a, q, {grasps_.closedFor(grasp)}, holds);
-  if (!s) return StepResult::failure("the fingers of " + a.group + " cannot close on the object without touching something else");
+  if (!s)
+    return StepResult::failure("the fingers of " + a.group +
+                               " cannot close on the object without touching something else");
   return StepResult::success({std::move(*s)});
 }
 
 StepResult TakeOverSteps::release(int arm, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& a = arms_.at(static_cast<std::size_t>(arm));
   auto s = fingers(plan::SegmentKind::Release, a, q, grasps_.finger_openings, holds);
-  if (!s) return StepResult::failure("the fingers of " + a.group + " cannot open to any opening without touching something");
+  if (!s)
+    return StepResult::failure("the fingers of " + a.group + " cannot open to any opening without touching something");
   return StepResult::success({std::move(*s)});
 }
 
@@ -180,14 +199,16 @@ StepResult TakeOverSteps::retreat(int arm, Eigen::VectorXd& q, const std::vector
   return StepResult::success({armSegment(plan::SegmentKind::Retreat, group, q, back.path, holds)});
 }
 
-StepResult TakeOverSteps::approach(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& grasp_values, const std::vector<plan::Hold>& holds) {
+StepResult TakeOverSteps::approach(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& grasp_values,
+                                   const std::vector<plan::Hold>& holds) {
   const auto& group = model_->group(arms_.at(static_cast<std::size_t>(arm)).group);
   Eigen::VectorXd at_grasp = q;
   robot::setGroupValues(group, grasp_values, at_grasp);
   // The open hand at the grasp, where the approach ends: a back-off checks the states it moves
   // to, not the one it starts from.
   collision_.setPositions(at_grasp);
-  if (const auto hit = collision_.firstContact()) return StepResult::failure("the open hand at the grasp touches something (" + hit->a + " touches " + hit->b + ")");
+  if (const auto hit = collision_.firstContact())
+    return StepResult::failure("the open hand at the grasp touches something (" + hit->a + " touches " + hit->b + ")");
   const auto back = backOff(group.name, at_grasp, grasp_values);
   if (!back.success()) return StepResult::failure("no straight approach: " + back.reason);
   const auto transit = motions_.plan(group.name, q, robot::groupValues(group, q), back.path.back());

@@ -40,10 +40,10 @@ struct StepResult {
 class ArmMotions {
  public:
   virtual ~ArmMotions() = default;
-  virtual arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
-                                           const Eigen::VectorXd& to) = 0;
-  virtual arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
-                                               double distance) = 0;
+  virtual arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest,
+                                           const Eigen::VectorXd& from, const Eigen::VectorXd& to) = 0;
+  virtual arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest,
+                                               const Eigen::VectorXd& from, double distance) = 0;
 };
 
 /// \brief ArmMotions by an ArmPlanner on `collision` for every call.
@@ -52,8 +52,8 @@ class DirectArmMotions final : public ArmMotions {
   DirectArmMotions(robot::RobotCollision& collision, arm_planning::ArmPlanningSettings settings);
   arm_planning::ArmPlanResult plan(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
                                    const Eigen::VectorXd& to) override;
-  arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from,
-                                       double distance) override;
+  arm_planning::ArmPlanResult straight(const std::string& group, const Eigen::VectorXd& rest,
+                                       const Eigen::VectorXd& from, double distance) override;
 
  private:
   robot::RobotCollision& collision_;
@@ -65,7 +65,8 @@ class DirectArmMotions final : public ArmMotions {
 ///        was put; mirrored into the RobotCollision it was made with.
 class HeldObject {
  public:
-  HeldObject(const robot::RobotModel& model, std::vector<robot::GripperArm> arms, const GraspSet& grasps, robot::RobotCollision& collision);
+  HeldObject(const robot::RobotModel& model, std::vector<robot::GripperArm> arms, const GraspSet& grasps,
+             robot::RobotCollision& collision);
 
   /// \brief The object in the hand of the first of `holds`, or at `resting` when `holds` is empty.
   void place(const std::vector<plan::Hold>& holds, const geometry::Pose& resting);
@@ -97,8 +98,9 @@ class HeldObject {
 class TakeOverSteps {
  public:
   /// \param tucked the robot state whose arm values are where an arm tucks away.
-  TakeOverSteps(std::shared_ptr<const robot::RobotModel> model, std::vector<robot::GripperArm> arms, const GraspSet& grasps,
-                robot::RobotCollision& collision, HeldObject& object, ArmMotions& motions, Eigen::VectorXd tucked);
+  TakeOverSteps(std::shared_ptr<const robot::RobotModel> model, std::vector<robot::GripperArm> arms,
+                const GraspSet& grasps, robot::RobotCollision& collision, HeldObject& object, ArmMotions& motions,
+                Eigen::VectorXd tucked);
 
   /// \brief `arm` moves from `q` to its values in `to` (a planned motion): a Transit segment.
   StepResult transit(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& to, const std::vector<plan::Hold>& holds);
@@ -117,14 +119,16 @@ class TakeOverSteps {
   /// \brief The approach of `arm` to its grasp at `grasp_values`, found backwards (the open
   ///        hand at the grasp touches nothing; a straight back-off from it), and the transit
   ///        from `q` to where it starts: a Transit and an Approach segment.
-  StepResult approach(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& grasp_values, const std::vector<plan::Hold>& holds);
+  StepResult approach(int arm, Eigen::VectorXd& q, const Eigen::VectorXd& grasp_values,
+                      const std::vector<plan::Hold>& holds);
 
   /// \brief A straight back-off of `group` from `from` (the robot at `rest` otherwise) along the
   ///        tool's axis: the grasp file's pre-grasp distance, else half, else a quarter of it.
-  arm_planning::ArmPlanResult backOff(const std::string& group, const Eigen::VectorXd& rest, const Eigen::VectorXd& from);
+  arm_planning::ArmPlanResult backOff(const std::string& group, const Eigen::VectorXd& rest,
+                                      const Eigen::VectorXd& from);
   /// \brief The segment that moves `group` along `path` from `q` (advanced to its end).
-  plan::Segment armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q, const std::vector<Eigen::VectorXd>& path,
-                           const std::vector<plan::Hold>& holds);
+  plan::Segment armSegment(plan::SegmentKind kind, const robot::Group& group, Eigen::VectorXd& q,
+                           const std::vector<Eigen::VectorXd>& path, const std::vector<plan::Hold>& holds);
   /// \brief A gripper moves from `q` to the first of `targets` it reaches touching nothing but
   ///        the object (which it may: it takes or lets go of it); the segment, or nothing.
   std::optional<plan::Segment> fingers(plan::SegmentKind kind, const robot::GripperArm& arm, Eigen::VectorXd& q,

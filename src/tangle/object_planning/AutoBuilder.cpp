@@ -13,7 +13,8 @@ namespace tangle::object_planning {
 
 PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuildSettings& settings) {
   if (settings.sampling == "general") return generalPassageSampling(scene, settings.scales, settings.general);
-  if (settings.sampling != "auto") throw std::invalid_argument("unknown sampling '" + settings.sampling + "' (auto or general)");
+  if (settings.sampling != "auto")
+    throw std::invalid_argument("unknown sampling '" + settings.sampling + "' (auto or general)");
   if (hasObjectSpecificSampling(scene)) return ringPassageSampling(scene, settings.scales, settings.ring);
   return generalPassageSampling(scene, settings.scales, settings.general);
 }
@@ -26,7 +27,9 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
   const auto uniform = uniformSampler();
   double shares = settings.walk_share;
   for (const auto& weighted : sampling.samplers) {
-    if (!(weighted.share >= 0)) throw std::invalid_argument(std::string("automatic builder: the share of the ") + weighted.sampler->name() + " sampler is negative");
+    if (!(weighted.share >= 0))
+      throw std::invalid_argument(std::string("automatic builder: the share of the ") + weighted.sampler->name() +
+                                  " sampler is negative");
     shares += weighted.share;
   }
   if (!(settings.walk_share >= 0) || shares > 1 + 1e-9)
@@ -63,10 +66,13 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
     for (const auto* end : {&r.start, &r.goal}) {
       const char* which = end == &r.start ? "start" : "goal";
       if (const auto hit = space.contactAt(*end); !hit.empty())
-        throw std::invalid_argument("automatic builder: the " + std::string(which) + " of '" + r.name + "' is in collision with '" + hit + "'");
+        throw std::invalid_argument("automatic builder: the " + std::string(which) + " of '" + r.name +
+                                    "' is in collision with '" + hit + "'");
       if (const auto hit = certify.contactAt(*end); !hit.empty())
-        throw std::invalid_argument("automatic builder: the " + std::string(which) + " of '" + r.name + "' is within the certifying padding (" +
-                                    std::to_string(settings.certify_padding * 1e3) + " mm) of '" + hit + "': nothing linked to it could be certified");
+        throw std::invalid_argument("automatic builder: the " + std::string(which) + " of '" + r.name +
+                                    "' is within the certifying padding (" +
+                                    std::to_string(settings.certify_padding * 1e3) + " mm) of '" + hit +
+                                    "': nothing linked to it could be certified");
     }
   for (const auto& r : requests) {
     const std::size_t s = roadmap.addVertex(r.start, r.name + ":start");
@@ -92,7 +98,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
   // joined), and within it a vertex gets weight 1 / (1 + its edges), PRM's expansion step
   // (Kavraki et al. 1996): the few vertices inside a passage, not the many in open space.
   std::vector<std::size_t> frontier;
-  std::vector<double> frontier_weight;  // cumulative
+  std::vector<double> frontier_weight;            // cumulative
   std::map<std::size_t, double> component_scale;  // root -> 1 / (sum of its vertices' weights)
   auto addToFrontier = [&](std::size_t v, double scale) {
     frontier.push_back(v);
@@ -205,8 +211,10 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
       if (roadmap.sameComponent(ends[i].first, ends[i].second)) continue;
       std::vector<std::size_t> from, to;
       for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
-        if (roadmap.sameComponent(v, ends[i].first)) from.push_back(v);
-        else if (roadmap.sameComponent(v, ends[i].second)) to.push_back(v);
+        if (roadmap.sameComponent(v, ends[i].first))
+          from.push_back(v);
+        else if (roadmap.sameComponent(v, ends[i].second))
+          to.push_back(v);
       }
       const std::size_t a = from[std::uniform_int_distribution<std::size_t>(0, from.size() - 1)(rng)];
       std::size_t b = to.front();
@@ -215,7 +223,8 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
             roadmap.distance(roadmap.vertices()[a].pose, roadmap.vertices()[b].pose))
           b = v;
       const auto found = planSingleQuery(space, "rrtconnect", roadmap.vertices()[a].pose, roadmap.vertices()[b].pose,
-                                         std::min(settings.bridge_time, settings.time_limit - elapsed()), true, settings.bridge_iterations);
+                                         std::min(settings.bridge_time, settings.time_limit - elapsed()), true,
+                                         settings.bridge_iterations);
       if (!found.solved) continue;
       std::size_t previous = a;
       for (std::size_t k = 1; k + 1 < found.path.size(); ++k) {

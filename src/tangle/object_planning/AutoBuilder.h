@@ -18,24 +18,24 @@ namespace tangle::object_planning {
 
 /// \brief Settings of the automatic builder.
 struct AutoBuildSettings {
-  double time_limit = 300.0;      ///< [s]
-  double radius = 0.06;           ///< connection radius [m of point travel]
+  double time_limit = 300.0;  ///< [s]
+  double radius = 0.06;       ///< connection radius [m of point travel]
   std::size_t max_neighbors = 12;
   std::size_t passage_links = 2;  ///< a sample linking to at most this many vertices is kept (it extends a passage)
   /// "auto": the object's own samplers when it has them (a split ring: threading
   /// coordinates), else the general ones; "general": the general ones for any object.
   std::string sampling = "auto";
-  RingSamplerShares ring;         ///< shares of the split ring's samplers
-  GeneralSamplerShares general;   ///< shares of the general samplers
-  SamplerScales scales;           ///< sigmas of Gaussian steps and walks, contact gap
-  double walk_share = 0.25;       ///< walks: one small step from a vertex, repeated while free
-  std::size_t walk_steps = 30;    ///< longest walk
-  double frontier_share = 0.8;    ///< of the vertex picks, those in an unserved end's component
+  RingSamplerShares ring;        ///< shares of the split ring's samplers
+  GeneralSamplerShares general;  ///< shares of the general samplers
+  SamplerScales scales;          ///< sigmas of Gaussian steps and walks, contact gap
+  double walk_share = 0.25;      ///< walks: one small step from a vertex, repeated while free
+  std::size_t walk_steps = 30;   ///< longest walk
+  double frontier_share = 0.8;   ///< of the vertex picks, those in an unserved end's component
   std::uint32_t seed = 1;
   double certify_resolution = 0.0005;  ///< every kept edge is re-checked this finely [m] (the independent check's)
   double certify_padding = 0.00005;    ///< ... with the object this much thicker [m] (withPaddedObject)
-  std::size_t check_every = 200;  ///< samples between checks of the problems
-  double bridge_time = 0.5;       ///< planner time to bridge an unserved problem's components per check [s]
+  std::size_t check_every = 200;       ///< samples between checks of the problems
+  double bridge_time = 0.5;            ///< planner time to bridge an unserved problem's components per check [s]
   /// The bridging planner's iterations (0: no cap, bridge_time alone): with a cap, a bridge
   /// found or not does not depend on how busy the machine is, so the roadmap is the same for a seed.
   std::size_t bridge_iterations = 0;
@@ -63,13 +63,13 @@ struct ServeRequest {
 
 /// \brief What the builder did.
 struct AutoBuildReport {
-  std::string sampling;           ///< the samplers used (PassageSampling::name)
-  bool served = false;            ///< every request's start and goal share a component
+  std::string sampling;  ///< the samplers used (PassageSampling::name)
+  bool served = false;   ///< every request's start and goal share a component
   double time_s = 0.0;
-  std::size_t samples = 0;        ///< valid samples tried as vertices
+  std::size_t samples = 0;  ///< valid samples tried as vertices
   std::size_t vertices = 0;
   std::size_t edges = 0;
-  std::size_t edges_refused = 0;  ///< edges the search's check passed and the certifying one did not
+  std::size_t edges_refused = 0;      ///< edges the search's check passed and the certifying one did not
   std::vector<std::string> unserved;  ///< names of the requests still apart at the end
 };
 

@@ -1,11 +1,11 @@
 #include "tangle/object_planning/GrowRoadmap.h"
-#include "tangle/util/Format.h"
 
 #include <chrono>
 #include <set>
 #include <stdexcept>
 
 #include "tangle/object_planning/Planners.h"
+#include "tangle/util/Format.h"
 
 namespace tangle::object_planning {
 
@@ -17,8 +17,7 @@ std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, ObjectSpace& s
   return out;
 }
 
-std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius,
-                          std::size_t limit) {
+std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius, std::size_t limit) {
   const geometry::Pose pose = roadmap.vertices()[vertex].pose;
   std::size_t added = 0;
   for (std::size_t v : roadmap.within(pose, radius, limit + 1)) {
@@ -39,8 +38,11 @@ GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pos
     report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
   };
-  if (!space.isValid(start)) throw std::invalid_argument("GrowRoadmap: start '" + start_label + "' is in collision with " + space.contactAt(start));
-  if (!space.isValid(goal)) throw std::invalid_argument("GrowRoadmap: goal '" + goal_label + "' is in collision with " + space.contactAt(goal));
+  if (!space.isValid(start))
+    throw std::invalid_argument("GrowRoadmap: start '" + start_label + "' is in collision with " +
+                                space.contactAt(start));
+  if (!space.isValid(goal))
+    throw std::invalid_argument("GrowRoadmap: goal '" + goal_label + "' is in collision with " + space.contactAt(goal));
 
   // startNear, goalNear: the neighbours within r that a valid straight motion links.
   const auto start_near = linkableVertices(roadmap, space, start, settings.radius, settings.max_neighbors);
@@ -98,7 +100,8 @@ GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pos
 RevalidateReport revalidate(Roadmap& roadmap, ObjectSpace& space, const scene::Scene& scene) {
   RevalidateReport report;
   std::vector<bool> bad_vertex(roadmap.vertices().size());
-  for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
+  for (std::size_t v = 0; v < roadmap.vertices().size(); ++v)
+    bad_vertex[v] = !space.isValid(roadmap.vertices()[v].pose);
   report.edges_dropped = roadmap.removeEdgesIf([&](const RoadmapEdge& e) {
     return bad_vertex[e.a] || bad_vertex[e.b] ||
            !space.checkMotion(roadmap.vertices()[e.a].pose, roadmap.vertices()[e.b].pose).valid;
@@ -109,8 +112,8 @@ RevalidateReport revalidate(Roadmap& roadmap, ObjectSpace& space, const scene::S
 }
 
 RoadmapProvenance provenanceFor(ObjectSpace& space, const scene::Scene& scene) {
-  return {geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame, space.settings().resolution,
-          space.objectRadius()};
+  return {geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame,
+          space.settings().resolution, space.objectRadius()};
 }
 
 }  // namespace tangle::object_planning

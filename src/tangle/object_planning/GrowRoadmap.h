@@ -13,17 +13,17 @@ namespace tangle::object_planning {
 
 /// \brief Settings of GrowRoadmap.
 struct GrowSettings {
-  double radius = 0.06;             ///< r: neighbourhood of start and goal [m of point travel]
-  std::size_t max_neighbors = 12;   ///< nearest vertices tried within r
-  double planner_time = 5.0;        ///< RunPlanner's time bound [s]
+  double radius = 0.06;                ///< r: neighbourhood of start and goal [m of point travel]
+  std::size_t max_neighbors = 12;      ///< nearest vertices tried within r
+  double planner_time = 5.0;           ///< RunPlanner's time bound [s]
   std::string planner = "rrtconnect";  ///< the OMPL planner RunPlanner uses
-  bool simplify = true;             ///< shorten what the planner finds before keeping it
+  bool simplify = true;                ///< shorten what the planner finds before keeping it
 };
 
 /// \brief What one GrowRoadmap step did.
 struct GrowReport {
-  bool added = false;              ///< false: discarded (both ends link to one component)
-  bool connected = false;          ///< start and goal share a component afterwards
+  bool added = false;      ///< false: discarded (both ends link to one component)
+  bool connected = false;  ///< start and goal share a component afterwards
   bool planner_ran = false;
   bool planner_solved = false;
   std::size_t vertices_added = 0;
@@ -39,8 +39,7 @@ std::vector<std::size_t> linkableVertices(const Roadmap& roadmap, ObjectSpace& s
                                           double radius, std::size_t limit);
 
 /// \brief Links a roadmap vertex to its linkable neighbours; returns the edges added.
-std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius,
-                          std::size_t limit);
+std::size_t connectVertex(Roadmap& roadmap, ObjectSpace& space, std::size_t vertex, double radius, std::size_t limit);
 
 /// \brief One step of Algorithm 1 on `roadmap` (reference frame, checked by `space`, which
 ///        should hold the fixtures). Start and goal must be valid (std::invalid_argument).

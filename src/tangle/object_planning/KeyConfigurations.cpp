@@ -34,7 +34,8 @@ KeyConfigurations loadKeyConfigurations(const std::filesystem::path& path, const
       std::string frame;
       if (auto fr = p.find("frame")) {
         frame = fr->string();
-        if (frame != "world" && scene.findObstacle(frame) == nullptr) fr->fail("no obstacle named '" + frame + "' (a frame is an obstacle's name or 'world')");
+        if (frame != "world" && scene.findObstacle(frame) == nullptr)
+          fr->fail("no obstacle named '" + frame + "' (a frame is an obstacle's name or 'world')");
       }
       std::array<double, 4> q{1, 0, 0, 0};
       if (auto o = p.find("orientation")) q = o->unitQuaternion();

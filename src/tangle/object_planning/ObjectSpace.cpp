@@ -1,11 +1,11 @@
 #include "tangle/object_planning/ObjectSpace.h"
 
-#include <stdexcept>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 
 namespace tangle::object_planning {
 namespace ob = ompl::base;
@@ -42,7 +42,8 @@ class MotionValidator final : public ob::MotionValidator {
       invalid_++;
       return false;
     }
-    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(space_.distance(a, b) / space_.settings().resolution)));
+    const std::size_t n = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::ceil(space_.distance(a, b) / space_.settings().resolution)));
     for (std::size_t k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / static_cast<double>(n);
       if (!space_.isValid(geometry::interpolate(a, b, t))) {
@@ -63,9 +64,12 @@ class MotionValidator final : public ob::MotionValidator {
 
 bool wanted(const scene::Obstacle& o, Obstacles which) {
   switch (which) {
-    case Obstacles::All: return true;
-    case Obstacles::Fixtures: return o.fixture;
-    case Obstacles::NonFixtures: return !o.fixture;
+    case Obstacles::All:
+      return true;
+    case Obstacles::Fixtures:
+      return o.fixture;
+    case Obstacles::NonFixtures:
+      return !o.fixture;
   }
   return true;
 }
@@ -91,7 +95,8 @@ ObjectSpace::ObjectSpace(const scene::Scene& scene, Obstacles obstacles, ObjectS
     ++obstacle_count_;
   }
   object_ = world_->addBody(scene.object.name, scene.object.shape.shape, geometry::Pose::Identity());
-  for (collision::BodyId a = 0; a < object_; ++a) world_->setStatic(a, true);  // the obstacles: only the object's contacts matter
+  for (collision::BodyId a = 0; a < object_; ++a)
+    world_->setStatic(a, true);  // the obstacles: only the object's contacts matter
   radius_ = world_->boundingRadius(object_);
   for (const auto& [name, named] : scene.poses) {
     const Eigen::Vector3d p = (to_frame * scene.worldPose(name)).translation();
@@ -141,7 +146,8 @@ collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, c
   return checkMotion(a, b, settings_.resolution);
 }
 
-collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution) {
+collision::MotionCheckResult ObjectSpace::checkMotion(const geometry::Pose& a, const geometry::Pose& b,
+                                                      double resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("ObjectSpace::checkMotion: the resolution must be positive");
   if (geometry::rotationAngle(a, b) > settings_.max_rotation) {
     collision::MotionCheckResult too_far;
@@ -208,22 +214,41 @@ void addShape(Fnv& f, const scene::ShapeSpec& s) {
   f.add(s.type);
   struct Visitor {
     Fnv& f;
-    void operator()(const collision::Box& b) const { for (int i = 0; i < 3; ++i) f.add(b.size[i]); }
+    void operator()(const collision::Box& b) const {
+      for (int i = 0; i < 3; ++i) f.add(b.size[i]);
+    }
     void operator()(const collision::Sphere& b) const { f.add(b.radius); }
-    void operator()(const collision::Cylinder& b) const { f.add(b.radius); f.add(b.length); }
-    void operator()(const collision::Capsule& b) const { f.add(b.radius); f.add(b.length); }
+    void operator()(const collision::Cylinder& b) const {
+      f.add(b.radius);
+      f.add(b.length);
+    }
+    void operator()(const collision::Capsule& b) const {
+      f.add(b.radius);
+      f.add(b.length);
+    }
     void operator()(const collision::Mesh& m) const {
-      for (const auto& v : m.mesh->vertices) for (int i = 0; i < 3; ++i) f.add(v[i]);
-      for (const auto& t : m.mesh->triangles) for (auto i : t) f.add(std::to_string(i));
+      for (const auto& v : m.mesh->vertices)
+        for (int i = 0; i < 3; ++i) f.add(v[i]);
+      for (const auto& t : m.mesh->triangles)
+        for (auto i : t) f.add(std::to_string(i));
     }
     void operator()(const collision::SplitRing& r) const {
-      f.add(r.params.major_radius); f.add(r.params.minor_radius); f.add(r.params.gap_angle);
-      f.add(std::to_string(r.params.major_segments)); f.add(std::to_string(r.params.minor_segments));
+      f.add(r.params.major_radius);
+      f.add(r.params.minor_radius);
+      f.add(r.params.gap_angle);
+      f.add(std::to_string(r.params.major_segments));
+      f.add(std::to_string(r.params.minor_segments));
     }
     void operator()(const collision::HoledPlate& p) const {
-      f.add(p.params.width); f.add(p.params.height); f.add(p.params.thickness);
+      f.add(p.params.width);
+      f.add(p.params.height);
+      f.add(p.params.thickness);
       f.add(std::to_string(p.params.boundary_segments));
-      for (const auto& h : p.params.holes) { f.add(h.center.x()); f.add(h.center.y()); f.add(h.radius); }
+      for (const auto& h : p.params.holes) {
+        f.add(h.center.x());
+        f.add(h.center.y());
+        f.add(h.radius);
+      }
     }
   };
   std::visit(Visitor{f}, s.shape);

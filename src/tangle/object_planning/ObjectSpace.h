@@ -62,7 +62,8 @@ class ObjectSpace {
   [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b);
   /// \brief Checks the straight motion at another resolution [m], e.g. finer, to certify an
   ///        edge that the usual resolution passed (a discrete check can step over a graze).
-  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b, double resolution);
+  [[nodiscard]] collision::MotionCheckResult checkMotion(const geometry::Pose& a, const geometry::Pose& b,
+                                                         double resolution);
   /// \brief Whether the pose lies within the space's bounds.
   [[nodiscard]] bool inBounds(const geometry::Pose& pose) const;
 

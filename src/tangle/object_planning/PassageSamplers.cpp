@@ -1,10 +1,10 @@
 #include "tangle/object_planning/PassageSamplers.h"
 
+#include <ompl/base/spaces/SE3StateSpace.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <ompl/base/spaces/SE3StateSpace.h>
 
 #include "tangle/geometry/MeshSampling.h"
 
@@ -54,7 +54,8 @@ struct Region {
 
 Eigen::Vector3d uniformIn(const Eigen::Vector3d& low, const Eigen::Vector3d& high, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  return {low.x() + u(rng) * (high.x() - low.x()), low.y() + u(rng) * (high.y() - low.y()), low.z() + u(rng) * (high.z() - low.z())};
+  return {low.x() + u(rng) * (high.x() - low.x()), low.y() + u(rng) * (high.y() - low.y()),
+          low.z() + u(rng) * (high.z() - low.z())};
 }
 
 // The space's own bounds, for samplers with no fixtures to be near.
@@ -84,7 +85,8 @@ class GaussianSampler final : public PoseSampler {
   const char* name() const override { return "gaussian"; }
   std::optional<geometry::Pose> sample(std::mt19937& rng, const SamplingContext& context) const override {
     const geometry::Pose a = nearFixtures(region_, context, rng);
-    const geometry::Pose b = twisted(a, gaussian3(rng, 3 * scales_.sigma_position), gaussian3(rng, 3 * scales_.sigma_angle));
+    const geometry::Pose b =
+        twisted(a, gaussian3(rng, 3 * scales_.sigma_position), gaussian3(rng, 3 * scales_.sigma_angle));
     const bool free_a = context.space.isValid(a), free_b = context.space.isValid(b);
     if (free_a == free_b) return std::nullopt;
     return free_a ? a : b;
@@ -102,7 +104,8 @@ class BridgeSampler final : public PoseSampler {
   std::optional<geometry::Pose> sample(std::mt19937& rng, const SamplingContext& context) const override {
     const geometry::Pose a = nearFixtures(region_, context, rng);
     if (context.space.isValid(a)) return std::nullopt;
-    const geometry::Pose b = twisted(a, gaussian3(rng, 5 * scales_.sigma_position), gaussian3(rng, 5 * scales_.sigma_angle));
+    const geometry::Pose b =
+        twisted(a, gaussian3(rng, 5 * scales_.sigma_position), gaussian3(rng, 5 * scales_.sigma_angle));
     if (context.space.isValid(b)) return std::nullopt;
     const geometry::Pose mid = geometry::interpolate(a, b, 0.5);
     if (!context.space.isValid(mid)) return std::nullopt;
@@ -117,7 +120,8 @@ class BridgeSampler final : public PoseSampler {
 class ContactSampler final : public PoseSampler {
  public:
   ContactSampler(const scene::Scene& scene, SamplerScales scales)
-      : fixtures_(fixtureSurfaces(scene)), object_(*collision::surfaceMesh(scene.object.shape.shape), geometry::Pose::Identity()),
+      : fixtures_(fixtureSurfaces(scene)),
+        object_(*collision::surfaceMesh(scene.object.shape.shape), geometry::Pose::Identity()),
         scales_(scales) {}
   const char* name() const override { return "contact"; }
   std::optional<geometry::Pose> sample(std::mt19937& rng, const SamplingContext& context) const override {
@@ -195,7 +199,9 @@ std::shared_ptr<const PoseSampler> bridgeSampler(const scene::Scene& scene, Samp
 std::shared_ptr<const PoseSampler> contactSampler(const scene::Scene& scene, SamplerScales scales) {
   return std::make_shared<ContactSampler>(scene, scales);
 }
-std::shared_ptr<const PoseSampler> perturbSampler(SamplerScales scales) { return std::make_shared<PerturbSampler>(scales); }
+std::shared_ptr<const PoseSampler> perturbSampler(SamplerScales scales) {
+  return std::make_shared<PerturbSampler>(scales);
+}
 std::shared_ptr<const WalkModel> twistWalk(SamplerScales scales) { return std::make_shared<TwistWalk>(scales); }
 
 PassageSampling generalPassageSampling(const scene::Scene& scene, SamplerScales scales, GeneralSamplerShares shares) {
@@ -210,7 +216,8 @@ PassageSampling generalPassageSampling(const scene::Scene& scene, SamplerScales 
 }
 
 scene::Scene withPaddedObject(const scene::Scene& scene, double padding) {
-  if (!std::isfinite(padding) || padding < 0) throw std::invalid_argument("withPaddedObject: the padding must be finite and not negative");
+  if (!std::isfinite(padding) || padding < 0)
+    throw std::invalid_argument("withPaddedObject: the padding must be finite and not negative");
   scene::Scene padded = scene;
   auto& spec = padded.object.shape;
   struct Visitor {
@@ -218,9 +225,14 @@ scene::Scene withPaddedObject(const scene::Scene& scene, double padding) {
     double p;
     void operator()(collision::Box& b) const { b.size.array() += 2 * p; }
     void operator()(collision::Sphere& s) const { s.radius += p; }
-    void operator()(collision::Cylinder& c) const { c.radius += p; c.length += 2 * p; }
+    void operator()(collision::Cylinder& c) const {
+      c.radius += p;
+      c.length += 2 * p;
+    }
     void operator()(collision::Capsule& c) const { c.radius += p; }
-    void operator()(collision::Mesh& m) const { m.mesh = std::make_shared<const geometry::TriangleMesh>(geometry::offsetAlongNormals(*m.mesh, p)); }
+    void operator()(collision::Mesh& m) const {
+      m.mesh = std::make_shared<const geometry::TriangleMesh>(geometry::offsetAlongNormals(*m.mesh, p));
+    }
     void operator()(collision::SplitRing& r) const {
       geometry::RingParams params = r.params;
       // The end caps too: their planes turned in so that every cap point moves >= p.

@@ -37,7 +37,8 @@ class PoseSampler {
   virtual ~PoseSampler() = default;
   [[nodiscard]] virtual const char* name() const = 0;
   /// \brief A candidate (the builder checks it), or nothing when this draw found none.
-  [[nodiscard]] virtual std::optional<geometry::Pose> sample(std::mt19937& rng, const SamplingContext& context) const = 0;
+  [[nodiscard]] virtual std::optional<geometry::Pose> sample(std::mt19937& rng,
+                                                             const SamplingContext& context) const = 0;
 };
 
 /// \brief One step of a walk from a vertex, drawn once and repeated: the next pose from the
@@ -61,10 +62,10 @@ struct WeightedSampler {
 
 /// \brief Sizes the samplers are scaled by.
 struct SamplerScales {
-  double sigma_position = 0.004;  ///< [m]
-  double sigma_angle = 0.08;      ///< [rad]
-  double walk_step = 0.5;         ///< a walk's twist step, in sigma_position and sigma_angle
-  double contact_gap = 0.002;     ///< [m] how far off a fixture's surface a contact sample lands
+  double sigma_position = 0.004;     ///< [m]
+  double sigma_angle = 0.08;         ///< [rad]
+  double walk_step = 0.5;            ///< a walk's twist step, in sigma_position and sigma_angle
+  double contact_gap = 0.002;        ///< [m] how far off a fixture's surface a contact sample lands
   std::size_t retraction_steps = 8;  ///< steps of contact_gap away from the surface while in collision
 };
 
@@ -78,10 +79,10 @@ struct PassageSampling {
 
 /// \brief Shares of the general samplers.
 struct GeneralSamplerShares {
-  double contact = 0.25;   ///< the object touching a fixture's surface, retracted until free
-  double gaussian = 0.1;   ///< Gaussian pairs, the free one of a free/colliding pair
-  double bridge = 0.1;     ///< the free midpoint of two colliding poses
-  double perturb = 0.25;   ///< Gaussian steps from a roadmap vertex, small or ten times larger
+  double contact = 0.25;  ///< the object touching a fixture's surface, retracted until free
+  double gaussian = 0.1;  ///< Gaussian pairs, the free one of a free/colliding pair
+  double bridge = 0.1;    ///< the free midpoint of two colliding poses
+  double perturb = 0.25;  ///< Gaussian steps from a roadmap vertex, small or ten times larger
 };
 
 /// \brief The fixtures' surfaces, in the reference frame.
@@ -109,10 +110,10 @@ PassageSampling generalPassageSampling(const scene::Scene& scene, SamplerScales 
 
 /// \brief Shares of the split ring's samplers.
 struct RingSamplerShares {
-  double straddle = 0.15;  ///< the missing arc across a fixture's surface
-  double crossing = 0.25;  ///< drawn in threading coordinates (plate fixtures only)
-  double perturb = 0.25;   ///< vertex moves: rolls about the ring's axis or twists keeping the gap on its crossing
-  double walk_roll = 0.3;  ///< of the walks, those that roll the ring about its axis
+  double straddle = 0.15;       ///< the missing arc across a fixture's surface
+  double crossing = 0.25;       ///< drawn in threading coordinates (plate fixtures only)
+  double perturb = 0.25;        ///< vertex moves: rolls about the ring's axis or twists keeping the gap on its crossing
+  double walk_roll = 0.3;       ///< of the walks, those that roll the ring about its axis
   double walk_roll_step = 0.1;  ///< [rad]
 };
 

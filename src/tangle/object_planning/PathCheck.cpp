@@ -19,7 +19,8 @@ PathCheckResult checkObjectPath(const scene::Scene& scene, const std::vector<geo
       fine.minor_segments *= 4;
       return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(fine))};
     }
-    if (const auto* mesh = collision::meshOf(shape)) return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(*mesh)};
+    if (const auto* mesh = collision::meshOf(shape))
+      return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(*mesh)};
     return shape;
   };
   for (const auto& o : scene.obstacles) world->addBody(o.name, asMesh(o.shape.shape), o.pose);
@@ -48,10 +49,13 @@ PathCheckResult checkObjectPath(const scene::Scene& scene, const std::vector<geo
     const auto& a = waypoints[i - 1];
     const auto& b = waypoints[i];
     if (geometry::rotationAngle(a, b) > max_rotation) {
-      result = {false, result.states_checked, i, 0.0, "", "segment " + std::to_string(i) + " turns more than a straight motion may"};
+      result = {false, result.states_checked,
+                i,     0.0,
+                "",    "segment " + std::to_string(i) + " turns more than a straight motion may"};
       return result;
     }
-    const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(geometry::maxPointDisplacement(a, b, radius) / resolution)));
+    const auto steps = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::ceil(geometry::maxPointDisplacement(a, b, radius) / resolution)));
     for (std::size_t k = 1; k <= steps; ++k) {
       const double t = static_cast<double>(k) / static_cast<double>(steps);
       if (hit(geometry::interpolate(a, b, t))) {

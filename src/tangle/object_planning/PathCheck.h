@@ -15,10 +15,10 @@ namespace tangle::object_planning {
 struct PathCheckResult {
   bool valid = true;
   std::size_t states_checked = 0;
-  std::size_t segment = 0;   ///< first segment in collision (index of its end waypoint)
-  double at = 0.0;           ///< fraction of that segment
-  std::string obstacle;      ///< what the object hits there
-  std::string reason;        ///< for people
+  std::size_t segment = 0;  ///< first segment in collision (index of its end waypoint)
+  double at = 0.0;          ///< fraction of that segment
+  std::string obstacle;     ///< what the object hits there
+  std::string reason;       ///< for people
 };
 
 /// \brief Checks the straight segments between world-frame waypoints at `resolution` [m of

@@ -4,8 +4,6 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
@@ -13,6 +11,8 @@
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
 #include <stdexcept>
@@ -28,7 +28,9 @@ void seedOmpl(std::uint32_t seed) {
   ompl::msg::setLogLevel(level);
 }
 
-std::vector<std::string> plannerNames() { return {"rrtconnect", "rrt", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"}; }
+std::vector<std::string> plannerNames() {
+  return {"rrtconnect", "rrt", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"};
+}
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "rrtconnect") return std::make_shared<og::RRTConnect>(si);
@@ -44,8 +46,8 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
 }
 
 SingleQueryResult planSingleQuery(ObjectSpace& space, const std::string& planner_name, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations,
-                                  double range) {
+                                  const geometry::Pose& goal, double time_limit, bool simplify,
+                                  std::size_t max_iterations, double range) {
   const auto& si = space.spaceInformation();
   ob::ScopedState<> s(si), g(si);
   space.toState(start, s.get());
@@ -57,7 +59,8 @@ SingleQueryResult planSingleQuery(ObjectSpace& space, const std::string& planner
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::max(0.0, time_limit)));
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(std::max(0.0, time_limit)));
   SingleQueryResult out;
   const ob::PlannerTerminationCondition ptc([&] {
     ++out.iterations;

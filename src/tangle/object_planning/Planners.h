@@ -27,11 +27,11 @@ ompl::base::PlannerPtr makePlanner(const std::string& name, const ompl::base::Sp
 
 /// \brief Outcome of one single-query planning call.
 struct SingleQueryResult {
-  bool solved = false;          ///< an exact solution was found
+  bool solved = false;  ///< an exact solution was found
   double time_s = 0.0;
   std::vector<geometry::Pose> path;  ///< reference frame, start to goal
-  std::string status;           ///< OMPL's status text
-  std::size_t iterations = 0;   ///< times the planner asked whether to stop (about one per iteration)
+  std::string status;                ///< OMPL's status text
+  std::size_t iterations = 0;        ///< times the planner asked whether to stop (about one per iteration)
 };
 
 /// \brief Plans from start to goal with the named planner for at most `time_limit` seconds
@@ -41,7 +41,7 @@ struct SingleQueryResult {
 ///        `range` > 0 sets the RRT planners' step [m of point travel]: a short one finds its way
 ///        out of a tight passage, where a long step's motion always ends in a wall.
 SingleQueryResult planSingleQuery(ObjectSpace& space, const std::string& planner, const geometry::Pose& start,
-                                  const geometry::Pose& goal, double time_limit, bool simplify, std::size_t max_iterations = 0,
-                                  double range = 0.0);
+                                  const geometry::Pose& goal, double time_limit, bool simplify,
+                                  std::size_t max_iterations = 0, double range = 0.0);
 
 }  // namespace tangle::object_planning

@@ -118,9 +118,13 @@ class RingPerturbSampler final : public PoseSampler {
 // own coordinates), else a constant twist.
 class RingWalk final : public WalkModel {
  public:
-  RingWalk(std::shared_ptr<const RingThreading> crossings, double major_radius, SamplerScales scales, RingSamplerShares shares,
-           RingFrame frame)
-      : crossings_(std::move(crossings)), R_(major_radius), scales_(scales), shares_(shares), frame_(std::move(frame)) {}
+  RingWalk(std::shared_ptr<const RingThreading> crossings, double major_radius, SamplerScales scales,
+           RingSamplerShares shares, RingFrame frame)
+      : crossings_(std::move(crossings)),
+        R_(major_radius),
+        scales_(scales),
+        shares_(shares),
+        frame_(std::move(frame)) {}
   const char* name() const override { return "ring"; }
   WalkStep start(const geometry::Pose& from_object, std::mt19937& rng) const override {
     const geometry::Pose from = frame_.toRing(from_object);
@@ -137,7 +141,8 @@ class RingWalk final : public WalkModel {
     const double gap_offset = !threaded     ? 0.0
                               : gap_at == 1 ? threaded->gap_from_a - ringAngleBetween(threaded->a, threaded->b, R)
                                             : threaded->gap_from_a;
-    const Eigen::Vector2d da = sp * Eigen::Vector2d(gauss(rng), gauss(rng)), db = sp * Eigen::Vector2d(gauss(rng), gauss(rng));
+    const Eigen::Vector2d da = sp * Eigen::Vector2d(gauss(rng), gauss(rng)),
+                          db = sp * Eigen::Vector2d(gauss(rng), gauss(rng));
     const double dtilt = sa * gauss(rng), dgap = sa * gauss(rng);
     auto crossings = crossings_;
     const RingFrame frame = frame_;
@@ -155,7 +160,9 @@ class RingWalk final : public WalkModel {
         t.tilt += dtilt;
         const double c = (t.b - t.a).norm();
         if (c < 1e-3 || c > 2 * R) return std::nullopt;
-        t.gap_from_a = gap_at == 0 ? gap_offset : gap_at == 1 ? ringAngleBetween(t.a, t.b, R) + gap_offset : t.gap_from_a + dgap;
+        t.gap_from_a = gap_at == 0   ? gap_offset
+                       : gap_at == 1 ? ringAngleBetween(t.a, t.b, R) + gap_offset
+                                     : t.gap_from_a + dgap;
         return frame.toObject(crossings->pose(t));
       }
       to.translation() += dp;
@@ -207,8 +214,10 @@ PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales sca
     const auto& ring = std::get<collision::SplitRing>(scene.object.shape.shape).params;
     auto crossings = std::make_shared<const RingThreading>(scene, ring);
     out.name = crossings->empty() ? "split ring" : "split ring threading plates";
-    out.samplers.push_back({std::make_shared<StraddleSampler>(ring, fixtureSurfaces(scene), RingFrame{}), shares.straddle});
-    if (!crossings->empty()) out.samplers.push_back({std::make_shared<CrossingSampler>(crossings, RingFrame{}), shares.crossing});
+    out.samplers.push_back(
+        {std::make_shared<StraddleSampler>(ring, fixtureSurfaces(scene), RingFrame{}), shares.straddle});
+    if (!crossings->empty())
+      out.samplers.push_back({std::make_shared<CrossingSampler>(crossings, RingFrame{}), shares.crossing});
     out.samplers.push_back({std::make_shared<RingPerturbSampler>(crossings, scales, RingFrame{}), shares.perturb});
     out.walk = std::make_shared<RingWalk>(crossings, ring.major_radius, scales, shares, RingFrame{});
     return out;
@@ -216,15 +225,18 @@ PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales sca
   // The plate threaded on fixed rings: each ring's samplers, the shares split between them,
   // drawing the ring against the plate in the plate's own frame.
   const auto rings = fixedRings(scene);
-  if (rings.empty()) throw std::invalid_argument("ring samplers: the object is not a split ring, nor a plate with a split ring fixture");
+  if (rings.empty())
+    throw std::invalid_argument("ring samplers: the object is not a split ring, nor a plate with a split ring fixture");
   const geometry::CardParams& plate = *scene.object.shape.card;
-  const geometry::SurfacePoints plate_surface(*collision::surfaceMesh(scene.object.shape.shape), geometry::Pose::Identity());
+  const geometry::SurfacePoints plate_surface(*collision::surfaceMesh(scene.object.shape.shape),
+                                              geometry::Pose::Identity());
   const double each = 1.0 / static_cast<double>(rings.size());
   std::vector<std::shared_ptr<const WalkModel>> walks;
   out.name = "plate threaded on a fixed split ring";
   for (const auto& [ring, pose] : rings) {
     const RingFrame frame{pose};
-    auto crossings = std::make_shared<const RingThreading>(ring, std::vector<RingThreading::Plate>{{geometry::Pose::Identity(), plate}});
+    auto crossings = std::make_shared<const RingThreading>(
+        ring, std::vector<RingThreading::Plate>{{geometry::Pose::Identity(), plate}});
     out.samplers.push_back({std::make_shared<StraddleSampler>(ring, plate_surface, frame), each * shares.straddle});
     out.samplers.push_back({std::make_shared<CrossingSampler>(crossings, frame), each * shares.crossing});
     out.samplers.push_back({std::make_shared<RingPerturbSampler>(crossings, scales, frame), each * shares.perturb});

@@ -16,10 +16,11 @@ double ringAngleBetween(const Eigen::Vector2d& a, const Eigen::Vector2d& b, doub
   return 2 * std::asin(std::min(1.0, 0.5 * (b - a).norm() / radius));
 }
 
-geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, double tilt, double gap_from_a,
-                           bool turned_over) {
+geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, double tilt,
+                           double gap_from_a, bool turned_over) {
   const double c = (b - a).norm();
-  if (!(c > 0) || c > 2 * radius) throw std::invalid_argument("ringThrough: the crossings must lie 0 < |b - a| <= 2 R apart");
+  if (!(c > 0) || c > 2 * radius)
+    throw std::invalid_argument("ringThrough: the crossings must lie 0 < |b - a| <= 2 R apart");
   const Eigen::Vector3d pa(a.x(), a.y(), 0), pb(b.x(), b.y(), 0);
   const Eigen::Vector3d d = (pb - pa) / c, w = Eigen::Vector3d::UnitZ().cross(d);
   const Eigen::Vector3d toward = -std::cos(tilt) * w - std::sin(tilt) * Eigen::Vector3d::UnitZ();
@@ -43,7 +44,8 @@ RingThreading::RingThreading(const scene::Scene& scene, const geometry::RingPara
     if (o.fixture && o.shape.card) plates_.push_back({to_frame * o.pose, *o.shape.card});
 }
 
-RingThreading::RingThreading(const geometry::RingParams& ring, std::vector<Plate> plates) : ring_(ring), plates_(std::move(plates)) {}
+RingThreading::RingThreading(const geometry::RingParams& ring, std::vector<Plate> plates)
+    : ring_(ring), plates_(std::move(plates)) {}
 
 std::optional<RingThreading::Threading> RingThreading::threading(const geometry::Pose& pose) const {
   for (std::size_t i = 0; i < plates_.size(); ++i) {
@@ -51,7 +53,9 @@ std::optional<RingThreading::Threading> RingThreading::threading(const geometry:
     if (!angles) continue;
     const geometry::Pose local = plates_[i].pose.inverse(Eigen::Isometry) * pose;
     const double R = ring_.major_radius;
-    auto point = [&](double t) { return Eigen::Vector3d(local * Eigen::Vector3d(R * std::cos(t), R * std::sin(t), 0)); };
+    auto point = [&](double t) {
+      return Eigen::Vector3d(local * Eigen::Vector3d(R * std::cos(t), R * std::sin(t), 0));
+    };
     double ta = angles->first, tb = angles->second;
     if (wrap(tb - ta) < 0) std::swap(ta, tb);
     const Eigen::Vector3d pa = point(ta), pb = point(tb);
@@ -86,13 +90,16 @@ geometry::Pose RingThreading::keepGapOnCrossing(const geometry::Pose& base, cons
     // The crossing the gap sits on (its angle in the ring's frame is within the gap), if any.
     const double half = 0.5 * ring_.gap_angle;
     std::optional<double> gap_crossing;
-    if (std::abs(before->first) < half) gap_crossing = before->first;
-    else if (std::abs(before->second) < half) gap_crossing = before->second;
+    if (std::abs(before->first) < half)
+      gap_crossing = before->first;
+    else if (std::abs(before->second) < half)
+      gap_crossing = before->second;
     if (!gap_crossing) continue;
     const double at = *gap_crossing;
     const auto after = crossingAngles(plate, moved);
     if (!after) return moved;
-    const double now = std::abs(wrap(after->first - at)) < std::abs(wrap(after->second - at)) ? after->first : after->second;
+    const double now =
+        std::abs(wrap(after->first - at)) < std::abs(wrap(after->second - at)) ? after->first : after->second;
     geometry::Pose rolled = moved;
     rolled.linear() = moved.linear() * Eigen::AngleAxisd(wrap(now - at), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     return rolled;
@@ -106,7 +113,10 @@ geometry::Pose RingThreading::sample(std::mt19937& rng) const {
   const Plate& plate = plates_[std::uniform_int_distribution<std::size_t>(0, plates_.size() - 1)(rng)];
   const double R = ring_.major_radius;
   // Kinds of crossing: 0 in a hole, 1 off the plate, 2 on the material (the gap there).
-  auto kind = [&] { const double k = u(rng); return k < 0.45 ? 0 : k < 0.75 ? 1 : 2; };
+  auto kind = [&] {
+    const double k = u(rng);
+    return k < 0.45 ? 0 : k < 0.75 ? 1 : 2;
+  };
   int ka = kind(), kb = kind();
   if (ka == 2 && kb == 2) kb = u(rng) < 0.5 ? 0 : 1;  // one gap only
   Eigen::Vector2d a = crossing(plate.params, ka, rng), b = crossing(plate.params, kb, rng);
@@ -119,8 +129,8 @@ geometry::Pose RingThreading::sample(std::mt19937& rng) const {
   c = (b - a).norm();
   // The ring's plane about the chord: any, or near square to the plate (where the missing
   // arc can pass the plate and the hangs are).
-  const double tilt = u(rng) < 0.4 ? 2 * std::numbers::pi * u(rng)
-                                   : (u(rng) < 0.5 ? 1 : -1) * std::numbers::pi / 2 + 0.5 * gauss(rng);
+  const double tilt =
+      u(rng) < 0.4 ? 2 * std::numbers::pi * u(rng) : (u(rng) < 0.5 ? 1 : -1) * std::numbers::pi / 2 + 0.5 * gauss(rng);
   // The gap: at the material crossing (with a little play), else anywhere on the circle.
   const double gap_from_a = ka == 2   ? 0.25 * ring_.gap_angle * gauss(rng)
                             : kb == 2 ? ringAngleBetween(a, b, ring_.major_radius) + 0.25 * ring_.gap_angle * gauss(rng)
@@ -129,7 +139,8 @@ geometry::Pose RingThreading::sample(std::mt19937& rng) const {
   return plate.pose * ringThrough(a, b, ring_.major_radius, tilt, gap_from_a, u(rng) < 0.5);
 }
 
-std::optional<std::pair<double, double>> RingThreading::crossingAngles(const Plate& plate, const geometry::Pose& pose) const {
+std::optional<std::pair<double, double>> RingThreading::crossingAngles(const Plate& plate,
+                                                                       const geometry::Pose& pose) const {
   const geometry::Pose local = plate.pose.inverse(Eigen::Isometry) * pose;
   // z of the point at angle t: c + R (cos t * ex + sin t * ey) = c + A cos t + B sin t.
   const double R = ring_.major_radius, c = local.translation().z();

@@ -27,8 +27,8 @@ namespace tangle::object_planning {
 ///        +x) sits `gap_from_a` along the circle from `a`, toward `b` for positive angles
 ///        (ringAngleBetween(a, b, radius) puts it at `b`); `turned_over` turns the ring half
 ///        a turn about its gap axis: the same space taken, the other way round.
-geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, double tilt, double gap_from_a,
-                           bool turned_over = false);
+geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, double tilt,
+                           double gap_from_a, bool turned_over = false);
 
 /// \brief The angle along a circle of `radius` between two of its points `a` and `b` (the short arc).
 double ringAngleBetween(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius);
@@ -80,7 +80,8 @@ class RingThreading {
   [[nodiscard]] geometry::Pose sample(std::mt19937& rng) const;
 
  private:
-  [[nodiscard]] std::optional<std::pair<double, double>> crossingAngles(const Plate& plate, const geometry::Pose& pose) const;
+  [[nodiscard]] std::optional<std::pair<double, double>> crossingAngles(const Plate& plate,
+                                                                        const geometry::Pose& pose) const;
   [[nodiscard]] Eigen::Vector2d crossing(const geometry::CardParams& p, int kind, std::mt19937& rng) const;
 
   geometry::RingParams ring_;

@@ -1,7 +1,5 @@
 #include "tangle/object_planning/Roadmap.h"
 
-#include "tangle/util/AtomicFile.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tangle/scene/SceneError.h"
+#include "tangle/util/AtomicFile.h"
 
 namespace tangle::object_planning {
 
@@ -224,16 +223,18 @@ Roadmap readRoadmap(const std::filesystem::path& file) {
   for (std::size_t i = 0; i < j["fixtures"].size(); ++i) {
     const auto& f = j["fixtures"][i];
     const std::string field = "fixtures[" + std::to_string(i) + "]";
-    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("pose") || !f["pose"].is_array() ||
-        f["pose"].size() != 7)
+    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("pose") ||
+        !f["pose"].is_array() || f["pose"].size() != 7)
       bad(file, field, "expected {name, pose: [x y z qw qx qy qz]}");
     double x[7];
     for (int k = 0; k < 7; ++k) x[k] = finite(f["pose"][static_cast<std::size_t>(k)], file, field + ".pose");
-    p.fixtures.push_back({f["name"].get<std::string>(), geometry::poseFromXyzWxyz({x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]})});
+    p.fixtures.push_back(
+        {f["name"].get<std::string>(), geometry::poseFromXyzWxyz({x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]})});
   }
   p.resolution = finite(j.value("resolution", nlohmann::json()), file, "resolution");
   p.object_radius = finite(j.value("object_radius", nlohmann::json()), file, "object_radius");
-  if (!(p.resolution > 0) || !(p.object_radius > 0)) bad(file, "resolution", "resolution and object_radius must be positive");
+  if (!(p.resolution > 0) || !(p.object_radius > 0))
+    bad(file, "resolution", "resolution and object_radius must be positive");
   Roadmap roadmap(p);
   if (!j.contains("vertices") || !j["vertices"].is_array()) bad(file, "vertices", "expected a list");
   const auto& vs = j["vertices"];
@@ -242,10 +243,12 @@ Roadmap readRoadmap(const std::filesystem::path& file) {
     const auto& v = vs[i];
     if (!v.is_object() || !v.contains("pose") || !v["pose"].is_array() || v["pose"].size() != 7)
       bad(file, field + ".pose", "expected 7 numbers (x y z qw qx qy qz)");
-    const std::size_t added = roadmap.addVertex(readPose(v["pose"], file, field + ".pose"),
-                                                v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "");
+    const std::size_t added =
+        roadmap.addVertex(readPose(v["pose"], file, field + ".pose"),
+                          v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "");
     if (v.contains("frame")) {
-      if (!v["frame"].is_string() || v["frame"].get<std::string>().empty()) bad(file, field + ".frame", "expected an obstacle's name");
+      if (!v["frame"].is_string() || v["frame"].get<std::string>().empty())
+        bad(file, field + ".frame", "expected an obstacle's name");
       if (!v.contains("local") || !v["local"].is_array() || v["local"].size() != 7)
         bad(file, field + ".local", "a vertex with a frame needs its pose there: 7 numbers (x y z qw qx qy qz)");
       roadmap.attach(added, v["frame"].get<std::string>(), readPose(v["local"], file, field + ".local"));

@@ -41,11 +41,11 @@ struct FixturePose {
 
 /// \brief What the roadmap was validated against.
 struct RoadmapProvenance {
-  std::string fingerprint;   ///< of the shapes of the fixtures and the object, and the resolution
+  std::string fingerprint;            ///< of the shapes of the fixtures and the object, and the resolution
   std::vector<FixturePose> fixtures;  ///< compared within a tolerance, not hashed
-  std::string frame;         ///< name of the reference frame
-  double resolution = 0.0;   ///< motion-check resolution its edges were checked at [m]
-  double object_radius = 0.0;///< weighs rotation in the metric [m]
+  std::string frame;                  ///< name of the reference frame
+  double resolution = 0.0;            ///< motion-check resolution its edges were checked at [m]
+  double object_radius = 0.0;         ///< weighs rotation in the metric [m]
 };
 
 /// \brief An undirected graph of object poses with incremental connected components.
@@ -69,7 +69,9 @@ class Roadmap {
   [[nodiscard]] const std::vector<RoadmapVertex>& vertices() const { return vertices_; }
   [[nodiscard]] const std::vector<RoadmapEdge>& edges() const { return edges_; }
   /// \brief (neighbour, edge index) pairs of a vertex.
-  [[nodiscard]] const std::vector<std::pair<std::size_t, std::size_t>>& adjacent(std::size_t v) const { return adjacency_[v]; }
+  [[nodiscard]] const std::vector<std::pair<std::size_t, std::size_t>>& adjacent(std::size_t v) const {
+    return adjacency_[v];
+  }
   [[nodiscard]] const RoadmapProvenance& provenance() const { return provenance_; }
   void setProvenance(RoadmapProvenance p) { provenance_ = std::move(p); }
 

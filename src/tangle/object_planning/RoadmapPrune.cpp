@@ -13,7 +13,8 @@ namespace {
 
 // The cheapest route from `from` to `to` (vertex indices, both ends included); edges at a
 // vertex in `penalised` cost `penalty` times their length. Empty when there is none.
-std::vector<std::size_t> cheapestRoute(const Roadmap& g, std::size_t from, std::size_t to, const std::vector<char>& penalised, double penalty) {
+std::vector<std::size_t> cheapestRoute(const Roadmap& g, std::size_t from, std::size_t to,
+                                       const std::vector<char>& penalised, double penalty) {
   const std::size_t n = g.vertices().size();
   std::vector<double> cost(n, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> parent(n, SIZE_MAX);
@@ -44,7 +45,8 @@ std::vector<std::size_t> cheapestRoute(const Roadmap& g, std::size_t from, std::
 
 }  // namespace
 
-PruneReport pruneToRoutes(Roadmap& roadmap, const std::vector<std::pair<std::size_t, std::size_t>>& ends, const PruneSettings& settings) {
+PruneReport pruneToRoutes(Roadmap& roadmap, const std::vector<std::pair<std::size_t, std::size_t>>& ends,
+                          const PruneSettings& settings) {
   const std::size_t n = roadmap.vertices().size();
   PruneReport report;
   report.vertices_before = n;
@@ -54,7 +56,9 @@ PruneReport pruneToRoutes(Roadmap& roadmap, const std::vector<std::pair<std::siz
     if (!roadmap.vertices()[v].label.empty()) keep[v] = 1;
   std::vector<std::size_t> frontier;
   for (const auto& [a, b] : ends) {
-    if (a >= n || b >= n) throw std::invalid_argument("prune: an end (vertex " + std::to_string(std::max(a, b)) + ") is not in the roadmap (" + std::to_string(n) + " vertices)");
+    if (a >= n || b >= n)
+      throw std::invalid_argument("prune: an end (vertex " + std::to_string(std::max(a, b)) +
+                                  ") is not in the roadmap (" + std::to_string(n) + " vertices)");
     if (!roadmap.sameComponent(a, b)) {
       ++report.pairs_unserved;
       continue;

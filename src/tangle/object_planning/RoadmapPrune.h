@@ -27,8 +27,8 @@ struct PruneSettings {
 struct PruneReport {
   std::size_t vertices_before = 0, edges_before = 0;
   std::size_t vertices = 0, edges = 0;
-  std::size_t routes = 0;           ///< distinct routes kept over all pairs
-  std::size_t pairs_unserved = 0;   ///< pairs of ends in different components (nothing kept for them)
+  std::size_t routes = 0;          ///< distinct routes kept over all pairs
+  std::size_t pairs_unserved = 0;  ///< pairs of ends in different components (nothing kept for them)
 };
 
 /// \brief Keeps the vertices of the routes between each pair of `ends` (vertex indices), their

@@ -1,17 +1,16 @@
 #include "tangle/object_planning/RoadmapQuery.h"
 
-
-#include <algorithm>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <limits>
 #include <map>
-#include <set>
 #include <queue>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "tangle/object_planning/AutoBuilder.h"
@@ -35,13 +34,20 @@ void QueryResult::addCounts(const QueryResult& other) {
 
 const char* toString(QueryStatus status) {
   switch (status) {
-    case QueryStatus::Success: return "success";
-    case QueryStatus::InvalidStart: return "invalid_start";
-    case QueryStatus::InvalidGoal: return "invalid_goal";
-    case QueryStatus::StartNotLinked: return "start_not_linked";
-    case QueryStatus::GoalNotLinked: return "goal_not_linked";
-    case QueryStatus::NoPath: return "no_path";
-    case QueryStatus::Timeout: return "timeout";
+    case QueryStatus::Success:
+      return "success";
+    case QueryStatus::InvalidStart:
+      return "invalid_start";
+    case QueryStatus::InvalidGoal:
+      return "invalid_goal";
+    case QueryStatus::StartNotLinked:
+      return "start_not_linked";
+    case QueryStatus::GoalNotLinked:
+      return "goal_not_linked";
+    case QueryStatus::NoPath:
+      return "no_path";
+    case QueryStatus::Timeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -75,8 +81,9 @@ RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::
     try {
       frame = scene.framePose(vertex.frame);
     } catch (const std::out_of_range&) {
-      throw std::invalid_argument("roadmap vertex " + std::to_string(v) + (vertex.label.empty() ? "" : " ('" + vertex.label + "')") +
-                                  " belongs to the frame of '" + vertex.frame + "', which scene " + scene.name + " does not have");
+      throw std::invalid_argument(
+          "roadmap vertex " + std::to_string(v) + (vertex.label.empty() ? "" : " ('" + vertex.label + "')") +
+          " belongs to the frame of '" + vertex.frame + "', which scene " + scene.name + " does not have");
     }
     const geometry::Pose here = to_reference * frame * vertex.local;
     if (roadmap_->distance(here, vertex.pose) < 1e-9) continue;
@@ -116,7 +123,8 @@ bool RoadmapQuery::moved(std::size_t edge) const {
 
 bool RoadmapQuery::vertexValid(std::size_t v) {
   if (vertex_known_[v] == Known::Unknown)
-    vertex_known_[v] = (moved_[v] ? *full_ : *others_).isValid(roadmap_->vertices()[v].pose) ? Known::Valid : Known::Invalid;
+    vertex_known_[v] =
+        (moved_[v] ? *full_ : *others_).isValid(roadmap_->vertices()[v].pose) ? Known::Valid : Known::Invalid;
   return vertex_known_[v] == Known::Valid;
 }
 
@@ -139,13 +147,15 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
     const geometry::Pose& a = roadmap_->vertices()[edge.a].pose;
     const geometry::Pose& b = roadmap_->vertices()[edge.b].pose;
     ++result.edges_checked;
-    const bool ok = vertexValid(edge.a) && vertexValid(edge.b) && certified(moved(e) ? *full_ : *others_, a, b, settings);
+    const bool ok =
+        vertexValid(edge.a) && vertexValid(edge.b) && certified(moved(e) ? *full_ : *others_, a, b, settings);
     edge_known_[e] = ok ? Known::Valid : Known::Invalid;
     if (!ok) {
       ++result.edges_invalidated;
       // Replan between the ends (when both are free): usually a short detour in open space.
       const double budget = std::min(settings.repair_time, time_left);
-      if (settings.repair_iterations > 0 && budget > 0 && vertex_known_[edge.a] == Known::Valid && vertex_known_[edge.b] == Known::Valid) {
+      if (settings.repair_iterations > 0 && budget > 0 && vertex_known_[edge.a] == Known::Valid &&
+          vertex_known_[edge.b] == Known::Valid) {
         auto detour = planSingleQuery(*full_, "rrtconnect", a, b, budget, true, settings.repair_iterations);
         if (detour.solved) {
           detours_[e] = std::move(detour.path);
@@ -158,10 +168,12 @@ bool RoadmapQuery::edgeValid(std::size_t e, QueryResult& result, const QuerySett
   return edge_known_[e] == Known::Valid || edge_known_[e] == Known::Repaired;
 }
 
-bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left) {
+bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings,
+                          double time_left) {
   const auto stored = search(true);
   if (!stored) return false;
-  const auto& route = stored->first;  // named, not bound: the lambdas below capture them (clang 14 cannot capture bindings)
+  const auto& route =
+      stored->first;  // named, not bound: the lambdas below capture them (clang 14 cannot capture bindings)
   const auto& through = stored->second;
   const Roadmap& g = *roadmap_;
   auto blocked = [&](std::size_t i) {  // the edge into route[i]
@@ -176,7 +188,8 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
       continue;
     }
     std::size_t j = i + 1;
-    while (j + 1 < route.size() && (!vertexValid(route[j]) || blocked(j + 1))) ++j;  // blocked edges in a row: one detour
+    while (j + 1 < route.size() && (!vertexValid(route[j]) || blocked(j + 1)))
+      ++j;                                     // blocked edges in a row: one detour
     if (!vertexValid(route[j])) return false;  // the route's last vertex links to the goal: free
     if (bridge_tried_.insert({std::min(route[i], route[j]), std::max(route[i], route[j])}).second) {
       a = route[i];
@@ -191,9 +204,11 @@ bool RoadmapQuery::bridge(const RouteSearch& search, QueryResult& result, const 
   if (budget <= 0 || settings.bridge_iterations == 0) return false;
   // The planner's usual step first (open space); then a short one (a detour that squeezes
   // past the obstacle in a tight place).
-  auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true, settings.bridge_iterations);
+  auto detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, budget, true,
+                                settings.bridge_iterations);
   if (!detour.solved && settings.link_range > 0 && time_left - detour.time_s > 0)
-    detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose, std::min(settings.bridge_time, time_left - detour.time_s), true,
+    detour = planSingleQuery(*full_, "rrtconnect", g.vertices()[a].pose, g.vertices()[b].pose,
+                             std::min(settings.bridge_time, time_left - detour.time_s), true,
                              settings.bridge_iterations, settings.link_range);
   if (!detour.solved) return false;
   double length = 0.0;
@@ -219,7 +234,9 @@ QueryResult RoadmapQuery::queryInWorld(const std::vector<geometry::Pose>& stops,
   return r;
 }
 
-QueryResult RoadmapQuery::queryInWorld(const scene::Problem& problem, const QuerySettings& settings) { return queryInWorld(problem.stops(), settings); }
+QueryResult RoadmapQuery::queryInWorld(const scene::Problem& problem, const QuerySettings& settings) {
+  return queryInWorld(problem.stops(), settings);
+}
 
 QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const QuerySettings& settings) {
   if (stops.size() < 2) throw std::invalid_argument("RoadmapQuery::query: needs a start and a goal");
@@ -229,7 +246,8 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
   const std::size_t legs = stops.size() - 1;
   for (std::size_t leg = 0; leg < legs; ++leg) {
     QuerySettings s = settings;
-    s.time_limit = std::max(0.0, settings.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    s.time_limit = std::max(
+        0.0, settings.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     s.seed = settings.seed + static_cast<std::uint32_t>(leg);
     auto r = query(stops[leg], stops[leg + 1], s);
     all.addCounts(r);
@@ -237,8 +255,9 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
     all.length += r.length;
     if (!r.success()) {
       all.status = r.status;
-      all.reason = "leg " + std::to_string(leg + 1) + " of " + std::to_string(legs) + " (" + (leg == 0 ? "start" : "via " + std::to_string(leg)) +
-                   " to " + (leg + 1 == legs ? "goal" : "via " + std::to_string(leg + 1)) + "): " + r.reason;
+      all.reason = "leg " + std::to_string(leg + 1) + " of " + std::to_string(legs) + " (" +
+                   (leg == 0 ? "start" : "via " + std::to_string(leg)) + " to " +
+                   (leg + 1 == legs ? "goal" : "via " + std::to_string(leg + 1)) + "): " + r.reason;
       all.waypoints.clear();
       all.dense.clear();
       all.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -246,17 +265,22 @@ QueryResult RoadmapQuery::query(const std::vector<geometry::Pose>& stops, const 
     }
     // joined at the via pose: each leg starts where the one before ended
     const std::size_t skip = leg == 0 ? 0 : 1;
-    all.waypoints.insert(all.waypoints.end(), r.waypoints.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.waypoints.size())), r.waypoints.end());
-    all.dense.insert(all.dense.end(), r.dense.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.dense.size())), r.dense.end());
+    all.waypoints.insert(all.waypoints.end(),
+                         r.waypoints.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.waypoints.size())),
+                         r.waypoints.end());
+    all.dense.insert(all.dense.end(), r.dense.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.dense.size())),
+                     r.dense.end());
   }
   all.status = QueryStatus::Success;
   all.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return all;
 }
 
-QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
+QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pose& goal,
+                                const QuerySettings& settings) {
   QueryResult first = queryOnce(start, goal, settings);
-  const bool unconnected = first.status == QueryStatus::NoPath || first.status == QueryStatus::StartNotLinked || first.status == QueryStatus::GoalNotLinked;
+  const bool unconnected = first.status == QueryStatus::NoPath || first.status == QueryStatus::StartNotLinked ||
+                           first.status == QueryStatus::GoalNotLinked;
   if (first.success() || !unconnected || settings.grow_time <= 0 || grow_tried_) return first;
   const std::string grown = grow(start, goal, settings, first);
   if (!first.grew) {
@@ -270,7 +294,8 @@ QueryResult RoadmapQuery::query(const geometry::Pose& start, const geometry::Pos
   return r;
 }
 
-std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result) {
+std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings,
+                               QueryResult& result) {
   grow_tried_ = true;
   const auto t0 = std::chrono::steady_clock::now();
   const Roadmap& g = *roadmap_;
@@ -298,11 +323,16 @@ std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose
     if (index[edge.a] == SIZE_MAX || index[edge.b] == SIZE_MAX) continue;
     if (edge_known_[e] == Known::Unknown) {
       ++result.edges_checked;
-      edge_known_[e] = certified(moved(e) ? *full_ : *others_, g.vertices()[edge.a].pose, g.vertices()[edge.b].pose, settings) ? Known::Valid : Known::Invalid;
+      edge_known_[e] =
+          certified(moved(e) ? *full_ : *others_, g.vertices()[edge.a].pose, g.vertices()[edge.b].pose, settings)
+              ? Known::Valid
+              : Known::Invalid;
       if (edge_known_[e] == Known::Invalid) ++result.edges_invalidated;
     }
-    if (edge_known_[e] == Known::Valid) kept->addEdge(index[edge.a], index[edge.b], edge.length);
-    else if (edge_known_[e] == Known::Repaired) chain(edge.a, edge.b, detours_.at(e));
+    if (edge_known_[e] == Known::Valid)
+      kept->addEdge(index[edge.a], index[edge.b], edge.length);
+    else if (edge_known_[e] == Known::Repaired)
+      chain(edge.a, edge.b, detours_.at(e));
   }
   for (const auto& br : bridges_) chain(br.a, br.b, br.path);
   const std::size_t before = kept->vertices().size();
@@ -334,12 +364,15 @@ std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose
   bridges_.clear();
   bridge_tried_.clear();
   const bool stopped = settings.cancel != nullptr && settings.cancel->load();
-  return util::format("the roadmap grown in this scene (%s samplers) by %zu vertices in %.1f s: start and goal %s", report.sampling.c_str(),
-                result.vertices_grown, result.grow_time_s,
-                report.served ? "joined" : stopped ? "still apart when cancelled" : "still apart at the time limit");
+  return util::format("the roadmap grown in this scene (%s samplers) by %zu vertices in %.1f s: start and goal %s",
+                      report.sampling.c_str(), result.vertices_grown, result.grow_time_s,
+                      report.served ? "joined"
+                      : stopped     ? "still apart when cancelled"
+                                    : "still apart at the time limit");
 }
 
-QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings) {
+QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry::Pose& goal,
+                                    const QuerySettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   QueryResult result;
@@ -349,8 +382,10 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
     result.time_s = elapsed();
     return result;
   };
-  if (const auto hit = full_->contactAt(start); !hit.empty()) return done(QueryStatus::InvalidStart, "start is in collision with '" + hit + "'");
-  if (const auto hit = full_->contactAt(goal); !hit.empty()) return done(QueryStatus::InvalidGoal, "goal is in collision with '" + hit + "'");
+  if (const auto hit = full_->contactAt(start); !hit.empty())
+    return done(QueryStatus::InvalidStart, "start is in collision with '" + hit + "'");
+  if (const auto hit = full_->contactAt(goal); !hit.empty())
+    return done(QueryStatus::InvalidGoal, "goal is in collision with '" + hit + "'");
 
   std::vector<geometry::Pose> waypoints;
   if (certified(*full_, start, goal, settings)) {
@@ -363,7 +398,8 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
     std::string link_tried;
     // Planned links from `p` to the nearest valid vertices `accept` takes (at most
     // link_candidates tried), added to `out` and `planned`; how many were tried.
-    const auto planLinks = [&](const geometry::Pose& p, Links& planned, const std::function<bool(std::size_t)>& accept, std::vector<std::size_t>& out) {
+    const auto planLinks = [&](const geometry::Pose& p, Links& planned, const std::function<bool(std::size_t)>& accept,
+                               std::vector<std::size_t>& out) {
       std::size_t tried = 0;
       for (std::size_t v : g.within(p, std::numeric_limits<double>::infinity(), g.vertices().size())) {
         if (tried >= settings.link_candidates) break;
@@ -371,10 +407,12 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
         ++tried;
         const double budget = std::min(settings.link_time, settings.time_limit - elapsed());
         if (budget <= 0) break;
-        auto motion = planSingleQuery(*full_, "rrtconnect", p, g.vertices()[v].pose, budget, true, settings.link_iterations, settings.link_range);
+        auto motion = planSingleQuery(*full_, "rrtconnect", p, g.vertices()[v].pose, budget, true,
+                                      settings.link_iterations, settings.link_range);
         if (!motion.solved) continue;
         bool ok = true;
-        for (std::size_t k = 1; ok && k < motion.path.size(); ++k) ok = certified(*full_, motion.path[k - 1], motion.path[k], settings);
+        for (std::size_t k = 1; ok && k < motion.path.size(); ++k)
+          ok = certified(*full_, motion.path[k - 1], motion.path[k], settings);
         if (!ok) continue;
         out.push_back(v);
         planned[v] = std::move(motion.path);
@@ -390,17 +428,20 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
           if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
       }
       if (!out.empty() || settings.link_iterations == 0) return out;
-      const std::size_t tried = planLinks(p, planned, [](std::size_t) { return true; }, out);
+      const std::size_t tried = planLinks(
+          p, planned, [](std::size_t) { return true; }, out);
       link_tried = tried > 0 ? ", nor " + std::to_string(tried) + " nearest by a planned motion" : "";
       return out;
     };
     Links start_links, goal_links;
     auto from = link(start, start_links);
     if (from.empty())
-      return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the start by a straight motion" + link_tried);
+      return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
+                                                   " m is reachable from the start by a straight motion" + link_tried);
     auto to = link(goal, goal_links);
     if (to.empty())
-      return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) + " m is reachable from the goal by a straight motion" + link_tried);
+      return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
+                                                  " m is reachable from the goal by a straight motion" + link_tried);
     // Start and goal linked only to different components (the scene's other obstacles can
     // block the links a free state had to the component it belongs to): planned links from
     // each to the nearest vertices of the other's components.
@@ -413,8 +454,10 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
     if (settings.link_iterations > 0) {
       const auto cs = componentsOf(from), cg = componentsOf(to);
       if (std::none_of(cs.begin(), cs.end(), [&](std::size_t c) { return cg.count(c) > 0; })) {
-        cross_links_tried += planLinks(goal, goal_links, [&](std::size_t v) { return cs.count(g.component(v)) > 0; }, to);
-        cross_links_tried += planLinks(start, start_links, [&](std::size_t v) { return cg.count(g.component(v)) > 0; }, from);
+        cross_links_tried += planLinks(
+            goal, goal_links, [&](std::size_t v) { return cs.count(g.component(v)) > 0; }, to);
+        cross_links_tried += planLinks(
+            start, start_links, [&](std::size_t v) { return cg.count(g.component(v)) > 0; }, from);
       }
     }
     auto pathLength = [&](const std::vector<geometry::Pose>& path) {
@@ -436,7 +479,9 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
             break;
           }
     std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
-    for (auto v : to) goal_cost[v] = penalty[v] * (goal_links.count(v) ? pathLength(goal_links.at(v)) : g.distance(g.vertices()[v].pose, goal));
+    for (auto v : to)
+      goal_cost[v] =
+          penalty[v] * (goal_links.count(v) ? pathLength(goal_links.at(v)) : g.distance(g.vertices()[v].pose, goal));
     auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
     // The route (vertices, and the edge or bridge reaching each), or nothing. `stored`: as if
     // nothing but the fixtures were there (every stored edge usable), for finding what to bridge.
@@ -462,16 +507,22 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
           }
         };
         if (u == source) {
-          for (auto v : from) relax(v, penalty[v] * (start_links.count(v) ? pathLength(start_links.at(v)) : g.distance(start, g.vertices()[v].pose)), SIZE_MAX);
+          for (auto v : from)
+            relax(v,
+                  penalty[v] *
+                      (start_links.count(v) ? pathLength(start_links.at(v)) : g.distance(start, g.vertices()[v].pose)),
+                  SIZE_MAX);
           continue;
         }
         if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
         for (const auto& [v, e] : g.adjacent(u))
-          if (stored || edge_known_[e] != Known::Invalid) relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
+          if (stored || edge_known_[e] != Known::Invalid)
+            relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
         if (!stored)
           for (std::size_t b = 0; b < bridges_.size(); ++b) {
             const auto& br = bridges_[b];
-            if (br.a == u || br.b == u) relax(br.a == u ? br.b : br.a, std::max(penalty[br.a], penalty[br.b]) * br.length, edges + b);
+            if (br.a == u || br.b == u)
+              relax(br.a == u ? br.b : br.a, std::max(penalty[br.a], penalty[br.b]) * br.length, edges + b);
           }
       }
       if (parent[target] == SIZE_MAX) return std::nullopt;
@@ -492,29 +543,35 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
         // Every route is blocked: plan a detour around the first blocked stretch of the route
         // the stored roadmap would take, between the free vertices on either side of it.
         // (Edges found blocked by an earlier query of this scene count: they are known.)
-        const bool blocked = std::any_of(edge_known_.begin(), edge_known_.end(), [](Known k) { return k == Known::Invalid; });
-        if (blocked && bridged < settings.max_bridges && bridge(search, result, settings, settings.time_limit - elapsed())) {
+        const bool blocked =
+            std::any_of(edge_known_.begin(), edge_known_.end(), [](Known k) { return k == Known::Invalid; });
+        if (blocked && bridged < settings.max_bridges &&
+            bridge(search, result, settings, settings.time_limit - elapsed())) {
           ++bridged;
           continue;
         }
-        return done(QueryStatus::NoPath, blocked
-                                             ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
-                                                   std::string(bridged > 0 || result.bridges_tried > 0
-                                                                   ? " (" + std::to_string(result.bridges_tried) + " detours around blocked stretches tried, " +
-                                                                         std::to_string(result.bridges_planned) + " planned)"
-                                                                   : "")
-                                             : "start and goal link to different connected components of the roadmap" +
-                                                   std::string(cross_links_tried > 0 ? " (and " + std::to_string(cross_links_tried) +
-                                                                                           " planned links to the other's component found none)"
-                                                                                     : ""));
+        return done(
+            QueryStatus::NoPath,
+            blocked ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
+                          std::string(bridged > 0 || result.bridges_tried > 0
+                                          ? " (" + std::to_string(result.bridges_tried) +
+                                                " detours around blocked stretches tried, " +
+                                                std::to_string(result.bridges_planned) + " planned)"
+                                          : "")
+                    : "start and goal link to different connected components of the roadmap" +
+                          std::string(cross_links_tried > 0 ? " (and " + std::to_string(cross_links_tried) +
+                                                                  " planned links to the other's component found none)"
+                                                            : ""));
       }
       const auto& [route, through] = *found;
       bool all_valid = true;
       for (std::size_t i = 1; i < route.size(); ++i)
-        if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - elapsed())) all_valid = false;
+        if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - elapsed()))
+          all_valid = false;
       if (!all_valid) continue;  // an edge was found blocked: search again without it
       waypoints.push_back(start);
-      if (const auto l = start_links.find(route[0]); l != start_links.end()) waypoints.insert(waypoints.end(), l->second.begin() + 1, l->second.end() - 1);
+      if (const auto l = start_links.find(route[0]); l != start_links.end())
+        waypoints.insert(waypoints.end(), l->second.begin() + 1, l->second.end() - 1);
       waypoints.push_back(g.vertices()[route[0]].pose);
       for (std::size_t i = 1; i < route.size(); ++i) {
         const std::size_t e = through[i];
@@ -533,12 +590,14 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
         }
         waypoints.push_back(g.vertices()[route[i]].pose);
       }
-      if (const auto l = goal_links.find(route.back()); l != goal_links.end()) waypoints.insert(waypoints.end(), l->second.rbegin() + 1, l->second.rend() - 1);
+      if (const auto l = goal_links.find(route.back()); l != goal_links.end())
+        waypoints.insert(waypoints.end(), l->second.rbegin() + 1, l->second.rend() - 1);
       waypoints.push_back(goal);
       // A start or goal that is itself a roadmap vertex would give a zero-length segment.
-      waypoints.erase(std::unique(waypoints.begin(), waypoints.end(),
-                                  [&](const geometry::Pose& a, const geometry::Pose& b) { return full_->distance(a, b) < 1e-9; }),
-                      waypoints.end());
+      waypoints.erase(
+          std::unique(waypoints.begin(), waypoints.end(),
+                      [&](const geometry::Pose& a, const geometry::Pose& b) { return full_->distance(a, b) < 1e-9; }),
+          waypoints.end());
       result.roadmap_vertices_used = route.size();
       break;
     }
@@ -557,16 +616,20 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
       if (i > j) std::swap(i, j);
       if (j < i + 2) continue;
       if (certified(*full_, waypoints[i], waypoints[j], settings))
-        waypoints.erase(waypoints.begin() + static_cast<std::ptrdiff_t>(i) + 1, waypoints.begin() + static_cast<std::ptrdiff_t>(j));
+        waypoints.erase(waypoints.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                        waypoints.begin() + static_cast<std::ptrdiff_t>(j));
     }
   }
   result.waypoints = waypoints;
   result.dense.push_back(waypoints.front());
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
     result.length += full_->distance(waypoints[i - 1], waypoints[i]);
-    const std::size_t steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(full_->distance(waypoints[i - 1], waypoints[i]) / full_->settings().resolution)));
+    const std::size_t steps =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(full_->distance(waypoints[i - 1], waypoints[i]) /
+                                                                    full_->settings().resolution)));
     for (std::size_t k = 1; k <= steps; ++k)
-      result.dense.push_back(geometry::interpolate(waypoints[i - 1], waypoints[i], static_cast<double>(k) / static_cast<double>(steps)));
+      result.dense.push_back(
+          geometry::interpolate(waypoints[i - 1], waypoints[i], static_cast<double>(k) / static_cast<double>(steps)));
   }
   return done(QueryStatus::Success, "");
 }
@@ -577,8 +640,10 @@ class RoadmapPlanner final : public ompl::base::Planner {
  public:
   RoadmapPlanner(ObjectSpace& space, std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene,
                  QuerySettings settings)
-      : ompl::base::Planner(space.spaceInformation(), "TangleRoadmap"), space_(space),
-        query_(std::move(roadmap), scene, space.settings()), settings_(settings) {
+      : ompl::base::Planner(space.spaceInformation(), "TangleRoadmap"),
+        space_(space),
+        query_(std::move(roadmap), scene, space.settings()),
+        settings_(settings) {
     settings_.grow_time = 0.0;  // OMPL's termination condition bounds a run; growing would not heed it
   }
 
@@ -623,4 +688,3 @@ ompl::base::PlannerPtr makeRoadmapPlanner(ObjectSpace& space, std::shared_ptr<co
 }
 
 }  // namespace tangle::object_planning
-

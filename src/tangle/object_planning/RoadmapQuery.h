@@ -4,16 +4,16 @@
 ///        length with lazy re-checking of edges against the current scene (as LazyPRM),
 ///        simplification that keeps validity, and a path densified at the resolution.
 
+#include <ompl/base/Planner.h>
+
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
-#include <memory>
 #include <string>
 #include <vector>
-
-#include <ompl/base/Planner.h>
 
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/Roadmap.h"
@@ -22,34 +22,34 @@ namespace tangle::object_planning {
 
 /// \brief Settings of a query.
 struct QuerySettings {
-  double connect_radius = 0.08;     ///< start and goal link to vertices this near [m of point travel]
-  double max_connect_radius = 0.32; ///< doubled up to this when nothing links
-  std::size_t max_connections = 12; ///< nearest vertices tried for each of start and goal
-  bool simplify = true;             ///< shortcut the path (every new segment motion-checked)
+  double connect_radius = 0.08;      ///< start and goal link to vertices this near [m of point travel]
+  double max_connect_radius = 0.32;  ///< doubled up to this when nothing links
+  std::size_t max_connections = 12;  ///< nearest vertices tried for each of start and goal
+  bool simplify = true;              ///< shortcut the path (every new segment motion-checked)
   std::size_t shortcut_attempts = 60;
   /// Shortcuts keep the roadmap vertices next to start and goal: that is where a person
   /// placed the way in and out (straight down onto the table), which the object alone
   /// would cut but the hand holding it needs.
   bool keep_end_vertices = true;
-  double time_limit = 1.0;          ///< [s]
+  double time_limit = 1.0;  ///< [s]
   /// When the scene blocks a stored edge, plan a detour between its ends (RRTConnect, the
   /// paper's replanning) for at most this many iterations; 0 turns repair off.
   std::size_t repair_iterations = 2000;
-  double repair_time = 0.3;         ///< [s] a safety net behind repair_iterations
+  double repair_time = 0.3;  ///< [s] a safety net behind repair_iterations
   /// When every route is blocked, plan a detour (certified) around the first blocked stretch
   /// of the route the stored roadmap would take, between the free vertices on either side of
   /// it (blocked vertices included), for at most this many iterations each; at most
   /// `max_bridges` a query; 0 turns it off.
   std::size_t bridge_iterations = 5000;
-  double bridge_time = 1.0;         ///< [s] a safety net behind bridge_iterations
+  double bridge_time = 1.0;  ///< [s] a safety net behind bridge_iterations
   std::size_t max_bridges = 3;
   /// When start or goal reaches no vertex by a straight motion (a state deep in a passage, as
   /// a replan from a reached state starts), plan a motion (certified) to each of the nearest
   /// `link_candidates` valid vertices, at most `link_iterations` iterations each; 0 turns it off.
   std::size_t link_iterations = 3000;
-  double link_time = 0.5;           ///< [s] a safety net behind link_iterations
+  double link_time = 0.5;  ///< [s] a safety net behind link_iterations
   std::size_t link_candidates = 4;
-  double link_range = 0.01;         ///< [m of point travel] the planner's step: short, for a way out of a passage
+  double link_range = 0.01;  ///< [m of point travel] the planner's step: short, for a way out of a passage
   /// When start and goal are still not connected (every route blocked and no detour found,
   /// different components, an end that links to no vertex), grow the roadmap in this scene
   /// with the automatic builder (AutoBuilder.h: the object's passage samplers, walks from
@@ -60,12 +60,12 @@ struct QuerySettings {
   double grow_time = 60.0;
   std::size_t grow_bridge_iterations = 5000;  ///< per bridge of the builder (AutoBuildSettings::bridge_iterations)
   const std::atomic<bool>* cancel = nullptr;  ///< set by another thread: stop growing
-  std::uint32_t seed = 1;           ///< for the shortcut choices
+  std::uint32_t seed = 1;                     ///< for the shortcut choices
   /// Poses to route around (reference frame): roadmap vertices within `avoid_radius` of one
   /// cost `avoid_factor` times as much to pass, so that another route wins where there is
   /// one. Level 2 fills it with the stretch of a path the arms could not carry the object past.
   std::vector<geometry::Pose> avoid;
-  double avoid_radius = 0.02;       ///< [m of point travel]
+  double avoid_radius = 0.02;  ///< [m of point travel]
   double avoid_factor = 10.0;
   /// Every motion the query adds (start and goal links, shortcuts) or re-checks (stored edges
   /// against the scene's other obstacles) is checked again this finely when the roadmap's
@@ -83,19 +83,19 @@ const char* toString(QueryStatus status);
 ///        world (RoadmapQuery::queryInWorld).
 struct QueryResult {
   QueryStatus status = QueryStatus::NoPath;
-  std::string reason;                   ///< for people, when not successful
+  std::string reason;                     ///< for people, when not successful
   std::vector<geometry::Pose> waypoints;  ///< start, roadmap vertices (after simplification), goal
   std::vector<geometry::Pose> dense;      ///< waypoints interpolated at the resolution
-  double length = 0.0;                  ///< [m of point travel]
+  double length = 0.0;                    ///< [m of point travel]
   double time_s = 0.0;
   std::size_t roadmap_vertices_used = 0;
-  std::size_t edges_checked = 0;        ///< lazily re-checked against non-fixture obstacles
+  std::size_t edges_checked = 0;  ///< lazily re-checked against non-fixture obstacles
   std::size_t edges_invalidated = 0;
-  std::size_t edges_repaired = 0;       ///< blocked edges replaced by a planned detour
-  std::size_t bridges_tried = 0;        ///< detours around a blocked stretch tried (QuerySettings::bridge_time)
+  std::size_t edges_repaired = 0;  ///< blocked edges replaced by a planned detour
+  std::size_t bridges_tried = 0;   ///< detours around a blocked stretch tried (QuerySettings::bridge_time)
   std::size_t bridges_planned = 0;
-  std::size_t links_planned = 0;        ///< start or goal linked by a planned motion (QuerySettings::link_iterations)
-  bool grew = false;                    ///< the roadmap was grown in this scene (QuerySettings::grow_time)
+  std::size_t links_planned = 0;  ///< start or goal linked by a planned motion (QuerySettings::link_iterations)
+  bool grew = false;              ///< the roadmap was grown in this scene (QuerySettings::grow_time)
   std::size_t vertices_grown = 0;
   double grow_time_s = 0.0;
   [[nodiscard]] bool success() const { return status == QueryStatus::Success; }
@@ -153,23 +153,26 @@ class RoadmapQuery {
  private:
   enum class Known : std::uint8_t { Unknown, Valid, Invalid, Repaired };
   QueryResult queryOnce(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings);
-  std::string grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result);
+  std::string grow(const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings,
+                   QueryResult& result);
   bool edgeValid(std::size_t edge, QueryResult& result, const QuerySettings& settings, double time_left);
   bool vertexValid(std::size_t vertex);
-  using Route = std::pair<std::vector<std::size_t>, std::vector<std::size_t>>;  // vertices, and the edge (or bridge) into each
+  using Route =
+      std::pair<std::vector<std::size_t>, std::vector<std::size_t>>;  // vertices, and the edge (or bridge) into each
   using RouteSearch = std::function<std::optional<Route>(bool stored)>;
   bool bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left);
   [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
 
   std::shared_ptr<const Roadmap> roadmap_;
-  std::shared_ptr<const Roadmap> stored_;     // as placed in this scene, before any growing
+  std::shared_ptr<const Roadmap> stored_;      // as placed in this scene, before any growing
   std::shared_ptr<const scene::Scene> scene_;  // for growing the roadmap in it
   bool grow_tried_ = false;
   std::unique_ptr<ObjectSpace> full_;    // everything: links of start and goal, shortcuts
   std::unique_ptr<ObjectSpace> others_;  // non-fixtures: the lazy re-check of stored edges
   std::vector<Known> edge_known_;
   std::vector<Known> vertex_known_;
-  std::vector<bool> moved_, stored_moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
+  std::vector<bool> moved_,
+      stored_moved_;  // vertices attached to a frame that is elsewhere in this scene than when stored
   std::map<std::size_t, std::vector<geometry::Pose>> detours_;  // edge -> a..b, for repaired edges
   struct Bridge {
     std::size_t a, b;

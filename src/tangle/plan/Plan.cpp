@@ -26,12 +26,14 @@ nlohmann::json poseJson(const geometry::Pose& p) {
   throw scene::SceneError(source, 0, field, why);
 }
 
-const nlohmann::json& member(const nlohmann::json& j, const char* key, const std::string& source, const std::string& where) {
+const nlohmann::json& member(const nlohmann::json& j, const char* key, const std::string& source,
+                             const std::string& where) {
   if (!j.is_object() || !j.contains(key)) bad(source, where + key, "missing");
   return j.at(key);
 }
 
-std::vector<double> numbers(const nlohmann::json& j, std::size_t n, const std::string& source, const std::string& field) {
+std::vector<double> numbers(const nlohmann::json& j, std::size_t n, const std::string& source,
+                            const std::string& field) {
   if (!j.is_array() || (n != 0 && j.size() != n)) bad(source, field, "expected " + std::to_string(n) + " numbers");
   std::vector<double> v;
   for (const auto& x : j) {
@@ -54,19 +56,25 @@ geometry::Pose poseFrom(const nlohmann::json& j, const std::string& source, cons
 
 const char* toString(SegmentKind kind) {
   switch (kind) {
-    case SegmentKind::Transit: return "transit";
-    case SegmentKind::Approach: return "approach";
-    case SegmentKind::Grasp: return "grasp";
-    case SegmentKind::Transfer: return "transfer";
-    case SegmentKind::Release: return "release";
-    case SegmentKind::Retreat: return "retreat";
+    case SegmentKind::Transit:
+      return "transit";
+    case SegmentKind::Approach:
+      return "approach";
+    case SegmentKind::Grasp:
+      return "grasp";
+    case SegmentKind::Transfer:
+      return "transfer";
+    case SegmentKind::Release:
+      return "release";
+    case SegmentKind::Retreat:
+      return "retreat";
   }
   return "unknown";
 }
 
 std::optional<SegmentKind> segmentKindFromString(std::string_view name) {
-  for (auto k : {SegmentKind::Transit, SegmentKind::Approach, SegmentKind::Grasp, SegmentKind::Transfer, SegmentKind::Release,
-                 SegmentKind::Retreat})
+  for (auto k : {SegmentKind::Transit, SegmentKind::Approach, SegmentKind::Grasp, SegmentKind::Transfer,
+                 SegmentKind::Release, SegmentKind::Retreat})
     if (name == toString(k)) return k;
   return std::nullopt;
 }
@@ -112,7 +120,8 @@ nlohmann::json toJson(const Plan& plan) {
   }
   if (!plan.grasps.empty()) {
     auto& gs = j["grasps"] = nlohmann::json::array();
-    for (const auto& g : plan.grasps) gs.push_back({{"name", g.name}, {"pose", poseJson(g.object_T_tool)}, {"finger_closed", g.finger_closed}});
+    for (const auto& g : plan.grasps)
+      gs.push_back({{"name", g.name}, {"pose", poseJson(g.object_T_tool)}, {"finger_closed", g.finger_closed}});
   }
   const auto& st = plan.stats;
   j["stats"] = {{"total_time_s", st.total_time_s},
@@ -198,7 +207,8 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
       wp.time = t.get<double>();
       const auto q = numbers(member(ws[w], "q", source, ww), plan.variables.size(), source, ww + "q");
       wp.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-      if (ws[w].contains("qd") != ws[w].contains("qdd")) bad(source, ww + (ws[w].contains("qd") ? "qdd" : "qd"), "missing: qd and qdd come together");
+      if (ws[w].contains("qd") != ws[w].contains("qdd"))
+        bad(source, ww + (ws[w].contains("qd") ? "qdd" : "qd"), "missing: qd and qdd come together");
       if (ws[w].contains("qd")) {
         const auto qd = numbers(ws[w].at("qd"), plan.variables.size(), source, ww + "qd");
         const auto qdd = numbers(ws[w].at("qdd"), plan.variables.size(), source, ww + "qdd");
@@ -219,7 +229,8 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
       g.name = text(gs[i], "name", where);
       g.object_T_tool = poseFrom(member(gs[i], "pose", source, where), source, where + "pose");
       const auto& closed = member(gs[i], "finger_closed", source, where);
-      if (!closed.is_number() || !std::isfinite(closed.get<double>())) bad(source, where + "finger_closed", "expected a number");
+      if (!closed.is_number() || !std::isfinite(closed.get<double>()))
+        bad(source, where + "finger_closed", "expected a number");
       g.finger_closed = closed.get<double>();
       plan.grasps.push_back(std::move(g));
     }
@@ -250,13 +261,16 @@ Plan readPlan(const nlohmann::json& j, const std::string& source) {
     if (st.contains("grasp_sequence") && st.at("grasp_sequence").is_array())
       for (const auto& g : st.at("grasp_sequence"))
         if (g.is_string()) plan.stats.grasp_sequence.push_back(g.get<std::string>());
-    if (st.contains("placement") && st.at("placement").is_string()) plan.stats.placement = st.at("placement").get<std::string>();
+    if (st.contains("placement") && st.at("placement").is_string())
+      plan.stats.placement = st.at("placement").get<std::string>();
   }
   return plan;
 }
 }  // namespace
 
-void savePlan(const Plan& plan, const std::filesystem::path& file) { util::writeFileAtomically(file, toJson(plan).dump(1) + "\n"); }
+void savePlan(const Plan& plan, const std::filesystem::path& file) {
+  util::writeFileAtomically(file, toJson(plan).dump(1) + "\n");
+}
 
 Plan loadPlan(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -278,7 +292,8 @@ void retime(Plan& plan, const std::vector<double>& max_velocity, double velocity
       if (previous != nullptr) {
         double step = 0.0;
         for (Eigen::Index i = 0; i < w.q.size(); ++i)
-          step = std::max(step, std::abs(w.q[i] - (*previous)[i]) / (velocity_scale * max_velocity[static_cast<std::size_t>(i)]));
+          step = std::max(
+              step, std::abs(w.q[i] - (*previous)[i]) / (velocity_scale * max_velocity[static_cast<std::size_t>(i)]));
         // A repeated waypoint (the end of one segment, the start of the next) takes no time.
         t += step > 0.0 ? std::max(step, min_step) : 0.0;
       }
@@ -292,7 +307,8 @@ nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>&
   std::vector<std::size_t> index;
   for (const auto& name : joints) {
     const auto it = std::find(plan.variables.begin(), plan.variables.end(), name);
-    if (it == plan.variables.end()) throw std::invalid_argument("jointTrajectory: the plan has no variable '" + name + "'");
+    if (it == plan.variables.end())
+      throw std::invalid_argument("jointTrajectory: the plan has no variable '" + name + "'");
     index.push_back(static_cast<std::size_t>(it - plan.variables.begin()));
   }
   nlohmann::json j;
@@ -303,7 +319,8 @@ nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>&
   for (const auto& s : plan.segments)
     for (const auto& w : s.waypoints)
       if (ws.empty() || w.time > ws.back()->time) ws.push_back(&w);  // strictly increasing times
-  const bool timed = !ws.empty() && std::all_of(ws.begin(), ws.end(), [](const Waypoint* w) { return w->qd.size() > 0; });
+  const bool timed =
+      !ws.empty() && std::all_of(ws.begin(), ws.end(), [](const Waypoint* w) { return w->qd.size() > 0; });
   for (std::size_t k = 0; k < ws.size(); ++k) {
     std::vector<double> pos, vel, acc;
     for (std::size_t i : index) {

@@ -37,7 +37,7 @@ struct Hold {
 struct PlanGrasp {
   std::string name;
   geometry::Pose object_T_tool = geometry::Pose::Identity();  ///< the tool frame in the object's frame
-  double finger_closed = 0.0;                                  ///< the finger value holding the object
+  double finger_closed = 0.0;                                 ///< the finger value holding the object
 };
 
 /// \brief One timed state: every robot variable (the plan's `variables` order) and the object.
@@ -55,8 +55,8 @@ struct Waypoint {
 ///        do not, along the straight joint-space line (docs/plan-format.md).
 struct Segment {
   SegmentKind kind = SegmentKind::Transit;
-  std::string arm;             ///< the arm that moves (empty: none)
-  std::vector<Hold> held_by;   ///< rigidly holding the object throughout (empty: it rests)
+  std::string arm;            ///< the arm that moves (empty: none)
+  std::vector<Hold> held_by;  ///< rigidly holding the object throughout (empty: it rests)
   std::vector<Waypoint> waypoints;
 };
 
@@ -74,11 +74,12 @@ struct PlanStats {
   std::size_t arm_planner_calls = 0;
   std::size_t ik_calls = 0;
   std::size_t follow_calls = 0;
-  std::size_t threads = 1;         ///< threads that measured follows at once (ManipulationSettings::threads)
-  std::size_t object_paths = 0;    ///< object paths level 2 tried (more than 1: it asked level 1 for another)
-  std::size_t stopping_segments = 0;  ///< segments timed to stop at each waypoint (the smooth curve of the others was checked and kept)
+  std::size_t threads = 1;       ///< threads that measured follows at once (ManipulationSettings::threads)
+  std::size_t object_paths = 0;  ///< object paths level 2 tried (more than 1: it asked level 1 for another)
+  std::size_t stopping_segments =
+      0;  ///< segments timed to stop at each waypoint (the smooth curve of the others was checked and kept)
   std::vector<std::string> grasp_sequence;  ///< "arm:grasp@state", in order
-  std::string placement;  ///< what the robot placement search found, when it ran
+  std::string placement;                    ///< what the robot placement search found, when it ran
 };
 
 /// \brief A whole plan.
@@ -102,7 +103,8 @@ struct Plan {
 
 /// \brief JSON of a plan (docs/plan-format.md).
 nlohmann::json toJson(const Plan& plan);
-/// \brief A plan from JSON; a malformed one throws scene::SceneError (a std::runtime_error) naming `source` and the field.
+/// \brief A plan from JSON; a malformed one throws scene::SceneError (a std::runtime_error) naming `source` and the
+/// field.
 Plan planFromJson(const nlohmann::json& json, const std::string& source);
 
 /// \brief Writes the plan atomically.

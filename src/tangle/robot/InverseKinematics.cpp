@@ -8,9 +8,12 @@ namespace tangle::robot {
 
 const char* toString(IkStatus status) {
   switch (status) {
-    case IkStatus::Success: return "success";
-    case IkStatus::NotConverged: return "not_converged";
-    case IkStatus::Timeout: return "timeout";
+    case IkStatus::Success:
+      return "success";
+    case IkStatus::NotConverged:
+      return "not_converged";
+    case IkStatus::Timeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -97,21 +100,22 @@ IkResult descend(Chain& chain, const geometry::Pose& target, Eigen::VectorXd q, 
   r.status = IkStatus::NotConverged;
   r.q = q;
   r.reason = "did not converge in " + std::to_string(s.max_iterations) + " iterations (position error " +
-             std::to_string(r.position_error) + " m, orientation error " + std::to_string(r.orientation_error) + " rad)";
+             std::to_string(r.position_error) + " m, orientation error " + std::to_string(r.orientation_error) +
+             " rad)";
   return r;
 }
 
 }  // namespace
 
-IkResult solveIkLocal(const RobotModel& model, const Group& group, const geometry::Pose& target, const Eigen::VectorXd& seed,
-                      const IkSettings& settings, const Eigen::VectorXd* positions) {
+IkResult solveIkLocal(const RobotModel& model, const Group& group, const geometry::Pose& target,
+                      const Eigen::VectorXd& seed, const IkSettings& settings, const Eigen::VectorXd* positions) {
   if (group.chain.empty()) throw std::invalid_argument("IK needs a chain group; '" + group.name + "' is not one");
   Chain chain(model, group, positions);
   return descend(chain, target, seed, settings);
 }
 
-IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geometry::Pose& target, const Eigen::VectorXd& seed,
-                       const IkSettings& settings, const Eigen::VectorXd* positions) {
+IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geometry::Pose& target,
+                       const Eigen::VectorXd& seed, const IkSettings& settings, const Eigen::VectorXd* positions) {
   if (group.chain.empty()) throw std::invalid_argument("IK needs a chain group; '" + group.name + "' is not one");
   const auto t0 = std::chrono::steady_clock::now();
   Chain chain(model, group, positions);
@@ -121,7 +125,8 @@ IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geomet
   while (!best.success()) {
     if (settings.max_restarts > 0 && restarts >= settings.max_restarts) {
       best.status = IkStatus::NotConverged;
-      best.reason = "no solution in " + std::to_string(restarts) + " restarts (best position error " + std::to_string(best.position_error) + " m)";
+      best.reason = "no solution in " + std::to_string(restarts) + " restarts (best position error " +
+                    std::to_string(best.position_error) + " m)";
       break;
     }
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings.time_limit) {

@@ -23,7 +23,7 @@ struct IkSettings {
   /// The global solver's restarts; 0: as many as time_limit allows. A count makes the result
   /// the same on a slow machine (or a sanitizer build) as on a fast one.
   int max_restarts = 0;
-  std::uint32_t seed = 1;               ///< the global solver's restarts
+  std::uint32_t seed = 1;  ///< the global solver's restarts
 };
 
 enum class IkStatus { Success, NotConverged, Timeout };
@@ -34,9 +34,9 @@ const char* toString(IkStatus status);
 /// \brief A solution (the group's variables, root to tip) or why there is none.
 struct IkResult {
   IkStatus status = IkStatus::NotConverged;
-  Eigen::VectorXd q;              ///< the group's variables
-  double position_error = 0.0;    ///< [m]
-  double orientation_error = 0.0; ///< [rad]
+  Eigen::VectorXd q;               ///< the group's variables
+  double position_error = 0.0;     ///< [m]
+  double orientation_error = 0.0;  ///< [rad]
   int iterations = 0;
   int restarts = 0;
   std::string reason;
@@ -48,12 +48,14 @@ struct IkResult {
 ///        give the joints outside the group, those above the chain (a torso) included;
 ///        none: RobotModel::neutral().
 IkResult solveIkLocal(const RobotModel& model, const Group& group, const geometry::Pose& target,
-                      const Eigen::VectorXd& seed, const IkSettings& settings = {}, const Eigen::VectorXd* positions = nullptr);
+                      const Eigen::VectorXd& seed, const IkSettings& settings = {},
+                      const Eigen::VectorXd* positions = nullptr);
 
 /// \brief The local solver from `seed`, then from random seeds within the limits until one
 ///        converges or `time_limit` runs out.
 IkResult solveIkGlobal(const RobotModel& model, const Group& group, const geometry::Pose& target,
-                       const Eigen::VectorXd& seed, const IkSettings& settings = {}, const Eigen::VectorXd* positions = nullptr);
+                       const Eigen::VectorXd& seed, const IkSettings& settings = {},
+                       const Eigen::VectorXd* positions = nullptr);
 
 /// \brief The group's variables read from a full position vector, and written back.
 Eigen::VectorXd groupValues(const Group& group, const Eigen::VectorXd& q);

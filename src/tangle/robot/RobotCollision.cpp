@@ -40,13 +40,15 @@ void RobotCollision::applyAllowed() {
     };
     for (std::size_t i = 0; i < link_bodies_.size(); ++i)
       for (std::size_t j = i + 1; j < link_bodies_.size(); ++j)
-        world_->setAllowed(link_bodies_[i].body, link_bodies_[j].body, allowedLinks(link_bodies_[i].link, link_bodies_[j].link));
+        world_->setAllowed(link_bodies_[i].body, link_bodies_[j].body,
+                           allowedLinks(link_bodies_[i].link, link_bodies_[j].link));
     for (const auto id : obstacles_) world_->setStatic(id, true);  // obstacles never meet each other
     links_allowed_ = true;
   }
   if (object_) {
     for (const auto& lb : link_bodies_) {
-      const bool gripper = held_by_ >= 0 && std::find(gripper_links_.begin(), gripper_links_.end(), lb.link) != gripper_links_.end();
+      const bool gripper =
+          held_by_ >= 0 && std::find(gripper_links_.begin(), gripper_links_.end(), lb.link) != gripper_links_.end();
       world_->setAllowed(*object_, lb.body, gripper);
     }
   }
@@ -76,12 +78,15 @@ void RobotCollision::setPositions(const Eigen::VectorXd& q) {
 
 void RobotCollision::setLinkPoses(const std::vector<geometry::Pose>& link_poses) {
   if (link_poses.size() != model_->links().size())
-    throw std::invalid_argument("setLinkPoses: " + std::to_string(link_poses.size()) + " poses for " + std::to_string(model_->links().size()) + " links");
+    throw std::invalid_argument("setLinkPoses: " + std::to_string(link_poses.size()) + " poses for " +
+                                std::to_string(model_->links().size()) + " links");
   data_.link_poses = link_poses;
   positions_.resize(0);  // the poses are not forward kinematics of known positions
   stationary_valid_ = false;
-  for (const auto& lb : link_bodies_) world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
-  if (object_ && held_by_ >= 0) world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
+  for (const auto& lb : link_bodies_)
+    world_->setPose(lb.body, data_.link_poses[static_cast<std::size_t>(lb.link)] * lb.origin);
+  if (object_ && held_by_ >= 0)
+    world_->setPose(*object_, data_.link_poses[static_cast<std::size_t>(held_by_)] * link_T_object_);
 }
 
 void RobotCollision::attachObject(const std::string& link, const geometry::Pose& link_T_object,
@@ -134,7 +139,8 @@ std::optional<RobotContact> RobotCollision::firstContact() {
   const std::size_t stationary = stationaryHit();  // the pairs that do not move, checked once
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& c = list[i];
-    if (c.movers == 0 ? i == stationary : world_->collide(c.a, c.b)) return RobotContact{world_->name(c.a), world_->name(c.b)};
+    if (c.movers == 0 ? i == stationary : world_->collide(c.a, c.b))
+      return RobotContact{world_->name(c.a), world_->name(c.b)};
   }
   return std::nullopt;
 }
@@ -144,11 +150,15 @@ std::optional<RobotContact> RobotCollision::firstContactOf(const std::vector<int
   std::vector<collision::BodyId> bodies;
   for (const auto& lb : link_bodies_)
     if (std::find(links.begin(), links.end(), lb.link) != links.end()) bodies.push_back(lb.body);
-  if (object_ && held_by_ >= 0 && std::find(links.begin(), links.end(), held_by_) != links.end()) bodies.push_back(*object_);
+  if (object_ && held_by_ >= 0 && std::find(links.begin(), links.end(), held_by_) != links.end())
+    bodies.push_back(*object_);
   std::sort(bodies.begin(), bodies.end());
-  const auto in = [](const std::vector<collision::BodyId>& set, collision::BodyId b) { return std::binary_search(set.begin(), set.end(), b); };
+  const auto in = [](const std::vector<collision::BodyId>& set, collision::BodyId b) {
+    return std::binary_search(set.begin(), set.end(), b);
+  };
   // As in candidates(): the object moves only while a moving link holds it.
-  const bool object_stays = object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
+  const bool object_stays =
+      object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
   for (const auto& c : candidates()) {
     const bool a_in = in(bodies, c.a), b_in = in(bodies, c.b);
     if (!a_in && !b_in) continue;
@@ -187,7 +197,8 @@ const std::vector<RobotCollision::Candidate>& RobotCollision::candidates() {
   candidates_.clear();
   // The object in moving_ moves only while a moving link holds it; resting, or held by an
   // arm that stays, its pairs with the bodies that do not move stay as they are.
-  const bool object_stays = object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
+  const bool object_stays =
+      object_ && !(held_by_ >= 0 && std::binary_search(moving_links_.begin(), moving_links_.end(), held_by_));
   auto moves = [&](collision::BodyId body) {
     return std::binary_search(moving_.begin(), moving_.end(), body) && !(object_stays && body == *object_);
   };
@@ -220,7 +231,8 @@ std::size_t RobotCollision::stationaryHit() {
   return stationary_hit_;
 }
 
-bool RobotCollision::statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state) {
+bool RobotCollision::statesFree(std::size_t steps, double step_travel,
+                                const std::function<const Eigen::VectorXd&(std::size_t)>& state) {
   if (moving_.empty()) throw std::logic_error("statesFree: no moving links set (setMovingLinks)");
   const auto& all = candidates();
   // The pairs of two bodies that do not move are the same at every state (placed at one:
@@ -246,7 +258,8 @@ bool RobotCollision::statesFree(std::size_t steps, double step_travel, const std
     near.clear();
     if (depth == 0) {
       for (const auto& c : all)
-        if (c.movers > 0 && world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) near.push_back({c.a, c.b, c.movers});
+        if (c.movers > 0 && world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack))
+          near.push_back({c.a, c.b, c.movers});
     } else {
       for (const auto& c : near_[depth - 1])
         if (world_->mayBeWithin(c.a, c.b, margin * c.movers + kBoxSlack)) near.push_back(c);

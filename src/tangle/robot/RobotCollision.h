@@ -36,7 +36,8 @@ class RobotCollision {
   void setLinkPoses(const std::vector<geometry::Pose>& link_poses);
   /// \brief Attaches the object to `link` at `link_T_object`; touching the gripper that holds
   ///        it (`gripper_links`) is allowed, anything else is a collision.
-  void attachObject(const std::string& link, const geometry::Pose& link_T_object, const std::vector<std::string>& gripper_links);
+  void attachObject(const std::string& link, const geometry::Pose& link_T_object,
+                    const std::vector<std::string>& gripper_links);
   /// \brief Releases the object where it is (it becomes an obstacle again).
   void detachObject();
   /// \brief Places the free object (not held).
@@ -66,7 +67,8 @@ class RobotCollision {
   ///        (none of its states is computed), and the others are checked with only the pairs
   ///        that near (coarse to fine). Needs setMovingLinks(); leaves the robot at the last
   ///        state computed.
-  [[nodiscard]] bool statesFree(std::size_t steps, double step_travel, const std::function<const Eigen::VectorXd&(std::size_t)>& state);
+  [[nodiscard]] bool statesFree(std::size_t steps, double step_travel,
+                                const std::function<const Eigen::VectorXd&(std::size_t)>& state);
 
   /// \brief Separation of a link's collision bodies from the object (<= 0 touching;
   ///        infinity when the link has none or there is no object), whatever is allowed.
@@ -93,17 +95,21 @@ class RobotCollision {
   std::shared_ptr<const RobotModel> model_;
   std::unique_ptr<collision::CollisionWorld> world_;
   std::vector<collision::BodyId> link_body_start_;  // per link: first body
-  struct LinkBody { collision::BodyId body; int link; geometry::Pose origin; };
+  struct LinkBody {
+    collision::BodyId body;
+    int link;
+    geometry::Pose origin;
+  };
   std::vector<LinkBody> link_bodies_;
   std::vector<collision::BodyId> obstacles_;
   std::optional<collision::BodyId> object_;
   int held_by_ = -1;  // link index
   geometry::Pose link_T_object_ = geometry::Pose::Identity();
   std::vector<int> gripper_links_;
-  std::vector<collision::BodyId> moving_;  // empty: all pairs; sorted
-  std::vector<int> moving_links_;          // the links of moving_, sorted
+  std::vector<collision::BodyId> moving_;     // empty: all pairs; sorted
+  std::vector<int> moving_links_;             // the links of moving_, sorted
   std::vector<std::vector<Candidate>> near_;  // statesFree()'s scratch, per depth
-  std::vector<Candidate> candidates_;  // built when first needed after a change
+  std::vector<Candidate> candidates_;         // built when first needed after a change
   bool candidates_valid_ = false;
   std::size_t stationary_hit_ = 0;
   bool stationary_valid_ = false;

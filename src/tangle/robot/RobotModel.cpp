@@ -1,18 +1,17 @@
 #include "tangle/robot/RobotModel.h"
 
+#include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <array>
-#include <stdexcept>
 #include <cmath>
-
-#include <console_bridge/console.h>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/scene/SceneError.h"
@@ -96,13 +95,15 @@ std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const 
 
 }  // namespace
 
-std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file,
+std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& urdf_file,
+                                                   const std::filesystem::path& srdf_file,
                                                    const std::filesystem::path& joint_limits_file) {
   auto model = std::make_shared<RobotModel>();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(urdf_file, ec)) bad(urdf_file, "", "file not found");
   if (!std::filesystem::is_regular_file(srdf_file, ec)) bad(srdf_file, "", "file not found");
-  if (!joint_limits_file.empty() && !std::filesystem::is_regular_file(joint_limits_file, ec)) bad(joint_limits_file, "", "file not found");
+  if (!joint_limits_file.empty() && !std::filesystem::is_regular_file(joint_limits_file, ec))
+    bad(joint_limits_file, "", "file not found");
   // urdfdom logs what it cannot read through console_bridge and may go on without it (a
   // collision element with a bad number is dropped): every error it logs is ours to refuse.
   struct Errors final : console_bridge::OutputHandler {
@@ -129,13 +130,15 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
   if (!root) bad(urdf_file, "", "the URDF has no root link");
 
   // Depth-first from the root: parents before children.
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& l, int parent_joint) {
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& l,
+                                                                        int parent_joint) {
     Link link;
     link.name = l->name;
     link.parent_joint = parent_joint;
     for (const auto& c : l->collision_array) {
       if (!c) continue;
-      if (auto shape = toShape(c->geometry, urdf_file, "link " + l->name + " collision")) link.collision.push_back({*shape, checkedPose(c->origin, urdf_file, "link " + l->name + " collision")});
+      if (auto shape = toShape(c->geometry, urdf_file, "link " + l->name + " collision"))
+        link.collision.push_back({*shape, checkedPose(c->origin, urdf_file, "link " + l->name + " collision")});
     }
     const int index = static_cast<int>(model->links_.size());
     model->links_.push_back(std::move(link));
@@ -152,11 +155,20 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
         checkFinite(j->limits->velocity, urdf_file, "joint " + j->name + " limit velocity");
       }
       switch (j->type) {
-        case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-        case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-        case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-        case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
-        default: bad(urdf_file, "joint " + j->name, "floating, planar and unknown joints are not supported");
+        case urdf::Joint::REVOLUTE:
+          joint.type = JointType::Revolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          joint.type = JointType::Continuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          joint.type = JointType::Prismatic;
+          break;
+        case urdf::Joint::FIXED:
+          joint.type = JointType::Fixed;
+          break;
+        default:
+          bad(urdf_file, "joint " + j->name, "floating, planar and unknown joints are not supported");
       }
       if (joint.type != JointType::Fixed) {
         if (joint.axis.norm() < 1e-9) bad(urdf_file, "joint " + j->name, "axis has zero length");
@@ -190,7 +202,8 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
       try {
         joint.mimic_of = model->variableIndex(j->mimic->joint_name);
       } catch (const std::out_of_range&) {
-        bad(urdf_file, "joint " + joint.name + " mimic", "follows '" + j->mimic->joint_name + "', which is no moving joint of the robot");
+        bad(urdf_file, "joint " + joint.name + " mimic",
+            "follows '" + j->mimic->joint_name + "', which is no moving joint of the robot");
       }
       joint.mimic_multiplier = j->mimic->multiplier;
       joint.mimic_offset = j->mimic->offset;
@@ -222,8 +235,9 @@ void RobotModel::readJointLimits(RobotModel& model, const std::filesystem::path&
       entry.fail("no moving joint named '" + name + "' in " + model.urdf_file_.filename().string());
     }
     entry.requireMap();
-    entry.allowOnly({"has_velocity_limits", "max_velocity", "has_acceleration_limits", "max_acceleration", "has_position_limits",
-                     "min_position", "max_position", "has_jerk_limits", "max_jerk", "has_effort_limits", "max_effort"});
+    entry.allowOnly({"has_velocity_limits", "max_velocity", "has_acceleration_limits", "max_acceleration",
+                     "has_position_limits", "min_position", "max_position", "has_jerk_limits", "max_jerk",
+                     "has_effort_limits", "max_effort"});
     auto& var = model.variables_[static_cast<std::size_t>(v)];
     auto limit = [&](const char* has, const char* max, double& value) {
       const auto flag = entry.find(has);
@@ -235,7 +249,8 @@ void RobotModel::readJointLimits(RobotModel& model, const std::filesystem::path&
   }
 }
 
-void RobotModel::readSrdf(RobotModel& m, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+void RobotModel::readSrdf(RobotModel& m, const std::filesystem::path& urdf_file,
+                          const std::filesystem::path& srdf_file) {
   // A lookup the checks below missed (an unknown group, joint or link) still names the file.
   try {
     readSrdfElements(m, urdf_file, srdf_file);
@@ -244,7 +259,8 @@ void RobotModel::readSrdf(RobotModel& m, const std::filesystem::path& urdf_file,
   }
 }
 
-void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file) {
+void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& urdf_file,
+                                  const std::filesystem::path& srdf_file) {
   RobotModel* model = &m;
   // The SRDF, MoveIt's semantic file.
   tinyxml2::XMLDocument doc;
@@ -254,14 +270,17 @@ void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& ur
   if (robot == nullptr) bad(srdf_file, "", "no <robot> element");
   auto attr = [&](const tinyxml2::XMLElement* e, const char* name) {
     const char* v = e->Attribute(name);
-    if (v == nullptr) bad(srdf_file, std::string("line ") + std::to_string(e->GetLineNum()), std::string("<") + e->Name() + "> needs '" + name + "'");
+    if (v == nullptr)
+      bad(srdf_file, std::string("line ") + std::to_string(e->GetLineNum()),
+          std::string("<") + e->Name() + "> needs '" + name + "'");
     return std::string(v);
   };
   auto link_index = [&](const std::string& name, const tinyxml2::XMLElement* e) {
     try {
       return model->linkIndex(name);
     } catch (const std::out_of_range&) {
-      bad(srdf_file, "line " + std::to_string(e->GetLineNum()), "no link named '" + name + "' in " + urdf_file.filename().string());
+      bad(srdf_file, "line " + std::to_string(e->GetLineNum()),
+          "no link named '" + name + "' in " + urdf_file.filename().string());
     }
   };
   for (const auto* g = robot->FirstChildElement("group"); g; g = g->NextSiblingElement("group")) {
@@ -277,13 +296,15 @@ void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& ur
         std::vector<int> chain;
         for (int l = group.tip; l != base; l = model->joints_[model->links_[l].parent_joint].parent_link) {
           if (model->links_[l].parent_joint < 0)
-            bad(srdf_file, "line " + std::to_string(c->GetLineNum()), "tip '" + group.tip_link + "' is not below base '" + group.base_link + "'");
+            bad(srdf_file, "line " + std::to_string(c->GetLineNum()),
+                "tip '" + group.tip_link + "' is not below base '" + group.base_link + "'");
           chain.push_back(model->links_[l].parent_joint);
         }
         std::reverse(chain.begin(), chain.end());
         group.chain = chain;
         for (int l = base; model->links_[static_cast<std::size_t>(l)].parent_joint >= 0;
-             l = model->joints_[static_cast<std::size_t>(model->links_[static_cast<std::size_t>(l)].parent_joint)].parent_link)
+             l = model->joints_[static_cast<std::size_t>(model->links_[static_cast<std::size_t>(l)].parent_joint)]
+                     .parent_link)
           group.above.push_back(model->links_[static_cast<std::size_t>(l)].parent_joint);
         std::reverse(group.above.begin(), group.above.end());
         for (int j : chain)
@@ -316,24 +337,28 @@ void RobotModel::readSrdfElements(RobotModel& m, const std::filesystem::path& ur
       const int v = model->variableIndex(name);
       const auto& var = model->variables_[static_cast<std::size_t>(v)];
       if (value < var.lower - 1e-9 || value > var.upper + 1e-9)
-        bad(srdf_file, "line " + std::to_string(j->GetLineNum()), "state '" + state.name + "' puts '" + name + "' outside its limits");
+        bad(srdf_file, "line " + std::to_string(j->GetLineNum()),
+            "state '" + state.name + "' puts '" + name + "' outside its limits");
       state.values[name] = value;
     }
     model->states_.push_back(std::move(state));
   }
   for (const auto* e = robot->FirstChildElement("end_effector"); e; e = e->NextSiblingElement("end_effector")) {
-    EndEffector ee{attr(e, "name"), attr(e, "parent_link"), attr(e, "group"), e->Attribute("parent_group") ? e->Attribute("parent_group") : ""};
+    EndEffector ee{attr(e, "name"), attr(e, "parent_link"), attr(e, "group"),
+                   e->Attribute("parent_group") ? e->Attribute("parent_group") : ""};
     const std::string where = "line " + std::to_string(e->GetLineNum());
     (void)link_index(ee.parent_link, e);
     auto known = [&](const std::string& g) {
       return std::any_of(model->groups_.begin(), model->groups_.end(), [&](const Group& x) { return x.name == g; });
     };
-    if (!known(ee.group)) bad(srdf_file, where, "end effector '" + ee.name + "' names an unknown group '" + ee.group + "'");
+    if (!known(ee.group))
+      bad(srdf_file, where, "end effector '" + ee.name + "' names an unknown group '" + ee.group + "'");
     if (!ee.parent_group.empty() && !known(ee.parent_group))
       bad(srdf_file, where, "end effector '" + ee.name + "' names an unknown parent_group '" + ee.parent_group + "'");
     model->end_effectors_.push_back(std::move(ee));
   }
-  for (const auto* d = robot->FirstChildElement("disable_collisions"); d; d = d->NextSiblingElement("disable_collisions")) {
+  for (const auto* d = robot->FirstChildElement("disable_collisions"); d;
+       d = d->NextSiblingElement("disable_collisions")) {
     const std::string a = attr(d, "link1"), b = attr(d, "link2");
     (void)link_index(a, d);
     (void)link_index(b, d);
@@ -367,7 +392,8 @@ std::shared_ptr<const RobotModel> RobotModel::placedAt(const geometry::Pose& wor
 
 Eigen::VectorXd RobotModel::neutral() const {
   Eigen::VectorXd q(static_cast<Eigen::Index>(variables_.size()));
-  for (std::size_t i = 0; i < variables_.size(); ++i) q[static_cast<Eigen::Index>(i)] = std::clamp(0.0, variables_[i].lower, variables_[i].upper);
+  for (std::size_t i = 0; i < variables_.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = std::clamp(0.0, variables_[i].lower, variables_[i].upper);
   return q;
 }
 
@@ -412,7 +438,10 @@ inline void moveBy(const Joint& j, double value, geometry::Pose& t) {
     case JointType::Revolute:
     case JointType::Continuous: {
       const Eigen::Vector3d& a = j.axis;
-      const int k = a[1] == 0.0 && a[2] == 0.0 ? 0 : a[0] == 0.0 && a[2] == 0.0 ? 1 : a[0] == 0.0 && a[1] == 0.0 ? 2 : -1;
+      const int k = a[1] == 0.0 && a[2] == 0.0   ? 0
+                    : a[0] == 0.0 && a[2] == 0.0 ? 1
+                    : a[0] == 0.0 && a[1] == 0.0 ? 2
+                                                 : -1;
       if (k < 0 || std::abs(a[k]) != 1.0) {
         t.linear() = t.linear() * Eigen::AngleAxisd(value, a).toRotationMatrix();
         return;
@@ -426,8 +455,11 @@ inline void moveBy(const Joint& j, double value, geometry::Pose& t) {
       l.col(k) *= one;
       return;
     }
-    case JointType::Prismatic: t.translation() = t.linear() * (value * j.axis) + t.translation(); return;
-    case JointType::Fixed: return;
+    case JointType::Prismatic:
+      t.translation() = t.linear() * (value * j.axis) + t.translation();
+      return;
+    case JointType::Fixed:
+      return;
   }
 }
 
@@ -436,16 +468,15 @@ inline void moveBy(const Joint& j, double value, geometry::Pose& t) {
 void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotData& data) {
   data.link_poses.resize(model.links().size());
   data.link_poses[0] = model.rootPose();
-  for (const auto& j : model.joints())
-  {
+  for (const auto& j : model.joints()) {
     auto& child = data.link_poses[static_cast<std::size_t>(j.child_link)];
     child = data.link_poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
     moveBy(j, jointValue(j, q), child);
   }
 }
 
-bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous, RobotData& data,
-                             std::vector<char>& changed) {
+bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous,
+                             RobotData& data, std::vector<char>& changed) {
   changed.assign(model.links().size(), 0);
   bool any = false;
   for (const auto& j : model.joints()) {
@@ -520,8 +551,9 @@ void requireGrippingArms(const RobotModel& model, const std::string& rest_state)
   const auto arms = grippingArms(model);
   if (arms.empty()) {
     bad(model.srdfFile(), "end_effector",
-        "robot '" + model.name() + "' has no arm with an end effector and a gripper joint; manipulation needs one (an <end_effector> whose "
-        "parent_group is a chain and whose group has a joint)");
+        "robot '" + model.name() +
+            "' has no arm with an end effector and a gripper joint; manipulation needs one (an <end_effector> whose "
+            "parent_group is a chain and whose group has a joint)");
   }
   if (arms.size() < 2) return;  // one arm never waits for another: no rest state needed
   // The values of every group's state of that name.
@@ -535,14 +567,16 @@ void requireGrippingArms(const RobotModel& model, const std::string& rest_state)
   if (!found) {
     std::string known;
     for (const auto& s : model.groupStates()) known += (known.empty() ? "" : ", ") + s.name;
-    bad(model.srdfFile(), "group_state", "no group state '" + rest_state + "' for the free arm to rest in (the problem's rest_state; known: " +
-                                             (known.empty() ? std::string("none") : known) + ")");
+    bad(model.srdfFile(), "group_state",
+        "no group state '" + rest_state + "' for the free arm to rest in (the problem's rest_state; known: " +
+            (known.empty() ? std::string("none") : known) + ")");
   }
   for (const auto& arm : arms)
     for (int v : model.group(arm.group).variables) {
       const auto& name = model.variables()[static_cast<std::size_t>(v)].name;
       if (values.count(name) == 0)
-        bad(model.srdfFile(), "group_state " + rest_state, "does not set '" + name + "' of arm '" + arm.group + "': a rest state must set every arm joint");
+        bad(model.srdfFile(), "group_state " + rest_state,
+            "does not set '" + name + "' of arm '" + arm.group + "': a rest state must set every arm joint");
     }
 }
 
@@ -623,7 +657,8 @@ double reachBelow(const RobotModel& model, int joint) {
     if (v < 0) return 0.0;
     const auto& var = model.variables()[static_cast<std::size_t>(v)];
     const double scale = j.mimic_of >= 0 ? std::abs(j.mimic_multiplier) : 1.0;
-    return scale * std::max(std::abs(var.lower), std::abs(var.upper)) + (j.mimic_of >= 0 ? std::abs(j.mimic_offset) : 0.0);
+    return scale * std::max(std::abs(var.lower), std::abs(var.upper)) +
+           (j.mimic_of >= 0 ? std::abs(j.mimic_offset) : 0.0);
   };
   const auto extent = [&](int link) {
     double r = 0.0;  // the link's frame itself (a tool point)

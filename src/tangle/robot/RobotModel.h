@@ -48,8 +48,8 @@ struct Link {
 struct Variable {
   std::string name;
   double lower = 0.0, upper = 0.0;  ///< +-inf for continuous joints
-  double velocity = 0.0;      ///< the URDF's, or the joint limits file's [rad/s or m/s]; <= 0: none given
-  double acceleration = 0.0;  ///< the joint limits file's [rad/s^2 or m/s^2]; 0: none given
+  double velocity = 0.0;            ///< the URDF's, or the joint limits file's [rad/s or m/s]; <= 0: none given
+  double acceleration = 0.0;        ///< the joint limits file's [rad/s^2 or m/s^2]; 0: none given
   bool continuous = false;
 };
 
@@ -58,9 +58,9 @@ struct Group {
   std::string name;
   std::vector<int> variables;  ///< robot variables of the group, root to tip
   std::string base_link, tip_link;
-  int tip = -1;                ///< tip link index (chains)
-  std::vector<int> chain;      ///< joints from base to tip (chains), fixed ones included
-  std::vector<int> above;      ///< joints from the root down to the chain's base (chains)
+  int tip = -1;            ///< tip link index (chains)
+  std::vector<int> chain;  ///< joints from base to tip (chains), fixed ones included
+  std::vector<int> above;  ///< joints from the root down to the chain's base (chains)
 };
 
 struct GroupState {
@@ -114,8 +114,10 @@ class RobotModel {
   [[nodiscard]] std::shared_ptr<const RobotModel> placedAt(const geometry::Pose& world_T_root) const;
 
  private:
-  static void readSrdf(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
-  static void readSrdfElements(RobotModel& model, const std::filesystem::path& urdf_file, const std::filesystem::path& srdf_file);
+  static void readSrdf(RobotModel& model, const std::filesystem::path& urdf_file,
+                       const std::filesystem::path& srdf_file);
+  static void readSrdfElements(RobotModel& model, const std::filesystem::path& urdf_file,
+                               const std::filesystem::path& srdf_file);
   static void readJointLimits(RobotModel& model, const std::filesystem::path& file);
 
   std::string name_;
@@ -175,8 +177,8 @@ void forwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, RobotD
 /// \brief `data` holding the poses for `previous`, the poses for `q`: only the links below a
 ///        joint whose value changed are computed again (the same numbers forwardKinematics()
 ///        gives). `changed[l]` says whether link l was; returns whether any was.
-bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous, RobotData& data,
-                             std::vector<char>& changed);
+bool updateForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& previous,
+                             RobotData& data, std::vector<char>& changed);
 
 /// \brief Pose of a chain group's tip for positions `q` (only the chain is computed).
 geometry::Pose tipPose(const RobotModel& model, const Group& group, const Eigen::VectorXd& q);

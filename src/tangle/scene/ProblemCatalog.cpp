@@ -50,7 +50,8 @@ ProblemClass loadProblemClass(const std::filesystem::path& folder) {
   ProblemClass c;
   c.folder = std::filesystem::absolute(folder).lexically_normal();
   c.name = root.at("name").string();
-  if (c.name.empty() || c.name.find('/') != std::string::npos) root.at("name").fail("must be a non-empty name without '/'");
+  if (c.name.empty() || c.name.find('/') != std::string::npos)
+    root.at("name").fail("must be a non-empty name without '/'");
   if (auto d = root.find("description")) c.description = d->string();
   c.scene_file = std::filesystem::absolute(root.at("scene").existingFile()).lexically_normal();
   std::set<std::string> names;
@@ -61,7 +62,8 @@ ProblemClass loadProblemClass(const std::filesystem::path& folder) {
   }
   if (c.problems.empty()) root.at("problems").fail("a class needs at least one problem");
   if (auto changed = root.find("changed_scenes"))
-    for (const auto& s : changed->sequence()) c.changed_scenes.push_back(std::filesystem::absolute(s.existingFile()).lexically_normal());
+    for (const auto& s : changed->sequence())
+      c.changed_scenes.push_back(std::filesystem::absolute(s.existingFile()).lexically_normal());
   return c;
 }
 
@@ -92,7 +94,9 @@ std::filesystem::path resolveProblemFile(const std::string& arg, const std::vect
   const auto slash = arg.find('/');
   for (const auto& c : classes)
     for (const auto& p : c.problems) {
-      const bool match = slash == std::string::npos ? p.name == arg : (c.name == arg.substr(0, slash) && p.name == arg.substr(slash + 1));
+      const bool match = slash == std::string::npos
+                             ? p.name == arg
+                             : (c.name == arg.substr(0, slash) && p.name == arg.substr(slash + 1));
       if (match) hits.push_back(&p);
     }
   if (hits.size() == 1) return hits.front()->file;
@@ -104,11 +108,13 @@ std::filesystem::path resolveProblemFile(const std::string& arg, const std::vect
   std::string known;
   for (const auto& c : classes)
     for (const auto& p : c.problems) known += (known.empty() ? "" : ", ") + p.name;
-  throw SceneError(arg, 0, "", "file not found, and not a bundled problem (" + (known.empty() ? std::string("none found") : known) +
-                                   "; `tangle problems` lists them)");
+  throw SceneError(arg, 0, "",
+                   "file not found, and not a bundled problem (" + (known.empty() ? std::string("none found") : known) +
+                       "; `tangle problems` lists them)");
 }
 
-std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file, const std::vector<ProblemClass>& classes) {
+std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file,
+                                         const std::vector<ProblemClass>& classes) {
   const auto file = std::filesystem::absolute(scene_file).lexically_normal();
   for (const auto& c : classes)
     if (c.scene_file == file) return c;
@@ -148,8 +154,9 @@ RobotFiles bundledRobot(const std::string& name, const std::filesystem::path& co
     if (r.name == name) return r.files;
   std::string known;
   for (const auto& r : robots) known += (known.empty() ? "" : ", ") + r.name;
-  throw SceneError(context.empty() ? std::filesystem::path(name) : context, 0, "robot",
-                   "no bundled robot named '" + name + "' (known: " + (known.empty() ? std::string("none") : known) + ")");
+  throw SceneError(
+      context.empty() ? std::filesystem::path(name) : context, 0, "robot",
+      "no bundled robot named '" + name + "' (known: " + (known.empty() ? std::string("none") : known) + ")");
 }
 
 RobotFiles robotFor(const Problem& problem, const std::string& override_name) {

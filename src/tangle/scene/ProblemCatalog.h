@@ -35,9 +35,9 @@ struct CatalogProblem {
 struct ProblemClass {
   std::string name, description;
   std::filesystem::path folder;
-  std::filesystem::path scene_file;                  ///< the class's main scene
-  std::vector<CatalogProblem> problems;              ///< in manifest order
-  std::vector<std::filesystem::path> changed_scenes; ///< scenes the class's problems are benchmarked in too
+  std::filesystem::path scene_file;                   ///< the class's main scene
+  std::vector<CatalogProblem> problems;               ///< in manifest order
+  std::vector<std::filesystem::path> changed_scenes;  ///< scenes the class's problems are benchmarked in too
 };
 
 /// \brief Reads `manifest.yaml` of one class folder (a SceneError naming the file when bad).
@@ -55,7 +55,8 @@ std::vector<ProblemClass> bundledProblemClasses();
 std::filesystem::path resolveProblemFile(const std::string& arg, const std::vector<ProblemClass>& classes);
 
 /// \brief The class whose scene file is `scene_file`, or whose folder (or a folder below it) holds it.
-std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file, const std::vector<ProblemClass>& classes);
+std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file,
+                                         const std::vector<ProblemClass>& classes);
 
 /// \brief A bundled robot: `robots/NAME.urdf` and `.srdf` under `robots_root`.
 struct CatalogRobot {

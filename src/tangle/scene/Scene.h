@@ -18,11 +18,11 @@ namespace tangle::scene {
 
 /// \brief A shape as written in a file, with the collision shape built from it.
 struct ShapeSpec {
-  std::string type;                                ///< box, sphere, cylinder, capsule, mesh, ring, card
-  collision::Shape shape;                          ///< what the collision layer uses
-  std::optional<geometry::RingParams> ring;        ///< set for type ring
-  std::optional<geometry::CardParams> card;        ///< set for type card
-  std::filesystem::path mesh_file;                 ///< set for type mesh
+  std::string type;                          ///< box, sphere, cylinder, capsule, mesh, ring, card
+  collision::Shape shape;                    ///< what the collision layer uses
+  std::optional<geometry::RingParams> ring;  ///< set for type ring
+  std::optional<geometry::CardParams> card;  ///< set for type card
+  std::filesystem::path mesh_file;           ///< set for type mesh
 };
 
 /// \brief A fixed obstacle.
@@ -39,7 +39,8 @@ struct Obstacle {
 struct ManipulatedObject {
   std::string name;
   ShapeSpec shape;
-  std::filesystem::path grasps_file;  ///< empty when the scene names none; may not exist yet (manipulation::loadGraspSetFor checks)
+  std::filesystem::path
+      grasps_file;  ///< empty when the scene names none; may not exist yet (manipulation::loadGraspSetFor checks)
 };
 
 /// \brief The robot's description files.
@@ -122,8 +123,8 @@ struct Problem {
   /// frames as for start and goal.
   std::vector<geometry::Pose> via;
   std::vector<std::string> via_labels, via_frames;
-  std::optional<RobotFiles> robot;  ///< the problem's own robot; else the scene's (scene::robotFor)
-  std::optional<geometry::Pose> robot_pose;  ///< where the robot stands, if not where the scene says
+  std::optional<RobotFiles> robot;                    ///< the problem's own robot; else the scene's (scene::robotFor)
+  std::optional<geometry::Pose> robot_pose;           ///< where the robot stands, if not where the scene says
   std::optional<RobotPlacementSpec> robot_placement;  ///< set: the planner may choose where it stands
   RobotStart robot_start;
   /// The SRDF group state a free arm waits in, out of the object's way (the paper tucks it).

@@ -11,7 +11,12 @@ std::string compose(const std::filesystem::path& file, int line, const std::stri
 }
 }  // namespace
 
-SceneError::SceneError(const std::filesystem::path& file, int line, const std::string& field, const std::string& message)
-    : std::runtime_error(compose(file, line, field, message)), file_(file), line_(line), field_(field), message_(message) {}
+SceneError::SceneError(const std::filesystem::path& file, int line, const std::string& field,
+                       const std::string& message)
+    : std::runtime_error(compose(file, line, field, message)),
+      file_(file),
+      line_(line),
+      field_(field),
+      message_(message) {}
 
 }  // namespace tangle::scene

@@ -22,7 +22,9 @@ geometry::Pose readPoseFields(const YamlField& f) {
   const auto position = f.at("position");
   const auto xyz = position.vec3();
   for (double x : xyz)
-    if (std::abs(x) > kMaxLength) position.fail("each coordinate must lie within " + std::to_string(static_cast<int>(kMaxLength)) + " m of the origin");
+    if (std::abs(x) > kMaxLength)
+      position.fail("each coordinate must lie within " + std::to_string(static_cast<int>(kMaxLength)) +
+                    " m of the origin");
   std::array<double, 4> wxyz{1, 0, 0, 0};
   if (auto o = f.find("orientation")) wxyz = o->unitQuaternion();
   return geometry::poseFromXyzWxyz(xyz, wxyz);
@@ -88,8 +90,10 @@ ShapeSpec readShape(const YamlField& f) {
     f.allowOnly({"type", "radius", "length"});
     const double r = f.at("radius").length();
     const double l = f.at("length").length();
-    if (t == "cylinder") spec.shape = collision::Cylinder{r, l};
-    else spec.shape = collision::Capsule{r, l};
+    if (t == "cylinder")
+      spec.shape = collision::Cylinder{r, l};
+    else
+      spec.shape = collision::Capsule{r, l};
   } else if (t == "mesh") {
     f.allowOnly({"type", "file", "scale"});
     spec.mesh_file = f.at("file").existingFile();
@@ -99,7 +103,8 @@ ShapeSpec readShape(const YamlField& f) {
       scale = {v[0], v[1], v[2]};
     }
     try {
-      spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::loadMesh(spec.mesh_file, scale))};
+      spec.shape =
+          collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::loadMesh(spec.mesh_file, scale))};
     } catch (const geometry::MeshIOError& e) {
       f.at("file").fail(e.what());
     }
@@ -165,7 +170,8 @@ namespace {
 std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
-  root.allowOnly({"format", "version", "name", "robot", "robot_pose", "obstacles", "object", "reference_frame", "poses", "roadmap"});
+  root.allowOnly({"format", "version", "name", "robot", "robot_pose", "obstacles", "object", "reference_frame", "poses",
+                  "roadmap"});
   checkHeader(root, "tangle-scene", kSceneFormatVersion);
 
   auto scene = std::make_shared<Scene>();
@@ -235,8 +241,7 @@ geometry::Pose readObjectPose(const YamlField& f, const Scene& scene, std::strin
   return scene.referencePose() * readPose(f);
 }
 
-void requireFree(const YamlField& f, ObjectWorld& ow, const geometry::Pose& pose,
-                 const std::string& label) {
+void requireFree(const YamlField& f, ObjectWorld& ow, const geometry::Pose& pose, const std::string& label) {
   ow.world->setPose(ow.object, pose);
   if (auto contact = ow.world->firstContact(ow.object))
     f.fail("object pose '" + label + "' is in collision with '" + ow.world->name(contact->b) + "'");
@@ -246,8 +251,8 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   Problem problem;
   problem.file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(problem.file);
-  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_pose", "robot_placement", "robot_start", "rest_state",
-                  "time_limit"});
+  root.allowOnly({"format", "version", "name", "scene", "start", "goal", "via", "robot", "robot_pose",
+                  "robot_placement", "robot_start", "rest_state", "time_limit"});
   checkHeader(root, "tangle-problem", kProblemFormatVersion);
   problem.name = root.at("name").string();
   problem.scene = scene_override.empty() ? loadScene(root.at("scene").existingFile()) : loadScene(scene_override);
@@ -280,7 +285,8 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
     if (auto f = rp->find("search")) spec.search = f->boolean();
     if (auto f = rp->find("max_shift")) {
       spec.max_shift = f->nonNegative();
-      if (*spec.max_shift > kMaxPlacementShift) f->fail("at most " + std::to_string(static_cast<int>(kMaxPlacementShift)) + " m");
+      if (*spec.max_shift > kMaxPlacementShift)
+        f->fail("at most " + std::to_string(static_cast<int>(kMaxPlacementShift)) + " m");
     }
     if (auto f = rp->find("max_turn")) {
       const double deg = f->nonNegative();
@@ -297,7 +303,8 @@ Problem readProblem(const std::filesystem::path& path, const std::filesystem::pa
   }
   if (auto t = root.find("time_limit")) {
     problem.time_limit = t->positive();
-    if (problem.time_limit > kMaxTimeLimit) t->fail("at most " + std::to_string(static_cast<int>(kMaxTimeLimit)) + " s");
+    if (problem.time_limit > kMaxTimeLimit)
+      t->fail("at most " + std::to_string(static_cast<int>(kMaxTimeLimit)) + " s");
   }
 
   ObjectWorld ow = buildObjectWorld(scene);

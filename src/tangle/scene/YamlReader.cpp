@@ -8,11 +8,16 @@ namespace {
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    default: return "an undefined value";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -64,7 +69,8 @@ void YamlField::allowOnly(std::initializer_list<const char*> keys) const {
   for (const auto& item : node_) {
     if (!item.first.IsScalar()) {
       const YAML::Mark mark = item.first.Mark();
-      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_, "keys must be plain names, not lists or maps");
+      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_,
+                       "keys must be plain names, not lists or maps");
     }
     const std::string key = item.first.as<std::string>();
     bool known = false;
@@ -100,7 +106,8 @@ double YamlField::positive() const {
 
 double YamlField::length() const {
   const double v = positive();
-  if (v > kMaxLength) fail("must be at most " + std::to_string(static_cast<int>(kMaxLength)) + " m, got " + node_.Scalar());
+  if (v > kMaxLength)
+    fail("must be at most " + std::to_string(static_cast<int>(kMaxLength)) + " m, got " + node_.Scalar());
   return v;
 }
 
@@ -145,7 +152,8 @@ std::vector<std::pair<std::string, YamlField>> YamlField::members() const {
   for (const auto& item : node_) {
     if (!item.first.IsScalar()) {
       const YAML::Mark mark = item.first.Mark();
-      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_, "keys must be plain names, not lists or maps");
+      throw SceneError(file_, mark.is_null() ? line() : mark.line + 1, path_,
+                       "keys must be plain names, not lists or maps");
     }
     const std::string key = item.first.as<std::string>();
     items.emplace_back(key, YamlField(item.second, path_.empty() ? key : path_ + "." + key, file_, line()));

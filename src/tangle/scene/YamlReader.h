@@ -43,14 +43,14 @@ class YamlField {
   [[nodiscard]] bool isSequence() const { return node_.IsSequence(); }
 
   [[nodiscard]] std::string string() const;
-  [[nodiscard]] double number() const;        ///< finite
-  [[nodiscard]] double positive() const;      ///< finite and > 0
+  [[nodiscard]] double number() const;    ///< finite
+  [[nodiscard]] double positive() const;  ///< finite and > 0
   /// \brief A size of a thing in a scene [m]: positive and at most kMaxLength (collision
   ///        checks lose all precision on bodies of 1e150 m and call every pose free).
   [[nodiscard]] double length() const;
   /// \brief Three sizes, each as length().
   [[nodiscard]] std::array<double, 3> lengthVec3() const;
-  [[nodiscard]] double nonNegative() const;   ///< finite and >= 0
+  [[nodiscard]] double nonNegative() const;  ///< finite and >= 0
   [[nodiscard]] int integer() const;
   [[nodiscard]] bool boolean() const;
   [[nodiscard]] std::vector<double> numbers(std::size_t count) const;  ///< a sequence of `count` finite numbers

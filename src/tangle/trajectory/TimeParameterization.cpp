@@ -18,7 +18,8 @@ using Eigen::VectorXd;
 struct Quintic {
   const VectorXd &q0, &qd0, &qdd0;
   VectorXd c3, c4, c5;
-  Quintic(const VectorXd& q0_, const VectorXd& qd0_, const VectorXd& qdd0_, const VectorXd& q1, const VectorXd& qd1, const VectorXd& qdd1, double h)
+  Quintic(const VectorXd& q0_, const VectorXd& qd0_, const VectorXd& qdd0_, const VectorXd& q1, const VectorXd& qd1,
+          const VectorXd& qdd1, double h)
       : q0(q0_), qd0(qd0_), qdd0(qdd0_) {
     const VectorXd d = q1 - q0 - qd0 * h - 0.5 * qdd0 * h * h, dv = qd1 - qd0 - qdd0 * h, da = qdd1 - qdd0;
     const double h2 = h * h, h3 = h2 * h;
@@ -35,7 +36,9 @@ struct Quintic {
   }
 };
 
-bool samePose(const geometry::Pose& a, const geometry::Pose& b) { return a.isApprox(b, 1e-12) || (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12; }
+bool samePose(const geometry::Pose& a, const geometry::Pose& b) {
+  return a.isApprox(b, 1e-12) || (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12;
+}
 
 // Slopes at the knots of the shape-preserving piecewise cubic (PCHIP, Fritsch and Carlson)
 // through `q` over the knot parameters `s` (strictly increasing), per dimension: the curve
@@ -58,8 +61,10 @@ std::vector<VectorXd> pchipSlopes(const std::vector<VectorXd>& q, const std::vec
     // The ends: the three-point estimate, kept to the shape of the data.
     auto edge = [](double h0, double h1, double d0, double d1) {
       double e = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-      if (e * d0 <= 0.0) e = 0.0;
-      else if (d0 * d1 < 0.0 && std::abs(e) > 3.0 * std::abs(d0)) e = 3.0 * d0;
+      if (e * d0 <= 0.0)
+        e = 0.0;
+      else if (d0 * d1 < 0.0 && std::abs(e) > 3.0 * std::abs(d0))
+        e = 3.0 * d0;
       return e;
     };
     m[0][j] = n > 2 ? edge(h[0], h[1], d[0], d[1]) : d[0];
@@ -111,7 +116,8 @@ void TimingSettings::check() const {
   scale(velocity_scale, "velocity_scale");
   scale(acceleration_scale, "acceleration_scale");
   scale(limit_margin, "limit_margin");
-  if (!std::isfinite(default_acceleration) || default_acceleration <= 0.0) throw std::invalid_argument("default_acceleration must be a positive number");
+  if (!std::isfinite(default_acceleration) || default_acceleration <= 0.0)
+    throw std::invalid_argument("default_acceleration must be a positive number");
   if (!std::isfinite(max_step) || max_step <= 0.0) throw std::invalid_argument("max_step must be a positive number");
 }
 
@@ -150,7 +156,8 @@ void subdivide(std::vector<plan::Waypoint>& ws, double max_step, std::size_t min
   ws = std::move(out);
 }
 
-bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings) {
+bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits,
+                 const TimingSettings& settings) {
   // Knots: the waypoints with repeated states dropped (they become the same time).
   std::vector<std::size_t> knot;
   for (std::size_t k = 0; k < ws.size(); ++k)
@@ -166,8 +173,10 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
     const auto jj = static_cast<std::size_t>(j);
     bool moves = false;
     for (std::size_t i = 1; i < n && !moves; ++i) moves = ws[knot[i]].q[j] != first[j];
-    if (moves) active.push_back(jj);
-    else if (first[j] < limits.lower[jj] || first[j] > limits.upper[jj]) return false;
+    if (moves)
+      active.push_back(jj);
+    else if (first[j] < limits.lower[jj] || first[j] > limits.upper[jj])
+      return false;
   }
   const auto dims = static_cast<Index>(active.size());
   VectorXd vmax(dims), amax(dims), velocity(dims), acceleration(dims), lower(dims), upper(dims);
@@ -184,7 +193,8 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
   std::vector<double> s(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     for (Index j = 0; j < dims; ++j) q[i][j] = ws[knot[i]].q[static_cast<Index>(active[static_cast<std::size_t>(j)])];
-    if (i > 0) s[i] = s[i - 1] + (ws[knot[i]].q - ws[knot[i - 1]].q).norm();  // all joints: the same sums to the last bit
+    if (i > 0)
+      s[i] = s[i - 1] + (ws[knot[i]].q - ws[knot[i - 1]].q).norm();  // all joints: the same sums to the last bit
   }
   const auto slope = pchipSlopes(q, s);
   // At each knot the curve's slope, and its second derivative on the piece that leaves it (the
@@ -193,7 +203,8 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
     const std::size_t a = leaving ? k : k - 1;
     const double h = s[a + 1] - s[a];
     const VectorXd d = (q[a + 1] - q[a]) / h;
-    return leaving ? VectorXd((6.0 * d - 4.0 * slope[a] - 2.0 * slope[a + 1]) / h) : VectorXd((-6.0 * d + 2.0 * slope[a] + 4.0 * slope[a + 1]) / h);
+    return leaving ? VectorXd((6.0 * d - 4.0 * slope[a] - 2.0 * slope[a + 1]) / h)
+                   : VectorXd((-6.0 * d + 2.0 * slope[a] + 4.0 * slope[a + 1]) / h);
   };
   std::vector<GridPoint> g(n);
   std::vector<VectorXd> arriving(n);
@@ -328,7 +339,8 @@ JointState stateBetween(const plan::Waypoint& a, const plan::Waypoint& b, double
   if (a.qd.size() == 0 || b.qd.size() == 0 || !(h > 0)) {
     // The straight line at constant speed (an untimed move), or no move at all.
     const double r = h > 0 ? t / h : 1.0;
-    return {a.q + r * (b.q - a.q), h > 0 ? VectorXd((b.q - a.q) / h) : VectorXd::Zero(a.q.size()), VectorXd::Zero(a.q.size())};
+    return {a.q + r * (b.q - a.q), h > 0 ? VectorXd((b.q - a.q) / h) : VectorXd::Zero(a.q.size()),
+            VectorXd::Zero(a.q.size())};
   }
   JointState x;
   Quintic(a.q, a.qd, a.qdd, b.q, b.qd, b.qdd, h).at(t, x);
@@ -347,7 +359,8 @@ JointState stateAt(const plan::Plan& plan, double time) {
   return {previous->q, VectorXd::Zero(previous->q.size()), VectorXd::Zero(previous->q.size())};
 }
 
-void stopAtEachWaypoint(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings) {
+void stopAtEachWaypoint(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits,
+                        const TimingSettings& settings) {
   // The rest-to-rest quintic q = a + (b - a) (10 r^3 - 15 r^4 + 6 r^5), r = t / T, peaks at
   // 15/8 |b - a| / T in velocity and 10 / sqrt(3) |b - a| / T^2 in acceleration.
   double t = start_time;
@@ -369,7 +382,8 @@ void stopAtEachWaypoint(std::vector<plan::Waypoint>& ws, double start_time, cons
   }
 }
 
-bool timeSegment(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits, const TimingSettings& settings, bool stop_at_each) {
+bool timeSegment(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits,
+                 const TimingSettings& settings, bool stop_at_each) {
   auto stopping = ws;
   stopAtEachWaypoint(stopping, start_time, limits, settings);
   if (!stop_at_each) {
@@ -386,7 +400,8 @@ bool timeSegment(std::vector<plan::Waypoint>& ws, double start_time, const Joint
   return true;
 }
 
-std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings, const std::set<std::size_t>& exact) {
+std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings,
+                               const std::set<std::size_t>& exact) {
   settings.check();
   std::set<std::size_t> stopped;
   const auto limits = jointLimits(model, settings);

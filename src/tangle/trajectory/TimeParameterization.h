@@ -32,7 +32,8 @@ namespace tangle::trajectory {
 /// \brief How a plan is timed.
 enum class Timing {
   TimeOptimal,  ///< continuous velocities, accelerations within limits (the default)
-  VelocityOnly  ///< each straight step as long as its slowest joint needs at the velocity limit; no accelerations (the timing before)
+  VelocityOnly  ///< each straight step as long as its slowest joint needs at the velocity limit; no accelerations (the
+                ///< timing before)
 };
 /// \brief "time_optimal", "velocity_only".
 const char* toString(Timing timing);
@@ -82,17 +83,19 @@ JointState stateAt(const plan::Plan& plan, double time);
 /// \brief Times one segment's waypoints from rest at `start_time` to rest: time-optimal along
 ///        the spline through them. False (the waypoints unchanged) when it cannot (fewer than
 ///        three distinct waypoints, a curve no timing can follow).
-bool timeOptimal(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits, const TimingSettings& settings);
+bool timeOptimal(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits,
+                 const TimingSettings& settings);
 
 /// \brief Times one segment's waypoints from `start_time`, stopping at each: every straight
 ///        move along the rest-to-rest quintic, as short as the limits allow.
-void stopAtEachWaypoint(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits, const TimingSettings& settings);
+void stopAtEachWaypoint(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits,
+                        const TimingSettings& settings);
 
 /// \brief Times one segment from `start_time` the faster of the two ways: time-optimal along
 ///        the spline through its waypoints (subdivided at TimingSettings::max_step), or
 ///        stopping at each waypoint (always, when `stop_at_each`). True when it stops at each.
-bool timeSegment(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits, const TimingSettings& settings,
-                 bool stop_at_each = false);
+bool timeSegment(std::vector<plan::Waypoint>& waypoints, double start_time, const JointLimits& limits,
+                 const TimingSettings& settings, bool stop_at_each = false);
 
 /// \brief Cuts a segment's straight moves into steps of at most `max_step` where the object
 ///        does not move (its pose the same at both ends), with at least `min_pieces` pieces in
@@ -101,8 +104,8 @@ void subdivide(std::vector<plan::Waypoint>& waypoints, double max_step, std::siz
 
 /// \brief Times a whole plan with `settings`: segments listed in `exact` (by index) stop at
 ///        each waypoint, the others are timed by timeSegment (time-optimal along the spline,
-///        or stopping at each waypoint where that is faster or cannot be done). With Timing::VelocityOnly, plan::retime at
-///        `velocity_scale` and no velocities or accelerations.
+///        or stopping at each waypoint where that is faster or cannot be done). With Timing::VelocityOnly, plan::retime
+///        at `velocity_scale` and no velocities or accelerations.
 /// \returns the segments that stop at each waypoint.
 std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings,
                                const std::set<std::size_t>& exact = {});

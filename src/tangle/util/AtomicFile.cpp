@@ -26,7 +26,8 @@ struct TempFile {
 };
 
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what, int error) {
-  throw std::runtime_error("cannot write " + file.string() + ": " + what + (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
+  throw std::runtime_error("cannot write " + file.string() + ": " + what +
+                           (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ void appendPathList(const char* value, std::vector<std::filesystem::path>& out) 
 }  // namespace
 
 std::filesystem::path dataDirectory() {
-  if (const char* env = std::getenv("TANGLE_DATA_DIR"); env != nullptr && *env != '\0') return std::filesystem::path(env);
+  if (const char* env = std::getenv("TANGLE_DATA_DIR"); env != nullptr && *env != '\0')
+    return std::filesystem::path(env);
   // An installed program (<prefix>/bin/tangle) or module (<prefix>/lib/python3/dist-packages/
   // tangle/_tangle.so: this code's own file) finds <prefix>/share/tangle above it, wherever the
   // prefix was moved to.

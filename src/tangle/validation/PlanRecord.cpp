@@ -21,7 +21,8 @@ class Reader {
   PlanRecord read(const nlohmann::json& j) {
     if (!j.is_object()) fail("", "the plan is not a JSON object");
     if (!j.contains("format") || j.at("format") != "tangle-plan") fail("format", "expected \"tangle-plan\"");
-    if (!j.contains("version") || !j.at("version").is_number_integer() || j.at("version").get<long long>() != 1) fail("version", "expected 1");
+    if (!j.contains("version") || !j.at("version").is_number_integer() || j.at("version").get<long long>() != 1)
+      fail("version", "expected 1");
     PlanRecord r;
     r.problem = text(j, "problem", "problem");
     r.robot = text(j, "robot", "robot");
@@ -34,7 +35,8 @@ class Reader {
     if (j.contains("robot_pose")) r.robot_pose = pose(j.at("robot_pose"), "robot_pose");
     const auto& segs = field(j, "segments", "segments");
     if (!segs.is_array()) fail("segments", "expected a list");
-    for (std::size_t i = 0; i < segs.size(); ++i) r.segments.push_back(segment(segs[i], index("segments", i), r.variables.size()));
+    for (std::size_t i = 0; i < segs.size(); ++i)
+      r.segments.push_back(segment(segs[i], index("segments", i), r.variables.size()));
     if (j.contains("grasps")) {
       const auto& gs = j.at("grasps");
       if (!gs.is_array()) fail("grasps", "expected a list");
@@ -51,7 +53,9 @@ class Reader {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& at, const std::string& why) const { throw scene::SceneError(source_, 0, at, why); }
+  [[noreturn]] void fail(const std::string& at, const std::string& why) const {
+    throw scene::SceneError(source_, 0, at, why);
+  }
 
   static std::string index(const std::string& at, std::size_t i) { return at + "[" + std::to_string(i) + "]"; }
 
@@ -85,7 +89,8 @@ class Reader {
     const Eigen::VectorXd p = numbers(field(j, "position", at + ".position"), 3, at + ".position");
     const Eigen::VectorXd q = numbers(field(j, "orientation", at + ".orientation"), 4, at + ".orientation");
     // The planner writes unit quaternions to 17 digits; one farther off is not its rotation.
-    if (std::abs(q.norm() - 1.0) > 1e-6) fail(at + ".orientation", "not a unit quaternion [w, x, y, z] (norm " + std::to_string(q.norm()) + ")");
+    if (std::abs(q.norm() - 1.0) > 1e-6)
+      fail(at + ".orientation", "not a unit quaternion [w, x, y, z] (norm " + std::to_string(q.norm()) + ")");
     geometry::Pose out = geometry::Pose::Identity();
     out.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
     out.translation() = p;
@@ -95,7 +100,8 @@ class Reader {
   RecordedSegment segment(const nlohmann::json& j, const std::string& at, std::size_t variables) const {
     RecordedSegment s;
     s.kind = text(j, "kind", at + ".kind");
-    if (std::find(std::begin(kKinds), std::end(kKinds), s.kind) == std::end(kKinds)) fail(at + ".kind", "unknown kind '" + s.kind + "'");
+    if (std::find(std::begin(kKinds), std::end(kKinds), s.kind) == std::end(kKinds))
+      fail(at + ".kind", "unknown kind '" + s.kind + "'");
     s.arm = text(j, "arm", at + ".arm");
     const auto& held = field(j, "held_by", at + ".held_by");
     if (!held.is_array()) fail(at + ".held_by", "expected a list");

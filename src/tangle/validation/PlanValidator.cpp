@@ -6,14 +6,13 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <exception>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "tangle/collision/Shape.h"
 #include "tangle/geometry/Support.h"
@@ -47,7 +46,8 @@ GraspFile readGrasps(const std::filesystem::path& file) {
     const auto p = n["position"].as<std::vector<double>>();
     const auto q = n["orientation"].as<std::vector<double>>();
     if (p.size() != 3 || q.size() != 4) throw std::runtime_error("grasp " + n["name"].as<std::string>() + ": bad pose");
-    g.object_T_tool[n["name"].as<std::string>()] = geometry::poseFromXyzWxyz({p[0], p[1], p[2]}, {q[0], q[1], q[2], q[3]});
+    g.object_T_tool[n["name"].as<std::string>()] =
+        geometry::poseFromXyzWxyz({p[0], p[1], p[2]}, {q[0], q[1], q[2], q[3]});
     if (n["finger_closed"]) g.closed[n["name"].as<std::string>()] = n["finger_closed"].as<double>();
   }
   return g;
@@ -85,7 +85,9 @@ class Quintic {
 };
 
 // Two waypoints that give velocities and accelerations, some time apart: the quintic joins them.
-bool timedMove(const RecordedWaypoint& a, const RecordedWaypoint& b) { return a.qd.size() > 0 && b.qd.size() > 0 && b.time > a.time; }
+bool timedMove(const RecordedWaypoint& a, const RecordedWaypoint& b) {
+  return a.qd.size() > 0 && b.qd.size() > 0 && b.time > a.time;
+}
 
 std::string fmt(const char* f, auto... args) {
   char buf[512];
@@ -95,7 +97,8 @@ std::string fmt(const char* f, auto... args) {
 
 class Validator {
  public:
-  Validator(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& s)
+  Validator(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
+            const ValidationSettings& s)
       : plan_(plan),
         problem_(problem),
         model_(model->placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose())),
@@ -125,11 +128,13 @@ class Validator {
   }
 
   bool closeTo(const geometry::Pose& a, const geometry::Pose& b) const {
-    return (a.translation() - b.translation()).norm() <= s_.position_tolerance && geometry::rotationAngle(a, b) <= s_.angle_tolerance;
+    return (a.translation() - b.translation()).norm() <= s_.position_tolerance &&
+           geometry::rotationAngle(a, b) <= s_.angle_tolerance;
   }
 
   std::string offBy(const geometry::Pose& a, const geometry::Pose& b) const {
-    return fmt("%.2f mm, %.2f deg off", 1e3 * (a.translation() - b.translation()).norm(), geometry::rotationAngle(a, b) * 180.0 / M_PI);
+    return fmt("%.2f mm, %.2f deg off", 1e3 * (a.translation() - b.translation()).norm(),
+               geometry::rotationAngle(a, b) * 180.0 / M_PI);
   }
 
   bool checkFormat() {
@@ -137,7 +142,8 @@ class Validator {
     bool ok = plan_.variables.size() == vars.size();
     for (std::size_t i = 0; ok && i < vars.size(); ++i) ok = plan_.variables[i] == vars[i].name;
     if (!ok) add(0, "format", "the plan's variables are not robot " + model_->name() + "'s");
-    if (plan_.problem != problem_.name) add(0, "format", "the plan is for problem '" + plan_.problem + "', not '" + problem_.name + "'");
+    if (plan_.problem != problem_.name)
+      add(0, "format", "the plan is for problem '" + plan_.problem + "', not '" + problem_.name + "'");
     if (plan_.waypointCount() == 0) add(0, "format", "the plan has no waypoints");
     try {
       grasps_ = readGrasps(problem_.scene->object.grasps_file);
@@ -145,16 +151,19 @@ class Validator {
       add(0, "format", "cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " + e.what());
     }
     for (const auto& g : plan_.grasps) {
-      if (grasps_.object_T_tool.contains(g.name)) add(0, "format", "the plan redefines grasp '" + g.name + "' of the grasp file");
+      if (grasps_.object_T_tool.contains(g.name))
+        add(0, "format", "the plan redefines grasp '" + g.name + "' of the grasp file");
       grasps_.object_T_tool[g.name] = g.object_T_tool;
       grasps_.closed[g.name] = g.finger_closed;
     }
     for (const auto& seg : plan_.segments) {
       const double t = seg.waypoints.front().time;
-      if (!seg.arm.empty() && !arms_.contains(seg.arm)) add(t, "format", "segment moves an unknown arm '" + seg.arm + "'");
+      if (!seg.arm.empty() && !arms_.contains(seg.arm))
+        add(t, "format", "segment moves an unknown arm '" + seg.arm + "'");
       for (const auto& h : seg.held_by) {
         if (!arms_.contains(h.arm)) add(t, "format", "held by an unknown arm '" + h.arm + "'");
-        if (!grasps_.object_T_tool.contains(h.grasp)) add(t, "format", "held with a grasp the grasp file does not have: '" + h.grasp + "'");
+        if (!grasps_.object_T_tool.contains(h.grasp))
+          add(t, "format", "held with a grasp the grasp file does not have: '" + h.grasp + "'");
       }
     }
     return report_.valid();
@@ -168,8 +177,10 @@ class Validator {
       const geometry::Pose move = problem_.robotPose().inverse(Eigen::Isometry) * *plan_.robot_pose;
       const double tilt = std::acos(std::clamp(move.linear()(2, 2), -1.0, 1.0));
       if (std::abs(move.translation().z()) > 1e-6 || tilt > 1e-6)
-        add(0, "robot_pose", fmt("the robot stands %.1f mm above and %.3f deg tilted from the floor the problem puts it on: it may move and turn only in that plane",
-                                 1e3 * move.translation().z(), tilt * 180.0 / M_PI));
+        add(0, "robot_pose",
+            fmt("the robot stands %.1f mm above and %.3f deg tilted from the floor the problem puts it on: it may move "
+                "and turn only in that plane",
+                1e3 * move.translation().z(), tilt * 180.0 / M_PI));
     }
     std::vector<bool> planned(model_->variables().size(), false);
     for (const auto& [name, arm] : arms_) {
@@ -184,7 +195,8 @@ class Validator {
       for (const auto& seg : plan_.segments)
         for (const auto& w : seg.waypoints)
           if (std::abs(w.q[v] - first[v]) > 1e-9) {
-            add(w.time, "start", "joint '" + model_->variables()[i].name + "', which no arm or gripper moves, changes during the plan");
+            add(w.time, "start",
+                "joint '" + model_->variables()[i].name + "', which no arm or gripper moves, changes during the plan");
             return;
           }
     }
@@ -197,10 +209,15 @@ class Validator {
     start = model_->withValues(problem_.robot_start.joints, start);
     checkPlacement(start);
     const double off = (first.q - start).cwiseAbs().maxCoeff();
-    if (off > 1e-6) add(first.time, "start", fmt("the robot does not start where the problem says (%.4f rad off)", off));
-    if (!closeTo(first.object, problem_.start)) add(first.time, "start", "the object does not start at the problem's start (" + offBy(first.object, problem_.start) + ")");
+    if (off > 1e-6)
+      add(first.time, "start", fmt("the robot does not start where the problem says (%.4f rad off)", off));
+    if (!closeTo(first.object, problem_.start))
+      add(first.time, "start",
+          "the object does not start at the problem's start (" + offBy(first.object, problem_.start) + ")");
     const auto& last = plan_.segments.back().waypoints.back();
-    if (!closeTo(last.object, problem_.goal)) add(last.time, "goal", "the object does not end at the problem's goal (" + offBy(last.object, problem_.goal) + ")");
+    if (!closeTo(last.object, problem_.goal))
+      add(last.time, "goal",
+          "the object does not end at the problem's goal (" + offBy(last.object, problem_.goal) + ")");
     if (!plan_.segments.back().held_by.empty()) add(last.time, "goal", "the object is still held at the end");
     // The via poses, in order: each one at some waypoint after the one before.
     std::vector<const RecordedWaypoint*> all;
@@ -214,8 +231,9 @@ class Validator {
         ++at;
       }
       if (at == all.size()) {
-        add(last.time, "via", fmt("the object never passes via pose %zu ('%s') after the ones before it (nearest %.1f mm away)", v + 1,
-                                  v < problem_.via_labels.size() ? problem_.via_labels[v].c_str() : "inline", nearest_mm));
+        add(last.time, "via",
+            fmt("the object never passes via pose %zu ('%s') after the ones before it (nearest %.1f mm away)", v + 1,
+                v < problem_.via_labels.size() ? problem_.via_labels[v].c_str() : "inline", nearest_mm));
         break;
       }
     }
@@ -233,13 +251,15 @@ class Validator {
   const std::vector<geometry::Pose>& linksAt(const Eigen::VectorXd& q) {
     kinematics_.linkPoses(q, model_->rootPose(), all_links_, every_link_pose_);
     link_poses_.resize(link_order_.size());
-    for (std::size_t l = 0; l < link_order_.size(); ++l) link_poses_[l] = every_link_pose_[static_cast<std::size_t>(link_order_[l])];
+    for (std::size_t l = 0; l < link_order_.size(); ++l)
+      link_poses_[l] = every_link_pose_[static_cast<std::size_t>(link_order_[l])];
     collision_.setLinkPoses(every_link_pose_);
     return link_poses_;
   }
 
   geometry::Pose heldPose(const std::vector<geometry::Pose>& links, const RecordedHold& h) const {
-    return links[static_cast<std::size_t>(model_->group(h.arm).tip)] * grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
+    return links[static_cast<std::size_t>(model_->group(h.arm).tip)] *
+           grasps_.object_T_tool.at(h.grasp).inverse(Eigen::Isometry);
   }
   geometry::Pose heldPose(const Eigen::VectorXd& q, const RecordedHold& h) { return heldPose(linksAt(q), h); }
 
@@ -264,12 +284,15 @@ class Validator {
               rest_reason_ = restsStably(w.object);
             }
             if (!rest_reason_.empty())
-              add(w.time, "drop", fmt("the object is left alone between start and goal where nothing holds it up (segment %zu, %s): %s", i,
-                                      seg.kind.c_str(), rest_reason_.c_str()));
+              add(w.time, "drop",
+                  fmt("the object is left alone between start and goal where nothing holds it up (segment %zu, %s): %s",
+                      i, seg.kind.c_str(), rest_reason_.c_str()));
           } else {
             const geometry::Pose& rest = i < first ? problem_.start : problem_.goal;
             if (!closeTo(w.object, rest))
-              add(w.time, "drop", fmt("the unheld object is away from the %s (%s)", i < first ? "start" : "goal", offBy(w.object, rest).c_str()));
+              add(w.time, "drop",
+                  fmt("the unheld object is away from the %s (%s)", i < first ? "start" : "goal",
+                      offBy(w.object, rest).c_str()));
           }
           continue;
         }
@@ -277,10 +300,14 @@ class Validator {
           const double finger = w.q[arms_.at(h.arm).finger];
           const double closed = grasps_.closedFor(h.grasp);
           if (finger > closed + s_.finger_tolerance)
-            add(w.time, "open_gripper", fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger, closed));
+            add(w.time, "open_gripper",
+                fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger,
+                    closed));
           const geometry::Pose held = heldPose(w.q, h);
           if (!closeTo(held, w.object))
-            add(w.time, "grasp", h.arm + " with grasp " + h.grasp + " does not hold the object where the plan puts it (" + offBy(held, w.object) + ")");
+            add(w.time, "grasp",
+                h.arm + " with grasp " + h.grasp + " does not hold the object where the plan puts it (" +
+                    offBy(held, w.object) + ")");
           checkSqueeze(h, w);
         }
       }
@@ -302,7 +329,8 @@ class Validator {
       if (box == nullptr) continue;
       const auto face = geometry::topFace(o.name, box->size, o.pose);
       if (!face) continue;
-      const auto r = geometry::restingOn(*object_mesh_, object_com_, pose, *face, s_.rest_gap, s_.contact_tolerance, s_.rest_margin);
+      const auto r = geometry::restingOn(*object_mesh_, object_com_, pose, *face, s_.rest_gap, s_.contact_tolerance,
+                                         s_.rest_margin);
       if (r.stable) return {};
       if (std::abs(r.gap) < nearest) {
         nearest = std::abs(r.gap);
@@ -340,26 +368,37 @@ class Validator {
     const auto& fingers = fingersOf(h, q);
     const geometry::Pose tool = linksAt(q)[static_cast<std::size_t>(model_->group(h.arm).tip)];
     collision_.setObjectPose(object);
-    struct Touch { std::string link; Eigen::Vector3d centre; const Finger* finger; };
+    struct Touch {
+      std::string link;
+      Eigen::Vector3d centre;
+      const Finger* finger;
+    };
     std::vector<Touch> touching;
     double nearest = std::numeric_limits<double>::infinity();
     for (const auto& name : arms_.at(h.arm).gripper_links) {
       const auto f = std::find_if(fingers.begin(), fingers.end(), [&](const Finger& x) { return x.link == name; });
       const double d = collision_.distanceToObject(name);
       if (f != fingers.end()) nearest = std::min(nearest, d);
-      if (d <= s_.contact_tolerance) touching.push_back({name, *collision_.bodyCentre(name), f != fingers.end() ? &*f : nullptr});
+      if (d <= s_.contact_tolerance)
+        touching.push_back({name, *collision_.bodyCentre(name), f != fingers.end() ? &*f : nullptr});
     }
-    const auto fingers_touching = static_cast<std::size_t>(std::count_if(touching.begin(), touching.end(), [](const Touch& t) { return t.finger != nullptr; }));
+    const auto fingers_touching = static_cast<std::size_t>(
+        std::count_if(touching.begin(), touching.end(), [](const Touch& t) { return t.finger != nullptr; }));
     if (touching.size() < 2 || fingers_touching < 1)
-      return fmt("%s with grasp %s holds nothing: %zu links of its hand touch the object, %zu of them moved by its finger "
-                 "(two are needed, one a finger; the nearest finger is %.1f mm off)", h.arm.c_str(), h.grasp.c_str(), touching.size(),
-                 fingers_touching, nearest * 1e3);
-    auto ahead = [&](const Touch& from, const Touch& to) { return (to.centre - from.centre).dot(tool.linear() * from.finger->closing) > 0.0; };
+      return fmt(
+          "%s with grasp %s holds nothing: %zu links of its hand touch the object, %zu of them moved by its finger "
+          "(two are needed, one a finger; the nearest finger is %.1f mm off)",
+          h.arm.c_str(), h.grasp.c_str(), touching.size(), fingers_touching, nearest * 1e3);
+    auto ahead = [&](const Touch& from, const Touch& to) {
+      return (to.centre - from.centre).dot(tool.linear() * from.finger->closing) > 0.0;
+    };
     for (const auto& f : touching)
       for (const auto& g : touching)
         if (&f != &g && f.finger != nullptr && ahead(f, g) && (g.finger == nullptr || ahead(g, f))) return {};
-    return fmt("%s with grasp %s does not hold the object between its fingers: the links touching it (%s ...) do not face each other across it",
-               h.arm.c_str(), h.grasp.c_str(), touching.front().link.c_str());
+    return fmt(
+        "%s with grasp %s does not hold the object between its fingers: the links touching it (%s ...) do not face "
+        "each other across it",
+        h.arm.c_str(), h.grasp.c_str(), touching.front().link.c_str());
   }
 
   // How deep the object reaches into the holder's hand where it holds it: checked wherever the
@@ -371,12 +410,14 @@ class Validator {
     last = std::pair{h.grasp, finger};
     const auto [depth, link] = deepest(h, w.q, w.object);
     if (depth > s_.max_squeeze)
-      add(w.time, "squeeze", fmt("%s with grasp %s: the object reaches %.2f mm into %s (at most %.2f mm)", h.arm.c_str(), h.grasp.c_str(),
-                                 depth * 1e3, link.c_str(), s_.max_squeeze * 1e3));
+      add(w.time, "squeeze",
+          fmt("%s with grasp %s: the object reaches %.2f mm into %s (at most %.2f mm)", h.arm.c_str(), h.grasp.c_str(),
+              depth * 1e3, link.c_str(), s_.max_squeeze * 1e3));
   }
 
   // The deepest the object at `object` reaches into a link of the holder's hand, and the link.
-  std::pair<double, std::string> deepest(const RecordedHold& h, const Eigen::VectorXd& q, const geometry::Pose& object) {
+  std::pair<double, std::string> deepest(const RecordedHold& h, const Eigen::VectorXd& q,
+                                         const geometry::Pose& object) {
     linksAt(q);
     collision_.setObjectPose(object);
     std::pair<double, std::string> worst{0.0, ""};
@@ -393,7 +434,8 @@ class Validator {
     try {
       grasps_ = readGrasps(problem_.scene->object.grasps_file);
     } catch (const std::exception& e) {
-      throw std::runtime_error("cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " + e.what());
+      throw std::runtime_error("cannot read the grasp file " + problem_.scene->object.grasps_file.string() + ": " +
+                               e.what());
     }
     for (const auto& g : plan_.grasps) {
       grasps_.object_T_tool[g.name] = g.object_T_tool;
@@ -404,13 +446,15 @@ class Validator {
         Eigen::VectorXd q = model_->neutral();
         q[arm.finger] = grasps_.closedFor(grasp);
         const RecordedHold h{arm_name, grasp};
-        const geometry::Pose object = linksAt(q)[static_cast<std::size_t>(model_->group(arm_name).tip)] * object_T_tool.inverse(Eigen::Isometry);
+        const geometry::Pose object =
+            linksAt(q)[static_cast<std::size_t>(model_->group(arm_name).tip)] * object_T_tool.inverse(Eigen::Isometry);
         GraspFit fit{grasp, arm_name, {}, 0.0};
         fit.fault = gripFault(h, q, object);
         const auto [depth, link] = deepest(h, q, object);
         fit.squeeze = depth;
         if (fit.fault.empty() && fit.squeeze > s_.max_squeeze)
-          fit.fault = fmt("the object reaches %.2f mm into %s (at most %.2f mm)", fit.squeeze * 1e3, link.c_str(), s_.max_squeeze * 1e3);
+          fit.fault = fmt("the object reaches %.2f mm into %s (at most %.2f mm)", fit.squeeze * 1e3, link.c_str(),
+                          s_.max_squeeze * 1e3);
         out.push_back(fit);
       }
     return out;
@@ -457,7 +501,8 @@ class Validator {
           const double x = w.q[static_cast<Eigen::Index>(v)];
           const auto& l = kinematics_.limits(v);
           if (!std::isfinite(x) || x < l.lower - 1e-6 || x > l.upper + 1e-6)
-            add(w.time, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f]", vars[v].name.c_str(), x, l.lower, l.upper));
+            add(w.time, "joint_limits",
+                fmt("%s at %.4f is outside [%.4f, %.4f]", vars[v].name.c_str(), x, l.lower, l.upper));
         }
         if (previous != nullptr) {
           const double dt = w.time - previous->time;
@@ -468,13 +513,15 @@ class Validator {
             const double limit = kinematics_.limits(v).velocity > 0 ? kinematics_.limits(v).velocity : 1.0;
             if (dq > 1e-9 && dt > 0) report_.max_velocity_ratio = std::max(report_.max_velocity_ratio, dq / dt / limit);
             if (dq > 1e-9 && (dt <= 0 || dq / dt > limit * s_.speed_tolerance)) {
-              add(w.time, "teleport", fmt("%s moves %.4f in %.4f s (limit %.3f/s)", vars[v].name.c_str(), dq, dt, limit));
+              add(w.time, "teleport",
+                  fmt("%s moves %.4f in %.4f s (limit %.3f/s)", vars[v].name.c_str(), dq, dt, limit));
               break;
             }
           }
           if (seg.kind == "transfer" && k > 0) {
             const double jump = (w.q - previous->q).cwiseAbs().maxCoeff();
-            if (jump > s_.max_joint_jump) add(w.time, "jump", fmt("a joint jumps %.3f rad while following (limit %.3f)", jump, s_.max_joint_jump));
+            if (jump > s_.max_joint_jump)
+              add(w.time, "jump", fmt("a joint jumps %.3f rad while following (limit %.3f)", jump, s_.max_joint_jump));
           }
           if (!closeTo(w.object, previous->object) && (k == 0 || seg.held_by.empty()))
             add(w.time, "teleport", "the object jumps " + offBy(w.object, previous->object));
@@ -483,8 +530,9 @@ class Validator {
           if (k == 0) {
             const double seam = (w.q - previous->q).cwiseAbs().maxCoeff();
             if (!(seam <= s_.seam_tolerance))
-              add(w.time, "seam", fmt("segment %zu (%s) does not start where segment %zu ended: a joint differs by %.4f rad", i,
-                                      seg.kind.c_str(), i - 1, seam));
+              add(w.time, "seam",
+                  fmt("segment %zu (%s) does not start where segment %zu ended: a joint differs by %.4f rad", i,
+                      seg.kind.c_str(), i - 1, seam));
           }
         }
         previous = &w;
@@ -505,12 +553,15 @@ class Validator {
       for (std::size_t v = 0; v < vars.size(); ++v) {
         const auto e = static_cast<Eigen::Index>(v);
         const auto& l = kinematics_.limits(v);
-        const double vlim = l.velocity > 0 ? l.velocity : 1.0, alim = l.acceleration > 0 ? l.acceleration : s_.default_acceleration;
+        const double vlim = l.velocity > 0 ? l.velocity : 1.0,
+                     alim = l.acceleration > 0 ? l.acceleration : s_.default_acceleration;
         const double rv = std::abs(qd[e]) / vlim, ra = std::abs(qdd[e]) / alim;
         report_.max_velocity_ratio = std::max(report_.max_velocity_ratio, rv);
         report_.max_acceleration_ratio = std::max(report_.max_acceleration_ratio, ra);
         if (!position_reported && (q[e] < l.lower - 1e-6 || q[e] > l.upper + 1e-6)) {
-          add(a.time + t, "joint_limits", fmt("%s at %.4f is outside [%.4f, %.4f] between waypoints", vars[v].name.c_str(), q[e], l.lower, l.upper));
+          add(a.time + t, "joint_limits",
+              fmt("%s at %.4f is outside [%.4f, %.4f] between waypoints", vars[v].name.c_str(), q[e], l.lower,
+                  l.upper));
           position_reported = true;
         }
         if (!velocity_reported && !(rv <= 1.0 + 1e-9)) {
@@ -518,7 +569,8 @@ class Validator {
           velocity_reported = true;
         }
         if (!acceleration_reported && !(ra <= 1.0 + 1e-9)) {
-          add(a.time + t, "acceleration", fmt("%s accelerates at %.4f/s^2 (limit %.4f/s^2)", vars[v].name.c_str(), qdd[e], alim));
+          add(a.time + t, "acceleration",
+              fmt("%s accelerates at %.4f/s^2 (limit %.4f/s^2)", vars[v].name.c_str(), qdd[e], alim));
           acceleration_reported = true;
         }
       }
@@ -535,7 +587,11 @@ class Validator {
     std::size_t waypoints = 0;
     for (const auto& seg : plan_.segments) waypoints += seg.waypoints.size();
     // A short plan is one piece; a long one about eight a thread, of equal numbers of waypoints.
-    const std::size_t threads = waypoints < 400 ? 1 : std::min(segments, s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
+    const std::size_t threads =
+        waypoints < 400
+            ? 1
+            : std::min(segments,
+                       s_.threads > 0 ? s_.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
     const std::size_t wanted = threads == 1 ? 1 : std::min(segments, 8 * threads);
     std::vector<std::size_t> cuts{0};
     for (std::size_t i = 0, count = 0; i < segments; ++i) {
@@ -595,9 +651,11 @@ class Validator {
       const auto& seg = plan_.segments[i];
       // Who may touch the object: the holders, and the gripper closing on it or opening from it.
       std::vector<std::string> allowed;
-      for (const auto& h : seg.held_by) allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
+      for (const auto& h : seg.held_by)
+        allowed.insert(allowed.end(), arms_.at(h.arm).gripper_links.begin(), arms_.at(h.arm).gripper_links.end());
       const bool fingers = seg.kind == "grasp" || seg.kind == "release";
-      if (fingers && arms_.contains(seg.arm)) allowed.insert(allowed.end(), arms_.at(seg.arm).gripper_links.begin(), arms_.at(seg.arm).gripper_links.end());
+      if (fingers && arms_.contains(seg.arm))
+        allowed.insert(allowed.end(), arms_.at(seg.arm).gripper_links.begin(), arms_.at(seg.arm).gripper_links.end());
       for (std::size_t k = 0; k < seg.waypoints.size(); ++k) {
         const auto& b = seg.waypoints[k];
         // The first waypoint is reached from the segment before: replayed like any move, so
@@ -606,20 +664,24 @@ class Validator {
         // A timed move follows its quintic, an untimed one the straight line.
         std::optional<Quintic> curve;
         if (timedMove(a, b)) curve.emplace(a, b);
-        auto at = [&](double u) -> Eigen::VectorXd { return curve ? curve->position(u * curve->duration()) : Eigen::VectorXd(a.q + u * (b.q - a.q)); };
-        double travel = 0.0;  // a bound on any robot point's travel: 1.2 m of lever per radian
+        auto at = [&](double u) -> Eigen::VectorXd {
+          return curve ? curve->position(u * curve->duration()) : Eigen::VectorXd(a.q + u * (b.q - a.q));
+        };
+        double travel = 0.0;                // a bound on any robot point's travel: 1.2 m of lever per radian
         const int pieces = curve ? 16 : 1;  // a curve's length from its chords
         for (int p = 0; p < pieces; ++p) {
           const Eigen::VectorXd q0 = at(static_cast<double>(p) / pieces), q1 = at(static_cast<double>(p + 1) / pieces);
           for (std::size_t v = 0; v < vars.size(); ++v) {
             const auto& l = kinematics.limits(v);
-            travel += std::abs(q1[static_cast<Eigen::Index>(v)] - q0[static_cast<Eigen::Index>(v)]) * (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
+            travel += std::abs(q1[static_cast<Eigen::Index>(v)] - q0[static_cast<Eigen::Index>(v)]) *
+                      (l.continuous || l.lower < -1e-9 || l.upper > 0.1 ? 1.2 : 1.0);
           }
         }
         const double stepped = std::ceil(travel / s_.resolution);
         if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
-          found.push_back({b.time, "format", fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)", travel,
-                                                  s_.resolution, s_.max_states_per_move)});
+          found.push_back({b.time, "format",
+                           fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)",
+                               travel, s_.resolution, s_.max_states_per_move)});
           continue;
         }
         const bool first = k == 0 && before == nullptr;
@@ -629,13 +691,15 @@ class Validator {
           const Eigen::VectorXd q = at(u);
           const double t = a.time + u * (b.time - a.time);
           kinematics.linkPoses(q, model_->rootPose(), all_links_, scratch);
-          for (std::size_t l = 0; l < link_order_.size(); ++l) links[l] = scratch[static_cast<std::size_t>(link_order_[l])];
+          for (std::size_t l = 0; l < link_order_.size(); ++l)
+            links[l] = scratch[static_cast<std::size_t>(link_order_[l])];
           collision.setLinkPoses(scratch);
           // The object rides with the carrier's tool frame; where it rests, at its recorded pose.
           collision.setObjectPose(seg.held_by.empty() ? a.object : heldPose(links, seg.held_by.front()));
           collision.setObjectTouchable(allowed);
           ++states;
-          if (const auto c = collision.firstContact()) found.push_back({t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")"});
+          if (const auto c = collision.firstContact())
+            found.push_back({t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")"});
         }
       }
       before = &seg.waypoints.back();
@@ -649,13 +713,14 @@ class Validator {
   const ValidationSettings& s_;
   UrdfKinematics kinematics_;
   ReplayCollision collision_;
-  std::vector<int> link_order_;                // per model link: its index in kinematics_
-  std::vector<int> all_links_;                 // every link of kinematics_, in its order
+  std::vector<int> link_order_;                               // per model link: its index in kinematics_
+  std::vector<int> all_links_;                                // every link of kinematics_, in its order
   std::vector<geometry::Pose> every_link_pose_, link_poses_;  // scratch of linksAt(): by kinematics_ and by model order
   std::map<std::string, robot::GripperArm> arms_;
   GraspFile grasps_;
   std::map<std::string, std::vector<Finger>> fingers_;  // per arm
-  std::map<std::string, std::optional<std::pair<std::string, double>>> squeeze_checked_;  // per arm: grasp and finger value
+  std::map<std::string, std::optional<std::pair<std::string, double>>>
+      squeeze_checked_;  // per arm: grasp and finger value
   std::map<std::string, std::size_t> per_kind_;
   ValidationReport report_;
   std::shared_ptr<const geometry::TriangleMesh> object_mesh_;  // the object's surface, when a put-down is checked
@@ -666,13 +731,13 @@ class Validator {
 
 }  // namespace
 
-ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                              const ValidationSettings& settings) {
+ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem,
+                              std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& settings) {
   return Validator(plan, problem, std::move(model), settings).run();
 }
 
-ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                              const ValidationSettings& settings) {
+ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem,
+                              std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& settings) {
   // What the plan file would hold, read the validator's way.
   PlanRecord record;
   try {

@@ -23,12 +23,12 @@ namespace tangle::validation {
 
 /// \brief Tolerances and resolution of the validator.
 struct ValidationSettings {
-  double resolution = 0.003;        ///< largest travel of any robot point between checked states [m]
-  double max_joint_jump = 0.1;      ///< transfers: largest joint change between waypoints [rad]
-  double speed_tolerance = 1.05;    ///< joint speeds may reach this multiple of their limits
-  double position_tolerance = 5e-4; ///< object pose against the grasp, start, goal [m]
-  double angle_tolerance = 5e-3;    ///< [rad]
-  double finger_tolerance = 1e-3;   ///< a holding gripper is at most this far from closed [m]
+  double resolution = 0.003;         ///< largest travel of any robot point between checked states [m]
+  double max_joint_jump = 0.1;       ///< transfers: largest joint change between waypoints [rad]
+  double speed_tolerance = 1.05;     ///< joint speeds may reach this multiple of their limits
+  double position_tolerance = 5e-4;  ///< object pose against the grasp, start, goal [m]
+  double angle_tolerance = 5e-3;     ///< [rad]
+  double finger_tolerance = 1e-3;    ///< a holding gripper is at most this far from closed [m]
   /// Where a hold begins, at least two of the hand's finger links (those its finger variable
   /// moves) are this near the object or touching it [m]: a grasp holds something.
   double contact_tolerance = 1e-3;
@@ -40,7 +40,7 @@ struct ValidationSettings {
   /// The validator meshes rings and holed plates itself, its facets within this of the true
   /// surface [m]: penetrations shallower than that may pass.
   double mesh_tolerance = 2e-5;
-  double seam_tolerance = 1e-6;     ///< a segment starts this close to where the one before ended [rad or m]
+  double seam_tolerance = 1e-6;  ///< a segment starts this close to where the one before ended [rad or m]
   /// Put down between start and goal, the object rests on the upward face of a box obstacle:
   /// its lowest point at most this far over it [m] (and at most contact_tolerance into it)...
   double rest_gap = 1.5e-3;
@@ -48,7 +48,7 @@ struct ValidationSettings {
   /// the face (within contact_tolerance of its lowest) [m].
   double rest_margin = 2e-3;
   std::size_t max_states_per_move = 1000000;  ///< a move needing more states at `resolution` is refused as malformed
-  std::size_t max_reports_per_kind = 10;  ///< further violations of a kind are only counted
+  std::size_t max_reports_per_kind = 10;      ///< further violations of a kind are only counted
   /// The acceleration limit of a joint the robot's joint limits file gives none (MoveIt's default).
   double default_acceleration = 1.0;
   /// Between timed waypoints (velocities and accelerations given) the executed quintics are
@@ -62,7 +62,8 @@ struct ValidationSettings {
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, jump, grasp, no_contact, squeeze, open_gripper, drop, start, goal, via, robot_pose, format
+  std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, jump, grasp, no_contact,
+                      ///< squeeze, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
 };
 
@@ -81,24 +82,25 @@ struct ValidationReport {
 
 /// \brief Checks `plan`, as the validator read it from its file (loadPlanRecord), against
 ///        `problem` (its scene, start and goal, the grasp file its scene names) and `model`.
-ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                              const ValidationSettings& settings = {});
+ValidationReport validatePlan(const PlanRecord& plan, const scene::Problem& problem,
+                              std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& settings = {});
 
 /// \brief Checks a plan in memory as its file would be checked: written as JSON and read again
 ///        by the validator's own reader; what that reader refuses (a NaN) is a `format` violation.
-ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                              const ValidationSettings& settings = {});
+ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& problem,
+                              std::shared_ptr<const robot::RobotModel> model, const ValidationSettings& settings = {});
 
 /// \brief How one grasp holds the object, measured as the validator measures a hold.
 struct GraspFit {
   std::string grasp, arm;
-  std::string fault;    ///< empty when the hand holds the object between its fingers within max_squeeze
-  double squeeze = 0.0; ///< how deep the object reaches into the hand [m]
+  std::string fault;     ///< empty when the hand holds the object between its fingers within max_squeeze
+  double squeeze = 0.0;  ///< how deep the object reaches into the hand [m]
 };
 
 /// \brief Every grasp of the problem's grasp file and `extra`, with every gripping arm: the
 ///        hand closed on the object as the grasp says.
 std::vector<GraspFit> measureGrasps(const scene::Problem& problem, std::shared_ptr<const robot::RobotModel> model,
-                                    const std::vector<plan::PlanGrasp>& extra = {}, const ValidationSettings& settings = {});
+                                    const std::vector<plan::PlanGrasp>& extra = {},
+                                    const ValidationSettings& settings = {});
 
 }  // namespace tangle::validation

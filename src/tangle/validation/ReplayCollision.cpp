@@ -45,7 +45,9 @@ double depthInside(const collision::Shape& shape, const Eigen::Vector3d& p) {
     const Eigen::Vector3d& p;
     double operator()(const collision::Box& b) const { return (0.5 * b.size - p.cwiseAbs()).minCoeff(); }
     double operator()(const collision::Sphere& s) const { return s.radius - p.norm(); }
-    double operator()(const collision::Cylinder& c) const { return std::min(c.radius - p.head<2>().norm(), 0.5 * c.length - std::abs(p.z())); }
+    double operator()(const collision::Cylinder& c) const {
+      return std::min(c.radius - p.head<2>().norm(), 0.5 * c.length - std::abs(p.z()));
+    }
     double operator()(const collision::Capsule& c) const {
       const double z = std::clamp(p.z(), -0.5 * c.length, 0.5 * c.length);
       return c.radius - (p - Eigen::Vector3d(0, 0, z)).norm();
@@ -60,7 +62,8 @@ double depthInside(const collision::Shape& shape, const Eigen::Vector3d& p) {
     }
     double operator()(const collision::HoledPlate& h) const {
       const auto& c = h.params;
-      double d = std::min({0.5 * c.width - std::abs(p.x()), 0.5 * c.height - std::abs(p.y()), 0.5 * c.thickness - std::abs(p.z())});
+      double d = std::min(
+          {0.5 * c.width - std::abs(p.x()), 0.5 * c.height - std::abs(p.y()), 0.5 * c.thickness - std::abs(p.z())});
       for (const auto& hole : c.holes) d = std::min(d, (p.head<2>() - hole.center).norm() - hole.radius);
       return d;
     }
@@ -98,12 +101,14 @@ std::vector<Eigen::Vector3d> surfaceSamples(const collision::Shape& shape, doubl
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j < 2 * n; ++j) {
         const double polar = M_PI * i / n, azimuth = M_PI * j / n;
-        out.push_back(c->radius * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar)));
+        out.push_back(c->radius * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
+                                                  std::sin(polar) * std::sin(azimuth), std::cos(polar)));
       }
   } else if (std::holds_alternative<collision::Cylinder>(shape) || std::holds_alternative<collision::Capsule>(shape)) {
     const bool capsule = std::holds_alternative<collision::Capsule>(shape);
     const double r = capsule ? std::get<collision::Capsule>(shape).radius : std::get<collision::Cylinder>(shape).radius;
-    const double half = 0.5 * (capsule ? std::get<collision::Capsule>(shape).length : std::get<collision::Cylinder>(shape).length);
+    const double half =
+        0.5 * (capsule ? std::get<collision::Capsule>(shape).length : std::get<collision::Cylinder>(shape).length);
     const int around = steps(kTwoPi * r), along = steps(2 * half), radial = steps(r);
     for (int j = 0; j < around; ++j) {
       const Eigen::Vector2d dir(std::cos(kTwoPi * j / around), std::sin(kTwoPi * j / around));
@@ -159,7 +164,8 @@ std::shared_ptr<fcl::CollisionGeometryd> bvhOf(const geometry::TriangleMesh& mes
 
 geometry::Pose poseOf(const urdf::Pose& p) {
   geometry::Pose pose = geometry::Pose::Identity();
-  pose.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  pose.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   pose.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   return pose;
 }
@@ -240,7 +246,9 @@ geometry::TriangleMesh replayPlateMesh(const geometry::CardParams& card, double 
   // hole's edges are straight, so the material between the holes is bounded by lines.
   for (std::size_t s = 0; s + 1 < xs.size(); ++s) {
     const double x0 = xs[s], x1 = xs[s + 1], xm = 0.5 * (x0 + x1);
-    struct Cut { double lo0, hi0, lo1, hi1, mid; };
+    struct Cut {
+      double lo0, hi0, lo1, hi1, mid;
+    };
     std::vector<Cut> cuts;
     for (const auto& poly : holes) {
       const auto [mlo, mhi] = spanAt(poly, xm);
@@ -280,13 +288,13 @@ geometry::TriangleMesh replayPlateMesh(const geometry::CardParams& card, double 
 
 struct ReplayCollision::Impl {
   struct Body {
-    std::string name;     // the link's, the obstacle's or the object's
+    std::string name;  // the link's, the obstacle's or the object's
     collision::Shape shape;
     std::shared_ptr<const geometry::TriangleMesh> mesh;  // mesh-backed bodies
     std::unique_ptr<fcl::CollisionObjectd> object;
     geometry::Pose origin = geometry::Pose::Identity();  // links: the element in the link's frame
     geometry::Pose pose = geometry::Pose::Identity();
-    int link = -1;        // kinematics index, links only
+    int link = -1;  // kinematics index, links only
     // A box holding the whole body (a primitive's own, a mesh's root bounding volume), in its
     // frame and placed: pairs whose boxes are apart touch nowhere, so FCL is not asked (its
     // test of a primitive against a mesh fits a box to the primitive at every call).
@@ -306,7 +314,8 @@ struct ReplayCollision::Impl {
   std::map<std::string, int> link_index;                        // by name
   mutable std::vector<Eigen::Vector3d> object_vertices;         // the object's mesh at its pose
   mutable bool vertices_current = false;
-  mutable std::optional<std::pair<geometry::Pose, std::optional<std::string>>> object_checked;  // a pose and the obstacle it touches
+  mutable std::optional<std::pair<geometry::Pose, std::optional<std::string>>>
+      object_checked;  // a pose and the obstacle it touches
   // Per obstacle near the object: a pose where the object was apart from it, and by at least
   // how much. At a pose where no point of the object is that far from where it was there, it is
   // still apart, unchecked (the object carried past a fixture moves a fraction of a millimetre
@@ -314,12 +323,12 @@ struct ReplayCollision::Impl {
   struct Clearance {
     geometry::Pose pose;
     double apart = 0.0;
-    std::size_t used = 0;   // poses it answered
-    std::size_t wait = 0;   // poses to check before measuring again, after one that answered none
+    std::size_t used = 0;  // poses it answered
+    std::size_t wait = 0;  // poses to check before measuring again, after one that answered none
     std::size_t backoff = 1;
   };
   mutable std::vector<Clearance> clearance;  // by obstacle
-  double object_reach = 0.0;  // no point of the object is farther from its origin
+  double object_reach = 0.0;                 // no point of the object is farther from its origin
 
   // The object's pose at `pose` moves no point of it more than this from where `c` saw it.
   double travelSince(const Clearance& c, const geometry::Pose& pose) const {
@@ -360,12 +369,17 @@ struct ReplayCollision::Impl {
       g = std::make_shared<fcl::Capsuled>(cap->radius, cap->length);
       centred({cap->radius, cap->radius, 0.5 * cap->length + cap->radius});
     } else {
-      if (const auto* ring = std::get_if<collision::SplitRing>(&shape)) b.mesh = std::make_shared<const geometry::TriangleMesh>(replayRingMesh(ring->params, tolerance));
-      else if (const auto* plate = std::get_if<collision::HoledPlate>(&shape)) b.mesh = std::make_shared<const geometry::TriangleMesh>(replayPlateMesh(plate->params, tolerance));
-      else b.mesh = std::get<collision::Mesh>(shape).mesh;  // the user's own mesh, as loaded
+      if (const auto* ring = std::get_if<collision::SplitRing>(&shape))
+        b.mesh = std::make_shared<const geometry::TriangleMesh>(replayRingMesh(ring->params, tolerance));
+      else if (const auto* plate = std::get_if<collision::HoledPlate>(&shape))
+        b.mesh = std::make_shared<const geometry::TriangleMesh>(replayPlateMesh(plate->params, tolerance));
+      else
+        b.mesh = std::get<collision::Mesh>(shape).mesh;  // the user's own mesh, as loaded
       if (!b.mesh) throw std::invalid_argument("the validator got body '" + name + "' without a mesh");
       g = bvhOf(*b.mesh);
-      b.local_box = std::static_pointer_cast<fcl::BVHModel<fcl::OBBRSSd>>(g)->getBV(0).bv.obb;  // the root's: holds every triangle
+      b.local_box = std::static_pointer_cast<fcl::BVHModel<fcl::OBBRSSd>>(g)
+                        ->getBV(0)
+                        .bv.obb;  // the root's: holds every triangle
     }
     b.object = std::make_unique<fcl::CollisionObjectd>(g);
     place(b, geometry::Pose::Identity());
@@ -397,8 +411,8 @@ struct ReplayCollision::Impl {
   }
 };
 
-ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinematics& kinematics, const scene::Scene& scene,
-                                 double mesh_tolerance)
+ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinematics& kinematics,
+                                 const scene::Scene& scene, double mesh_tolerance)
     : impl_(std::make_unique<Impl>()) {
   if (!(mesh_tolerance > 0.0)) throw std::invalid_argument("ReplayCollision: the mesh tolerance must be positive");
   auto& I = *impl_;
@@ -419,7 +433,9 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
           shape = collision::Box{{d.x, d.y, d.z}};
           break;
         }
-        case urdf::Geometry::SPHERE: shape = collision::Sphere{dynamic_cast<const urdf::Sphere&>(*c->geometry).radius}; break;
+        case urdf::Geometry::SPHERE:
+          shape = collision::Sphere{dynamic_cast<const urdf::Sphere&>(*c->geometry).radius};
+          break;
         case urdf::Geometry::CYLINDER: {
           const auto& y = dynamic_cast<const urdf::Cylinder&>(*c->geometry);
           shape = collision::Cylinder{y.radius, y.length};
@@ -429,7 +445,8 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
           // A mesh file: the triangles the robot model loaded for this element.
           const auto& elements = model.links().at(static_cast<std::size_t>(model.linkIndex(l->name))).collision;
           if (k >= elements.size() || !std::holds_alternative<collision::Mesh>(elements[k].shape))
-            throw std::runtime_error("the validator finds no mesh for collision element " + std::to_string(k) + " of link " + l->name);
+            throw std::runtime_error("the validator finds no mesh for collision element " + std::to_string(k) +
+                                     " of link " + l->name);
           shape = elements[k].shape;
         }
       }
@@ -444,7 +461,8 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(model.srdfFile().c_str()) != tinyxml2::XML_SUCCESS || doc.RootElement() == nullptr)
     throw std::runtime_error("the validator cannot read the SRDF " + model.srdfFile().string());
-  for (const auto* d = doc.RootElement()->FirstChildElement("disable_collisions"); d; d = d->NextSiblingElement("disable_collisions")) {
+  for (const auto* d = doc.RootElement()->FirstChildElement("disable_collisions"); d;
+       d = d->NextSiblingElement("disable_collisions")) {
     const char* a = d->Attribute("link1");
     const char* b = d->Attribute("link2");
     if (a && b) {
@@ -454,7 +472,8 @@ ReplayCollision::ReplayCollision(const robot::RobotModel& model, const UrdfKinem
   }
   for (std::size_t i = 0; i < I.links.size(); ++i)
     for (std::size_t j = i + 1; j < I.links.size(); ++j)
-      if (I.links[i].link != I.links[j].link && !disabled.contains({I.links[i].name, I.links[j].name})) I.link_pairs.emplace_back(i, j);
+      if (I.links[i].link != I.links[j].link && !disabled.contains({I.links[i].name, I.links[j].name}))
+        I.link_pairs.emplace_back(i, j);
   for (const auto& o : scene.obstacles) {
     auto body = I.makeBody(o.name, o.shape.shape, mesh_tolerance);
     Impl::place(body, o.pose);

@@ -41,7 +41,8 @@ class ReplayCollision {
   ///        here; mesh elements use the meshes the model loaded) and its gripping arms;
   ///        `kinematics` numbers the links setLinkPoses() takes. The object starts at the
   ///        scene's origin, touchable by nothing.
-  ReplayCollision(const robot::RobotModel& model, const UrdfKinematics& kinematics, const scene::Scene& scene, double mesh_tolerance);
+  ReplayCollision(const robot::RobotModel& model, const UrdfKinematics& kinematics, const scene::Scene& scene,
+                  double mesh_tolerance);
   ~ReplayCollision();
   ReplayCollision(const ReplayCollision&) = delete;
   ReplayCollision& operator=(const ReplayCollision&) = delete;

@@ -1,14 +1,13 @@
 #include "tangle/validation/UrdfKinematics.h"
 
-#include <kdl/frames.hpp>
-#include <kdl/joint.hpp>
-#include <kdl/segment.hpp>
 #include <urdf_parser/urdf_parser.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <functional>
+#include <kdl/frames.hpp>
+#include <kdl/joint.hpp>
+#include <kdl/segment.hpp>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -29,9 +28,12 @@ KDL::Joint jointOf(const urdf::Joint& j) {
   const KDL::Vector axis = origin.M * KDL::Vector(j.axis.x, j.axis.y, j.axis.z);
   switch (j.type) {
     case urdf::Joint::REVOLUTE:
-    case urdf::Joint::CONTINUOUS: return KDL::Joint(j.name, origin.p, axis, KDL::Joint::RotAxis);
-    case urdf::Joint::PRISMATIC: return KDL::Joint(j.name, origin.p, axis, KDL::Joint::TransAxis);
-    default: return KDL::Joint(j.name, KDL::Joint::Fixed);
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Joint(j.name, origin.p, axis, KDL::Joint::RotAxis);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Joint(j.name, origin.p, axis, KDL::Joint::TransAxis);
+    default:
+      return KDL::Joint(j.name, KDL::Joint::Fixed);
   }
 }
 
@@ -55,7 +57,8 @@ UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std
     variable[variables[i]] = static_cast<int>(i);
     const auto j = model->getJoint(variables[i]);
     if (!j || j->type == urdf::Joint::FIXED || j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR)
-      throw std::runtime_error(urdf_file.string() + ": no movable joint '" + variables[i] + "' for the plan's variable of that name");
+      throw std::runtime_error(urdf_file.string() + ": no movable joint '" + variables[i] +
+                               "' for the plan's variable of that name");
     JointLimits l;
     l.continuous = j->type == urdf::Joint::CONTINUOUS;
     const double inf = std::numeric_limits<double>::infinity();
@@ -73,13 +76,17 @@ UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std
         if (it == variable.end()) continue;  // a joint the plan does not move
         auto& l = limits_[static_cast<std::size_t>(it->second)];
         const YAML::Node e = entry.second;
-        if (e["has_velocity_limits"] && e["has_velocity_limits"].as<bool>()) l.velocity = e["max_velocity"].as<double>();
-        if (e["has_acceleration_limits"] && e["has_acceleration_limits"].as<bool>()) l.acceleration = e["max_acceleration"].as<double>();
+        if (e["has_velocity_limits"] && e["has_velocity_limits"].as<bool>())
+          l.velocity = e["max_velocity"].as<double>();
+        if (e["has_acceleration_limits"] && e["has_acceleration_limits"].as<bool>())
+          l.acceleration = e["max_acceleration"].as<double>();
         if (!(l.velocity >= 0.0 && l.acceleration >= 0.0 && std::isfinite(l.velocity) && std::isfinite(l.acceleration)))
-          throw std::runtime_error("joint " + entry.first.as<std::string>() + ": a limit is not a finite positive number");
+          throw std::runtime_error("joint " + entry.first.as<std::string>() +
+                                   ": a limit is not a finite positive number");
       }
     } catch (const YAML::Exception& e) {
-      throw std::runtime_error("the validator cannot read the joint limits file " + joint_limits.string() + ": " + e.what());
+      throw std::runtime_error("the validator cannot read the joint limits file " + joint_limits.string() + ": " +
+                               e.what());
     }
   }
   // Depth first from the root: parents before children.
@@ -94,7 +101,8 @@ UrdfKinematics::UrdfKinematics(const std::filesystem::path& urdf_file, const std
       if (j->mimic) {
         const auto it = variable.find(j->mimic->joint_name);
         if (it == variable.end())
-          throw std::runtime_error(urdf_file.string() + ": joint '" + j->name + "' mimics '" + j->mimic->joint_name + "', which is no variable");
+          throw std::runtime_error(urdf_file.string() + ": joint '" + j->name + "' mimics '" + j->mimic->joint_name +
+                                   "', which is no variable");
         node.mimic_of = it->second;
         node.multiplier = j->mimic->multiplier;
         node.offset = j->mimic->offset;
@@ -123,8 +131,10 @@ void UrdfKinematics::linkPoses(const Eigen::VectorXd& q, const geometry::Pose& r
       continue;
     }
     double value = 0.0;
-    if (n.mimic_of >= 0) value = n.multiplier * q[n.mimic_of] + n.offset;
-    else if (n.variable >= 0) value = q[n.variable];
+    if (n.mimic_of >= 0)
+      value = n.multiplier * q[n.mimic_of] + n.offset;
+    else if (n.variable >= 0)
+      value = q[n.variable];
     // KDL's segment pose: the joint's motion, then the frame to the link (kdl_parser's convention).
     frames[i] = frames[static_cast<std::size_t>(n.parent)] * n.segment.pose(value);
   }

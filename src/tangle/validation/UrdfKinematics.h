@@ -30,7 +30,8 @@ class UrdfKinematics {
   ///        neither one of them nor a mimic of one stays at 0. std::runtime_error naming the
   ///        file when it does not parse or lacks a variable's joint.
   ///        `joint_limits` (may be empty) is read for velocity and acceleration limits.
-  UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables, const std::filesystem::path& joint_limits = {});
+  UrdfKinematics(const std::filesystem::path& urdf, const std::vector<std::string>& variables,
+                 const std::filesystem::path& joint_limits = {});
 
   /// \brief The world pose of every link, for positions `q` and the root standing at `root`:
   ///        in the order of `links`, the names given (a link the URDF lacks: std::out_of_range).
@@ -46,13 +47,13 @@ class UrdfKinematics {
 
  private:
   struct Node {
-    int parent = -1;                 // node index; -1: the root link
-    KDL::Segment segment;            // the joint into this link and the link's frame
-    int variable = -1;               // index into q, or -1
-    int mimic_of = -1;               // variable this joint follows, or -1
+    int parent = -1;       // node index; -1: the root link
+    KDL::Segment segment;  // the joint into this link and the link's frame
+    int variable = -1;     // index into q, or -1
+    int mimic_of = -1;     // variable this joint follows, or -1
     double multiplier = 1.0, offset = 0.0;
   };
-  std::vector<std::string> names_;   // link names, parents before children
+  std::vector<std::string> names_;  // link names, parents before children
   std::vector<Node> nodes_;
   std::vector<KDL::Frame> frames_;   // scratch of linkPoses()
   std::vector<JointLimits> limits_;  // per variable

@@ -33,7 +33,9 @@ nlohmann::json meshJson(const geometry::TriangleMesh& mesh) {
 
 std::string readFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("the viewer is not built (no " + file.string() + "): run scripts/setup.sh, which builds web/");
+  if (!in)
+    throw std::runtime_error("the viewer is not built (no " + file.string() +
+                             "): run scripts/setup.sh, which builds web/");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -63,7 +65,8 @@ geometry::Pose poseFromJson(const nlohmann::json& json, const std::string& field
     if (!std::isfinite(v[i])) throw std::invalid_argument(field + "[" + std::to_string(i) + "]: not a finite number");
   }
   const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-  if (std::abs(norm - 1.0) > 1e-3) throw std::invalid_argument(field + ": the quaternion's length is " + std::to_string(norm) + ", not 1");
+  if (std::abs(norm - 1.0) > 1e-3)
+    throw std::invalid_argument(field + ": the quaternion's length is " + std::to_string(norm) + ", not 1");
   return geometry::poseFromXyzWxyz({v[0], v[1], v[2]}, {v[3] / norm, v[4] / norm, v[5] / norm, v[6] / norm});
 }
 
@@ -71,11 +74,16 @@ nlohmann::json shapeJson(const collision::Shape& shape) {
   return std::visit(
       [](const auto& s) -> nlohmann::json {
         using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, collision::Box>) return {{"type", "box"}, {"size", {s.size.x(), s.size.y(), s.size.z()}}};
-        else if constexpr (std::is_same_v<T, collision::Sphere>) return {{"type", "sphere"}, {"radius", s.radius}};
-        else if constexpr (std::is_same_v<T, collision::Cylinder>) return {{"type", "cylinder"}, {"radius", s.radius}, {"length", s.length}};
-        else if constexpr (std::is_same_v<T, collision::Capsule>) return {{"type", "capsule"}, {"radius", s.radius}, {"length", s.length}};
-        else return meshJson(*s.mesh);
+        if constexpr (std::is_same_v<T, collision::Box>)
+          return {{"type", "box"}, {"size", {s.size.x(), s.size.y(), s.size.z()}}};
+        else if constexpr (std::is_same_v<T, collision::Sphere>)
+          return {{"type", "sphere"}, {"radius", s.radius}};
+        else if constexpr (std::is_same_v<T, collision::Cylinder>)
+          return {{"type", "cylinder"}, {"radius", s.radius}, {"length", s.length}};
+        else if constexpr (std::is_same_v<T, collision::Capsule>)
+          return {{"type", "capsule"}, {"radius", s.radius}, {"length", s.length}};
+        else
+          return meshJson(*s.mesh);
       },
       shape);
 }
@@ -86,7 +94,8 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
   j["reference_frame"] = poseJson(scene.referencePose());
   auto& obstacles = j["obstacles"] = nlohmann::json::array();
   for (const auto& o : scene.obstacles)
-    obstacles.push_back({{"name", o.name}, {"shape", shapeJson(o.shape.shape)}, {"pose", poseJson(o.pose)}, {"fixture", o.fixture}});
+    obstacles.push_back(
+        {{"name", o.name}, {"shape", shapeJson(o.shape.shape)}, {"pose", poseJson(o.pose)}, {"fixture", o.fixture}});
   j["object"] = {{"name", scene.object.name}, {"shape", shapeJson(scene.object.shape.shape)}};
   auto& poses = j["poses"] = nlohmann::json::object();
   for (const auto& [name, p] : scene.poses) poses[name] = poseJson(scene.worldPose(name));
@@ -97,25 +106,31 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
     const auto& link = model.links()[l];
     if (link.collision.empty()) continue;
     nlohmann::json shapes = nlohmann::json::array();
-    for (const auto& e : link.collision) shapes.push_back({{"shape", shapeJson(e.shape)}, {"origin", poseJson(e.origin)}});
+    for (const auto& e : link.collision)
+      shapes.push_back({{"shape", shapeJson(e.shape)}, {"origin", poseJson(e.origin)}});
     links.push_back({{"name", link.name}, {"shapes", std::move(shapes)}, {"pose", poseJson(data.link_poses[l])}});
   }
   // The gripping arms and the links each moves: the page colours and labels them.
   nlohmann::json arms = nlohmann::json::array();
   for (const auto& arm : robot::grippingArms(model)) {
     nlohmann::json moved = nlohmann::json::array();
-    for (int l : robot::linksMovedBy(model, model.group(arm.group))) moved.push_back(model.links()[static_cast<std::size_t>(l)].name);
+    for (int l : robot::linksMovedBy(model, model.group(arm.group)))
+      moved.push_back(model.links()[static_cast<std::size_t>(l)].name);
     arms.push_back({{"name", arm.group}, {"links", std::move(moved)}});
   }
   // The variables (joint sliders on the page): limits (null where continuous) and the shown state.
   nlohmann::json variables = nlohmann::json::array();
   for (std::size_t v = 0; v < model.variables().size(); ++v) {
     const auto& var = model.variables()[v];
-    variables.push_back({{"name", var.name}, {"lower", std::isfinite(var.lower) ? nlohmann::json(var.lower) : nlohmann::json()},
+    variables.push_back({{"name", var.name},
+                         {"lower", std::isfinite(var.lower) ? nlohmann::json(var.lower) : nlohmann::json()},
                          {"upper", std::isfinite(var.upper) ? nlohmann::json(var.upper) : nlohmann::json()},
                          {"value", static_cast<Eigen::Index>(v) < q.size() ? q[static_cast<Eigen::Index>(v)] : 0.0}});
   }
-  j["robot"] = {{"name", model.name()}, {"links", std::move(links)}, {"arms", std::move(arms)}, {"variables", std::move(variables)}};
+  j["robot"] = {{"name", model.name()},
+                {"links", std::move(links)},
+                {"arms", std::move(arms)},
+                {"variables", std::move(variables)}};
   return j;
 }
 
@@ -131,7 +146,8 @@ nlohmann::json roadmapJson(const object_planning::Roadmap& roadmap, const geomet
     number[rep] = number.size();
     sizes.push_back(size);
   }
-  nlohmann::json vertices = nlohmann::json::array(), component = nlohmann::json::array(), labels = nlohmann::json::array();
+  nlohmann::json vertices = nlohmann::json::array(), component = nlohmann::json::array(),
+                 labels = nlohmann::json::array();
   for (std::size_t v = 0; v < roadmap.vertices().size(); ++v) {
     vertices.push_back(poseJson(frame * roadmap.vertices()[v].pose));
     component.push_back(number[roadmap.component(v)]);
@@ -139,8 +155,11 @@ nlohmann::json roadmapJson(const object_planning::Roadmap& roadmap, const geomet
   }
   nlohmann::json edges = nlohmann::json::array();
   for (const auto& e : roadmap.edges()) edges.push_back({e.a, e.b});
-  return {{"vertices", std::move(vertices)}, {"labels", std::move(labels)}, {"edges", std::move(edges)},
-          {"component", std::move(component)}, {"component_sizes", std::move(sizes)}};
+  return {{"vertices", std::move(vertices)},
+          {"labels", std::move(labels)},
+          {"edges", std::move(edges)},
+          {"component", std::move(component)},
+          {"component_sizes", std::move(sizes)}};
 }
 
 nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& given, double dt) {
@@ -154,7 +173,8 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
     try {
       index.push_back(model.variableIndex(name));
     } catch (const std::out_of_range&) {
-      throw std::invalid_argument("the plan (for robot " + plan.robot + ") names variable " + name + ", which robot " + model.name() + " lacks");
+      throw std::invalid_argument("the plan (for robot " + plan.robot + ") names variable " + name + ", which robot " +
+                                  model.name() + " lacks");
     }
   }
   struct Flat {
@@ -187,8 +207,10 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
   std::size_t k = 0;
   // The frame count comes from the plan's times, which come from a file: bounded before use.
   if (!std::isfinite(duration) || duration < 0)
-    throw std::invalid_argument("the plan's last time is " + std::to_string(duration) + " s: not a finite, non-negative time");
-  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("playback step must be positive, got " + std::to_string(dt));
+    throw std::invalid_argument("the plan's last time is " + std::to_string(duration) +
+                                " s: not a finite, non-negative time");
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw std::invalid_argument("playback step must be positive, got " + std::to_string(dt));
   // A long plan plays in coarser steps rather than in an answer of unbounded size.
   dt = std::max(dt, duration / static_cast<double>(kMaxPlaybackFrames - 1));
   const auto frames = flat.empty() ? 0 : static_cast<std::size_t>(std::ceil(duration / dt)) + 1;
@@ -199,9 +221,11 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
     const auto& b = *flat[std::min(k + 1, flat.size() - 1)].w;
     const double u = b.time > a.time ? std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0) : 0.0;
     if (a.q.size() != static_cast<Eigen::Index>(index.size()) || b.q.size() != a.q.size())
-      throw std::invalid_argument("plan waypoint at t = " + std::to_string(a.time) + " has " + std::to_string(a.q.size()) + " values for " +
-                                  std::to_string(index.size()) + " variables");
-    for (std::size_t i = 0; i < index.size(); ++i) q[index[i]] = a.q[static_cast<Eigen::Index>(i)] * (1 - u) + b.q[static_cast<Eigen::Index>(i)] * u;
+      throw std::invalid_argument("plan waypoint at t = " + std::to_string(a.time) + " has " +
+                                  std::to_string(a.q.size()) + " values for " + std::to_string(index.size()) +
+                                  " variables");
+    for (std::size_t i = 0; i < index.size(); ++i)
+      q[index[i]] = a.q[static_cast<Eigen::Index>(i)] * (1 - u) + b.q[static_cast<Eigen::Index>(i)] * u;
     robot::forwardKinematics(model, q, data);
     nlohmann::json poses = nlohmann::json::array();
     for (auto l : shaped) appendPose(poses, data.link_poses[l]);
@@ -217,17 +241,23 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
     if (s.waypoints.empty()) continue;
     nlohmann::json holders = nlohmann::json::array();
     for (const auto& h : s.held_by) holders.push_back(h.arm);
-    segments.push_back({{"start", rounded(s.waypoints.front().time, 1e-4)}, {"end", rounded(s.waypoints.back().time, 1e-4)},
-                        {"kind", plan::toString(s.kind)}, {"arm", s.arm}, {"held_by", std::move(holders)}});
+    segments.push_back({{"start", rounded(s.waypoints.front().time, 1e-4)},
+                        {"end", rounded(s.waypoints.back().time, 1e-4)},
+                        {"kind", plan::toString(s.kind)},
+                        {"arm", s.arm},
+                        {"held_by", std::move(holders)}});
     // A release is an event where its arm held the object just before (a handover's old hand,
     // a put-down); the grippers opening at the start, with nothing in them, are not.
-    const bool released = s.kind == plan::SegmentKind::Release && held != nullptr &&
-                          std::any_of(held->held_by.begin(), held->held_by.end(), [&](const plan::Hold& h) { return h.arm == s.arm; });
+    const bool released =
+        s.kind == plan::SegmentKind::Release && held != nullptr &&
+        std::any_of(held->held_by.begin(), held->held_by.end(), [&](const plan::Hold& h) { return h.arm == s.arm; });
     if (s.kind == plan::SegmentKind::Grasp || released)
       events.push_back({{"time", s.waypoints.front().time}, {"kind", plan::toString(s.kind)}, {"arm", s.arm}});
     if (!s.held_by.empty()) held = &s;
     if (s.kind == plan::SegmentKind::Transfer)
-      for (const auto& w : s.waypoints) path.push_back({rounded(w.object.translation().x()), rounded(w.object.translation().y()), rounded(w.object.translation().z())});
+      for (const auto& w : s.waypoints)
+        path.push_back({rounded(w.object.translation().x()), rounded(w.object.translation().y()),
+                        rounded(w.object.translation().z())});
   }
   const auto& st = plan.stats;
   return {{"problem", plan.problem},
@@ -237,11 +267,19 @@ nlohmann::json playbackJson(const plan::Plan& plan, const robot::RobotModel& giv
           {"dt", dt},
           {"links", std::move(link_names)},
           {"arms", std::move(arms)},
-          {"frames", {{"time", std::move(times)}, {"links", std::move(links)}, {"object", std::move(object)}, {"holder", std::move(holder)}}},
+          {"frames",
+           {{"time", std::move(times)},
+            {"links", std::move(links)},
+            {"object", std::move(object)},
+            {"holder", std::move(holder)}}},
           {"events", std::move(events)},
           {"segments", std::move(segments)},
           {"path", std::move(path)},
-          {"stats", {{"total_time_s", st.total_time_s}, {"grasps", st.grasps}, {"grasp_switches", st.grasp_switches}, {"backtracks", st.backtracks}}}};
+          {"stats",
+           {{"total_time_s", st.total_time_s},
+            {"grasps", st.grasps},
+            {"grasp_switches", st.grasp_switches},
+            {"backtracks", st.backtracks}}}};
 }
 
 nlohmann::json jointsJson(const plan::Plan& plan) {
@@ -263,20 +301,29 @@ std::string offlineHtml(const nlohmann::json& data, const std::filesystem::path&
   const std::string script = readFile(web_dir / "viewer.js");
   const std::string marker = "<script src=\"viewer.js\"></script>";
   const auto at = page.find(marker);
-  if (at == std::string::npos) throw std::runtime_error(web_dir.string() + "/index.html does not load viewer.js: rebuild the viewer");
-  page.replace(at, marker.size(), "<script>window.TANGLE_DATA = " + scriptSafe(data.dump()) + ";</script>\n<script>" + scriptSafe(script) + "</script>");
+  if (at == std::string::npos)
+    throw std::runtime_error(web_dir.string() + "/index.html does not load viewer.js: rebuild the viewer");
+  page.replace(at, marker.size(),
+               "<script>window.TANGLE_DATA = " + scriptSafe(data.dump()) + ";</script>\n<script>" + scriptSafe(script) +
+                   "</script>");
   return page;
 }
 
-void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, const scene::Problem& problem, const robot::RobotModel& model,
-                     const object_planning::Roadmap* roadmap, const std::filesystem::path& web_dir) {
+void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, const scene::Problem& problem,
+                     const robot::RobotModel& model, const object_planning::Roadmap* roadmap,
+                     const std::filesystem::path& web_dir) {
   auto playback = playbackJson(plan, model);  // first: it names a variable the robot lacks
   Eigen::VectorXd q = model.neutral();
   if (!plan.segments.empty() && !plan.segments.front().waypoints.empty())
-    for (std::size_t i = 0; i < plan.variables.size() && i < static_cast<std::size_t>(plan.segments.front().waypoints.front().q.size()); ++i)
-      q[model.variableIndex(plan.variables[i])] = plan.segments.front().waypoints.front().q[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0;
+         i < plan.variables.size() && i < static_cast<std::size_t>(plan.segments.front().waypoints.front().q.size());
+         ++i)
+      q[model.variableIndex(plan.variables[i])] =
+          plan.segments.front().waypoints.front().q[static_cast<Eigen::Index>(i)];
   const auto placed = model.placedAt(plan.robot_pose ? *plan.robot_pose : problem.robotPose());
-  nlohmann::json data = {{"scene", sceneJson(*problem.scene, *placed, q)}, {"playback", std::move(playback)}, {"joints", jointsJson(plan)}};
+  nlohmann::json data = {{"scene", sceneJson(*problem.scene, *placed, q)},
+                         {"playback", std::move(playback)},
+                         {"joints", jointsJson(plan)}};
   if (roadmap) data["roadmap"] = roadmapJson(*roadmap, problem.scene->referencePose());
   util::writeFileAtomically(file, offlineHtml(data, web_dir));
 }

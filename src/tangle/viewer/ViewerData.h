@@ -62,7 +62,8 @@ std::string offlineHtml(const nlohmann::json& data, const std::filesystem::path&
 
 /// \brief Writes (atomically) the offline report of `plan` for `problem`: the scene with the
 ///        robot at the plan's first waypoint, the playback and, when given, the roadmap.
-void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, const scene::Problem& problem, const robot::RobotModel& model,
-                     const object_planning::Roadmap* roadmap = nullptr, const std::filesystem::path& web_dir = defaultWebDir());
+void writePlanReport(const std::filesystem::path& file, const plan::Plan& plan, const scene::Problem& problem,
+                     const robot::RobotModel& model, const object_planning::Roadmap* roadmap = nullptr,
+                     const std::filesystem::path& web_dir = defaultWebDir());
 
 }  // namespace tangle::viewer

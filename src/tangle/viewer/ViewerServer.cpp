@@ -1,11 +1,10 @@
 #include "tangle/viewer/ViewerServer.h"
 
-
 #include <atomic>
 #include <cctype>
-#include <cstdint>
-#include <cmath>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
 #include <random>
@@ -110,7 +109,7 @@ struct ViewerServer::Impl {
   };
   mutable std::mutex progress_mutex;
   Progress progress;
-  std::size_t unsaved_vertices = 0;  // added by Grow since the last Save (under `mutex`)
+  std::size_t unsaved_vertices = 0;   // added by Grow since the last Save (under `mutex`)
   std::size_t unsaved_deletions = 0;  // vertices deleted since the last Save (under `mutex`)
   // The roadmap before each of the last edits (Grow, Delete), newest last: Undo restores it.
   // Each edit gives the roadmap a new generation; it is unsaved when that is not the saved one.
@@ -144,7 +143,8 @@ struct ViewerServer::Impl {
     if (settings.web_dir.empty()) settings.web_dir = defaultWebDir();
     if (settings.roadmap_file.empty()) settings.roadmap_file = ctx.scene->roadmap_file;
     if (!std::filesystem::exists(settings.web_dir / "index.html"))
-      throw std::runtime_error("the viewer is not built (no " + (settings.web_dir / "index.html").string() + "): run scripts/setup.sh");
+      throw std::runtime_error("the viewer is not built (no " + (settings.web_dir / "index.html").string() +
+                               "): run scripts/setup.sh");
     scene_json = sceneJson(*ctx.scene, *ctx.model, manipulation::startConfiguration(*ctx.model, templateProblem()));
     routes();
   }
@@ -186,13 +186,15 @@ struct ViewerServer::Impl {
   [[nodiscard]] bool knownHost(const std::string& host_header) const {
     const std::string host = lowercase(host_header);
     const std::string suffix = ":" + std::to_string(port);
-    if (host.size() <= suffix.size() || host.compare(host.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+    if (host.size() <= suffix.size() || host.compare(host.size() - suffix.size(), suffix.size(), suffix) != 0)
+      return false;
     const std::string name = host.substr(0, host.size() - suffix.size());
     if (name == "127.0.0.1" || name == "localhost" || name == "[::1]" || name == lowercase(settings.host)) return true;
     // Listening on every address (--host 0.0.0.0): any address literal of this machine is
     // ours; a name is not (a rebound name is what the check is for).
     const bool wildcard = settings.host == "0.0.0.0" || settings.host == "::";
-    const bool literal = !name.empty() && (name.front() == '[' || name.find_first_not_of("0123456789.") == std::string::npos);
+    const bool literal =
+        !name.empty() && (name.front() == '[' || name.find_first_not_of("0123456789.") == std::string::npos);
     return wildcard && literal;
   }
 
@@ -202,13 +204,16 @@ struct ViewerServer::Impl {
   httplib::Server::HandlerResponse screen(const httplib::Request& req, httplib::Response& res) const {
     using R = httplib::Server::HandlerResponse;
     if (!knownHost(req.get_header_value("Host"))) {
-      reply(res, 403, {{"error", "unknown Host '" + req.get_header_value("Host") + "': open the address tangle serve printed"}});
+      reply(res, 403,
+            {{"error", "unknown Host '" + req.get_header_value("Host") + "': open the address tangle serve printed"}});
       return R::Handled;
     }
     if (req.has_header("Origin")) {
       const std::string origin = lowercase(req.get_header_value("Origin"));
       if (origin.rfind("http://", 0) != 0 || !knownHost(origin.substr(7))) {
-        reply(res, 403, {{"error", "requests from another site's page are refused (Origin " + req.get_header_value("Origin") + ")"}});
+        reply(res, 403,
+              {{"error",
+                "requests from another site's page are refused (Origin " + req.get_header_value("Origin") + ")"}});
         return R::Handled;
       }
     }
@@ -251,150 +256,199 @@ struct ViewerServer::Impl {
       int yes = 1;
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
     });
-    if (!http.set_mount_point("/", settings.web_dir.string())) throw std::runtime_error("cannot serve " + settings.web_dir.string());
-    http.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");  // not compressed (kJson)
+    if (!http.set_mount_point("/", settings.web_dir.string()))
+      throw std::runtime_error("cannot serve " + settings.web_dir.string());
+    http.set_file_extension_and_mimetype_mapping("js",
+                                                 "application/javascript; charset=utf-8");  // not compressed (kJson)
     http.set_file_extension_and_mimetype_mapping("json", kJson);
-    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) { return screen(req, res); });
+    http.set_pre_routing_handler(
+        [this](const httplib::Request& req, httplib::Response& res) { return screen(req, res); });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (!res.body.empty()) return;
-      const char* what = res.status == 413 ? "request body too large" : res.status == 404 ? "no such path" : "bad request";
+      const char* what = res.status == 413   ? "request body too large"
+                         : res.status == 404 ? "no such path"
+                                             : "bad request";
       reply(res, res.status, {{"error", what}});
     });
 
     // The token for this page: readable only by a page of this origin (no CORS headers are sent,
     // and the Host check keeps rebound names out).
     http.Get("/api/session", guarded([this](const httplib::Request&, httplib::Response& res) {
-      res.set_header("Cache-Control", "no-store");
-      reply(res, 200, {{"token", token}});
-    }));
-    http.Get("/api/scene", guarded([this](const httplib::Request&, httplib::Response& res) { reply(res, 200, scene_json); }));
+               res.set_header("Cache-Control", "no-store");
+               reply(res, 200, {{"token", token}});
+             }));
+    http.Get("/api/scene",
+             guarded([this](const httplib::Request&, httplib::Response& res) { reply(res, 200, scene_json); }));
     http.Get("/api/problems", guarded([this](const httplib::Request&, httplib::Response& res) {
-      json out = json::array();
-      for (const auto& [name, p] : ctx.problems)
-        out.push_back({{"name", name}, {"start", poseJson(p.start)}, {"goal", poseJson(p.goal)}, {"start_label", p.start_label}, {"goal_label", p.goal_label}});
-      reply(res, 200, out);
-    }));
+               json out = json::array();
+               for (const auto& [name, p] : ctx.problems)
+                 out.push_back({{"name", name},
+                                {"start", poseJson(p.start)},
+                                {"goal", poseJson(p.goal)},
+                                {"start_label", p.start_label},
+                                {"goal_label", p.goal_label}});
+               reply(res, 200, out);
+             }));
     http.Get("/api/roadmap", guarded([this](const httplib::Request&, httplib::Response& res) {
-      std::lock_guard lock(mutex);
-      reply(res, 200, roadmapNow());
-    }));
+               std::lock_guard lock(mutex);
+               reply(res, 200, roadmapNow());
+             }));
     http.Post("/api/check", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      const auto pose = poseField(bodyOf(req), "pose");
-      std::lock_guard lock(mutex);
-      const auto local = frame.inverse(Eigen::Isometry) * pose;
-      const std::string contact = all.inBounds(local) ? all.contactAt(local) : "the roadmap's bounds";
-      reply(res, 200, {{"valid", contact.empty()}, {"contact", contact}});
-    }));
+                const auto pose = poseField(bodyOf(req), "pose");
+                std::lock_guard lock(mutex);
+                const auto local = frame.inverse(Eigen::Isometry) * pose;
+                const std::string contact = all.inBounds(local) ? all.contactAt(local) : "the roadmap's bounds";
+                reply(res, 200, {{"valid", contact.empty()}, {"contact", contact}});
+              }));
     http.Post("/api/grow", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      const auto body = bodyOf(req);
-      const auto start = poseField(body, "start"), goal = poseField(body, "goal");
-      const bool keep = optionalField(body, "keep", false);
-      object_planning::GrowSettings grow;
-      grow.planner_time = std::clamp(optionalField(body, "planner_time", settings.grow_planner_time), 0.01, settings.grow_planner_time);
-      std::lock_guard lock(mutex);
-      const auto a = frame.inverse(Eigen::Isometry) * start, b = frame.inverse(Eigen::Isometry) * goal;
-      for (const auto& [name, p] : {std::pair{"start", a}, std::pair{"goal", b}})
-        if (const auto c = fixtures.inBounds(p) ? fixtures.contactAt(p) : "the roadmap's bounds"; !c.empty())
-          throw BadRequest(422, std::string("the ") + name + " pose is not free: the object touches " + c);
-      auto before = snapshot();
-      const auto r = object_planning::growRoadmap(ctx.roadmap, fixtures, a, b, grow, "viewer_start", "viewer_goal", keep);
-      if (r.vertices_added > 0 || r.edges_added > 0) remember(std::move(before));
-      unsaved_vertices += r.vertices_added;
-      reply(res, 200, {{"added", r.added}, {"connected", r.connected}, {"planner_ran", r.planner_ran}, {"planner_solved", r.planner_solved},
-                       {"vertices_added", r.vertices_added}, {"edges_added", r.edges_added}, {"time_s", r.time_s}, {"components", r.components},
-                       {"note", r.note}, {"roadmap", roadmapNow()}});
-    }));
+                const auto body = bodyOf(req);
+                const auto start = poseField(body, "start"), goal = poseField(body, "goal");
+                const bool keep = optionalField(body, "keep", false);
+                object_planning::GrowSettings grow;
+                grow.planner_time = std::clamp(optionalField(body, "planner_time", settings.grow_planner_time), 0.01,
+                                               settings.grow_planner_time);
+                std::lock_guard lock(mutex);
+                const auto a = frame.inverse(Eigen::Isometry) * start, b = frame.inverse(Eigen::Isometry) * goal;
+                for (const auto& [name, p] : {std::pair{"start", a}, std::pair{"goal", b}})
+                  if (const auto c = fixtures.inBounds(p) ? fixtures.contactAt(p) : "the roadmap's bounds"; !c.empty())
+                    throw BadRequest(422, std::string("the ") + name + " pose is not free: the object touches " + c);
+                auto before = snapshot();
+                const auto r = object_planning::growRoadmap(ctx.roadmap, fixtures, a, b, grow, "viewer_start",
+                                                            "viewer_goal", keep);
+                if (r.vertices_added > 0 || r.edges_added > 0) remember(std::move(before));
+                unsaved_vertices += r.vertices_added;
+                reply(res, 200,
+                      {{"added", r.added},
+                       {"connected", r.connected},
+                       {"planner_ran", r.planner_ran},
+                       {"planner_solved", r.planner_solved},
+                       {"vertices_added", r.vertices_added},
+                       {"edges_added", r.edges_added},
+                       {"time_s", r.time_s},
+                       {"components", r.components},
+                       {"note", r.note},
+                       {"roadmap", roadmapNow()}});
+              }));
     // Deletes one vertex (and its edges); the vertices after it are renumbered.
     http.Post("/api/roadmap/delete", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      const auto body = bodyOf(req);
-      if (!body.contains("vertex") || !body["vertex"].is_number_integer()) throw BadRequest(400, "field 'vertex': expected a vertex index");
-      const auto v = body["vertex"].get<long long>();
-      std::lock_guard lock(mutex);
-      if (v < 0 || static_cast<std::size_t>(v) >= ctx.roadmap.vertices().size())
-        throw BadRequest(422, "field 'vertex': " + std::to_string(v) + " is not a vertex of the roadmap (it has " + std::to_string(ctx.roadmap.vertices().size()) + ")");
-      remember(snapshot());
-      const std::string label = ctx.roadmap.vertices()[static_cast<std::size_t>(v)].label;
-      ctx.roadmap.removeVerticesIf([&](std::size_t i) { return i == static_cast<std::size_t>(v); });
-      ++unsaved_deletions;
-      reply(res, 200, {{"deleted", v}, {"label", label}, {"undo", undo.size()}, {"components", ctx.roadmap.componentSizes()}, {"roadmap", roadmapNow()}});
-    }));
+                const auto body = bodyOf(req);
+                if (!body.contains("vertex") || !body["vertex"].is_number_integer())
+                  throw BadRequest(400, "field 'vertex': expected a vertex index");
+                const auto v = body["vertex"].get<long long>();
+                std::lock_guard lock(mutex);
+                if (v < 0 || static_cast<std::size_t>(v) >= ctx.roadmap.vertices().size())
+                  throw BadRequest(422, "field 'vertex': " + std::to_string(v) +
+                                            " is not a vertex of the roadmap (it has " +
+                                            std::to_string(ctx.roadmap.vertices().size()) + ")");
+                remember(snapshot());
+                const std::string label = ctx.roadmap.vertices()[static_cast<std::size_t>(v)].label;
+                ctx.roadmap.removeVerticesIf([&](std::size_t i) { return i == static_cast<std::size_t>(v); });
+                ++unsaved_deletions;
+                reply(res, 200,
+                      {{"deleted", v},
+                       {"label", label},
+                       {"undo", undo.size()},
+                       {"components", ctx.roadmap.componentSizes()},
+                       {"roadmap", roadmapNow()}});
+              }));
     // Undoes the last Grow or Delete (up to kUndoDepth of them).
     http.Post("/api/roadmap/undo", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      bodyOf(req);
-      std::lock_guard lock(mutex);
-      if (undo.empty()) throw BadRequest(409, "nothing to undo (the roadmap is as loaded, saved or last undone)");
-      ctx.roadmap = std::move(undo.back().roadmap);
-      unsaved_vertices = undo.back().unsaved_vertices;
-      unsaved_deletions = undo.back().unsaved_deletions;
-      generation = undo.back().generation;
-      undo.pop_back();
-      reply(res, 200, {{"undo", undo.size()}, {"components", ctx.roadmap.componentSizes()}, {"roadmap", roadmapNow()}});
-    }));
+                bodyOf(req);
+                std::lock_guard lock(mutex);
+                if (undo.empty())
+                  throw BadRequest(409, "nothing to undo (the roadmap is as loaded, saved or last undone)");
+                ctx.roadmap = std::move(undo.back().roadmap);
+                unsaved_vertices = undo.back().unsaved_vertices;
+                unsaved_deletions = undo.back().unsaved_deletions;
+                generation = undo.back().generation;
+                undo.pop_back();
+                reply(res, 200,
+                      {{"undo", undo.size()}, {"components", ctx.roadmap.componentSizes()}, {"roadmap", roadmapNow()}});
+              }));
     http.Post("/api/save", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      bodyOf(req);
-      std::lock_guard lock(mutex);
-      if (settings.roadmap_file.empty()) throw BadRequest(409, "the scene names no roadmap file: start tangle serve with --roadmap FILE");
-      object_planning::saveRoadmap(ctx.roadmap, settings.roadmap_file);
-      unsaved_vertices = 0;
-      unsaved_deletions = 0;
-      saved_generation = generation;
-      reply(res, 200, {{"file", settings.roadmap_file.string()}, {"vertices", ctx.roadmap.vertices().size()},
-                       {"edges", ctx.roadmap.edges().size()}, {"components", ctx.roadmap.componentSizes()}});
-    }));
-    http.Post("/api/plan", guarded([this](const httplib::Request& req, httplib::Response& res) { plan(bodyOf(req), res); }));
+                bodyOf(req);
+                std::lock_guard lock(mutex);
+                if (settings.roadmap_file.empty())
+                  throw BadRequest(409, "the scene names no roadmap file: start tangle serve with --roadmap FILE");
+                object_planning::saveRoadmap(ctx.roadmap, settings.roadmap_file);
+                unsaved_vertices = 0;
+                unsaved_deletions = 0;
+                saved_generation = generation;
+                reply(res, 200,
+                      {{"file", settings.roadmap_file.string()},
+                       {"vertices", ctx.roadmap.vertices().size()},
+                       {"edges", ctx.roadmap.edges().size()},
+                       {"components", ctx.roadmap.componentSizes()}});
+              }));
+    http.Post("/api/plan",
+              guarded([this](const httplib::Request& req, httplib::Response& res) { plan(bodyOf(req), res); }));
     // The robot at the joint sliders' values: each shaped link's world pose.
-    http.Post("/api/fk", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      const auto body = bodyOf(req);
-      const auto& vars = ctx.model->variables();
-      if (!body.contains("q") || !body["q"].is_array() || body["q"].size() != vars.size())
-        throw BadRequest(400, "field 'q': expected an array of " + std::to_string(vars.size()) + " joint values (the robot's variables in order)");
-      Eigen::VectorXd q(static_cast<Eigen::Index>(vars.size()));
-      for (std::size_t v = 0; v < vars.size(); ++v) {
-        const auto& x = body["q"][v];
-        if (!x.is_number() || !std::isfinite(x.get<double>()))
-          throw BadRequest(400, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): not a finite number");
-        const double value = x.get<double>();
-        if (value < vars[v].lower - 1e-9 || value > vars[v].upper + 1e-9)
-          throw BadRequest(422, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): " + std::to_string(value) + " is outside the joint's limits [" +
-                                    std::to_string(vars[v].lower) + ", " + std::to_string(vars[v].upper) + "]");
-        q[static_cast<Eigen::Index>(v)] = value;
-      }
-      // Where the plan shown placed the robot, when it moved it.
-      const auto placed = body.contains("robot_pose") ? ctx.model->placedAt(poseField(body, "robot_pose")) : nullptr;
-      robot::RobotData data;
-      robot::forwardKinematics(placed ? *placed : *ctx.model, q, data);
-      json links = json::object();
-      for (std::size_t l = 0; l < ctx.model->links().size(); ++l)
-        if (!ctx.model->links()[l].collision.empty()) links[ctx.model->links()[l].name] = poseJson(data.link_poses[l]);
-      reply(res, 200, {{"links", std::move(links)}});
-    }));
+    http.Post(
+        "/api/fk", guarded([this](const httplib::Request& req, httplib::Response& res) {
+          const auto body = bodyOf(req);
+          const auto& vars = ctx.model->variables();
+          if (!body.contains("q") || !body["q"].is_array() || body["q"].size() != vars.size())
+            throw BadRequest(400, "field 'q': expected an array of " + std::to_string(vars.size()) +
+                                      " joint values (the robot's variables in order)");
+          Eigen::VectorXd q(static_cast<Eigen::Index>(vars.size()));
+          for (std::size_t v = 0; v < vars.size(); ++v) {
+            const auto& x = body["q"][v];
+            if (!x.is_number() || !std::isfinite(x.get<double>()))
+              throw BadRequest(400, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): not a finite number");
+            const double value = x.get<double>();
+            if (value < vars[v].lower - 1e-9 || value > vars[v].upper + 1e-9)
+              throw BadRequest(422, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name +
+                                        "): " + std::to_string(value) + " is outside the joint's limits [" +
+                                        std::to_string(vars[v].lower) + ", " + std::to_string(vars[v].upper) + "]");
+            q[static_cast<Eigen::Index>(v)] = value;
+          }
+          // Where the plan shown placed the robot, when it moved it.
+          const auto placed =
+              body.contains("robot_pose") ? ctx.model->placedAt(poseField(body, "robot_pose")) : nullptr;
+          robot::RobotData data;
+          robot::forwardKinematics(placed ? *placed : *ctx.model, q, data);
+          json links = json::object();
+          for (std::size_t l = 0; l < ctx.model->links().size(); ++l)
+            if (!ctx.model->links()[l].collision.empty())
+              links[ctx.model->links()[l].name] = poseJson(data.link_poses[l]);
+          reply(res, 200, {{"links", std::move(links)}});
+        }));
     // While a plan runs (the page polls this): its last progress line, how many so far, the
     // time since it began; `queued`: plans waiting behind it.
     http.Get("/api/plan/progress", guarded([this](const httplib::Request&, httplib::Response& res) {
-      std::lock_guard lock(progress_mutex);
-      const double elapsed = progress.running ? std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.started).count() : 0.0;
-      res.set_header("Cache-Control", "no-store");
-      reply(res, 200, {{"running", progress.running}, {"problem", progress.problem}, {"stage", progress.stage}, {"lines", progress.lines},
-                       {"elapsed_s", elapsed}, {"queued", std::max(0, plans_waiting.load() - (progress.running ? 1 : 0))},
-                       {"last_status", progress.last_status}, {"last_time_s", progress.last_time_s}});
-    }));
+               std::lock_guard lock(progress_mutex);
+               const double elapsed =
+                   progress.running
+                       ? std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.started).count()
+                       : 0.0;
+               res.set_header("Cache-Control", "no-store");
+               reply(res, 200,
+                     {{"running", progress.running},
+                      {"problem", progress.problem},
+                      {"stage", progress.stage},
+                      {"lines", progress.lines},
+                      {"elapsed_s", elapsed},
+                      {"queued", std::max(0, plans_waiting.load() - (progress.running ? 1 : 0))},
+                      {"last_status", progress.last_status},
+                      {"last_time_s", progress.last_time_s}});
+             }));
     // Cancels the running plan (it answers `timeout`, "cancelled"); nothing when none runs.
     http.Post("/api/plan/cancel", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      bodyOf(req);
-      std::lock_guard lock(progress_mutex);
-      if (progress.running) cancel_plan = true;
-      reply(res, 200, {{"cancelled", progress.running}});
-    }));
+                bodyOf(req);
+                std::lock_guard lock(progress_mutex);
+                if (progress.running) cancel_plan = true;
+                reply(res, 200, {{"cancelled", progress.running}});
+              }));
     http.Post("/api/playback", guarded([this](const httplib::Request& req, httplib::Response& res) {
-      const auto body = bodyOf(req);
-      plan::Plan p;
-      try {
-        p = plan::planFromJson(body, "the uploaded plan");
-      } catch (const std::exception& e) {
-        throw BadRequest(400, e.what());
-      }
-      reply(res, 200, playbackJson(p, *ctx.model));
-    }));
+                const auto body = bodyOf(req);
+                plan::Plan p;
+                try {
+                  p = plan::planFromJson(body, "the uploaded plan");
+                } catch (const std::exception& e) {
+                  throw BadRequest(400, e.what());
+                }
+                reply(res, 200, playbackJson(p, *ctx.model));
+              }));
   }
 
   void plan(const json& body, httplib::Response& res) {
@@ -426,7 +480,8 @@ struct ViewerServer::Impl {
       ~Ticket() { --n; }
     } ticket(plans_waiting);
     if (plans_waiting.load() > static_cast<int>(settings.max_queued_plans))
-      throw BadRequest(503, "the server is busy planning (" + std::to_string(plans_waiting.load() - 1) + " plans ahead): try again later");
+      throw BadRequest(503, "the server is busy planning (" + std::to_string(plans_waiting.load() - 1) +
+                                " plans ahead): try again later");
     std::shared_ptr<const object_planning::Roadmap> roadmap;
     {
       std::lock_guard lock(mutex);
@@ -443,7 +498,8 @@ struct ViewerServer::Impl {
       progress.lines = 0;
       progress.started = std::chrono::steady_clock::now();
     }
-    ms.search.cancel = &cancel_plan;  // Cancel, and stop() (which sets it), end a running plan instead of waiting for it
+    ms.search.cancel =
+        &cancel_plan;  // Cancel, and stop() (which sets it), end a running plan instead of waiting for it
     struct Finished {  // however the plan ends (an exception too), progress says it no longer runs
       Impl& impl;
       ~Finished() {
@@ -451,23 +507,29 @@ struct ViewerServer::Impl {
         impl.progress.running = false;
       }
     } finished{*this};
-    const auto r = manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms, [this](const std::string& line) {
-      std::lock_guard lock(progress_mutex);
-      progress.stage = line.substr(0, 400);
-      ++progress.lines;
-    });
+    const auto r =
+        manipulation::planManipulation(problem, ctx.model, ctx.grasps, roadmap, ms, [this](const std::string& line) {
+          std::lock_guard lock(progress_mutex);
+          progress.stage = line.substr(0, 400);
+          ++progress.lines;
+        });
     {
       std::lock_guard lock(progress_mutex);
       progress.last_status = manipulation::toString(r.status);
       progress.last_time_s = r.plan.stats.total_time_s;
     }
-    json out = {{"status", manipulation::toString(r.status)}, {"reason", r.reason}, {"total_time_s", r.plan.stats.total_time_s},
-                {"validation_time_s", r.plan.stats.validation_time_s}, {"seed", ms.seed}, {"strategy", manipulation::toString(ms.search.strategy)},
+    json out = {{"status", manipulation::toString(r.status)},
+                {"reason", r.reason},
+                {"total_time_s", r.plan.stats.total_time_s},
+                {"validation_time_s", r.plan.stats.validation_time_s},
+                {"seed", ms.seed},
+                {"strategy", manipulation::toString(ms.search.strategy)},
                 {"explain", manipulation::explainAttempts(r.attempts)}};
     if (r.success() || r.status == manipulation::ManipulationStatus::InvalidPlan) {
       out["valid"] = r.validation.valid();
       json violations = json::array();
-      for (const auto& v : r.validation.violations) violations.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
+      for (const auto& v : r.validation.violations)
+        violations.push_back({{"time", v.time}, {"kind", v.kind}, {"message", v.message}});
       out["violations"] = std::move(violations);
       out["states_checked"] = r.validation.states_checked;
       out["playback"] = playbackJson(r.plan, *ctx.model);
@@ -490,7 +552,8 @@ bool ViewerServer::bind(std::string& error) {
     impl_->port = s.port;
   }
   if (impl_->port <= 0) {
-    error = "cannot listen on " + s.host + ":" + std::to_string(s.port) + " (in use, or not an address of this machine)";
+    error =
+        "cannot listen on " + s.host + ":" + std::to_string(s.port) + " (in use, or not an address of this machine)";
     return false;
   }
   return true;

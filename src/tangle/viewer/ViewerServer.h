@@ -20,17 +20,17 @@ namespace tangle::viewer {
 
 /// \brief Settings of the server.
 struct ServerSettings {
-  std::string host = "127.0.0.1";       ///< loopback unless asked otherwise
-  int port = 8080;                      ///< 0: any free port (see ViewerServer::port)
+  std::string host = "127.0.0.1";          ///< loopback unless asked otherwise
+  int port = 8080;                         ///< 0: any free port (see ViewerServer::port)
   std::size_t max_body_bytes = 32u << 20;  ///< larger request bodies get 413 (a plan file is a few MB)
-  double plan_time_limit = 60.0;        ///< [s] per plan request
-  double grow_planner_time = 5.0;       ///< [s] RunPlanner's bound per grow request
-  std::filesystem::path web_dir;        ///< the built viewer (defaultWebDir() when empty)
-  std::filesystem::path roadmap_file;   ///< what Save writes (the scene's roadmap when empty)
+  double plan_time_limit = 60.0;           ///< [s] per plan request
+  double grow_planner_time = 5.0;          ///< [s] RunPlanner's bound per grow request
+  std::filesystem::path web_dir;           ///< the built viewer (defaultWebDir() when empty)
+  std::filesystem::path roadmap_file;      ///< what Save writes (the scene's roadmap when empty)
   /// POSTs must carry the page's X-Tangle-Token (GET /api/session): no other site's page can.
   bool require_token = true;
-  std::size_t max_queued_plans = 2;     ///< plan requests waiting beyond the running one get 503
-  std::size_t worker_threads = 32;      ///< HTTP worker threads
+  std::size_t max_queued_plans = 2;  ///< plan requests waiting beyond the running one get 503
+  std::size_t worker_threads = 32;   ///< HTTP worker threads
 };
 
 /// \brief What the server works on. The problems list the tasks the page offers (may be none:
