@@ -50,9 +50,9 @@ struct Level2 {
         if (const auto n = space->followLength(root, arm, g, 0); n > 0) firsts.push_back({arm, g, 0, n});
     std::sort(firsts.begin(), firsts.end(), [](const auto& a, const auto& b) { return a.reach > b.reach; });
     for (const auto& f : firsts) {
-      const auto id = space->takeOver(root, f);
-      if (!id) continue;
-      first = {*id, f.arm, f.grasp, 0, f.reach};
+      const auto taken = space->takeOver(root, f);
+      if (!taken.node) continue;
+      first = {*taken.node, f.arm, f.grasp, 0, f.reach};
       first_grasp = f;
       if (const auto c = takeOverFrom(first)) {
         handover = *c;
@@ -66,14 +66,14 @@ struct Level2 {
     const std::size_t last = node.reach - 1;
     for (std::size_t at :
          {last, last - (last - node.at) / 4, last - (last - node.at) / 2, last - 3 * (last - node.at) / 4}) {
-      if (at == 0 || !space->canLetGo(node, at)) continue;
+      if (at == 0 || space->checkLetGo(node, at)) continue;
       std::vector<manipulation::Candidate> cs;
       for (std::size_t g = 0; g < grasps.grasps.size(); ++g)
         if (const auto n = space->followLength(node, 1 - node.arm, g, at); at + n > node.reach)
           cs.push_back({1 - node.arm, g, at, at + n});
       std::sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.reach > b.reach; });
       for (const auto& c : cs)
-        if (space->takeOver(node, c)) return c;
+        if (space->takeOver(node, c).node) return c;
     }
     return std::nullopt;
   }
@@ -116,13 +116,13 @@ void BM_Handover(benchmark::State& state) {
     auto space = manipulation::makeHandoverSpace(l.model, l.problem, l.grasps, l.path, l.settings, stats);
     const manipulation::SearchNode root;
     (void)space->followLength(root, l.first_grasp.arm, l.first_grasp.grasp, 0);
-    const auto id = space->takeOver(root, l.first_grasp);
-    if (!id) throw std::runtime_error("TakeOut: the first hold does not plan in a fresh space");
-    const manipulation::SearchNode first{*id, l.first.arm, l.first.grasp, 0, l.first.reach};
+    const auto taken = space->takeOver(root, l.first_grasp);
+    if (!taken.node) throw std::runtime_error("TakeOut: the first hold does not plan in a fresh space");
+    const manipulation::SearchNode first{*taken.node, l.first.arm, l.first.grasp, 0, l.first.reach};
     (void)space->followLength(first, c.arm, c.grasp, c.at);
     state.ResumeTiming();
     const auto t0 = std::chrono::steady_clock::now();
-    planned += space->takeOver(first, c).has_value();
+    planned += space->takeOver(first, c).node.has_value();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());

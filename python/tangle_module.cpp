@@ -127,6 +127,29 @@ PYBIND11_MODULE(_tangle, m) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   py::register_exception<scene::SceneError>(m, "InputError", PyExc_ValueError);
 
+  // Level 2's attempts and failures as data: what was tried, and the cause and action of a failure.
+  py::enum_<manipulation::AttemptKind>(m, "AttemptKind", "what level 2's search tried")
+      .value("follow", manipulation::AttemptKind::Follow)
+      .value("let_go", manipulation::AttemptKind::LetGo)
+      .value("take_over", manipulation::AttemptKind::TakeOver)
+      .value("confirm", manipulation::AttemptKind::Confirm)
+      .value("finish", manipulation::AttemptKind::Finish);
+  py::enum_<manipulation::Cause>(m, "Cause", "why a step, a follow or a stage of level 2 failed")
+      .value("unreachable", manipulation::Cause::Unreachable)
+      .value("joint_jump", manipulation::Cause::JointJump)
+      .value("collision", manipulation::Cause::Collision)
+      .value("no_motion", manipulation::Cause::NoMotion)
+      .value("fingers_blocked", manipulation::Cause::FingersBlocked)
+      .value("grazes", manipulation::Cause::Grazes)
+      .value("out_of_time", manipulation::Cause::OutOfTime);
+  py::enum_<manipulation::Action> action(m, "Action", "what was being done when level 2 failed");
+  for (auto v : {manipulation::Action::Follow, manipulation::Action::Room, manipulation::Action::Tuck,
+                 manipulation::Action::Transit, manipulation::Action::Open, manipulation::Action::Close,
+                 manipulation::Action::Approach, manipulation::Action::Release, manipulation::Action::Retreat,
+                 manipulation::Action::Carry, manipulation::Action::Stay, manipulation::Action::LetGo,
+                 manipulation::Action::Certify, manipulation::Action::Hold})
+    action.value(manipulation::toString(v), v);
+
   py::class_<Task>(m, "Task", "A problem with its robot, grasp set and stored roadmap (tangle.load)")
       .def_property_readonly("name", [](const Task& t) { return t.problem.name; })
       .def_property_readonly("problem_file", [](const Task& t) { return t.problem.file; })
@@ -223,14 +246,25 @@ PYBIND11_MODULE(_tangle, m) {
           "attempts",
           [](const manipulation::ManipulationResult& r) {
             py::list out;
-            for (const auto& a : r.attempts)
-              out.append(py::dict(py::arg("object_path") = a.object_path, py::arg("kind") = a.kind,
-                                  py::arg("arm") = a.arm, py::arg("grasp") = a.grasp, py::arg("at") = a.at,
-                                  py::arg("reach") = a.reach, py::arg("ok") = a.ok, py::arg("reason") = a.reason));
+            for (const auto& a : r.attempts) {
+              py::dict d(py::arg("object_path") = a.object_path, py::arg("kind") = a.kind, py::arg("arm") = a.arm,
+                         py::arg("grasp") = a.grasp, py::arg("at") = a.at, py::arg("reach") = a.reach,
+                         py::arg("ok") = a.ok, py::arg("cause") = py::none(), py::arg("action") = py::none(),
+                         py::arg("state") = py::none(), py::arg("bodies") = py::none(), py::arg("reason") = "");
+              if (const auto& f = a.failure) {
+                d["cause"] = f->cause;
+                d["action"] = f->action;
+                if (f->state) d["state"] = *f->state;
+                if (f->cause == manipulation::Cause::Collision) d["bodies"] = py::make_tuple(f->body, f->other);
+                d["reason"] = manipulation::describe(*f);
+              }
+              out.append(d);
+            }
             return out;
           },
-          "what level 2 tried, in order: dicts of object_path, kind (follow, let_go, take_over, confirm, finish), arm, "
-          "grasp, at, reach, ok, reason")
+          "what level 2 tried, in order: dicts of object_path, kind (tangle.AttemptKind), arm, grasp, at, reach, ok, "
+          "and why it stopped or failed: cause (tangle.Cause), action (tangle.Action), state, bodies (the two in "
+          "contact), reason (the same as text); None and '' when it followed to the end")
       .def(
           "explain",
           [](const manipulation::ManipulationResult& r) { return manipulation::explainAttempts(r.attempts); },

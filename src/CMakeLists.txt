@@ -38,6 +38,16 @@ add_library(tangle_core
   tangle/manipulation/Follow.cpp
   tangle/manipulation/Search.cpp
   tangle/manipulation/ManipulationPlanner.cpp
+  tangle/manipulation/Failure.cpp
+  tangle/manipulation/Explain.cpp
+  tangle/manipulation/detail/ArmMotionCache.cpp
+  tangle/manipulation/detail/FollowCache.cpp
+  tangle/manipulation/detail/HandoverSpace.cpp
+  tangle/manipulation/detail/TakeOverComposer.cpp
+  tangle/manipulation/detail/PlanningRun.cpp
+  tangle/manipulation/detail/ObjectPathSources.cpp
+  tangle/manipulation/detail/GraspSelection.cpp
+  tangle/manipulation/detail/PlanCompletion.cpp
   tangle/manipulation/TakeOverSteps.cpp
   tangle/manipulation/RobotPlacement.cpp
   tangle/manipulation/PutDown.cpp
@@ -90,7 +100,7 @@ set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
 target_include_directories(tangle_core PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(TARGETS tangle_core tangle_viewer tangle_benchmark tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE)
+install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE PATTERN "detail" EXCLUDE)
 install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tangleConfig.cmake.in
   ${PROJECT_BINARY_DIR}/tangleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

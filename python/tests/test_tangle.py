@@ -72,21 +72,24 @@ def test_the_attempts_say_why_grasps_were_not_taken(takeout):
     assert result.success, result.reason
     attempts = result.attempts
     kinds = {a["kind"] for a in attempts}
-    assert {"follow", "take_over", "finish"} <= kinds
+    assert {tangle.AttemptKind.follow, tangle.AttemptKind.take_over, tangle.AttemptKind.finish} <= kinds
     # The take-overs that worked and were kept are the plan's grasps: as many, in its order
     # among them (a failed or backtracked one says why, or was left for an earlier choice).
-    taken = [a for a in attempts if a["kind"] == "take_over" and a["ok"]]
+    taken = [a for a in attempts if a["kind"] == tangle.AttemptKind.take_over and a["ok"]]
     sequence = result.plan.stats["grasp_sequence"]
     assert len(taken) >= len(sequence)
     names = [f'{a["arm"]}:{a["grasp"]}@{a["at"]}' for a in taken]
     it = iter(names)
     assert all(step in it for step in sequence), (sequence, names)
     for a in attempts:
-        if a["kind"] == "take_over" and not a["ok"]:
-            assert a["reason"], a
-        if a["kind"] == "follow" and a["reach"] == a["at"]:
-            assert a["reason"], a  # why a grasp cannot even hold the object there
-    assert any(a["kind"] == "follow" and not a["ok"] for a in attempts)
+        if a["kind"] == tangle.AttemptKind.take_over and not a["ok"]:
+            assert a["reason"] and isinstance(a["cause"], tangle.Cause), a
+        if a["kind"] == tangle.AttemptKind.follow and a["reach"] == a["at"]:
+            assert a["reason"] and isinstance(a["cause"], tangle.Cause), a  # why a grasp cannot even hold the object there
+        if a["cause"] == tangle.Cause.collision:
+            assert len(a["bodies"]) == 2 and all(a["bodies"]), a  # the two bodies in contact, by name
+    assert any(a["kind"] == tangle.AttemptKind.follow and not a["ok"] for a in attempts)
+    assert any(a["cause"] == tangle.Cause.unreachable for a in attempts)
     text = result.explain()
     assert "takes over" in text and "follows 24 grasps" in text, text[:500]
 

@@ -50,9 +50,15 @@ TEST_F(FollowTest, FollowedStatesHoldTheObjectWithoutJumpsOrContacts) {
                                  robot::groupValues(arm, model->withState("home", model->neutral())), settings);
     best = std::max(best, f.followed);
     EXPECT_EQ(f.arm.size(), f.followed);
-    EXPECT_FALSE(f.reason.empty()) << g.name;
-    if (!f.complete) {
-      EXPECT_NE(f.reason.find("state"), std::string::npos) << g.name << ": " << f.reason;
+    // Why it stopped, as data: the state it stopped at (the next one), what was being done.
+    EXPECT_EQ(f.failure.has_value(), !f.complete) << g.name;
+    if (f.failure) {
+      EXPECT_EQ(f.failure->action, manipulation::Action::Follow) << g.name;
+      EXPECT_EQ(f.failure->state, f.followed) << g.name << ": " << manipulation::describe(*f.failure);
+      EXPECT_EQ(f.failure->cause == manipulation::Cause::Collision, f.stop == manipulation::FollowStop::Collision);
+      if (f.failure->cause == manipulation::Cause::Collision) {
+        EXPECT_TRUE(!f.failure->body.empty() && !f.failure->other.empty()) << g.name;
+      }
     }
     robot::RobotCollision check(model, *problem.scene, path[0]);
     check.attachObject("l_gripper_tool_frame", g.object_T_tool.inverse(Eigen::Isometry), gripper);
@@ -98,7 +104,8 @@ TEST_F(FollowTest, AStopOnEveryBranchIsNotPassedFromAnotherBranch) {
         const auto other = manipulation::followPath(rc, "left_arm", gripper, g, path, from, rest, seed);
         ++branches;
         EXPECT_LE(other.followed, f.followed)
-            << g.name << " from state " << from << " (" << f.reason << "; the other: " << other.reason << ")";
+            << g.name << " from state " << from << " (" << (f.failure ? manipulation::describe(*f.failure) : "complete")
+            << "; the other: " << (other.failure ? manipulation::describe(*other.failure) : "complete") << ")";
       }
     }
   }

@@ -24,9 +24,10 @@ class ScriptedSpace final : public SearchSpace {
   void cannotLetGoAt(std::size_t at) { stuck_.insert(at); }
   void restsAtState(std::size_t at) { resting_.insert(at); }
   void failsToConfirm(int arm, std::size_t grasp, std::size_t at) { unconfirmed_.insert({arm, grasp, at}); }
-  bool confirm(const SearchNode& n) override {
+  std::optional<Failure> confirm(const SearchNode& n) override {
     confirmed.push_back({n.arm, n.grasp, n.at});
-    return !unconfirmed_.contains({n.arm, n.grasp, n.at});
+    if (!unconfirmed_.contains({n.arm, n.grasp, n.at})) return std::nullopt;
+    return Failure::of(Action::Certify, Cause::Grazes, "scripted");
   }
   [[nodiscard]] bool restsAt(std::size_t state) const override { return resting_.contains(state); }
 
@@ -38,25 +39,34 @@ class ScriptedSpace final : public SearchSpace {
     const auto it = lengths_.find({arm, grasp, at});
     return it == lengths_.end() ? 0 : it->second;
   }
-  bool canLetGo(const SearchNode&, std::size_t at) override {
-    last_failure_ = "scripted: cannot let go at " + std::to_string(at);
-    return !stuck_.contains(at);
+  std::optional<Failure> checkLetGo(const SearchNode&, std::size_t at) override {
+    if (!stuck_.contains(at)) return std::nullopt;
+    Failure why = Failure::of(Action::LetGo, Cause::FingersBlocked, "scripted: cannot let go at " + std::to_string(at));
+    why.state = at;
+    return why;
   }
-  std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& c) override {
+  TakeOverResult takeOver(const SearchNode& from, const Candidate& c) override {
     planned.push_back({c.arm, c.grasp, c.at});
-    last_failure_ = "scripted: arm " + std::to_string(c.arm) + " grasp " + std::to_string(c.grasp) + " fails at " +
-                    std::to_string(c.at);
-    if (failing_.contains({c.arm, c.grasp, c.at})) return std::nullopt;
-    if (from.arm >= 0 && stuck_.contains(c.at)) return std::nullopt;  // the old arm cannot let go
-    return ++nodes_;
+    Failure why = Failure::of(Action::Approach, Cause::NoMotion,
+                              "scripted: arm " + std::to_string(c.arm) + " grasp " + std::to_string(c.grasp) +
+                                  " fails at " + std::to_string(c.at));
+    if (failing_.contains({c.arm, c.grasp, c.at})) return TakeOverResult::failed(why);
+    if (from.arm >= 0 && stuck_.contains(c.at)) {  // the old arm cannot let go
+      why.action = Action::Release;
+      why.role = Role::Holder;
+      return TakeOverResult::failed(why);
+    }
+    return TakeOverResult::to(++nodes_);
   }
-  std::string lastFailure() const override { return last_failure_; }
-  std::string followReason(const SearchNode&, int arm, std::size_t grasp, std::size_t at) const override {
-    return lengths_.contains({arm, grasp, at}) ? "scripted" : "not scripted";
+  std::optional<Failure> followFailure(const SearchNode&, int arm, std::size_t grasp, std::size_t at) const override {
+    const auto it = lengths_.find({arm, grasp, at});
+    Failure why = Failure::of(Action::Follow, Cause::Unreachable, it != lengths_.end() ? "scripted" : "not scripted");
+    why.state = at + (it != lengths_.end() ? it->second : 0);
+    return why;
   }
-  bool finish(const SearchNode&) override {
+  std::optional<Failure> finish(const SearchNode&) override {
     ++finished;
-    return true;
+    return std::nullopt;
   }
   std::optional<std::pair<std::size_t, std::size_t>> startHeld(int arm, std::size_t grasp) override {
     started_held.emplace_back(arm, grasp);
@@ -79,7 +89,6 @@ class ScriptedSpace final : public SearchSpace {
   std::set<std::tuple<int, std::size_t, std::size_t>> failing_;
   std::set<std::size_t> stuck_;
   std::size_t nodes_ = 0;
-  std::string last_failure_;
 };
 
 std::vector<std::tuple<int, std::size_t, std::size_t>> holds(const SearchResult& r) {
@@ -161,12 +170,20 @@ TEST(Search, EveryAttemptIsKeptWithTheSpacesReason) {
   for (const auto& a : r.attempts) {
     if (a.kind == AttemptKind::Follow) {
       ++follows;
-      EXPECT_EQ(a.reason, a.reach > a.at ? "scripted" : "not scripted") << a.arm << " " << a.grasp << " " << a.at;
+      ASSERT_TRUE(a.failure.has_value());
+      EXPECT_EQ(a.failure->detail, a.reach > a.at ? "scripted" : "not scripted")
+          << a.arm << " " << a.grasp << " " << a.at;
+      EXPECT_EQ(a.failure->state, a.reach) << "a follow stops at the state it does not reach";
       EXPECT_EQ(a.ok, a.reach > a.at) << "every scripted follow here carries past the holder's reach";
       continue;
     }
     others.emplace_back(a.kind, a.arm, a.grasp, a.at, a.ok);
-    reasons.push_back(a.reason);
+    EXPECT_EQ(a.failure.has_value(), !a.ok);
+    reasons.push_back(a.failure ? a.failure->detail : std::string());
+    if (a.kind == AttemptKind::LetGo) {
+      EXPECT_EQ(a.failure->action, Action::LetGo);
+      EXPECT_EQ(a.failure->state, a.at);
+    }
   }
   EXPECT_EQ(follows, r.follows);
   EXPECT_FALSE(std::any_of(r.attempts.begin(), r.attempts.end(), [](const Attempt& a) {

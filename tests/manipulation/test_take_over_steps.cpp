@@ -136,7 +136,7 @@ TEST_F(StepsTest, TuckAndTransitMoveOneArmOrSayWhyNot) {
   Eigen::VectorXd q = openHands(model->withState("home", start));
   const Eigen::VectorXd before = q;
   const auto r = steps->tuck(right, q, {});
-  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_TRUE(r.ok()) << manipulation::describe(r.failure);
   ASSERT_EQ(r.segments.size(), 1u);
   const auto& s = r.segments.front();
   EXPECT_EQ(s.kind, plan::SegmentKind::Transit);
@@ -177,7 +177,10 @@ TEST_F(StepsTest, TuckAndTransitMoveOneArmOrSayWhyNot) {
   ASSERT_FALSE(check.isValid(bad));
   const auto failed = steps->transit(right, q, bad, {});
   EXPECT_FALSE(failed.ok());
-  EXPECT_NE(failed.reason.find("goal"), std::string::npos) << failed.reason;
+  EXPECT_EQ(failed.failure.action, manipulation::Action::Transit);
+  EXPECT_EQ(failed.failure.cause, manipulation::Cause::NoMotion);
+  EXPECT_EQ(failed.failure.arm, "right_arm");
+  EXPECT_NE(failed.failure.detail.find("goal"), std::string::npos) << manipulation::describe(failed.failure);
   EXPECT_TRUE(failed.segments.empty());
   EXPECT_EQ(q, there) << "a failed step leaves the state";
 }
@@ -191,7 +194,7 @@ TEST_F(StepsTest, OpenAndCloseMoveOneFinger) {
   q[finger] = grasps.finger_closed;
   const Eigen::VectorXd before = q;
   const auto opened = steps->open(right, q, {});
-  ASSERT_TRUE(opened.ok()) << opened.reason;
+  ASSERT_TRUE(opened.ok()) << manipulation::describe(opened.failure);
   ASSERT_EQ(opened.segments.size(), 1u);
   const auto& s = opened.segments.front();
   EXPECT_EQ(s.kind, plan::SegmentKind::Release);
@@ -205,7 +208,7 @@ TEST_F(StepsTest, OpenAndCloseMoveOneFinger) {
   EXPECT_TRUE(steps->open(right, q, {}).segments.empty());
   const auto& grasp = grasps.grasps.front();
   const auto closed = steps->close(right, grasp, q, {});
-  ASSERT_TRUE(closed.ok()) << closed.reason;
+  ASSERT_TRUE(closed.ok()) << manipulation::describe(closed.failure);
   ASSERT_EQ(closed.segments.size(), 1u);
   EXPECT_EQ(closed.segments.front().kind, plan::SegmentKind::Grasp);
   EXPECT_EQ(q[finger], grasps.closedFor(grasp));
@@ -233,9 +236,10 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
       grasp_values = values;
       break;
     }
-    EXPECT_FALSE(r.reason.empty());
+    EXPECT_EQ(r.failure.arm, "right_arm");
+    EXPECT_EQ(r.failure.action, manipulation::Action::Approach);
     EXPECT_TRUE(r.segments.empty());
-    EXPECT_EQ(q, before) << candidate->name << ": " << r.reason;
+    EXPECT_EQ(q, before) << candidate->name << ": " << manipulation::describe(r.failure);
   }
   ASSERT_NE(grasp, nullptr) << "no approach to any of " << tried << " grasps in reach of the right arm";
   ASSERT_EQ(r.segments.size(), 2u);
@@ -255,7 +259,7 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
   for (const auto& s : r.segments) expectFree(s);
 
   const auto closed = steps->close(right, *grasp, q, {});
-  ASSERT_TRUE(closed.ok()) << closed.reason;
+  ASSERT_TRUE(closed.ok()) << manipulation::describe(closed.failure);
   const std::vector<plan::Hold> hold{{"right_arm", grasp->name}};
   object->place(hold, problem.start);
   const geometry::Pose held = object->poseAt(q, hold);
@@ -264,13 +268,13 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
 
   object->place({}, held);
   const auto released = steps->release(right, q, {});
-  ASSERT_TRUE(released.ok()) << released.reason;
+  ASSERT_TRUE(released.ok()) << manipulation::describe(released.failure);
   const double opening = q[arms[static_cast<std::size_t>(right)].finger];
   EXPECT_NE(std::find(grasps.finger_openings.begin(), grasps.finger_openings.end(), opening),
             grasps.finger_openings.end());
   const geometry::Pose grasped_tool = robot::tipPose(*model, g, q);
   const auto retreated = steps->retreat(right, q, {});
-  ASSERT_TRUE(retreated.ok()) << retreated.reason;
+  ASSERT_TRUE(retreated.ok()) << manipulation::describe(retreated.failure);
   ASSERT_EQ(retreated.segments.size(), 1u);
   EXPECT_EQ(retreated.segments.front().kind, plan::SegmentKind::Retreat);
   const Eigen::Vector3d away = grasped_tool.inverse(Eigen::Isometry) * robot::tipPose(*model, g, q).translation();
@@ -296,7 +300,12 @@ TEST_F(StepsTest, ApproachCloseReleaseRetreat) {
   ASSERT_FALSE(check.isValid(inside));
   const auto failed = steps->approach(right, q, values, {});
   EXPECT_FALSE(failed.ok());
-  EXPECT_NE(failed.reason.find("the open hand at the grasp touches something"), std::string::npos) << failed.reason;
+  EXPECT_EQ(failed.failure.action, manipulation::Action::Approach);
+  EXPECT_EQ(failed.failure.cause, manipulation::Cause::Collision);
+  EXPECT_TRUE(!failed.failure.body.empty() && !failed.failure.other.empty());
+  EXPECT_NE(manipulation::describe(failed.failure).find("the open hand at the grasp touches something"),
+            std::string::npos)
+      << manipulation::describe(failed.failure);
   EXPECT_EQ(q, kept);
 }
 

@@ -1,7 +1,6 @@
 #include "tangle/manipulation/Follow.h"
 
 #include <cmath>
-#include <cstdio>
 
 namespace tangle::manipulation {
 
@@ -63,12 +62,11 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   FollowResult r;
   Eigen::VectorXd full = rest;
   Eigen::VectorXd previous = seed;
-  char why[256];
   for (std::size_t k = from; k < object_path.size(); ++k) {
     if ((k - from) % 16 == 15 && std::chrono::steady_clock::now() > deadline) {
-      std::snprintf(why, sizeof why, "state %zu: out of time", k);
       r.stop = FollowStop::OutOfTime;
-      r.reason = why;
+      r.failure = Failure::of(Action::Follow, Cause::OutOfTime);
+      r.failure->state = k;
       return r;
     }
     const geometry::Pose target = object_path[k] * grasp.object_T_tool;
@@ -76,18 +74,19 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
                               : robot::solveIkLocal(model, group, target, previous, settings.ik, &rest);
     ++r.ik_calls;
     if (!ik.success()) {
-      std::snprintf(why, sizeof why, "state %zu is out of reach (%s)", k, ik.reason.c_str());
       r.stop = FollowStop::Unreachable;
-      r.reason = why;
+      r.failure = Failure::of(Action::Follow, Cause::Unreachable, ik.reason);
+      r.failure->state = k;
       return r;
     }
     if (k != from) {
       const double jump = (ik.q - previous).cwiseAbs().maxCoeff();
       if (jump > settings.max_joint_jump) {
-        std::snprintf(why, sizeof why, "state %zu needs a joint jump of %.3f rad (limit %.3f)", k, jump,
-                      settings.max_joint_jump);
         r.stop = FollowStop::Jump;
-        r.reason = why;
+        r.failure = Failure::of(Action::Follow, Cause::JointJump);
+        r.failure->state = k;
+        r.failure->value = jump;
+        r.failure->limit = settings.max_joint_jump;
         return r;
       }
     }
@@ -114,9 +113,8 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
       contact = collision.firstContact();
     }
     if (const auto& c = contact) {
-      std::snprintf(why, sizeof why, "state %zu: %s touches %s", k, c->a.c_str(), c->b.c_str());
       r.stop = FollowStop::Collision;
-      r.reason = why;
+      r.failure = Failure::collision(Action::Follow, c->a, c->b, k);
       // The contact may have been met between the states; at the state itself, does the
       // tool's end touch what stays?
       collision.setPositions(full);
@@ -129,7 +127,6 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
   }
   r.complete = true;
   r.stop = FollowStop::Complete;
-  r.reason = "followed to the end";
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tangle/manipulation/Failure.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
@@ -48,9 +49,9 @@ enum class FollowStop { Complete, Unreachable, Jump, Collision, OutOfTime };
 /// \brief How far a grasp followed the path, and why it stopped.
 struct FollowResult {
   FollowStop stop = FollowStop::Unreachable;
-  std::size_t followed = 0;  ///< path states reached (0: not even the first)
-  bool complete = false;     ///< reached the last state
-  std::string reason;        ///< why it stopped, for people
+  std::size_t followed = 0;        ///< path states reached (0: not even the first)
+  bool complete = false;           ///< reached the last state
+  std::optional<Failure> failure;  ///< why it stopped (Action::Follow, the state); none when complete
   /// A collision stop that no IK branch avoids: at the state where it stopped, a body fixed to
   /// the tool (or the held object) touches one the arm does not move, where the object path
   /// puts them whatever the arm's configuration. Another branch follows no farther.

@@ -303,7 +303,7 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   };
   // The closed hand presses into the object at most max_depth anywhere: the squeeze at the
   // pair, more where the object widens or curves between the pads (a bend of a wire, the far
-  // side of a key's hole).
+  // side of an opening in it).
   const HandDepth depth(hand, object, settings.seed);
   const std::size_t approach_steps =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The finite grasp set of an object (the paper's 24 grasps of the ring): tool frames
+/// \brief The finite grasp set of an object (the paper used 24): tool frames
 ///        in the object's frame, with the pre-grasp offset and the finger openings.
 
 #include <filesystem>

@@ -36,6 +36,13 @@ struct PutDownSettings {
   double max_gap = 0.001;             ///< [m] a path state this near over a face may rest there
   std::size_t scored = 400;           ///< placements checked (nearest first) for one answer
   std::size_t tried = 4;              ///< of those, reachable and free, asked of level 1
+  /// A placement is asked of level 1 only when an arm reaches it with one of this many grasps
+  /// of the set (spread over it), IK restarted this often for each.
+  std::size_t reach_grasps = 12;
+  int reach_ik_restarts = 3;
+  /// Placements this near one asked for before ([m], [rad]) are not asked for again.
+  double same_place_distance = 0.01;
+  double same_place_angle = 0.1;
 };
 
 /// \brief A stable placement of the object.

@@ -87,9 +87,9 @@ class Dfs {
     }
     result_.chain.push_back(node);
     if (node.arm >= 0 && node.reach >= space_.pathStates()) {
-      const bool done = space_.finish(node);
-      tried(AttemptKind::Finish, node.arm, node.grasp, node.reach - 1, node.reach, done);
-      if (done) return true;
+      const auto failed = space_.finish(node);
+      tried(AttemptKind::Finish, node.arm, node.grasp, node.reach - 1, node.reach, failed);
+      if (!failed) return true;
       result_.chain.pop_back();
       return false;
     }
@@ -133,10 +133,12 @@ class Dfs {
       if (timedOut()) break;
       // Lazy: a state where the holding arm cannot let go hands over to no grasp; the paper
       // strategy finds that out per grasp, after planning its approach.
-      if (settings_.strategy == Strategy::Lazy && node.arm >= 0 && !space_.canLetGo(node, at)) {
-        ++result_.no_let_go;
-        tried(AttemptKind::LetGo, node.arm, node.grasp, at, at, false);
-        continue;
+      if (settings_.strategy == Strategy::Lazy && node.arm >= 0) {
+        if (auto why = space_.checkLetGo(node, at)) {
+          ++result_.no_let_go;
+          tried(AttemptKind::LetGo, node.arm, node.grasp, at, at, std::move(why));
+          continue;
+        }
       }
       std::vector<Candidate> candidates, holding;  // progressing ones; every one that holds at all
       std::size_t best = 0;
@@ -151,7 +153,7 @@ class Dfs {
         ++result_.follows;
         const std::size_t length = space_.followLength(node, arm, g, at);
         result_.attempts.push_back({AttemptKind::Follow, arm, g, at, at + length,
-                                    length > 0 && at + length > node.reach, space_.followReason(node, arm, g, at)});
+                                    length > 0 && at + length > node.reach, space_.followFailure(node, arm, g, at)});
         if (length > 0) best = std::max(best, at + length);
         if (length > 0) holding.push_back({arm, g, at, at + length});
         // Only progress counts: the new grasp must carry the object past the old one's reach.
@@ -169,14 +171,15 @@ class Dfs {
         for (const auto& c : holding) {
           if (timedOut()) break;
           tookOver();
-          const auto id = space_.takeOver(node, c);
-          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, id.has_value());
-          if (id && c.reach > node.reach) planned.push_back({*id, c.arm, c.grasp, c.at, c.reach});
+          const auto taken = space_.takeOver(node, c);
+          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, taken);
+          if (taken.node && c.reach > node.reach) planned.push_back({*taken.node, c.arm, c.grasp, c.at, c.reach});
         }
         for (const auto& child : planned) {
           if (timedOut()) break;
-          const bool confirmed = space_.confirm(child);
-          tried(AttemptKind::Confirm, child.arm, child.grasp, child.at, child.reach, confirmed);
+          auto why = space_.confirm(child);
+          const bool confirmed = !why;
+          tried(AttemptKind::Confirm, child.arm, child.grasp, child.at, child.reach, std::move(why));
           if (!confirmed) continue;
           if (expand(child)) return true;
           ++result_.backtracks;
@@ -185,10 +188,10 @@ class Dfs {
         for (const auto& c : candidates) {
           if (timedOut()) break;
           tookOver();
-          const auto id = space_.takeOver(node, c);
-          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, id.has_value());
-          if (!id) continue;
-          if (expand({*id, c.arm, c.grasp, c.at, c.reach})) return true;
+          const auto taken = space_.takeOver(node, c);
+          tried(AttemptKind::TakeOver, c.arm, c.grasp, c.at, c.reach, taken);
+          if (!taken.node) continue;
+          if (expand({*taken.node, c.arm, c.grasp, c.at, c.reach})) return true;
           ++result_.backtracks;
         }
       }
@@ -198,9 +201,15 @@ class Dfs {
   }
 
  private:
-  // An attempt other than a follow: when it failed, the space says why.
-  void tried(AttemptKind kind, int arm, std::size_t grasp, std::size_t at, std::size_t reach, bool ok) {
-    result_.attempts.push_back({kind, arm, grasp, at, reach, ok, ok ? std::string() : space_.lastFailure()});
+  // An attempt other than a follow, and why it failed (nothing: it worked).
+  void tried(AttemptKind kind, int arm, std::size_t grasp, std::size_t at, std::size_t reach,
+             std::optional<Failure> failure) {
+    const bool ok = !failure;
+    result_.attempts.push_back({kind, arm, grasp, at, reach, ok, std::move(failure)});
+  }
+  void tried(AttemptKind kind, int arm, std::size_t grasp, std::size_t at, std::size_t reach,
+             const TakeOverResult& taken) {
+    tried(kind, arm, grasp, at, reach, taken.node ? std::nullopt : std::optional<Failure>(taken.failure));
   }
   void tookOver() {
     ++result_.take_overs;

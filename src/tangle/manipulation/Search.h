@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "tangle/manipulation/Failure.h"
+
 namespace tangle::manipulation {
 
 /// \brief How candidates are planned. `Paper`: plan the take-over for every grasp that can
@@ -47,6 +49,14 @@ struct Candidate {
   std::size_t reach = 0;
 };
 
+/// \brief A take-over's outcome: the new node's id, or why there is none.
+struct TakeOverResult {
+  std::optional<std::size_t> node;
+  Failure failure;  ///< when there is no node
+  static TakeOverResult to(std::size_t node) { return {node, {}}; }
+  static TakeOverResult failed(Failure why) { return {std::nullopt, std::move(why)}; }
+};
+
 /// \brief What the search asks of the world. Implemented by the manipulation planner on the
 ///        robot and the scene, and by scripted mocks in the tests.
 class SearchSpace {
@@ -63,15 +73,16 @@ class SearchSpace {
   ///        space may measure them at once (in parallel); each call then answers as it would have.
   virtual void prepareFollows(const SearchNode& /*from*/, std::size_t /*at*/,
                               const std::vector<std::pair<int, std::size_t>>& /*asked*/) {}
-  /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat); the
-  ///        new node's id, or nothing when an arm motion cannot be planned.
-  virtual std::optional<std::size_t> takeOver(const SearchNode& from, const Candidate& candidate) = 0;
+  /// \brief Plans the take-over (approach, grasp, the old arm's release and retreat): the
+  ///        new node's id, or why a step of it failed.
+  virtual TakeOverResult takeOver(const SearchNode& from, const Candidate& candidate) = 0;
   /// \brief Checks what a take-over left for later (the paper strategy plans every candidate
   ///        before it follows one, so the space may certify a take-over's motions only when its
-  ///        node is about to be followed); false: the take-over fails after all.
-  virtual bool confirm(const SearchNode& /*node*/) { return true; }
-  /// \brief Plans the release at the goal and the retreat; false when it cannot.
-  virtual bool finish(const SearchNode& node) = 0;
+  ///        node is about to be followed): nothing when it holds, else why the take-over fails
+  ///        after all.
+  virtual std::optional<Failure> confirm(const SearchNode& /*node*/) { return std::nullopt; }
+  /// \brief Plans the release at the goal and the retreat: nothing when it can, else why not.
+  virtual std::optional<Failure> finish(const SearchNode& node) = 0;
   /// \brief When the object starts held (replanning from a reached state): the node of `arm`
   ///        holding it with `grasp` at path state 0 where the robot starts (its other arms
   ///        tucked away first), and how many path states that hold follows from there (0: it
@@ -82,8 +93,9 @@ class SearchSpace {
   }
   /// \brief Whether the arm holding in `node` could let go at path state `at` and back off with
   ///        the other arms tucked away (a necessary condition of every take-over there, and a
-  ///        cheap one). The lazy strategy asks it before following any grasp there.
-  virtual bool canLetGo(const SearchNode& /*node*/, std::size_t /*at*/) { return true; }
+  ///        cheap one): nothing when it can, else why not. The lazy strategy asks it before
+  ///        following any grasp there.
+  virtual std::optional<Failure> checkLetGo(const SearchNode& /*node*/, std::size_t /*at*/) { return std::nullopt; }
   /// \brief Whether the object rests stably at path state `state` (on a table): the holding
   ///        hand may put it down there, and any arm (the same one too) take it again with
   ///        another grasp. A take-over there is a put-down, not a handover.
@@ -91,18 +103,11 @@ class SearchSpace {
   /// \brief Told when no grasp hands over at `at` and carries the object past `node.reach`
   ///        (for progress reports; `best` is the farthest reach among the grasps that hold at all).
   virtual void noCandidates(const SearchNode& /*node*/, std::size_t /*at*/, std::size_t /*best*/) {}
-  /// \brief For people: what stopped the grasps that got the object as far as path state
-  ///        `state` and no farther (out of reach, which link touched what, joint jumps);
-  ///        empty when the space does not know.
-  [[nodiscard]] virtual std::string blockedAt(std::size_t /*state*/) const { return {}; }
-  /// \brief For people: why the last takeOver(), canLetGo(), confirm() or finish() that failed
-  ///        did not work; empty when the space does not say.
-  [[nodiscard]] virtual std::string lastFailure() const { return {}; }
-  /// \brief For people: why the follow measured by followLength(from, arm, grasp, at) stopped
-  ///        where it did; empty when the space does not say.
-  [[nodiscard]] virtual std::string followReason(const SearchNode& /*from*/, int /*arm*/, std::size_t /*grasp*/,
-                                                 std::size_t /*at*/) const {
-    return {};
+  /// \brief Why the follow measured by followLength(from, arm, grasp, at) stopped where it
+  ///        did; nothing when it followed to the end or the space does not say.
+  [[nodiscard]] virtual std::optional<Failure> followFailure(const SearchNode& /*from*/, int /*arm*/,
+                                                             std::size_t /*grasp*/, std::size_t /*at*/) const {
+    return std::nullopt;
   }
 };
 
@@ -124,7 +129,9 @@ struct Attempt {
   std::size_t reach = 0;  ///< Follow, TakeOver: where the grasp carries the object (exclusive; `at`: not even there)
   /// Follow: it carries the object past the holding grasp's reach (a candidate); the others: it worked.
   bool ok = false;
-  std::string reason;  ///< the space's why, when it says (a follow's stop, a take-over's failure)
+  /// Why it stopped or failed, when the space says: a follow's stop (also of one that is a
+  /// candidate: where it stops farther on), the failure of the others.
+  std::optional<Failure> failure;
 };
 
 /// \brief Settings of the search.

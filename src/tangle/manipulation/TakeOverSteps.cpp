@@ -12,11 +12,28 @@ StepResult StepResult::success(std::vector<plan::Segment> segments) {
   return r;
 }
 
-StepResult StepResult::failure(std::string why) {
+StepResult StepResult::failed(Failure why) {
   StepResult r;
-  r.reason = std::move(why);
+  r.failure = std::move(why);
   return r;
 }
+
+Failure armMotionFailure(Action action, const std::string& arm, const arm_planning::ArmPlanResult& r) {
+  Failure f = Failure::of(action, r.status == arm_planning::ArmPlanStatus::Timeout ? Cause::OutOfTime : Cause::NoMotion,
+                          r.reason);
+  f.arm = arm;
+  return f;
+}
+
+namespace {
+
+Failure blocked(Action action, const std::string& arm) {
+  Failure f = Failure::of(action, Cause::FingersBlocked);
+  f.arm = arm;
+  return f;
+}
+
+}  // namespace
 
 DirectArmMotions::DirectArmMotions(robot::RobotCollision& collision, arm_planning::ArmPlanningSettings settings)
     : collision_(collision), settings_(std::move(settings)) {}
@@ -156,7 +173,7 @@ StepResult TakeOverSteps::transit(int arm, Eigen::VectorXd& q, const Eigen::Vect
                                   const std::vector<plan::Hold>& holds) {
   const auto& group = model_->group(arms_.at(static_cast<std::size_t>(arm)).group);
   const auto r = motions_.plan(group.name, q, robot::groupValues(group, q), robot::groupValues(group, to));
-  if (!r.success()) return StepResult::failure(r.reason);
+  if (!r.success()) return StepResult::failed(armMotionFailure(Action::Transit, group.name, r));
   return StepResult::success({armSegment(plan::SegmentKind::Transit, group, q, r.path, holds)});
 }
 
@@ -171,31 +188,28 @@ StepResult TakeOverSteps::open(int arm, Eigen::VectorXd& q, const std::vector<pl
   const auto& a = arms_.at(static_cast<std::size_t>(arm));
   if (std::abs(q[a.finger] - grasps_.finger_open) <= 1e-9) return StepResult::success();
   auto s = fingers(plan::SegmentKind::Release, a, q, {grasps_.finger_open}, holds);
-  if (!s) return StepResult::failure("the gripper of " + a.group + " cannot open without touching something");
+  if (!s) return StepResult::failed(blocked(Action::Open, a.group));
   return StepResult::success({std::move(*s)});
 }
 
 StepResult TakeOverSteps::close(int arm, const Grasp& grasp, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& a = arms_.at(static_cast<std::size_t>(arm));
   auto s = fingers(plan::SegmentKind::Grasp, a, q, {grasps_.closedFor(grasp)}, holds);
-  if (!s)
-    return StepResult::failure("the fingers of " + a.group +
-                               " cannot close on the object without touching something else");
+  if (!s) return StepResult::failed(blocked(Action::Close, a.group));
   return StepResult::success({std::move(*s)});
 }
 
 StepResult TakeOverSteps::release(int arm, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& a = arms_.at(static_cast<std::size_t>(arm));
   auto s = fingers(plan::SegmentKind::Release, a, q, grasps_.finger_openings, holds);
-  if (!s)
-    return StepResult::failure("the fingers of " + a.group + " cannot open to any opening without touching something");
+  if (!s) return StepResult::failed(blocked(Action::Release, a.group));
   return StepResult::success({std::move(*s)});
 }
 
 StepResult TakeOverSteps::retreat(int arm, Eigen::VectorXd& q, const std::vector<plan::Hold>& holds) {
   const auto& group = model_->group(arms_.at(static_cast<std::size_t>(arm)).group);
   const auto back = backOff(group.name, q, robot::groupValues(group, q));
-  if (!back.success()) return StepResult::failure(back.reason);
+  if (!back.success()) return StepResult::failed(armMotionFailure(Action::Retreat, group.name, back));
   return StepResult::success({armSegment(plan::SegmentKind::Retreat, group, q, back.path, holds)});
 }
 
@@ -207,12 +221,21 @@ StepResult TakeOverSteps::approach(int arm, Eigen::VectorXd& q, const Eigen::Vec
   // The open hand at the grasp, where the approach ends: a back-off checks the states it moves
   // to, not the one it starts from.
   collision_.setPositions(at_grasp);
-  if (const auto hit = collision_.firstContact())
-    return StepResult::failure("the open hand at the grasp touches something (" + hit->a + " touches " + hit->b + ")");
-  const auto back = backOff(group.name, at_grasp, grasp_values);
-  if (!back.success()) return StepResult::failure("no straight approach: " + back.reason);
-  const auto transit = motions_.plan(group.name, q, robot::groupValues(group, q), back.path.back());
-  if (!transit.success()) return StepResult::failure("no transit to the pre-grasp: " + transit.reason);
+  if (const auto hit = collision_.firstContact()) {
+    Failure f = Failure::collision(Action::Approach, hit->a, hit->b);
+    f.arm = group.name;
+    return StepResult::failed(std::move(f));
+  }
+  auto back = backOff(group.name, at_grasp, grasp_values);
+  if (!back.success()) {
+    back.reason = "no straight approach: " + back.reason;
+    return StepResult::failed(armMotionFailure(Action::Approach, group.name, back));
+  }
+  auto transit = motions_.plan(group.name, q, robot::groupValues(group, q), back.path.back());
+  if (!transit.success()) {
+    transit.reason = "no transit to the pre-grasp: " + transit.reason;
+    return StepResult::failed(armMotionFailure(Action::Approach, group.name, transit));
+  }
   Eigen::VectorXd moved = q;
   std::vector<plan::Segment> segments{armSegment(plan::SegmentKind::Transit, group, moved, transit.path, holds)};
   const std::vector<Eigen::VectorXd> forward(back.path.rbegin(), back.path.rend());

@@ -3,7 +3,7 @@
 /// \brief The steps a take-over is made of (MoveIt Task Constructor's stages): an arm tucks
 ///        away or moves to a state (transit), a gripper opens or closes, the approach to a
 ///        grasp is found by backing off from it, the old hand releases the object and retreats.
-///        Each step returns {status, reason, segments} and advances the robot state only when
+///        Each step returns {status, failure, segments} and advances the robot state only when
 ///        it succeeds. `HeldObject` is the one owner of where the object is: in a hand, or
 ///        resting where it was left.
 
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tangle/arm_planning/ArmPlanner.h"
+#include "tangle/manipulation/Failure.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotCollision.h"
@@ -26,12 +27,15 @@ enum class StepStatus { Success, Failed };
 /// \brief What a step adds to the plan, or why it cannot.
 struct StepResult {
   StepStatus status = StepStatus::Failed;
-  std::string reason;                   ///< why it failed, for people (empty on success)
+  Failure failure;                      ///< why it failed (its arm named; meaningless on success)
   std::vector<plan::Segment> segments;  ///< in order; none when there was nothing to do
   [[nodiscard]] bool ok() const { return status == StepStatus::Success; }
   static StepResult success(std::vector<plan::Segment> segments = {});
-  static StepResult failure(std::string why);
+  static StepResult failed(Failure why);
 };
+
+/// \brief An arm planner's failure as a step's: its status as the cause, its words as the detail.
+Failure armMotionFailure(Action action, const std::string& arm, const arm_planning::ArmPlanResult& r);
 
 /// \brief What the steps ask of arm planning, in the collision world as the steps leave it: a
 ///        planned motion of an arm and a straight one along its tool's x axis. The planner's
