@@ -400,12 +400,13 @@ struct SceneTask {
   std::uint32_t seed;
 };
 
-benchmark::RunRecord failedRecord(const SceneTask& t, std::string reason) {
+benchmark::RunRecord failedRecord(const SceneTask& t, std::string status, std::string reason) {
   benchmark::RunRecord r;
   r.problem = t.problem.name;
   r.scene = t.scene_label;
   r.strategy = manipulation::toString(t.strategy);
   r.seed = t.seed;
+  r.status = std::move(status);
   r.reason = std::move(reason);
   return r;
 }
@@ -431,7 +432,7 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
       r.scene = t.scene_label;
       return r;
     } catch (const std::exception& e) {
-      return failedRecord(t, std::string("error: ") + e.what());
+      return failedRecord(t, "error", std::string("error: ") + e.what());
     }
   };
   std::size_t done = 0;
@@ -499,7 +500,7 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
       try {
         r = benchmark::runFromJson(nlohmann::json::parse(c.out));
       } catch (const std::exception&) {
-        r = failedRecord(tasks[c.task],
+        r = failedRecord(tasks[c.task], "error",
                          "error: the run's process ended without a record (status " + std::to_string(status) + ")");
       }
       report(c.task);
@@ -582,7 +583,7 @@ void benchScenes(const SceneBenchOptions& o) {
           problem_names.push_back(problem.name);
         for (std::uint32_t seed = 1; seed <= o.runs; ++seed)
           unposed.push_back(
-              failedRecord({problem, s.label, *strategy, seed},
+              failedRecord({problem, s.label, *strategy, seed}, "bad_input",
                            std::string("bad_input: the problem does not hold in this scene: ") + e.what()));
         std::fprintf(stderr, "%s in %s: %s\n", problem.name.c_str(), s.label.c_str(), e.what());
         continue;
@@ -641,7 +642,7 @@ void benchScenes(const SceneBenchOptions& o) {
     rejected += r.success && !r.valid;
     if (!r.valid) {
       failure_times.push_back(r.time_s);
-      timeouts += r.reason.rfind("timeout", 0) == 0;
+      timeouts += r.status == manipulation::toString(manipulation::ManipulationStatus::Timeout);
     }
   }
   std::size_t before_valid = 0, before_runs = 0;

@@ -131,6 +131,6 @@ TEST(RobotPlacement, ADeadEndMovesTheRobotToTheNextBestPlacement) {
   EXPECT_NE(r.plan.stats.placement.find("dead-ended there, so it stands at placement "), std::string::npos)
       << r.plan.stats.placement;
   // The first placement was where level 2 dead-ended (with fallbacks = 0 it ends there: the
-  // reason names the stretch; measured in docs/elsewhere_placed_nofallback.txt).
+  // reason names the stretch).
   EXPECT_NE(r.plan.stats.placement.find("the robot stands"), std::string::npos);
 }

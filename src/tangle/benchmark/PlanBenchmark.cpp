@@ -75,7 +75,7 @@ std::vector<Summary> summarize(const std::vector<RunRecord>& runs) {
   }
   for (std::size_t i = 0; i < out.size(); ++i) {
     Summary& s = out[i];
-    std::vector<double> times, grasps, switches;
+    std::vector<double> times, grasps, switches, validated, motion;
     for (const auto* r : groups[i]) {
       ++s.runs;
       s.successes += r->success;
@@ -91,6 +91,8 @@ std::vector<Summary> summarize(const std::vector<RunRecord>& runs) {
       if (r->valid) {
         grasps.push_back(static_cast<double>(r->grasps));
         switches.push_back(static_cast<double>(r->grasp_switches));
+        validated.push_back(r->time_s + r->validation_s);
+        motion.push_back(r->execution_s);
       }
     }
     const double n = static_cast<double>(std::max<std::size_t>(1, s.runs));
@@ -98,6 +100,8 @@ std::vector<Summary> summarize(const std::vector<RunRecord>& runs) {
                       &s.ik_calls, &s.backtracks})
       *x /= n;
     s.time_s = statsOf(times);
+    s.validated_s = statsOf(validated);
+    s.motion_s = statsOf(motion);
     s.grasps = statsOf(grasps);
     s.grasp_switches = statsOf(switches);
   }
@@ -148,6 +152,7 @@ RunRecord runOnce(const scene::Problem& problem, std::shared_ptr<const robot::Ro
   rec.ik_calls = st.ik_calls;
   rec.threads = st.threads;
   rec.validation_s = st.validation_time_s;
+  rec.status = manipulation::toString(r.status);
   if (!r.success()) {
     rec.reason = std::string(manipulation::toString(r.status)) + ": " + r.reason;
     return rec;
@@ -185,6 +190,7 @@ nlohmann::json runJson(const RunRecord& r) {
           {"seed", r.seed},
           {"success", r.success},
           {"valid", r.valid},
+          {"status", r.status},
           {"reason", r.reason},
           {"time_s", r.time_s},
           {"grasps", r.grasps},
@@ -213,6 +219,7 @@ RunRecord runFromJson(const nlohmann::json& j) {
   r.seed = j.at("seed").get<std::uint32_t>();
   r.success = j.at("success").get<bool>();
   r.valid = j.at("valid").get<bool>();
+  r.status = j.value("status", std::string());
   r.reason = j.value("reason", std::string());
   r.time_s = j.at("time_s").get<double>();
   r.grasps = j.value("grasps", std::size_t{0});
@@ -255,6 +262,8 @@ nlohmann::json toJson(const Machine& machine, const std::vector<Summary>& summar
         {"successes", s.successes},
         {"valid", s.valid},
         {"time_s", statsJson(s.time_s)},
+        {"validated_s", statsJson(s.validated_s)},
+        {"motion_s", statsJson(s.motion_s)},
         {"grasps", {{"mean", s.grasps.mean}, {"max", s.grasps.max}}},
         {"grasp_switches", {{"mean", s.grasp_switches.mean}, {"max", s.grasp_switches.max}}},
         {"breakdown_s",
@@ -326,6 +335,16 @@ std::string table(const Machine& machine, const std::vector<Summary>& summaries)
        "hardware, implementation and collision models (a 2013 MoveIt stack against ours); like with like is lazy "
        "against\n"
        "paper strategy in this run.\n";
+  o << "\nwhat a user waits for (medians of the valid runs, seconds): the plan, the plan checked by the validator, "
+       "the robot's motion\n";
+  std::snprintf(line, sizeof line, "%-14s %-7s %9s %10s %9s\n", "problem", "strategy", "planned", "validated",
+                "motion");
+  o << line;
+  for (const auto& s : summaries) {
+    std::snprintf(line, sizeof line, "%-14s %-7s %9.2f %10.2f %9.1f\n", s.problem.c_str(), s.strategy.c_str(),
+                  s.time_s.median, s.validated_s.median, s.motion_s.median);
+    o << line;
+  }
   o << "\nwhere the time goes (means per run, seconds; calls per run)\n";
   std::snprintf(line, sizeof line, "%-14s %-7s %8s %10s %9s %11s %10s %9s %10s\n", "problem", "strategy", "object",
                 "following", "arm plan", "validation", "arm calls", "IK calls", "backtracks");

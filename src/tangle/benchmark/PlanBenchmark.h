@@ -24,6 +24,7 @@ struct RunRecord {
   std::uint32_t seed = 0;
   bool success = false;  ///< the planner returned a plan
   bool valid = false;    ///< and the independent validator accepted it
+  std::string status;    ///< the planner's status ("success", "timeout", ...: manipulation::toString)
   std::string reason;    ///< why not, when not
   double time_s = 0.0;   ///< planning, both levels
   double object_s = 0.0, following_s = 0.0, arm_planning_s = 0.0, validation_s = 0.0;
@@ -56,6 +57,9 @@ struct Summary {
   std::size_t runs = 0, successes = 0, valid = 0;
   Stats time_s;
   Stats grasps, grasp_switches;
+  /// Of the valid runs: planning and the validator's check (the time to a validated plan), and
+  /// the plan's motion (how long the robot takes to do it) [s].
+  Stats validated_s, motion_s;
   double object_s = 0.0, following_s = 0.0, arm_planning_s = 0.0, validation_s = 0.0;  ///< means
   double arm_planner_calls = 0.0, ik_calls = 0.0, backtracks = 0.0;                    ///< means
 };

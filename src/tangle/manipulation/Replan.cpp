@@ -182,7 +182,7 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(
   for (const auto& v : mesh->vertices) reach = std::max(reach, v.norm());
   std::size_t validations = 0;
   // A sphere twice the obstacle's size as the object: the obstacle then appears in free space,
-  // at least its radius from everything there (not stuck in a hole of the fixture, where no
+  // at least its radius from everything there (not stuck in an opening of the fixture, where no
   // way past it may exist).
   auto clearance = std::make_shared<scene::Scene>(*problem.scene);
   clearance->object.shape.type = "sphere";
@@ -217,7 +217,8 @@ std::optional<std::shared_ptr<const scene::Scene>> sceneWithObstacleAhead(
     const auto report = validation::validatePlan(plan, p, model);
     const auto first = std::find_if(report.violations.begin(), report.violations.end(),
                                     [](const validation::Violation& v) { return v.kind == "collision"; });
-    if (first == report.violations.end() || first->time <= at || first->message.find("appeared") == std::string::npos)
+    if (first == report.violations.end() || first->time <= at ||
+        std::find(first->bodies.begin(), first->bodies.end(), o.name) == first->bodies.end())
       return std::nullopt;
     return changed;
   };

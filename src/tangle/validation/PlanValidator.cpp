@@ -122,9 +122,10 @@ class Validator {
   }
 
  private:
-  void add(double t, const std::string& kind, const std::string& message) {
+  void add(double t, const std::string& kind, const std::string& message, std::vector<std::string> bodies = {}) {
     ++report_.violation_count;
-    if (++per_kind_[kind] <= s_.max_reports_per_kind) report_.violations.push_back({t, kind, message});
+    if (++per_kind_[kind] <= s_.max_reports_per_kind)
+      report_.violations.push_back({t, kind, message, std::move(bodies)});
   }
 
   bool closeTo(const geometry::Pose& a, const geometry::Pose& b) const {
@@ -634,7 +635,7 @@ class Validator {
       if (e) std::rethrow_exception(e);
     for (const auto& r : results) {
       report_.states_checked += r.states;
-      for (const auto& v : r.found) add(v.time, v.kind, v.message);
+      for (const auto& v : r.found) add(v.time, v.kind, v.message, v.bodies);
     }
   }
 
@@ -679,9 +680,11 @@ class Validator {
         }
         const double stepped = std::ceil(travel / s_.resolution);
         if (!(stepped <= static_cast<double>(s_.max_states_per_move))) {
-          found.push_back({b.time, "format",
+          found.push_back({b.time,
+                           "format",
                            fmt("a move of %.3g rad-equivalent cannot be replayed at %.3g m (more than %zu states)",
-                               travel, s_.resolution, s_.max_states_per_move)});
+                               travel, s_.resolution, s_.max_states_per_move),
+                           {}});
           continue;
         }
         const bool first = k == 0 && before == nullptr;
@@ -699,7 +702,7 @@ class Validator {
           collision.setObjectTouchable(allowed);
           ++states;
           if (const auto c = collision.firstContact())
-            found.push_back({t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")"});
+            found.push_back({t, "collision", c->a + " touches " + c->b + " (" + seg.kind + ")", {c->a, c->b}});
         }
       }
       before = &seg.waypoints.back();
@@ -744,7 +747,7 @@ ValidationReport validatePlan(const plan::Plan& plan, const scene::Problem& prob
     record = readPlanRecord(plan::toJson(plan), "the plan");
   } catch (const scene::SceneError& e) {
     ValidationReport report;
-    report.violations.push_back({0.0, "format", e.what()});
+    report.violations.push_back({0.0, "format", e.what(), {}});
     report.violation_count = 1;
     return report;
   }

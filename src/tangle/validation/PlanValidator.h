@@ -65,6 +65,7 @@ struct Violation {
   std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, jump, grasp, no_contact,
                       ///< squeeze, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
+  std::vector<std::string> bodies;  ///< collision: the two bodies in contact (links, obstacles, the object)
 };
 
 /// \brief What the validator found.

@@ -302,8 +302,8 @@ struct ReplayCollision::Impl {
     fcl::OBBd box;
     // Primitive links: points on the surface, in the body's frame; made when a squeeze is
     // first measured (most plans' links are never pressed into the object).
-    mutable std::vector<Eigen::Vector3d> samples;
-    mutable bool sampled = false;
+    std::vector<Eigen::Vector3d> samples;
+    bool sampled = false;
   };
   Eigen::AlignedBox3d object_box;  // the object's mesh's box in its frame, grown by the mesh tolerance
 
@@ -312,9 +312,9 @@ struct ReplayCollision::Impl {
   std::vector<std::pair<std::size_t, std::size_t>> link_pairs;  // link bodies that may not touch
   std::set<int> touchable;                                      // links the object may touch now
   std::map<std::string, int> link_index;                        // by name
-  mutable std::vector<Eigen::Vector3d> object_vertices;         // the object's mesh at its pose
-  mutable bool vertices_current = false;
-  mutable std::optional<std::pair<geometry::Pose, std::optional<std::string>>>
+  std::vector<Eigen::Vector3d> object_vertices;                 // the object's mesh at its pose
+  bool vertices_current = false;
+  std::optional<std::pair<geometry::Pose, std::optional<std::string>>>
       object_checked;  // a pose and the obstacle it touches
   // Per obstacle near the object: a pose where the object was apart from it, and by at least
   // how much. At a pose where no point of the object is that far from where it was there, it is
@@ -327,8 +327,8 @@ struct ReplayCollision::Impl {
     std::size_t wait = 0;  // poses to check before measuring again, after one that answered none
     std::size_t backoff = 1;
   };
-  mutable std::vector<Clearance> clearance;  // by obstacle
-  double object_reach = 0.0;                 // no point of the object is farther from its origin
+  std::vector<Clearance> clearance;  // by obstacle
+  double object_reach = 0.0;         // no point of the object is farther from its origin
 
   // The object's pose at `pose` moves no point of it more than this from where `c` saw it.
   double travelSince(const Clearance& c, const geometry::Pose& pose) const {
@@ -513,8 +513,8 @@ void ReplayCollision::setObjectTouchable(const std::vector<std::string>& links) 
     if (const auto it = impl_->link_index.find(l); it != impl_->link_index.end()) impl_->touchable.insert(it->second);
 }
 
-std::optional<ReplayContact> ReplayCollision::firstContact() const {
-  const auto& I = *impl_;
+std::optional<ReplayContact> ReplayCollision::firstContact() {
+  auto& I = *impl_;
   for (const auto& l : I.links)
     for (const auto& o : I.obstacles)
       if (Impl::touch(l, o)) return ReplayContact{l.name, o.name};
@@ -572,8 +572,8 @@ double ReplayCollision::distanceToObject(const std::string& link) const {
   return d;
 }
 
-double ReplayCollision::depthInObject(const std::string& link) const {
-  const auto& I = *impl_;
+double ReplayCollision::depthInObject(const std::string& link) {
+  auto& I = *impl_;
   if (!I.vertices_current) {
     I.object_vertices.clear();
     for (const auto& v : I.object.mesh->vertices) I.object_vertices.push_back(I.object.pose * v);
@@ -584,7 +584,7 @@ double ReplayCollision::depthInObject(const std::string& link) const {
   const geometry::Pose object_inverse = I.object.pose.inverse(Eigen::Isometry);
   const bool exact = !std::holds_alternative<collision::Mesh>(I.object.shape);
   double deepest = 0.0;
-  for (const auto& l : I.links) {
+  for (auto& l : I.links) {
     if (l.name != link || l.mesh || !Impl::touch(l, I.object)) continue;
     const geometry::Pose inverse = l.pose.inverse(Eigen::Isometry);
     for (const auto& v : I.object_vertices) deepest = std::max(deepest, depthInside(l.shape, inverse * v));

@@ -55,8 +55,9 @@ class ReplayCollision {
 
   /// \brief The first pair in contact that may not touch, or nothing. The object's pairs with
   ///        the obstacles are not tested again while it has moved less than a gap measured at an
-  ///        earlier pose (the answer is the same: it cannot have reached the obstacle).
-  [[nodiscard]] std::optional<ReplayContact> firstContact() const;
+  ///        earlier pose (the answer is the same: it cannot have reached the obstacle). Not
+  ///        const: it keeps those gaps (one ReplayCollision per thread).
+  [[nodiscard]] std::optional<ReplayContact> firstContact();
   /// \brief Forgets the poses seen before (the gaps measured, the last pose's answer): the
   ///        next firstContact() tests every pair.
   void forgetPoses();
@@ -65,8 +66,9 @@ class ReplayCollision {
   [[nodiscard]] double distanceToObject(const std::string& link) const;
   /// \brief How deep the object's surface reaches into a link's primitive bodies [m]: the
   ///        largest depth of its mesh's vertices inside them (0 when none is inside). Mesh
-  ///        bodies are not measured (their contact is).
-  [[nodiscard]] double depthInObject(const std::string& link) const;
+  ///        bodies are not measured (their contact is). Not const: it keeps the object's
+  ///        vertices at its pose and the links' surface samples.
+  [[nodiscard]] double depthInObject(const std::string& link);
   /// \brief The mean world position of a link's bodies' centres (nothing for a link without).
   [[nodiscard]] std::optional<Eigen::Vector3d> bodyCentre(const std::string& link) const;
   /// \brief The object's mesh as the validator built it.
