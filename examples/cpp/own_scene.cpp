@@ -8,11 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tangle/object_planning/AutoBuilder.h"
-#include "tangle/object_planning/PathCheck.h"
-#include "tangle/object_planning/Planners.h"
-#include "tangle/object_planning/RoadmapQuery.h"
-#include "tangle/scene/SceneLoader.h"
+#include "tangle/tangle.h"
 
 int main(int argc, char** argv) {
   using namespace tangle;

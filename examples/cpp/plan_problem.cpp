@@ -6,10 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tangle/manipulation/ManipulationPlanner.h"
-#include "tangle/scene/ProblemCatalog.h"
-#include "tangle/scene/SceneLoader.h"
-#include "tangle/validation/PlanValidator.h"
+#include "tangle/tangle.h"
 
 int main(int argc, char** argv) {
   using namespace tangle;
