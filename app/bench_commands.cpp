@@ -759,8 +759,8 @@ void addBenchCommands(CLI::App& app) {
       ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   build
       ->add_option("--sampling", b.build.sampling,
-                   "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a "
-                   "plate, either one the object) or general")
+                   "samplers: auto (the plug-in the scene declares, sampling: {plugin: ...}, else the general ones) "
+                   "or general")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "general"}));
   build->add_option(

@@ -2,6 +2,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -345,9 +346,9 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
   op::seedOmpl(settings.seed);  // the builder's planner bridges
   const scene::Scene padded = op::withPaddedObject(*scene, settings.certify_padding);
   op::ObjectSpace certify(padded, op::Obstacles::All);
-  if (!quiet) std::fprintf(stderr, "samplers: %s\n", op::choosePassageSampling(*scene, settings).name.c_str());
   op::AutoBuildReport report;
   try {
+    if (!quiet) std::fprintf(stderr, "samplers: %s\n", op::choosePassageSampling(*scene, settings).name.c_str());
     report = op::buildRoadmapAutomatically(
         roadmap, space, certify, *scene, requests, settings, [quiet](const op::AutoBuildReport& r) {
           if (quiet) return;
@@ -356,7 +357,7 @@ AutoBuild runAutoBuild(const std::string& scene_file, const std::vector<std::str
           std::fprintf(stderr, "\r%7.1f s  %zu samples  %zu vertices  %zu edges  unserved:%s        ", r.time_s,
                        r.samples, r.vertices, r.edges, apart.empty() ? " none" : apart.c_str());
         });
-  } catch (const std::invalid_argument& e) {  // a start or goal in collision, shares over 1: the input's fault
+  } catch (const std::invalid_argument& e) {  // a start or goal in collision, shares over 1, a plug-in unknown
     throw scene::SceneError(scene_file, 0, "", e.what());
   }
   if (!quiet) std::fprintf(stderr, "\n");
@@ -423,20 +424,32 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--seed", b.build.seed, "random seed")->capture_default_str();
   build_cmd
       ->add_option("--sampling", b.build.sampling,
-                   "samplers: auto (the scene's own if it has them: threading coordinates for a split ring and a "
-                   "plate, either one the object) or general")
+                   "samplers: auto (the plug-in the scene declares, sampling: {plugin: ...}, else the general ones) "
+                   "or general")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "general"}));
   build_cmd
-      ->add_option("--straddle-share", b.build.ring.straddle,
-                   "split ring: share of samples with the gap across a fixture's surface")
-      ->capture_default_str()
-      ->check(finiteIn(0, 1));
-  build_cmd
-      ->add_option("--crossing-share", b.build.ring.crossing,
-                   "split ring: share of samples drawn by where the ring crosses a plate fixture")
-      ->capture_default_str()
-      ->check(finiteIn(0, 1));
+      ->add_option_function<std::vector<std::string>>(
+          "--sampler-param",
+          [](const std::vector<std::string>& items) {
+            for (const auto& item : items) {
+              const auto eq = item.find('=');
+              double value = 0.0;
+              std::size_t used = 0;
+              try {
+                if (eq != std::string::npos) value = std::stod(item.substr(eq + 1), &used);
+              } catch (const std::exception&) {
+                used = 0;
+              }
+              if (eq == std::string::npos || eq == 0 || used == 0 || used != item.size() - eq - 1 ||
+                  !std::isfinite(value))
+                throw CLI::ValidationError("--sampler-param", "'" + item + "' is not NAME=NUMBER");
+              b.build.sampler_parameters[item.substr(0, eq)] = value;
+            }
+          },
+          "a parameter of the scene's sampler plug-in, NAME=VALUE (repeatable; its names and ranges: "
+          "docs/scene-format.md)")
+      ->allow_extra_args(false);
   build_cmd
       ->add_option("--contact-share", b.build.general.contact,
                    "general: share of samples touching a fixture's surface, retracted until free")
@@ -459,8 +472,8 @@ void addRoadmapCommands(CLI::App& app) {
       ->check(finiteIn(0, 1));
   build_cmd
       ->add_option_function<double>(
-          "--perturb-share", [](double share) { b.build.ring.perturb = b.build.general.perturb = share; },
-          "share of Gaussian (or, for a split ring, rolling) moves of a vertex (default 0.25)")
+          "--perturb-share", [](double share) { b.build.general.perturb = share; },
+          "general: share of Gaussian moves of a vertex (default 0.25)")
       ->check(finiteIn(0, 1));
   build_cmd->add_option("--bridge-time", b.build.bridge_time, "planner time per unserved problem and check [s]")
       ->capture_default_str()

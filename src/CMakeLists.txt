@@ -27,8 +27,9 @@ add_library(tangle_core
   tangle/object_planning/PathCheck.cpp
   tangle/object_planning/AutoBuilder.cpp
   tangle/object_planning/PassageSamplers.cpp
-  tangle/object_planning/RingSampling.cpp
-  tangle/object_planning/RingThreading.cpp
+  tangle/object_planning/SamplingPlugins.cpp
+  tangle/plugins/split_ring/RingSampling.cpp
+  tangle/plugins/split_ring/RingThreading.cpp
   tangle/robot/RobotModel.cpp
   tangle/robot/InverseKinematics.cpp
   tangle/robot/RobotCollision.cpp

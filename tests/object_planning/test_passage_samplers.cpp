@@ -7,8 +7,9 @@
 #include "../TempDir.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/PathCheck.h"
-#include "tangle/object_planning/RingThreading.h"
 #include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/plugins/split_ring/RingThreading.h"
+#include "tangle/plugins/split_ring/SplitRingSampling.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;
@@ -57,8 +58,13 @@ Roadmap emptyRoadmap(const scene::Scene& scene, ObjectSpace& space) {
 
 }  // namespace
 
-TEST(PassageSamplers, TheChoiceFollowsTheObject) {
+// The samplers are what the scene declares (sampling: {plugin: ...}), its parameters read from
+// the declaration and checked against the plug-in's; a scene that declares none, a split ring
+// or not, gets the general ones.
+TEST(PassageSamplers, TheChoiceIsWhatTheSceneDeclares) {
   const auto ring_scene = scene::loadScene(kDir / "scene.yaml");
+  ASSERT_TRUE(ring_scene->sampling.has_value());
+  EXPECT_EQ(ring_scene->sampling->plugin, "split_ring_threading");
   AutoBuildSettings settings;
   EXPECT_EQ(choosePassageSampling(*ring_scene, settings).name, "split ring threading plates");
   settings.sampling = "general";
@@ -72,6 +78,41 @@ TEST(PassageSamplers, TheChoiceFollowsTheObject) {
   // A plate (the key) on a fixed split ring (the key ring): the same threading, seen from the plate.
   const auto keychain = scene::loadScene(kKeychain / "scene.yaml");
   EXPECT_EQ(choosePassageSampling(*keychain, AutoBuildSettings{}).name, "plate threaded on a fixed split ring");
+
+  // The same ring scene without the declaration: the general samplers.
+  auto undeclared = *ring_scene;
+  undeclared.sampling.reset();
+  EXPECT_EQ(choosePassageSampling(undeclared, AutoBuildSettings{}).name, "general");
+
+  // Parameters: the declared values over the defaults (a share of 0 leaves that sampler's draws
+  // to uniform sampling), unknown names and values out of range refused, naming them.
+  auto declared = *ring_scene;
+  declared.sampling->parameters["crossing"] = 0.0;
+  const auto with = choosePassageSampling(declared, AutoBuildSettings{});
+  double shares = 0.0;
+  for (const auto& w : with.samplers) shares += w.share;
+  const auto base = choosePassageSampling(*ring_scene, AutoBuildSettings{});
+  double base_shares = 0.0;
+  for (const auto& w : base.samplers) base_shares += w.share;
+  EXPECT_NEAR(base_shares - shares, RingSamplerShares{}.crossing, 1e-12);
+  auto message = [](const scene::Scene& scene, const AutoBuildSettings& s) {
+    try {
+      (void)choosePassageSampling(scene, s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  declared.sampling->parameters["wobble"] = 0.1;
+  EXPECT_NE(message(declared, {}).find("no parameter 'wobble'"), std::string::npos) << message(declared, {});
+  declared.sampling->parameters.erase("wobble");
+  AutoBuildSettings over;
+  over.sampler_parameters["straddle"] = 1.5;
+  EXPECT_NE(message(declared, over).find("--sampler-param straddle"), std::string::npos) << message(declared, over);
+  declared.sampling->plugin = "moebius";
+  EXPECT_NE(message(declared, {}).find("no sampler plug-in named 'moebius'"), std::string::npos);
+  EXPECT_NE(message(declared, {}).find("scene.yaml:"), std::string::npos) << "the message names the file";
+  EXPECT_NE(message(*peg, over).find("declares no sampler plug-in"), std::string::npos);
 }
 
 // With the ring fixed and the plate moving, the samplers draw the ring against the plate: every

@@ -7,7 +7,7 @@
 
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/ObjectSpace.h"
-#include "tangle/object_planning/RingThreading.h"
+#include "tangle/plugins/split_ring/RingThreading.h"
 #include "tangle/scene/SceneLoader.h"
 
 namespace tangle::object_planning {

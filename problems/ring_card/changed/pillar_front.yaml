@@ -8,6 +8,8 @@ name: ring_card_pillar_front
 robot: pr2_dual_arm
 reference_frame: card   # the stored roadmap lives in the card's frame, so it moves with it
 roadmap: ../roadmap.json
+# The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
+sampling: {plugin: split_ring_threading}
 
 obstacles:
   - name: card

@@ -9,6 +9,8 @@ robot: pr2_dual_arm
 robot_pose: {position: [-0.3, 0.0, 0.0], orientation: [0.95372, 0.0, 0.0, 0.30071]}   # heading +35 deg
 reference_frame: card   # the stored roadmap lives in the card's frame, so it moves with it
 roadmap: ../roadmap.json
+# The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
+sampling: {plugin: split_ring_threading}
 
 obstacles:
   - name: card

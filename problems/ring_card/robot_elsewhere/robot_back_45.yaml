@@ -9,6 +9,8 @@ robot: pr2_dual_arm
 robot_pose: {position: [-0.45, 0.1, 0.0], orientation: [0.98481, 0.0, 0.0, 0.17365]}   # heading +20 deg
 reference_frame: card   # the stored roadmap lives in the card's frame, so it moves with it
 roadmap: ../roadmap.json
+# The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
+sampling: {plugin: split_ring_threading}
 
 obstacles:
   - name: card

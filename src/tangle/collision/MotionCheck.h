@@ -15,7 +15,7 @@ namespace tangle::collision {
 /// \brief How finely a motion is checked.
 struct MotionCheckSettings {
   /// Largest distance any point of the moving body travels between two checked states [m].
-  /// 2 mm keeps the 4 mm card and the 5 mm wire from tunnelling (see tests/collision).
+  /// 2 mm keeps a 4 mm plate and a 5 mm wire from tunnelling (see tests/collision).
   double resolution = 0.002;
 };
 

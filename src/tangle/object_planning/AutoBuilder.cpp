@@ -15,7 +15,7 @@ PassageSampling choosePassageSampling(const scene::Scene& scene, const AutoBuild
   if (settings.sampling == "general") return generalPassageSampling(scene, settings.scales, settings.general);
   if (settings.sampling != "auto")
     throw std::invalid_argument("unknown sampling '" + settings.sampling + "' (auto or general)");
-  if (hasObjectSpecificSampling(scene)) return ringPassageSampling(scene, settings.scales, settings.ring);
+  if (auto declared = declaredPassageSampling(scene, settings.scales, settings.sampler_parameters)) return *declared;
   return generalPassageSampling(scene, settings.scales, settings.general);
 }
 
@@ -141,7 +141,7 @@ AutoBuildReport buildRoadmapAutomatically(Roadmap& roadmap, ObjectSpace& space, 
   // A walk from a vertex (the random-bounce walk of PRM's expansion step, but straight): one
   // small step, drawn once, taken again and again while the object stays free, so the walk
   // goes as far as the passage lets it instead of diffusing about its start. The walk model
-  // says what a step is (the ring's: in threading coordinates, or a roll). A vertex is placed
+  // says what a step is (a plug-in's: in its own coordinates). A vertex is placed
   // where the straight motion from the last placed one stops being free, and at the walk's end.
   auto walk = [&] {
     std::size_t anchor = pickBase();

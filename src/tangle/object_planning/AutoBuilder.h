@@ -22,10 +22,11 @@ struct AutoBuildSettings {
   double radius = 0.06;       ///< connection radius [m of point travel]
   std::size_t max_neighbors = 12;
   std::size_t passage_links = 2;  ///< a sample linking to at most this many vertices is kept (it extends a passage)
-  /// "auto": the object's own samplers when it has them (a split ring: threading
-  /// coordinates), else the general ones; "general": the general ones for any object.
+  /// "auto": the sampler plug-in the scene declares (`sampling:`), else the general samplers;
+  /// "general": the general ones for any object.
   std::string sampling = "auto";
-  RingSamplerShares ring;        ///< shares of the split ring's samplers
+  /// Values of the declared plug-in's parameters, over the scene's (`--sampler-param`).
+  SamplerParameters sampler_parameters;
   GeneralSamplerShares general;  ///< shares of the general samplers
   SamplerScales scales;          ///< sigmas of Gaussian steps and walks, contact gap
   double walk_share = 0.25;      ///< walks: one small step from a vertex, repeated while free

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief Level 1's configuration space: the object as a free-flying rigid body in SE(3)
-///        among the obstacles, in the scene's reference frame (the card's), on OMPL.
+///        among the obstacles, in the scene's reference frame (a fixture's), on OMPL.
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
@@ -28,7 +28,7 @@ struct ObjectSpaceSettings {
 /// \brief Which obstacles an object space checks against.
 enum class Obstacles {
   All,          ///< the whole scene
-  Fixtures,     ///< the roadmap's reference geometry (the card and its stand)
+  Fixtures,     ///< the roadmap's reference geometry (the fixtures)
   NonFixtures,  ///< everything else: what a stored roadmap's edges are re-checked against
 };
 
@@ -45,7 +45,7 @@ class ObjectSpace {
   /// \brief OMPL's view: SE(3) with bounds, our validity checker and motion validator.
   [[nodiscard]] const ompl::base::SpaceInformationPtr& spaceInformation() const { return si_; }
   [[nodiscard]] const ObjectSpaceSettings& settings() const { return settings_; }
-  /// \brief World pose of the reference frame (the card's pose).
+  /// \brief World pose of the reference frame (its obstacle's pose).
   [[nodiscard]] const geometry::Pose& frame() const { return frame_; }
   /// \brief Radius of the object about its origin; weighs rotation in the metric.
   [[nodiscard]] double objectRadius() const { return radius_; }

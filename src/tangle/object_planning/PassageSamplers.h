@@ -4,11 +4,12 @@
 ///        samplers serve any object among any fixtures: uniform, Gaussian (Boor et al. 1999),
 ///        bridge test (Hsu et al. 2003), contact with the fixtures' surfaces with a retraction
 ///        step, and perturbations of roadmap vertices. An object with its own passage
-///        knowledge plugs in its own set (the split ring: threading coordinates,
-///        RingSampling.cpp). Poses are in the scene's reference frame.
+///        knowledge plugs in its own set, declared by its scene (SamplingPlugin; the bundled
+///        ones are in src/tangle/plugins/). Poses are in the scene's reference frame.
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -108,28 +109,41 @@ std::shared_ptr<const WalkModel> twistWalk(SamplerScales scales);
 /// \brief The general set, for any object.
 PassageSampling generalPassageSampling(const scene::Scene& scene, SamplerScales scales, GeneralSamplerShares shares);
 
-/// \brief Shares of the split ring's samplers.
-struct RingSamplerShares {
-  double straddle = 0.15;       ///< the missing arc across a fixture's surface
-  double crossing = 0.25;       ///< drawn in threading coordinates (plate fixtures only)
-  double perturb = 0.25;        ///< vertex moves: rolls about the ring's axis or twists keeping the gap on its crossing
-  double walk_roll = 0.3;       ///< of the walks, those that roll the ring about its axis
-  double walk_roll_step = 0.1;  ///< [rad]
+/// \brief A parameter of a sampler plug-in: its name in the scene's declaration, its default,
+///        the range it must lie in, and what it does.
+struct SamplerParameter {
+  std::string name;
+  double value = 0.0;
+  double lower = 0.0, upper = 1.0;
+  std::string doc;
 };
 
-/// \brief The split ring's set (threading coordinates where the scene has plate fixtures). For
-///        a plate object (type card) among split ring fixtures, the same set per ring, drawing
-///        the ring's pose against the plate (the object's pose follows). std::invalid_argument
-///        when the scene is neither.
-PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales scales, RingSamplerShares shares);
+/// \brief Parameter values by name.
+using SamplerParameters = std::map<std::string, double>;
 
-/// \brief True when the scene has samplers of its own: the object is a split ring, or a plate
-///        (type card) with a split ring among the fixtures.
-bool hasObjectSpecificSampling(const scene::Scene& scene);
+/// \brief A sampler set a scene may declare for its object (`sampling: {plugin: NAME, ...}`,
+///        docs/scene-format.md): what an object with its own passage knowledge brings to the
+///        automatic builder. `make` gets every parameter, the declared values over the defaults.
+struct SamplingPlugin {
+  std::string name;
+  std::string description;
+  std::vector<SamplerParameter> parameters;
+  std::function<PassageSampling(const scene::Scene&, SamplerScales, const SamplerParameters&)> make;
+};
 
-/// \brief A copy of `scene` whose object is `padding` [m] thicker all round: a split ring's
-///        wire, a primitive's radius or size, a plate's thickness and outline (its holes
-///        smaller), a mesh's vertices moved out along their normals. The builder certifies
+/// \brief The sampler plug-ins tangle knows (src/tangle/plugins/), by name.
+const std::vector<SamplingPlugin>& samplingPlugins();
+
+/// \brief The sampler set the scene declares, its parameters the declared values over the
+///        defaults and `overrides` over both; nothing when the scene declares none.
+///        std::invalid_argument naming the scene's file and the plug-in or parameter that is
+///        unknown or out of range.
+std::optional<PassageSampling> declaredPassageSampling(const scene::Scene& scene, SamplerScales scales,
+                                                       const SamplerParameters& overrides = {});
+
+/// \brief A copy of `scene` whose object is `padding` [m] thicker all round (each shape as its
+///        kind says: a primitive's radius or size, a procedural shape's own parameters, a
+///        mesh's vertices moved out along their normals). The builder certifies
 ///        what it keeps against it. std::invalid_argument for a negative or non-finite padding.
 scene::Scene withPaddedObject(const scene::Scene& scene, double padding);
 

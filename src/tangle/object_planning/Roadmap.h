@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The stored object roadmap: object poses in the reference frame (the card's),
+/// \brief The stored object roadmap: object poses in the reference frame (a fixture's),
 ///        validated edges with lengths, and its connected components kept up to date.
 
 #include <cstdint>

@@ -57,6 +57,14 @@ struct NamedPose {
 };
 
 /// \brief A whole scene: everything but the task.
+/// \brief A plug-in a scene declares for its object (the automatic builder's samplers, by the
+///        plug-in's name), with the parameter values the file gives.
+struct PluginDeclaration {
+  std::string plugin;
+  std::map<std::string, double> parameters;
+  std::string where;  ///< "file:line: field" of the declaration, for errors
+};
+
 struct Scene {
   std::filesystem::path file;
   std::string name;
@@ -72,6 +80,9 @@ struct Scene {
   std::map<std::string, NamedPose> poses;
   /// The scene's stored object roadmap (may not exist yet); empty when the scene names none.
   std::filesystem::path roadmap_file;
+  /// The samplers the automatic builder uses for this object (`sampling:`); none: the
+  /// general ones.
+  std::optional<PluginDeclaration> sampling;
 
   /// \brief World pose of the reference frame.
   [[nodiscard]] geometry::Pose referencePose() const;

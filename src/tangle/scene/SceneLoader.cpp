@@ -171,7 +171,7 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
   root.allowOnly({"format", "version", "name", "robot", "robot_pose", "obstacles", "object", "reference_frame", "poses",
-                  "roadmap"});
+                  "roadmap", "sampling"});
   checkHeader(root, "tangle-scene", kSceneFormatVersion);
 
   auto scene = std::make_shared<Scene>();
@@ -204,6 +204,17 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   if (auto g = object.find("grasps")) scene->object.grasps_file = g->filePath();
 
   if (auto roadmap = root.find("roadmap")) scene->roadmap_file = roadmap->filePath();
+  if (auto sampling = root.find("sampling")) {
+    // The plug-in's name and its parameters (numbers); which plug-ins and parameters exist is
+    // the builder's to say (object_planning::samplingPlugins), when it is asked to build.
+    sampling->requireMap();
+    PluginDeclaration d;
+    d.plugin = sampling->at("plugin").string();
+    d.where = sampling->file().string() + ":" + std::to_string(sampling->line()) + ": " + sampling->path();
+    for (const auto& [key, value] : sampling->members())
+      if (key != "plugin") d.parameters[key] = value.number();
+    scene->sampling = std::move(d);
+  }
 
   if (auto frame = root.find("reference_frame")) {
     scene->reference_frame = frame->string();

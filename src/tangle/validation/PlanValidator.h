@@ -37,7 +37,7 @@ struct ValidationSettings {
   /// deepest where a pad crosses a bend of a wire), short of the 2 mm a straight pad reaches
   /// into a wire that curves under it when closed to the width at one point.
   double max_squeeze = 1.5e-3;
-  /// The validator meshes rings and holed plates itself, its facets within this of the true
+  /// The validator meshes procedural shapes itself, its facets within this of the true
   /// surface [m]: penetrations shallower than that may pass.
   double mesh_tolerance = 2e-5;
   double seam_tolerance = 1e-6;  ///< a segment starts this close to where the one before ended [rad or m]

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "tangle/object_planning/PassageSamplers.h"
-#include "tangle/object_planning/RingThreading.h"
+#include "tangle/plugins/split_ring/RingThreading.h"
+#include "tangle/plugins/split_ring/SplitRingSampling.h"
 
 namespace tangle::object_planning {
 namespace {
@@ -204,10 +204,6 @@ std::vector<std::pair<geometry::RingParams, geometry::Pose>> fixedRings(const sc
 
 }  // namespace
 
-bool hasObjectSpecificSampling(const scene::Scene& scene) {
-  return std::holds_alternative<collision::SplitRing>(scene.object.shape.shape) || !fixedRings(scene).empty();
-}
-
 PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales scales, RingSamplerShares shares) {
   PassageSampling out;
   if (std::holds_alternative<collision::SplitRing>(scene.object.shape.shape)) {
@@ -244,6 +240,28 @@ PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales sca
   }
   out.walk = std::make_shared<AnyOfWalks>(std::move(walks));
   return out;
+}
+
+SamplingPlugin splitRingSamplingPlugin() {
+  const RingSamplerShares d;
+  SamplingPlugin p;
+  p.name = "split_ring_threading";
+  p.description =
+      "a split ring (the object, or a fixture a plate object is threaded on): the missing arc across the fixtures' "
+      "surfaces, threading coordinates against plate fixtures, rolls about the ring's axis";
+  p.parameters = {
+      {"straddle", d.straddle, 0.0, 1.0, "share of samples with the missing arc across a fixture's surface"},
+      {"crossing", d.crossing, 0.0, 1.0, "share drawn by where the ring crosses a plate fixture"},
+      {"perturb", d.perturb, 0.0, 1.0, "share of vertex moves: rolls about the axis, twists keeping the gap"},
+      {"walk_roll", d.walk_roll, 0.0, 1.0, "of the walks, the share that roll the ring about its axis"},
+      {"walk_roll_step", d.walk_roll_step, 0.0, 3.2, "a rolling walk's step [rad]"},
+  };
+  p.make = [](const scene::Scene& scene, SamplerScales scales, const SamplerParameters& v) {
+    return ringPassageSampling(
+        scene, scales,
+        {v.at("straddle"), v.at("crossing"), v.at("perturb"), v.at("walk_roll"), v.at("walk_roll_step")});
+  };
+  return p;
 }
 
 }  // namespace tangle::object_planning

@@ -1,4 +1,4 @@
-#include "tangle/object_planning/RingThreading.h"
+#include "tangle/plugins/split_ring/RingThreading.h"
 
 #include <algorithm>
 #include <cmath>
