@@ -1,4 +1,4 @@
-// The tangle viewer: the scene, the robot and the ring; plan playback; the roadmap editor
+// The tangle viewer: the scene, the robot and the object; plan playback; the roadmap editor
 // (start and goal handles, Grow, Save, Plan). Online it talks to `tangle serve`'s JSON API
 // (docs/viewer.md); offline (`tangle plan --html`) it plays the data inlined as TANGLE_DATA.
 import * as THREE from 'three';
@@ -7,7 +7,7 @@ import { TransformControls } from 'three/examples/jsm/controls/TransformControls
 
 const offline = window.TANGLE_DATA || null;
 const $ = (id) => document.getElementById(id);
-// Who holds the ring: amber the left arm, purple the right, grey nobody; none of them the
+// Who holds the object: amber the left arm, purple the right, grey nobody; none of them the
 // handles' green (start) and blue (goal) or the red of a collision.
 const HOLDER_COLORS = { left_arm: 0xe69a00, right_arm: 0x9b4dca };
 const ARM_TINTS = { left_arm: 0xe9cf98, right_arm: 0xcdb4e0 };  // the arms' links, lighter
@@ -145,17 +145,23 @@ let sceneData = null;
 const robotLinks = new Map();  // link name -> Object3D
 let ring = null, ringMaterial = null;
 
-function obstacleColor(name) {
-  if (/card/.test(name)) return 0xd9b26f;
-  if (/table/.test(name)) return 0x9a7b5a;
+// Fixtures (the roadmap's reference geometry) golden, supports (where the object may be put
+// down: a table) brown, the other obstacles grey: by what the scene says of them, not by name.
+function obstacleColor(o) {
+  if (o.fixture) return 0xd9b26f;
+  if (o.support) return 0x9a7b5a;
   return 0x8f99a3;
+}
+// The object by its own name ("the key", "the hanger").
+function objectName() {
+  return sceneData && sceneData.object ? 'the ' + sceneData.object.name : 'the object';
 }
 
 function buildScene(data) {
   sceneData = data;
   $('title').textContent = data.name;
   for (const o of data.obstacles) {
-    const m = new THREE.Mesh(geometryOf(o.shape), new THREE.MeshStandardMaterial({ color: obstacleColor(o.name), flatShading: true, roughness: 0.8 }));
+    const m = new THREE.Mesh(geometryOf(o.shape), new THREE.MeshStandardMaterial({ color: obstacleColor(o), flatShading: true, roughness: 0.8 }));
     m.name = 'obstacle:' + o.name;
     setPose(m, o.pose);
     scene3.add(m);
@@ -407,7 +413,7 @@ function loadPlayback(p) {
   pathLine.name = 'object-path';
   pathLine.visible = $('show-path').checked;
   scene3.add(pathLine);
-  // The timeline: who holds the ring (coloured bands) and the grasp / release events.
+  // The timeline: who holds the object (coloured bands) and the grasp / release events.
   const holders = $('holders'), marks = $('marks');
   holders.innerHTML = '';
   marks.innerHTML = '';
@@ -420,7 +426,7 @@ function loadPlayback(p) {
     band.style.left = (100 * p.frames.time[startFrame] / d) + '%';
     band.style.width = (100 * ((f < n ? p.frames.time[f] : d) - p.frames.time[startFrame]) / d) + '%';
     band.style.background = '#' + (h < 0 ? FREE_COLOR : holderColor(p.arms[h])).toString(16).padStart(6, '0');
-    band.title = h < 0 ? 'nobody holds the ring' : p.arms[h] + ' holds the ring';
+    band.title = h < 0 ? `nobody holds ${objectName()}` : `${p.arms[h]} holds ${objectName()}`;
     holders.appendChild(band);
     startFrame = f;
   }
@@ -441,12 +447,12 @@ function loadPlayback(p) {
     const m = document.createElement('div');
     m.className = e.kind;
     m.style.left = (100 * e.time / d) + '%';
-    m.title = `${e.time.toFixed(2)} s: ${e.arm} ${e.kind === 'grasp' ? 'grasps' : 'releases'} the ring`;
+    m.title = `${e.time.toFixed(2)} s: ${e.arm} ${e.kind === 'grasp' ? 'grasps' : 'releases'} ${objectName()}`;
     m.addEventListener('click', () => { setPlaying(false); setTime(e.time); });
     marks.appendChild(m);
   }
   ring.visible = true;
-  // Playing, the handles and the roadmap would hide the ring: off unless asked back.
+  // Playing, the handles and the roadmap would hide the object: off unless asked back.
   for (const id of ['show-handles', 'show-roadmap']) {
     const box = $(id);
     if (box.checked) { box.checked = false; box.dispatchEvent(new Event('change')); }

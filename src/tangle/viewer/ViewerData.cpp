@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tangle/manipulation/PutDown.h"
 #include "tangle/util/AtomicFile.h"
 #include "tangle/util/DataPaths.h"
 
@@ -93,9 +94,16 @@ nlohmann::json sceneJson(const scene::Scene& scene, const robot::RobotModel& mod
   j["name"] = scene.name;
   j["reference_frame"] = poseJson(scene.referencePose());
   auto& obstacles = j["obstacles"] = nlohmann::json::array();
-  for (const auto& o : scene.obstacles)
-    obstacles.push_back(
-        {{"name", o.name}, {"shape", shapeJson(o.shape.shape)}, {"pose", poseJson(o.pose)}, {"fixture", o.fixture}});
+  const auto supports = manipulation::supportFaces(scene);  // where the object may be put down
+  for (const auto& o : scene.obstacles) {
+    const bool support =
+        std::any_of(supports.begin(), supports.end(), [&](const geometry::SupportFace& f) { return f.name == o.name; });
+    obstacles.push_back({{"name", o.name},
+                         {"shape", shapeJson(o.shape.shape)},
+                         {"pose", poseJson(o.pose)},
+                         {"fixture", o.fixture},
+                         {"support", support}});
+  }
   j["object"] = {{"name", scene.object.name}, {"shape", shapeJson(scene.object.shape.shape)}};
   auto& poses = j["poses"] = nlohmann::json::object();
   for (const auto& [name, p] : scene.poses) poses[name] = poseJson(scene.worldPose(name));
