@@ -209,7 +209,7 @@ def test_the_example_writes_its_figure(tmp_path):
 def test_a_one_armed_robot_puts_the_ring_down_to_change_grasps():
     one_arm = tangle.load("takeout", robot="pr2_one_arm")
     assert one_arm.robot == "pr2_one_arm"
-    result = tangle.plan(one_arm, seed=6)  # one arm plans TakeOut for some seeds only (docs/bench_one_arm.*)
+    result = tangle.plan(one_arm, seed=6)  # one arm plans TakeOut for some seeds only (docs/benchmarks.md)
     assert result.valid, result.reason
     assert result.plan.stats["put_downs"] >= 1
     assert result.plan.stats["grasp_switches"] == result.plan.stats["put_downs"]

@@ -73,7 +73,7 @@ TEST(PutDown, AOneArmedRobotTakesTheRingOffByPuttingItDownAndThePlanValidates) {
   const auto roadmap =
       std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
   manipulation::ManipulationSettings settings;
-  settings.seed = 6;  // seeds 1-6 here: 6 plans, 1-5 dead-end (docs/bench_one_arm.* has the rates)
+  settings.seed = 6;  // seeds 1-5 dead-end here (docs/benchmarks.md has the rates); 6 plans
   settings.search.time_limit = 600;
 
   const auto r = manipulation::planManipulation(problem, model, grasps, roadmap, settings);
