@@ -62,7 +62,8 @@ TEST(Failure, DescribedFromItsFieldsAlone) {
   Failure back = Failure::of(Action::Retreat, Cause::NoMotion, "straight move stopped at 0.004 m");
   back.role = manipulation::Role::Holder;
   back.arm = "left_arm";
-  EXPECT_EQ(manipulation::describe(back), "the holding arm (left_arm) cannot back off: straight move stopped at 0.004 m");
+  EXPECT_EQ(manipulation::describe(back),
+            "the holding arm (left_arm) cannot back off: straight move stopped at 0.004 m");
 
   Failure graze = Failure::of(Action::Certify, Cause::Grazes);
   graze.value = 0.001;
@@ -76,9 +77,9 @@ TEST(Failure, DescribedFromItsFieldsAlone) {
   EXPECT_TRUE(has(s, "cannot tuck away: no path") && has(s, "at state 44 l_elbow touches r_forearm")) << s;
 
   // Every action and cause has a name (Python and the viewer show them).
-  for (auto a : {Action::Follow, Action::Room, Action::Tuck, Action::Transit, Action::Open, Action::Close,
-                 Action::Approach, Action::Release, Action::Retreat, Action::Carry, Action::Stay, Action::LetGo,
-                 Action::Certify, Action::Hold})
+  for (auto a :
+       {Action::Follow, Action::Room, Action::Tuck, Action::Transit, Action::Open, Action::Close, Action::Approach,
+        Action::Release, Action::Retreat, Action::Carry, Action::Stay, Action::LetGo, Action::Certify, Action::Hold})
     EXPECT_STRNE(manipulation::toString(a), "unknown");
   for (auto c : {Cause::Unreachable, Cause::JointJump, Cause::Collision, Cause::NoMotion, Cause::FingersBlocked,
                  Cause::Grazes, Cause::OutOfTime}) {
@@ -135,7 +136,8 @@ TEST_F(TakeOutScene, ArmMotionCachePlansACallOnceAndCertifiesWhenAsked) {
   EXPECT_EQ(unchecked.size(), 2u);
   EXPECT_TRUE(motions.takeUnchecked().empty()) << "taken once";
   EXPECT_FALSE(motions.certify(unchecked).has_value()) << "a planned path to the tucked arm is free";
-  // A sweep of the shoulder into the other arm and the table is not: the failure says what and how finely it was checked.
+  // A sweep of the shoulder into the other arm and the table is not: the failure says what and how finely it was
+  // checked.
   auto through = unchecked.front();
   Eigen::VectorXd q = robot::groupValues(left, start);
   through.path = {q, q};
