@@ -56,8 +56,8 @@ std::optional<PassageSampling> declaredPassageSampling(const scene::Scene& scene
       throw std::invalid_argument(where + ": plug-in " + plugin->name + " has no parameter '" + name +
                                   "' (its parameters: " + knownNames(parameter_names) + ")");
     if (!std::isfinite(value) || value < it->lower || value > it->upper)
-      throw std::invalid_argument(util::format("%s: %s must be in [%g, %g], got %g", where.c_str(), name.c_str(),
-                                               it->lower, it->upper, value));
+      throw std::invalid_argument(
+          util::format("%s: %s must be in [%g, %g], got %g", where.c_str(), name.c_str(), it->lower, it->upper, value));
     values[name] = value;
   };
   for (const auto& [name, value] : declared.parameters) set(declared.where + "." + name, name, value);
