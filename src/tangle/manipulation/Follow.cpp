@@ -1,8 +1,70 @@
 #include "tangle/manipulation/Follow.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace tangle::manipulation {
+
+namespace {
+
+// How far the arm's moving bodies (and the held object) travel between two arm states: each
+// moving link's radius about its frame (its collision shapes), and the object's about the
+// tool, so that how far a point of it moves is at most its frame's shift plus the turn times
+// that radius. Forward kinematics at the previous state is kept from the last call.
+class ArmTravel {
+ public:
+  ArmTravel(const robot::RobotModel& model, const robot::Group& group, double object_radius)
+      : model_(model), group_(group), moving_(robot::linksMovedBy(model, group)), object_radius_(object_radius) {
+    for (int l : moving_) {
+      double radius = 0.0;
+      for (const auto& e : model.links()[static_cast<std::size_t>(l)].collision)
+        radius = std::max(radius, e.origin.translation().norm() + collision::boundingRadius(e.shape));
+      link_radius_.push_back(radius);
+    }
+    // Each joint's turn times its reach (links below it, and the held object about the tool).
+    reach_ = robot::chainReach(model, group, object_radius);
+  }
+
+  // A bound on how far any point of a moving body gets while the arm moves straight in joint
+  // space from group values `a` to `b`: the pairs whose boxes stay farther apart than that
+  // need no check between the two states.
+  [[nodiscard]] double jointTravel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    double bound = 0.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) bound += std::abs(b[i] - a[i]) * reach_[static_cast<std::size_t>(i)];
+    return bound;
+  }
+
+  // The farthest a moving body's point gets from full state `a` to `b` (its frame's shift
+  // plus its turn times its radius); `b`'s kinematics become the next call's `a`'s.
+  double travel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    if (!before_known_) robot::forwardKinematics(model_, a, before_);
+    robot::forwardKinematics(model_, b, after_);
+    before_known_ = true;
+    double most = 0.0;
+    for (std::size_t i = 0; i < moving_.size(); ++i) {
+      const auto& pa = before_.link_poses[static_cast<std::size_t>(moving_[i])];
+      const auto& pb = after_.link_poses[static_cast<std::size_t>(moving_[i])];
+      const double radius = moving_[i] == group_.tip ? std::max(link_radius_[i], object_radius_) : link_radius_[i];
+      most = std::max(most, (pb.translation() - pa.translation()).norm() + geometry::rotationAngle(pa, pb) * radius);
+    }
+    std::swap(before_, after_);  // `after` is this state's: the next step's `before`
+    return most;
+  }
+
+ private:
+  const robot::RobotModel& model_;
+  const robot::Group& group_;
+  std::vector<int> moving_;
+  std::vector<double> link_radius_;
+  double object_radius_;
+  std::vector<double> reach_;
+  robot::RobotData before_, after_;
+  bool before_known_ = false;
+};
+
+}  // namespace
 
 FollowResult followPath(robot::RobotCollision& collision, const std::string& group_name,
                         const std::vector<std::string>& gripper_links, const Grasp& grasp,
@@ -19,46 +81,9 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     robot::RobotCollision& c;
     ~Reset() { c.setMovingLinks({}); }
   } reset{collision};
-  // Each moving link's radius about its frame (its collision shapes), and the held object's
-  // about the tool: how far a point of it moves is at most its frame's shift plus the
-  // turn times that radius.
-  const std::vector<int> moving = robot::linksMovedBy(model, group);
   const std::vector<int> fixed_to_tool = robot::linksFixedToTip(model, group);
-  std::vector<double> link_radius;
-  for (int l : moving) {
-    double radius = 0.0;
-    for (const auto& e : model.links()[static_cast<std::size_t>(l)].collision)
-      radius = std::max(radius, e.origin.translation().norm() + collision::boundingRadius(e.shape));
-    link_radius.push_back(radius);
-  }
-  const double object_radius =
-      grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius();
-  // A bound on how far any point of a moving body gets from where it is at one state while
-  // the arm moves straight in joint space to the next: each joint's turn times its reach
-  // (links below it, and the held object about the tool). The pairs whose boxes stay
-  // farther apart than that need no check between the two states.
-  const std::vector<double> reach = robot::chainReach(model, group, object_radius);
-  auto jointTravel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    double bound = 0.0;
-    for (Eigen::Index i = 0; i < a.size(); ++i) bound += std::abs(b[i] - a[i]) * reach[static_cast<std::size_t>(i)];
-    return bound;
-  };
-  // Forward kinematics at the previous state (`before`) is kept from the last step.
-  robot::RobotData before, after;
-  bool before_known = false;
-  auto travel = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    if (!before_known) robot::forwardKinematics(model, a, before);
-    robot::forwardKinematics(model, b, after);
-    before_known = true;
-    double most = 0.0;
-    for (std::size_t i = 0; i < moving.size(); ++i) {
-      const auto& pa = before.link_poses[static_cast<std::size_t>(moving[i])];
-      const auto& pb = after.link_poses[static_cast<std::size_t>(moving[i])];
-      const double radius = moving[i] == group.tip ? std::max(link_radius[i], object_radius) : link_radius[i];
-      most = std::max(most, (pb.translation() - pa.translation()).norm() + geometry::rotationAngle(pa, pb) * radius);
-    }
-    return most;
-  };
+  ArmTravel arm_travel(
+      model, group, grasp.object_T_tool.inverse(Eigen::Isometry).translation().norm() + collision.heldObjectRadius());
   FollowResult r;
   Eigen::VectorXd full = rest;
   Eigen::VectorXd previous = seed;
@@ -94,11 +119,11 @@ FollowResult followPath(robot::RobotCollision& collision, const std::string& gro
     if (k != from && settings.resolution > 0) {
       Eigen::VectorXd next = full;
       robot::setGroupValues(group, ik.q, next);
-      const auto steps = static_cast<std::size_t>(std::max(1.0, std::ceil(travel(full, next) / settings.resolution)));
-      std::swap(before, after);  // `after` is this state's: the next step's `before`
+      const auto steps =
+          static_cast<std::size_t>(std::max(1.0, std::ceil(arm_travel.travel(full, next) / settings.resolution)));
       // The states between the two path states and this one, coarse to fine: a stretch where
       // every near pair stays farther apart than its bodies can move is free as a whole.
-      const double step_travel = jointTravel(previous, ik.q) / static_cast<double>(steps);
+      const double step_travel = arm_travel.jointTravel(previous, ik.q) / static_cast<double>(steps);
       const auto state = [&](std::size_t s) -> const Eigen::VectorXd& {
         if (s == steps) return next;
         robot::setGroupValues(

@@ -371,15 +371,267 @@ std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose
                                     : "still apart at the time limit");
 }
 
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::optional<std::pair<QueryStatus, std::string>> RoadmapQuery::linkEnds(const geometry::Pose& start,
+                                                                          const geometry::Pose& goal,
+                                                                          const QuerySettings& settings,
+                                                                          QueryResult& result, Clock::time_point t0,
+                                                                          Ends& ends) {
+  const Roadmap& g = *roadmap_;
+  double linked_radius = settings.connect_radius;
+  std::string link_tried;
+  // Planned links from `p` to the nearest valid vertices `accept` takes (at most
+  // link_candidates tried), added to `out` and `planned`; how many were tried.
+  const auto planLinks = [&](const geometry::Pose& p, Links& planned, const std::function<bool(std::size_t)>& accept,
+                             std::vector<std::size_t>& out) {
+    std::size_t tried = 0;
+    for (std::size_t v : g.within(p, std::numeric_limits<double>::infinity(), g.vertices().size())) {
+      if (tried >= settings.link_candidates) break;
+      if (!accept(v) || !vertexValid(v)) continue;
+      ++tried;
+      const double budget = std::min(settings.link_time, settings.time_limit - since(t0));
+      if (budget <= 0) break;
+      auto motion = planSingleQuery(*full_, "rrtconnect", p, g.vertices()[v].pose, budget, true,
+                                    settings.link_iterations, settings.link_range);
+      if (!motion.solved) continue;
+      bool ok = true;
+      for (std::size_t k = 1; ok && k < motion.path.size(); ++k)
+        ok = certified(*full_, motion.path[k - 1], motion.path[k], settings);
+      if (!ok) continue;
+      out.push_back(v);
+      planned[v] = std::move(motion.path);
+      ++result.links_planned;
+    }
+    return tried;
+  };
+  // Vertices linked to `p`: straight motions within a radius doubled until some are found,
+  // else planned ones to the nearest.
+  const auto link = [&](const geometry::Pose& p, Links& planned) {
+    std::vector<std::size_t> out;
+    for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
+      linked_radius = r;
+      for (std::size_t v : g.within(p, r, settings.max_connections))
+        if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
+    }
+    if (!out.empty() || settings.link_iterations == 0) return out;
+    const std::size_t tried = planLinks(
+        p, planned, [](std::size_t) { return true; }, out);
+    link_tried = tried > 0 ? ", nor " + std::to_string(tried) + " nearest by a planned motion" : "";
+    return out;
+  };
+  ends.from = link(start, ends.start_links);
+  if (ends.from.empty())
+    return std::pair{QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
+                                                      " m is reachable from the start by a straight motion" +
+                                                      link_tried};
+  ends.to = link(goal, ends.goal_links);
+  if (ends.to.empty())
+    return std::pair{QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
+                                                     " m is reachable from the goal by a straight motion" + link_tried};
+  // Start and goal linked only to different components (the scene's other obstacles can block
+  // the links a free state had to the component it belongs to): planned links from each to the
+  // nearest vertices of the other's components.
+  auto componentsOf = [&](const std::vector<std::size_t>& vs) {
+    std::set<std::size_t> c;
+    for (auto v : vs) c.insert(g.component(v));
+    return c;
+  };
+  if (settings.link_iterations > 0) {
+    const auto cs = componentsOf(ends.from), cg = componentsOf(ends.to);
+    if (std::none_of(cs.begin(), cs.end(), [&](std::size_t c) { return cg.count(c) > 0; })) {
+      ends.cross_links_tried += planLinks(
+          goal, ends.goal_links, [&](std::size_t v) { return cs.count(g.component(v)) > 0; }, ends.to);
+      ends.cross_links_tried += planLinks(
+          start, ends.start_links, [&](std::size_t v) { return cg.count(g.component(v)) > 0; }, ends.from);
+    }
+  }
+  return std::nullopt;
+}
+
+double RoadmapQuery::pathLength(const std::vector<geometry::Pose>& path) const {
+  double length = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) length += full_->distance(path[k - 1], path[k]);
+  return length;
+}
+
+// A* over the roadmap plus a virtual start (index n) and goal (n + 1). Bridges (detours planned
+// around a blocked stretch) count as edges; their index in the route's `through` is past the
+// roadmap's. `stored`: as if nothing but the fixtures were there (every stored edge usable),
+// for finding what to bridge.
+std::optional<RoadmapQuery::Route> RoadmapQuery::searchRoute(const geometry::Pose& start, const geometry::Pose& goal,
+                                                             const Ends& ends, const std::vector<double>& penalty,
+                                                             const std::vector<double>& goal_cost, bool stored) const {
+  const Roadmap& g = *roadmap_;
+  const std::size_t n = g.vertices().size(), source = n, target = n + 1, edges = g.edges().size();
+  auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
+  std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> parent(n + 2, SIZE_MAX), via(n + 2, SIZE_MAX);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  cost[source] = 0;
+  open.emplace(0.0, source);
+  while (!open.empty()) {
+    const double f = open.top().first;
+    const std::size_t u = open.top().second;  // not a structured binding: clang 14 cannot capture those
+    open.pop();
+    if (u == target) break;
+    if (f > cost[u] + heuristic(u) + 1e-12) continue;
+    auto relax = [&](std::size_t v, double w, std::size_t edge) {
+      if (cost[u] + w < cost[v]) {
+        cost[v] = cost[u] + w;
+        parent[v] = u;
+        via[v] = edge;
+        open.emplace(cost[v] + heuristic(v), v);
+      }
+    };
+    if (u == source) {
+      for (auto v : ends.from)
+        relax(v,
+              penalty[v] * (ends.start_links.count(v) ? pathLength(ends.start_links.at(v))
+                                                      : g.distance(start, g.vertices()[v].pose)),
+              SIZE_MAX);
+      continue;
+    }
+    if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
+    for (const auto& [v, e] : g.adjacent(u))
+      if (stored || edge_known_[e] != Known::Invalid)
+        relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
+    if (!stored)
+      for (std::size_t b = 0; b < bridges_.size(); ++b) {
+        const auto& br = bridges_[b];
+        if (br.a == u || br.b == u)
+          relax(br.a == u ? br.b : br.a, std::max(penalty[br.a], penalty[br.b]) * br.length, edges + b);
+      }
+  }
+  if (parent[target] == SIZE_MAX) return std::nullopt;
+  std::vector<std::size_t> route, through;
+  for (std::size_t v = parent[target]; v != source; v = parent[v]) {
+    route.push_back(v);
+    through.push_back(via[v]);
+  }
+  std::reverse(route.begin(), route.end());
+  std::reverse(through.begin(), through.end());
+  return std::make_pair(route, through);
+}
+
+// The poses along a route: the start, its planned link, each vertex with the detour or bridge
+// that reaches it, the goal's link, the goal.
+std::vector<geometry::Pose> RoadmapQuery::routePoses(const geometry::Pose& start, const geometry::Pose& goal,
+                                                     const Route& found, const Ends& ends) const {
+  const Roadmap& g = *roadmap_;
+  const std::size_t edges = g.edges().size();
+  const auto& [route, through] = found;
+  std::vector<geometry::Pose> waypoints{start};
+  if (const auto l = ends.start_links.find(route[0]); l != ends.start_links.end())
+    waypoints.insert(waypoints.end(), l->second.begin() + 1, l->second.end() - 1);
+  waypoints.push_back(g.vertices()[route[0]].pose);
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const std::size_t e = through[i];
+    std::vector<geometry::Pose> detour;
+    bool forward = true;
+    if (e >= edges) {
+      detour = bridges_[e - edges].path;
+      forward = bridges_[e - edges].a == route[i - 1];
+    } else if (edge_known_[e] == Known::Repaired) {
+      detour = detours_.at(e);
+      forward = g.edges()[e].a == route[i - 1];
+    }
+    if (!detour.empty()) {  // stored a -> b; walk it the way the route goes
+      if (!forward) std::reverse(detour.begin(), detour.end());
+      waypoints.insert(waypoints.end(), detour.begin() + 1, detour.end() - 1);
+    }
+    waypoints.push_back(g.vertices()[route[i]].pose);
+  }
+  if (const auto l = ends.goal_links.find(route.back()); l != ends.goal_links.end())
+    waypoints.insert(waypoints.end(), l->second.rbegin() + 1, l->second.rend() - 1);
+  waypoints.push_back(goal);
+  // A start or goal that is itself a roadmap vertex would give a zero-length segment.
+  waypoints.erase(
+      std::unique(waypoints.begin(), waypoints.end(),
+                  [&](const geometry::Pose& a, const geometry::Pose& b) { return full_->distance(a, b) < 1e-9; }),
+      waypoints.end());
+  return waypoints;
+}
+
+// The route through the roadmap, lazily re-checking the edges of each candidate, as LazyPRM
+// does; where every route is blocked, detours around the first blocked stretch. The poses, or
+// the status and reason of failing.
+std::variant<std::vector<geometry::Pose>, std::pair<QueryStatus, std::string>> RoadmapQuery::throughRoadmap(
+    const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result,
+    Clock::time_point t0) {
+  Ends ends;
+  if (auto failed = linkEnds(start, goal, settings, result, t0, ends)) return *failed;
+  const Roadmap& g = *roadmap_;
+  const std::size_t n = g.vertices().size(), edges = g.edges().size();
+  std::vector<double> penalty(n, 1.0);  // settings.avoid: passing near those poses costs more
+  if (!settings.avoid.empty())
+    for (std::size_t v = 0; v < n; ++v)
+      for (const auto& p : settings.avoid)
+        if (g.distance(g.vertices()[v].pose, p) <= settings.avoid_radius) {
+          penalty[v] = std::max(1.0, settings.avoid_factor);
+          break;
+        }
+  std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
+  for (auto v : ends.to)
+    goal_cost[v] = penalty[v] * (ends.goal_links.count(v) ? pathLength(ends.goal_links.at(v))
+                                                          : g.distance(g.vertices()[v].pose, goal));
+  const RouteSearch search = [&](bool stored) { return searchRoute(start, goal, ends, penalty, goal_cost, stored); };
+  std::size_t bridged = 0;
+  while (true) {
+    if (since(t0) > settings.time_limit)
+      return std::pair{QueryStatus::Timeout, std::string("no path within the time limit")};
+    const auto found = search(false);
+    if (!found) {
+      // Every route is blocked: plan a detour around the first blocked stretch of the route
+      // the stored roadmap would take, between the free vertices on either side of it.
+      // (Edges found blocked by an earlier query of this scene count: they are known.)
+      const bool blocked =
+          std::any_of(edge_known_.begin(), edge_known_.end(), [](Known k) { return k == Known::Invalid; });
+      if (blocked && bridged < settings.max_bridges &&
+          bridge(search, result, settings, settings.time_limit - since(t0))) {
+        ++bridged;
+        continue;
+      }
+      return std::pair{
+          QueryStatus::NoPath,
+          blocked
+              ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
+                    std::string(bridged > 0 || result.bridges_tried > 0
+                                    ? " (" + std::to_string(result.bridges_tried) +
+                                          " detours around blocked stretches tried, " +
+                                          std::to_string(result.bridges_planned) + " planned)"
+                                    : "")
+              : "start and goal link to different connected components of the roadmap" +
+                    std::string(ends.cross_links_tried > 0 ? " (and " + std::to_string(ends.cross_links_tried) +
+                                                                 " planned links to the other's component found none)"
+                                                           : "")};
+    }
+    const auto& [route, through] = *found;
+    bool all_valid = true;
+    for (std::size_t i = 1; i < route.size(); ++i)
+      if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - since(t0)))
+        all_valid = false;
+    if (!all_valid) continue;  // an edge was found blocked: search again without it
+    result.roadmap_vertices_used = route.size();
+    return routePoses(start, goal, *found, ends);
+  }
+}
+
 QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry::Pose& goal,
                                     const QuerySettings& settings) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const auto t0 = Clock::now();
   QueryResult result;
   auto done = [&](QueryStatus status, std::string reason) {
     result.status = status;
     result.reason = std::move(reason);
-    result.time_s = elapsed();
+    result.time_s = since(t0);
     return result;
   };
   if (const auto hit = full_->contactAt(start); !hit.empty())
@@ -391,223 +643,17 @@ QueryResult RoadmapQuery::queryOnce(const geometry::Pose& start, const geometry:
   if (certified(*full_, start, goal, settings)) {
     waypoints = {start, goal};
   } else {
-    const Roadmap& g = *roadmap_;
-    double linked_radius = settings.connect_radius;
-    // Vertices linked to `p`, each with the planned motion from `p` to it when not straight.
-    using Links = std::map<std::size_t, std::vector<geometry::Pose>>;
-    std::string link_tried;
-    // Planned links from `p` to the nearest valid vertices `accept` takes (at most
-    // link_candidates tried), added to `out` and `planned`; how many were tried.
-    const auto planLinks = [&](const geometry::Pose& p, Links& planned, const std::function<bool(std::size_t)>& accept,
-                               std::vector<std::size_t>& out) {
-      std::size_t tried = 0;
-      for (std::size_t v : g.within(p, std::numeric_limits<double>::infinity(), g.vertices().size())) {
-        if (tried >= settings.link_candidates) break;
-        if (!accept(v) || !vertexValid(v)) continue;
-        ++tried;
-        const double budget = std::min(settings.link_time, settings.time_limit - elapsed());
-        if (budget <= 0) break;
-        auto motion = planSingleQuery(*full_, "rrtconnect", p, g.vertices()[v].pose, budget, true,
-                                      settings.link_iterations, settings.link_range);
-        if (!motion.solved) continue;
-        bool ok = true;
-        for (std::size_t k = 1; ok && k < motion.path.size(); ++k)
-          ok = certified(*full_, motion.path[k - 1], motion.path[k], settings);
-        if (!ok) continue;
-        out.push_back(v);
-        planned[v] = std::move(motion.path);
-        ++result.links_planned;
-      }
-      return tried;
-    };
-    const auto link = [&](const geometry::Pose& p, Links& planned) {
-      std::vector<std::size_t> out;
-      for (double r = settings.connect_radius; out.empty() && r <= settings.max_connect_radius + 1e-12; r *= 2) {
-        linked_radius = r;
-        for (std::size_t v : g.within(p, r, settings.max_connections))
-          if (vertexValid(v) && certified(*full_, p, g.vertices()[v].pose, settings)) out.push_back(v);
-      }
-      if (!out.empty() || settings.link_iterations == 0) return out;
-      const std::size_t tried = planLinks(
-          p, planned, [](std::size_t) { return true; }, out);
-      link_tried = tried > 0 ? ", nor " + std::to_string(tried) + " nearest by a planned motion" : "";
-      return out;
-    };
-    Links start_links, goal_links;
-    auto from = link(start, start_links);
-    if (from.empty())
-      return done(QueryStatus::StartNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
-                                                   " m is reachable from the start by a straight motion" + link_tried);
-    auto to = link(goal, goal_links);
-    if (to.empty())
-      return done(QueryStatus::GoalNotLinked, "no roadmap vertex within " + std::to_string(linked_radius) +
-                                                  " m is reachable from the goal by a straight motion" + link_tried);
-    // Start and goal linked only to different components (the scene's other obstacles can
-    // block the links a free state had to the component it belongs to): planned links from
-    // each to the nearest vertices of the other's components.
-    std::size_t cross_links_tried = 0;
-    auto componentsOf = [&](const std::vector<std::size_t>& vs) {
-      std::set<std::size_t> c;
-      for (auto v : vs) c.insert(g.component(v));
-      return c;
-    };
-    if (settings.link_iterations > 0) {
-      const auto cs = componentsOf(from), cg = componentsOf(to);
-      if (std::none_of(cs.begin(), cs.end(), [&](std::size_t c) { return cg.count(c) > 0; })) {
-        cross_links_tried += planLinks(
-            goal, goal_links, [&](std::size_t v) { return cs.count(g.component(v)) > 0; }, to);
-        cross_links_tried += planLinks(
-            start, start_links, [&](std::size_t v) { return cg.count(g.component(v)) > 0; }, from);
-      }
-    }
-    auto pathLength = [&](const std::vector<geometry::Pose>& path) {
-      double length = 0.0;
-      for (std::size_t k = 1; k < path.size(); ++k) length += full_->distance(path[k - 1], path[k]);
-      return length;
-    };
-
-    // A* over the roadmap plus a virtual start (index n) and goal (n + 1), lazily
-    // re-checking the edges of each candidate path, as LazyPRM does. Bridges (detours planned
-    // around a blocked stretch) count as edges; their index in `via` is past the roadmap's.
-    const std::size_t n = g.vertices().size(), source = n, target = n + 1, edges = g.edges().size();
-    std::vector<double> penalty(n, 1.0);  // settings.avoid: passing near those poses costs more
-    if (!settings.avoid.empty())
-      for (std::size_t v = 0; v < n; ++v)
-        for (const auto& p : settings.avoid)
-          if (g.distance(g.vertices()[v].pose, p) <= settings.avoid_radius) {
-            penalty[v] = std::max(1.0, settings.avoid_factor);
-            break;
-          }
-    std::vector<double> goal_cost(n, std::numeric_limits<double>::infinity());
-    for (auto v : to)
-      goal_cost[v] =
-          penalty[v] * (goal_links.count(v) ? pathLength(goal_links.at(v)) : g.distance(g.vertices()[v].pose, goal));
-    auto heuristic = [&](std::size_t v) { return v >= n ? 0.0 : g.distance(g.vertices()[v].pose, goal); };
-    // The route (vertices, and the edge or bridge reaching each), or nothing. `stored`: as if
-    // nothing but the fixtures were there (every stored edge usable), for finding what to bridge.
-    auto search = [&](bool stored) -> std::optional<std::pair<std::vector<std::size_t>, std::vector<std::size_t>>> {
-      std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
-      std::vector<std::size_t> parent(n + 2, SIZE_MAX), via(n + 2, SIZE_MAX);
-      using Item = std::pair<double, std::size_t>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-      cost[source] = 0;
-      open.emplace(0.0, source);
-      while (!open.empty()) {
-        const double f = open.top().first;
-        const std::size_t u = open.top().second;  // not a structured binding: clang 14 cannot capture those
-        open.pop();
-        if (u == target) break;
-        if (f > cost[u] + heuristic(u) + 1e-12) continue;
-        auto relax = [&](std::size_t v, double w, std::size_t edge) {
-          if (cost[u] + w < cost[v]) {
-            cost[v] = cost[u] + w;
-            parent[v] = u;
-            via[v] = edge;
-            open.emplace(cost[v] + heuristic(v), v);
-          }
-        };
-        if (u == source) {
-          for (auto v : from)
-            relax(v,
-                  penalty[v] *
-                      (start_links.count(v) ? pathLength(start_links.at(v)) : g.distance(start, g.vertices()[v].pose)),
-                  SIZE_MAX);
-          continue;
-        }
-        if (std::isfinite(goal_cost[u])) relax(target, goal_cost[u], SIZE_MAX);
-        for (const auto& [v, e] : g.adjacent(u))
-          if (stored || edge_known_[e] != Known::Invalid)
-            relax(v, std::max(penalty[u], penalty[v]) * g.edges()[e].length, e);
-        if (!stored)
-          for (std::size_t b = 0; b < bridges_.size(); ++b) {
-            const auto& br = bridges_[b];
-            if (br.a == u || br.b == u)
-              relax(br.a == u ? br.b : br.a, std::max(penalty[br.a], penalty[br.b]) * br.length, edges + b);
-          }
-      }
-      if (parent[target] == SIZE_MAX) return std::nullopt;
-      std::vector<std::size_t> route, through;
-      for (std::size_t v = parent[target]; v != source; v = parent[v]) {
-        route.push_back(v);
-        through.push_back(via[v]);
-      }
-      std::reverse(route.begin(), route.end());
-      std::reverse(through.begin(), through.end());
-      return std::make_pair(route, through);
-    };
-    std::size_t bridged = 0;
-    while (true) {
-      if (elapsed() > settings.time_limit) return done(QueryStatus::Timeout, "no path within the time limit");
-      const auto found = search(false);
-      if (!found) {
-        // Every route is blocked: plan a detour around the first blocked stretch of the route
-        // the stored roadmap would take, between the free vertices on either side of it.
-        // (Edges found blocked by an earlier query of this scene count: they are known.)
-        const bool blocked =
-            std::any_of(edge_known_.begin(), edge_known_.end(), [](Known k) { return k == Known::Invalid; });
-        if (blocked && bridged < settings.max_bridges &&
-            bridge(search, result, settings, settings.time_limit - elapsed())) {
-          ++bridged;
-          continue;
-        }
-        return done(
-            QueryStatus::NoPath,
-            blocked ? "start and goal are linked but every roadmap route is blocked by the scene's other obstacles" +
-                          std::string(bridged > 0 || result.bridges_tried > 0
-                                          ? " (" + std::to_string(result.bridges_tried) +
-                                                " detours around blocked stretches tried, " +
-                                                std::to_string(result.bridges_planned) + " planned)"
-                                          : "")
-                    : "start and goal link to different connected components of the roadmap" +
-                          std::string(cross_links_tried > 0 ? " (and " + std::to_string(cross_links_tried) +
-                                                                  " planned links to the other's component found none)"
-                                                            : ""));
-      }
-      const auto& [route, through] = *found;
-      bool all_valid = true;
-      for (std::size_t i = 1; i < route.size(); ++i)
-        if (through[i] < edges && !edgeValid(through[i], result, settings, settings.time_limit - elapsed()))
-          all_valid = false;
-      if (!all_valid) continue;  // an edge was found blocked: search again without it
-      waypoints.push_back(start);
-      if (const auto l = start_links.find(route[0]); l != start_links.end())
-        waypoints.insert(waypoints.end(), l->second.begin() + 1, l->second.end() - 1);
-      waypoints.push_back(g.vertices()[route[0]].pose);
-      for (std::size_t i = 1; i < route.size(); ++i) {
-        const std::size_t e = through[i];
-        std::vector<geometry::Pose> detour;
-        bool forward = true;
-        if (e >= edges) {
-          detour = bridges_[e - edges].path;
-          forward = bridges_[e - edges].a == route[i - 1];
-        } else if (edge_known_[e] == Known::Repaired) {
-          detour = detours_.at(e);
-          forward = g.edges()[e].a == route[i - 1];
-        }
-        if (!detour.empty()) {  // stored a -> b; walk it the way the route goes
-          if (!forward) std::reverse(detour.begin(), detour.end());
-          waypoints.insert(waypoints.end(), detour.begin() + 1, detour.end() - 1);
-        }
-        waypoints.push_back(g.vertices()[route[i]].pose);
-      }
-      if (const auto l = goal_links.find(route.back()); l != goal_links.end())
-        waypoints.insert(waypoints.end(), l->second.rbegin() + 1, l->second.rend() - 1);
-      waypoints.push_back(goal);
-      // A start or goal that is itself a roadmap vertex would give a zero-length segment.
-      waypoints.erase(
-          std::unique(waypoints.begin(), waypoints.end(),
-                      [&](const geometry::Pose& a, const geometry::Pose& b) { return full_->distance(a, b) < 1e-9; }),
-          waypoints.end());
-      result.roadmap_vertices_used = route.size();
-      break;
-    }
+    auto routed = throughRoadmap(start, goal, settings, result, t0);
+    if (auto* failed = std::get_if<std::pair<QueryStatus, std::string>>(&routed))
+      return done(failed->first, std::move(failed->second));
+    waypoints = std::move(std::get<std::vector<geometry::Pose>>(routed));
   }
 
   if (settings.simplify && waypoints.size() > 2) {
     // Shortcuts between random pairs of waypoints, each checked against the whole scene.
     std::mt19937 rng(settings.seed);
     for (std::size_t attempt = 0; attempt < settings.shortcut_attempts && waypoints.size() > 2; ++attempt) {
-      if (elapsed() > settings.time_limit) break;
+      if (since(t0) > settings.time_limit) break;
       const std::size_t lo = settings.keep_end_vertices ? 1 : 0;
       const std::size_t hi = waypoints.size() - 1 - lo;
       if (hi < lo + 2) break;

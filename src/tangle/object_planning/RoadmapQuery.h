@@ -7,12 +7,15 @@
 #include <ompl/base/Planner.h>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "tangle/object_planning/ObjectSpace.h"
@@ -161,6 +164,26 @@ class RoadmapQuery {
       std::pair<std::vector<std::size_t>, std::vector<std::size_t>>;  // vertices, and the edge (or bridge) into each
   using RouteSearch = std::function<std::optional<Route>(bool stored)>;
   bool bridge(const RouteSearch& search, QueryResult& result, const QuerySettings& settings, double time_left);
+  using Clock = std::chrono::steady_clock;
+  // Vertices linked to the start and to the goal, with the planned motion to each linked by one.
+  using Links = std::map<std::size_t, std::vector<geometry::Pose>>;
+  struct Ends {
+    std::vector<std::size_t> from, to;
+    Links start_links, goal_links;
+    std::size_t cross_links_tried = 0;
+  };
+  std::optional<std::pair<QueryStatus, std::string>> linkEnds(const geometry::Pose& start, const geometry::Pose& goal,
+                                                              const QuerySettings& settings, QueryResult& result,
+                                                              Clock::time_point t0, Ends& ends);
+  [[nodiscard]] std::optional<Route> searchRoute(const geometry::Pose& start, const geometry::Pose& goal,
+                                                 const Ends& ends, const std::vector<double>& penalty,
+                                                 const std::vector<double>& goal_cost, bool stored) const;
+  [[nodiscard]] std::vector<geometry::Pose> routePoses(const geometry::Pose& start, const geometry::Pose& goal,
+                                                       const Route& route, const Ends& ends) const;
+  std::variant<std::vector<geometry::Pose>, std::pair<QueryStatus, std::string>> throughRoadmap(
+      const geometry::Pose& start, const geometry::Pose& goal, const QuerySettings& settings, QueryResult& result,
+      Clock::time_point t0);
+  [[nodiscard]] double pathLength(const std::vector<geometry::Pose>& path) const;
   [[nodiscard]] bool moved(std::size_t edge) const;  // an end was placed in this scene's frame of its obstacle
 
   std::shared_ptr<const Roadmap> roadmap_;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace tangle::trajectory {
@@ -156,77 +157,110 @@ void subdivide(std::vector<plan::Waypoint>& ws, double max_step, std::size_t min
   ws = std::move(out);
 }
 
-bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits,
-                 const TimingSettings& settings) {
+namespace {
+
+// A segment's curve as timeOptimal builds it: the knots (waypoints without repeats), the
+// joints that move and their limits, the path parameter, the grid of slopes and curvatures,
+// and then the times, velocities and accelerations at the knots.
+struct Curve {
+  std::vector<std::size_t> knot, active;
+  VectorXd vmax, amax, velocity, acceleration, lower, upper;
+  std::vector<VectorXd> q;
+  std::vector<double> s;
+  std::vector<GridPoint> g;
+  std::vector<VectorXd> arriving;  // the second derivative on the piece that arrives at each knot
+  std::vector<double> t;
+  std::vector<VectorXd> qd, qdd;
+};
+
+// The knots, the moving joints with their limits and the path parameter; nothing when fewer
+// than three knots or a joint that stays rests outside its limits.
+std::optional<Curve> curveThrough(const std::vector<plan::Waypoint>& ws, const JointLimits& limits,
+                                  const TimingSettings& settings) {
+  Curve c;
   // Knots: the waypoints with repeated states dropped (they become the same time).
-  std::vector<std::size_t> knot;
   for (std::size_t k = 0; k < ws.size(); ++k)
-    if (knot.empty() || (ws[k].q - ws[knot.back()].q).norm() > 1e-12) knot.push_back(k);
-  if (knot.size() < 3) return false;
-  const std::size_t n = knot.size();
+    if (c.knot.empty() || (ws[k].q - ws[c.knot.back()].q).norm() > 1e-12) c.knot.push_back(k);
+  if (c.knot.size() < 3) return std::nullopt;
+  const std::size_t n = c.knot.size();
   // Only the joints that move are timed (an arm's segment moves 7 of a robot's joints): one that
   // stays has slope, curvature, velocity and acceleration 0 throughout and bounds nothing, but
   // where it rests outside its limits no timing is right.
-  std::vector<std::size_t> active;
-  const VectorXd& first = ws[knot[0]].q;
+  const VectorXd& first = ws[c.knot[0]].q;
   for (Index j = 0; j < first.size(); ++j) {
     const auto jj = static_cast<std::size_t>(j);
     bool moves = false;
-    for (std::size_t i = 1; i < n && !moves; ++i) moves = ws[knot[i]].q[j] != first[j];
+    for (std::size_t i = 1; i < n && !moves; ++i) moves = ws[c.knot[i]].q[j] != first[j];
     if (moves)
-      active.push_back(jj);
+      c.active.push_back(jj);
     else if (first[j] < limits.lower[jj] || first[j] > limits.upper[jj])
-      return false;
+      return std::nullopt;
   }
-  const auto dims = static_cast<Index>(active.size());
-  VectorXd vmax(dims), amax(dims), velocity(dims), acceleration(dims), lower(dims), upper(dims);
+  const auto dims = static_cast<Index>(c.active.size());
+  c.vmax = c.amax = c.velocity = c.acceleration = c.lower = c.upper = VectorXd(dims);
   for (Index j = 0; j < dims; ++j) {
-    const std::size_t jj = active[static_cast<std::size_t>(j)];
-    velocity[j] = limits.velocity[jj] * settings.velocity_scale;
-    acceleration[j] = limits.acceleration[jj] * settings.acceleration_scale;
-    vmax[j] = velocity[j] * settings.limit_margin;
-    amax[j] = acceleration[j] * settings.limit_margin;
-    lower[j] = limits.lower[jj];
-    upper[j] = limits.upper[jj];
+    const std::size_t jj = c.active[static_cast<std::size_t>(j)];
+    c.velocity[j] = limits.velocity[jj] * settings.velocity_scale;
+    c.acceleration[j] = limits.acceleration[jj] * settings.acceleration_scale;
+    c.vmax[j] = c.velocity[j] * settings.limit_margin;
+    c.amax[j] = c.acceleration[j] * settings.limit_margin;
+    c.lower[j] = limits.lower[jj];
+    c.upper[j] = limits.upper[jj];
   }
-  std::vector<VectorXd> q(n, VectorXd(dims));
-  std::vector<double> s(n, 0.0);
+  c.q.assign(n, VectorXd(dims));
+  c.s.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    for (Index j = 0; j < dims; ++j) q[i][j] = ws[knot[i]].q[static_cast<Index>(active[static_cast<std::size_t>(j)])];
+    for (Index j = 0; j < dims; ++j)
+      c.q[i][j] = ws[c.knot[i]].q[static_cast<Index>(c.active[static_cast<std::size_t>(j)])];
     if (i > 0)
-      s[i] = s[i - 1] + (ws[knot[i]].q - ws[knot[i - 1]].q).norm();  // all joints: the same sums to the last bit
+      c.s[i] =
+          c.s[i - 1] + (ws[c.knot[i]].q - ws[c.knot[i - 1]].q).norm();  // all joints: the same sums to the last bit
   }
-  const auto slope = pchipSlopes(q, s);
-  // At each knot the curve's slope, and its second derivative on the piece that leaves it (the
-  // piece that arrives, at the last knot); the two sides differ, the curve is C1.
+  return c;
+}
+
+// At each knot the curve's slope, and its second derivative on the piece that leaves it (the
+// piece that arrives, at the last knot); the two sides differ, the curve is C1. And the
+// largest squared speed the velocity limits allow there.
+void gridOf(Curve& c) {
+  const std::size_t n = c.knot.size();
+  const auto dims = static_cast<Index>(c.active.size());
+  const auto slope = pchipSlopes(c.q, c.s);
   auto curvature = [&](std::size_t k, bool leaving) -> VectorXd {
     const std::size_t a = leaving ? k : k - 1;
-    const double h = s[a + 1] - s[a];
-    const VectorXd d = (q[a + 1] - q[a]) / h;
+    const double h = c.s[a + 1] - c.s[a];
+    const VectorXd d = (c.q[a + 1] - c.q[a]) / h;
     return leaving ? VectorXd((6.0 * d - 4.0 * slope[a] - 2.0 * slope[a + 1]) / h)
                    : VectorXd((-6.0 * d + 2.0 * slope[a] + 4.0 * slope[a + 1]) / h);
   };
-  std::vector<GridPoint> g(n);
-  std::vector<VectorXd> arriving(n);
+  c.g.assign(n, GridPoint{});
+  c.arriving.assign(n, VectorXd());
   for (std::size_t i = 0; i < n; ++i) {
-    g[i].d1 = slope[i];
-    g[i].d2 = curvature(i, i + 1 < n);
-    arriving[i] = i > 0 ? curvature(i, false) : g[i].d2;
+    c.g[i].d1 = slope[i];
+    c.g[i].d2 = curvature(i, i + 1 < n);
+    c.arriving[i] = i > 0 ? curvature(i, false) : c.g[i].d2;
     double x = std::numeric_limits<double>::infinity();
     for (Index j = 0; j < dims; ++j)
-      if (std::abs(g[i].d1[j]) > 1e-12) x = std::min(x, std::pow(vmax[j] / std::abs(g[i].d1[j]), 2));
+      if (std::abs(c.g[i].d1[j]) > 1e-12) x = std::min(x, std::pow(c.vmax[j] / std::abs(c.g[i].d1[j]), 2));
     // Where every joint turns back at once the curve's slope is 0 and the speed bound comes
     // from the accelerations alone.
-    g[i].x_max = std::min(x, 1e12);
+    c.g[i].x_max = std::min(x, 1e12);
   }
-  // Backward: the largest squared speed at each knot from which the rest can still stop at
-  // the end (every x down to 0 is then too: the robot can always stay at rest).
+}
+
+// TOPP-RA's two passes: backward, the largest squared speed at each knot from which the rest
+// can still stop at the end; forward, from rest, the largest path acceleration that stays
+// controllable. Then the times, velocities and accelerations at the knots. False when no
+// speed is controllable somewhere.
+bool speedsAlong(Curve& c, double start_time) {
+  const std::size_t n = c.knot.size();
+  // Every x down to 0 is feasible too: the robot can always stay at rest.
   std::vector<double> reach(n, 0.0);
   for (std::size_t i = n - 1; i-- > 0;) {
-    const double ds = s[i + 1] - s[i];
-    auto feasible = [&](double x) { return !uInterval(g[i], amax, x, ds, reach[i + 1]).empty(); };
+    const double ds = c.s[i + 1] - c.s[i];
+    auto feasible = [&](double x) { return !uInterval(c.g[i], c.amax, x, ds, reach[i + 1]).empty(); };
     if (!feasible(0.0)) return false;
-    double lo = 0.0, hi = g[i].x_max;
+    double lo = 0.0, hi = c.g[i].x_max;
     if (feasible(hi)) {
       lo = hi;
     } else {
@@ -237,57 +271,63 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
     }
     reach[i] = lo;
   }
-  // Forward: from rest, the largest path acceleration that stays controllable.
   std::vector<double> x(n, 0.0), u(n, 0.0);
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double ds = s[i + 1] - s[i];
-    const auto r = uInterval(g[i], amax, x[i], ds, reach[i + 1]);
+    const double ds = c.s[i + 1] - c.s[i];
+    const auto r = uInterval(c.g[i], c.amax, x[i], ds, reach[i + 1]);
     u[i] = r.empty() ? std::min(r.hi, r.lo) : r.hi;
     x[i + 1] = std::clamp(x[i] + 2.0 * ds * u[i], 0.0, reach[i + 1]);
     u[i] = (x[i + 1] - x[i]) / (2.0 * ds);
   }
   {
-    const auto r = uInterval(g[n - 1], amax, 0.0, 0.0, 0.0);
+    const auto r = uInterval(c.g[n - 1], c.amax, 0.0, 0.0, 0.0);
     u[n - 1] = std::clamp(u[n - 2], r.lo, r.hi);
   }
-  std::vector<double> t(n, start_time);
+  c.t.assign(n, start_time);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double v = std::sqrt(x[i]) + std::sqrt(x[i + 1]);
     if (!(v > 1e-12)) return false;
-    t[i + 1] = t[i] + 2.0 * (s[i + 1] - s[i]) / v;
+    c.t[i + 1] = c.t[i] + 2.0 * (c.s[i + 1] - c.s[i]) / v;
   }
   // At a knot the path acceleration changes (u is constant between knots) and so does the
   // curve's second derivative: a waypoint gets the mean of the accelerations on its two sides.
-  std::vector<VectorXd> qd(n), qdd(n);
+  c.qd.assign(n, VectorXd());
+  c.qdd.assign(n, VectorXd());
   for (std::size_t k = 0; k < n; ++k) {
-    qd[k] = g[k].d1 * std::sqrt(x[k]);
-    const VectorXd leave = g[k].d1 * u[k] + g[k].d2 * x[k];
-    const VectorXd arrive = k > 0 ? VectorXd(g[k].d1 * u[k - 1] + arriving[k] * x[k]) : leave;
-    qdd[k] = k + 1 < n ? VectorXd(0.5 * (leave + arrive)) : arrive;
+    c.qd[k] = c.g[k].d1 * std::sqrt(x[k]);
+    const VectorXd leave = c.g[k].d1 * u[k] + c.g[k].d2 * x[k];
+    const VectorXd arrive = k > 0 ? VectorXd(c.g[k].d1 * u[k - 1] + c.arriving[k] * x[k]) : leave;
+    c.qdd[k] = k + 1 < n ? VectorXd(0.5 * (leave + arrive)) : arrive;
   }
-  qd.front().setZero();
-  qd.back().setZero();
-  // The executed quintics, sampled at 2 x the validator's samples (a superset of its).
+  c.qd.front().setZero();
+  c.qd.back().setZero();
+  return true;
+}
+
+// The executed quintics, sampled at 2 x the validator's samples (a superset of its). Where a
+// joint rests at a limit, the mean acceleration of the knot where it leaves makes the quintic
+// on the resting piece swing past the limit: such a piece gets that joint's accelerations 0 at
+// both its knots (it then stays put). The quintics may also pass the velocity and acceleration
+// limits where the curve does not: the pass that changes nothing measures by how much, and
+// the whole segment is slowed (time scaled by c: velocities / c, accelerations / c^2). False
+// when a piece still leaves the limits.
+bool fitQuintics(Curve& c, double start_time) {
+  const std::size_t n = c.knot.size();
+  const auto dims = static_cast<Index>(c.active.size());
   JointState sample;
   auto sampled = [&](std::size_t k, const auto& visit) {
-    const double h = t[k + 1] - t[k];
+    const double h = c.t[k + 1] - c.t[k];
     if (!(h > 0)) {  // no move at all
-      sample = {q[k + 1], VectorXd::Zero(q[k + 1].size()), VectorXd::Zero(q[k + 1].size())};
+      sample = {c.q[k + 1], VectorXd::Zero(c.q[k + 1].size()), VectorXd::Zero(c.q[k + 1].size())};
       visit(sample);
       return;
     }
-    const Quintic piece(q[k], qd[k], qdd[k], q[k + 1], qd[k + 1], qdd[k + 1], h);
+    const Quintic piece(c.q[k], c.qd[k], c.qdd[k], c.q[k + 1], c.qd[k + 1], c.qdd[k + 1], h);
     for (int i = 0; i <= 64; ++i) {
       piece.at(std::min(h * i / 64.0, h), sample);
       visit(sample);
     }
   };
-  // Where a joint rests at a limit, the mean acceleration of the knot where it leaves makes the
-  // quintic on the resting piece swing past the limit: such a piece gets that joint's
-  // accelerations 0 at both its knots (it then stays put). The quintics may also pass the
-  // velocity and acceleration limits where the curve does not: the pass that changes nothing
-  // measures by how much, and the whole segment is slowed (time scaled by c: velocities / c,
-  // accelerations / c^2).
   double worst_v = 0.0, worst_a = 0.0;
   std::vector<char> past(static_cast<std::size_t>(dims));
   for (int pass = 0;; ++pass) {
@@ -297,37 +337,51 @@ bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const Joint
       std::fill(past.begin(), past.end(), 0);
       sampled(k, [&](const JointState& st) {
         for (Index j = 0; j < dims; ++j) {
-          if (st.q[j] < lower[j] || st.q[j] > upper[j]) past[static_cast<std::size_t>(j)] = 1;
-          worst_v = std::max(worst_v, std::abs(st.qd[j]) / velocity[j]);
-          worst_a = std::max(worst_a, std::abs(st.qdd[j]) / acceleration[j]);
+          if (st.q[j] < c.lower[j] || st.q[j] > c.upper[j]) past[static_cast<std::size_t>(j)] = 1;
+          worst_v = std::max(worst_v, std::abs(st.qd[j]) / c.velocity[j]);
+          worst_a = std::max(worst_a, std::abs(st.qdd[j]) / c.acceleration[j]);
         }
       });
       for (Index j = 0; j < dims; ++j)
-        if (past[static_cast<std::size_t>(j)]) outside = true, qdd[k][j] = qdd[k + 1][j] = 0.0;
+        if (past[static_cast<std::size_t>(j)]) outside = true, c.qdd[k][j] = c.qdd[k + 1][j] = 0.0;
     }
     if (!outside) break;
     if (pass == 2) return false;
   }
   // A margin for the peaks between the samples (their error is of the order 1/64^2).
-  const double c = std::max({1.0, worst_v * 1.001, std::sqrt(worst_a * 1.002)});
-  if (c > 1.0) {
+  const double scale = std::max({1.0, worst_v * 1.001, std::sqrt(worst_a * 1.002)});
+  if (scale > 1.0) {
     for (std::size_t k = 0; k < n; ++k) {
-      t[k] = start_time + (t[k] - start_time) * c;
-      qd[k] /= c;
-      qdd[k] /= c * c;
+      c.t[k] = start_time + (c.t[k] - start_time) * scale;
+      c.qd[k] /= scale;
+      c.qdd[k] /= scale * scale;
     }
   }
+  return true;
+}
+
+}  // namespace
+
+bool timeOptimal(std::vector<plan::Waypoint>& ws, double start_time, const JointLimits& limits,
+                 const TimingSettings& settings) {
+  auto curve = curveThrough(ws, limits, settings);
+  if (!curve) return false;
+  Curve& c = *curve;
+  gridOf(c);
+  if (!speedsAlong(c, start_time) || !fitQuintics(c, start_time)) return false;
   // Written back (the joints that stay at rest); a repeated waypoint takes its knot's values.
+  const std::size_t n = c.knot.size();
+  const auto variables = ws[c.knot[0]].q.size();
   std::size_t i = 0;
   for (std::size_t k = 0; k < ws.size(); ++k) {
-    while (i + 1 < n && knot[i + 1] <= k) ++i;
-    ws[k].time = t[i];
-    ws[k].qd = VectorXd::Zero(first.size());
-    ws[k].qdd = VectorXd::Zero(first.size());
-    for (Index j = 0; j < dims; ++j) {
-      const auto jj = static_cast<Index>(active[static_cast<std::size_t>(j)]);
-      ws[k].qd[jj] = qd[i][j];
-      ws[k].qdd[jj] = qdd[i][j];
+    while (i + 1 < n && c.knot[i + 1] <= k) ++i;
+    ws[k].time = c.t[i];
+    ws[k].qd = VectorXd::Zero(variables);
+    ws[k].qdd = VectorXd::Zero(variables);
+    for (std::size_t j = 0; j < c.active.size(); ++j) {
+      const auto jj = static_cast<Index>(c.active[j]);
+      ws[k].qd[jj] = c.qd[i][static_cast<Index>(j)];
+      ws[k].qdd[jj] = c.qdd[i][static_cast<Index>(j)];
     }
   }
   return true;
