@@ -244,26 +244,18 @@ std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth
   return std::make_pair(moved, finger);
 }
 
-}  // namespace
-
-GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
-                        const robot::GripperArm& arm, const GraspGenerationSettings& settings,
-                        GraspGenerationReport* report_out) {
-  GraspGenerationReport report;
-  const HandModel hand(model, arm);
+// Antipodal pairs: a ray from a surface point into the object, to where it leaves; both
+// normals within the friction cone of the line between them, and a width the hand can close on.
+std::vector<Pair> antipodalPairs(const geometry::TriangleMesh& mesh, const geometry::SurfacePoints& surface,
+                                 const HandModel& hand, const GraspGenerationSettings& settings, std::mt19937& rng,
+                                 GraspGenerationReport& report) {
   const double max_opening = hand.maxOpening();
   const double min_opening = hand.opening(hand.lowestFinger());
-  const auto mesh = collision::surfaceMesh(object.shape.shape);
-  const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
-  std::mt19937 rng(settings.seed);
   const double cone = std::cos(std::atan(settings.friction_coefficient));
-
-  // Antipodal pairs: a ray from a surface point into the object, to where it leaves; both
-  // normals within the friction cone of the line between them.
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < settings.surface_samples && !surface.empty(); ++i) {
     const auto [p, n] = surface.sample(rng);
-    const auto exit = geometry::castRay(*mesh, p - 1e-7 * n, -n, 1e-7);
+    const auto exit = geometry::castRay(mesh, p - 1e-7 * n, -n, 1e-7);
     if (!exit) continue;
     ++report.pairs;
     const Eigen::Vector3d closing = (exit->point - p).normalized();
@@ -280,77 +272,160 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
     }
     pairs.push_back({0.5 * (p + exit->point), closing, width});
   }
+  return pairs;
+}
+
+// Pairs in farthest-point order (each the farthest from those before it), so the kept grasps
+// spread over the object and over its closing directions (across a key's thickness and across
+// its width) instead of crowding where most of the surface is.
+std::vector<std::size_t> farthestFirst(const std::vector<Pair>& pairs, double spread) {
+  auto apart = [&](const Pair& a, const Pair& b) {
+    return (a.centre - b.centre).norm() + spread * (1.0 - std::abs(a.closing.dot(b.closing)));
+  };
+  std::vector<std::size_t> order;
+  std::vector<double> nearest(pairs.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> taken(pairs.size(), false);
+  std::size_t next = 0;
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    order.push_back(next);
+    taken[next] = true;
+    std::size_t best = next;
+    double best_d = -1;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (taken[i]) continue;
+      nearest[i] = std::min(nearest[i], apart(pairs[i], pairs[next]));
+      if (nearest[i] > best_d) {
+        best_d = nearest[i];
+        best = i;
+      }
+    }
+    if (best_d < 0) break;
+    next = best;
+  }
+  return order;
+}
+
+// The open hand against the object, at a grasp and along its straight approach.
+class OpenHand {
+ public:
+  OpenHand(const HandModel& hand, const scene::ManipulatedObject& object, double finger_open, double pre_grasp_distance)
+      : world_(collision::makeFclCollisionWorld()),
+        pre_grasp_distance_(pre_grasp_distance),
+        approach_steps_(std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(pre_grasp_distance / 0.004)))) {
+    object_ = world_->addBody("object", object.shape.shape, geometry::Pose::Identity());
+    for (const auto& [shape, pose] : hand.bodies(finger_open))
+      bodies_.emplace_back(world_->addBody("hand" + std::to_string(bodies_.size()), shape, pose), pose);
+  }
+  bool touches(const geometry::Pose& tool) {
+    for (const auto& [body, pose] : bodies_) {
+      world_->setPose(body, tool * pose);
+      if (world_->collide(body, object_)) return true;
+    }
+    return false;
+  }
+  bool approachTouches(const geometry::Pose& tool) {
+    for (std::size_t s = 0; s <= approach_steps_; ++s) {
+      geometry::Pose back = geometry::Pose::Identity();
+      back.translation().x() = -pre_grasp_distance_ * static_cast<double>(s) / static_cast<double>(approach_steps_);
+      if (touches(tool * back)) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<collision::CollisionWorld> world_;
+  collision::BodyId object_{};
+  std::vector<std::pair<collision::BodyId, geometry::Pose>> bodies_;
+  double pre_grasp_distance_;
+  std::size_t approach_steps_;
+};
+
+// The grasp of `pair` with the tool's x axis at `theta` about the closing direction: the tool
+// pose and where the fingers stop closing, or nothing (the report says why).
+std::optional<std::pair<geometry::Pose, double>> graspOf(const Pair& pair, double theta, const HandModel& hand,
+                                                         const HandDepth& depth, OpenHand& open, double finger_open,
+                                                         const GraspGenerationSettings& settings,
+                                                         GraspGenerationReport& report) {
+  const Eigen::Vector3d e1 = perpendicular(pair.closing), e2 = pair.closing.cross(e1);
+  const Eigen::Vector3d x = std::cos(theta) * e1 + std::sin(theta) * e2;
+  geometry::Pose tool = geometry::Pose::Identity();
+  tool.linear().col(0) = x;
+  tool.linear().col(1) = pair.closing;
+  tool.linear().col(2) = x.cross(pair.closing);
+  tool.translation() = pair.centre;
+  if (open.approachTouches(tool)) {
+    ++report.hand_in_object;
+    return std::nullopt;
+  }
+  // The fingers close until they press `squeeze` into the object somewhere: across a straight
+  // wire that is its width less twice the squeeze; where the object curves or widens between
+  // the pads (a bend, a key's far side) they stop earlier, as a real hand does. A hand that
+  // presses deeper than max_depth already where the fingers first touch (its palm, a
+  // fingertip on another part) is no grasp.
+  const double shut = hand.fingerFor(pair.width - 2 * settings.squeeze);
+  auto [closed, deepest] = closeUntil(depth, tool, shut, finger_open, settings.squeeze);
+  if (!bothPadsPress(depth, tool, closed, settings.squeeze)) {
+    // One pad meets the object first (it curves between them): a closing parallel gripper
+    // centres itself on it, so the grasp moves across the closing direction until both pads press.
+    const auto centred = centreOn(depth, hand, tool, finger_open, settings.squeeze, pair.width);
+    if (!centred) {
+      ++report.one_sided;
+      return std::nullopt;
+    }
+    std::tie(tool, closed) = *centred;
+    if (open.approachTouches(tool)) {
+      ++report.hand_in_object;
+      return std::nullopt;
+    }
+    deepest = depth(tool, closed);
+  }
+  if (deepest > settings.max_depth) {
+    ++report.too_deep;
+    return std::nullopt;
+  }
+  return std::make_pair(tool, closed);
+}
+
+[[noreturn]] void noGrasp(const scene::ManipulatedObject& object, const GraspGenerationReport& report, bool any_pair,
+                          double max_opening) {
+  std::string why = report.antipodal == 0 ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
+                    : !any_pair           ? "every antipodal pair is too wide for the hand (" +
+                                      std::to_string(1e3 * max_opening) + " mm open, less 2 x clearance) or too thin"
+                    : report.too_deep > 0
+                        ? "the open hand touches the object at every grasp or on its approach, or the closed one "
+                          "presses deeper into it than max_depth"
+                        : "the open hand touches the object at every grasp or on its approach";
+  throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0,
+                          "grasps", "no grasp for '" + object.name + "': " + why + "; " + report.summary());
+}
+
+}  // namespace
+
+GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
+                        const robot::GripperArm& arm, const GraspGenerationSettings& settings,
+                        GraspGenerationReport* report_out) {
+  GraspGenerationReport report;
+  const HandModel hand(model, arm);
+  const auto mesh = collision::surfaceMesh(object.shape.shape);
+  const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
+  std::mt19937 rng(settings.seed);
+  const std::vector<Pair> pairs = antipodalPairs(*mesh, surface, hand, settings, rng, report);
 
   GraspSet set;
   set.object = object.name;
   set.pre_grasp_distance = settings.pre_grasp_distance;
   double widest = 0.0;
   for (const auto& pair : pairs) widest = std::max(widest, pair.width);
-  set.finger_open = hand.fingerFor(std::min(max_opening, widest + 2 * settings.clearance));
-
-  // The open hand against the object, at the grasp and along the straight approach.
-  auto world = collision::makeFclCollisionWorld();
-  const auto object_body = world->addBody("object", object.shape.shape, geometry::Pose::Identity());
-  std::vector<std::pair<collision::BodyId, geometry::Pose>> open_hand;
-  for (const auto& [shape, pose] : hand.bodies(set.finger_open))
-    open_hand.emplace_back(world->addBody("hand" + std::to_string(open_hand.size()), shape, pose), pose);
-  auto handTouches = [&](const geometry::Pose& tool) {
-    for (const auto& [body, pose] : open_hand) {
-      world->setPose(body, tool * pose);
-      if (world->collide(body, object_body)) return true;
-    }
-    return false;
-  };
+  set.finger_open = hand.fingerFor(std::min(hand.maxOpening(), widest + 2 * settings.clearance));
+  OpenHand open(hand, object, set.finger_open, settings.pre_grasp_distance);
   // The closed hand presses into the object at most max_depth anywhere: the squeeze at the
   // pair, more where the object widens or curves between the pads (a bend of a wire, the far
   // side of an opening in it).
   const HandDepth depth(hand, object, settings.seed);
-  const std::size_t approach_steps =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(settings.pre_grasp_distance / 0.004)));
-  auto approachTouches = [&](const geometry::Pose& tool) {
-    for (std::size_t s = 0; s <= approach_steps; ++s) {
-      geometry::Pose back = geometry::Pose::Identity();
-      back.translation().x() =
-          -settings.pre_grasp_distance * static_cast<double>(s) / static_cast<double>(approach_steps);
-      if (handTouches(tool * back)) return true;
-    }
-    return false;
-  };
-
-  // Pairs in farthest-point order (each the farthest from those before it), so the kept
-  // grasps spread over the object and over its closing directions (across a key's thickness
-  // and across its width) instead of crowding where most of the surface is.
-  const double spread = collision::boundingRadius(object.shape.shape);
-  auto apart = [&](const Pair& a, const Pair& b) {
-    return (a.centre - b.centre).norm() + spread * (1.0 - std::abs(a.closing.dot(b.closing)));
-  };
-  std::vector<std::size_t> order;
-  {
-    std::vector<double> nearest(pairs.size(), std::numeric_limits<double>::infinity());
-    std::vector<bool> taken(pairs.size(), false);
-    std::size_t next = 0;
-    for (std::size_t n = 0; n < pairs.size(); ++n) {
-      order.push_back(next);
-      taken[next] = true;
-      std::size_t best = next;
-      double best_d = -1;
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        if (taken[i]) continue;
-        nearest[i] = std::min(nearest[i], apart(pairs[i], pairs[next]));
-        if (nearest[i] > best_d) {
-          best_d = nearest[i];
-          best = i;
-        }
-      }
-      if (best_d < 0) break;
-      next = best;
-    }
-  }
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const std::size_t index : order) {
+  for (const std::size_t index : farthestFirst(pairs, collision::boundingRadius(object.shape.shape))) {
     if (set.grasps.size() >= settings.max_grasps) break;
     const Pair& pair = pairs[index];
-    const Eigen::Vector3d e1 = perpendicular(pair.closing), e2 = pair.closing.cross(e1);
     const double offset = 2 * std::numbers::pi * u(rng);
     std::size_t kept_here = 0;
     for (std::size_t k = 0;
@@ -359,74 +434,36 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
       ++report.candidates;
       const double theta =
           offset + 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(settings.approaches);
-      const Eigen::Vector3d x = std::cos(theta) * e1 + std::sin(theta) * e2;
-      geometry::Pose tool = geometry::Pose::Identity();
-      tool.linear().col(0) = x;
-      tool.linear().col(1) = pair.closing;
-      tool.linear().col(2) = x.cross(pair.closing);
-      tool.translation() = pair.centre;
+      // A grasp near one kept already (where the tool would be before centring) is not tried.
+      const Eigen::Vector3d e1 = perpendicular(pair.closing), e2 = pair.closing.cross(e1);
+      geometry::Pose near = geometry::Pose::Identity();
+      near.linear().col(0) = std::cos(theta) * e1 + std::sin(theta) * e2;
+      near.linear().col(1) = pair.closing;
+      near.linear().col(2) = near.linear().col(0).cross(pair.closing);
+      near.translation() = pair.centre;
       const bool similar = std::any_of(set.grasps.begin(), set.grasps.end(), [&](const Grasp& g) {
-        return (g.object_T_tool.translation() - tool.translation()).norm() < settings.min_position_gap &&
-               geometry::rotationAngle(g.object_T_tool, tool) < settings.min_angle_gap;
+        return (g.object_T_tool.translation() - near.translation()).norm() < settings.min_position_gap &&
+               geometry::rotationAngle(g.object_T_tool, near) < settings.min_angle_gap;
       });
       if (similar) {
         ++report.similar;
         continue;
       }
-      if (approachTouches(tool)) {
-        ++report.hand_in_object;
-        continue;
-      }
-      // The fingers close until they press `squeeze` into the object somewhere: across a
-      // straight wire that is its width less twice the squeeze; where the object curves or
-      // widens between the pads (a bend, a key's far side) they stop earlier, as a real hand
-      // does. A hand that presses deeper than max_depth already where the fingers first touch
-      // (its palm, a fingertip on another part) is no grasp.
-      const double shut = hand.fingerFor(pair.width - 2 * settings.squeeze);
-      auto [closed, deepest] = closeUntil(depth, tool, shut, set.finger_open, settings.squeeze);
-      if (!bothPadsPress(depth, tool, closed, settings.squeeze)) {
-        // One pad meets the object first (it curves between them): a closing parallel
-        // gripper centres itself on it, so the grasp moves across the closing direction
-        // until both pads press.
-        const auto centred = centreOn(depth, hand, tool, set.finger_open, settings.squeeze, pair.width);
-        if (!centred) {
-          ++report.one_sided;
-          continue;
-        }
-        std::tie(tool, closed) = *centred;
-        if (approachTouches(tool)) {
-          ++report.hand_in_object;
-          continue;
-        }
-        deepest = depth(tool, closed);
-      }
-      if (deepest > settings.max_depth) {
-        ++report.too_deep;
-        continue;
-      }
+      const auto found = graspOf(pair, theta, hand, depth, open, set.finger_open, settings, report);
+      if (!found) continue;
       Grasp g;
       char name[64];
       std::snprintf(name, sizeof name, "g%02zu_%.1fmm", set.grasps.size(), 1e3 * pair.width);
       g.name = name;
-      g.object_T_tool = tool;
-      g.finger_closed = closed;
+      g.object_T_tool = found->first;
+      g.finger_closed = found->second;
       set.grasps.push_back(g);
       ++kept_here;
     }
   }
   report.kept = set.grasps.size();
   if (report_out != nullptr) *report_out = report;
-  if (set.grasps.empty()) {
-    std::string why =
-        report.antipodal == 0 ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
-        : pairs.empty()       ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
-                              " mm open, less 2 x clearance) or too thin"
-        : report.too_deep > 0 ? "the open hand touches the object at every grasp or on its approach, or the closed one "
-                                "presses deeper into it than max_depth"
-                              : "the open hand touches the object at every grasp or on its approach";
-    throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0,
-                            "grasps", "no grasp for '" + object.name + "': " + why + "; " + report.summary());
-  }
+  if (set.grasps.empty()) noGrasp(object, report, !pairs.empty(), hand.maxOpening());
   // Closed values are each grasp's own; the set's is the narrowest, for readers that need one.
   set.finger_closed = set.finger_open;
   for (const auto& g : set.grasps) set.finger_closed = std::min(set.finger_closed, *g.finger_closed);

@@ -13,29 +13,25 @@ namespace tangle::manipulation {
 
 using util::format;
 
-ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem,
-                        std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
-                        std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
-                        const ProgressFn& progress) {
-  ReplanResult r;
-  auto bad = [&](const std::string& why) {
-    r.status = ManipulationStatus::BadInput;
-    r.reason = why;
-    return r;
-  };
-  if (plan.segments.empty()) return bad("the plan has no segments");
-  if (!std::isfinite(at) || at < 0.0 || at >= plan.duration())
-    return bad(
-        format("the time to replan from, %g s, is not within the plan's motion [0, %.3f) s", at, plan.duration()));
-  if (plan.robot != model->name()) return bad("the plan is for robot " + plan.robot + ", not " + model->name());
-  if (plan.variables.size() != model->variables().size())
-    return bad("the plan's variables are not robot " + model->name() + "'s");
-  for (std::size_t v = 0; v < plan.variables.size(); ++v)
-    if (plan.variables[v] != model->variables()[v].name)
-      return bad("the plan's variable " + plan.variables[v] + " is not robot " + model->name() + "'s");
+namespace {
 
-  // Where the robot stops: the last waypoint at or before `at` of a transit or a transfer (the
-  // plan's first waypoint, at the latest).
+// Why `plan` cannot be replanned from `at` with `model`, or nothing.
+std::optional<std::string> notReplannable(const plan::Plan& plan, double at, const robot::RobotModel& model) {
+  if (plan.segments.empty()) return "the plan has no segments";
+  if (!std::isfinite(at) || at < 0.0 || at >= plan.duration())
+    return format("the time to replan from, %g s, is not within the plan's motion [0, %.3f) s", at, plan.duration());
+  if (plan.robot != model.name()) return "the plan is for robot " + plan.robot + ", not " + model.name();
+  if (plan.variables.size() != model.variables().size())
+    return "the plan's variables are not robot " + model.name() + "'s";
+  for (std::size_t v = 0; v < plan.variables.size(); ++v)
+    if (plan.variables[v] != model.variables()[v].name)
+      return "the plan's variable " + plan.variables[v] + " is not robot " + model.name() + "'s";
+  return std::nullopt;
+}
+
+// Where the robot stops: the last waypoint at or before `at` of a transit or a transfer (the
+// plan's first waypoint, at the latest), as (segment, waypoint).
+std::pair<std::size_t, std::size_t> cutAt(const plan::Plan& plan, double at) {
   std::size_t cut_i = 0, cut_k = 0;
   for (std::size_t i = 0; i < plan.segments.size(); ++i) {
     const auto& s = plan.segments[i];
@@ -43,17 +39,28 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
     for (std::size_t k = 0; k < s.waypoints.size(); ++k)
       if (free_or_carried && s.held_by.size() <= 1 && s.waypoints[k].time <= at + 1e-9) cut_i = i, cut_k = k;
   }
-  const auto& cut = plan.segments[cut_i].waypoints[cut_k];
-  r.cut_time = cut.time;
-  r.cut_segment = cut_i;
-  if (!plan.segments[cut_i].held_by.empty() && !(cut_i == 0 && cut_k == 0))
-    r.hold = plan.segments[cut_i].held_by.front();
-  if (progress)
-    progress(format("replanning from t = %.3f s (segment %zu, %s; the object %s)", cut.time, cut_i,
-                    plan::toString(plan.segments[cut_i].kind),
-                    r.hold ? ("held by " + r.hold->arm + " with " + r.hold->grasp).c_str() : "resting"));
+  return {cut_i, cut_k};
+}
 
-  // The task from there: the object where it is, the robot as it is, the via poses not passed.
+// The object path executed up to the cut, and the one it was to follow from there (each pose
+// once: the object stands still while it rests or an arm tucks).
+std::pair<std::vector<geometry::Pose>, std::vector<geometry::Pose>> objectPathsAround(const plan::Plan& plan,
+                                                                                      std::size_t cut_i,
+                                                                                      std::size_t cut_k) {
+  std::vector<geometry::Pose> before, after;
+  for (std::size_t i = 0; i < plan.segments.size(); ++i)
+    for (std::size_t k = 0; k < plan.segments[i].waypoints.size(); ++k) {
+      const auto& o = plan.segments[i].waypoints[k].object;
+      const bool upto = i < cut_i || (i == cut_i && k <= cut_k), from = i > cut_i || (i == cut_i && k >= cut_k);
+      for (auto* path : {upto ? &before : nullptr, from ? &after : nullptr})
+        if (path != nullptr && (path->empty() || !path->back().isApprox(o, 1e-12))) path->push_back(o);
+    }
+  return {before, after};
+}
+
+// The task from the cut: the object where it is, the robot as it is, the via poses not passed.
+scene::Problem restOf(const scene::Problem& problem, const plan::Plan& plan, const plan::Waypoint& cut,
+                      std::size_t vias_passed) {
   scene::Problem rest = problem;
   rest.start = cut.object;
   rest.start_label = "reached";
@@ -63,24 +70,17 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
     rest.robot_start.joints[plan.variables[v]] = cut.q[static_cast<Eigen::Index>(v)];
   rest.robot_pose = plan.robot_pose ? *plan.robot_pose : problem.robotPose();
   rest.robot_placement.reset();
-  // The object path executed up to the cut, and the one it was to follow from there (each pose
-  // once: the object stands still while it rests or an arm tucks).
-  std::vector<geometry::Pose> before, after;
-  for (std::size_t i = 0; i < plan.segments.size(); ++i)
-    for (std::size_t k = 0; k < plan.segments[i].waypoints.size(); ++k) {
-      const auto& o = plan.segments[i].waypoints[k].object;
-      const bool upto = i < cut_i || (i == cut_i && k <= cut_k), from = i > cut_i || (i == cut_i && k >= cut_k);
-      for (auto* path : {upto ? &before : nullptr, from ? &after : nullptr})
-        if (path != nullptr && (path->empty() || !path->back().isApprox(o, 1e-12))) path->push_back(o);
-    }
-  const std::size_t passed = viasPassed(before, problem.via, settings.validation);
-  auto drop = [&](auto& v) { v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(passed, v.size()))); };
+  auto drop = [&](auto& v) {
+    v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(vias_passed, v.size())));
+  };
   drop(rest.via);
   drop(rest.via_labels);
   drop(rest.via_frames);
-  r.rest_problem = rest;
+  return rest;
+}
 
-  // The grasps the plan used, its own (generated) ones too.
+// The grasp set with the plan's own (generated) grasps added.
+GraspSet withPlanGrasps(const GraspSet& grasps, const plan::Plan& plan) {
   GraspSet all = grasps;
   for (const auto& g : plan.grasps)
     if (std::none_of(all.grasps.begin(), all.grasps.end(), [&](const Grasp& x) { return x.name == g.name; })) {
@@ -90,15 +90,72 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
       grasp.finger_closed = g.finger_closed;
       all.grasps.push_back(grasp);
     }
+  return all;
+}
+
+// The old plan up to the cut, its last segment timed again to stop there (it was timed to go
+// on; `stop_at_each`: stopping at each waypoint), then `rest`.
+plan::Plan stitched(const plan::Plan& plan, std::size_t cut_i, std::size_t cut_k, const plan::Plan& rest,
+                    const robot::RobotModel& model, const trajectory::TimingSettings& timing, bool stop_at_each) {
+  plan::Plan st = plan;
+  st.segments.resize(cut_i + 1);
+  auto& ws = st.segments[cut_i].waypoints;
+  ws.resize(cut_k + 1);
+  if (ws.back().qd.size() > 0) {  // a timed plan
+    const auto limits = trajectory::jointLimits(model, timing);
+    if (ws.size() < 2) {
+      ws.back().qd.setZero();
+      ws.back().qdd.setZero();
+    } else {
+      trajectory::timeSegment(ws, ws.front().time, limits, timing, stop_at_each);
+    }
+  }
+  const double end = ws.back().time;
+  for (auto seg : rest.segments) {
+    for (auto& w : seg.waypoints) w.time += end;
+    st.segments.push_back(std::move(seg));
+  }
+  for (const auto& g : rest.grasps)
+    if (std::none_of(st.grasps.begin(), st.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == g.name; }))
+      st.grasps.push_back(g);
+  st.stats = rest.stats;
+  return st;
+}
+
+}  // namespace
+
+ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem& problem,
+                        std::shared_ptr<const robot::RobotModel> model, const GraspSet& grasps,
+                        std::shared_ptr<const object_planning::Roadmap> roadmap, const ManipulationSettings& settings,
+                        const ProgressFn& progress) {
+  ReplanResult r;
+  if (const auto why = notReplannable(plan, at, *model)) {
+    r.status = ManipulationStatus::BadInput;
+    r.reason = *why;
+    return r;
+  }
+  const auto [cut_i, cut_k] = cutAt(plan, at);
+  const auto& cut = plan.segments[cut_i].waypoints[cut_k];
+  r.cut_time = cut.time;
+  r.cut_segment = cut_i;
+  if (!plan.segments[cut_i].held_by.empty() && !(cut_i == 0 && cut_k == 0))
+    r.hold = plan.segments[cut_i].held_by.front();
+  if (progress)
+    progress(format("replanning from t = %.3f s (segment %zu, %s; the object %s)", cut.time, cut_i,
+                    plan::toString(plan.segments[cut_i].kind),
+                    r.hold ? ("held by " + r.hold->arm + " with " + r.hold->grasp).c_str() : "resting"));
+  auto [before, after] = objectPathsAround(plan, cut_i, cut_k);
+  r.rest_problem = restOf(problem, plan, cut, viasPassed(before, problem.via, settings.validation));
+
   ManipulationSettings s = settings;
   s.start_hold = r.hold;
   s.placement.search = false;
   // The object path the plan was carrying the object along, from the reached state on: tried
   // first (where the changed scene blocks it, level 1 plans on from before the block, or back
   // along the path just executed).
-  s.first_object_path = after;
-  s.object_path_before = before;
-  auto planned = planManipulation(rest, model, all, std::move(roadmap), s, progress);
+  s.first_object_path = std::move(after);
+  s.object_path_before = std::move(before);
+  auto planned = planManipulation(r.rest_problem, model, withPlanGrasps(grasps, plan), std::move(roadmap), s, progress);
   r.planning_time_s = planned.plan.stats.total_time_s;
   r.rest = planned.plan;
   if (!planned.success()) {
@@ -106,43 +163,14 @@ ReplanResult replanFrom(const plan::Plan& plan, double at, const scene::Problem&
     r.reason = planned.reason;
     return r;
   }
-
-  // Stitched: the old plan up to the cut, its last segment timed again to stop there (it was
-  // timed to go on), then the rest.
-  const bool timed = cut.qd.size() > 0;
-  auto stitch = [&](bool stop_at_each) {
-    plan::Plan st = plan;
-    st.segments.resize(cut_i + 1);
-    auto& ws = st.segments[cut_i].waypoints;
-    ws.resize(cut_k + 1);
-    if (timed) {
-      const auto limits = trajectory::jointLimits(*model, settings.timing);
-      if (ws.size() < 2) {
-        ws.back().qd.setZero();
-        ws.back().qdd.setZero();
-      } else {
-        trajectory::timeSegment(ws, ws.front().time, limits, settings.timing, stop_at_each);
-      }
-    }
-    const double end = ws.back().time;
-    for (auto seg : planned.plan.segments) {
-      for (auto& w : seg.waypoints) w.time += end;
-      st.segments.push_back(std::move(seg));
-    }
-    for (const auto& g : planned.plan.grasps)
-      if (std::none_of(st.grasps.begin(), st.grasps.end(), [&](const plan::PlanGrasp& x) { return x.name == g.name; }))
-        st.grasps.push_back(g);
-    st.stats = planned.plan.stats;
-    return st;
-  };
-  r.stitched = stitch(false);
+  r.stitched = stitched(plan, cut_i, cut_k, planned.plan, *model, settings.timing, false);
   r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
-  if (!r.validation.valid() && timed) {
+  if (!r.validation.valid() && cut.qd.size() > 0) {
     const double from = r.stitched.segments[cut_i].waypoints.front().time,
                  to = r.stitched.segments[cut_i].waypoints.back().time;
     if (std::any_of(r.validation.violations.begin(), r.validation.violations.end(),
                     [&](const auto& v) { return v.time >= from - 1e-9 && v.time <= to + 1e-9; })) {
-      r.stitched = stitch(true);
+      r.stitched = stitched(plan, cut_i, cut_k, planned.plan, *model, settings.timing, true);
       r.validation = validation::validatePlan(r.stitched, problem, model, settings.validation);
     }
   }

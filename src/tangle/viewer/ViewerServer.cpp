@@ -245,6 +245,14 @@ struct ViewerServer::Impl {
   }
 
   void routes() {
+    configure();
+    sceneRoutes();
+    roadmapRoutes();
+    planRoutes();
+  }
+
+  // Limits, workers, the page's files, and the screening of every request.
+  void configure() {
     http.set_payload_max_length(settings.max_body_bytes);
     http.set_read_timeout(5, 0);
     http.set_write_timeout(30, 0);
@@ -270,7 +278,11 @@ struct ViewerServer::Impl {
                                              : "bad request";
       reply(res, res.status, {{"error", what}});
     });
+  }
 
+  // What the page reads about the scene and the robot: the session token, the scene, the
+  // problems, a pose's contact, the links at joint values, a plan file played back.
+  void sceneRoutes() {
     // The token for this page: readable only by a page of this origin (no CORS headers are sent,
     // and the Host check keeps rebound names out).
     http.Get("/api/session", guarded([this](const httplib::Request&, httplib::Response& res) {
@@ -289,6 +301,51 @@ struct ViewerServer::Impl {
                                 {"goal_label", p.goal_label}});
                reply(res, 200, out);
              }));
+    // The robot at the joint sliders' values: each shaped link's world pose.
+    http.Post(
+        "/api/fk", guarded([this](const httplib::Request& req, httplib::Response& res) {
+          const auto body = bodyOf(req);
+          const auto& vars = ctx.model->variables();
+          if (!body.contains("q") || !body["q"].is_array() || body["q"].size() != vars.size())
+            throw BadRequest(400, "field 'q': expected an array of " + std::to_string(vars.size()) +
+                                      " joint values (the robot's variables in order)");
+          Eigen::VectorXd q(static_cast<Eigen::Index>(vars.size()));
+          for (std::size_t v = 0; v < vars.size(); ++v) {
+            const auto& x = body["q"][v];
+            if (!x.is_number() || !std::isfinite(x.get<double>()))
+              throw BadRequest(400, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): not a finite number");
+            const double value = x.get<double>();
+            if (value < vars[v].lower - 1e-9 || value > vars[v].upper + 1e-9)
+              throw BadRequest(422, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name +
+                                        "): " + std::to_string(value) + " is outside the joint's limits [" +
+                                        std::to_string(vars[v].lower) + ", " + std::to_string(vars[v].upper) + "]");
+            q[static_cast<Eigen::Index>(v)] = value;
+          }
+          // Where the plan shown placed the robot, when it moved it.
+          const auto placed =
+              body.contains("robot_pose") ? ctx.model->placedAt(poseField(body, "robot_pose")) : nullptr;
+          robot::RobotData data;
+          robot::forwardKinematics(placed ? *placed : *ctx.model, q, data);
+          json links = json::object();
+          for (std::size_t l = 0; l < ctx.model->links().size(); ++l)
+            if (!ctx.model->links()[l].collision.empty())
+              links[ctx.model->links()[l].name] = poseJson(data.link_poses[l]);
+          reply(res, 200, {{"links", std::move(links)}});
+        }));
+    http.Post("/api/playback", guarded([this](const httplib::Request& req, httplib::Response& res) {
+                const auto body = bodyOf(req);
+                plan::Plan p;
+                try {
+                  p = plan::planFromJson(body, "the uploaded plan");
+                } catch (const std::exception& e) {
+                  throw BadRequest(400, e.what());
+                }
+                reply(res, 200, playbackJson(p, *ctx.model));
+              }));
+  }
+
+  // The roadmap and its editing: read, Grow, delete a vertex, undo, Save.
+  void roadmapRoutes() {
     http.Get("/api/roadmap", guarded([this](const httplib::Request&, httplib::Response& res) {
                std::lock_guard lock(mutex);
                reply(res, 200, roadmapNow());
@@ -380,39 +437,12 @@ struct ViewerServer::Impl {
                        {"edges", ctx.roadmap.edges().size()},
                        {"components", ctx.roadmap.componentSizes()}});
               }));
+  }
+
+  // Planning: a plan, its progress while it runs, Cancel.
+  void planRoutes() {
     http.Post("/api/plan",
               guarded([this](const httplib::Request& req, httplib::Response& res) { plan(bodyOf(req), res); }));
-    // The robot at the joint sliders' values: each shaped link's world pose.
-    http.Post(
-        "/api/fk", guarded([this](const httplib::Request& req, httplib::Response& res) {
-          const auto body = bodyOf(req);
-          const auto& vars = ctx.model->variables();
-          if (!body.contains("q") || !body["q"].is_array() || body["q"].size() != vars.size())
-            throw BadRequest(400, "field 'q': expected an array of " + std::to_string(vars.size()) +
-                                      " joint values (the robot's variables in order)");
-          Eigen::VectorXd q(static_cast<Eigen::Index>(vars.size()));
-          for (std::size_t v = 0; v < vars.size(); ++v) {
-            const auto& x = body["q"][v];
-            if (!x.is_number() || !std::isfinite(x.get<double>()))
-              throw BadRequest(400, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name + "): not a finite number");
-            const double value = x.get<double>();
-            if (value < vars[v].lower - 1e-9 || value > vars[v].upper + 1e-9)
-              throw BadRequest(422, "field 'q[" + std::to_string(v) + "]' (" + vars[v].name +
-                                        "): " + std::to_string(value) + " is outside the joint's limits [" +
-                                        std::to_string(vars[v].lower) + ", " + std::to_string(vars[v].upper) + "]");
-            q[static_cast<Eigen::Index>(v)] = value;
-          }
-          // Where the plan shown placed the robot, when it moved it.
-          const auto placed =
-              body.contains("robot_pose") ? ctx.model->placedAt(poseField(body, "robot_pose")) : nullptr;
-          robot::RobotData data;
-          robot::forwardKinematics(placed ? *placed : *ctx.model, q, data);
-          json links = json::object();
-          for (std::size_t l = 0; l < ctx.model->links().size(); ++l)
-            if (!ctx.model->links()[l].collision.empty())
-              links[ctx.model->links()[l].name] = poseJson(data.link_poses[l]);
-          reply(res, 200, {{"links", std::move(links)}});
-        }));
     // While a plan runs (the page polls this): its last progress line, how many so far, the
     // time since it began; `queued`: plans waiting behind it.
     http.Get("/api/plan/progress", guarded([this](const httplib::Request&, httplib::Response& res) {
@@ -438,16 +468,6 @@ struct ViewerServer::Impl {
                 std::lock_guard lock(progress_mutex);
                 if (progress.running) cancel_plan = true;
                 reply(res, 200, {{"cancelled", progress.running}});
-              }));
-    http.Post("/api/playback", guarded([this](const httplib::Request& req, httplib::Response& res) {
-                const auto body = bodyOf(req);
-                plan::Plan p;
-                try {
-                  p = plan::planFromJson(body, "the uploaded plan");
-                } catch (const std::exception& e) {
-                  throw BadRequest(400, e.what());
-                }
-                reply(res, 200, playbackJson(p, *ctx.model));
               }));
   }
 
