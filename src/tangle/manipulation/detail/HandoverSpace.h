@@ -6,6 +6,8 @@
 ///        steps of TakeOverSteps.h on the one HeldObject.
 
 #include <Eigen/Core>
+#include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>

@@ -137,7 +137,6 @@ class PlanningRun {
   SearchResult found_;
   std::optional<ObjectPath> next_;  // the path to try next, when level 1 gave another
   bool again_ = false;              // the same path again, with more grasps
-  bool restart_ = false;            // the robot moved: the first object path again
   std::string history_;             // per path: how far the arms carried the object, and what stopped them
   std::string last_note_;
   std::string then_;  // what was tried during or after a path's search, noted after that path's entry
