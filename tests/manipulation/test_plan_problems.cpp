@@ -67,9 +67,8 @@ TEST_P(BundledProblem, PlansAndTheValidatorAcceptsThePlan) {
 }
 
 // Every bundled class's problems (problems/CLASS/PROBLEM), with its stored roadmap and grasps,
-// seed 1 unless named: this suite runs under ASan too, so the seeds are ones that plan in a few
-// seconds in Release (keychain TakeOff seed 1: 45 s, a stall, then generated grasps; the
-// classes' README.md files have seeds 1-10).
+// seed 1 unless named: this suite runs under ASan too, so the seeds are ones that plan without
+// a stall (docs/benchmarks.md has seeds 1-5 of every problem).
 INSTANTIATE_TEST_SUITE_P(Problems, BundledProblem,
                          ::testing::Values("ring_card/takeout", "ring_card/flip_reinsert", "ring_card/change_hole",
                                            "ring_card/center_hook", "keychain/take_off@7", "keychain/put_on",
