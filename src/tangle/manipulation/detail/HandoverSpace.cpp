@@ -108,7 +108,8 @@ void HandoverSpace::prepareFollows(const SearchNode& from, std::size_t at,
   };
   std::vector<std::vector<Fresh>> fresh(todo.size());
   workers_.run(todo.size(), [&](std::size_t i, robot::RobotCollision& collision) {
-    const auto [arm, grasp] = todo[i];
+    const int arm = todo[i].first;  // plain names, not a structured binding: clang 14 cannot capture those
+    const std::size_t grasp = todo[i].second;
     (void)measureFollow(collision, from, arm, grasp, at,
                         [&](std::size_t attempt, const Eigen::VectorXd& rest, const Eigen::VectorXd& seed) {
                           if (const FollowResult* hit = follows_.known(arm, grasp, at, attempt, rest)) return *hit;
