@@ -70,8 +70,7 @@ std::vector<geometry::Pose> PlanningRun::stopsAfter(std::size_t passed) const {
 }
 
 ObjectPath PlanningRun::firstObjectPath() {
-  auto& q = query();
-  (void)q;
+  query();  // made first: givenPath's lead-in is put in the roadmap's frame before it asks level 1
   ObjectPath first{givenPath().value_or(object_planning::QueryResult{}), {}};
   if (!first.query.success()) first.query = storedPath(settings_.seed);
   first_object_ = first;
