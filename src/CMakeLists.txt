@@ -4,18 +4,23 @@ add_library(tangle_core
   tangle/geometry/Pose.cpp
   tangle/geometry/TriangleMesh.cpp
   tangle/geometry/ProceduralMeshes.cpp
+  tangle/geometry/SplitRing.cpp
+  tangle/geometry/HoledPlate.cpp
   tangle/geometry/MeshIO.cpp
   tangle/geometry/MeshSampling.cpp
   tangle/geometry/Support.cpp
   tangle/collision/AllowedCollisionMatrix.cpp
   tangle/collision/FclCollisionWorld.cpp
   tangle/collision/MotionCheck.cpp
+  tangle/collision/Shape.cpp
   tangle/collision/ContactTests.cpp
-  tangle/collision/RingPlateContact.cpp
+  tangle/collision/ContactPlugins.cpp
+  tangle/plugins/split_ring/RingPlateContact.cpp
   tangle/scene/SceneError.cpp
   tangle/scene/YamlReader.cpp
   tangle/scene/Scene.cpp
   tangle/scene/SceneLoader.cpp
+  tangle/scene/ShapeReader.cpp
   tangle/scene/ProblemCatalog.cpp
   tangle/object_planning/ObjectSpace.cpp
   tangle/object_planning/Roadmap.cpp
@@ -61,6 +66,7 @@ add_library(tangle_core
   tangle/validation/PlanValidator.cpp
   tangle/validation/UrdfKinematics.cpp
   tangle/validation/ReplayCollision.cpp
+  tangle/validation/ReplayShapes.cpp
 )
 add_library(tangle::core ALIAS tangle_core)
 target_include_directories(tangle_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -101,7 +107,7 @@ set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
 target_include_directories(tangle_core PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(TARGETS tangle_core tangle_viewer tangle_benchmark tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE PATTERN "detail" EXCLUDE)
+install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE PATTERN "ShapeReader.h" EXCLUDE PATTERN "detail" EXCLUDE)
 install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tangleConfig.cmake.in
   ${PROJECT_BINARY_DIR}/tangleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

@@ -24,6 +24,7 @@ reference_frame: keyring   # the roadmap lives in the key ring's frame
 roadmap: roadmap.json      # built with: tangle roadmap build scene.yaml -o roadmap.json
 # The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
 sampling: {plugin: split_ring_threading}
+contact_tests: [split_ring_plate]
 
 obstacles:
   - name: keyring

@@ -9,7 +9,9 @@
 #include "tangle/collision/CollisionWorld.h"
 #include "tangle/collision/ContactTests.h"
 #include "tangle/collision/MotionCheck.h"
+#include "tangle/geometry/HoledPlate.h"
 #include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/SplitRing.h"
 
 using namespace tangle;
 using namespace tangle::collision;
@@ -297,16 +299,18 @@ TEST(ContactTests, ARegisteredPairTestDecidesThePairInBothOrders) {
   EXPECT_THROW(tests->addPairTest(kShapeKinds, 0, alwaysTouching), std::invalid_argument);
 }
 
-// The bundled table holds the ring-plate test: the ring through a hole is free by the exact
-// test and by FCL's meshes alike, and the table changes no answer there.
-TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
+// The split_ring_plate plug-in's table decides the ring-plate pair, the general table leaves it
+// to FCL: the ring through a hole is free by the exact test and by FCL's meshes alike, and the
+// plug-in changes no answer there.
+TEST(ContactTests, TheRingPlatePluginDecidesThePairTheGeneralTableDoesNot) {
   const geometry::RingParams ring;
   const geometry::CardParams card;
   const geometry::Pose through =
       makePose({card.holes[0].center.x() - ring.major_radius, 0, 0},
                Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
+  const auto with_plugin = contactTestsWith({"split_ring_plate"});
   for (const auto& tests :
-       {defaultContactTests(), std::shared_ptr<const ContactTests>(std::make_shared<ContactTests>())}) {
+       {with_plugin, defaultContactTests(), std::shared_ptr<const ContactTests>(std::make_shared<ContactTests>())}) {
     auto world = makeFclCollisionWorld(tests);
     const BodyId r = world->addBody("ring", makeSplitRing(ring), through);
     const BodyId c = world->addBody("card", makeHoledPlate(card), geometry::Pose::Identity());
@@ -317,8 +321,17 @@ TEST(ContactTests, TheDefaultTableHoldsTheRingPlateEntry) {
   }
   const auto ring_shape = makeSplitRing(ring);
   const auto card_shape = makeHoledPlate(card);
-  EXPECT_NE(defaultContactTests()->test(ring_shape, through, 0.04, card_shape, geometry::Pose::Identity(), 0.1),
+  EXPECT_NE(with_plugin->test(ring_shape, through, 0.04, card_shape, geometry::Pose::Identity(), 0.1),
             ExactContact::Unknown);
+  EXPECT_EQ(defaultContactTests()->test(ring_shape, through, 0.04, card_shape, geometry::Pose::Identity(), 0.1),
+            ExactContact::Unknown);
+  EXPECT_EQ(contactTestsWith({}), defaultContactTests());
+  try {
+    (void)contactTestsWith({"split_ring_plate", "no_such_plugin"});
+    ADD_FAILURE() << "an unknown plug-in was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'no_such_plugin' (known: split_ring_plate)"), std::string::npos) << e.what();
+  }
 }
 
 // The FCL backend's primitive-against-mesh test (its own box for the primitive, not FCL's fit)

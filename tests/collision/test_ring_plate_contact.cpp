@@ -6,19 +6,19 @@
 #include <random>
 
 #include "tangle/collision/CollisionWorld.h"
-#include "tangle/collision/RingPlateContact.h"
+#include "tangle/plugins/split_ring/RingPlateContact.h"
 
 using namespace tangle;
 using namespace tangle::collision;
 
 TEST(PlateSignedDistance, KnownPoints) {
-  const geometry::CardParams card;                                     // 160 x 80 x 4 mm, holes r 12 mm at x = +-35 mm
-  EXPECT_NEAR(plateSignedDistance(card, {0, 0, 0.01}), 0.008, 1e-12);  // above the bridge
-  EXPECT_NEAR(plateSignedDistance(card, {0, 0, 0}), -0.002, 1e-12);    // inside, nearest face
-  EXPECT_NEAR(plateSignedDistance(card, {-0.035, 0, 0}), 0.012, 1e-12);                         // hole centre
-  EXPECT_NEAR(plateSignedDistance(card, {-0.035, 0, 0.003}), std::hypot(0.012, 0.001), 1e-12);  // over the rim
-  EXPECT_NEAR(plateSignedDistance(card, {0.1, 0, 0}), 0.02, 1e-12);                             // beyond the short edge
-  EXPECT_NEAR(plateSignedDistance(card, {0.09, 0.05, 0.012}), std::sqrt(0.01 * 0.01 * 3), 1e-12);  // corner
+  const geometry::CardParams card;  // 160 x 80 x 4 mm, holes r 12 mm at x = +-35 mm
+  EXPECT_NEAR(geometry::signedDistance(card, {0, 0, 0.01}), 0.008, 1e-12);    // above the bridge
+  EXPECT_NEAR(geometry::signedDistance(card, {0, 0, 0}), -0.002, 1e-12);      // inside, nearest face
+  EXPECT_NEAR(geometry::signedDistance(card, {-0.035, 0, 0}), 0.012, 1e-12);  // hole centre
+  EXPECT_NEAR(geometry::signedDistance(card, {-0.035, 0, 0.003}), std::hypot(0.012, 0.001), 1e-12);  // over the rim
+  EXPECT_NEAR(geometry::signedDistance(card, {0.1, 0, 0}), 0.02, 1e-12);  // beyond the short edge
+  EXPECT_NEAR(geometry::signedDistance(card, {0.09, 0.05, 0.012}), std::sqrt(0.01 * 0.01 * 3), 1e-12);  // corner
 }
 
 namespace {
@@ -44,7 +44,7 @@ double ringClearance(const geometry::RingParams& ring, const geometry::Pose& pos
     const double phi = phi0 + arc * i / 20000.0;
     const Eigen::Vector3d c =
         pose * Eigen::Vector3d(ring.major_radius * std::cos(phi), ring.major_radius * std::sin(phi), 0);
-    best = std::min(best, plateSignedDistance(card, c) - ring.minor_radius);
+    best = std::min(best, geometry::signedDistance(card, c) - ring.minor_radius);
   }
   return best;
 }

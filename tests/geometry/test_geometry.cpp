@@ -10,10 +10,12 @@
 #include <thread>
 
 #include "../TempDir.h"
+#include "tangle/geometry/HoledPlate.h"
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/Pose.h"
 #include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/SplitRing.h"
 #include "tangle/geometry/Support.h"
 
 using namespace tangle::geometry;

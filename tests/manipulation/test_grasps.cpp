@@ -21,7 +21,7 @@ TEST(GraspSet, TheBundledSetHasThePapersTwentyFourGrasps) {
   ASSERT_FALSE(scene->object.grasps_file.empty());
   const auto set = manipulation::loadGraspSet(scene->object.grasps_file);
   ASSERT_EQ(set.grasps.size(), 24u);
-  const auto& ring = *scene->object.shape.ring;
+  const auto& ring = std::get<collision::SplitRing>(scene->object.shape.shape).params;
   int sideways = 0, aligned = 0;
   for (const auto& g : set.grasps) {
     const Eigen::Vector3d p = g.object_T_tool.translation();
@@ -105,8 +105,9 @@ TEST(GraspFit, GraspsOfAnotherRingAreRefused) {
   const auto scene = scene::loadScene(kSource / "problems/ring_card/scene.yaml");
   EXPECT_NO_THROW((void)manipulation::loadGraspSetFor(*scene));
   auto bigger = *scene;
-  bigger.object.shape.ring->major_radius = 0.040;
-  bigger.object.shape.shape = collision::makeSplitRing(*bigger.object.shape.ring);
+  auto params = std::get<collision::SplitRing>(bigger.object.shape.shape).params;
+  params.major_radius = 0.040;
+  bigger.object.shape.shape = collision::makeSplitRing(params);
   try {
     (void)manipulation::loadGraspSetFor(bigger);
     FAIL() << "a 40 mm ring took the 35 mm grasps";
@@ -139,7 +140,7 @@ TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
   const auto set = manipulation::generateGrasps(scene->object, *model, arms.front(), settings, &report);
   EXPECT_EQ(set.grasps.size(), 16u) << report.summary();
   EXPECT_NO_THROW(manipulation::requireGraspsFit(set, scene->object));
-  const auto& ring = *scene->object.shape.ring;
+  const auto& ring = std::get<collision::SplitRing>(scene->object.shape.shape).params;
   // The fingers close until the hand presses the squeeze into the wire, both pads alike.
   const manipulation::HandDepth depth(hand, scene->object);
   for (const auto& g : set.grasps) {

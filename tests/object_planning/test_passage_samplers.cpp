@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "../TempDir.h"
+#include "tangle/geometry/ProceduralMeshes.h"
 #include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -124,13 +125,14 @@ TEST(PassageSamplers, APlateOnAFixedRingIsSampledInThreadingCoordinates) {
   ObjectSpace space(*scene, Obstacles::Fixtures);
   const auto& ring_fixture = *scene->findObstacle("keyring");
   const geometry::Pose ring_pose = scene->referencePose().inverse(Eigen::Isometry) * ring_fixture.pose;
-  const RingThreading against_plate(*ring_fixture.shape.ring,
-                                    {{geometry::Pose::Identity(), *scene->object.shape.card}});
+  const RingThreading against_plate(
+      std::get<collision::SplitRing>(ring_fixture.shape.shape).params,
+      {{geometry::Pose::Identity(), std::get<collision::HoledPlate>(scene->object.shape.shape).params}});
   auto ringInPlate = [&](const geometry::Pose& object) {
     return geometry::Pose(object.inverse(Eigen::Isometry) * ring_pose);
   };
   // On the ring: its centreline passes through the plate's hole.
-  const auto& hole = scene->object.shape.card->holes.at(0);
+  const auto& hole = std::get<collision::HoledPlate>(scene->object.shape.shape).params.holes.at(0);
   auto onTheRing = [&](const geometry::Pose& object) {
     const auto t = against_plate.threading(ringInPlate(object));
     return t && ((t->a - hole.center).norm() < hole.radius || (t->b - hole.center).norm() < hole.radius);

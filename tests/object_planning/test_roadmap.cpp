@@ -236,9 +236,8 @@ TEST(Roadmap, StaleRoadmapIsRefused) {
   auto thick = std::make_shared<scene::Scene>(*scene);
   for (auto& o : thick->obstacles)
     if (o.name == "card") {
-      auto params = *o.shape.card;
+      auto params = std::get<collision::HoledPlate>(o.shape.shape).params;
       params.thickness = 0.005;
-      o.shape.card = params;
       o.shape.shape = collision::makeHoledPlate(params);
     }
   try {

@@ -1,9 +1,12 @@
 // The bundled ring-and-card scene: its passages are real, its problems load.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 
+#include "../TempDir.h"
 #include "tangle/collision/MotionCheck.h"
 #include "tangle/scene/SceneLoader.h"
 
@@ -43,8 +46,8 @@ TEST_F(BundledScene, BundledSceneLoads) {
   ASSERT_NE(scene->findObstacle("card"), nullptr);
   EXPECT_TRUE(scene->findObstacle("card")->fixture);
   ASSERT_NE(scene->findObstacle("table"), nullptr);
-  ASSERT_TRUE(scene->object.shape.ring.has_value());
-  EXPECT_NEAR(scene->object.shape.ring->major_radius, 0.035, 1e-12);
+  ASSERT_TRUE(std::holds_alternative<collision::SplitRing>(scene->object.shape.shape));
+  EXPECT_NEAR(std::get<collision::SplitRing>(scene->object.shape.shape).params.major_radius, 0.035, 1e-12);
   EXPECT_GE(scene->poses.size(), 8u);
 }
 
@@ -80,7 +83,7 @@ TEST_F(BundledScene, RingThroughBothHolesIsValidAndLinked) {
   const geometry::Pose card = scene->findObstacle("card")->pose;
   const geometry::Pose in_card = card.inverse() * p;
   int crossings_a = 0, crossings_b = 0;
-  const auto& ring = *scene->object.shape.ring;
+  const auto& ring = std::get<collision::SplitRing>(scene->object.shape.shape).params;
   for (int i = 0; i < 3600; ++i) {
     const double phi = ring.gap_angle / 2 + (2 * std::numbers::pi - ring.gap_angle) * i / 3600.0;
     const double phi2 = ring.gap_angle / 2 + (2 * std::numbers::pi - ring.gap_angle) * (i + 1) / 3600.0;
@@ -107,4 +110,36 @@ TEST(Problems, TheFourPaperProblemsLoad) {
     EXPECT_FALSE(p.start.isApprox(p.goal)) << name;
     EXPECT_EQ(p.robot_start.state, "home");
   }
+}
+
+// The scene's declaration picks its contact tests: with `contact_tests: [split_ring_plate]` the
+// ring-card pair is decided exactly; the same scene without it is served by the general table
+// (FCL's meshes) and still answers the scene's named poses and its linked ring the same way.
+TEST(SceneContactTests, TheDeclaredPluginDecidesAndTheGeneralTestsServeWithoutIt) {
+  const auto declared = scene::loadScene(kScene);
+  ASSERT_EQ(declared->contact_plugins, std::vector<std::string>{"split_ring_plate"});
+  const auto& ring = declared->object.shape.shape;
+  const auto& card = declared->findObstacle("card")->shape.shape;
+  const geometry::Pose hooked = declared->worldPose("hooked_a"), card_pose = declared->findObstacle("card")->pose;
+  EXPECT_EQ(declared->contact_tests->test(ring, hooked, 0.04, card, card_pose, 0.1), collision::ExactContact::Free);
+
+  std::ifstream in(kScene);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("contact_tests: [split_ring_plate]\n");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, std::string("contact_tests: [split_ring_plate]\n").size());
+  const test::TempDir dir;
+  std::ofstream(dir / "scene.yaml") << text;
+  const auto plain = scene::loadScene(dir / "scene.yaml");
+  EXPECT_TRUE(plain->contact_plugins.empty());
+  EXPECT_EQ(plain->contact_tests, collision::defaultContactTests());
+  EXPECT_EQ(plain->contact_tests->test(ring, hooked, 0.04, card, card_pose, 0.1), collision::ExactContact::Unknown);
+  auto world = scene::buildObjectWorld(*plain);
+  for (const auto& [name, named] : plain->poses) {
+    world.world->setPose(world.object, plain->worldPose(name));
+    EXPECT_FALSE(world.world->firstContact(world.object).has_value()) << name;
+  }
+  const geometry::Pose up =
+      geometry::makePose(hooked.translation() + Eigen::Vector3d(0, 0, 0.15), geometry::orientationOf(hooked));
+  EXPECT_FALSE(collision::checkMotion(*world.world, world.object, hooked, up).valid);
 }

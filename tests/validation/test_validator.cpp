@@ -17,6 +17,7 @@
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
 #include "tangle/validation/ReplayCollision.h"
+#include "tangle/validation/ReplayShapes.h"
 #include "tangle/validation/UrdfKinematics.h"
 
 using namespace tangle;
@@ -637,9 +638,8 @@ TEST(Validator, GraspsHoldTheirObjectsAndOnesOffTheWireAreRejected) {
   }
   scene::Problem bigger = takeout().problem;
   auto scene = std::make_shared<scene::Scene>(*bigger.scene);
-  auto params = *scene->object.shape.ring;
+  auto params = std::get<collision::SplitRing>(scene->object.shape.shape).params;
   params.major_radius = 0.040;
-  scene->object.shape.ring = params;
   scene->object.shape.shape = collision::makeSplitRing(params);
   bigger.scene = scene;
   for (const auto& f : validation::measureGrasps(bigger, takeout().model))

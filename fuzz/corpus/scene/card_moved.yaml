@@ -29,6 +29,7 @@ reference_frame: card   # the object roadmap lives in the card's frame
 roadmap: ../roadmap.json   # grown with: tangle roadmap grow scene.yaml key_configurations.yaml -o roadmap.json
 # The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
 sampling: {plugin: split_ring_threading}
+contact_tests: [split_ring_plate]
 
 obstacles:
   - name: card

@@ -10,6 +10,7 @@ reference_frame: card   # the stored roadmap lives in the card's frame, so it mo
 roadmap: ../roadmap.json
 # The automatic builder samples the split ring in its threading coordinates (src/tangle/plugins/split_ring).
 sampling: {plugin: split_ring_threading}
+contact_tests: [split_ring_plate]
 
 obstacles:
   - name: card

@@ -87,7 +87,7 @@ class CollisionWorld {
 };
 
 class ContactTests;
-/// \brief The table of special-purpose tests tangle registers (ContactTests.h).
+/// \brief The general table of special-purpose tests, no plug-in's (ContactTests.h).
 std::shared_ptr<const ContactTests> defaultContactTests();
 
 /// \brief The FCL backend (meshes as OBBRSS bounding-volume hierarchies); pairs the `tests`

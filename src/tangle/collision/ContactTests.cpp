@@ -2,8 +2,6 @@
 
 #include <stdexcept>
 
-#include "tangle/collision/RingPlateContact.h"
-
 namespace tangle::collision {
 
 void ContactTests::addPairTest(std::size_t kind_a, std::size_t kind_b, PairContactTest pair_test) {
@@ -70,7 +68,13 @@ bool ContactTests::separated(const Shape& a, const geometry::Pose& a_pose, doubl
 std::shared_ptr<const ContactTests> defaultContactTests() {
   static const std::shared_ptr<const ContactTests> tests = [] {
     auto t = std::make_shared<ContactTests>();
-    addRingPlateTests(*t);
+    // The procedural shapes' own cheap distances (geometry/SplitRing.h, HoledPlate.h).
+    t->addDistanceBound(shapeKind<SplitRing>(), [](const Shape& s, const Eigen::Vector3d& p) noexcept {
+      return geometry::torusDistance(std::get<SplitRing>(s).params, p);
+    });
+    t->addDistanceBound(shapeKind<HoledPlate>(), [](const Shape& s, const Eigen::Vector3d& p) noexcept {
+      return geometry::signedDistance(std::get<HoledPlate>(s).params, p);
+    });
     return t;
   }();
   return tests;

@@ -2,14 +2,17 @@
 /// \file
 /// \brief Special-purpose contact tests by pair of shape kinds. A collision world asks the
 ///        table before its general (FCL) test: an exact pair test may decide the pair, and a
-///        distance bound of either shape may prove a far pair free. Problem-specific tests
-///        (the split ring against the holed plate) are entries, registered like any other.
+///        distance bound of either shape may prove a far pair free. Exact pair tests come
+///        from contact-test plug-ins (src/tangle/plugins/), which a scene declares by name.
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "tangle/collision/Shape.h"
 #include "tangle/geometry/Pose.h"
@@ -83,8 +86,25 @@ class ContactTests {
   std::array<DistanceBound, kShapeKinds> bounds_{};
 };
 
-/// \brief The tests tangle registers: the split ring against the holed plate (exact), and
-///        the distance bounds of both.
+/// \brief The general table: the distance bounds of the mesh-backed primitives that have a
+///        cheap one (SplitRing, HoledPlate), no pair test. Shared, read-only.
 std::shared_ptr<const ContactTests> defaultContactTests();
+
+/// \brief A set of exact tests a scene may declare (`contact_tests: [NAME, ...]`,
+///        docs/scene-format.md): what a pair of shapes with their own contact knowledge brings
+///        to every collision world of that scene.
+struct ContactTestPlugin {
+  std::string name;
+  std::string description;
+  std::function<void(ContactTests&)> add;
+};
+
+/// \brief The contact-test plug-ins tangle knows (src/tangle/plugins/), by name.
+const std::vector<ContactTestPlugin>& contactTestPlugins();
+
+/// \brief The general table with the named plug-ins' tests added; the general table itself
+///        when `names` is empty. std::invalid_argument naming an unknown plug-in and the
+///        known ones.
+std::shared_ptr<const ContactTests> contactTestsWith(const std::vector<std::string>& names);
 
 }  // namespace tangle::collision

@@ -4,10 +4,12 @@
 ///        capsules run along their local z axis.
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <variant>
 
-#include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/HoledPlate.h"
+#include "tangle/geometry/SplitRing.h"
 #include "tangle/geometry/TriangleMesh.h"
 
 namespace tangle::collision {
@@ -34,13 +36,13 @@ struct Capsule {
 struct Mesh {
   std::shared_ptr<const geometry::TriangleMesh> mesh;
 };
-/// \brief A split ring (torus with a missing arc). Its mesh serves the general tests; the
-///        exact test against a HoledPlate is registered in ContactTests (RingPlateContact.h).
+/// \brief A split ring (torus with a missing arc, geometry/SplitRing.h). Its mesh serves the
+///        general tests; exact pair tests come from contact-test plug-ins (ContactTests.h).
 struct SplitRing {
   geometry::RingParams params;
   std::shared_ptr<const geometry::TriangleMesh> mesh;
 };
-/// \brief A plate with round holes (the card); mesh as for SplitRing.
+/// \brief A plate with round holes (geometry/HoledPlate.h); mesh as for SplitRing.
 struct HoledPlate {
   geometry::CardParams params;
   std::shared_ptr<const geometry::TriangleMesh> mesh;
@@ -71,5 +73,19 @@ double signedDistance(const Shape& shape, const Eigen::Vector3d& point);
 
 /// \brief A short name of the shape kind ("box", "mesh", ...).
 const char* kindName(const Shape& shape);
+
+/// \brief The shape grown by `pad` [m] on every side (a mesh offset along its normals).
+///        std::invalid_argument for a negative or non-finite pad.
+Shape grownShape(const Shape& shape, double pad);
+
+/// \brief The shape for checks that use none of the planner's own conservative geometry:
+///        primitives as they are, mesh-backed shapes as plain meshes with their vertices on
+///        the true surface (finer than the planner's enclosing meshes where those differ).
+Shape trueSurfaceShape(const Shape& shape);
+
+/// \brief Every parameter that defines the shape, in a fixed order: real numbers to `number`,
+///        counts and indices to `integer` (what a fingerprint of the geometry hashes).
+void forEachParameter(const Shape& shape, const std::function<void(double)>& number,
+                      const std::function<void(long long)>& integer);
 
 }  // namespace tangle::collision

@@ -79,7 +79,7 @@ bool wanted(const scene::Obstacle& o, Obstacles which) {
 ObjectSpace::ObjectSpace(const scene::Scene& scene, Obstacles obstacles, ObjectSpaceSettings settings)
     : settings_(settings), frame_(scene.referencePose()) {
   if (!(settings_.resolution > 0)) throw std::invalid_argument("object space resolution must be positive");
-  world_ = collision::makeFclCollisionWorld();
+  world_ = collision::makeFclCollisionWorld(scene.contact_tests);
   const geometry::Pose to_frame = frame_.inverse(Eigen::Isometry);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
   for (const auto& o : scene.obstacles) {
@@ -212,46 +212,8 @@ struct Fnv {
 
 void addShape(Fnv& f, const scene::ShapeSpec& s) {
   f.add(s.type);
-  struct Visitor {
-    Fnv& f;
-    void operator()(const collision::Box& b) const {
-      for (int i = 0; i < 3; ++i) f.add(b.size[i]);
-    }
-    void operator()(const collision::Sphere& b) const { f.add(b.radius); }
-    void operator()(const collision::Cylinder& b) const {
-      f.add(b.radius);
-      f.add(b.length);
-    }
-    void operator()(const collision::Capsule& b) const {
-      f.add(b.radius);
-      f.add(b.length);
-    }
-    void operator()(const collision::Mesh& m) const {
-      for (const auto& v : m.mesh->vertices)
-        for (int i = 0; i < 3; ++i) f.add(v[i]);
-      for (const auto& t : m.mesh->triangles)
-        for (auto i : t) f.add(std::to_string(i));
-    }
-    void operator()(const collision::SplitRing& r) const {
-      f.add(r.params.major_radius);
-      f.add(r.params.minor_radius);
-      f.add(r.params.gap_angle);
-      f.add(std::to_string(r.params.major_segments));
-      f.add(std::to_string(r.params.minor_segments));
-    }
-    void operator()(const collision::HoledPlate& p) const {
-      f.add(p.params.width);
-      f.add(p.params.height);
-      f.add(p.params.thickness);
-      f.add(std::to_string(p.params.boundary_segments));
-      for (const auto& h : p.params.holes) {
-        f.add(h.center.x());
-        f.add(h.center.y());
-        f.add(h.radius);
-      }
-    }
-  };
-  std::visit(Visitor{f}, s.shape);
+  collision::forEachParameter(
+      s.shape, [&](double x) { f.add(x); }, [&](long long i) { f.add(std::to_string(i)); });
 }
 
 }  // namespace

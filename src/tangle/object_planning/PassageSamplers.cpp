@@ -219,39 +219,7 @@ scene::Scene withPaddedObject(const scene::Scene& scene, double padding) {
   if (!std::isfinite(padding) || padding < 0)
     throw std::invalid_argument("withPaddedObject: the padding must be finite and not negative");
   scene::Scene padded = scene;
-  auto& spec = padded.object.shape;
-  struct Visitor {
-    scene::ShapeSpec& spec;
-    double p;
-    void operator()(collision::Box& b) const { b.size.array() += 2 * p; }
-    void operator()(collision::Sphere& s) const { s.radius += p; }
-    void operator()(collision::Cylinder& c) const {
-      c.radius += p;
-      c.length += 2 * p;
-    }
-    void operator()(collision::Capsule& c) const { c.radius += p; }
-    void operator()(collision::Mesh& m) const {
-      m.mesh = std::make_shared<const geometry::TriangleMesh>(geometry::offsetAlongNormals(*m.mesh, p));
-    }
-    void operator()(collision::SplitRing& r) const {
-      geometry::RingParams params = r.params;
-      // The end caps too: their planes turned in so that every cap point moves >= p.
-      params.gap_angle = std::max(0.0, params.gap_angle - 2 * p / (params.major_radius - params.minor_radius));
-      params.minor_radius += p;
-      r = collision::makeSplitRing(params);
-      spec.ring = params;
-    }
-    void operator()(collision::HoledPlate& plate) const {
-      geometry::CardParams params = plate.params;
-      params.width += 2 * p;
-      params.height += 2 * p;
-      params.thickness += 2 * p;
-      for (auto& hole : params.holes) hole.radius -= p;
-      plate = collision::makeHoledPlate(params);
-      spec.card = params;
-    }
-  };
-  std::visit(Visitor{spec, padding}, spec.shape);
+  padded.object.shape.shape = collision::grownShape(scene.object.shape.shape, padding);
   return padded;
 }
 

@@ -3,28 +3,15 @@
 #include <cmath>
 
 #include "tangle/collision/CollisionWorld.h"
-#include "tangle/geometry/ProceduralMeshes.h"
 
 namespace tangle::object_planning {
 
 PathCheckResult checkObjectPath(const scene::Scene& scene, const std::vector<geometry::Pose>& waypoints,
                                 double resolution, double max_rotation) {
   auto world = collision::makeFclCollisionWorld();
-  auto asMesh = [](const collision::Shape& shape) -> collision::Shape {
-    // A ring as it is, within 0.01 mm (the planner's own ring encloses it by up to 0.135 mm):
-    // its vertices on the true surface, four times as many each way.
-    if (const auto* ring = std::get_if<collision::SplitRing>(&shape)) {
-      geometry::RingParams fine = ring->params;
-      fine.major_segments *= 4;
-      fine.minor_segments *= 4;
-      return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::makeRing(fine))};
-    }
-    if (const auto* mesh = collision::meshOf(shape))
-      return collision::Mesh{std::make_shared<const geometry::TriangleMesh>(*mesh)};
-    return shape;
-  };
-  for (const auto& o : scene.obstacles) world->addBody(o.name, asMesh(o.shape.shape), o.pose);
-  const auto object = world->addBody(scene.object.name, asMesh(scene.object.shape.shape), geometry::Pose::Identity());
+  for (const auto& o : scene.obstacles) world->addBody(o.name, collision::trueSurfaceShape(o.shape.shape), o.pose);
+  const auto object = world->addBody(scene.object.name, collision::trueSurfaceShape(scene.object.shape.shape),
+                                     geometry::Pose::Identity());
   const double radius = world->boundingRadius(object);
 
   PathCheckResult result;

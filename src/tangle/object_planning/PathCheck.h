@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief An independent check of an object path: every obstacle and the object as plain
-///        FCL meshes (none of the exact ring-card test the planners use), at a resolution
+///        FCL meshes (none of the exact pair tests the planners use), at a resolution
 ///        finer than the planners'.
 
 #include <string>
@@ -22,8 +22,9 @@ struct PathCheckResult {
 };
 
 /// \brief Checks the straight segments between world-frame waypoints at `resolution` [m of
-///        point travel] with FCL meshes of every shape (a ring meshed finely from its
-///        parameters, not the enclosing mesh the planner checks against); also rejects
+///        point travel] with FCL meshes of every shape (collision::trueSurfaceShape: procedural
+///        shapes meshed finely on their true surface, not the enclosing meshes the planner
+///        checks against); also rejects
 ///        segments turning more than `max_rotation` [rad].
 PathCheckResult checkObjectPath(const scene::Scene& scene, const std::vector<geometry::Pose>& waypoints,
                                 double resolution = 0.0005, double max_rotation = 2.0943951023931953);

@@ -9,7 +9,7 @@ namespace tangle::robot {
 
 RobotCollision::RobotCollision(std::shared_ptr<const RobotModel> model, const scene::Scene& scene,
                                const std::optional<geometry::Pose>& object_pose)
-    : model_(std::move(model)), world_(collision::makeFclCollisionWorld()) {
+    : model_(std::move(model)), world_(collision::makeFclCollisionWorld(scene.contact_tests)) {
   forwardKinematics(*model_, model_->neutral(), data_);
   for (std::size_t l = 0; l < model_->links().size(); ++l) {
     const auto& link = model_->links()[l];

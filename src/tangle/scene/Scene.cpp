@@ -27,7 +27,7 @@ const Obstacle* Scene::findObstacle(const std::string& obstacle) const {
 
 ObjectWorld buildObjectWorld(const Scene& scene, ObstacleSet set) {
   ObjectWorld out;
-  out.world = collision::makeFclCollisionWorld();
+  out.world = collision::makeFclCollisionWorld(scene.contact_tests);
   for (const auto& o : scene.obstacles) {
     if (set == ObstacleSet::FixturesOnly && !o.fixture) continue;
     out.obstacles.push_back(out.world->addBody(o.name, o.shape.shape, o.pose));

@@ -11,18 +11,16 @@
 #include <vector>
 
 #include "tangle/collision/CollisionWorld.h"
+#include "tangle/collision/ContactTests.h"
 #include "tangle/geometry/Pose.h"
-#include "tangle/geometry/ProceduralMeshes.h"
 
 namespace tangle::scene {
 
 /// \brief A shape as written in a file, with the collision shape built from it.
 struct ShapeSpec {
-  std::string type;                          ///< box, sphere, cylinder, capsule, mesh, ring, card
-  collision::Shape shape;                    ///< what the collision layer uses
-  std::optional<geometry::RingParams> ring;  ///< set for type ring
-  std::optional<geometry::CardParams> card;  ///< set for type card
-  std::filesystem::path mesh_file;           ///< set for type mesh
+  std::string type;                 ///< the file's `type:` (docs/scene-format.md)
+  collision::Shape shape;           ///< what the collision layer uses, parameters and all
+  std::filesystem::path mesh_file;  ///< set for type mesh
 };
 
 /// \brief A fixed obstacle.
@@ -30,12 +28,12 @@ struct Obstacle {
   std::string name;
   ShapeSpec shape;
   geometry::Pose pose = geometry::Pose::Identity();  ///< in the world frame
-  /// Part of the object roadmap's reference geometry (the card): the roadmap is validated
+  /// Part of the object roadmap's reference geometry: the roadmap is validated
   /// against fixtures only, and other obstacles are checked lazily at query time.
   bool fixture = false;
 };
 
-/// \brief The object the robot manipulates (the ring).
+/// \brief The object the robot manipulates.
 struct ManipulatedObject {
   std::string name;
   ShapeSpec shape;
@@ -83,6 +81,11 @@ struct Scene {
   /// The samplers the automatic builder uses for this object (`sampling:`); none: the
   /// general ones.
   std::optional<PluginDeclaration> sampling;
+  /// The contact-test plug-ins the scene declares (`contact_tests:`), by name.
+  std::vector<std::string> contact_plugins;
+  /// The table every collision world of this scene uses: the general one with the declared
+  /// plug-ins' tests.
+  std::shared_ptr<const collision::ContactTests> contact_tests = collision::defaultContactTests();
 
   /// \brief World pose of the reference frame.
   [[nodiscard]] geometry::Pose referencePose() const;
@@ -130,7 +133,7 @@ struct Problem {
   /// pose's frame, the reference frame for an inline pose.
   std::string start_frame, goal_frame;
   /// Object poses the path must pass, in order, between start and goal (world frame): e.g.
-  /// off the card, so that turning the ring over means taking it out first. With labels and
+  /// off a fixture, so that turning the object over means taking it out first. With labels and
   /// frames as for start and goal.
   std::vector<geometry::Pose> via;
   std::vector<std::string> via_labels, via_frames;

@@ -1,10 +1,11 @@
 #include "tangle/scene/SceneLoader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "tangle/geometry/MeshIO.h"
 #include "tangle/scene/ProblemCatalog.h"
+#include "tangle/scene/ShapeReader.h"
 #include "tangle/scene/YamlReader.h"
 
 namespace tangle::scene {
@@ -33,91 +34,6 @@ geometry::Pose readPoseFields(const YamlField& f) {
 geometry::Pose readPose(const YamlField& f) {
   f.allowOnly({"position", "orientation"});
   return readPoseFields(f);
-}
-
-geometry::RingParams readRing(const YamlField& f) {
-  f.allowOnly({"type", "major_radius", "minor_radius", "gap_angle", "major_segments", "minor_segments"});
-  geometry::RingParams p;
-  p.major_radius = f.at("major_radius").length();
-  p.minor_radius = f.at("minor_radius").length();
-  p.gap_angle = f.at("gap_angle").nonNegative();
-  if (auto s = f.find("major_segments")) p.major_segments = s->integer();
-  if (auto s = f.find("minor_segments")) p.minor_segments = s->integer();
-  try {
-    geometry::validate(p);
-  } catch (const std::invalid_argument& e) {
-    f.fail(e.what());
-  }
-  return p;
-}
-
-geometry::CardParams readCard(const YamlField& f) {
-  f.allowOnly({"type", "width", "height", "thickness", "holes", "boundary_segments"});
-  geometry::CardParams p;
-  p.width = f.at("width").length();
-  p.height = f.at("height").length();
-  p.thickness = f.at("thickness").length();
-  if (auto s = f.find("boundary_segments")) p.boundary_segments = s->integer();
-  p.holes.clear();
-  if (auto holes = f.find("holes")) {
-    for (const auto& h : holes->sequence()) {
-      h.allowOnly({"center", "radius"});
-      const auto c = h.at("center").vec2();
-      p.holes.push_back({{c[0], c[1]}, h.at("radius").length()});
-    }
-  }
-  try {
-    geometry::validate(p);
-  } catch (const std::invalid_argument& e) {
-    f.fail(e.what());
-  }
-  return p;
-}
-
-ShapeSpec readShape(const YamlField& f) {
-  f.requireMap();
-  ShapeSpec spec;
-  spec.type = f.at("type").string();
-  const std::string& t = spec.type;
-  if (t == "box") {
-    f.allowOnly({"type", "size"});
-    const auto s = f.at("size").lengthVec3();
-    spec.shape = collision::Box{{s[0], s[1], s[2]}};
-  } else if (t == "sphere") {
-    f.allowOnly({"type", "radius"});
-    spec.shape = collision::Sphere{f.at("radius").length()};
-  } else if (t == "cylinder" || t == "capsule") {
-    f.allowOnly({"type", "radius", "length"});
-    const double r = f.at("radius").length();
-    const double l = f.at("length").length();
-    if (t == "cylinder")
-      spec.shape = collision::Cylinder{r, l};
-    else
-      spec.shape = collision::Capsule{r, l};
-  } else if (t == "mesh") {
-    f.allowOnly({"type", "file", "scale"});
-    spec.mesh_file = f.at("file").existingFile();
-    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-    if (auto s = f.find("scale")) {
-      const auto v = s->positiveVec3();
-      scale = {v[0], v[1], v[2]};
-    }
-    try {
-      spec.shape =
-          collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::loadMesh(spec.mesh_file, scale))};
-    } catch (const geometry::MeshIOError& e) {
-      f.at("file").fail(e.what());
-    }
-  } else if (t == "ring") {
-    spec.ring = readRing(f);
-    spec.shape = collision::makeSplitRing(*spec.ring);
-  } else if (t == "card") {
-    spec.card = readCard(f);
-    spec.shape = collision::makeHoledPlate(*spec.card);
-  } else {
-    f.at("type").fail("unknown shape type '" + t + "' (expected box, sphere, cylinder, capsule, mesh, ring or card)");
-  }
-  return spec;
 }
 
 // `robot: NAME` (a bundled robot) or `robot: {urdf: FILE, srdf: FILE, joint_limits: FILE}`.
@@ -171,7 +87,7 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
   const std::filesystem::path file = std::filesystem::absolute(path).lexically_normal();
   const YamlField root = YamlField::loadFile(file);
   root.allowOnly({"format", "version", "name", "robot", "robot_pose", "obstacles", "object", "reference_frame", "poses",
-                  "roadmap", "sampling"});
+                  "roadmap", "sampling", "contact_tests"});
   checkHeader(root, "tangle-scene", kSceneFormatVersion);
 
   auto scene = std::make_shared<Scene>();
@@ -214,6 +130,18 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
     for (const auto& [key, value] : sampling->members())
       if (key != "plugin") d.parameters[key] = value.number();
     scene->sampling = std::move(d);
+  }
+  if (auto contact = root.find("contact_tests")) {
+    for (const auto& name : contact->sequence()) {
+      const auto& named = scene->contact_plugins;
+      if (std::find(named.begin(), named.end(), name.string()) != named.end()) name.fail("listed twice");
+      scene->contact_plugins.push_back(name.string());
+      try {
+        scene->contact_tests = collision::contactTestsWith(scene->contact_plugins);
+      } catch (const std::invalid_argument& e) {
+        name.fail(e.what());
+      }
+    }
   }
 
   if (auto frame = root.find("reference_frame")) {

@@ -1,12 +1,12 @@
 #pragma once
 /// \file
 /// \brief The validator's own collision model, a second opinion beside the planner's
-///        (robot::RobotCollision with its exact ring-plate test): the robot's collision
+///        (robot::RobotCollision with the scene's contact-test plug-ins): the robot's collision
 ///        elements and the SRDF's disabled pairs read again from the files, placed where the
 ///        validator's kinematics put the links; the scene's shapes as FCL primitives, or as
-///        triangle meshes built here from the shapes' own parameters (rings, holed plates),
-///        their vertices on the true surface and no facet farther than `mesh_tolerance` from
-///        it. No special-purpose tests: FCL decides every pair, and a body wholly inside
+///        triangle meshes the validator builds from the shapes' own parameters
+///        (ReplayShapes.h), their vertices on the true surface and no facet farther than
+///        `mesh_tolerance` from it. No special-purpose tests: FCL decides every pair, and a body wholly inside
 ///        another (which FCL's mesh tests do not see) is found by a point-inside test.
 
 #include <filesystem>
@@ -27,13 +27,6 @@ namespace tangle::validation {
 struct ReplayContact {
   std::string a, b;
 };
-
-/// \brief The validator's own mesh of a split ring (torus arc with capped ends): vertices on
-///        the true surface, facets within `tolerance` of it [m].
-geometry::TriangleMesh replayRingMesh(const geometry::RingParams& ring, double tolerance);
-/// \brief The same for a plate with round holes (the hole walls as polygons inscribed in the
-///        circles, so the plate's mesh is never smaller than the plate).
-geometry::TriangleMesh replayPlateMesh(const geometry::CardParams& card, double tolerance);
 
 class ReplayCollision {
  public:

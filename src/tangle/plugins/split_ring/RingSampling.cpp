@@ -195,10 +195,11 @@ class AnyOfWalks final : public WalkModel {
 // The fixed split rings a plate object can thread, in the reference frame.
 std::vector<std::pair<geometry::RingParams, geometry::Pose>> fixedRings(const scene::Scene& scene) {
   std::vector<std::pair<geometry::RingParams, geometry::Pose>> rings;
-  if (!scene.object.shape.card) return rings;
+  if (!std::holds_alternative<collision::HoledPlate>(scene.object.shape.shape)) return rings;
   const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
   for (const auto& o : scene.obstacles)
-    if (o.fixture && o.shape.ring) rings.emplace_back(*o.shape.ring, to_frame * o.pose);
+    if (const auto* ring = std::get_if<collision::SplitRing>(&o.shape.shape); o.fixture && ring)
+      rings.emplace_back(ring->params, to_frame * o.pose);
   return rings;
 }
 
@@ -223,7 +224,7 @@ PassageSampling ringPassageSampling(const scene::Scene& scene, SamplerScales sca
   const auto rings = fixedRings(scene);
   if (rings.empty())
     throw std::invalid_argument("ring samplers: the object is not a split ring, nor a plate with a split ring fixture");
-  const geometry::CardParams& plate = *scene.object.shape.card;
+  const geometry::CardParams& plate = std::get<collision::HoledPlate>(scene.object.shape.shape).params;
   const geometry::SurfacePoints plate_surface(*collision::surfaceMesh(scene.object.shape.shape),
                                               geometry::Pose::Identity());
   const double each = 1.0 / static_cast<double>(rings.size());

@@ -41,7 +41,8 @@ geometry::Pose ringThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, d
 RingThreading::RingThreading(const scene::Scene& scene, const geometry::RingParams& ring) : ring_(ring) {
   const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
   for (const auto& o : scene.obstacles)
-    if (o.fixture && o.shape.card) plates_.push_back({to_frame * o.pose, *o.shape.card});
+    if (const auto* plate = std::get_if<collision::HoledPlate>(&o.shape.shape); o.fixture && plate)
+      plates_.push_back({to_frame * o.pose, plate->params});
 }
 
 RingThreading::RingThreading(const geometry::RingParams& ring, std::vector<Plate> plates)

@@ -14,8 +14,9 @@
 #include <utility>
 #include <vector>
 
+#include "tangle/geometry/HoledPlate.h"
 #include "tangle/geometry/Pose.h"
-#include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/SplitRing.h"
 #include "tangle/scene/Scene.h"
 
 namespace tangle::object_planning {

@@ -1,4 +1,4 @@
-#include "tangle/collision/RingPlateContact.h"
+#include "tangle/plugins/split_ring/RingPlateContact.h"
 
 #include <algorithm>
 #include <array>
@@ -6,21 +6,6 @@
 #include <numbers>
 
 namespace tangle::collision {
-
-double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vector3d& p) noexcept {
-  // 2D: the rectangle minus its holes; exact because holes neither touch the rim nor each other.
-  const double qx = std::abs(p.x()) - plate.width / 2, qy = std::abs(p.y()) - plate.height / 2;
-  const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0);
-  double d2 = std::sqrt(ox * ox + oy * oy) + std::min(std::max(qx, qy), 0.0);
-  for (const auto& hole : plate.holes) {
-    const double hx = p.x() - hole.center.x(), hy = p.y() - hole.center.y();
-    d2 = std::max(d2, hole.radius - std::sqrt(hx * hx + hy * hy));
-  }
-  // Extrusion along z by the thickness: exact from the exact 2D distance.
-  const double dz = std::abs(p.z()) - plate.thickness / 2;
-  const double ex = std::max(d2, 0.0), ez = std::max(dz, 0.0);
-  return std::min(std::max(d2, dz), 0.0) + std::sqrt(ex * ex + ez * ez);
-}
 
 namespace {
 
@@ -54,7 +39,7 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
   constexpr double kTolerance = 1e-6;  // [m] below this the distance is taken as touching
 
   // Distance from the centreline point at angle phi to the plate, minus the wire radius.
-  auto excess = [&](const ArcPoint& p) { return plateSignedDistance(plate, o + R * (p.c * a + p.s * b)) - r; };
+  auto excess = [&](const ArcPoint& p) { return geometry::signedDistance(plate, o + R * (p.c * a + p.s * b)) - r; };
 
   std::array<Arc, 96> stack;
   std::size_t top = 0;
@@ -96,7 +81,7 @@ bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& 
   const double R = ring.major_radius, reach = ring.minor_radius + margin;
   const geometry::Pose in_plate = plate_pose.inverse(Eigen::Isometry) * ring_pose;
   const Eigen::Vector3d a = in_plate.linear().col(0), b = in_plate.linear().col(1), o = in_plate.translation();
-  auto excess = [&](const ArcPoint& p) { return plateSignedDistance(plate, o + R * (p.c * a + p.s * b)) - reach; };
+  auto excess = [&](const ArcPoint& p) { return geometry::signedDistance(plate, o + R * (p.c * a + p.s * b)) - reach; };
   std::array<Arc, 64> stack;
   std::size_t top = 0;
   stack[top++] = {arcPoint(ring.gap_angle / 2), arcPoint(2 * std::numbers::pi - ring.gap_angle / 2)};
@@ -125,23 +110,16 @@ ExactContact ringPlatePair(const Shape& a, const geometry::Pose& a_pose, const S
   return ringPlateContact(std::get<SplitRing>(a).params, a_pose, std::get<HoledPlate>(b).params, b_pose);
 }
 
-double plateBound(const Shape& s, const Eigen::Vector3d& p) noexcept {
-  return plateSignedDistance(std::get<HoledPlate>(s).params, p);
-}
-
-// Distance to the full torus: the missing arc only removes material.
-double ringBound(const Shape& s, const Eigen::Vector3d& p) noexcept {
-  const auto& ring = std::get<SplitRing>(s).params;
-  return std::hypot(std::hypot(p.x(), p.y()) - ring.major_radius, p.z()) - ring.minor_radius;
-}
-
 }  // namespace
 
-void addRingPlateTests(ContactTests& tests) {
-  tests.addPairTest(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlatePair);
-  tests.addPairSeparation(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlateApart);
-  tests.addDistanceBound(shapeKind<HoledPlate>(), plateBound);
-  tests.addDistanceBound(shapeKind<SplitRing>(), ringBound);
+ContactTestPlugin splitRingPlatePlugin() {
+  return {"split_ring_plate",
+          "exact contact of a split ring (object or fixture) with a holed plate: branch and bound along the ring's arc "
+          "instead of a mesh test where the ring wraps around the plate and the mesh trees overlap everywhere",
+          [](ContactTests& tests) {
+            tests.addPairTest(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlatePair);
+            tests.addPairSeparation(shapeKind<SplitRing>(), shapeKind<HoledPlate>(), ringPlateApart);
+          }};
 }
 
 }  // namespace tangle::collision

@@ -5,14 +5,11 @@
 ///        check because the ring wraps around the card and the trees overlap everywhere.
 
 #include "tangle/collision/ContactTests.h"
+#include "tangle/geometry/HoledPlate.h"
 #include "tangle/geometry/Pose.h"
-#include "tangle/geometry/ProceduralMeshes.h"
+#include "tangle/geometry/SplitRing.h"
 
 namespace tangle::collision {
-
-/// \brief Signed distance from a point (in the plate's frame) to the plate with holes:
-///        exact for holes inside the plate and apart (what CardParams validation ensures).
-double plateSignedDistance(const geometry::CardParams& plate, const Eigen::Vector3d& p) noexcept;
 
 /// \brief Tests the true torus segment (wire radius r around an arc, flat end caps on the
 ///        planes through the ring's axis) against the plate. Branch and bound along the arc
@@ -26,8 +23,8 @@ ExactContact ringPlateContact(const geometry::RingParams& ring, const geometry::
 bool ringPlateSeparated(const geometry::RingParams& ring, const geometry::Pose& ring_pose,
                         const geometry::CardParams& plate, const geometry::Pose& plate_pose, double margin) noexcept;
 
-/// \brief Registers the ring-plate test and the distance bounds of both shapes (the plate's
-///        exact, the ring's to its full torus) in `tests`.
-void addRingPlateTests(ContactTests& tests);
+/// \brief The contact-test plug-in `split_ring_plate`: the exact ring-plate pair test and
+///        its separation test, for scenes that declare it (`contact_tests:`).
+ContactTestPlugin splitRingPlatePlugin();
 
 }  // namespace tangle::collision
