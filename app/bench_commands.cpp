@@ -190,12 +190,14 @@ struct BuildBenchOptions {
   int first_seed = 1;
   std::string scene, json;
   op::AutoBuildSettings build;
+  std::vector<std::string> sets;
 };
 
 // The automatic builder from empty, seeds 1..N: how long until one component serves every
 // problem, and whether the built roadmap then answers each problem in the whole scene (the
 // builder checks against the fixtures only) with a path that passes the independent check.
-void benchBuild(const BuildBenchOptions& o) {
+void benchBuild(BuildBenchOptions& o) {
+  applySettings(op::autoBuildSettingsTable(), o.build, o.sets);
   std::string scene_file = o.scene;
   if (scene_file.empty()) {
     if (problemClasses().empty())
@@ -288,6 +290,7 @@ struct PlanBenchOptions {
   TimingChoice timing;
   std::size_t threads = 0;
   double grow_time = op::QuerySettings{}.grow_time;
+  std::vector<std::string> sets;
 };
 
 void benchPlan(const PlanBenchOptions& o) {
@@ -313,6 +316,7 @@ void benchPlan(const PlanBenchOptions& o) {
   settings.timing = o.timing.settings();
   settings.threads = o.threads;
   settings.query.grow_time = o.grow_time;
+  applySettings(manipulation::manipulationSettingsTable(), settings, o.sets);
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n",
               problems.size(), problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs,
@@ -691,6 +695,7 @@ void addBenchCommands(CLI::App& app) {
   bench->add_option("--csv", pb.csv, "write one line per run");
   bench->add_option("--plot", pb.plot, "write an SVG plot (time box plots, grasps)");
   bench->add_flag("-q,--quiet", pb.quiet, "no progress bar");
+  addSetOption(bench, pb.sets, manipulation::manipulationSettingsTable(), "plan");
   bench
       ->add_option("--object-runs", pb.object_runs,
                    "also run the object level (stored roadmap vs OMPL from scratch) this many times")
@@ -767,6 +772,7 @@ void addBenchCommands(CLI::App& app) {
       "--scene", b.scene,
       "scene file of a class folder (default: the first bundled class's); its manifest's problems are served");
   build->add_option("--json", b.json, "write one record per run as JSON");
+  addSetOption(build, b.sets, op::autoBuildSettingsTable(), "build");
   build->callback([] { benchBuild(b); });
   addReplanBench(bench);
 }

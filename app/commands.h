@@ -9,7 +9,9 @@
 
 #include "tangle/manipulation/RobotPlacement.h"
 #include "tangle/scene/ProblemCatalog.h"
+#include "tangle/scene/SceneError.h"
 #include "tangle/trajectory/TimeParameterization.h"
+#include "tangle/util/SettingsTable.h"
 
 namespace tangle::app {
 
@@ -24,6 +26,7 @@ void addPlanCommands(CLI::App& app);
 void addServeCommand(CLI::App& app);
 void addProblemsCommand(CLI::App& app);
 void addGraspsCommand(CLI::App& app);
+void addSettingsCommand(CLI::App& app);
 
 /// The problem classes found under the data folder's problems/ (read once).
 const std::vector<scene::ProblemClass>& problemClasses();
@@ -76,6 +79,46 @@ void addThreadsOption(CLI::App* command, std::size_t& threads);
 /// --grow-time: how long level 1 may grow the roadmap in the scene when it connects no start
 /// and goal (QuerySettings::grow_time; 0: never).
 void addGrowTimeOption(CLI::App* command, double& seconds);
+
+/// `sets` ("NAME=VALUE" each) written into `settings` through `table`; a SceneError naming
+/// --set and the setting when one is unknown, not a number or out of its range.
+template <class Settings>
+void applySettings(const std::vector<util::SettingField<Settings>>& table, Settings& settings,
+                   const std::vector<std::string>& sets) {
+  for (const auto& text : sets) {
+    try {
+      const auto [name, value] = util::parseSettingAssignment(text);
+      util::setSetting(table, settings, name, value);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SceneError("--set", 0, "", e.what());
+    }
+  }
+}
+
+/// --set NAME=VALUE, repeatable: any tunable of `table` (`tangle settings TABLE` lists them),
+/// applied after the other flags; each is checked as the command line is read.
+template <class Settings>
+void addSetOption(CLI::App* command, std::vector<std::string>& sets,
+                  const std::vector<util::SettingField<Settings>>& table, const std::string& table_name) {
+  command
+      ->add_option("--set", sets,
+                   "NAME=VALUE: a tunable (tangle settings " + table_name +
+                       " lists them with their defaults and ranges), after the other flags; repeatable")
+      ->take_all()
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [&table](std::string& text) {
+            Settings probe;
+            try {
+              const auto [name, value] = util::parseSettingAssignment(text);
+              util::setSetting(table, probe, name, value);
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+            return std::string();
+          },
+          "NAME=VALUE"));
+}
 
 /// A flag's number: finite and within [lo, hi] (lo itself excluded when `lo_open`). CLI11's own
 /// ranges let NaN through (every comparison with it is false).

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   tangle::app::addDemoCommand(app);
   tangle::app::addServeCommand(app);
   tangle::app::addProblemsCommand(app);
+  tangle::app::addSettingsCommand(app);
   tangle::app::addGraspsCommand(app);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines drown ours
   try {

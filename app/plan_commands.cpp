@@ -104,6 +104,7 @@ struct PlanOptions {
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
   bool quiet = false;
   bool explain = false;
+  std::vector<std::string> sets;
 };
 
 struct ValidateOptions {
@@ -180,6 +181,7 @@ struct ReplanOptions {
   std::uint32_t seed = 1;
   std::size_t threads = 0;
   bool quiet = false;
+  std::vector<std::string> sets;
 };
 
 void runReplan(const ReplanOptions& o) {
@@ -202,6 +204,7 @@ void runReplan(const ReplanOptions& o) {
                             "the plan's motion ends at " + std::to_string(old.duration()) +
                                 " s: nothing is left after " + std::to_string(o.at) + " s");
   auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
+  applySettings(manipulation::manipulationSettingsTable(), settings, o.sets);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -249,6 +252,7 @@ void runPlan(const PlanOptions& o) {
   auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
   settings.placement = o.placement.settings();
   settings.put_down.max_paths = o.put_downs;
+  applySettings(manipulation::manipulationSettingsTable(), settings, o.sets);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
     if (!o.quiet)
@@ -358,6 +362,7 @@ void addPlanCommands(CLI::App& app) {
   addThreadsOption(plan, p.threads);
   addGrowTimeOption(plan, p.grow_time);
   plan->add_flag("-q,--quiet", p.quiet, "no progress lines");
+  addSetOption(plan, p.sets, manipulation::manipulationSettingsTable(), "plan");
   plan->add_flag("--explain", p.explain,
                  "print what level 2 tried, by take-over state: how many grasps hold the object there and how far, "
                  "what stops the others, "
@@ -392,6 +397,7 @@ void addPlanCommands(CLI::App& app) {
   addThreadsOption(replan, rp.threads);
   addGrowTimeOption(replan, rp.grow_time);
   replan->add_flag("-q,--quiet", rp.quiet, "no progress lines");
+  addSetOption(replan, rp.sets, manipulation::manipulationSettingsTable(), "plan");
   replan->callback([] { runReplan(rp); });
 
   auto* validate = app.add_subcommand(

@@ -264,9 +264,11 @@ struct BuildOptions {
   op::AutoBuildSettings build;
   op::PruneSettings prune{0};  // routes 0: keep everything
   bool force = false;
+  std::vector<std::string> sets;
 };
 
-void build(const BuildOptions& o) {
+void build(BuildOptions& o) {
+  applySettings(op::autoBuildSettingsTable(), o.build, o.sets);
   if (!o.output.empty()) refuseOverwrite(o.output, o.force, "-o");
   std::printf("automatic roadmap for %s: at most %.0f s, seed %u\n", o.scene.c_str(), o.build.time_limit, o.build.seed);
   const auto built = runAutoBuild(o.scene, o.problems, o.build, false);
@@ -487,6 +489,7 @@ void addRoadmapCommands(CLI::App& app) {
   build_cmd->add_option("--prune-hops", b.prune.hops, "... and the vertices this many edges from them")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
+  addSetOption(build_cmd, b.sets, op::autoBuildSettingsTable(), "build");
   build_cmd->callback([] { build(b); });
 
   static PruneOptions pr;

@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/manipulation/ManipulationSettings.h"
 #include "tangle/manipulation/Replan.h"
+#include "tangle/object_planning/AutoBuilder.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneError.h"
@@ -118,6 +120,35 @@ manipulation::ManipulationSettings settingsFor(std::uint32_t seed, const std::st
                             "expected 0 (never grow the roadmap) or a number of seconds up to 86400");
   settings.query.grow_time = grow_time;
   return settings;
+}
+
+// `settings` ({"follow.resolution": 0.002, ...}) written through the table, checked.
+void applySettings(manipulation::ManipulationSettings& settings, const std::map<std::string, double>& values) {
+  for (const auto& [name, value] : values) {
+    try {
+      util::setSetting(manipulation::manipulationSettingsTable(), settings, name, value);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SceneError("settings", 0, "", e.what());
+    }
+  }
+}
+
+template <class Settings>
+py::list settingsList(const std::vector<util::SettingField<Settings>>& table) {
+  const Settings defaults;
+  py::list out;
+  for (const auto& f : table) {
+    py::dict d;
+    d["name"] = f.name;
+    d["default"] = f.get(defaults);
+    d["lower"] = f.lower;
+    d["upper"] = f.upper;
+    d["integer"] = f.integer;
+    d["unit"] = f.unit;
+    d["doc"] = f.doc;
+    out.append(d);
+  }
+  return out;
 }
 
 }  // namespace
@@ -279,7 +310,7 @@ PYBIND11_MODULE(_tangle, m) {
       "plan",
       [](const Task& t, std::uint32_t seed, const std::string& strategy, double time_limit, bool place_robot,
          int put_downs, int more_grasps, int more_grasp_rounds, const std::string& timing, double velocity_scale,
-         double acceleration_scale, int threads, double grow_time) {
+         double acceleration_scale, int threads, double grow_time, const std::map<std::string, double>& values) {
         scene::Problem problem = t.problem;
         auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
         settings.placement.search = place_robot;
@@ -304,6 +335,7 @@ PYBIND11_MODULE(_tangle, m) {
         settings.timing.acceleration_scale = acceleration_scale;
         if (threads < 0 || threads > 256) throw scene::SceneError("threads", 0, "", "expected 0 (one per core) to 256");
         settings.threads = static_cast<std::size_t>(threads);
+        applySettings(settings, values);
         py::gil_scoped_release release;
         return manipulation::planManipulation(problem, t.robot, t.grasps, t.roadmap, settings);
       },
@@ -315,6 +347,7 @@ PYBIND11_MODULE(_tangle, m) {
       py::arg("timing") = "time_optimal", py::arg("velocity_scale") = trajectory::TimingSettings{}.velocity_scale,
       py::arg("acceleration_scale") = trajectory::TimingSettings{}.acceleration_scale, py::arg("threads") = 0,
       py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
+      py::arg("settings") = std::map<std::string, double>{},
       "Plans both levels (the GIL is released meanwhile); the plan is checked by the validator before it counts as a "
       "success. "
       "The same seed gives the same plan.");
@@ -341,12 +374,23 @@ PYBIND11_MODULE(_tangle, m) {
                (r.reason.empty() ? "" : ": " + r.reason) + ">";
       });
   m.def(
+      "settings_table",
+      [](const std::string& which) {
+        if (which == "plan") return settingsList(manipulation::manipulationSettingsTable());
+        if (which == "build") return settingsList(object_planning::autoBuildSettingsTable());
+        throw scene::SceneError("which", 0, "", "expected plan or build, got '" + which + "'");
+      },
+      py::arg("which") = "plan",
+      "The tunables plan(settings=...) and replan(settings=...) take ('plan'), or the automatic builder's ('build'): "
+      "dicts of name, default, lower, upper, integer, unit, doc (tangle settings on the command line)");
+  m.def(
       "replan",
       [](const Task& t, const plan::Plan& p, double at, std::uint32_t seed, const std::string& strategy,
-         double time_limit, double grow_time) {
+         double time_limit, double grow_time, const std::map<std::string, double>& values) {
         if (!std::isfinite(at)) throw scene::SceneError("at", 0, "", "expected a number of seconds along the plan");
         scene::Problem problem = t.problem;
-        const auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
+        auto settings = settingsFor(seed, strategy, time_limit, grow_time, problem);
+        applySettings(settings, values);
         manipulation::ReplanResult r;
         {
           py::gil_scoped_release release;
@@ -357,6 +401,7 @@ PYBIND11_MODULE(_tangle, m) {
       },
       py::arg("task"), py::arg("plan"), py::kw_only(), py::arg("at"), py::arg("seed") = 1, py::arg("strategy") = "lazy",
       py::arg("time_limit") = 0.0, py::arg("grow_time") = object_planning::QuerySettings{}.grow_time,
+      py::arg("settings") = std::map<std::string, double>{},
       "Plans the rest of `plan` from the robot's state `at` seconds along it, in the task's scene (load the task with "
       "scene= the "
       "changed scene); the stitched plan is validated there. The GIL is released meanwhile.");

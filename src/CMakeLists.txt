@@ -31,6 +31,7 @@ add_library(tangle_core
   tangle/object_planning/KeyConfigurations.cpp
   tangle/object_planning/PathCheck.cpp
   tangle/object_planning/AutoBuilder.cpp
+  tangle/object_planning/AutoBuildSettingsTable.cpp
   tangle/object_planning/PassageSamplers.cpp
   tangle/object_planning/SamplingPlugins.cpp
   tangle/plugins/split_ring/RingSampling.cpp
@@ -46,6 +47,7 @@ add_library(tangle_core
   tangle/manipulation/ManipulationPlanner.cpp
   tangle/manipulation/Failure.cpp
   tangle/manipulation/Explain.cpp
+  tangle/manipulation/SettingsTable.cpp
   tangle/manipulation/detail/ArmMotionCache.cpp
   tangle/manipulation/detail/FollowCache.cpp
   tangle/manipulation/detail/HandoverSpace.cpp
@@ -61,6 +63,7 @@ add_library(tangle_core
   tangle/plan/Plan.cpp
   tangle/trajectory/TimeParameterization.cpp
   tangle/util/AtomicFile.cpp
+  tangle/util/SettingsTable.cpp
   tangle/util/DataPaths.cpp
   tangle/validation/PlanRecord.cpp
   tangle/validation/PlanValidator.cpp

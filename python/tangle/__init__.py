@@ -11,6 +11,6 @@
 Errors in files or arguments raise tangle.InputError (a ValueError) with the message the
 command line prints. The compiled part is tangle._tangle (pybind11); docs: python/README.md.
 """
-from ._tangle import Action, AttemptKind, Cause, InputError, Plan, PlanResult, ReplanResult, Task, load, load_plan, object_path, plan, replan, validate
+from ._tangle import Action, AttemptKind, Cause, InputError, Plan, PlanResult, ReplanResult, Task, load, load_plan, object_path, plan, replan, settings_table, validate
 
-__all__ = ["Action", "AttemptKind", "Cause", "InputError", "Plan", "PlanResult", "ReplanResult", "Task", "load", "load_plan", "object_path", "plan", "replan", "validate"]
+__all__ = ["Action", "AttemptKind", "Cause", "InputError", "Plan", "PlanResult", "ReplanResult", "Task", "load", "load_plan", "object_path", "plan", "replan", "settings_table", "validate"]

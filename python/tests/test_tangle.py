@@ -177,6 +177,25 @@ def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
         tangle.load_plan(str(tmp_path / "no_such_plan.json"))
 
 
+def test_settings_by_name_reach_the_planner_and_are_checked(takeout):
+    table = tangle.settings_table()
+    names = {f["name"]: f for f in table}
+    assert names["follow.resolution"]["default"] == 0.003 and names["follow.resolution"]["unit"] == "m"
+    assert all(f["lower"] <= f["default"] <= f["upper"] and f["doc"] for f in table)
+    assert "scales.sigma_position" in {f["name"] for f in tangle.settings_table("build")}
+    plain = tangle.plan(takeout, seed=1).plan
+    defaults = tangle.plan(takeout, seed=1, settings={"follow.resolution": 0.003}).plan
+    finer = tangle.plan(takeout, seed=1, settings={"follow.resolution": 0.001, "arm.straight_step": 0.001})
+    assert np.array_equal(plain.q, defaults.q)
+    assert finer.success and finer.plan.q.shape != plain.q.shape
+    with pytest.raises(tangle.InputError, match="follow.resolution"):
+        tangle.plan(takeout, settings={"follow.resolution": 7.0})
+    with pytest.raises(tangle.InputError, match="no_such_setting"):
+        tangle.plan(takeout, settings={"no_such_setting": 1.0})
+    with pytest.raises(tangle.InputError, match="which"):
+        tangle.settings_table("everything")
+
+
 def test_planning_releases_the_gil(takeout):
     # A Python thread keeps counting while another plans: the planner does not hold the GIL.
     ticks = []

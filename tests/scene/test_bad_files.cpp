@@ -217,6 +217,13 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --acceleration-scale 1.5"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --velocity-scale nan"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --timing fast"), 2);
+  // --set: an unknown name, a number out of range, not whole, not finite, no value.
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set no_such_setting=1"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set follow.resolution=5"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set search.max_grasps=2.5"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set follow.resolution=nan"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set follow.resolution"), 2);
+  EXPECT_EQ(run("roadmap build takeout --set radius=-1"), 2);
   // Replanning: a truncated plan, a time past a plan's end, a plan for another problem.
   EXPECT_EQ(run("replan takeout " + truncated.string() + " --at 1 -o " + out.string()), 2);
   const auto plan_file = write("cli_plan.json", validPlanText());

@@ -1,11 +1,12 @@
 // The collision shapes' own functions: one visitor per question, every primitive answering.
+#include "tangle/collision/Shape.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
 
-#include "tangle/collision/Shape.h"
 #include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/ProceduralMeshes.h"
 
@@ -87,9 +88,9 @@ const geometry::TriangleMesh* meshOf(const Shape& shape) {
   return nullptr;
 }
 
-
 Shape grownShape(const Shape& shape, double pad) {
-  if (!std::isfinite(pad) || pad < 0) throw std::invalid_argument("grownShape: the padding must be finite and not negative");
+  if (!std::isfinite(pad) || pad < 0)
+    throw std::invalid_argument("grownShape: the padding must be finite and not negative");
   struct Visitor {
     double p;
     Shape operator()(Box b) const {

@@ -15,6 +15,7 @@
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/plan/Plan.h"
 #include "tangle/trajectory/TimeParameterization.h"
+#include "tangle/util/SettingsTable.h"
 #include "tangle/validation/PlanValidator.h"
 
 namespace tangle::manipulation {
@@ -90,6 +91,10 @@ struct ManipulationSettings {
   /// The object path that led to the start (world poses, ending at it): where the given path
   /// is blocked, level 1 may also be asked from a state back along it.
   std::vector<geometry::Pose> object_path_before;
+  /// Where the given path is blocked, level 1 takes over from a state this many states before
+  /// the block, then `lead_in_growth` times as many, and so on back to the start.
+  std::size_t lead_in_back = 10;
+  std::size_t lead_in_growth = 3;
   std::uint32_t seed = 1;  ///< IK restarts, the query's shortcuts, OMPL's planners
   /// Threads that measure the follows of a take-over point at once (every grasp of every arm
   /// there); 0: one per core. The plan is the same for any number.
@@ -99,5 +104,10 @@ struct ManipulationSettings {
   bool validate = true;
   validation::ValidationSettings validation;
 };
+
+/// \brief The tunables of ManipulationSettings by name ("follow.resolution"), with their
+///        defaults, ranges, units and docs: what `tangle settings` lists and `--set` writes.
+///        The seed, threads, time limit, strategy and the like have flags of their own.
+const std::vector<util::SettingField<ManipulationSettings>>& manipulationSettingsTable();
 
 }  // namespace tangle::manipulation

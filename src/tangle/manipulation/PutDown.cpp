@@ -86,8 +86,8 @@ std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& m
   }
   std::stable_sort(normals.begin(), normals.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [area, n] : normals) {
-    if (downs.size() >= 300) break;
-    add(n, 2.0 * M_PI / 180.0);  // outward normal: the face is at the bottom when it points down
+    if (downs.size() >= settings.max_down_directions) break;
+    add(n, settings.same_down_angle);  // outward normal: the face is at the bottom when it points down
   }
   std::vector<std::pair<double, Eigen::Matrix3d>> stable;
   for (const auto& d : downs) {
@@ -102,7 +102,7 @@ std::vector<Eigen::Matrix3d> restingOrientations(const geometry::TriangleMesh& m
     if (out.size() >= settings.orientations) break;
     const Eigen::Vector3d down = r.transpose() * -Eigen::Vector3d::UnitZ();
     if (std::any_of(kept.begin(), kept.end(),
-                    [&](const Eigen::Vector3d& k) { return k.dot(down) > std::cos(10.0 * M_PI / 180.0); }))
+                    [&](const Eigen::Vector3d& k) { return k.dot(down) > std::cos(settings.distinct_down_angle); }))
       continue;
     kept.push_back(down);
     out.push_back(r);
@@ -158,8 +158,8 @@ std::vector<ObjectPlacement> stablePlacements(const scene::Scene& scene, const g
           pose.translation() = over - Eigen::Vector3d(com_world.x(), com_world.y(), 0.0);
           const double distance = (pose.translation() - near.translation()).norm();
           if (distance > settings.max_distance) continue;
-          // Nearer first; a turn counts as 2 cm a radian (the hand turns it on the way).
-          candidates.push_back({pose, f, distance + 0.02 * geometry::rotationAngle(pose, near), distance});
+          candidates.push_back(
+              {pose, f, distance + settings.turn_weight * geometry::rotationAngle(pose, near), distance});
         }
       }
     }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,16 @@ struct PutDownSettings {
   /// Placements this near one asked for before ([m], [rad]) are not asked for again.
   double same_place_distance = 0.01;
   double same_place_angle = 0.1;
+  /// Down directions tried for resting orientations (the axes, the principal axes, then the
+  /// largest faces' normals): at most this many.
+  std::size_t max_down_directions = 300;
+  /// Face normals closer than this to a direction already tried are not tried again [rad].
+  double same_down_angle = 2.0 * std::numbers::pi / 180.0;
+  /// Kept resting orientations differ by at least this in their down direction [rad].
+  double distinct_down_angle = 10.0 * std::numbers::pi / 180.0;
+  /// Placements nearer first: a turn counts as this many metres a radian (the hand turns the
+  /// object on the way) [m/rad].
+  double turn_weight = 0.02;
 };
 
 /// \brief A stable placement of the object.

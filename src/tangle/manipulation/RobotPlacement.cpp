@@ -18,10 +18,13 @@ namespace {
 using util::format;
 
 // Better: the start free, more states reached, more arm reaches, then less moved.
-bool better(const RobotPlacement& a, const RobotPlacement& b) {
-  return std::make_tuple(a.start_free, a.reached, a.arm_reaches, -(a.shift + 0.1 * std::abs(a.turn))) >
-         std::make_tuple(b.start_free, b.reached, b.arm_reaches, -(b.shift + 0.1 * std::abs(b.turn)));
-}
+struct Better {
+  double turn_weight;
+  bool operator()(const RobotPlacement& a, const RobotPlacement& b) const {
+    return std::make_tuple(a.start_free, a.reached, a.arm_reaches, -(a.shift + turn_weight * std::abs(a.turn))) >
+           std::make_tuple(b.start_free, b.reached, b.arm_reaches, -(b.shift + turn_weight * std::abs(b.turn)));
+  }
+};
 
 // What one placement is scored with: the sampled states and the grasps' reach.
 struct Scorer {
@@ -211,6 +214,7 @@ RobotPlacementResult searchRobotPlacement(const scene::Problem& problem, const r
   }
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Better better{settings.turn_weight};
   for (std::size_t c = 0; c < settings.candidates; ++c) {
     RobotPlacement p;
     const double dx = settings.max_shift * unit(rng), dy = settings.max_shift * unit(rng),

@@ -32,6 +32,9 @@ struct RobotPlacementSettings {
   /// Level 2 dead-ends where the best placement puts the robot: the next best are tried, at
   /// most this many, within the same time limit.
   std::size_t fallbacks = 2;
+  /// Among placements that reach as much, the least moved wins: a turn counts as this many
+  /// metres of shift a radian [m/rad].
+  double turn_weight = 0.1;
 };
 
 /// \brief One placement and its score.

@@ -4,6 +4,13 @@
 #include <stdexcept>
 
 namespace tangle::manipulation {
+namespace {
+
+// A moving finger is checked at most this far apart [m]: finer than any wire a gripper closes
+// on (the fingers' travel is a few centimetres, so this costs tens of checks).
+constexpr double kFingerCheckStep = 0.0005;
+
+}  // namespace
 
 StepResult StepResult::success(std::vector<plan::Segment> segments) {
   StepResult r;
@@ -144,7 +151,8 @@ std::optional<plan::Segment> TakeOverSteps::fingers(plan::SegmentKind kind, cons
   std::optional<double> reached;
   for (double to : targets) {
     const double from = q[arm.finger];
-    const auto steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(to - from) / 0.0005)));
+    const auto steps =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::abs(to - from) / kFingerCheckStep)));
     Eigen::VectorXd moving = q;
     bool free = true;
     for (std::size_t k = 1; k <= steps && free; ++k) {

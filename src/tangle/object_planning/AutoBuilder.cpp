@@ -232,7 +232,7 @@ class Builder {
     bool joins_components = near.empty();
     for (std::size_t i = 1; i < near.size() && !joins_components; ++i)
       joins_components = !roadmap_.sameComponent(near[0], near[i]);
-    if (!joins_components && near.size() > settings_.passage_links && u_(rng_) > 0.1) return;
+    if (!joins_components && near.size() > settings_.passage_links && u_(rng_) > settings_.crowded_keep) return;
     const double scale = near.empty() ? 0.0 : frontierScale(near[0]);
     const std::size_t v = roadmap_.addVertex(pose);
     for (auto q : near) link(v, q);

@@ -13,6 +13,7 @@
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/PassageSamplers.h"
 #include "tangle/object_planning/Roadmap.h"
+#include "tangle/util/SettingsTable.h"
 
 namespace tangle::object_planning {
 
@@ -22,6 +23,7 @@ struct AutoBuildSettings {
   double radius = 0.06;       ///< connection radius [m of point travel]
   std::size_t max_neighbors = 12;
   std::size_t passage_links = 2;  ///< a sample linking to at most this many vertices is kept (it extends a passage)
+  double crowded_keep = 0.1;      ///< the share of other samples (more links, one component) kept anyway, in [0, 1]
   /// "auto": the sampler plug-in the scene declares (`sampling:`), else the general samplers;
   /// "general": the general ones for any object.
   std::string sampling = "auto";
@@ -43,6 +45,11 @@ struct AutoBuildSettings {
   /// Set by another thread to stop the builder early (it reports what it has).
   const std::atomic<bool>* cancel = nullptr;
 };
+
+/// \brief The tunables of AutoBuildSettings by name ("scales.sigma_position"), with their
+///        defaults, ranges, units and docs: what `tangle settings build` lists and `tangle
+///        roadmap build --set` writes.
+const std::vector<util::SettingField<AutoBuildSettings>>& autoBuildSettingsTable();
 
 /// \brief The samplers `settings.sampling` chooses for the scene (std::invalid_argument
 ///        naming an unknown choice).

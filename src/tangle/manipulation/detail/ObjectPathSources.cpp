@@ -89,18 +89,20 @@ std::optional<object_planning::QueryResult> PlanningRun::givenPath() {
   r.status = object_planning::QueryStatus::Success;
   std::vector<geometry::Pose> lead = given;
   if (!check.valid) {
-    // The lead-in kept before level 1 takes over: up to 10, 30, 90, ... states before the
-    // block, and then back along the path that led to the start (object_path_before, free
-    // where it was just executed) by as many (a state in a tight passage may reach no roadmap
+    // The lead-in kept before level 1 takes over: up to lead_in_back, times lead_in_growth, ...
+    // states before the block (10, 30, 90, ...), and then back along the path that led to the start
+    // (object_path_before, free where it was just executed) by as many (a state in a tight passage may reach no roadmap
     // vertex by a straight motion).
     std::vector<std::vector<geometry::Pose>> leads;
-    for (std::size_t back = 10;; back *= 3) {
+    const std::size_t first = std::max<std::size_t>(1, settings_.lead_in_back);
+    const std::size_t growth = std::max<std::size_t>(2, settings_.lead_in_growth);
+    for (std::size_t back = first;; back *= growth) {
       const std::size_t keep = check.segment > back ? check.segment - back : 0;
       leads.emplace_back(given.begin(), given.begin() + static_cast<std::ptrdiff_t>(keep + 1));
       if (keep == 0) break;
     }
     const auto& before = settings_.object_path_before;
-    for (std::size_t back = 10; before.size() > 1; back *= 3) {
+    for (std::size_t back = first; before.size() > 1; back *= growth) {
       const std::size_t j = std::min(back, before.size() - 1);
       leads.emplace_back(before.rbegin(), before.rbegin() + static_cast<std::ptrdiff_t>(j + 1));
       if (j == before.size() - 1) break;
