@@ -43,7 +43,8 @@ void printTable(const std::vector<util::SettingField<Settings>>& table, bool jso
 void addSettingsCommand(CLI::App& app) {
   static SettingsOptions o;
   auto* cmd = app.add_subcommand(
-      "settings", "The tunables --set takes: plan (tangle plan, replan, bench) or build (tangle roadmap build, bench build)");
+      "settings",
+      "The tunables --set takes: plan (tangle plan, replan, bench) or build (tangle roadmap build, bench build)");
   cmd->add_option("TABLE", o.table, "plan or build")->capture_default_str()->check(CLI::IsMember({"plan", "build"}));
   cmd->add_flag("--json", o.json, "as JSON: name, default, lower, upper, integer, unit, doc");
   cmd->callback([] {

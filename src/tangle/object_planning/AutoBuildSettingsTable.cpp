@@ -4,7 +4,8 @@
 namespace tangle::object_planning {
 
 // The name is the field's path in AutoBuildSettings: one spelling for both.
-#define TANGLE_SETTING(path) #path, [](auto& s) -> auto& { return s.path; }
+#define TANGLE_SETTING(path) \
+#path, [](auto& s) -> auto& { return s.path; }
 
 const std::vector<util::SettingField<AutoBuildSettings>>& autoBuildSettingsTable() {
   using util::settingField;
@@ -22,7 +23,8 @@ const std::vector<util::SettingField<AutoBuildSettings>>& autoBuildSettingsTable
       settingField<S>(TANGLE_SETTING(scales.sigma_position), 1e-5, 1, "m", "Gaussian steps: position"),
       settingField<S>(TANGLE_SETTING(scales.sigma_angle), 1e-4, 3.2, "rad", "Gaussian steps: angle"),
       settingField<S>(TANGLE_SETTING(scales.walk_step), 1e-3, 10, "", "a walk's step, in the sigmas"),
-      settingField<S>(TANGLE_SETTING(scales.contact_gap), 1e-5, 0.1, "m", "contact samples land this far off a surface"),
+      settingField<S>(TANGLE_SETTING(scales.contact_gap), 1e-5, 0.1, "m",
+                      "contact samples land this far off a surface"),
       settingField<S>(TANGLE_SETTING(scales.retraction_steps), 0, 1000, "", "retraction steps while in collision"),
       settingField<S>(TANGLE_SETTING(walk_share), 0, 1, "", "draws: walks from a vertex"),
       settingField<S>(TANGLE_SETTING(walk_steps), 1, 10000, "", "longest walk"),
