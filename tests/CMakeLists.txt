@@ -25,6 +25,7 @@ add_executable(tangle_tests
   manipulation/test_take_over_steps.cpp
   manipulation/test_failure.cpp
   manipulation/test_settings_table.cpp
+  manipulation/test_planning_stages.cpp
   manipulation/test_search.cpp
   manipulation/test_plan_problems.cpp
   manipulation/test_replan.cpp
