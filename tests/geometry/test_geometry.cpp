@@ -183,6 +183,31 @@ TEST(MeshIO, LoadsColladaWithScale) {
   EXPECT_TRUE(checkMesh(mesh).closed);
 }
 
+// A number in a mesh file that is not finite, or absurdly large, never reaches the collision
+// checks (a NaN vertex made a pose inside an obstacle read as free): the load fails naming the
+// file and the vertex.
+TEST(MeshIO, VerticesThatAreNotFiniteOrFarOffAreRefused) {
+  const tangle::test::TempDir dir;
+  for (const std::string bad : {"nan nan nan", "0.01 inf 0", "1e300 0 0", "2000 0 0"}) {
+    SCOPED_TRACE(bad);
+    const auto file = dir / "bad.stl";
+    std::ofstream(file) << "solid bad\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.01 0 0\nvertex " << bad
+                        << "\nendloop\nendfacet\nendsolid bad\n";
+    try {
+      (void)loadMesh(file);
+      ADD_FAILURE() << "loaded";
+    } catch (const MeshIOError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.stl"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be finite and within 1000 m"), std::string::npos) << e.what();
+    }
+  }
+  // A file in millimetres scaled to metres is fine.
+  const auto mm = dir / "mm.stl";
+  std::ofstream(mm) << "solid mm\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 2000 0 0\nvertex 0 2000 "
+                       "0\nendloop\nendfacet\nendsolid mm\n";
+  EXPECT_NO_THROW((void)loadMesh(mm, Eigen::Vector3d::Constant(0.001)));
+}
+
 TEST(MeshIO, ErrorsNameTheFile) {
   const auto dir = tempDir();
   try {

@@ -101,9 +101,10 @@ TEST_F(Stages, ADetourIsAnotherFreePathBetweenTheSameEnds) {
     if (!detour) continue;
     ++detours;
     ASSERT_TRUE(detour->query.success()) << detour->query.reason;
-    const bool same = detour->query.waypoints.size() == first.query.waypoints.size() &&
-                      std::equal(detour->query.waypoints.begin(), detour->query.waypoints.end(),
-                                 first.query.waypoints.begin(), [](const auto& a, const auto& b) { return near(a, b); });
+    const bool same =
+        detour->query.waypoints.size() == first.query.waypoints.size() &&
+        std::equal(detour->query.waypoints.begin(), detour->query.waypoints.end(), first.query.waypoints.begin(),
+                   [](const auto& a, const auto& b) { return near(a, b); });
     EXPECT_FALSE(same) << "the detour is the first path again";
     const auto dense = world(detour->query.dense);
     EXPECT_TRUE(near(dense.front(), problem.start));
@@ -184,7 +185,7 @@ TEST_F(Stages, TheComposedHandoversJoinUpAndNeverDropTheObject) {
   const auto segments = space.assemble(found.chain);
   ASSERT_FALSE(segments.empty());
   bool taken = false, let_go = false;  // the first grasp closed; the last hand opened at the goal
-  std::set<std::string> holding;        // the arms whose hands are closed on the object
+  std::set<std::string> holding;       // the arms whose hands are closed on the object
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const auto& s = segments[i];
     ASSERT_FALSE(s.waypoints.empty());

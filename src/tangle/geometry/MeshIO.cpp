@@ -7,6 +7,7 @@
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cstdio>
 #include <memory>
 #include <system_error>
 
@@ -51,6 +52,15 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& 
   TriangleMesh mesh;
   appendNode(scene, scene->mRootNode, aiMatrix4x4(), scale, mesh);
   if (mesh.triangles.empty()) throw MeshIOError("mesh " + file.string() + " holds no triangles");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMeshCoordinate) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "vertex %zu (as read) is (%g, %g, %g) m", i, v.x(), v.y(), v.z());
+      throw MeshIOError("mesh " + file.string() + ": " + buf +
+                        ": every coordinate must be finite and within 1000 m of the origin (after scale)");
+    }
+  }
   weldVertices(mesh, 1e-9);
   return mesh;
 }

@@ -16,7 +16,14 @@ class MeshIOError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// \brief The largest coordinate a loaded mesh vertex may have [m], after scaling: beyond it a
+///        number is a typo or a unit mistake (a scene spans metres, not kilometres).
+inline constexpr double kMaxMeshCoordinate = 1000.0;
+
 /// \brief Loads every mesh of a file into one triangle mesh, scaled per axis, vertices welded.
+///        MeshIOError naming the file when it cannot be read, holds no triangle, or a vertex is
+///        not finite or lies beyond kMaxMeshCoordinate (a NaN would reach the collision checks,
+///        which then answer wrongly).
 TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
 /// \brief Writes the mesh as STL (binary) or OBJ, chosen by the extension (.stl / .obj).
