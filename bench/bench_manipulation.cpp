@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "tangle/manipulation/ManipulationPlanner.h"
+#include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 
 using namespace tangle;

@@ -8,6 +8,7 @@
 
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/manipulation/RobotPlacement.h"
+#include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/validation/PlanValidator.h"
 

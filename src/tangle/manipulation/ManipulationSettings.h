@@ -6,13 +6,13 @@
 #include <optional>
 #include <vector>
 
-#include "tangle/arm_planning/ArmPlanner.h"
+#include "tangle/arm_planning/ArmPlanningSettings.h"
 #include "tangle/manipulation/Follow.h"
 #include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/PutDown.h"
 #include "tangle/manipulation/RobotPlacement.h"
 #include "tangle/manipulation/Search.h"
-#include "tangle/object_planning/RoadmapQuery.h"
+#include "tangle/object_planning/QuerySettings.h"
 #include "tangle/plan/Plan.h"
 #include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/util/SettingsTable.h"
