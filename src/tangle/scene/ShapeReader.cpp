@@ -6,6 +6,17 @@
 namespace tangle::scene {
 namespace {
 
+// The parameters as read, checked by the primitive's own validation (the error names the field).
+template <class Params>
+Params validated(const YamlField& f, const Params& p) {
+  try {
+    geometry::validate(p);
+  } catch (const std::invalid_argument& e) {
+    f.fail(e.what());
+  }
+  return p;
+}
+
 geometry::RingParams readRing(const YamlField& f) {
   f.allowOnly({"type", "major_radius", "minor_radius", "gap_angle", "major_segments", "minor_segments"});
   geometry::RingParams p;
@@ -14,12 +25,7 @@ geometry::RingParams readRing(const YamlField& f) {
   p.gap_angle = f.at("gap_angle").nonNegative();
   if (auto s = f.find("major_segments")) p.major_segments = s->integer();
   if (auto s = f.find("minor_segments")) p.minor_segments = s->integer();
-  try {
-    geometry::validate(p);
-  } catch (const std::invalid_argument& e) {
-    f.fail(e.what());
-  }
-  return p;
+  return validated(f, p);
 }
 
 geometry::CardParams readCard(const YamlField& f) {
@@ -37,12 +43,7 @@ geometry::CardParams readCard(const YamlField& f) {
       p.holes.push_back({{c[0], c[1]}, h.at("radius").length()});
     }
   }
-  try {
-    geometry::validate(p);
-  } catch (const std::invalid_argument& e) {
-    f.fail(e.what());
-  }
-  return p;
+  return validated(f, p);
 }
 
 }  // namespace
