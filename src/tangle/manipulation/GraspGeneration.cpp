@@ -77,20 +77,25 @@ double HandModel::fingerFor(double width) const {
   return hi;
 }
 
-HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed)
+HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed,
+                     const HandDepthSettings& settings)
     : hand_(hand), object_(object.shape.shape) {
   const auto mesh = collision::surfaceMesh(object.shape.shape);
   if (!mesh) throw std::invalid_argument("HandDepth: the object '" + object.name + "' has no surface");
   points_ = mesh->vertices;
   const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
-  const auto n = static_cast<std::size_t>(std::clamp(surface.area() / (0.5e-3 * 0.5e-3), 5000.0, 50000.0));
+  auto count = [](double area, double spacing, std::size_t lo, std::size_t hi) {
+    return static_cast<std::size_t>(
+        std::clamp(area / (spacing * spacing), static_cast<double>(lo), static_cast<double>(std::max(lo, hi))));
+  };
+  const auto n = count(surface.area(), settings.object_spacing, settings.min_object_points, settings.max_object_points);
   std::mt19937 rng(seed);
   for (std::size_t i = 0; i < n && !surface.empty(); ++i) points_.push_back(surface.sample(rng).first);
   for (const auto& v : points_) box_.extend(v);
   {
-    // 4 mm cells, coarser for a big object: at most 256 a side and about a million in all.
+    // Coarser cells for a big object: at most 256 a side and about a million in all.
     const Eigen::Array3d size = box_.sizes().array();
-    cell_ = std::max({0.004, size.maxCoeff() / 256, std::cbrt(size.prod() / 1e6)});
+    cell_ = std::max({settings.cell, size.maxCoeff() / 256, std::cbrt(size.prod() / 1e6)});
     cells_ = ((size / cell_).floor() + 1).cast<int>();
     std::vector<std::pair<std::uint32_t, Eigen::Vector3d>> keyed;
     keyed.reserve(points_.size());
@@ -107,7 +112,8 @@ HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& obje
     if (!body) continue;
     points = body->vertices;
     const geometry::SurfacePoints body_surface(*body, geometry::Pose::Identity());
-    const auto m = static_cast<std::size_t>(std::clamp(body_surface.area() / (1e-3 * 1e-3), 500.0, 20000.0));
+    const auto m =
+        count(body_surface.area(), settings.hand_spacing, settings.min_hand_points, settings.max_hand_points);
     for (std::size_t i = 0; i < m && !body_surface.empty(); ++i) points.push_back(body_surface.sample(rng).first);
   }
 }

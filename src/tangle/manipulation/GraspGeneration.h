@@ -44,13 +44,25 @@ class HandModel {
   double lower_ = 0.0, upper_ = 0.0;
 };
 
+/// \brief How densely HandDepth samples the object and the hand's bodies.
+struct HandDepthSettings {
+  double object_spacing = 0.5e-3;         ///< [m] about this far apart over the object's surface ...
+  std::size_t min_object_points = 5000;   ///< ... but at least this many points
+  std::size_t max_object_points = 50000;  ///< ... and at most this many
+  double hand_spacing = 1e-3;             ///< [m] the same over each hand body's surface
+  std::size_t min_hand_points = 500;
+  std::size_t max_hand_points = 20000;
+  double cell = 0.004;  ///< [m] the object's points are binned in cells this big (coarser for a big object)
+};
+
 /// \brief How deep a hand's closed fingers press into the object at a grasp, both ways: points
 ///        spread densely over the object's surface (its mesh's vertices and random points on
-///        its triangles, about 0.5 mm apart) inside the hand's bodies, and points on the
+///        its triangles, HandDepthSettings apart) inside the hand's bodies, and points on the
 ///        bodies' surfaces inside the object (a pad's edge cut into a wire). Immutable once built.
 class HandDepth {
  public:
-  HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed = 1);
+  HandDepth(const HandModel& hand, const scene::ManipulatedObject& object, std::uint32_t seed = 1,
+            const HandDepthSettings& settings = {});
   /// \brief The deepest the hand at `object_T_tool`, fingers at `finger`, presses into the object [m].
   [[nodiscard]] double operator()(const geometry::Pose& object_T_tool, double finger) const;
   /// \brief The same, for the bodies on each side of the tool point across the closing

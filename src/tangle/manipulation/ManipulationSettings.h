@@ -59,6 +59,8 @@ struct ManipulationSettings {
   /// A given grasp is left out when the closed hand presses deeper into the object than the
   /// validator's squeeze limit less this margin [m] (the two measure the depth differently).
   double squeeze_margin = 0.2e-3;
+  /// How densely that depth is measured (the object's surface and the hand's bodies sampled).
+  HandDepthSettings hand_depth;
   /// The holding arm carrying the object to where it puts it down: IK tried this many times
   /// for the arm there, and the planned motion resampled to waypoints at most `carry_step`
   /// apart in every joint [rad].

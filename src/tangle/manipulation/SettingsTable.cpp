@@ -49,6 +49,11 @@ std::vector<Field> searchFields() {
       settingField<S>(TANGLE_SETTING(more_grasp_rounds), 0, 16, "", "batches of generated grasps"),
       settingField<S>(TANGLE_SETTING(squeeze_margin), 0, 0.01, "m",
                       "a given grasp pressing deeper than the validator's limit less this is left out"),
+      settingField<S>(TANGLE_SETTING(hand_depth.object_spacing), 1e-5, 0.1, "m",
+                      "that depth: the object's surface sampled about this far apart"),
+      settingField<S>(TANGLE_SETTING(hand_depth.max_object_points), 1, 10000000, "",
+                      "... with at most this many points"),
+      settingField<S>(TANGLE_SETTING(hand_depth.hand_spacing), 1e-5, 0.1, "m", "... the hand's bodies this far apart"),
   };
 }
 

@@ -59,7 +59,7 @@ std::optional<std::string> PlanningRun::fitGrasps() {
       const HandModel& hand = hands.emplace_back(*model_, arm);
       const bool known =
           std::any_of(hands.begin(), hands.end() - 1, [&](const HandModel& h) { return sameHand(h, hand, fingers); });
-      if (!known) depths.emplace_back(hand, problem_.scene->object);
+      if (!known) depths.emplace_back(hand, problem_.scene->object, 1, settings_.hand_depth);
     }
   } catch (const std::invalid_argument& e) {
     return std::string("the robot's hand: ") + e.what();
