@@ -317,6 +317,17 @@ void benchPlan(const PlanBenchOptions& o) {
   settings.threads = o.threads;
   settings.query.grow_time = o.grow_time;
   applySettings(manipulation::manipulationSettingsTable(), settings, o.sets);
+  {  // the reports never replace what the runs read
+    std::vector<std::filesystem::path> inputs;
+    for (const auto& p : problems) {
+      const auto more = sceneInputs(*p.scene);
+      const auto robot = o.robot.filesFor(p);
+      inputs.insert(inputs.end(), more.begin(), more.end());
+      inputs.insert(inputs.end(), {p.file, p.scene->roadmap_file, robot.urdf, robot.srdf, robot.joint_limits});
+    }
+    for (const auto& [flag, file] : {std::pair{"--json", o.json}, {"--csv", o.csv}, {"--plot", o.plot}})
+      if (!file.empty()) refuseInput(file, flag, inputs);
+  }
   const auto machine = benchmark::thisMachine();
   std::printf("tangle bench: %zu problem%s x %zu run%s (seeds 1..%zu) x %zu strateg%s; every plan validated\n",
               problems.size(), problems.size() == 1 ? "" : "s", o.runs, o.runs == 1 ? "" : "s", o.runs,
@@ -576,7 +587,12 @@ void benchScenes(const SceneBenchOptions& o) {
   std::vector<std::string> problem_names;
   std::vector<benchmark::RunRecord> unposed;
   for (const auto& s : scenes) {
-    (void)scene::loadScene(s.file);  // a broken scene file is refused
+    const auto loaded = scene::loadScene(s.file);  // a broken scene file is refused
+    auto inputs = sceneInputs(*loaded);
+    inputs.insert(inputs.end(), s.problems.begin(), s.problems.end());
+    inputs.push_back(o.before);
+    for (const auto& [flag, file] : {std::pair{"--json", o.json}, {"--csv", o.csv}})
+      if (!file.empty()) refuseInput(file, flag, inputs);
     for (const auto& pf : s.problems) {
       scene::Problem problem;
       try {

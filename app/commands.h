@@ -128,6 +128,19 @@ CLI::Validator finiteIn(double lo, double hi, bool lo_open = false);
 /// or a grasp file is a person's work.
 void refuseOverwrite(const std::filesystem::path& file, bool force, const std::string& what);
 
+/// True when `a` and `b` name the same file: the same file on disk (through a link or a hard
+/// link) when both exist, else the same absolute path. Empty paths name nothing.
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b);
+
+/// Refuses (SceneError naming `flag`, exit 2) an output that is one of the command's inputs,
+/// whatever --force says: --force replaces an older output, never an input.
+void refuseInput(const std::filesystem::path& output, const std::string& flag,
+                 const std::vector<std::filesystem::path>& inputs);
+
+/// The files a scene is read from: the scene file, its mesh files, its object's grasp file and
+/// its robot's files (not its roadmap: the one output some commands write in place).
+std::vector<std::filesystem::path> sceneInputs(const scene::Scene& scene);
+
 /// Refuses (SceneError naming `what`) values that are not all finite.
 void requireFinite(const std::vector<double>& values, const char* what);
 

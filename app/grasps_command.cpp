@@ -22,6 +22,12 @@ void generate(const GenerateOptions& o) {
   const std::filesystem::path out = o.output.empty() ? scene->object.grasps_file : std::filesystem::path(o.output);
   if (out.empty())
     throw scene::SceneError(scene->file, 0, "object.grasps", "the object names no grasp file: give -o FILE");
+  {
+    auto inputs = sceneInputs(*scene);
+    std::erase_if(inputs, [&](const auto& f) { return f == scene->object.grasps_file; });  // what it writes
+    inputs.push_back(scene->roadmap_file);
+    refuseInput(out, o.output.empty() ? "the object's grasp file (no -o given)" : "-o", inputs);
+  }
   refuseOverwrite(out, o.force, o.output.empty() ? "the object's grasp file (no -o given)" : "-o");
   if (!std::filesystem::is_directory(out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path()))
     throw scene::SceneError(out, 0, "-o", "its folder does not exist");

@@ -119,15 +119,12 @@ struct ValidateOptions {
 // must be writable where it is named.
 void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs,
                   const scene::Problem& problem, const std::vector<std::filesystem::path>& more_inputs = {}) {
-  std::vector<std::filesystem::path> inputs{problem.file, problem.scene->file, problem.scene->roadmap_file,
-                                            problem.scene->object.grasps_file};
+  std::vector<std::filesystem::path> inputs = sceneInputs(*problem.scene);
+  inputs.insert(inputs.end(), {problem.file, problem.scene->roadmap_file});
+  if (problem.robot)
+    inputs.insert(inputs.end(), {problem.robot->urdf, problem.robot->srdf, problem.robot->joint_limits});
   inputs.insert(inputs.end(), more_inputs.begin(), more_inputs.end());
-  auto same = [](const std::filesystem::path& a, const std::filesystem::path& b) {
-    std::error_code ec;
-    if (a.empty() || b.empty()) return false;
-    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) return std::filesystem::equivalent(a, b, ec);
-    return std::filesystem::absolute(a).lexically_normal() == std::filesystem::absolute(b).lexically_normal();
-  };
+  const auto& same = sameFile;
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const auto& [flag, file] = outputs[i];
     for (const auto& in : inputs)
@@ -144,10 +141,10 @@ void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path
   }
 }
 
-void checkOutputs(const PlanOptions& o, const scene::Problem& problem) {
+void checkOutputs(const PlanOptions& o, const scene::Problem& problem, const scene::RobotFiles& robot) {
   std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
   if (!o.html.empty()) outputs.emplace_back("--html", o.html);
-  checkOutputs(outputs, problem);
+  checkOutputs(outputs, problem, {robot.urdf, robot.srdf, robot.joint_limits});
 }
 
 // What planning a problem needs besides the robot: the grasps and the stored roadmap of its
@@ -190,10 +187,10 @@ void runReplan(const ReplanOptions& o) {
   auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
   std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
   if (!o.stitched.empty()) outputs.emplace_back("--stitched", o.stitched);
-  checkOutputs(outputs, problem, {o.plan});
+  const auto robot_files = o.robot.filesFor(problem);
+  checkOutputs(outputs, problem, {o.plan, robot_files.urdf, robot_files.srdf, robot_files.joint_limits});
   if (o.time_limit > 0) problem.time_limit = o.time_limit;
   const auto old = plan::loadPlan(o.plan);
-  const auto robot_files = o.robot.filesFor(problem);
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   robot::requireGrippingArms(*model, problem.rest_state);
   if (old.problem != problem.name)
@@ -234,9 +231,9 @@ void runPlan(const PlanOptions& o) {
   const auto strategy = manipulation::strategyFromString(o.strategy);
   if (!strategy) throw scene::SceneError("--strategy", 0, "", "expected lazy or paper, got '" + o.strategy + "'");
   auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
-  checkOutputs(o, problem);
-  if (o.time_limit > 0) problem.time_limit = o.time_limit;  // the flag replaces the problem's limit, up or down
   const auto robot_files = o.robot.filesFor(problem);
+  checkOutputs(o, problem, robot_files);
+  if (o.time_limit > 0) problem.time_limit = o.time_limit;  // the flag replaces the problem's limit, up or down
   const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
   robot::requireGrippingArms(*model, problem.rest_state);
   o.placement.check(*model);

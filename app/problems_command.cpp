@@ -78,6 +78,27 @@ void refuseOverwrite(const std::filesystem::path& file, bool force, const std::s
     throw scene::SceneError(file, 0, what, "exists: add --force to replace it, or name another file with -o");
 }
 
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) return std::filesystem::equivalent(a, b, ec);
+  return std::filesystem::absolute(a, ec).lexically_normal() == std::filesystem::absolute(b, ec).lexically_normal();
+}
+
+void refuseInput(const std::filesystem::path& output, const std::string& flag,
+                 const std::vector<std::filesystem::path>& inputs) {
+  for (const auto& in : inputs)
+    if (sameFile(output, in))
+      throw scene::SceneError(output, 0, flag, "is an input of this command (" + in.string() + "): name another file");
+}
+
+std::vector<std::filesystem::path> sceneInputs(const scene::Scene& scene) {
+  std::vector<std::filesystem::path> files{scene.file, scene.object.grasps_file, scene.object.shape.mesh_file};
+  for (const auto& o : scene.obstacles) files.push_back(o.shape.mesh_file);
+  if (scene.robot) files.insert(files.end(), {scene.robot->urdf, scene.robot->srdf, scene.robot->joint_limits});
+  return files;
+}
+
 void requireFinite(const std::vector<double>& values, const char* what) {
   for (double v : values)
     if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");

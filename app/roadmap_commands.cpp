@@ -59,6 +59,9 @@ void grow(const GrowOptions& o) {
       throw std::runtime_error(o.from + ": validated against other geometry; revalidate it first");
   }
   const std::filesystem::path out = o.output.empty() ? sceneRoadmap(*scene) : std::filesystem::path(o.output);
+  auto inputs = sceneInputs(*scene);
+  inputs.insert(inputs.end(), {o.keys, o.from});
+  refuseInput(out, o.output.empty() ? "the scene's roadmap (no -o given)" : "-o", inputs);
   refuseOverwrite(out, o.force, o.output.empty() ? "the scene's roadmap (no -o given)" : "-o");
   std::printf("GrowRoadmap on %s: %zu pairs from %s, r = %.3f m, planner %s for at most %.1f s\n", scene->name.c_str(),
               keys.pairs.size(), keys.file.filename().c_str(), o.grow.radius, o.grow.planner.c_str(),
@@ -171,6 +174,7 @@ struct AttachOptions {
 // them with that obstacle: a goal on the table and the way down to it follow the table.
 void attach(const AttachOptions& o) {
   const auto scene = scene::loadScene(o.scene);
+  refuseInput(o.output.empty() ? o.roadmap : o.output, "-o", sceneInputs(*scene));
   auto roadmap = op::loadRoadmap(o.roadmap);
   const auto& p = roadmap.provenance();
   if (op::geometryFingerprint(*scene, p.resolution) != p.fingerprint ||
@@ -202,6 +206,7 @@ void attach(const AttachOptions& o) {
 
 void revalidate(const std::string& scene_file, const std::string& file, const std::string& output) {
   const auto scene = scene::loadScene(scene_file);
+  refuseInput(output.empty() ? file : output, "-o", sceneInputs(*scene));
   auto roadmap = op::loadRoadmap(file);
   op::ObjectSpaceSettings ss;
   ss.resolution = roadmap.provenance().resolution;
@@ -269,7 +274,10 @@ struct BuildOptions {
 
 void build(BuildOptions& o) {
   applySettings(op::autoBuildSettingsTable(), o.build, o.sets);
-  if (!o.output.empty()) refuseOverwrite(o.output, o.force, "-o");
+  if (!o.output.empty()) {
+    refuseInput(o.output, "-o", sceneInputs(*scene::loadScene(o.scene)));
+    refuseOverwrite(o.output, o.force, "-o");
+  }
   std::printf("automatic roadmap for %s: at most %.0f s, seed %u\n", o.scene.c_str(), o.build.time_limit, o.build.seed);
   const auto built = runAutoBuild(o.scene, o.problems, o.build, false);
   const auto& report = built.report;
@@ -294,6 +302,7 @@ struct PruneOptions {
 
 void prune(const PruneOptions& o) {
   const auto scene = scene::loadScene(o.scene);
+  refuseInput(o.output.empty() ? o.roadmap : o.output, "-o", sceneInputs(*scene));
   auto roadmap = op::loadRoadmap(o.roadmap);
   try {
     op::requireRoadmapFor(roadmap, *scene);

@@ -257,3 +257,41 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   for (const auto& e : std::filesystem::directory_iterator(scratch()))
     EXPECT_EQ(e.path().filename().string().find("never_written"), std::string::npos) << e.path();
 }
+
+// No command writes over one of its own inputs, --force or not (--force replaces an older
+// output): each is pointed at a file it reads, in a copy of the ring-card class, and must exit
+// 2 and leave the file as it was.
+TEST(BadFiles, NoCommandOverwritesItsOwnInput) {
+  const test::TempDir dir("tangle_inputs");
+  for (const char* f :
+       {"scene.yaml", "takeout.yaml", "roadmap.json", "ring_grasps.yaml", "key_configurations.yaml", "manifest.yaml"})
+    std::filesystem::copy_file(kSource / "problems/ring_card" / f, dir / f);
+  for (const char* f : {"pr2_dual_arm.urdf", "pr2_dual_arm.srdf"})
+    std::filesystem::copy_file(kSource / "robots" / f, dir / f);
+  const std::string scene = (dir / "scene.yaml").string(), problem = (dir / "takeout.yaml").string(),
+                    roadmap = (dir / "roadmap.json").string(), grasps = (dir / "ring_grasps.yaml").string(),
+                    keys = (dir / "key_configurations.yaml").string(), urdf = (dir / "pr2_dual_arm.urdf").string(),
+                    srdf = (dir / "pr2_dual_arm.srdf").string();
+  std::filesystem::create_hard_link(dir / "scene.yaml", dir / "scene_link.yaml");
+  const std::string robot = " --urdf " + urdf + " --srdf " + srdf;
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"plan " + problem + robot + " -o " + urdf, urdf},
+      {"plan " + problem + robot + " -o " + srdf, srdf},
+      {"plan " + problem + " -o " + grasps, grasps},
+      {"plan " + problem + " -o " + (dir / "scene_link.yaml").string(), scene},
+      {"bench " + problem + " --runs 1 -q --json " + scene, scene},
+      {"bench " + problem + " --runs 1 -q --csv " + problem, problem},
+      {"bench scenes --scene " + scene + " --problem " + problem + " --runs 1 -q --json " + scene, scene},
+      {"roadmap attach " + scene + " " + roadmap + " --frame table --label over_table_right -o " + scene, scene},
+      {"roadmap prune " + scene + " " + roadmap + " -o " + scene, scene},
+      {"roadmap grow " + scene + " " + keys + " -o " + keys + " --force", keys},
+      {"roadmap build " + scene + " -o " + scene + " --force --time 1", scene},
+      {"grasps generate " + scene + " -o " + scene + " --force", scene},
+  };
+  for (const auto& [args, input] : cases) {
+    SCOPED_TRACE(args);
+    const std::string before = read(input);
+    EXPECT_EQ(run(args), 2);
+    EXPECT_EQ(read(input), before) << input << " changed";
+  }
+}
