@@ -145,6 +145,15 @@ void checkOutputs(const PlanOptions& o, const scene::Problem& problem, const sce
   std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", o.output}};
   if (!o.html.empty()) outputs.emplace_back("--html", o.html);
   checkOutputs(outputs, problem, {robot.urdf, robot.srdf, robot.joint_limits});
+  if (!o.trajectories.empty()) {  // a folder, made when planned; never a file
+    std::error_code ec;
+    const std::filesystem::path folder(o.trajectories);
+    if (std::filesystem::exists(folder, ec) && !std::filesystem::is_directory(folder, ec))
+      throw scene::SceneError(folder, 0, "--trajectories", "is a file, not a folder");
+    const auto parent = std::filesystem::absolute(folder).parent_path();
+    if (!std::filesystem::is_directory(parent, ec))
+      throw scene::SceneError(folder, 0, "--trajectories", "no such folder: " + parent.string());
+  }
 }
 
 // What planning a problem needs besides the robot: the grasps and the stored roadmap of its

@@ -217,6 +217,11 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --acceleration-scale 1.5"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --velocity-scale nan"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --timing fast"), 2);
+  // --trajectories naming a file, or a folder in a folder that does not exist: before planning.
+  const auto a_file = write("not_a_folder.json", "{}");
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --trajectories " + a_file.string()), 2);
+  EXPECT_EQ(read(a_file), "{}");
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --trajectories " + (scratch() / "no/such/folder").string()), 2);
   // --set: an unknown name, a number out of range, not whole, not finite, no value.
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --set no_such_setting=1"), 2);
   EXPECT_EQ(run("plan takeout -o " + out.string() + " --set follow.resolution=5"), 2);
