@@ -124,14 +124,13 @@ void checkOutputs(const std::vector<std::pair<std::string, std::filesystem::path
   if (problem.robot)
     inputs.insert(inputs.end(), {problem.robot->urdf, problem.robot->srdf, problem.robot->joint_limits});
   inputs.insert(inputs.end(), more_inputs.begin(), more_inputs.end());
-  const auto& same = sameFile;
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const auto& [flag, file] = outputs[i];
     for (const auto& in : inputs)
-      if (same(file, in))
+      if (sameFile(file, in))
         throw scene::SceneError(file, 0, flag, "would overwrite an input of the problem (" + in.string() + ")");
     for (std::size_t j = 0; j < i; ++j)
-      if (same(file, outputs[j].second))
+      if (sameFile(file, outputs[j].second))
         throw scene::SceneError(file, 0, flag, "is also the file of " + outputs[j].first);
     std::error_code ec;
     if (std::filesystem::is_directory(file, ec)) throw scene::SceneError(file, 0, flag, "is a folder, not a file");

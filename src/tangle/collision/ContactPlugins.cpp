@@ -11,20 +11,19 @@ const std::vector<ContactTestPlugin>& contactTestPlugins() {
   return plugins;
 }
 
+const ContactTestPlugin& contactTestPlugin(const std::string& name) {
+  std::string known;
+  for (const auto& p : contactTestPlugins()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  throw std::invalid_argument("no contact-test plug-in named '" + name + "' (known: " + known + ")");
+}
+
 std::shared_ptr<const ContactTests> contactTestsWith(const std::vector<std::string>& names) {
   if (names.empty()) return defaultContactTests();
   auto tests = std::make_shared<ContactTests>(*defaultContactTests());
-  for (const auto& name : names) {
-    const ContactTestPlugin* found = nullptr;
-    std::string known;
-    for (const auto& p : contactTestPlugins()) {
-      if (p.name == name) found = &p;
-      known += (known.empty() ? "" : ", ") + p.name;
-    }
-    if (found == nullptr)
-      throw std::invalid_argument("no contact-test plug-in named '" + name + "' (known: " + known + ")");
-    found->add(*tests);
-  }
+  for (const auto& name : names) contactTestPlugin(name).add(*tests);
   return tests;
 }
 

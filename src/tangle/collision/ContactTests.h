@@ -102,6 +102,10 @@ struct ContactTestPlugin {
 /// \brief The contact-test plug-ins tangle knows (src/tangle/plugins/), by name.
 const std::vector<ContactTestPlugin>& contactTestPlugins();
 
+/// \brief The plug-in called `name`; std::invalid_argument naming it and the known ones when
+///        there is none.
+const ContactTestPlugin& contactTestPlugin(const std::string& name);
+
 /// \brief The general table with the named plug-ins' tests added; the general table itself
 ///        when `names` is empty. std::invalid_argument naming an unknown plug-in and the
 ///        known ones.

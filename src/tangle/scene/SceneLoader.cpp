@@ -135,13 +135,14 @@ std::shared_ptr<const Scene> readScene(const std::filesystem::path& path) {
     for (const auto& name : contact->sequence()) {
       const auto& named = scene->contact_plugins;
       if (std::find(named.begin(), named.end(), name.string()) != named.end()) name.fail("listed twice");
-      scene->contact_plugins.push_back(name.string());
       try {
-        scene->contact_tests = collision::contactTestsWith(scene->contact_plugins);
+        (void)collision::contactTestPlugin(name.string());
       } catch (const std::invalid_argument& e) {
         name.fail(e.what());
       }
+      scene->contact_plugins.push_back(name.string());
     }
+    scene->contact_tests = collision::contactTestsWith(scene->contact_plugins);
   }
 
   if (auto frame = root.find("reference_frame")) {
