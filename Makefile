@@ -58,7 +58,8 @@ bench: build
 	@$(BUILD_DIR)/bench/tangle_bench --benchmark_min_time=0.5
 
 # libFuzzer (clang): the scene/problem parser, the roadmap and plan loaders, the robot (URDF/SRDF)
-# loader, and grasp, key-configuration and class-manifest files, each for
+# loader, grasp, key-configuration and class-manifest files, and mesh files (STL, OBJ, COLLADA
+# through the loader and one collision query), each for
 # FUZZ_SECONDS on its corpus (fuzz/corpus/, grown in $(FUZZ_DIR)/corpus/). A crash stops with
 # the input saved as $(FUZZ_DIR)/crash-*; fixed ones are kept in fuzz/regressions/ and
 # replayed by the test suite.
@@ -67,8 +68,8 @@ fuzz:
 	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" \
 	  -DTANGLE_SANITIZE=address,undefined,fuzzer-no-link -DTANGLE_WERROR=OFF -DTANGLE_BUILD_TESTS=OFF \
 	  -DTANGLE_BUILD_BENCH=OFF -DTANGLE_BUILD_FUZZ=ON > /dev/null
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scene fuzz_roadmap fuzz_plan fuzz_robot fuzz_grasps
-	@for t in scene roadmap plan robot grasps; do \
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scene fuzz_roadmap fuzz_plan fuzz_robot fuzz_grasps fuzz_mesh
+	@for t in scene roadmap plan robot grasps mesh; do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
 	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s ==" && \
 	  if (cd $(FUZZ_DIR) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=4096 \

@@ -566,6 +566,7 @@ void benchScenes(const SceneBenchOptions& o) {
   }
   std::map<std::pair<std::string, std::string>, std::pair<int, int>> before;  // (scene, problem) -> valid, runs
   if (!o.before.empty()) {
+    scene::requireInputFile(o.before);
     std::ifstream in(o.before);
     if (!in) throw scene::SceneError(o.before, 0, "", "--before: cannot read this file");
     try {
@@ -715,8 +716,11 @@ void addBenchCommands(CLI::App& app) {
   bench
       ->add_option("--object-runs", pb.object_runs,
                    "also run the object level (stored roadmap vs OMPL from scratch) this many times")
-      ->capture_default_str();
-  bench->add_option("--object-time", pb.object_time, "time limit of an object-level run [s]")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  bench->add_option("--object-time", pb.object_time, "time limit of an object-level run [s]")
+      ->capture_default_str()
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) benchPlan(pb);
   });
@@ -724,8 +728,12 @@ void addBenchCommands(CLI::App& app) {
   auto* object =
       bench->add_subcommand("object", "Stored roadmap vs OMPL's planners from scratch on the object problems");
   object->add_option("PROBLEM", o.problems, "problem files or names (default: every bundled one)");
-  object->add_option("--runs", o.runs, "runs per planner and problem")->capture_default_str();
-  object->add_option("--time", o.time_limit, "time limit per run [s]")->capture_default_str();
+  object->add_option("--runs", o.runs, "runs per planner and problem")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  object->add_option("--time", o.time_limit, "time limit per run [s]")
+      ->capture_default_str()
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   object->add_option("--planners", o.planners, "planners (roadmap = ours)")->capture_default_str();
   object->add_option("--log", o.log, "OMPL benchmark log file")->capture_default_str();
   object->add_option("--seed", o.seed, "OMPL's random seed")->capture_default_str();

@@ -93,6 +93,13 @@ void applySettings(const std::vector<util::SettingField<Settings>>& table, Setti
       throw scene::SceneError("--set", 0, "", e.what());
     }
   }
+  if constexpr (requires { checkSettings(settings); }) {  // the settings together (found by ADL)
+    try {
+      checkSettings(settings);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SceneError("--set", 0, "", e.what());
+    }
+  }
 }
 
 /// --set NAME=VALUE, repeatable: any tunable of `table` (`tangle settings TABLE` lists them),

@@ -1,4 +1,5 @@
 // `tangle grasps ...`: a scene object's grasp set, generated from its mesh for a robot's hand.
+#include <chrono>
 #include <cstdio>
 #include <map>
 
@@ -18,6 +19,11 @@ struct GenerateOptions {
 };
 
 void generate(const GenerateOptions& o) {
+  try {  // flags that each lie in range but cannot work together: before any work
+    manipulation::checkGraspGenerationSettings(o.settings);
+  } catch (const std::invalid_argument& e) {
+    throw scene::SceneError("--max-depth", 0, "", e.what());
+  }
   const auto scene = scene::loadScene(o.scene);
   const std::filesystem::path out = o.output.empty() ? scene->object.grasps_file : std::filesystem::path(o.output);
   if (out.empty())
@@ -38,9 +44,19 @@ void generate(const GenerateOptions& o) {
     throw scene::SceneError(model->srdfFile(), 0, "end_effector",
                             "robot " + model->name() + " has no arm with a gripper");
   manipulation::GraspGenerationReport report;
+  bool said_progress = false;
   auto object = scene->object;
   object.grasps_file = out;
-  const auto set = manipulation::generateGrasps(object, *model, arms.front(), o.settings, &report);
+  const auto started = std::chrono::steady_clock::now();
+  const auto set = manipulation::generateGrasps(
+      object, *model, arms.front(), o.settings, &report, [&](const manipulation::GraspGenerationReport& r) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        std::fprintf(stderr, "\r%.0f s: %zu of %zu grasp frames kept so far (--time-limit %.0f s)", t, r.kept,
+                     r.candidates, o.settings.time_limit);
+        std::fflush(stderr);
+        said_progress = true;
+      });
+  if (said_progress) std::fprintf(stderr, "\n");
   manipulation::saveGraspSet(
       set, out,
       {"Grasps of '" + object.name + "' for the hand of " + model->name() + " (" + arms.front().group +
@@ -107,7 +123,7 @@ void addGraspsCommand(CLI::App& app) {
   gen->add_option("--max-grasps", s.max_grasps, "most grasps kept")->capture_default_str()->check(CLI::Range(1, 10000));
   gen->add_option("--samples", s.surface_samples, "surface points tried")
       ->capture_default_str()
-      ->check(CLI::Range(1, 10000000));
+      ->check(CLI::Range(std::size_t{1}, manipulation::kMaxGraspSurfaceSamples));
   gen->add_option("--approaches", s.approaches, "approach directions about each pair's closing line")
       ->capture_default_str()
       ->check(CLI::Range(1, 360));
@@ -129,6 +145,9 @@ void addGraspsCommand(CLI::App& app) {
   gen->add_option("--pre-grasp", s.pre_grasp_distance, "straight approach [m]")
       ->capture_default_str()
       ->check(finiteIn(0, 1));
+  gen->add_option("--time-limit", s.time_limit, "stop trying grasps after this long, keeping those found [s]")
+      ->capture_default_str()
+      ->check(finiteIn(0, scene::kMaxTimeLimit, true));
   gen->add_option("--seed", s.seed, "random seed")->capture_default_str();
   gen->callback([] { generate(g); });
 

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/util/Text.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"tangle: two-level manipulation planning for (dis)entangling tasks"};
@@ -31,11 +32,11 @@ int main(int argc, char** argv) {
     // --help and --version are CLI11 "errors" that exit 0; every other one is bad input.
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
-  } catch (const tangle::scene::SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (const tangle::scene::SceneError& e) {  // one line, whatever the file held
+    std::fprintf(stderr, "error: %s\n", tangle::util::printableLine(e.what(), 1000).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", tangle::util::printableLine(e.what(), 1000).c_str());
     return 1;
   }
   return tangle::app::exitCode();

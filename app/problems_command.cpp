@@ -10,10 +10,20 @@
 
 namespace tangle::app {
 
-const std::vector<scene::ProblemClass>& problemClasses() {
-  static const std::vector<scene::ProblemClass> classes = scene::bundledProblemClasses();
-  return classes;
+namespace {
+// The bundled classes, read once; a manifest that cannot be read is left out (and said by
+// `tangle problems` and when a name is not found), so that it stops no other class's problem.
+struct Catalog {
+  std::vector<scene::SceneError> unreadable;
+  std::vector<scene::ProblemClass> classes = scene::bundledProblemClasses(&unreadable);
+};
+const Catalog& catalog() {
+  static const Catalog c;
+  return c;
 }
+}  // namespace
+
+const std::vector<scene::ProblemClass>& problemClasses() { return catalog().classes; }
 
 std::vector<std::filesystem::path> bundledProblemFiles() {
   std::vector<std::filesystem::path> files;
@@ -42,7 +52,14 @@ std::filesystem::path resolveProblem(const std::string& arg) {
   // A file first: a broken bundled manifest must not stop a user's own problem.
   std::error_code ec;
   if (std::filesystem::is_regular_file(arg, ec)) return arg;
-  return scene::resolveProblemFile(arg, problemClasses());
+  try {
+    return scene::resolveProblemFile(arg, problemClasses());
+  } catch (const scene::SceneError& e) {
+    if (catalog().unreadable.empty()) throw;
+    throw scene::SceneError(
+        arg, 0, "",
+        e.message() + " (left out, its manifest cannot be read: " + catalog().unreadable.front().what() + ")");
+  }
 }
 
 void RobotChoice::addOptions(CLI::App* command) {
@@ -171,6 +188,8 @@ void runProblems(bool json) {
       for (const auto& s : c.changed_scenes) jc["changed_scenes"].push_back(s.string());
       out["classes"].push_back(jc);
     }
+    out["unreadable"] = nlohmann::json::array();
+    for (const auto& e : catalog().unreadable) out["unreadable"].push_back(e.what());
     std::printf("%s\n", out.dump(1).c_str());
     return;
   }
@@ -184,6 +203,8 @@ void runProblems(bool json) {
   }
   std::printf("%zu problems in %zu classes under %s\n", n, classes.size(),
               (util::dataDirectory() / "problems").c_str());
+  for (const auto& e : catalog().unreadable)
+    std::fprintf(stderr, "warning: a class left out, its manifest cannot be read: %s\n", e.what());
 }
 
 }  // namespace

@@ -73,6 +73,8 @@ void exportMesh(const std::string& scene_file, const std::string& body, const st
 void checkPose(const std::string& scene_file, const std::string& frame, const std::vector<double>& v) {
   requirePoseNumbers(v, "POSE");
   const auto scene = scene::loadScene(scene_file);
+  if (!frame.empty() && frame != "world" && scene->findObstacle(frame) == nullptr)
+    throw scene::SceneError("--frame", 0, "", "scene " + scene->name + " has no obstacle '" + frame + "' (or world)");
   const geometry::Pose pose =
       scene->framePose(frame.empty() ? scene->reference_frame : frame) *
       geometry::poseFromXyzWxyz(std::array<double, 3>{v[0], v[1], v[2]}, std::array<double, 4>{v[3], v[4], v[5], v[6]});

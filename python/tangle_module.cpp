@@ -52,7 +52,8 @@ struct Task {
 std::filesystem::path problemFile(const std::string& name_or_file) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(name_or_file, ec)) return name_or_file;
-  return scene::resolveProblemFile(name_or_file, scene::bundledProblemClasses());
+  std::vector<scene::SceneError> unreadable;  // a broken class stops no other's problem
+  return scene::resolveProblemFile(name_or_file, scene::bundledProblemClasses(&unreadable));
 }
 
 Task loadTask(const std::string& problem, const std::string& scene, const std::string& robot, const std::string& urdf,
@@ -130,6 +131,11 @@ void applySettings(manipulation::ManipulationSettings& settings, const std::map<
     } catch (const std::invalid_argument& e) {
       throw scene::SceneError("settings", 0, "", e.what());
     }
+  }
+  try {  // the settings together
+    manipulation::checkSettings(settings);
+  } catch (const std::invalid_argument& e) {
+    throw scene::SceneError("settings", 0, "", e.what());
   }
 }
 

@@ -64,6 +64,7 @@ add_library(tangle_core
   tangle/trajectory/TimeParameterization.cpp
   tangle/util/AtomicFile.cpp
   tangle/util/SettingsTable.cpp
+  tangle/util/Text.cpp
   tangle/util/DataPaths.cpp
   tangle/validation/PlanRecord.cpp
   tangle/validation/PlanValidator.cpp
@@ -110,7 +111,7 @@ set_target_properties(tangle PROPERTIES EXPORT_NAME tangle)
 target_include_directories(tangle_core PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(TARGETS tangle_core tangle_viewer tangle_benchmark tangle tangle_options EXPORT tangleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE PATTERN "ShapeReader.h" EXCLUDE PATTERN "detail" EXCLUDE)
+install(DIRECTORY tangle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "YamlReader.h" EXCLUDE PATTERN "ShapeReader.h" EXCLUDE PATTERN "PlanQueue.h" EXCLUDE PATTERN "detail" EXCLUDE)
 install(EXPORT tangleTargets NAMESPACE tangle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tangleConfig.cmake.in
   ${PROJECT_BINARY_DIR}/tangleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangle)

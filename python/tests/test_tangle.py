@@ -147,6 +147,25 @@ def test_the_plan_is_the_same_on_any_number_of_threads(takeout):
     assert one.stats["ik_calls"] == three.stats["ik_calls"]
 
 
+def test_plans_from_two_threads_at_once_are_the_plans_of_one(takeout):
+    # OMPL seeds every planner from one generator per process: plans at once wait for each
+    # other (documented), so each is the plan its seed gives alone.
+    alone = tangle.plan(takeout, seed=3).plan
+    out = [None, None]
+
+    def run(i):
+        out[i] = tangle.plan(takeout, seed=3).plan
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for p in out:
+        assert np.array_equal(p.q, alone.q)
+        assert np.array_equal(p.times, alone.times)
+
+
 def test_level_one_alone(takeout):
     path = tangle.object_path(takeout, seed=1)
     assert path.shape[1] == 7 and path.shape[0] > 10
@@ -175,6 +194,10 @@ def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
         tangle.validate(task, tangle.plan(task, seed=1).plan, resolution=-1.0)
     with pytest.raises(tangle.InputError):
         tangle.load_plan(str(tmp_path / "no_such_plan.json"))
+    with pytest.raises(tangle.InputError, match="is a folder"):
+        tangle.load_plan(str(tmp_path))
+    with pytest.raises(tangle.InputError, match="max_depth"):
+        tangle.plan(task, settings={"grasp_generation.squeeze": 0.005})
 
 
 def test_settings_by_name_reach_the_planner_and_are_checked(takeout):

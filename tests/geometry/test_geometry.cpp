@@ -223,6 +223,31 @@ TEST(MeshIO, ErrorsNameTheFile) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(MeshIO, AFolderAHugeFileAndADegenerateMeshAreRefusedNamingTheFile) {
+  const tangle::test::TempDir dir;
+  auto message = [](const std::filesystem::path& file) {
+    try {
+      (void)loadMesh(file);
+    } catch (const MeshIOError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  std::filesystem::create_directory(dir / "folder.stl");
+  EXPECT_NE(message(dir / "folder.stl").find("folder.stl is a folder"), std::string::npos);
+  // Only the size is looked at before reading: a sparse file of 65 MiB is refused at once.
+  const auto huge = dir / "huge.stl";
+  std::ofstream(huge).close();
+  std::filesystem::resize_file(huge, kMaxMeshFileBytes + 1);
+  EXPECT_NE(message(huge).find("huge.stl is 65 MiB, more than the 64 MiB"), std::string::npos) << message(huge);
+  // One triangle whose corners are one point: nothing left once the vertices are welded.
+  const auto point = dir / "point.stl";
+  std::ofstream(point) << "solid p\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0 0 0\nvertex 0 0 0\n"
+                          "endloop\nendfacet\nendsolid p\n";
+  EXPECT_NE(message(point).find("point.stl holds no triangles of three distinct vertices"), std::string::npos)
+      << message(point);
+}
+
 // The primitives' surface meshes are closed, outward-wound and near their true volume.
 TEST(PrimitiveMeshes, AreClosedOutwardAndNearTheirVolume) {
   struct Case {

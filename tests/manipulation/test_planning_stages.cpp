@@ -130,6 +130,7 @@ TEST_F(Stages, GeneratedGraspsJoinTheSetOnlyWhenAskedFor) {
   auto r = run();
   ASSERT_FALSE(r->fitGrasps());
   EXPECT_TRUE(r->addGeneratedGrasps());
+  r.reset();  // a run holds OMPL's seed (omplSeedMutex) while it lives: one at a time
   settings.more_grasps = 0;
   auto off = run();
   ASSERT_FALSE(off->fitGrasps());

@@ -15,6 +15,8 @@
 #include "tangle/plan/Plan.h"
 #include "tangle/robot/RobotModel.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/scene/SceneLoader.h"
+#include "tangle/util/Text.h"
 #include "tangle/validation/PlanRecord.h"
 
 using namespace tangle;
@@ -258,6 +260,23 @@ TEST(BadFiles, TheCommandLineExitsWith2AndWritesNothing) {
   EXPECT_EQ(run(attach + " --frame table --label no_such_key"), 2);
   EXPECT_EQ(run(attach + " --frame shelf --label table_right"), 2);
   EXPECT_FALSE(std::filesystem::exists(attached));
+  // Numbers that are allowed one by one but never finish or mean nothing, before any work.
+  const std::string ring_scene = (kSource / "problems/ring_card/scene.yaml").string();
+  EXPECT_EQ(run("grasps generate " + ring_scene + " -o " + out.string() + " --max-depth 0"), 2);
+  EXPECT_EQ(run("grasps generate " + ring_scene + " -o " + out.string() + " --samples 10000000"), 2);
+  EXPECT_EQ(run("grasps generate " + ring_scene + " -o " + out.string() + " --time-limit 0"), 2);
+  EXPECT_EQ(run("plan takeout -o " + out.string() + " --set grasp_generation.squeeze=0.005"), 2);
+  for (const char* flags :
+       {"object --runs -1", "object --runs 0", "object --time nan", "object --time inf", "object --time -1",
+        "object --time 0", "object --time 1e9", "--object-time nan", "--object-runs -1"})
+    EXPECT_EQ(run(std::string("bench takeout ") + flags), 2) << flags;
+  // A folder where a file belongs, an unknown frame: exit 2 naming it.
+  EXPECT_EQ(run("validate takeout " + scratch().string()), 2);
+  EXPECT_EQ(run("roadmap info " + scratch().string()), 2);
+  EXPECT_EQ(run("bench scenes --before " + scratch().string()), 2);
+  EXPECT_EQ(run("plan " + scratch().string() + " -o " + out.string()), 2);
+  EXPECT_EQ(run("scene pose " + ring_scene + " --frame nosuch -- 0.5 0 1 1 0 0 0"), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
   // Nothing half-written next to the output either.
   for (const auto& e : std::filesystem::directory_iterator(scratch()))
     EXPECT_EQ(e.path().filename().string().find("never_written"), std::string::npos) << e.path();
@@ -299,4 +318,30 @@ TEST(BadFiles, NoCommandOverwritesItsOwnInput) {
     EXPECT_EQ(run(args), 2);
     EXPECT_EQ(read(input), before) << input << " changed";
   }
+}
+
+// Whatever a file holds, its error is one printable line of bounded length: no terminal
+// escape reaches the terminal, no input is echoed whole.
+TEST(BadFiles, AnErrorIsOnePrintableLineWhateverTheFileHeld) {
+  const std::string escape = "\x1b[31mred\x1b[0m\nsecond line\t";
+  const scene::SceneError e(std::filesystem::path("dir\x1b]0;title\x07/x.yaml"), 3, "name",
+                            "got '" + escape + std::string(4 << 20, 'x') + "'");
+  const std::string text = e.what();
+  EXPECT_LT(text.size(), 1200u);
+  for (const char c : text) EXPECT_GE(static_cast<unsigned char>(c), 0x20) << "a control character in: " << text;
+  EXPECT_NE(text.find("\\x1b[31mred\\x1b[0m\\nsecond line\\t"), std::string::npos) << text;
+  EXPECT_NE(text.find("more characters)"), std::string::npos) << text;
+  // A 4 MB one-line YAML file: the message quotes a few dozen characters of it.
+  const auto big = write("one_long_line.yaml", std::string(4 << 20, 'y'));
+  try {
+    (void)scene::loadProblem(big);
+    ADD_FAILURE() << "loaded";
+  } catch (const scene::SceneError& error) {
+    EXPECT_LT(std::string(error.what()).size(), 1200u);
+  }
+  // UTF-8 is kept, and a cut never splits a character.
+  EXPECT_EQ(util::printableLine("Zürich"), "Zürich");
+  const std::string cut = util::printableLine(std::string(9, 'a') + "ü" + std::string(50, 'b'), 10);
+  EXPECT_EQ(cut.substr(0, 9), std::string(9, 'a'));
+  EXPECT_EQ(cut.find('\xc3'), std::string::npos) << cut;
 }

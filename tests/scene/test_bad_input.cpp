@@ -157,7 +157,12 @@ std::vector<Case> cases() {
       {"huge_segment_count",
        "scene",
        replace(s, "gap_angle: 0.2618}", "gap_angle: 0.2618, major_segments: 100000000}"),
-       {"object.shape", "major_segments must lie in [8, 4096]"}},
+       {"object.shape", "major_segments must lie in [8, 1024]"}},
+      // Each in range, together a million triangles once the validator refines them.
+      {"huge_segment_product",
+       "scene",
+       replace(s, "gap_angle: 0.2618}", "gap_angle: 0.2618, major_segments: 1024, minor_segments: 128}"),
+       {"object.shape", "at most 32768"}},
       {"far_position",
        "scene",
        replace(s, "position: [0.5, 0, 0.9]", "position: [3e8, 0, 0.9]"),

@@ -109,6 +109,15 @@ TEST(Catalog, ABadManifestNamesItsFile) {
   const auto e = errorOf([&] { (void)scene::discoverProblemClasses(dir.path()); });
   EXPECT_NE(e.find("manifest.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("missing.yaml"), std::string::npos) << e;
+  // Asked to go on: the broken class is left out and said, the good one found.
+  writeClass(dir / "d", "d", "q");
+  std::vector<scene::SceneError> unreadable;
+  const auto classes = scene::discoverProblemClasses(dir.path(), &unreadable);
+  ASSERT_EQ(classes.size(), 1u);
+  EXPECT_EQ(classes[0].name, "d");
+  ASSERT_EQ(unreadable.size(), 1u);
+  EXPECT_NE(std::string(unreadable[0].what()).find("missing.yaml"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile("q", classes), dir / "d/a.yaml"));
 }
 
 TEST(Robots, BundledRobotsAreFoundAndNamedInScenesAndProblems) {
@@ -149,6 +158,12 @@ TEST(Robots, PackageUrisResolveAgainstTheSearchPath) {
   EXPECT_TRUE(util::resolvePackageUri("package://other/meshes/tetra.dae", search).empty());
   EXPECT_TRUE(util::resolvePackageUri("package://my_robot/", search).empty());
   EXPECT_TRUE(util::resolvePackageUri("file:///etc/hosts", search).empty());
+  // Confined to the package: no step out of it, even to a file that exists.
+  EXPECT_THROW(util::resolvePackageUri("package://my_robot/../my_robot/meshes/tetra.dae", search),
+               std::invalid_argument);
+  EXPECT_THROW(util::resolvePackageUri("package://my_robot/meshes/../../../../etc/hostname", search),
+               std::invalid_argument);
+  EXPECT_THROW(util::resolvePackageUri("package://my_robot//etc/hostname", search), std::invalid_argument);
   // Through the robot loader: a URDF whose link mesh is a package:// URI, found by TANGLE_PACKAGE_PATH.
   std::filesystem::create_directories(dir / "description");  // not beside the package: only the search path finds it
   write(
@@ -210,4 +225,22 @@ TEST(AtomicFile, APlantedSymlinkIsNeverFollowedAndNothingIsLeftOnError) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 3u);  // victim, the symlink, out.json
+}
+
+TEST(AtomicFile, AStaleTemporaryFileOfAKilledWriteIsRemovedByTheNextWrite) {
+  test::TempDir dir("tangle_atomic_stale");
+  const auto old_time = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
+  write(dir / "roadmap.json.Ab3xZ9.tmp", std::string(1000, 'x'));  // a write killed an hour ago
+  std::filesystem::last_write_time(dir / "roadmap.json.Ab3xZ9.tmp", old_time);
+  write(dir / "roadmap.json.Qq1111.tmp", "in progress");  // another write, just begun
+  write(dir / "other.json.Ab3xZ9.tmp", "another file's");
+  std::filesystem::last_write_time(dir / "other.json.Ab3xZ9.tmp", old_time);
+  write(dir / "roadmap.json.notes.tmp", "not a temporary name");
+  std::filesystem::last_write_time(dir / "roadmap.json.notes.tmp", old_time);
+  util::writeFileAtomically(dir / "roadmap.json", "new");
+  EXPECT_FALSE(std::filesystem::exists(dir / "roadmap.json.Ab3xZ9.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "roadmap.json.Qq1111.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "other.json.Ab3xZ9.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "roadmap.json.notes.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "roadmap.json"));
 }

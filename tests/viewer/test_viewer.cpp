@@ -12,6 +12,7 @@
 #include "../TempDir.h"
 #include "tangle/manipulation/GraspSet.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/viewer/PlanQueue.h"
 #include "tangle/viewer/ViewerData.h"
 #include "tangle/viewer/ViewerServer.h"
 
@@ -275,6 +276,26 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   auto unknown = client.Post("/api/plan", R"({"problem": "nope"})", "application/json");
   ASSERT_TRUE(unknown);
   EXPECT_EQ(unknown->status, 404);
+  // Every answer forbids framing: no other site's page can overlay the viewer and steer clicks.
+  for (const httplib::Response* answer : {&*index, &*sceneRes, &*unknown}) {
+    EXPECT_EQ(answer->get_header_value("X-Frame-Options"), "DENY");
+    EXPECT_EQ(answer->get_header_value("Content-Security-Policy"), "frame-ancestors 'none'");
+  }
+  // A plan's numbers are checked before any planning: a seed that would wrap, poses far off.
+  const std::string far = viewer::poseJson(geometry::makePose({1e300, 0, 1}, Eigen::Quaterniond::Identity())).dump();
+  for (const auto& [body, status, says] :
+       {std::tuple{std::string(R"({"problem": "takeout", "seed": -1})"), 422, "seed"},
+        std::tuple{std::string(R"({"problem": "takeout", "seed": 1099511627776})"), 422, "seed"},
+        std::tuple{std::string(R"({"problem": "takeout", "seed": 1.5})"), 400, "seed"},
+        std::tuple{R"({"start": )" + far + R"(, "goal": )" + hooked + "}", 422, "start pose is outside"},
+        std::tuple{R"({"start": )" + hooked + R"(, "goal": )" + hooked + R"(, "via": [)" + far + "]}", 422,
+                   "via[0] pose is outside"},
+        std::tuple{R"({"start": )" + hooked + R"(, "goal": )" + hooked + R"(, "via": 3})", 400, "via"}}) {
+    auto r = client.Post("/api/plan", body, "application/json");
+    ASSERT_TRUE(r) << body;
+    EXPECT_EQ(r->status, status) << body << " -> " << r->body;
+    EXPECT_NE(json::parse(r->body)["error"].get<std::string>().find(says), std::string::npos) << r->body;
+  }
   auto huge = client.Post("/api/check", std::string(2 << 20, 'x'), "application/json");
   if (huge) {  // else the connection was closed mid-upload, also a refusal
     EXPECT_EQ(huge->status, 413);
@@ -384,6 +405,25 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   std::filesystem::remove(settings.roadmap_file);
 }
 
+TEST(PlanQueue, OnePlansAndMaxWaitingWaitAnyMoreAreRefused) {
+  viewer::PlanQueue queue(2);
+  auto running = queue.admit();
+  auto first = queue.admit();
+  auto second = queue.admit();
+  EXPECT_TRUE(running && first && second);
+  EXPECT_FALSE(queue.admit().has_value());
+  EXPECT_EQ(queue.inQueue(), 3);
+  running.reset();  // the running plan ends: one more may wait
+  EXPECT_EQ(queue.inQueue(), 2);
+  auto third = queue.admit();
+  EXPECT_TRUE(third.has_value());
+  EXPECT_FALSE(queue.admit().has_value());
+  viewer::PlanQueue none_waiting(0);
+  auto only = none_waiting.admit();
+  EXPECT_TRUE(only.has_value());
+  EXPECT_FALSE(none_waiting.admit().has_value());
+}
+
 TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml");
@@ -442,6 +482,41 @@ TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
   EXPECT_EQ(scene_status, 200);
   EXPECT_EQ(check_status, 200);
   EXPECT_LT(planned_before, planned.load()) << "the scene was answered only after every accepted plan was done";
+  server.stop();
+  serving.join();
+}
+
+TEST(ViewerServer, APlanBetweenThePagesPosesPassesNoProblemsViaPoses) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto problem = scene::loadProblem(kSource / "problems/ring_card/center_hook.yaml");
+  ASSERT_FALSE(problem.via.empty());  // CenterHook passes a via pose: the first (template) problem
+  viewer::ServerContext ctx = contextFor(problem);
+  viewer::ServerSettings settings;
+  settings.port = 0;
+  settings.web_dir = fakeWebDir("window.x = 1;");
+  const test::TempDir scratch("tangle_server_via");
+  settings.roadmap_file = scratch / "roadmap.json";
+  viewer::ViewerServer server(std::move(ctx), settings);
+  std::string error;
+  ASSERT_TRUE(server.bind(error)) << error;
+  std::thread serving([&] { server.run(); });
+  httplib::Client client("127.0.0.1", server.port());
+  client.set_read_timeout(600, 0);
+  client.set_default_headers({{"X-Tangle-Token", server.token()}});
+  // Start and goal one pose: with no via the object needs no path at all.
+  const auto here = viewer::poseJson(problem.start).dump();
+  auto r = client.Post("/api/plan", R"({"start": )" + here + R"(, "goal": )" + here + "}", "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const auto answer = json::parse(r->body);
+  EXPECT_EQ(answer["reason"].get<std::string>().find("via"), std::string::npos) << answer["reason"];
+  EXPECT_EQ(answer["explain"].get<std::string>().find("leg 2"), std::string::npos) << answer["explain"];
+  if (answer.contains("plan")) {
+    const auto plan = plan::planFromJson(answer["plan"], "the answer");
+    for (const auto& s : plan.segments)
+      for (const auto& w : s.waypoints)
+        EXPECT_LT((w.object.translation() - problem.start.translation()).norm(), 1e-6) << "the object moved";
+  }
   server.stop();
   serving.join();
 }

@@ -44,13 +44,11 @@ std::optional<PaperRow> paperRow(const std::string& problem) {
   // The reference results are data of the problem classes (their manifests), read once.
   static const std::map<std::string, PaperRow> rows = [] {
     std::map<std::string, PaperRow> out;
-    try {
-      for (const auto& c : tangle::scene::bundledProblemClasses())
-        for (const auto& p : c.problems)
-          if (p.reference) out[p.name] = {p.reference->time_mean_s, p.reference->time_std_s, p.reference->grasp_count};
-    } catch (const tangle::scene::SceneError&) {
-      // A broken manifest is reported where problems are resolved; the report goes without references.
-    }
+    // A broken manifest is reported where problems are resolved; its class has no references here.
+    std::vector<tangle::scene::SceneError> unreadable;
+    for (const auto& c : tangle::scene::bundledProblemClasses(&unreadable))
+      for (const auto& p : c.problems)
+        if (p.reference) out[p.name] = {p.reference->time_mean_s, p.reference->time_std_s, p.reference->grasp_count};
     return out;
   }();
   const auto it = rows.find(problem);

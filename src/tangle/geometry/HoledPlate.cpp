@@ -20,7 +20,7 @@ void validate(const CardParams& p) {
   require(std::isfinite(p.width) && p.width > 0, "card width must be positive");
   require(std::isfinite(p.height) && p.height > 0, "card height must be positive");
   require(std::isfinite(p.thickness) && p.thickness > 0, "card thickness must be positive");
-  require(p.boundary_segments >= 2 && p.boundary_segments <= 4096, "card boundary_segments must lie in [2, 4096]");
+  require(p.boundary_segments >= 2 && p.boundary_segments <= 1024, "card boundary_segments must lie in [2, 1024]");
   std::vector<CardHole> holes = p.holes;
   std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) { return a.center.x() < b.center.x(); });
   for (std::size_t k = 0; k < holes.size(); ++k) {

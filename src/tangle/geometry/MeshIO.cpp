@@ -43,7 +43,12 @@ void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& par
 
 TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
   std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw MeshIOError("mesh " + file.string() + " is a folder, not a file");
   if (!std::filesystem::is_regular_file(file, ec)) throw MeshIOError("mesh file not found: " + file.string());
+  if (const auto bytes = std::filesystem::file_size(file, ec); !ec && bytes > kMaxMeshFileBytes)
+    throw MeshIOError("mesh " + file.string() + " is " + std::to_string((bytes + (1u << 20) - 1) >> 20) +
+                      " MiB, more than the " + std::to_string(kMaxMeshFileBytes >> 20) +
+                      " MiB a mesh file may have (simplify it)");
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
@@ -52,6 +57,10 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& 
   TriangleMesh mesh;
   appendNode(scene, scene->mRootNode, aiMatrix4x4(), scale, mesh);
   if (mesh.triangles.empty()) throw MeshIOError("mesh " + file.string() + " holds no triangles");
+  if (mesh.triangles.size() > kMaxMeshTriangles)
+    throw MeshIOError("mesh " + file.string() + " has " + std::to_string(mesh.triangles.size()) +
+                      " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
+                      " a mesh may have (simplify it)");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3d& v = mesh.vertices[i];
     if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMeshCoordinate) {
@@ -62,6 +71,8 @@ TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& 
     }
   }
   weldVertices(mesh, 1e-9);
+  if (mesh.triangles.empty())
+    throw MeshIOError("mesh " + file.string() + " holds no triangles of three distinct vertices");
   return mesh;
 }
 

@@ -2,6 +2,8 @@
 /// \file
 /// \brief Mesh files: loading (STL, OBJ, DAE and what else assimp reads) and export (STL, OBJ).
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -19,10 +21,15 @@ class MeshIOError : public std::runtime_error {
 /// \brief The largest coordinate a loaded mesh vertex may have [m], after scaling: beyond it a
 ///        number is a typo or a unit mistake (a scene spans metres, not kilometres).
 inline constexpr double kMaxMeshCoordinate = 1000.0;
+/// \brief The largest mesh file read [bytes] and the most triangles a mesh may have: a
+///        collision mesh of a million triangles already takes seconds to load and check.
+inline constexpr std::uintmax_t kMaxMeshFileBytes = 64u << 20;
+inline constexpr std::size_t kMaxMeshTriangles = 1'000'000;
 
 /// \brief Loads every mesh of a file into one triangle mesh, scaled per axis, vertices welded.
-///        MeshIOError naming the file when it cannot be read, holds no triangle, or a vertex is
-///        not finite or lies beyond kMaxMeshCoordinate (a NaN would reach the collision checks,
+///        MeshIOError naming the file when it cannot be read, is larger than kMaxMeshFileBytes,
+///        holds no triangle or more than kMaxMeshTriangles, or a vertex is not finite or lies
+///        beyond kMaxMeshCoordinate (a NaN would reach the collision checks,
 ///        which then answer wrongly).
 TriangleMesh loadMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 

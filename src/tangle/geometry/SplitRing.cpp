@@ -24,9 +24,12 @@ void validate(const RingParams& p) {
   require(p.minor_radius < p.major_radius, "ring minor_radius must be smaller than major_radius");
   require(std::isfinite(p.gap_angle) && p.gap_angle >= 0 && p.gap_angle < 2 * kPi - 1e-6,
           "ring gap_angle must lie in [0, 2 pi)");
-  // Upper bounds keep a typo (1e8) from allocating gigabytes: 4096 x 256 is a million triangles.
-  require(p.major_segments >= 8 && p.major_segments <= 4096, "ring major_segments must lie in [8, 4096]");
-  require(p.minor_segments >= 3 && p.minor_segments <= 256, "ring minor_segments must lie in [3, 256]");
+  // Upper bounds keep a typo (1e8) from allocating gigabytes: the validator replays the ring
+  // refined 4 x 4, so 32,768 quads are a million triangles there.
+  require(p.major_segments >= 8 && p.major_segments <= 1024, "ring major_segments must lie in [8, 1024]");
+  require(p.minor_segments >= 3 && p.minor_segments <= 128, "ring minor_segments must lie in [3, 128]");
+  require(p.major_segments * p.minor_segments <= 32768,
+          "ring major_segments x minor_segments must be at most 32768 (e.g. 512 x 64)");
 }
 
 TriangleMesh makeRing(const RingParams& p, bool enclosing) {

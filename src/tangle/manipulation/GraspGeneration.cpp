@@ -1,6 +1,7 @@
 #include "tangle/manipulation/GraspGeneration.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -183,7 +184,34 @@ std::string GraspGenerationReport::summary() const {
       "deeper "
       "in it than the limit, %zu like a kept one, %zu kept",
       pairs, antipodal, too_wide, too_thin, candidates, hand_in_object, one_sided, too_deep, similar, kept);
-  return text;
+  return std::string(text) + (stopped_at_time_limit ? " (stopped at the time limit)" : "");
+}
+
+void checkGraspGenerationSettings(const GraspGenerationSettings& s) {
+  auto bad = [](const std::string& field, const std::string& why) {
+    throw std::invalid_argument("grasp generation: " + field + " " + why);
+  };
+  if (s.surface_samples < 1 || s.surface_samples > kMaxGraspSurfaceSamples)
+    bad("surface_samples", "must lie in [1, " + std::to_string(kMaxGraspSurfaceSamples) + "]");
+  if (s.max_grasps < 1 || s.max_grasps > 10000) bad("max_grasps", "must lie in [1, 10000]");
+  if (s.approaches < 1 || s.approaches > 360) bad("approaches", "must lie in [1, 360]");
+  if (s.grasps_per_point < 1 || s.grasps_per_point > 360) bad("grasps_per_point", "must lie in [1, 360]");
+  const std::pair<const char*, double> lengths[] = {{"friction_coefficient", s.friction_coefficient},
+                                                    {"squeeze", s.squeeze},
+                                                    {"clearance", s.clearance},
+                                                    {"max_depth", s.max_depth},
+                                                    {"min_width", s.min_width},
+                                                    {"pre_grasp_distance", s.pre_grasp_distance},
+                                                    {"min_position_gap", s.min_position_gap},
+                                                    {"min_angle_gap", s.min_angle_gap}};
+  for (const auto& [name, value] : lengths)
+    if (!std::isfinite(value) || value < 0 || value > 10) bad(name, "must be a finite number in [0, 10]");
+  if (s.friction_coefficient <= 0) bad("friction_coefficient", "must be positive");
+  if (s.max_depth < s.squeeze)
+    bad("max_depth", "(" + std::to_string(s.max_depth) + " m) is below the squeeze (" + std::to_string(s.squeeze) +
+                         " m) every grasp presses: no grasp could be kept");
+  if (!std::isfinite(s.time_limit) || s.time_limit <= 0 || s.time_limit > 86400)
+    bad("time_limit", "must lie in (0, 86400] s");
 }
 
 namespace {
@@ -283,33 +311,44 @@ std::vector<Pair> antipodalPairs(const geometry::TriangleMesh& mesh, const geome
 
 // Pairs in farthest-point order (each the farthest from those before it), so the kept grasps
 // spread over the object and over its closing directions (across a key's thickness and across
-// its width) instead of crowding where most of the surface is.
-std::vector<std::size_t> farthestFirst(const std::vector<Pair>& pairs, double spread) {
-  auto apart = [&](const Pair& a, const Pair& b) {
-    return (a.centre - b.centre).norm() + spread * (1.0 - std::abs(a.closing.dot(b.closing)));
-  };
-  std::vector<std::size_t> order;
-  std::vector<double> nearest(pairs.size(), std::numeric_limits<double>::infinity());
-  std::vector<bool> taken(pairs.size(), false);
-  std::size_t next = 0;
-  for (std::size_t n = 0; n < pairs.size(); ++n) {
-    order.push_back(next);
-    taken[next] = true;
-    std::size_t best = next;
+// its width) instead of crowding where most of the surface is. Lazy: each next() costs one pass
+// over the pairs, and only as many are taken as the grasps need.
+class FarthestFirst {
+ public:
+  FarthestFirst(const std::vector<Pair>& pairs, double spread)
+      : pairs_(pairs),
+        spread_(spread),
+        nearest_(pairs.size(), std::numeric_limits<double>::infinity()),
+        taken_(pairs.size(), false) {}
+
+  // The next pair's index, or nothing when every pair was given.
+  std::optional<std::size_t> next() {
+    if (given_ == pairs_.size()) return std::nullopt;
+    const std::size_t chosen = next_;
+    taken_[chosen] = true;
+    ++given_;
     double best_d = -1;
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      if (taken[i]) continue;
-      nearest[i] = std::min(nearest[i], apart(pairs[i], pairs[next]));
-      if (nearest[i] > best_d) {
-        best_d = nearest[i];
-        best = i;
+    for (std::size_t i = 0; i < pairs_.size(); ++i) {
+      if (taken_[i]) continue;
+      nearest_[i] = std::min(nearest_[i], apart(pairs_[i], pairs_[chosen]));
+      if (nearest_[i] > best_d) {
+        best_d = nearest_[i];
+        next_ = i;
       }
     }
-    if (best_d < 0) break;
-    next = best;
+    return chosen;
   }
-  return order;
-}
+
+ private:
+  [[nodiscard]] double apart(const Pair& a, const Pair& b) const {
+    return (a.centre - b.centre).norm() + spread_ * (1.0 - std::abs(a.closing.dot(b.closing)));
+  }
+  const std::vector<Pair>& pairs_;
+  double spread_;
+  std::vector<double> nearest_;
+  std::vector<bool> taken_;
+  std::size_t next_ = 0, given_ = 0;
+};
 
 // The open hand against the object, at a grasp and along its straight approach.
 class OpenHand {
@@ -394,13 +433,14 @@ std::optional<std::pair<geometry::Pose, double>> graspOf(const Pair& pair, doubl
 
 [[noreturn]] void noGrasp(const scene::ManipulatedObject& object, const GraspGenerationReport& report, bool any_pair,
                           double max_opening) {
-  std::string why = report.antipodal == 0 ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
-                    : !any_pair           ? "every antipodal pair is too wide for the hand (" +
-                                      std::to_string(1e3 * max_opening) + " mm open, less 2 x clearance) or too thin"
-                    : report.too_deep > 0
-                        ? "the open hand touches the object at every grasp or on its approach, or the closed one "
-                          "presses deeper into it than max_depth"
-                        : "the open hand touches the object at every grasp or on its approach";
+  std::string why =
+      report.stopped_at_time_limit ? "none found before the time limit (time_limit)"
+      : report.antipodal == 0      ? "no antipodal pairs on its surface (is the mesh closed and outward-wound?)"
+      : !any_pair ? "every antipodal pair is too wide for the hand (" + std::to_string(1e3 * max_opening) +
+                        " mm open, less 2 x clearance) or too thin"
+      : report.too_deep > 0 ? "the open hand touches the object at every grasp or on its approach, or the closed one "
+                              "presses deeper into it than max_depth"
+                            : "the open hand touches the object at every grasp or on its approach";
   throw scene::SceneError(object.grasps_file.empty() ? std::filesystem::path(object.name) : object.grasps_file, 0,
                           "grasps", "no grasp for '" + object.name + "': " + why + "; " + report.summary());
 }
@@ -409,7 +449,14 @@ std::optional<std::pair<geometry::Pose, double>> graspOf(const Pair& pair, doubl
 
 GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
                         const robot::GripperArm& arm, const GraspGenerationSettings& settings,
-                        GraspGenerationReport* report_out) {
+                        GraspGenerationReport* report_out,
+                        const std::function<void(const GraspGenerationReport&)>& progress) {
+  checkGraspGenerationSettings(settings);
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  const auto deadline =
+      started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings.time_limit));
+  auto next_progress = started + std::chrono::seconds(1);
   GraspGenerationReport report;
   const HandModel hand(model, arm);
   const auto mesh = collision::surfaceMesh(object.shape.shape);
@@ -429,9 +476,19 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   // side of an opening in it).
   const HandDepth depth(hand, object, settings.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const std::size_t index : farthestFirst(pairs, collision::boundingRadius(object.shape.shape))) {
-    if (set.grasps.size() >= settings.max_grasps) break;
-    const Pair& pair = pairs[index];
+  FarthestFirst order(pairs, collision::boundingRadius(object.shape.shape));
+  while (set.grasps.size() < settings.max_grasps) {
+    const auto index = order.next();
+    if (!index) break;
+    if (const auto now = Clock::now(); now >= deadline) {
+      report.stopped_at_time_limit = true;
+      break;
+    } else if (progress && now >= next_progress) {
+      report.kept = set.grasps.size();
+      progress(report);
+      next_progress = now + std::chrono::seconds(1);
+    }
+    const Pair& pair = pairs[*index];
     const double offset = 2 * std::numbers::pi * u(rng);
     std::size_t kept_here = 0;
     for (std::size_t k = 0;

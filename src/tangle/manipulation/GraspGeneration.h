@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -104,8 +105,19 @@ struct GraspGenerationSettings {
   double pre_grasp_distance = 0.08;  ///< [m] the straight approach, checked against the object
   double min_position_gap = 0.008;   ///< [m] kept grasps differ by this much in position ...
   double min_angle_gap = 0.5;        ///< [rad] ... or in orientation
+  /// [s] trying grasps stops here: the grasps found by then are kept (none found: the error
+  /// says the limit was reached). Sampling the pairs is bounded by surface_samples.
+  double time_limit = 120.0;
   std::uint32_t seed = 1;
 };
+
+/// \brief The largest surface_samples accepted (each sample casts a ray through the mesh).
+inline constexpr std::size_t kMaxGraspSurfaceSamples = 1'000'000;
+
+/// \brief std::invalid_argument naming the field when a setting cannot work: counts of zero or
+///        beyond their bounds, numbers not finite or negative, a max_depth below the squeeze
+///        (the fingers press the squeeze at every grasp, so none would be kept).
+void checkGraspGenerationSettings(const GraspGenerationSettings& settings);
 
 /// \brief What the generator tried, for a person to read (and an empty set's error).
 struct GraspGenerationReport {
@@ -119,6 +131,7 @@ struct GraspGenerationReport {
   std::size_t too_deep = 0;        ///< the closed hand pressed deeper into the object than max_depth
   std::size_t similar = 0;         ///< too close to a kept grasp
   std::size_t kept = 0;
+  bool stopped_at_time_limit = false;  ///< the time limit ended the trying (see kept)
   [[nodiscard]] std::string summary() const;
 };
 
@@ -127,9 +140,12 @@ struct GraspGenerationReport {
 ///        closing fingers first press the squeeze into the object (its width less twice the
 ///        squeeze across a straight wire; wider where it bends between the pads). An empty result is a
 ///        scene::SceneError naming the object and saying why (the report's counts: gripper too small, no antipodal
-///        pairs, ...).
+///        pairs, ...). Settings that cannot work are std::invalid_argument
+///        (checkGraspGenerationSettings). `progress`, when given, is called with the counts so
+///        far about once a second while grasps are tried.
 GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::RobotModel& model,
                         const robot::GripperArm& arm, const GraspGenerationSettings& settings,
-                        GraspGenerationReport* report = nullptr);
+                        GraspGenerationReport* report = nullptr,
+                        const std::function<void(const GraspGenerationReport&)>& progress = {});
 
 }  // namespace tangle::manipulation

@@ -59,6 +59,7 @@ ManipulationResult planManipulation(const scene::Problem& asked, std::shared_ptr
   robot::requireGrippingArms(*model, asked.rest_state);
   requireGraspsFit(grasps, asked.scene->object);
   settings.timing.check();
+  checkSettings(settings);
   detail::PlanningRun run(asked, std::move(model), grasps, std::move(roadmap), settings, progress);
 
   // The robot's start is checked once, before any path (after where it stands is searched, if it is).

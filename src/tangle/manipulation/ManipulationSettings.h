@@ -112,4 +112,8 @@ struct ManipulationSettings {
 ///        The seed, threads, time limit, strategy and the like have flags of their own.
 const std::vector<util::SettingField<ManipulationSettings>>& manipulationSettingsTable();
 
+/// \brief std::invalid_argument naming the field when settings that each lie in their range
+///        cannot work together (a grasp generation whose max_depth is below its squeeze).
+void checkSettings(const ManipulationSettings& settings);
+
 }  // namespace tangle::manipulation

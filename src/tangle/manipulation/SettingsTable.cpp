@@ -1,4 +1,5 @@
 // Level 2's tunables by name (ManipulationSettings.h says what each does at length).
+#include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/ManipulationSettings.h"
 
 namespace tangle::manipulation {
@@ -115,6 +116,8 @@ std::vector<Field> levelOneAndArmFields() {
       settingField<S>(TANGLE_SETTING(grasp_generation.pre_grasp_distance), 0.001, 0.5, "m", "the straight approach"),
       settingField<S>(TANGLE_SETTING(grasp_generation.min_position_gap), 0, 1, "m", "kept grasps differ this much ..."),
       settingField<S>(TANGLE_SETTING(grasp_generation.min_angle_gap), 0, 3.2, "rad", "... or this much"),
+      settingField<S>(TANGLE_SETTING(grasp_generation.time_limit), 0.01, 86400, "s",
+                      "trying grasps stops here (within the plan's own limit)"),
   };
 }
 
@@ -183,5 +186,7 @@ const std::vector<Field>& manipulationSettingsTable() {
 }
 
 #undef TANGLE_SETTING
+
+void checkSettings(const ManipulationSettings& settings) { checkGraspGenerationSettings(settings.grasp_generation); }
 
 }  // namespace tangle::manipulation

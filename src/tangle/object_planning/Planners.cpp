@@ -28,6 +28,11 @@ void seedOmpl(std::uint32_t seed) {
   ompl::msg::setLogLevel(level);
 }
 
+std::mutex& omplSeedMutex() {
+  static std::mutex m;  // guards OMPL's own process-wide seed generator
+  return m;
+}
+
 std::vector<std::string> plannerNames() {
   return {"rrtconnect", "rrt", "kpiece1", "bitrrt", "prm", "lazyprm", "bitstar"};
 }

@@ -5,6 +5,7 @@
 #include <ompl/base/Planner.h>
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ std::vector<std::string> plannerNames();
 ///        sequence of plans. Callable again (per run, per request); OMPL's complaint that
 ///        reseeding after use is not its first stream is silenced, as that is the intent.
 void seedOmpl(std::uint32_t seed);
+
+/// \brief Held by a call that seeds OMPL and plans (planManipulation) for as long as it runs:
+///        OMPL's seed generator is one per process, so two plans at once in one process would
+///        draw each other's seeds. Concurrent calls wait for each other; each stays reproducible.
+std::mutex& omplSeedMutex();
 
 /// \brief An OMPL geometric planner: rrtconnect, rrt, kpiece1, bitrrt, prm, lazyprm, bitstar.
 ///        std::invalid_argument listing the names for anything else.

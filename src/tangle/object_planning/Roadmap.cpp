@@ -204,6 +204,7 @@ Roadmap loadRoadmap(const std::filesystem::path& file) {
 
 namespace {
 Roadmap readRoadmap(const std::filesystem::path& file) {
+  scene::requireInputFile(file);
   std::ifstream in(file);
   if (!in) throw scene::SceneError(file, 0, "", "file not found");
   nlohmann::json j;

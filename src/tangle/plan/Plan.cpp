@@ -273,6 +273,7 @@ void savePlan(const Plan& plan, const std::filesystem::path& file) {
 }
 
 Plan loadPlan(const std::filesystem::path& file) {
+  scene::requireInputFile(file);
   std::ifstream in(file);
   if (!in) throw scene::SceneError(file, 0, "", "cannot read the plan file");
   nlohmann::json j;

@@ -74,7 +74,11 @@ std::optional<collision::Shape> toShape(const urdf::GeometrySharedPtr& g, const 
       if (name.rfind("package://", 0) == 0) {
         auto search = util::packageSearchPath();
         search.insert(search.begin(), urdf_file.parent_path());
-        path = util::resolvePackageUri(name, search);
+        try {
+          path = util::resolvePackageUri(name, search);
+        } catch (const std::invalid_argument& e) {
+          bad(urdf_file, where, e.what());
+        }
         if (path.empty()) {
           std::string where_looked;
           for (const auto& d : search) where_looked += (where_looked.empty() ? "" : ":") + d.string();
@@ -99,11 +103,9 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::filesystem::path& 
                                                    const std::filesystem::path& srdf_file,
                                                    const std::filesystem::path& joint_limits_file) {
   auto model = std::make_shared<RobotModel>();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(urdf_file, ec)) bad(urdf_file, "", "file not found");
-  if (!std::filesystem::is_regular_file(srdf_file, ec)) bad(srdf_file, "", "file not found");
-  if (!joint_limits_file.empty() && !std::filesystem::is_regular_file(joint_limits_file, ec))
-    bad(joint_limits_file, "", "file not found");
+  scene::requireInputFile(urdf_file);
+  scene::requireInputFile(srdf_file);
+  if (!joint_limits_file.empty()) scene::requireInputFile(joint_limits_file);
   // urdfdom logs what it cannot read through console_bridge and may go on without it (a
   // collision element with a bad number is dropped): every error it logs is ours to refuse.
   struct Errors final : console_bridge::OutputHandler {

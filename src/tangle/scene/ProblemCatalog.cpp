@@ -67,7 +67,8 @@ ProblemClass loadProblemClass(const std::filesystem::path& folder) {
   return c;
 }
 
-std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& problems_root) {
+std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& problems_root,
+                                                 std::vector<SceneError>* unreadable) {
   std::vector<ProblemClass> out;
   std::error_code ec;
   if (!std::filesystem::is_directory(problems_root, ec)) return out;
@@ -77,15 +78,23 @@ std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& pr
   std::sort(folders.begin(), folders.end());
   std::map<std::string, std::filesystem::path> seen;
   for (const auto& f : folders) {
-    auto c = loadProblemClass(f);
-    if (auto [it, fresh] = seen.emplace(c.name, f); !fresh)
-      throw SceneError(f / kManifest, 0, "name", "class name '" + c.name + "' is also used by " + it->second.string());
-    out.push_back(std::move(c));
+    try {
+      auto c = loadProblemClass(f);
+      if (auto [it, fresh] = seen.emplace(c.name, f); !fresh)
+        throw SceneError(f / kManifest, 0, "name",
+                         "class name '" + c.name + "' is also used by " + it->second.string());
+      out.push_back(std::move(c));
+    } catch (const SceneError& e) {
+      if (unreadable == nullptr) throw;
+      unreadable->push_back(e);
+    }
   }
   return out;
 }
 
-std::vector<ProblemClass> bundledProblemClasses() { return discoverProblemClasses(util::dataDirectory() / "problems"); }
+std::vector<ProblemClass> bundledProblemClasses(std::vector<SceneError>* unreadable) {
+  return discoverProblemClasses(util::dataDirectory() / "problems", unreadable);
+}
 
 std::filesystem::path resolveProblemFile(const std::string& arg, const std::vector<ProblemClass>& classes) {
   std::error_code ec;

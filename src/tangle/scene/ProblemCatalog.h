@@ -44,10 +44,14 @@ struct ProblemClass {
 ProblemClass loadProblemClass(const std::filesystem::path& folder);
 
 /// \brief Every class under `problems_root` (folders holding a manifest.yaml), sorted by name.
-std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& problems_root);
+///        A manifest that cannot be read (or repeats another's class name) throws its
+///        SceneError; with `unreadable` given, it is left out and its error added there
+///        instead, so that one broken class does not stop the others.
+std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& problems_root,
+                                                 std::vector<SceneError>* unreadable = nullptr);
 
-/// \brief The classes under the data folder's `problems/`.
-std::vector<ProblemClass> bundledProblemClasses();
+/// \brief The classes under the data folder's `problems/` (`unreadable` as above).
+std::vector<ProblemClass> bundledProblemClasses(std::vector<SceneError>* unreadable = nullptr);
 
 /// \brief A problem file's path, a bundled problem's name (`takeout`), or a class-qualified
 ///        name (`ring_card/takeout`). Throws SceneError naming `arg` when it is none of them

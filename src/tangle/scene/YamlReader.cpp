@@ -11,7 +11,7 @@ std::string describe(const YAML::Node& node) {
     case YAML::NodeType::Null:
       return "nothing";
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + (node.Scalar().size() > 60 ? node.Scalar().substr(0, 57) + "..." : node.Scalar()) + "'";
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Map:
@@ -27,8 +27,7 @@ YamlField::YamlField(YAML::Node node, std::string path, std::filesystem::path fi
     : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)), parent_line_(parent_line) {}
 
 YamlField YamlField::loadFile(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(file, 0, "", "file not found");
+  requireInputFile(file);
   try {
     YAML::Node root = YAML::LoadFile(file.string());
     if (!root.IsMap()) throw SceneError(file, 1, "", "expected a map of settings at the top, got " + describe(root));

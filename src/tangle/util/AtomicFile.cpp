@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +30,31 @@ struct TempFile {
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what, int error) {
   throw std::runtime_error("cannot write " + file.string() + ": " + what +
                            (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
+}
+
+// mkostemps' name: the target's, six letters or digits, ".tmp".
+bool isTempNameOf(const std::string& name, const std::string& target) {
+  if (name.size() != target.size() + 11 || name.compare(0, target.size(), target) != 0) return false;
+  if (name[target.size()] != '.' || name.compare(name.size() - 4, 4, ".tmp") != 0) return false;
+  for (std::size_t i = target.size() + 1; i < target.size() + 7; ++i)
+    if (!std::isalnum(static_cast<unsigned char>(name[i]))) return false;
+  return true;
+}
+
+// The temporary files of earlier writes of `file` that were killed before their rename (kill -9
+// or a power cut leave them): removed once they are older than any write in progress can be.
+void removeStaleTempFiles(const std::filesystem::path& file) {
+  constexpr auto kStale = std::chrono::minutes(2);
+  std::error_code ec;
+  const auto folder = std::filesystem::absolute(file, ec).parent_path();
+  const std::string target = file.filename().string();
+  const auto now = std::filesystem::file_time_type::clock::now();
+  for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!isTempNameOf(name, target) || !it->is_regular_file(ec) || it->is_symlink(ec)) continue;
+    const auto when = it->last_write_time(ec);
+    if (!ec && now - when > kStale) ::unlink(it->path().c_str());
+  }
 }
 
 }  // namespace
@@ -62,6 +89,7 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view tex
   if (::close(fd) != 0) fail(file, "close failed", errno);
   if (std::rename(tmp.path.c_str(), file.c_str()) != 0) fail(file, "rename failed", errno);
   tmp.renamed = true;
+  removeStaleTempFiles(file);
   // The rename itself is durable once the folder is synced.
   const auto parent = std::filesystem::absolute(file).parent_path();
   const int dir = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

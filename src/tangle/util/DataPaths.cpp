@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -65,6 +66,11 @@ std::filesystem::path resolvePackageUri(const std::string& uri, const std::vecto
   if (slash == std::string::npos || slash == 0) return {};
   const std::string package = rest.substr(0, slash), inside = rest.substr(slash + 1);
   if (package == "." || package == ".." || inside.empty()) return {};
+  // Confined to its package: no absolute path, no step up out of it.
+  const std::filesystem::path relative(inside);
+  bool leaves = relative.is_absolute() || relative.has_root_path();
+  for (const auto& part : relative) leaves = leaves || part == "..";
+  if (leaves) throw std::invalid_argument(uri + ": a package:// path may not leave its package ('..' or '/')");
   std::error_code ec;
   for (const auto& dir : search) {
     for (const auto& root : {dir / package, dir}) {

@@ -19,7 +19,8 @@ std::filesystem::path dataDirectory();
 std::vector<std::filesystem::path> packageSearchPath();
 
 /// \brief Resolves a `package://NAME/rest` URI against `search` (each folder may hold NAME,
-///        or be NAME itself). Empty when no folder holds it.
+///        or be NAME itself). Empty when no folder holds it; std::invalid_argument when the
+///        rest leaves the package (a `..` step or an absolute path).
 std::filesystem::path resolvePackageUri(const std::string& uri, const std::vector<std::filesystem::path>& search);
 
 }  // namespace tangle::util

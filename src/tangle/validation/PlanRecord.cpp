@@ -148,6 +148,7 @@ PlanRecord readPlanRecord(const nlohmann::json& plan, const std::string& source)
 }
 
 PlanRecord loadPlanRecord(const std::filesystem::path& file) {
+  scene::requireInputFile(file);
   std::ifstream in(file);
   if (!in) throw scene::SceneError(file, 0, "", "cannot read the plan file");
   nlohmann::json j;

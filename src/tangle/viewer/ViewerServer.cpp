@@ -1,5 +1,8 @@
 #include "tangle/viewer/ViewerServer.h"
 
+#include <malloc.h>
+#include <sys/socket.h>
+
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -15,6 +18,7 @@
 #include "tangle/object_planning/ObjectSpace.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/scene/SceneError.h"
+#include "tangle/viewer/PlanQueue.h"
 #include "tangle/viewer/ViewerData.h"
 
 // Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers included after it.
@@ -82,10 +86,53 @@ std::string newToken() {
   return token;
 }
 
+// Compares the whole of both (no early exit on the first differing byte), so the time taken
+// says nothing about how much of a guessed token was right.
+bool sameSecret(const std::string& given, const std::string& secret) {
+  unsigned char diff = given.size() == secret.size() ? 0 : 1;
+  for (std::size_t i = 0; i < secret.size(); ++i)
+    diff |= static_cast<unsigned char>(secret[i] ^ (i < given.size() ? given[i] : 0));
+  return diff == 0;
+}
+
+// A JSON integer in [lo, hi]: the field's value, or a 400/422 naming it (never wrapped).
+std::int64_t integerField(const json& body, const std::string& field, std::int64_t fallback, std::int64_t lo,
+                          std::int64_t hi) {
+  if (!body.contains(field)) return fallback;
+  const auto& v = body[field];
+  if (!v.is_number_integer()) throw BadRequest(400, "field '" + field + "': expected an integer");
+  if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
+                             : v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi)
+    throw BadRequest(
+        422, "field '" + field + "': expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v.get<std::int64_t>();
+}
+
 std::string lowercase(std::string text) {
   for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
 }
+
+// Answers at least this large leave freed memory in the worker's malloc arena, which the
+// allocator keeps; the connection that sent one trims the heap when it ends.
+constexpr std::size_t kLargeAnswerBytes = 1u << 20;
+
+// httplib's thread pool, with the heap trimmed after a connection that sent a large answer.
+class TrimmingPool : public httplib::TaskQueue {
+ public:
+  TrimmingPool(std::size_t threads, std::atomic<bool>& large) : pool_(threads), large_(large) {}
+  void enqueue(std::function<void()> fn) override {
+    pool_.enqueue([this, fn = std::move(fn)] {
+      fn();
+      if (large_.exchange(false)) ::malloc_trim(0);
+    });
+  }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  httplib::ThreadPool pool_;
+  std::atomic<bool>& large_;
+};
 
 }  // namespace
 
@@ -95,8 +142,10 @@ struct ViewerServer::Impl {
   httplib::Server http;
   std::mutex mutex;       // the roadmap and the object spaces (their scratch)
   std::mutex plan_mutex;  // one plan at a time
-  std::atomic<int> plans_waiting{0};
+  PlanQueue plans;        // admission: one plans, settings.max_queued_plans wait
   std::atomic<bool> stopping{false};
+  std::atomic<bool> large_answers{false};  // an answer of kLargeAnswerBytes or more since the last trim
+  socket_t listening_socket = INVALID_SOCKET;
   std::atomic<bool> cancel_plan{false};  // the running plan's cancel flag (Cancel on the page, or stop())
   // What the running plan last reported, for GET /api/plan/progress (under progress_mutex).
   struct Progress {
@@ -137,6 +186,7 @@ struct ViewerServer::Impl {
   Impl(ServerContext c, ServerSettings s)
       : ctx(std::move(c)),
         settings(std::move(s)),
+        plans(settings.max_queued_plans),
         all(*ctx.scene, object_planning::Obstacles::All),
         fixtures(*ctx.scene, object_planning::Obstacles::Fixtures),
         frame(all.frame()) {
@@ -154,6 +204,13 @@ struct ViewerServer::Impl {
   template <class F>
   httplib::Server::Handler guarded(F f) {
     return [this, f](const httplib::Request& req, httplib::Response& res) {
+      struct Counted {  // however the handler ends
+        const httplib::Response& res;
+        std::atomic<bool>& large;
+        ~Counted() {
+          if (res.body.size() >= kLargeAnswerBytes) large = true;
+        }
+      } counted{res, large_answers};
       try {
         f(req, res);
       } catch (const BadRequest& e) {
@@ -201,8 +258,9 @@ struct ViewerServer::Impl {
   // Before any route: the Host must be ours; a browser's Origin, when sent, must be ours too;
   // a request that changes or computes anything must be JSON and carry the page's token (a
   // custom header no other site's page can send without a CORS preflight we never grant).
-  httplib::Server::HandlerResponse screen(const httplib::Request& req, httplib::Response& res) const {
+  httplib::Server::HandlerResponse screen(const httplib::Request& req, httplib::Response& res) {
     using R = httplib::Server::HandlerResponse;
+    if (large_answers.exchange(false)) ::malloc_trim(0);  // the last large answer is sent by now
     if (!knownHost(req.get_header_value("Host"))) {
       reply(res, 403,
             {{"error", "unknown Host '" + req.get_header_value("Host") + "': open the address tangle serve printed"}});
@@ -233,7 +291,7 @@ struct ViewerServer::Impl {
         reply(res, 411, {{"error", "chunked request bodies are not accepted: send a Content-Length"}});
         return R::Handled;
       }
-      if (settings.require_token && req.get_header_value("X-Tangle-Token") != token) {
+      if (settings.require_token && !sameSecret(req.get_header_value("X-Tangle-Token"), token)) {
         reply(res, 403, {{"error", "missing or wrong X-Tangle-Token: the page gets it from GET /api/session"}});
         return R::Handled;
       }
@@ -256,14 +314,26 @@ struct ViewerServer::Impl {
     http.set_payload_max_length(settings.max_body_bytes);
     http.set_read_timeout(5, 0);
     http.set_write_timeout(30, 0);
-    // Enough workers that a few slow or planning clients leave room for the page's requests.
-    http.new_task_queue = [n = settings.worker_threads] { return new httplib::ThreadPool(n); };
+    // An idle keep-alive connection is closed soon, so that clients that keep theirs open do
+    // not hold the workers.
+    http.set_keep_alive_timeout(settings.keep_alive_seconds);
+    http.set_keep_alive_max_count(100);
+    // Enough workers that a few slow or planning clients leave room for the page's requests;
+    // each connection that got a large answer gives the memory back when it ends.
+    http.new_task_queue = [this] { return new TrimmingPool(settings.worker_threads, large_answers); };
     // SO_REUSEADDR only: httplib's default also sets SO_REUSEPORT, which lets a second server
     // bind the same port and take half the requests (Grow on one, Save on the other).
-    http.set_socket_options([](socket_t sock) {
+    http.set_socket_options([this](socket_t sock) {
       int yes = 1;
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
+      listening_socket = sock;
     });
+    // Every answer forbids framing (no other site's page can overlay the viewer and steer
+    // clicks into Grow or Save) and sniffing.
+    http.set_default_headers({{"X-Frame-Options", "DENY"},
+                              {"Content-Security-Policy", "frame-ancestors 'none'"},
+                              {"X-Content-Type-Options", "nosniff"},
+                              {"Referrer-Policy", "no-referrer"}});
     if (!http.set_mount_point("/", settings.web_dir.string()))
       throw std::runtime_error("cannot serve " + settings.web_dir.string());
     http.set_file_extension_and_mimetype_mapping("js",
@@ -458,7 +528,7 @@ struct ViewerServer::Impl {
                       {"stage", progress.stage},
                       {"lines", progress.lines},
                       {"elapsed_s", elapsed},
-                      {"queued", std::max(0, plans_waiting.load() - (progress.running ? 1 : 0))},
+                      {"queued", std::max(0L, plans.inQueue() - (progress.running ? 1 : 0))},
                       {"last_status", progress.last_status},
                       {"last_time_s", progress.last_time_s}});
              }));
@@ -471,6 +541,46 @@ struct ViewerServer::Impl {
               }));
   }
 
+  // A plan between the page's poses: the first problem's robot and its start, but none of its
+  // via poses (only those the request gives). Every pose must lie in the roadmap's bounds.
+  void posesProblem(const json& body, scene::Problem& problem) {
+    problem.name = "viewer";
+    problem.start = poseField(body, "start");
+    problem.goal = poseField(body, "goal");
+    problem.start_label = "viewer_start";
+    problem.goal_label = "viewer_goal";
+    problem.start_frame = problem.goal_frame = "world";
+    problem.via.clear();
+    problem.via_labels.clear();
+    problem.via_frames.clear();
+    if (body.contains("via")) {
+      const auto& via = body["via"];
+      if (!via.is_array()) throw BadRequest(400, "field 'via': expected an array of poses");
+      if (via.size() > kMaxViaPoses)
+        throw BadRequest(422, "field 'via': at most " + std::to_string(kMaxViaPoses) + " poses");
+      for (std::size_t i = 0; i < via.size(); ++i) {
+        const std::string name = "via[" + std::to_string(i) + "]";
+        try {
+          problem.via.push_back(poseFromJson(via[i], name));
+        } catch (const std::invalid_argument& e) {
+          throw BadRequest(400, e.what());
+        }
+        problem.via_labels.push_back("viewer_" + name);
+        problem.via_frames.push_back("world");
+      }
+    }
+    std::lock_guard lock(mutex);
+    const auto stops = problem.stops();
+    for (std::size_t i = 0; i < stops.size(); ++i)
+      if (!fixtures.inBounds(frame.inverse(Eigen::Isometry) * stops[i]))
+        throw BadRequest(422, std::string("the ") +
+                                  (i == 0                  ? std::string("start")
+                                   : i + 1 == stops.size() ? std::string("goal")
+                                                           : "via[" + std::to_string(i - 1) + "]") +
+                                  " pose is outside the roadmap's bounds");
+  }
+  static constexpr std::size_t kMaxViaPoses = 16;
+
   void plan(const json& body, httplib::Response& res) {
     scene::Problem problem = templateProblem();
     if (body.contains("problem")) {
@@ -479,14 +589,10 @@ struct ViewerServer::Impl {
       if (it == ctx.problems.end()) throw BadRequest(404, "no problem '" + name + "'");
       problem = it->second;
     } else {
-      problem.name = "viewer";
-      problem.start = poseField(body, "start");
-      problem.goal = poseField(body, "goal");
-      problem.start_label = "viewer_start";
-      problem.goal_label = "viewer_goal";
+      posesProblem(body, problem);
     }
     manipulation::ManipulationSettings ms;
-    ms.seed = optionalField<std::uint32_t>(body, "seed", 1);
+    ms.seed = static_cast<std::uint32_t>(integerField(body, "seed", 1, 0, 0xffffffffLL));
     const auto strategy = manipulation::strategyFromString(optionalField<std::string>(body, "strategy", "lazy"));
     if (!strategy) throw BadRequest(400, "field 'strategy': expected lazy or paper");
     ms.search.strategy = *strategy;
@@ -494,14 +600,10 @@ struct ViewerServer::Impl {
     // Plans wait for each other (OMPL's seed generator is one per process) in a bounded queue;
     // beyond it the answer is 503 at once. They never hold the roadmap's lock while planning,
     // so checks, Grow and Save from the page go on meanwhile.
-    struct Ticket {
-      std::atomic<int>& n;
-      explicit Ticket(std::atomic<int>& count) : n(count) { ++n; }
-      ~Ticket() { --n; }
-    } ticket(plans_waiting);
-    if (plans_waiting.load() > static_cast<int>(settings.max_queued_plans))
-      throw BadRequest(503, "the server is busy planning (" + std::to_string(plans_waiting.load() - 1) +
-                                " plans ahead): try again later");
+    const auto ticket = plans.admit();
+    if (!ticket)
+      throw BadRequest(503, "the server is busy planning (one plan runs and " +
+                                std::to_string(settings.max_queued_plans) + " wait): try again later");
     std::shared_ptr<const object_planning::Roadmap> roadmap;
     {
       std::lock_guard lock(mutex);
@@ -571,6 +673,10 @@ bool ViewerServer::bind(std::string& error) {
   } else if (impl_->http.bind_to_port(s.host, s.port)) {
     impl_->port = s.port;
   }
+  // httplib listens with a backlog of 5, which resets connections a page opens at once: the
+  // listening socket's backlog is raised (listen() again on it only changes the backlog).
+  if (impl_->port > 0 && impl_->http.is_valid() && impl_->listening_socket != INVALID_SOCKET)
+    ::listen(impl_->listening_socket, SOMAXCONN);
   if (impl_->port <= 0) {
     error =
         "cannot listen on " + s.host + ":" + std::to_string(s.port) + " (in use, or not an address of this machine)";

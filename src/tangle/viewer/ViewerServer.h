@@ -29,8 +29,11 @@ struct ServerSettings {
   std::filesystem::path roadmap_file;      ///< what Save writes (the scene's roadmap when empty)
   /// POSTs must carry the page's X-Tangle-Token (GET /api/session): no other site's page can.
   bool require_token = true;
-  std::size_t max_queued_plans = 2;  ///< plan requests waiting beyond the running one get 503
-  std::size_t worker_threads = 32;   ///< HTTP worker threads
+  std::size_t max_queued_plans = 2;  ///< plan requests beyond the running one and this many waiting get 503
+  /// HTTP worker threads: each connection holds one while it is open, so this many slow
+  /// clients at once hold them all.
+  std::size_t worker_threads = 128;
+  int keep_alive_seconds = 2;  ///< an idle keep-alive connection is closed after this
 };
 
 /// \brief What the server works on. The problems list the tasks the page offers (may be none:

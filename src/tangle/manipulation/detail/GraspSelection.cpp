@@ -101,10 +101,18 @@ std::optional<std::string> PlanningRun::fitGrasps() {
 }
 
 bool PlanningRun::addGeneratedGrasps() {
+  if (settings_.more_grasps == 0) return false;  // turned off
   const std::size_t round = rounds_done_++;
   GraspGenerationSettings gs = settings_.grasp_generation;
   gs.max_grasps = settings_.more_grasps;
   gs.seed = settings_.seed + 7919u * static_cast<std::uint32_t>(round);
+  // Generating more grasps is part of the plan: it gets what is left of the plan's time.
+  const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+  if (left <= 0.05) {
+    alsoTried("no more grasps generated: the plan's time limit is reached");
+    return false;
+  }
+  gs.time_limit = std::min(gs.time_limit, left);
   try {
     const auto more = generateGrasps(problem_.scene->object, *model_, robot::grippingArms(*model_).front(), gs);
     for (auto g : more.grasps) {

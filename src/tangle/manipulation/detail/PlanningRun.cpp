@@ -31,7 +31,8 @@ RobotPlacementSettings placementSettings(const ManipulationSettings& settings, c
 PlanningRun::PlanningRun(const scene::Problem& asked, std::shared_ptr<const robot::RobotModel> model,
                          const GraspSet& grasps, std::shared_ptr<const object_planning::Roadmap> roadmap,
                          const ManipulationSettings& settings, const ProgressFn& progress)
-    : asked_(asked),
+    : ompl_seed_lock_(object_planning::omplSeedMutex()),
+      asked_(asked),
       problem_(asked),
       model_(model->placedAt(asked.robotPose())),
       given_grasps_(grasps),
@@ -41,7 +42,8 @@ PlanningRun::PlanningRun(const scene::Problem& asked, std::shared_ptr<const robo
       roadmap_(std::move(roadmap)),
       placing_(placementSettings(settings, asked)) {
   // OMPL's planners draw their seeds from its process-wide generator when they are made: reset
-  // here, every planner of this call follows the call's seed (concurrent calls would share it).
+  // here (under ompl_seed_lock_, so no other call draws from it meanwhile), every planner of
+  // this call follows the call's seed.
   object_planning::seedOmpl(settings.seed);
   auto& plan = result_.plan;
   plan.problem = problem_.name;

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,6 +95,7 @@ class PlanningRun {
   }
   [[nodiscard]] double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
 
+  std::unique_lock<std::mutex> ompl_seed_lock_;  // first: held from before the seed until the run ends
   const scene::Problem& asked_;
   scene::Problem problem_;  // as planned: where the robot stands (and its torso) may be chosen
   std::shared_ptr<const robot::RobotModel> model_;
