@@ -30,8 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto body = world->addBody(
       "mesh", tangle::collision::Mesh{std::make_shared<const tangle::geometry::TriangleMesh>(std::move(mesh))},
       tangle::geometry::Pose::Identity());
-  const auto box =
-      world->addBody("box", tangle::collision::Box{Eigen::Vector3d(0.01, 0.02, 0.03)}, tangle::geometry::Pose::Identity());
+  const auto box = world->addBody("box", tangle::collision::Box{Eigen::Vector3d(0.01, 0.02, 0.03)},
+                                  tangle::geometry::Pose::Identity());
   (void)world->collide(body, box);
   (void)world->distance(body, box);
   world->setPose(box, tangle::geometry::makePose({0.5, 0.1, 0.2}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5)));
