@@ -259,8 +259,22 @@ PYBIND11_MODULE(_tangle, m) {
       .def(
           "to_json", [](const plan::Plan& p) { return plan::toJson(p).dump(); }, "the plan file's text")
       .def(
-          "save", [](const plan::Plan& p, const std::filesystem::path& file) { plan::savePlan(p, file); },
-          py::arg("file"), "writes the plan file (atomically)")
+          "save",
+          [](const plan::Plan& p, const std::filesystem::path& file) {
+            // It knows no inputs: what it may replace is an older plan file, nothing else (a
+            // problem, scene or robot file named by mistake is kept).
+            std::error_code ec;
+            if (std::filesystem::exists(file, ec)) {
+              try {
+                (void)plan::loadPlan(file);
+              } catch (const scene::SceneError&) {
+                throw scene::SceneError(file, 0, "",
+                                        "exists and is not a tangle plan file: not overwritten (remove it first)");
+              }
+            }
+            plan::savePlan(p, file);
+          },
+          py::arg("file"), "writes the plan file (atomically); an existing file that is not a plan is refused")
       .def(
           "joint_trajectory",
           [](const plan::Plan& p, const std::vector<std::string>& joints) {

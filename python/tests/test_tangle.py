@@ -196,6 +196,12 @@ def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
         tangle.load_plan(str(tmp_path / "no_such_plan.json"))
     with pytest.raises(tangle.InputError, match="is a folder"):
         tangle.load_plan(str(tmp_path))
+    # Saving over a file that is not a plan (a problem file named by mistake) is refused.
+    problem_copy = tmp_path / "problem.yaml"
+    problem_copy.write_text(broken.read_text())
+    with pytest.raises(tangle.InputError, match="not a tangle plan file"):
+        tangle.plan(task, seed=1).plan.save(str(problem_copy))
+    assert problem_copy.read_text() == broken.read_text()
     with pytest.raises(tangle.InputError, match="max_depth"):
         tangle.plan(task, settings={"grasp_generation.squeeze": 0.005})
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -15,6 +16,7 @@
 #include "tangle/robot/InverseKinematics.h"
 #include "tangle/robot/RobotCollision.h"
 #include "tangle/scene/SceneLoader.h"
+#include "tangle/trajectory/TimeParameterization.h"
 #include "tangle/validation/PlanValidator.h"
 #include "tangle/validation/ReplayCollision.h"
 #include "tangle/validation/ReplayShapes.h"
@@ -31,6 +33,24 @@ struct Planned {
   std::shared_ptr<const robot::RobotModel> model;
   plan::Plan plan;
 };
+
+Planned planned(const std::string& name, trajectory::Timing timing = trajectory::Timing::TimeOptimal) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  Planned r;
+  r.problem = scene::loadProblem(kDir / (name + ".yaml"));
+  r.model = robot::RobotModel::load(std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.urdf",
+                                    std::filesystem::path(TANGLE_SOURCE_DIR) / "robots/pr2_dual_arm.srdf");
+  const auto grasps = manipulation::loadGraspSet(r.problem.scene->object.grasps_file);
+  auto roadmap =
+      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(r.problem.scene->roadmap_file));
+  manipulation::ManipulationSettings settings;
+  settings.threads = 1;
+  settings.timing.timing = timing;
+  const auto result = manipulation::planManipulation(r.problem, r.model, grasps, roadmap, settings);
+  if (!result.success()) throw std::runtime_error(name + " did not plan: " + result.reason);
+  r.plan = result.plan;
+  return r;
+}
 
 const Planned& takeout() {
   static const Planned p = [] {
@@ -707,4 +727,146 @@ TEST(Validator, ItsObjectChecksSkippedByAGapAnswerAsCheckingEveryPose) {
   EXPECT_GT(contacts, steps / 10) << "the walks should touch the card";
   EXPECT_LT(contacts, steps * 9 / 10) << "and be apart from it";
   EXPECT_GE(changes, 12u) << "the walks should enter and leave contact";
+}
+
+// What a controller and a gripper really do, on a planned TakeOut and CenterHook (seed 1): five
+// small edits, each physically wrong, each rejected with its kind; the plans themselves pass.
+class PhysicalEdits : public ::testing::TestWithParam<const char*> {
+ protected:
+  static const Planned& plannedOnce(const std::string& name) {
+    static std::map<std::string, Planned> cache;
+    auto it = cache.find(name);
+    if (it == cache.end()) it = cache.emplace(name, planned(name)).first;
+    return it->second;
+  }
+  const Planned& p = plannedOnce(GetParam());
+  validation::ValidationReport validate(const plan::Plan& plan) const {
+    return validation::validatePlan(plan, p.problem, p.model);
+  }
+  [[nodiscard]] const robot::GripperArm& armOf(const std::string& group) const {
+    static const auto arms = robot::grippingArms(*p.model);
+    return *std::find_if(arms.begin(), arms.end(), [&](const robot::GripperArm& a) { return a.group == group; });
+  }
+};
+
+TEST_P(PhysicalEdits, ThePlanItselfPasses) {
+  const auto r = validate(p.plan);
+  EXPECT_TRUE(r.valid()) << list(r);
+}
+
+TEST_P(PhysicalEdits, FingersClosingThroughTheWireAreASqueeze) {
+  plan::Plan e = p.plan;
+  auto& grasp = segment(e, plan::SegmentKind::Grasp);
+  const auto& arm = armOf(grasp.arm);
+  const double lower = p.model->variables()[static_cast<std::size_t>(arm.finger)].lower;
+  // One waypoint before the end, the fingers shut all the way; at the end back at the grasp's value.
+  auto& w = grasp.waypoints[grasp.waypoints.size() - 2];
+  w.q[arm.finger] = lower;
+  const auto r = validate(e);
+  EXPECT_TRUE(has(r, "squeeze", w.time, w.time)) << list(r);
+}
+
+TEST_P(PhysicalEdits, AGripperOpenedALittleWhileItCarriesIsALooseGrip) {
+  plan::Plan e = p.plan;
+  const auto hold = segment(e, plan::SegmentKind::Transfer).held_by.front();
+  const auto& arm = armOf(hold.arm);
+  bool holding = false;
+  double from = -1;
+  for (auto& s : e.segments) {
+    const bool holds = std::any_of(s.held_by.begin(), s.held_by.end(),
+                                   [&](const plan::Hold& h) { return h.arm == hold.arm && h.grasp == hold.grasp; });
+    if (holds && !holding) from = s.waypoints.front().time;
+    if (!holds && holding) break;
+    holding = holds;
+    if (holds)
+      for (auto& w : s.waypoints) w.q[arm.finger] += 0.0009;  // 0.45 mm looser per pad
+  }
+  const auto r = validate(e);
+  EXPECT_TRUE(has(r, "open_gripper", from, from)) << list(r);
+}
+
+TEST_P(PhysicalEdits, AVelocityStepAtASeamIsAContinuityFault) {
+  plan::Plan e = p.plan;
+  std::size_t i = 1;
+  while (i < e.segments.size() && !(e.segments[i].waypoints.front().time == e.segments[i - 1].waypoints.back().time &&
+                                    e.segments[i - 1].waypoints.back().qd.cwiseAbs().maxCoeff() == 0.0))
+    ++i;
+  ASSERT_LT(i, e.segments.size());
+  auto& w = e.segments[i].waypoints.front();
+  const auto wrist = static_cast<Eigen::Index>(std::find(e.variables.begin(), e.variables.end(), "r_wrist_roll_joint") -
+                                               e.variables.begin());
+  w.qd[wrist] = 1.8;
+  const auto r = validate(e);
+  EXPECT_TRUE(has(r, "continuity", w.time, w.time)) << list(r);
+}
+
+TEST_P(PhysicalEdits, AVelocityStepAtARepeatedWaypointIsAContinuityFault) {
+  plan::Plan e = p.plan;
+  auto& s = segment(e, plan::SegmentKind::Transit);
+  const std::size_t k = s.waypoints.size() / 2;
+  plan::Waypoint twin = s.waypoints[k];
+  twin.qd[1] += 1.8;
+  s.waypoints.insert(s.waypoints.begin() + static_cast<std::ptrdiff_t>(k) + 1, twin);
+  const auto r = validate(e);
+  EXPECT_TRUE(has(r, "continuity", twin.time, twin.time)) << list(r);
+}
+
+TEST_P(PhysicalEdits, APlanWithItsVelocitiesRemovedMustStopAtEachWaypoint) {
+  plan::Plan e = p.plan;
+  for (auto& s : e.segments)
+    for (auto& w : s.waypoints) w.qd.resize(0), w.qdd.resize(0);
+  const auto r = validate(e);
+  EXPECT_TRUE(has(r, "continuity")) << list(r);
+  // Timed for that by the planner (velocity_only: rest to rest), it passes.
+  const auto stops = planned(GetParam(), trajectory::Timing::VelocityOnly);
+  const auto ok = validation::validatePlan(stops.plan, stops.problem, stops.model);
+  EXPECT_TRUE(ok.valid()) << list(ok);
+  EXPECT_GT(stops.plan.segments.back().waypoints.back().time, p.plan.segments.back().waypoints.back().time);
+}
+
+INSTANTIATE_TEST_SUITE_P(TakeOutAndCenterHook, PhysicalEdits, ::testing::Values("takeout", "center_hook"));
+
+// The JointTrajectory export resampled at 1 kHz: no velocity step larger than one control
+// period of the acceleration limit, for either arm, the plan's quintics between its points.
+TEST(Validator, TheJointTrajectoryExportHasNoVelocityStepAt1kHz) {
+  const auto& p = takeout();
+  const auto limits = trajectory::jointLimits(*p.model, trajectory::TimingSettings{});
+  for (const auto& arm : robot::grippingArms(*p.model)) {
+    std::vector<std::string> joints;
+    for (const int v : p.model->group(arm.group).variables) joints.push_back(p.model->variables()[v].name);
+    joints.push_back(p.model->variables()[static_cast<std::size_t>(arm.finger)].name);
+    const auto j = plan::jointTrajectory(p.plan, joints);
+    const auto& points = j["points"];
+    ASSERT_GT(points.size(), 2u);
+    std::size_t samples = 0;
+    for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+      auto at = [&](std::size_t i) {
+        const auto& t = points[i]["time_from_start"];
+        return t["sec"].get<double>() + 1e-9 * t["nanosec"].get<double>();
+      };
+      const double t0 = at(k), t1 = at(k + 1), h = t1 - t0;
+      ASSERT_GT(h, 0.0);
+      for (std::size_t n = 0; n < joints.size(); ++n) {
+        const auto var =
+            static_cast<std::size_t>(std::find_if(p.model->variables().begin(), p.model->variables().end(),
+                                                  [&](const robot::Variable& v) { return v.name == joints[n]; }) -
+                                     p.model->variables().begin());
+        const double q0 = points[k]["positions"][n], q1 = points[k + 1]["positions"][n];
+        const double v0 = points[k]["velocities"][n], v1 = points[k + 1]["velocities"][n];
+        const double a0 = points[k]["accelerations"][n], a1 = points[k + 1]["accelerations"][n];
+        // The quintic through both ends' position, velocity and acceleration.
+        const double c3 = (20 * (q1 - q0) - (8 * v1 + 12 * v0) * h - (3 * a0 - a1) * h * h) / (2 * h * h * h);
+        const double c4 = (30 * (q0 - q1) + (14 * v1 + 16 * v0) * h + (3 * a0 - 2 * a1) * h * h) / (2 * h * h * h * h);
+        const double c5 = (12 * (q1 - q0) - 6 * (v1 + v0) * h - (a0 - a1) * h * h) / (2 * h * h * h * h * h);
+        auto velocity = [&](double t) {
+          return v0 + a0 * t + 3 * c3 * t * t + 4 * c4 * t * t * t + 5 * c5 * t * t * t * t;
+        };
+        const double step_limit = limits.acceleration[var] * 1e-3 * (1 + 1e-4) + 1e-9;
+        for (double t = 0; t + 1e-3 <= h; t += 1e-3, ++samples)
+          ASSERT_LE(std::abs(velocity(t + 1e-3) - velocity(t)), step_limit)
+              << joints[n] << " at " << t0 + t << " s (point " << k << ")";
+      }
+    }
+    EXPECT_GT(samples, 10000u);
+  }
 }

@@ -191,20 +191,46 @@ TEST(ViewerData, TheOfflineReportInlinesDataAndScriptSafely) {
   EXPECT_THROW(viewer::offlineHtml(data, dir / "missing"), std::runtime_error);
 }
 
+namespace {
+
+// A server of `problem` on a free port, with its roadmap saved into a folder of its own:
+// serving from construction, stopped and joined when it goes.
+struct Serving {
+  Serving(const scene::Problem& problem, viewer::ServerSettings asked)
+      : settings(withDefaults(std::move(asked), folder)), server(contextFor(problem), settings) {
+    std::string error;
+    if (!server.bind(error)) throw std::runtime_error(error);
+    thread = std::thread([this] { server.run(); });
+  }
+  ~Serving() {
+    server.stop();
+    thread.join();
+  }
+  Serving(const Serving&) = delete;
+  Serving& operator=(const Serving&) = delete;
+
+  static viewer::ServerSettings withDefaults(viewer::ServerSettings s, const test::TempDir& folder) {
+    s.port = 0;
+    s.web_dir = fakeWebDir("window.x = 1;");
+    s.roadmap_file = folder / "roadmap.json";
+    return s;
+  }
+  const test::TempDir folder{"tangle_server"};
+  const viewer::ServerSettings settings;
+  viewer::ViewerServer server;
+  std::thread thread;
+};
+
+}  // namespace
+
 TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto problem = scene::loadProblem(kSource / "problems/ring_card/takeout.yaml");
-  viewer::ServerContext ctx = contextFor(problem);
-  viewer::ServerSettings settings;
-  settings.port = 0;
-  settings.max_body_bytes = 1 << 20;
-  settings.web_dir = fakeWebDir("window.x = 1;");
-  const test::TempDir scratch("tangle_server_roadmap");
-  settings.roadmap_file = scratch / "roadmap.json";
-  viewer::ViewerServer server(std::move(ctx), settings);
-  std::string error;
-  ASSERT_TRUE(server.bind(error)) << error;
-  std::thread serving([&] { server.run(); });
+  viewer::ServerSettings asked;
+  asked.max_body_bytes = 1 << 20;
+  Serving serving(problem, asked);
+  auto& server = serving.server;
+  const auto& settings = serving.settings;
   httplib::Client client("127.0.0.1", server.port());
   client.set_read_timeout(30, 0);
   const httplib::Headers with_token{{"X-Tangle-Token", server.token()}};
@@ -400,9 +426,6 @@ TEST(ViewerServer, AnswersBadRequestsWithA4xxAndKeepsServing) {
   auto still = client.Get("/api/roadmap");
   ASSERT_TRUE(still);
   EXPECT_EQ(still->status, 200);
-  server.stop();
-  serving.join();
-  std::filesystem::remove(settings.roadmap_file);
 }
 
 TEST(PlanQueue, OnePlansAndMaxWaitingWaitAnyMoreAreRefused) {
@@ -428,18 +451,11 @@ TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto problem = scene::loadProblem(kSource / "problems/ring_card/change_hole.yaml");
   problem.time_limit = 600;  // bounded by work, not time (a sanitizer build is 10x slower)
-  viewer::ServerContext ctx = contextFor(problem);
-  viewer::ServerSettings settings;
-  settings.port = 0;
-  settings.plan_time_limit = 600;
-  settings.max_queued_plans = 1;
-  settings.web_dir = fakeWebDir("window.x = 1;");
-  const test::TempDir scratch("tangle_server_queue");
-  settings.roadmap_file = scratch / "roadmap.json";
-  viewer::ViewerServer server(std::move(ctx), settings);
-  std::string error;
-  ASSERT_TRUE(server.bind(error)) << error;
-  std::thread serving([&] { server.run(); });
+  viewer::ServerSettings asked;
+  asked.plan_time_limit = 600;
+  asked.max_queued_plans = 1;
+  Serving serving(problem, asked);
+  auto& server = serving.server;
   const httplib::Headers with_token{{"X-Tangle-Token", server.token()}};
 
   // Six plans asked at once: one runs, one waits, the others are told 503 at once; every
@@ -482,24 +498,14 @@ TEST(ViewerServer, PlansQueueWithABoundAndCheapRequestsAreAnsweredMeanwhile) {
   EXPECT_EQ(scene_status, 200);
   EXPECT_EQ(check_status, 200);
   EXPECT_LT(planned_before, planned.load()) << "the scene was answered only after every accepted plan was done";
-  server.stop();
-  serving.join();
 }
 
 TEST(ViewerServer, APlanBetweenThePagesPosesPassesNoProblemsViaPoses) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto problem = scene::loadProblem(kSource / "problems/ring_card/center_hook.yaml");
   ASSERT_FALSE(problem.via.empty());  // CenterHook passes a via pose: the first (template) problem
-  viewer::ServerContext ctx = contextFor(problem);
-  viewer::ServerSettings settings;
-  settings.port = 0;
-  settings.web_dir = fakeWebDir("window.x = 1;");
-  const test::TempDir scratch("tangle_server_via");
-  settings.roadmap_file = scratch / "roadmap.json";
-  viewer::ViewerServer server(std::move(ctx), settings);
-  std::string error;
-  ASSERT_TRUE(server.bind(error)) << error;
-  std::thread serving([&] { server.run(); });
+  Serving serving(problem, {});
+  auto& server = serving.server;
   httplib::Client client("127.0.0.1", server.port());
   client.set_read_timeout(600, 0);
   client.set_default_headers({{"X-Tangle-Token", server.token()}});
@@ -517,6 +523,4 @@ TEST(ViewerServer, APlanBetweenThePagesPosesPassesNoProblemsViaPoses) {
       for (const auto& w : s.waypoints)
         EXPECT_LT((w.object.translation() - problem.start.translation()).norm(), 1e-6) << "the object moved";
   }
-  server.stop();
-  serving.join();
 }

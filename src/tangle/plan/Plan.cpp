@@ -316,12 +316,32 @@ nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>&
   j["header"] = {{"frame_id", "base_link"}, {"stamp", {{"sec", 0}, {"nanosec", 0}}}};
   j["joint_names"] = joints;
   auto& points = j["points"] = nlohmann::json::array();
-  std::vector<const Waypoint*> ws;
+  std::vector<const Waypoint*> all;
   for (const auto& s : plan.segments)
-    for (const auto& w : s.waypoints)
-      if (ws.empty() || w.time > ws.back()->time) ws.push_back(&w);  // strictly increasing times
+    for (const auto& w : s.waypoints) all.push_back(&w);
   const bool timed =
-      !ws.empty() && std::all_of(ws.begin(), ws.end(), [](const Waypoint* w) { return w->qd.size() > 0; });
+      !all.empty() && std::all_of(all.begin(), all.end(), [](const Waypoint* w) { return w->qd.size() > 0; });
+  // Strictly increasing times: a waypoint repeated at one time (where two segments meet) is
+  // written once, unless its acceleration differs (a segment leaving rest accelerates at
+  // once): then the one it leaves from follows 1 us later, so that each piece between points
+  // is the quintic the plan executes.
+  constexpr double kSplit = 1e-6;
+  std::vector<const Waypoint*> ws;
+  std::vector<double> times;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Waypoint* w = all[k];
+    if (ws.empty() || w->time > times.back()) {
+      ws.push_back(w);
+      times.push_back(w->time);
+      continue;
+    }
+    const bool leaves_differently = timed && !w->qdd.isApprox(ws.back()->qdd, 1e-12);
+    const bool room = k + 1 == all.size() || all[k + 1]->time > times.back() + 2 * kSplit;
+    if (leaves_differently && room) {
+      ws.push_back(w);
+      times.push_back(times.back() + kSplit);
+    }
+  }
   for (std::size_t k = 0; k < ws.size(); ++k) {
     std::vector<double> pos, vel, acc;
     for (std::size_t i : index) {
@@ -332,17 +352,15 @@ nlohmann::json jointTrajectory(const Plan& plan, const std::vector<std::string>&
         acc.push_back(ws[k]->qdd[e]);
         continue;
       }
-      // Untimed plans: central differences inside, zero at both ends (the robot starts and stops at rest).
-      double v = 0.0;
-      if (k > 0 && k + 1 < ws.size()) v = (ws[k + 1]->q[e] - ws[k - 1]->q[e]) / (ws[k + 1]->time - ws[k - 1]->time);
-      vel.push_back(v);
+      // Untimed plans stop at each waypoint (their times are rest-to-rest moves).
+      vel.push_back(0.0);
+      acc.push_back(0.0);
     }
-    const double t = ws[k]->time;
+    const double t = times[k];
     auto sec = static_cast<std::int64_t>(std::floor(t));
     auto nsec = static_cast<std::int64_t>(std::llround((t - static_cast<double>(sec)) * 1e9));
     if (nsec >= 1000000000) sec += 1, nsec -= 1000000000;
-    nlohmann::json point = {{"positions", pos}, {"velocities", vel}};
-    if (timed) point["accelerations"] = acc;
+    nlohmann::json point = {{"positions", pos}, {"velocities", vel}, {"accelerations", acc}};
     point["time_from_start"] = {{"sec", sec}, {"nanosec", nsec}};
     points.push_back(std::move(point));
   }

@@ -459,14 +459,18 @@ std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model,
   settings.check();
   std::set<std::size_t> stopped;
   const auto limits = jointLimits(model, settings);
+  double t = 0.0;
   if (settings.timing == Timing::VelocityOnly) {
-    std::vector<double> velocity = limits.velocity;
-    for (auto& s : plan.segments)
+    // Positions and times only: a controller given no velocities can only stop at each
+    // waypoint, so each move is timed rest to rest within the velocity and acceleration limits.
+    for (auto& s : plan.segments) {
+      if (s.waypoints.empty()) continue;
+      stopAtEachWaypoint(s.waypoints, t, limits, settings);
+      t = s.waypoints.back().time;
       for (auto& w : s.waypoints) w.qd.resize(0), w.qdd.resize(0);
-    plan::retime(plan, velocity, settings.velocity_scale);
+    }
     return stopped;
   }
-  double t = 0.0;
   for (std::size_t i = 0; i < plan.segments.size(); ++i) {
     auto& ws = plan.segments[i].waypoints;
     if (ws.empty()) continue;

@@ -32,8 +32,8 @@ namespace tangle::trajectory {
 /// \brief How a plan is timed.
 enum class Timing {
   TimeOptimal,  ///< continuous velocities, accelerations within limits (the default)
-  VelocityOnly  ///< each straight step as long as its slowest joint needs at the velocity limit; no accelerations (the
-                ///< timing before)
+  VelocityOnly  ///< positions and times only (no velocities, accelerations): each straight move from rest to rest
+                ///< within the limits, as a controller given no velocities executes it
 };
 /// \brief "time_optimal", "velocity_only".
 const char* toString(Timing timing);
@@ -104,8 +104,8 @@ void subdivide(std::vector<plan::Waypoint>& waypoints, double max_step, std::siz
 
 /// \brief Times a whole plan with `settings`: segments listed in `exact` (by index) stop at
 ///        each waypoint, the others are timed by timeSegment (time-optimal along the spline,
-///        or stopping at each waypoint where that is faster or cannot be done). With Timing::VelocityOnly, plan::retime
-///        at `velocity_scale` and no velocities or accelerations.
+///        or stopping at each waypoint where that is faster or cannot be done). With Timing::VelocityOnly, every
+///        segment stops at each waypoint and the velocities and accelerations are left out.
 /// \returns the segments that stop at each waypoint.
 std::set<std::size_t> timePlan(plan::Plan& plan, const robot::RobotModel& model, const TimingSettings& settings,
                                const std::set<std::size_t>& exact = {});

@@ -116,6 +116,7 @@ class Validator {
     checkStartAndGoal();
     checkHolding();
     checkContact();
+    checkClosing();
     checkContinuity();
     replay();
     return report_;
@@ -300,10 +301,17 @@ class Validator {
         for (const auto& h : seg.held_by) {
           const double finger = w.q[arms_.at(h.arm).finger];
           const double closed = grasps_.closedFor(h.grasp);
+          // A gripper holds at its grasp's closed value: opened further it grips loosely (or not
+          // at all), closed further it presses through the object.
           if (finger > closed + s_.finger_tolerance)
             add(w.time, "open_gripper",
-                fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f)", h.arm.c_str(), finger,
-                    closed));
+                fmt("%s holds the object with its gripper open (%.4f m, closed is %.4f, at most %.4f more)",
+                    h.arm.c_str(), finger, closed, s_.finger_tolerance));
+          else if (finger < closed - s_.finger_tolerance)
+            add(w.time, "squeeze",
+                fmt("%s holds the object with its gripper closed past the grasp (%.4f m, closed is %.4f, at most "
+                    "%.4f less)",
+                    h.arm.c_str(), finger, closed, s_.finger_tolerance));
           const geometry::Pose held = heldPose(w.q, h);
           if (!closeTo(held, w.object))
             add(w.time, "grasp",
@@ -347,15 +355,47 @@ class Validator {
   // between them: the other link is ahead of the finger in the direction it closes (and the
   // finger ahead of the other, when that one is a finger too). Finger links and their closing
   // directions are found by moving the finger variable, not from a list.
+  // All along the hold, the same holds again wherever the holder's grasp or finger value
+  // changes (a gripper opening while it carries lets go).
   void checkContact() {
-    std::set<std::string> holding;
+    std::map<std::string, std::pair<std::string, double>> holding;  // arm -> grasp, finger last checked
     for (const auto& seg : plan_.segments) {
-      std::set<std::string> now;
+      std::map<std::string, std::pair<std::string, double>> now;
       for (const auto& h : seg.held_by) {
-        now.insert(h.arm);
-        if (!holding.contains(h.arm)) checkGrip(h, seg.waypoints.front());
+        const int finger = arms_.at(h.arm).finger;
+        const auto was = holding.find(h.arm);
+        std::optional<std::pair<std::string, double>> last;
+        if (was != holding.end()) last = was->second;
+        for (const auto& w : seg.waypoints) {
+          const double value = w.q[finger];
+          if (last && last->first == h.grasp && std::abs(last->second - value) < 1e-9) continue;
+          last = std::pair{h.grasp, value};
+          checkGrip(h, w);
+        }
+        now[h.arm] = *last;
       }
-      holding = now;
+      holding = std::move(now);
+    }
+  }
+
+  // The arm closing on the object (a grasp segment) or opening from it (a release) presses
+  // into it no deeper than a holder may, at every waypoint: fingers that close past the object
+  // go through it.
+  void checkClosing() {
+    for (const auto& seg : plan_.segments) {
+      if ((seg.kind != "grasp" && seg.kind != "release") || !arms_.contains(seg.arm)) continue;
+      const RecordedHold hand{seg.arm, ""};
+      const int finger = arms_.at(seg.arm).finger;
+      std::optional<double> last;
+      for (const auto& w : seg.waypoints) {
+        if (last && std::abs(*last - w.q[finger]) < 1e-9) continue;
+        last = w.q[finger];
+        const auto [depth, link] = deepest(hand, w.q, w.object);
+        if (depth > s_.max_squeeze)
+          add(w.time, "squeeze",
+              fmt("%s closing on the object (%s segment): it reaches %.2f mm into %s (at most %.2f mm)",
+                  seg.arm.c_str(), seg.kind.c_str(), depth * 1e3, link.c_str(), s_.max_squeeze * 1e3));
+      }
     }
   }
 
@@ -508,7 +548,10 @@ class Validator {
         if (previous != nullptr) {
           const double dt = w.time - previous->time;
           if (dt < 0) add(w.time, "teleport", fmt("time runs backwards (%.4f s)", dt));
-          if (timedMove(*previous, w)) checkDynamics(*previous, w);
+          if (timedMove(*previous, w))
+            checkDynamics(*previous, w);
+          else
+            checkUntimed(*previous, w);
           for (std::size_t v = 0; v < vars.size(); ++v) {
             const double dq = std::abs(w.q[static_cast<Eigen::Index>(v)] - previous->q[static_cast<Eigen::Index>(v)]);
             const double limit = kinematics_.limits(v).velocity > 0 ? kinematics_.limits(v).velocity : 1.0;
@@ -537,6 +580,49 @@ class Validator {
           }
         }
         previous = &w;
+      }
+    }
+  }
+
+  // What is not a timed move: two waypoints at one time, whose velocities (when given) differ
+  // by no more than one control period's acceleration; or a move without velocities at one of
+  // its ends, which a controller can only execute stopping at each waypoint: both ends at rest,
+  // and its time at least the fastest rest-to-rest move of each joint within its limits.
+  void checkUntimed(const RecordedWaypoint& a, const RecordedWaypoint& b) {
+    const auto& vars = model_->variables();
+    const double dt = b.time - a.time;
+    const bool velocities = a.qd.size() > 0 && b.qd.size() > 0;
+    for (std::size_t v = 0; v < vars.size(); ++v) {
+      const auto e = static_cast<Eigen::Index>(v);
+      const auto& l = kinematics_.limits(v);
+      const double vlim = l.velocity > 0 ? l.velocity : 1.0,
+                   alim = l.acceleration > 0 ? l.acceleration : s_.default_acceleration;
+      if (dt <= 0) {
+        const double step = velocities ? std::abs(b.qd[e] - a.qd[e]) : 0.0;
+        if (step > alim * s_.control_period + 1e-9) {
+          add(b.time, "continuity",
+              fmt("%s's velocity steps from %.4f to %.4f at one time (at most %.4f/s^2 x %.3f s = %.4f in one "
+                  "control period)",
+                  vars[v].name.c_str(), a.qd[e], b.qd[e], alim, s_.control_period, alim * s_.control_period));
+          return;
+        }
+        continue;
+      }
+      for (const auto* end : {&a, &b})
+        if (end->qd.size() > 0 && std::abs(end->qd[e]) > 1e-9) {
+          add(b.time, "continuity",
+              fmt("%s moves at %.4f/s where a move without velocities begins or ends (it stops at each waypoint)",
+                  vars[v].name.c_str(), end->qd[e]));
+          return;
+        }
+      const double d = std::abs(b.q[e] - a.q[e]);
+      const double fastest = d <= vlim * vlim / alim ? 2.0 * std::sqrt(d / alim) : d / vlim + vlim / alim;
+      if (dt < fastest * (1.0 - 1e-6)) {
+        add(b.time, "continuity",
+            fmt("%s moves %.4f in %.4f s without velocities: stopping at each waypoint it needs at least %.4f s "
+                "(limits %.3f/s, %.3f/s^2)",
+                vars[v].name.c_str(), d, dt, fastest, vlim, alim));
+        return;
       }
     }
   }

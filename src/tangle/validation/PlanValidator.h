@@ -28,7 +28,9 @@ struct ValidationSettings {
   double speed_tolerance = 1.05;     ///< joint speeds may reach this multiple of their limits
   double position_tolerance = 5e-4;  ///< object pose against the grasp, start, goal [m]
   double angle_tolerance = 5e-3;     ///< [rad]
-  double finger_tolerance = 1e-3;    ///< a holding gripper is at most this far from closed [m]
+  /// A holding gripper stays this close to its grasp's closed value, either way [m]: opened
+  /// 0.4 mm per side, a pad no longer touches a wire; closed past it, it presses through.
+  double finger_tolerance = 1e-4;
   /// Where a hold begins, at least two of the hand's finger links (those its finger variable
   /// moves) are this near the object or touching it [m]: a grasp holds something.
   double contact_tolerance = 1e-3;
@@ -54,6 +56,9 @@ struct ValidationSettings {
   /// Between timed waypoints (velocities and accelerations given) the executed quintics are
   /// sampled this many times per move for their velocities and accelerations.
   std::size_t dynamics_samples = 32;
+  /// A controller's period [s]: two waypoints at one time (a seam, a repeated waypoint) may
+  /// differ in velocity by at most what the acceleration limit gives in one period.
+  double control_period = 1e-3;
   /// Threads that replay a long plan's states at once, each a piece of its segments; 0: one
   /// per core. The report is the same for any number.
   std::size_t threads = 0;
@@ -62,8 +67,8 @@ struct ValidationSettings {
 /// \brief One way the plan fails, and when.
 struct Violation {
   double time = 0.0;  ///< [s] from the plan's start
-  std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, jump, grasp, no_contact,
-                      ///< squeeze, open_gripper, drop, start, goal, via, robot_pose, format
+  std::string kind;   ///< collision, joint_limits, velocity, acceleration, teleport, seam, continuity, jump, grasp,
+                      ///< no_contact, squeeze, open_gripper, drop, start, goal, via, robot_pose, format
   std::string message;
   std::vector<std::string> bodies;  ///< collision: the two bodies in contact (links, obstacles, the object)
 };
