@@ -372,7 +372,7 @@ class Validator {
           last = std::pair{h.grasp, value};
           checkGrip(h, w);
         }
-        now[h.arm] = *last;
+        if (last) now[h.arm] = *last;  // a segment without waypoints leaves what was checked
       }
       holding = std::move(now);
     }
