@@ -19,6 +19,7 @@
 #include "auto_build.h"
 #include "commands.h"
 #include "tangle/benchmark/PlanBenchmark.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -66,7 +67,7 @@ std::vector<benchmark::ObjectRecord> runObjectBenchmark(const ObjectBenchOptions
     std::shared_ptr<const op::Roadmap> roadmap;
     for (const auto& name : o.planners) {
       if (name == "roadmap") {
-        if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
+        if (!roadmap) roadmap = roadmapFor(*problem.scene);
         benchmark.addPlanner(op::makeRoadmapPlanner(space, roadmap, *problem.scene));
       } else {
         benchmark.addPlanner(op::makePlanner(name, space.spaceInformation()));
@@ -153,7 +154,7 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
     for (const auto& scene_file : scenes) {
       for (const auto& entry : c.problems) {
         const auto problem = scene::loadProblem(entry.file, scene_file);
-        auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(problem.scene->roadmap_file));
+        auto roadmap = roadmapFor(*problem.scene);
         op::RoadmapQuery query(roadmap, *problem.scene);
         const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
         int ok = 0, verified = 0;
@@ -340,8 +341,7 @@ void benchPlan(const PlanBenchOptions& o) {
     const auto robot_files = o.robot.filesFor(p);
     const auto model = robot::RobotModel::load(robot_files.urdf, robot_files.srdf, robot_files.joint_limits);
     const auto grasps = manipulation::loadGraspSetFor(*p.scene);
-    auto roadmap =
-        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(p.scene->roadmap_file));
+    auto roadmap = roadmapFor(*p.scene);
     for (auto strategy : strategies)
       for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
         runs.push_back(benchmark::runOnce(p, model, grasps, roadmap, strategy, seed, settings));
@@ -434,13 +434,14 @@ std::vector<benchmark::RunRecord> runTasks(const std::vector<SceneTask>& tasks, 
                                            bool quiet) {
   std::vector<benchmark::RunRecord> records(tasks.size());
   std::map<std::string, std::shared_ptr<const robot::RobotModel>> models;
-  std::map<std::filesystem::path, std::shared_ptr<const op::Roadmap>> roadmaps;
+  std::map<std::string, std::shared_ptr<const op::Roadmap>> roadmaps;
   auto runOne = [&](const SceneTask& t) {
     const auto files = robot.filesFor(t.problem);
     auto& model = models[files.urdf.string() + "|" + files.srdf.string()];
     if (!model) model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
-    auto& roadmap = roadmaps[t.problem.scene->roadmap_file];
-    if (!roadmap) roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(t.problem.scene->roadmap_file));
+    // One per scene and file: a scene whose fixtures changed gets a copy revalidated for it.
+    auto& roadmap = roadmaps[t.problem.scene->file.string() + "|" + t.problem.scene->roadmap_file.string()];
+    if (!roadmap) roadmap = op::loadRoadmapFor(t.problem.scene->roadmap_file, *t.problem.scene).roadmap;
     try {
       auto r = benchmark::runOnce(t.problem, model, manipulation::loadGraspSetFor(*t.problem.scene), roadmap,
                                   t.strategy, t.seed, settings);

@@ -53,8 +53,7 @@ void benchReplan(const ReplanBenchOptions& o) {
     const auto files = o.robot.filesFor(problem);
     const auto model = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
     const auto grasps = manipulation::loadGraspSetFor(*problem.scene);
-    auto roadmap =
-        std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file));
+    auto roadmap = roadmapFor(*problem.scene);
     for (std::uint32_t seed = 1; seed <= o.runs; ++seed) {
       ++total;
       manipulation::ManipulationSettings settings;

@@ -4,10 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "tangle/manipulation/RobotPlacement.h"
+#include "tangle/object_planning/Roadmap.h"
 #include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneError.h"
 #include "tangle/trajectory/TimeParameterization.h"
@@ -30,6 +32,10 @@ void addSettingsCommand(CLI::App& app);
 
 /// The problem classes found under the data folder's problems/ (read once).
 const std::vector<scene::ProblemClass>& problemClasses();
+
+/// Folders the global `--problems DIR` option put first on the problem search path (set by
+/// the command line before any command runs).
+std::vector<std::filesystem::path>& extraProblemFolders();
 
 /// Every bundled problem file, class by class.
 std::vector<std::filesystem::path> bundledProblemFiles();
@@ -147,6 +153,11 @@ void refuseInput(const std::filesystem::path& output, const std::string& flag,
 /// The files a scene is read from: the scene file, its mesh files, its object's grasp file and
 /// its robot's files (not its roadmap: the one output some commands write in place).
 std::vector<std::filesystem::path> sceneInputs(const scene::Scene& scene);
+
+/// The roadmap `file` (the scene's own when empty) loaded for `scene`: revalidated in memory
+/// when its fixtures changed, said in one line on stderr (the file is left as it is).
+std::shared_ptr<const object_planning::Roadmap> roadmapFor(const scene::Scene& scene,
+                                                           const std::filesystem::path& file = {});
 
 /// Refuses (SceneError naming `what`) values that are not all finite.
 void requireFinite(const std::vector<double>& values, const char* what);

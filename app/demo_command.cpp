@@ -92,7 +92,7 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
       kChecks, s, kChecks / s, 100.0 * hits / kChecks);
 
   // Level 1: each problem's object path from the stored roadmap, re-checked independently.
-  auto roadmap = std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(scene->roadmap_file));
+  auto roadmap = roadmapFor(*scene);
   const std::size_t components = roadmap->componentSizes().size();
   std::printf("\nlevel 1: object paths from the stored roadmap %s (%zu vertices, %zu connected component%s)\n",
               scene->roadmap_file.filename().c_str(), roadmap->vertices().size(), components,
@@ -179,14 +179,19 @@ int demoClass(const scene::ProblemClass& c, const std::filesystem::path& out) {
   return failures;
 }
 
-void runDemo(const std::string& only) {
+void runDemo(const std::string& only, const std::string& out_dir) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   std::printf(
-      "tangle demo: every bundled problem class (tangle problems lists them): the scene, level 1 (object\n"
+      "tangle demo: every problem class (tangle problems lists them): the scene, level 1 (object\n"
       "paths from the stored roadmap), the robot, and level 2: the arms carry the object along the object\n"
       "path, handing it over, and the independent validator checks every plan.\n\n");
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / "tangle_demo";
-  std::filesystem::create_directories(out);
+  const std::filesystem::path out =
+      out_dir.empty() ? std::filesystem::temp_directory_path() / "tangle_demo" : std::filesystem::path(out_dir);
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+    throw scene::SceneError("--out", 0, "", out.string() + " is a file, not a folder");
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw scene::SceneError("--out", 0, "", "cannot make folder " + out.string() + ": " + ec.message());
   int failures = 0, shown = 0;
   for (const auto& c : problemClasses()) {
     if (!only.empty() && c.name != only) continue;
@@ -195,7 +200,7 @@ void runDemo(const std::string& only) {
   }
   if (shown == 0)
     throw scene::SceneError("--class", 0, "",
-                            only.empty() ? "no bundled problem class found" : "no class named '" + only + "'");
+                            only.empty() ? "no problem class found" : "no class named '" + only + "'");
   std::printf(
       "plans written to %s (tangle validate PROBLEM PLAN re-checks one);\n"
       "open %s/CLASS_PROBLEM.html in a browser to watch one (no server needed), or run tangle serve\n",
@@ -207,9 +212,10 @@ void runDemo(const std::string& only) {
 
 void addDemoCommand(CLI::App& app) {
   auto* demo = app.add_subcommand("demo", "Show what tangle does on the bundled problems");
-  static std::string only;
-  demo->add_option("--class", only, "only this problem class (default: every bundled class)");
-  demo->callback([] { runDemo(only); });
+  static std::string only, out;
+  demo->add_option("--class", only, "only this problem class (default: every class)");
+  demo->add_option("--out", out, "folder the plans and their HTML pages are written to (default: TMP/tangle_demo)");
+  demo->callback([] { runDemo(only, out); });
 }
 
 }  // namespace tangle::app

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   CLI::App app{"tangle: two-level manipulation planning for (dis)entangling tasks"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tangle 0.1.0");
+  app.add_option("--problems", tangle::app::extraProblemFolders(),
+                 "a folder of problem classes, or one class folder, searched before $TANGLE_PROBLEM_PATH and the "
+                 "bundled ones (repeatable; give it before the command)")
+      ->check(CLI::ExistingDirectory);
   tangle::app::addSceneCommands(app);
   tangle::app::addRoadmapCommands(app);
   tangle::app::addBenchCommands(app);

@@ -102,6 +102,7 @@ struct PlanOptions {
   double time_limit = 0.0;
   double grow_time = object_planning::QuerySettings{}.grow_time;
   std::size_t put_downs = manipulation::PutDownSettings{}.max_paths;
+  std::size_t more_grasps = manipulation::ManipulationSettings{}.more_grasps;
   bool quiet = false;
   bool explain = false;
   std::vector<std::string> sets;
@@ -164,10 +165,7 @@ struct PlanningInputs {
 };
 PlanningInputs planningInputs(const scene::Problem& problem, manipulation::Strategy strategy, std::uint32_t seed,
                               const TimingChoice& timing, std::size_t threads, double grow_time) {
-  PlanningInputs in{
-      manipulation::loadGraspSetFor(*problem.scene),
-      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(problem.scene->roadmap_file)),
-      {}};
+  PlanningInputs in{manipulation::loadGraspSetFor(*problem.scene), roadmapFor(*problem.scene), {}};
   in.settings.search.strategy = strategy;
   in.settings.seed = seed;
   in.settings.search.time_limit = problem.time_limit;
@@ -257,6 +255,7 @@ void runPlan(const PlanOptions& o) {
   auto [grasps, roadmap, settings] = planningInputs(problem, *strategy, o.seed, o.timing, o.threads, o.grow_time);
   settings.placement = o.placement.settings();
   settings.put_down.max_paths = o.put_downs;
+  settings.more_grasps = o.more_grasps;
   applySettings(manipulation::manipulationSettingsTable(), settings, o.sets);
   const auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const std::string& m) {
@@ -361,6 +360,11 @@ void addPlanCommands(CLI::App& app) {
                    "(0: never; a one-armed robot changes grasps only so)")
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
+  plan->add_option("--more-grasps", p.more_grasps,
+                   "grasps generated a batch when the grasp file's cannot go on (0: never generate; each batch "
+                   "counts against the time limit)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
   p.robot.addOptions(plan);
   p.placement.addOptions(plan);
   p.timing.addOptions(plan);

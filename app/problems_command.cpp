@@ -5,17 +5,23 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/scene/SceneLoader.h"
 #include "tangle/util/DataPaths.h"
 
 namespace tangle::app {
 
+std::vector<std::filesystem::path>& extraProblemFolders() {
+  static std::vector<std::filesystem::path> folders;
+  return folders;
+}
+
 namespace {
-// The bundled classes, read once; a manifest that cannot be read is left out (and said by
-// `tangle problems` and when a name is not found), so that it stops no other class's problem.
+// The classes on the search path, read once (after the command line set --problems); a manifest that cannot be read is
+// left out (and said by `tangle problems` and when a name is not found), so that it stops no other class's problem.
 struct Catalog {
   std::vector<scene::SceneError> unreadable;
-  std::vector<scene::ProblemClass> classes = scene::bundledProblemClasses(&unreadable);
+  std::vector<scene::ProblemClass> classes = scene::problemClassesOnPath(extraProblemFolders(), &unreadable);
 };
 const Catalog& catalog() {
   static const Catalog c;
@@ -33,13 +39,8 @@ std::vector<std::filesystem::path> bundledProblemFiles() {
 }
 
 std::vector<std::filesystem::path> problemsOfScene(const std::filesystem::path& scene_file, const std::string& flag) {
-  std::vector<scene::ProblemClass> classes = problemClasses();
-  // A class folder outside the data folder (a user's own) counts too.
-  const auto folder = std::filesystem::absolute(scene_file).parent_path();
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(folder / "manifest.yaml", ec))
-    classes.push_back(scene::loadProblemClass(folder));
-  const auto c = scene::classOfScene(scene_file, classes);
+  // A class folder off the search path (a user's own, wherever it lies) counts too.
+  const auto c = scene::findClassOfScene(scene_file, problemClasses());
   if (!c)
     throw scene::SceneError(scene_file, 0, "",
                             "this scene's folder has no manifest.yaml naming its problems: list them with " + flag);
@@ -116,6 +117,16 @@ std::vector<std::filesystem::path> sceneInputs(const scene::Scene& scene) {
   return files;
 }
 
+std::shared_ptr<const object_planning::Roadmap> roadmapFor(const scene::Scene& scene,
+                                                           const std::filesystem::path& file) {
+  const std::filesystem::path from = file.empty() ? scene.roadmap_file : file;
+  if (from.empty())
+    throw scene::SceneError(scene.file, 0, "roadmap", "the scene names no roadmap: give --roadmap FILE");
+  auto fitted = object_planning::loadRoadmapFor(from, scene);
+  if (fitted.revalidated) std::fprintf(stderr, "tangle: %s\n", fitted.note(from.filename().string()).c_str());
+  return fitted.roadmap;
+}
+
 void requireFinite(const std::vector<double>& values, const char* what) {
   for (double v : values)
     if (!std::isfinite(v)) throw scene::SceneError(what, 0, "", "expected finite numbers");
@@ -164,7 +175,10 @@ std::string robotName(const scene::CatalogProblem& p) {
 void runProblems(bool json) {
   const auto& classes = problemClasses();
   if (json) {
-    nlohmann::json out = {{"data_directory", util::dataDirectory().string()}, {"classes", nlohmann::json::array()}};
+    nlohmann::json out = {{"data_directory", util::dataDirectory().string()},
+                          {"search_path", nlohmann::json::array()},
+                          {"classes", nlohmann::json::array()}};
+    for (const auto& f : scene::problemSearchPath(extraProblemFolders())) out["search_path"].push_back(f.string());
     for (const auto& c : classes) {
       nlohmann::json jc = {{"name", c.name},
                            {"description", c.description},
@@ -201,10 +215,10 @@ void runProblems(bool json) {
       ++n;
     }
   }
-  std::printf("%zu problems in %zu classes under %s\n", n, classes.size(),
-              (util::dataDirectory() / "problems").c_str());
-  for (const auto& e : catalog().unreadable)
-    std::fprintf(stderr, "warning: a class left out, its manifest cannot be read: %s\n", e.what());
+  std::string path;
+  for (const auto& f : scene::problemSearchPath(extraProblemFolders())) path += (path.empty() ? "" : ":") + f.string();
+  std::printf("%zu problems in %zu classes on the search path %s\n", n, classes.size(), path.c_str());
+  for (const auto& e : catalog().unreadable) std::fprintf(stderr, "warning: a class left out: %s\n", e.what());
 }
 
 }  // namespace
@@ -212,7 +226,9 @@ void runProblems(bool json) {
 void addProblemsCommand(CLI::App& app) {
   static bool json = false;
   auto* cmd = app.add_subcommand(
-      "problems", "List the bundled problem classes and problems (each a folder under problems/ with a manifest.yaml)");
+      "problems",
+      "List the problem classes and problems on the search path (each a folder with a manifest.yaml: --problems, "
+      "$TANGLE_PROBLEM_PATH, the data folder's problems/)");
   cmd->add_flag("--json", json, "print them as JSON");
   cmd->callback([] { runProblems(json); });
 }

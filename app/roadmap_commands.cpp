@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
 #include "auto_build.h"
 #include "commands.h"
 #include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/Planners.h"
@@ -95,16 +97,31 @@ void info(const std::string& file, const std::string& scene_file) {
       "%s\n",
       file.c_str(), roadmap.vertices().size(), roadmap.edges().size(), sizesText(roadmap.componentSizes()).c_str(),
       p.frame.c_str(), p.resolution, p.object_radius, p.fingerprint.c_str());
+  std::map<op::VertexSource, std::size_t> by_source;
   std::size_t labelled = 0;
-  for (const auto& v : roadmap.vertices()) labelled += !v.label.empty();
-  std::printf("  %zu vertices are key configurations placed by a person\n", labelled);
+  for (const auto& v : roadmap.vertices()) {
+    ++by_source[v.source];
+    labelled += !v.label.empty();
+  }
+  static const std::map<op::VertexSource, const char*> kWhere = {
+      {op::VertexSource::Person, "key configurations a person placed"},
+      {op::VertexSource::Grow, "on paths GrowRoadmap's planner found"},
+      {op::VertexSource::Builder, "placed by the automatic builder"},
+      {op::VertexSource::Detour, "on detours a query kept"},
+      {op::VertexSource::Unrecorded, "of unrecorded origin (a file older than vertex sources)"}};
+  std::printf("  vertices by origin:");
+  for (const auto& [source, n] : by_source) std::printf(" %zu %s;", n, kWhere.at(source));
+  std::printf(" %zu carry a label\n", labelled);
   if (!scene_file.empty()) {
     const auto scene = scene::loadScene(scene_file);
-    const std::string diff = op::fixtureDifference(p.fixtures, op::fixturePoses(*scene));
-    const bool match = op::geometryFingerprint(*scene, p.resolution) == p.fingerprint && diff.empty();
-    std::printf("  %s scene %s%s\n", match ? "matches" : "DOES NOT MATCH", scene->file.c_str(),
-                diff.empty() ? "" : (": " + diff).c_str());
-    if (!match) setExitCode(3);
+    const std::string why = op::roadmapStaleness(roadmap, *scene);
+    const bool other_object = op::roadmapOfAnotherObject(roadmap, *scene);
+    std::printf("  %s scene %s%s\n", why.empty() ? "matches" : "DOES NOT MATCH", scene->file.c_str(),
+                why.empty() ? ""
+                            : (": " + why +
+                               (other_object ? " (another object)" : " (revalidated in memory when loaded with it)"))
+                                  .c_str());
+    if (!why.empty()) setExitCode(3);
   }
 }
 
@@ -116,11 +133,10 @@ struct QueryOptions {
 
 void query(const QueryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto problem = scene::loadProblem(o.problem, o.scene);
+  const auto problem = scene::loadProblem(resolveProblem(o.problem), o.scene);
   const std::filesystem::path file =
       o.roadmap.empty() ? sceneRoadmap(*problem.scene) : std::filesystem::path(o.roadmap);
-  auto roadmap = std::make_shared<const op::Roadmap>(op::loadRoadmap(file));
-  op::RoadmapQuery q(roadmap, *problem.scene);
+  op::RoadmapQuery q(roadmapFor(*problem.scene, file), *problem.scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto r = q.queryInWorld(problem, o.query);
   if (o.json) {
@@ -408,7 +424,7 @@ void addRoadmapCommands(CLI::App& app) {
 
   static QueryOptions q;
   auto* query_cmd = cmd->add_subcommand("query", "Plan the object's path of a problem on the stored roadmap");
-  query_cmd->add_option("PROBLEM", q.problem, "problem file")->required();
+  query_cmd->add_option("PROBLEM", q.problem, "problem file, or a problem by name")->required();
   query_cmd->add_option("--roadmap", q.roadmap, "roadmap file (default: the scene's)");
   query_cmd->add_option("--scene", q.scene, "pose the problem in this scene instead (a changed scene)");
   query_cmd->add_flag("--json", q.json, "print the result as one JSON object");

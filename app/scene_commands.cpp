@@ -20,6 +20,20 @@ void printPose(const geometry::Pose& p) {
               p.translation().y(), p.translation().z(), q.w(), q.x(), q.y(), q.z());
 }
 
+// What loading found in the scene's meshes, one line each; false when one is not closed.
+bool reportMeshes(const scene::Scene& scene) {
+  bool closed = true;
+  auto report = [&](const std::string& body, const scene::ShapeSpec& shape) {
+    if (shape.mesh_note.empty()) return;
+    closed = closed && shape.mesh_closed;
+    std::printf("  %s %s (%s): %s\n", shape.mesh_closed ? "note:" : "WARNING:", body.c_str(),
+                shape.mesh_file.filename().c_str(), shape.mesh_note.c_str());
+  };
+  report("object " + scene.object.name, scene.object.shape);
+  for (const auto& o : scene.obstacles) report("obstacle " + o.name, o.shape);
+  return closed;
+}
+
 void sceneInfo(const std::string& file) {
   const auto scene = scene::loadScene(file);
   std::printf("scene %s (%s)\n", scene->name.c_str(), scene->file.c_str());
@@ -41,6 +55,7 @@ void sceneInfo(const std::string& file) {
                 geometry::signedVolume(*mesh));
   }
   std::printf("\n");
+  reportMeshes(*scene);
   auto ow = scene::buildObjectWorld(*scene);
   for (const auto& [name, named] : scene->poses) {
     ow.world->setPose(ow.object, scene->worldPose(name));
@@ -52,9 +67,12 @@ void sceneInfo(const std::string& file) {
 
 void checkProblems(const std::vector<std::string>& files) {
   for (const auto& f : files) {
-    const auto problem = scene::loadProblem(f);
+    const auto problem = scene::loadProblem(resolveProblem(f));
     std::printf("%s: ok (%s -> %s, time limit %.0f s)\n", problem.name.c_str(), problem.start_label.c_str(),
                 problem.goal_label.c_str(), problem.time_limit);
+    // An open mesh loads (FCL takes triangle soups), but its inside, volume and surface
+    // normals are not defined: exit 3, as a check that found something.
+    if (!reportMeshes(*problem.scene)) setExitCode(3);
   }
 }
 
@@ -108,7 +126,8 @@ void addSceneCommands(CLI::App& app) {
 
   auto* check = scene_cmd->add_subcommand("check", "Load problem files and check them");
   static std::vector<std::string> problem_files;
-  check->add_option("PROBLEM", problem_files, "problem files")->required();
+  check->add_option("PROBLEM", problem_files, "problem files, or problems by name (tangle problems lists them)")
+      ->required();
   check->callback([] { checkProblems(problem_files); });
 
   auto* mesh = scene_cmd->add_subcommand("export-mesh", "Write a body's mesh (in its own frame) as STL or OBJ");

@@ -1,4 +1,5 @@
 // `tangle serve`: the viewer and roadmap editor in the browser (src/tangle/viewer).
+#include <malloc.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <csignal>
@@ -27,6 +28,10 @@ void onSignal(int) {
 }
 
 void serve(const ServeOptions& o) {
+#ifdef M_ARENA_MAX
+  // Each of the 128 workers would otherwise get an arena of its own that keeps large answers.
+  mallopt(M_ARENA_MAX, 4);
+#endif
   ompl::RNG::setSeed(o.seed);
   // The scene: the one given, else the first bundled class's.
   std::filesystem::path scene_file = o.scene;
@@ -52,18 +57,20 @@ void serve(const ServeOptions& o) {
     std::printf("tangle serve: %s does not exist yet: an empty roadmap (Grow adds to it, Save writes it)\n",
                 settings.roadmap_file.c_str());
   } else {
-    ctx.roadmap = object_planning::loadRoadmap(settings.roadmap_file);
-  }
-  try {
-    object_planning::requireRoadmapFor(ctx.roadmap, *ctx.scene);
-  } catch (const std::invalid_argument& e) {  // another scene's roadmap: refused before serving anything
-    throw scene::SceneError(settings.roadmap_file, 0, "",
-                            std::string(e.what()) + " (scene " + scene_file.string() + ")");
+    // Fixtures that changed are revalidated here; Save writes the revalidated roadmap.
+    ctx.roadmap = *roadmapFor(*ctx.scene, settings.roadmap_file);
   }
   // The problems of the class the scene belongs to (its folder's manifest), planned in this
   // scene; a scene of no class offers none, and the page places start and goal by hand.
-  if (const auto c = scene::classOfScene(scene_file, problemClasses()))
+  if (const auto c = scene::findClassOfScene(scene_file, problemClasses())) {
     for (const auto& entry : c->problems) ctx.problems.emplace(entry.name, scene::loadProblem(entry.file, scene_file));
+    std::printf("tangle serve: the %zu problems of class %s (%s)\n", c->problems.size(), c->name.c_str(),
+                c->folder.c_str());
+  } else {
+    std::printf(
+        "tangle serve: the scene belongs to no problem class (no manifest.yaml beside it or above it, none on the "
+        "search path): no problems offered, start and goal are placed by hand\n");
+  }
   viewer::ViewerServer server(std::move(ctx), settings);
   std::string error;
   if (!server.bind(error)) throw std::runtime_error(error);

@@ -16,6 +16,7 @@
 #include "tangle/manipulation/ManipulationSettings.h"
 #include "tangle/manipulation/Replan.h"
 #include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/RoadmapQuery.h"
 #include "tangle/scene/ProblemCatalog.h"
 #include "tangle/scene/SceneError.h"
@@ -53,7 +54,7 @@ std::filesystem::path problemFile(const std::string& name_or_file) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(name_or_file, ec)) return name_or_file;
   std::vector<scene::SceneError> unreadable;  // a broken class stops no other's problem
-  return scene::resolveProblemFile(name_or_file, scene::bundledProblemClasses(&unreadable));
+  return scene::resolveProblemFile(name_or_file, scene::problemClassesOnPath({}, &unreadable));
 }
 
 Task loadTask(const std::string& problem, const std::string& scene, const std::string& robot, const std::string& urdf,
@@ -71,8 +72,11 @@ Task loadTask(const std::string& problem, const std::string& scene, const std::s
   t.robot = robot::RobotModel::load(files.urdf, files.srdf, files.joint_limits);
   robot::requireGrippingArms(*t.robot, t.problem.rest_state);
   t.grasps = manipulation::loadGraspSetFor(*t.problem.scene);
-  t.roadmap =
-      std::make_shared<const object_planning::Roadmap>(object_planning::loadRoadmap(t.problem.scene->roadmap_file));
+  auto fitted = object_planning::loadRoadmapFor(t.problem.scene->roadmap_file, *t.problem.scene);
+  if (fitted.revalidated)  // a fixture changed: said once, as a Python warning
+    if (PyErr_WarnEx(PyExc_UserWarning, fitted.note(t.problem.scene->roadmap_file.filename().string()).c_str(), 1))
+      throw py::error_already_set();
+  t.roadmap = std::move(fitted.roadmap);
   return t;
 }
 

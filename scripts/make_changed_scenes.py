@@ -74,6 +74,16 @@ def card_move(shift=(0, 0, 0), turn_deg=0.0, tilt_deg=0.0):
     return {"card": (place(CARD_CENTRE), card_q), "post": (place(POST_CENTRE), post_q)}
 
 
+def stand_shortened(by):
+    """The card where it is, its stand `by` metres shorter from below (a fixture's geometry
+    changed: the stored roadmap is revalidated in memory where it is loaded)."""
+    move = card_move()
+    post_p, post_q = move["post"]
+    move["post"] = ((post_p[0], post_p[1], post_p[2] + by / 2), post_q)
+    move["post_size"] = (0.004, 0.016, 0.29 - by)
+    return move
+
+
 def box(name, size, centre, why):
     return {"name": name, "size": size, "centre": centre, "why": why}
 
@@ -109,6 +119,7 @@ SUITE = [
      [box("shelf", (0.30, 0.50, 0.02), (0.55, 0.0, 1.20), "over the card")]),
     ("table_up_5", "the table raised 5 cm (its poses move with it; the card stays)", card_move(), 0.05, []),
     ("table_down_5", "the table lowered 5 cm (its poses move with it; the card stays)", card_move(), -0.05, []),
+    ("stand_short_5", "the card's stand 5 cm shorter, from below (a fixture whose shape changed)", stand_shortened(0.05), 0.0, []),
 ]
 
 HEADER = """\
@@ -141,7 +152,7 @@ obstacles:
 
   - name: post
     fixture: true
-    shape: {{type: box, size: [0.004, 0.016, 0.29]}}
+    shape: {{type: box, size: {post_size}}}
     pose: {{position: {post_p}, orientation: {post_q}}}
 
   - name: table
@@ -173,8 +184,10 @@ def scene_text(name, what, move, table_dz, extras):
     card_p, card_q = move["card"]
     post_p, post_q = move["post"]
     table_p = (TABLE_CENTRE[0], TABLE_CENTRE[1], TABLE_CENTRE[2] + table_dz)
+    post_size = move.get("post_size", (0.004, 0.016, 0.29))
     text = HEADER.format(what=what, name=name, card_p=fmt(card_p), card_q=fmt(card_q), post_p=fmt(post_p),
-                         post_q=fmt(post_q), table_p=fmt(table_p), table_top=f"{TABLE_TOP + table_dz:.2f}")
+                         post_q=fmt(post_q), post_size=fmt(post_size, 3), table_p=fmt(table_p),
+                         table_top=f"{TABLE_TOP + table_dz:.2f}")
     for e in extras:
         text += f"\n  - name: {e['name']}   # {e['why']}\n"
         text += f"    shape: {{type: box, size: {fmt(e['size'])}}}\n"

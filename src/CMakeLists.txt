@@ -3,6 +3,7 @@
 add_library(tangle_core
   tangle/geometry/Pose.cpp
   tangle/geometry/TriangleMesh.cpp
+  tangle/geometry/MeshDistance.cpp
   tangle/geometry/ProceduralMeshes.cpp
   tangle/geometry/SplitRing.cpp
   tangle/geometry/HoledPlate.cpp
@@ -28,6 +29,7 @@ add_library(tangle_core
   tangle/object_planning/Planners.cpp
   tangle/object_planning/GrowRoadmap.cpp
   tangle/object_planning/RoadmapQuery.cpp
+  tangle/object_planning/FitRoadmap.cpp
   tangle/object_planning/KeyConfigurations.cpp
   tangle/object_planning/PathCheck.cpp
   tangle/object_planning/AutoBuilder.cpp

@@ -37,3 +37,4 @@ changed_scenes:
   - changed/shelf_above.yaml
   - changed/table_up_5.yaml
   - changed/table_down_5.yaml
+  - changed/stand_short_5.yaml

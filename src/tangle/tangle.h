@@ -14,6 +14,7 @@
 #include "tangle/manipulation/Replan.h"
 #include "tangle/manipulation/TakeOverSteps.h"
 #include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/PathCheck.h"
 #include "tangle/object_planning/Planners.h"

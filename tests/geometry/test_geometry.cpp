@@ -11,6 +11,7 @@
 
 #include "../TempDir.h"
 #include "tangle/geometry/HoledPlate.h"
+#include "tangle/geometry/MeshDistance.h"
 #include "tangle/geometry/MeshIO.h"
 #include "tangle/geometry/MeshSampling.h"
 #include "tangle/geometry/Pose.h"
@@ -155,6 +156,76 @@ TEST(MeshCheck, DetectsHoleAndFlippedTriangle) {
   const MeshCheck check = checkMesh(flipped);
   EXPECT_TRUE(check.closed);
   EXPECT_FALSE(check.consistent);
+}
+
+TEST(MeshOrientation, TurnsFlippedAndInwardTrianglesAndSaysSo) {
+  const TriangleMesh ring = makeRing(RingParams{});
+  // Every third triangle flipped, then the whole mesh inward: both come back outward.
+  TriangleMesh scrambled = ring;
+  for (std::size_t t = 0; t < scrambled.triangles.size(); t += 3)
+    std::swap(scrambled.triangles[t][1], scrambled.triangles[t][2]);
+  TriangleMesh inward = ring;
+  for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+  for (TriangleMesh* m : {&scrambled, &inward}) {
+    const auto report = orientMesh(*m);
+    EXPECT_GT(report.turned, 0u);
+    EXPECT_FALSE(report.open);
+    EXPECT_NE(report.summary().find("turned to face outward"), std::string::npos);
+    const auto check = checkMesh(*m);
+    EXPECT_TRUE(check.closed && check.consistent) << check.reason;
+    EXPECT_NEAR(signedVolume(*m), signedVolume(ring), 1e-12);
+  }
+  // A mesh wound right is left as it is; an open one is said to be open.
+  TriangleMesh right = ring;
+  EXPECT_EQ(orientMesh(right).turned, 0u);
+  EXPECT_EQ(orientMesh(right).summary(), "");
+  EXPECT_EQ(right.triangles, ring.triangles);
+  TriangleMesh open = makeBox({1, 1, 1});
+  open.triangles.pop_back();
+  std::swap(open.triangles[0][1], open.triangles[0][2]);
+  const auto report = orientMesh(open);
+  EXPECT_TRUE(report.open);
+  EXPECT_TRUE(checkMesh(open).consistent || !checkMesh(open).closed);
+}
+
+TEST(MeshDistance, AgreesWithTheBruteForceAnswerNearAndFarFromTheSurface) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  struct Case {
+    const char* name;
+    TriangleMesh mesh;
+    double spread;  // how far the query points scatter about surface points [m]
+  };
+  const std::vector<Case> cases = {{"ring", makeRing(RingParams{}), 0.004},
+                                   {"box", makeBox({0.1, 0.02, 0.05}), 0.01},
+                                   {"capsule", makeCapsule(0.01, 0.05, 24), 0.006},
+                                   {"card", makeCard(CardParams{}), 0.003}};
+  for (const auto& c : cases) {
+    const MeshDistance fast(c.mesh);
+    ASSERT_NE(MeshDistance::of(c.mesh), nullptr) << c.name;
+    const SurfacePoints surface(c.mesh, Pose::Identity());
+    int inside = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Eigen::Vector3d p = surface.sample(rng).first + c.spread * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const double want = signedDistanceByParity(c.mesh, p), got = fast.signedDistance(p);
+      inside += want < 0;
+      EXPECT_NEAR(std::abs(got), std::abs(want), 1e-12) << c.name << " at " << p.transpose();
+      if (std::abs(want) > 1e-9) {
+        EXPECT_EQ(got < 0, want < 0) << c.name << " at " << p.transpose() << ": " << got << " vs " << want;
+      }
+    }
+    EXPECT_GT(inside, 200) << c.name;  // the points fell on both sides
+    EXPECT_GT(fast.signedDistance(Eigen::Vector3d(1, 1, 1)), 0.5) << c.name;
+  }
+  // Open or inward-wound meshes have none (signedDistance then answers by brute force).
+  TriangleMesh open = makeBox({1, 1, 1});
+  open.triangles.pop_back();
+  EXPECT_EQ(MeshDistance::of(open), nullptr);
+  EXPECT_THROW(MeshDistance{open}, std::invalid_argument);
+  TriangleMesh inward = makeBox({1, 1, 1});
+  for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_EQ(MeshDistance::of(inward), nullptr);
+  EXPECT_NEAR(signedDistance(inward, Eigen::Vector3d::Zero()), -0.5, 1e-12);
 }
 
 TEST(MeshIO, StlAndObjRoundTrip) {

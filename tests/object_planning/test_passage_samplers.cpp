@@ -54,7 +54,7 @@ AutoBuildReport build(Roadmap& r, const scene::Scene& scene, ObjectSpace& space,
 
 Roadmap emptyRoadmap(const scene::Scene& scene, ObjectSpace& space) {
   return Roadmap(RoadmapProvenance{geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene),
-                                   scene.reference_frame, space.settings().resolution, space.objectRadius()});
+                                   scene.reference_frame, space.settings().resolution, space.objectRadius(), ""});
 }
 
 }  // namespace

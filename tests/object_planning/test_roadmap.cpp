@@ -9,6 +9,7 @@
 
 #include "../TempDir.h"
 #include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/KeyConfigurations.h"
 #include "tangle/object_planning/PathCheck.h"
@@ -39,7 +40,7 @@ geometry::Pose at(double x, double y, double z) {
 }
 
 Roadmap twoComponents() {
-  Roadmap r(RoadmapProvenance{"abc", {{"card", geometry::Pose::Identity()}}, "card", 0.002, 0.0375});
+  Roadmap r(RoadmapProvenance{"abc", {{"card", geometry::Pose::Identity()}}, "card", 0.002, 0.0375, ""});
   for (int i = 0; i < 5; ++i) r.addVertex(at(0.01 * i, 0, 0), i == 0 ? "first" : "");
   r.addEdge(0, 1, 0.01);
   r.addEdge(1, 2, 0.01);
@@ -265,11 +266,83 @@ TEST(Roadmap, StaleRoadmapIsRefused) {
   EXPECT_NO_THROW(RoadmapQuery(std::make_shared<const Roadmap>(copy), *moved));
 }
 
+// Where a roadmap is loaded with a scene, changed fixtures are revalidated in memory: the
+// stored roadmap and its file are left as they are, and the note says what was dropped.
+TEST(Roadmap, AChangedFixtureIsRevalidatedInMemoryAndAnotherObjectRefused) {
+  const auto scene = scene::loadScene(kDir / "scene.yaml");
+  const auto stored = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
+  const auto same = fitRoadmap(stored, *scene);
+  EXPECT_FALSE(same.revalidated);
+  EXPECT_EQ(same.roadmap, stored);  // nothing copied
+  EXPECT_EQ(same.note("roadmap.json"), "");
+  // The card thicker and moved without its stand: a fixture's shape and pose both changed.
+  auto changed = std::make_shared<scene::Scene>(*scene);
+  for (auto& o : changed->obstacles)
+    if (o.name == "card") {
+      auto params = std::get<collision::HoledPlate>(o.shape.shape).params;
+      params.thickness = 0.012;
+      o.shape.shape = collision::makeHoledPlate(params);
+      o.pose.translation().z() += 0.004;
+    }
+  const auto fitted = fitRoadmap(stored, *changed);
+  ASSERT_TRUE(fitted.revalidated);
+  EXPECT_NE(fitted.roadmap, stored);
+  EXPECT_EQ(fitted.roadmap->vertices().size() + fitted.dropped.vertices_dropped, stored->vertices().size());
+  EXPECT_GT(fitted.dropped.vertices_dropped + fitted.dropped.edges_dropped, 0u);  // a thicker card cuts some
+  EXPECT_EQ(stored->provenance().fingerprint, loadRoadmap(kDir / "roadmap.json").provenance().fingerprint);
+  EXPECT_EQ(roadmapStaleness(*fitted.roadmap, *changed), "");
+  EXPECT_NO_THROW(RoadmapQuery(fitted.roadmap, *changed));
+  const std::string note = fitted.note("roadmap.json");
+  EXPECT_NE(note.find("revalidated in memory"), std::string::npos) << note;
+  EXPECT_NE(note.find("dropped " + std::to_string(fitted.dropped.vertices_dropped) + " vertices"), std::string::npos)
+      << note;
+  // Another object (a thicker ring) is refused: no revalidation makes this its roadmap.
+  auto other = std::make_shared<scene::Scene>(*scene);
+  auto ring = std::get<collision::SplitRing>(other->object.shape.shape).params;
+  ring.minor_radius = 0.004;
+  other->object.shape.shape = collision::makeSplitRing(ring);
+  ASSERT_FALSE(stored->provenance().object.empty());
+  EXPECT_TRUE(roadmapOfAnotherObject(*stored, *other));
+  EXPECT_THROW((void)fitRoadmap(stored, *other), std::invalid_argument);
+  try {
+    (void)loadRoadmapFor(kDir / "roadmap.json", *other);
+    FAIL() << "accepted";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("another object"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("roadmap.json"), std::string::npos) << e.what();
+  }
+}
+
+// Each vertex says where it came from, and a file keeps it.
+TEST(Roadmap, VertexSourcesAreKeptInTheFile) {
+  Roadmap r(RoadmapProvenance{"abc", {}, "card", 0.002, 0.0375, "def"});
+  r.addVertex(geometry::Pose::Identity(), "key", VertexSource::Person);
+  r.addVertex(geometry::Pose::Identity(), {}, VertexSource::Builder);
+  r.addVertex(geometry::Pose::Identity());
+  test::TempDir dir("tangle_roadmap_sources");
+  saveRoadmap(r, dir / "r.json");
+  const auto back = loadRoadmap(dir / "r.json");
+  EXPECT_EQ(back.vertices()[0].source, VertexSource::Person);
+  EXPECT_EQ(back.vertices()[1].source, VertexSource::Builder);
+  EXPECT_EQ(back.vertices()[2].source, VertexSource::Unrecorded);
+  EXPECT_EQ(back.provenance().object, "def");
+  std::ifstream in(dir / "r.json");
+  auto j = nlohmann::json::parse(in);
+  j["vertices"][0]["source"] = "alien";
+  std::ofstream(dir / "bad.json") << j.dump();
+  try {
+    (void)loadRoadmap(dir / "bad.json");
+    FAIL() << "accepted";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertices[0].source"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GrowRoadmap, FollowsAlgorithmOne) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   ObjectSpace space(*scene, Obstacles::Fixtures);
-  Roadmap r(
-      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002,
+                              space.objectRadius(), ""});
   GrowSettings settings;
   settings.planner_time = 2.0;
   const auto keys = loadKeyConfigurations(kDir / "key_configurations.yaml", *scene);
@@ -545,8 +618,8 @@ TEST(KeyConfigurations, BadPairIsNamed) {
 TEST(AutoBuilder, ServesARequestTheStraightMotionCannot) {
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   ObjectSpace space(*scene, Obstacles::Fixtures);
-  Roadmap r(
-      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002,
+                              space.objectRadius(), ""});
   // In front of the card's middle to behind it: the card is in the way.
   const geometry::Pose front = at(0, 0, -0.06), back = at(0, 0, 0.06);
   ASSERT_TRUE(space.isValid(front) && space.isValid(back));
@@ -581,8 +654,8 @@ TEST(AutoBuilder, AnEndInCollisionIsNamed) {
   AutoBuildSettings settings;
   const scene::Scene padded = withPaddedObject(*scene, settings.certify_padding);
   ObjectSpace certify(padded, Obstacles::Fixtures);
-  Roadmap r(
-      RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(RoadmapProvenance{geometryFingerprint(*scene, 0.002), fixturePoses(*scene), "card", 0.002,
+                              space.objectRadius(), ""});
   try {
     (void)buildRoadmapAutomatically(r, space, certify, *scene, {{"bad", at(0, 0, -0.06), at(0, 0, 0)}}, settings);
     FAIL() << "a goal in the card was accepted";
@@ -601,8 +674,8 @@ TEST(AutoBuilder, ServesTakeOutWithEveryEdgeCertified) {
   const auto& scene = *problem.scene;
   ObjectSpace space(scene, Obstacles::All);
   const geometry::Pose to_frame = space.frame().inverse(Eigen::Isometry);
-  Roadmap r(
-      RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002, space.objectRadius()});
+  Roadmap r(RoadmapProvenance{geometryFingerprint(scene, 0.002), fixturePoses(scene), "card", 0.002,
+                              space.objectRadius(), ""});
   AutoBuildSettings settings;
   settings.time_limit = 240;  // a few seconds in Release; room for the sanitizers
   settings.seed = 1;

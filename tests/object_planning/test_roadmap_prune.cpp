@@ -18,7 +18,7 @@ geometry::Pose at(double x, double y) {
 // A (0) to B (1): a short way through 2, a longer one through 3 and 4; a spur 5 off vertex 2
 // and 6 off the spur; a labelled vertex 7 and a vertex 8, both alone.
 Roadmap twoWays() {
-  Roadmap g(RoadmapProvenance{"", {}, "card", 0.001, 0.01});
+  Roadmap g(RoadmapProvenance{"", {}, "card", 0.001, 0.01, ""});
   g.addVertex(at(0, 0), "a");
   g.addVertex(at(2, 0), "b");
   g.addVertex(at(1, 0.1));

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -95,6 +96,24 @@ int run(const std::string& args) {
 }
 
 }  // namespace
+
+// A scene whose fixture changed shape (the card's stand shortened): the stored roadmap is
+// revalidated in memory, said in one line, and the file is left as it is.
+TEST(ChangedFixture, TheStoredRoadmapIsRevalidatedInMemory) {
+  const auto roadmap = kSource / "problems/ring_card/roadmap.json";
+  const auto before = std::filesystem::last_write_time(roadmap);
+  const auto log = scratch() / "changed_fixture.txt";
+  const std::string cmd = std::string(TANGLE_CLI) + " roadmap query takeout --scene " +
+                          (kSource / "problems/ring_card/changed/stand_short_5.yaml").string() + " > " + log.string() +
+                          " 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("revalidated in memory against the scene's fixtures: dropped"), std::string::npos) << text;
+  EXPECT_EQ(std::filesystem::last_write_time(roadmap), before);
+}
 
 TEST(BadFiles, PlanFiles) {
   const std::string good = validPlanText();

@@ -3,6 +3,7 @@
 // and the robot requirements of level 2 refused at load with one line naming the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 
@@ -71,7 +72,7 @@ TEST(Catalog, TheBundledClassesListTheirProblems) {
   ASSERT_EQ(ring->problems.size(), 5u);  // the paper's four and center_hook_slide
   ASSERT_TRUE(ring->problems[0].reference.has_value());
   EXPECT_DOUBLE_EQ(ring->problems[0].reference->time_mean_s, 85.6);
-  EXPECT_EQ(ring->changed_scenes.size(), 19u);
+  EXPECT_EQ(ring->changed_scenes.size(), 20u);
 }
 
 TEST(Catalog, ResolvesNamesQualifiedNamesAndPaths) {
@@ -99,6 +100,53 @@ TEST(Catalog, AUsersOwnClassFolderAndAnAmbiguousName) {
   const auto c = scene::classOfScene(dir / "second/scene.yaml", classes);
   ASSERT_TRUE(c.has_value());
   EXPECT_EQ(c->name, "second");
+}
+
+// Classes outside the tree: a folder of classes from --problems, a class folder itself from
+// $TANGLE_PROBLEM_PATH, both before the bundled ones; a class name taken earlier is left out
+// and said; a problem name two classes share is named class/problem; a copied class's scene
+// finds its class wherever it lies.
+TEST(Catalog, ClassesOnTheSearchPathAreFoundByName) {
+  test::TempDir dir("tangle_catalog");
+  writeClass(dir / "mine/hooks", "hooks", "takeout");        // shares a bundled problem's name
+  writeClass(dir / "mine/again", "ring_card", "other");      // a bundled class's name, from --problems
+  writeClass(dir / "elsewhere", "elsewhere", "unique_one");  // a class folder named on the path itself
+  ASSERT_EQ(setenv("TANGLE_PROBLEM_PATH", (dir / "elsewhere").c_str(), 1), 0);
+  const auto path = scene::problemSearchPath({dir / "mine"});
+  ASSERT_EQ(path.size(), 3u);
+  EXPECT_EQ(path[0], dir / "mine");
+  EXPECT_EQ(path[1], dir / "elsewhere");
+  std::vector<scene::SceneError> unreadable;
+  const auto classes = scene::problemClassesOnPath({dir / "mine"}, &unreadable);
+  unsetenv("TANGLE_PROBLEM_PATH");
+  std::vector<std::string> names;
+  for (const auto& c : classes) names.push_back(c.name);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "ring_card"), 1);
+  EXPECT_NE(std::find(names.begin(), names.end(), "hooks"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "elsewhere"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "keychain"), names.end());  // the bundled ones follow
+  // The first ring_card on the path is the user's; the bundled one is left out and said.
+  const auto first = std::find(names.begin(), names.end(), "ring_card") - names.begin();
+  EXPECT_EQ(classes[static_cast<std::size_t>(first)].folder, dir / "mine/again");
+  ASSERT_EQ(unreadable.size(), 1u);
+  EXPECT_NE(std::string(unreadable[0].what()).find("is taken by"), std::string::npos) << unreadable[0].what();
+  EXPECT_TRUE(std::filesystem::equivalent(scene::resolveProblemFile("unique_one", classes), dir / "elsewhere/a.yaml"));
+  EXPECT_TRUE(
+      std::filesystem::equivalent(scene::resolveProblemFile("hooks/takeout", classes), dir / "mine/hooks/a.yaml"));
+  // Only the user's ring_card is on this path, so takeout is hooks' alone here; with the
+  // bundled class too, the name is shared and both qualified names are offered.
+  auto with_bundled = classes;
+  for (const auto& c : scene::bundledProblemClasses())
+    if (c.name == "ring_card") with_bundled.push_back(c);
+  const auto e = errorOf([&] { (void)scene::resolveProblemFile("takeout", with_bundled); });
+  EXPECT_NE(e.find("hooks/takeout"), std::string::npos) << e;
+  EXPECT_NE(e.find("ring_card/takeout"), std::string::npos) << e;
+  // A class copied anywhere: its scene finds it beside itself, on no path.
+  std::filesystem::copy(dir / "elsewhere", dir / "copied", std::filesystem::copy_options::recursive);
+  const auto found = scene::findClassOfScene(dir / "copied/scene.yaml", classes);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_EQ(found->folder, dir / "copied");
+  EXPECT_FALSE(scene::findClassOfScene(dir / "nowhere/scene.yaml", classes).has_value());
 }
 
 TEST(Catalog, ABadManifestNamesItsFile) {

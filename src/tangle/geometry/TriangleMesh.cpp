@@ -1,12 +1,15 @@
 #include "tangle/geometry/TriangleMesh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
+
+#include "tangle/geometry/MeshDistance.h"
 
 namespace tangle::geometry {
 
@@ -80,6 +83,87 @@ MeshCheck checkMesh(const TriangleMesh& mesh) {
   return result;
 }
 
+std::string MeshOrientation::summary() const {
+  if (turned == 0) return "";
+  std::ostringstream s;
+  s << "wound inconsistently or inward: " << turned << " triangle" << (turned == 1 ? "" : "s")
+    << " turned to face outward";
+  if (open) s << " (the mesh is open: a piece without a closed surface keeps its first triangle's side)";
+  return s.str();
+}
+
+MeshOrientation orientMesh(TriangleMesh& mesh) {
+  MeshOrientation out;
+  // The triangles on each undirected edge; an edge shared by exactly two joins them.
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> on_edge;
+  on_edge.reserve(mesh.triangles.size() * 3);
+  auto undirected = [](std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+  };
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int e = 0; e < 3; ++e) on_edge[undirected(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3])].push_back(t);
+  auto hasDirected = [&](std::uint32_t t, std::uint32_t a, std::uint32_t b) {
+    const auto& tri = mesh.triangles[t];
+    for (int e = 0; e < 3; ++e)
+      if (tri[e] == a && tri[(e + 1) % 3] == b) return true;
+    return false;
+  };
+  std::vector<int> piece(mesh.triangles.size(), -1);
+  std::vector<bool> flip(mesh.triangles.size(), false);
+  std::vector<bool> piece_closed;
+  for (std::uint32_t seed = 0; seed < mesh.triangles.size(); ++seed) {
+    if (piece[seed] >= 0) continue;
+    const int id = static_cast<int>(out.components++);
+    bool closed = true;
+    std::vector<std::uint32_t> stack{seed};
+    piece[seed] = id;
+    while (!stack.empty()) {
+      const std::uint32_t t = stack.back();
+      stack.pop_back();
+      auto tri = mesh.triangles[t];
+      if (flip[t]) std::swap(tri[1], tri[2]);
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+        const auto& shared = on_edge[undirected(a, b)];
+        if (shared.size() != 2) {
+          closed = false;
+          continue;
+        }
+        const std::uint32_t n = shared[0] == t ? shared[1] : shared[0];
+        // Consistent: the neighbour runs the edge the other way, b to a.
+        const bool needs_flip = hasDirected(n, a, b);
+        if (piece[n] < 0) {
+          piece[n] = id;
+          flip[n] = needs_flip;
+          stack.push_back(n);
+        }
+      }
+    }
+    piece_closed.push_back(closed);
+    out.open = out.open || !closed;
+  }
+  auto wound = [&](std::uint32_t t) {
+    auto tri = mesh.triangles[t];
+    if (flip[t]) std::swap(tri[1], tri[2]);
+    return tri;
+  };
+  // A closed piece faces outward: its volume, wound as found, is positive.
+  std::vector<double> six_v(out.components, 0.0);
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto tri = wound(t);
+    six_v[static_cast<std::size_t>(piece[t])] +=
+        mesh.vertices[tri[0]].dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]]));
+  }
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto p = static_cast<std::size_t>(piece[t]);
+    const bool turn = flip[t] != (piece_closed[p] && six_v[p] < 0);
+    if (!turn) continue;
+    std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+    ++out.turned;
+  }
+  return out;
+}
+
 double signedVolume(const TriangleMesh& mesh) {
   double six_v = 0.0;
   for (const auto& t : mesh.triangles) six_v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
@@ -147,6 +231,11 @@ bool rayCrosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen:
 }  // namespace
 
 double signedDistance(const TriangleMesh& mesh, const Eigen::Vector3d& point) {
+  if (const auto fast = MeshDistance::of(mesh)) return fast->signedDistance(point);
+  return signedDistanceByParity(mesh, point);
+}
+
+double signedDistanceByParity(const TriangleMesh& mesh, const Eigen::Vector3d& point) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t crossings = 0;
   // A direction no mesh of ours is aligned with, so the ray meets edges and vertices only by chance.

@@ -107,6 +107,19 @@ HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& obje
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     for (std::size_t i = 0; i < keyed.size(); ++i) points_[i] = keyed[i].second;
   }
+  {
+    const Eigen::Array3d size = box_.sizes().array();
+    sd_cell_ = std::max(0.5e-3, std::cbrt(size.prod() / 2e5));
+    sd_cells_ = ((size / sd_cell_).floor() + 1).cast<int>();
+    centre_distance_.resize(static_cast<std::size_t>(sd_cells_.prod()));
+    for (int i = 0; i < sd_cells_.x(); ++i)
+      for (int j = 0; j < sd_cells_.y(); ++j)
+        for (int k = 0; k < sd_cells_.z(); ++k) {
+          const Eigen::Vector3d centre = box_.min() + sd_cell_ * (Eigen::Vector3d(i, j, k).array() + 0.5).matrix();
+          centre_distance_[static_cast<std::size_t>((i * sd_cells_.y() + j) * sd_cells_.z() + k)] =
+              static_cast<float>(collision::signedDistance(object_, centre));
+        }
+  }
   for (const auto& [shape, pose] : hand.bodies(hand.highestFinger())) {
     auto& points = body_points_.emplace_back();
     const auto body = collision::surfaceMesh(shape);
@@ -117,6 +130,14 @@ HandDepth::HandDepth(const HandModel& hand, const scene::ManipulatedObject& obje
         count(body_surface.area(), settings.hand_spacing, settings.min_hand_points, settings.max_hand_points);
     for (std::size_t i = 0; i < m && !body_surface.empty(); ++i) points.push_back(body_surface.sample(rng).first);
   }
+}
+
+bool HandDepth::mayBeInside(const Eigen::Vector3d& x) const {
+  if (!box_.contains(x)) return false;
+  const Eigen::Array3i i = ((x - box_.min()).array() / sd_cell_).floor().cast<int>().max(0).min(sd_cells_ - 1);
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * sd_cell_ + 1e-9;
+  return centre_distance_[static_cast<std::size_t>((i.x() * sd_cells_.y() + i.y()) * sd_cells_.z() + i.z())] <
+         half_diagonal;
 }
 
 Eigen::Array3i HandDepth::indexOf(const Eigen::Array3d& x) const {
@@ -167,7 +188,7 @@ std::vector<double> HandDepth::perBody(const geometry::Pose& object_T_tool, doub
     if (box_.exteriorDistance(body.translation()) <= reach)
       for (const auto& p : body_points_[b]) {
         const Eigen::Vector3d x = body * p;
-        if (box_.contains(x)) deepest = std::max(deepest, -collision::signedDistance(object_, x));
+        if (mayBeInside(x)) deepest = std::max(deepest, -collision::signedDistance(object_, x));
       }
     out.push_back(deepest);
     ++b;

@@ -86,6 +86,12 @@ class HandDepth {
   Eigen::Array3i cells_{1, 1, 1};
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::vector<Eigen::Vector3d>> body_points_;  // per hand body: on its surface, in its frame
+  // The object's signed distance at the centres of a finer grid over box_: a point in a cell
+  // whose centre is farther out than the cell's half diagonal is outside, and is not asked.
+  [[nodiscard]] bool mayBeInside(const Eigen::Vector3d& x) const;
+  double sd_cell_ = 0.0005;
+  Eigen::Array3i sd_cells_{1, 1, 1};
+  std::vector<float> centre_distance_;
 };
 
 /// \brief Settings of the generator.

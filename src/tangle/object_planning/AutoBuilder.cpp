@@ -112,11 +112,11 @@ class Builder {
                                       "': nothing linked to it could be certified");
       }
     for (const auto& r : requests_) {
-      const std::size_t s = roadmap_.addVertex(r.start, r.name + ":start");
+      const std::size_t s = roadmap_.addVertex(r.start, r.name + ":start", VertexSource::Builder);
       roadmap_.attach(s, r.start_frame, r.start_local);
       for (auto q : linkableVertices(roadmap_, space_, r.start, settings_.radius, settings_.max_neighbors))
         if (q != s) link(s, q);
-      const std::size_t g = roadmap_.addVertex(r.goal, r.name + ":goal");
+      const std::size_t g = roadmap_.addVertex(r.goal, r.name + ":goal", VertexSource::Builder);
       roadmap_.attach(g, r.goal_frame, r.goal_local);
       for (auto q : linkableVertices(roadmap_, space_, r.goal, settings_.radius, settings_.max_neighbors))
         if (q != g) link(g, q);
@@ -185,7 +185,7 @@ class Builder {
     const WalkStep step = sampling_.walk->start(current, rng_);
     auto place = [&](const geometry::Pose& pose) {
       const auto near = linkableVertices(roadmap_, space_, pose, settings_.radius, settings_.max_neighbors);
-      const std::size_t v = roadmap_.addVertex(pose);
+      const std::size_t v = roadmap_.addVertex(pose, {}, VertexSource::Builder);
       link(anchor, v);
       for (auto q : near)
         if (q != anchor) link(v, q);
@@ -234,7 +234,7 @@ class Builder {
       joins_components = !roadmap_.sameComponent(near[0], near[i]);
     if (!joins_components && near.size() > settings_.passage_links && u_(rng_) > settings_.crowded_keep) return;
     const double scale = near.empty() ? 0.0 : frontierScale(near[0]);
-    const std::size_t v = roadmap_.addVertex(pose);
+    const std::size_t v = roadmap_.addVertex(pose, {}, VertexSource::Builder);
     for (auto q : near) link(v, q);
     if (scale > 0) addToFrontier(v, scale);
   }
@@ -263,7 +263,7 @@ class Builder {
       if (!found.solved) continue;
       std::size_t previous = a;
       for (std::size_t k = 1; k + 1 < found.path.size(); ++k) {
-        const std::size_t v = roadmap_.addVertex(found.path[k]);
+        const std::size_t v = roadmap_.addVertex(found.path[k], {}, VertexSource::Builder);
         link(previous, v);
         previous = v;
       }

@@ -60,8 +60,8 @@ GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pos
 
   report.added = true;
   const std::size_t before_edges = roadmap.edges().size(), before_vertices = roadmap.vertices().size();
-  const std::size_t vs = roadmap.addVertex(start, start_label);
-  const std::size_t vg = roadmap.addVertex(goal, goal_label);
+  const std::size_t vs = roadmap.addVertex(start, start_label, VertexSource::Person);
+  const std::size_t vg = roadmap.addVertex(goal, goal_label, VertexSource::Person);
   report.start_vertex = vs;
   report.goal_vertex = vg;
   for (auto q : start_near) roadmap.addEdge(vs, q, roadmap.distance(start, roadmap.vertices()[q].pose));
@@ -77,7 +77,7 @@ GrowReport growRoadmap(Roadmap& roadmap, ObjectSpace& space, const geometry::Pos
     if (found.solved) {
       std::size_t previous = vs;
       for (std::size_t i = 1; i + 1 < found.path.size(); ++i) {
-        const std::size_t v = roadmap.addVertex(found.path[i]);
+        const std::size_t v = roadmap.addVertex(found.path[i], {}, VertexSource::Grow);
         roadmap.addEdge(previous, v, roadmap.distance(roadmap.vertices()[previous].pose, found.path[i]));
         previous = v;
       }
@@ -112,8 +112,12 @@ RevalidateReport revalidate(Roadmap& roadmap, ObjectSpace& space, const scene::S
 }
 
 RoadmapProvenance provenanceFor(ObjectSpace& space, const scene::Scene& scene) {
-  return {geometryFingerprint(scene, space.settings().resolution), fixturePoses(scene), scene.reference_frame,
-          space.settings().resolution, space.objectRadius()};
+  return {geometryFingerprint(scene, space.settings().resolution),
+          fixturePoses(scene),
+          scene.reference_frame,
+          space.settings().resolution,
+          space.objectRadius(),
+          objectFingerprint(scene)};
 }
 
 }  // namespace tangle::object_planning

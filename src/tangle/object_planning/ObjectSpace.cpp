@@ -236,6 +236,15 @@ std::string geometryFingerprint(const scene::Scene& scene, double resolution) {
   return hex;
 }
 
+std::string objectFingerprint(const scene::Scene& scene) {
+  Fnv f;
+  f.add("tangle-roadmap-object/1");
+  addShape(f, scene.object.shape);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
 std::vector<FixturePose> fixturePoses(const scene::Scene& scene) {
   const geometry::Pose to_frame = scene.referencePose().inverse(Eigen::Isometry);
   std::vector<FixturePose> out;

@@ -94,6 +94,10 @@ namespace tangle::object_planning {
 ///        tolerance (fixturePoses, sameFixturePoses): files round numbers.
 std::string geometryFingerprint(const scene::Scene& scene, double resolution);
 
+/// \brief A fingerprint (hex) of the object's shape alone: a roadmap of another object is
+///        refused, one whose fixtures changed is revalidated (fitRoadmap).
+std::string objectFingerprint(const scene::Scene& scene);
+
 /// \brief The fixtures' poses relative to the reference frame, sorted by name.
 std::vector<FixturePose> fixturePoses(const scene::Scene& scene);
 

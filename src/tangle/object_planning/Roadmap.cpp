@@ -15,8 +15,24 @@ namespace tangle::object_planning {
 
 Roadmap::Roadmap(RoadmapProvenance provenance) : provenance_(std::move(provenance)) {}
 
-std::size_t Roadmap::addVertex(const geometry::Pose& pose, std::string label) {
-  vertices_.push_back({pose, std::move(label), {}, geometry::Pose::Identity()});
+const char* toString(VertexSource source) {
+  switch (source) {
+    case VertexSource::Person:
+      return "person";
+    case VertexSource::Grow:
+      return "grow";
+    case VertexSource::Builder:
+      return "builder";
+    case VertexSource::Detour:
+      return "detour";
+    case VertexSource::Unrecorded:
+      break;
+  }
+  return "unrecorded";
+}
+
+std::size_t Roadmap::addVertex(const geometry::Pose& pose, std::string label, VertexSource source) {
+  vertices_.push_back({pose, std::move(label), source, {}, geometry::Pose::Identity()});
   adjacency_.emplace_back();
   parent_.push_back(vertices_.size() - 1);
   return vertices_.size() - 1;
@@ -135,6 +151,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {
   j["version"] = kRoadmapFormatVersion;
   const auto& p = roadmap.provenance();
   j["fingerprint"] = p.fingerprint;
+  if (!p.object.empty()) j["object_fingerprint"] = p.object;
   j["frame"] = p.frame;
   j["resolution"] = p.resolution;
   j["object_radius"] = p.object_radius;
@@ -152,6 +169,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::filesystem::path& file) {
     const auto& t = v.pose.translation();
     nlohmann::json jv = {{"pose", {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()}}};
     if (!v.label.empty()) jv["label"] = v.label;
+    if (v.source != VertexSource::Unrecorded) jv["source"] = toString(v.source);
     if (!v.frame.empty()) {
       jv["frame"] = v.frame;
       jv["local"] = poseJson(v.local);
@@ -219,6 +237,10 @@ Roadmap readRoadmap(const std::filesystem::path& file) {
   RoadmapProvenance p;
   if (!j.contains("fingerprint") || !j["fingerprint"].is_string()) bad(file, "fingerprint", "missing");
   p.fingerprint = j["fingerprint"].get<std::string>();
+  if (j.contains("object_fingerprint")) {
+    if (!j["object_fingerprint"].is_string()) bad(file, "object_fingerprint", "expected a string");
+    p.object = j["object_fingerprint"].get<std::string>();
+  }
   p.frame = j.value("frame", "");
   if (!j.contains("fixtures") || !j["fixtures"].is_array()) bad(file, "fixtures", "expected a list");
   for (std::size_t i = 0; i < j["fixtures"].size(); ++i) {
@@ -244,9 +266,16 @@ Roadmap readRoadmap(const std::filesystem::path& file) {
     const auto& v = vs[i];
     if (!v.is_object() || !v.contains("pose") || !v["pose"].is_array() || v["pose"].size() != 7)
       bad(file, field + ".pose", "expected 7 numbers (x y z qw qx qy qz)");
+    VertexSource source = VertexSource::Unrecorded;
+    if (v.contains("source")) {
+      const std::string word = v["source"].is_string() ? v["source"].get<std::string>() : "";
+      for (auto s : {VertexSource::Person, VertexSource::Grow, VertexSource::Builder, VertexSource::Detour})
+        if (word == toString(s)) source = s;
+      if (source == VertexSource::Unrecorded) bad(file, field + ".source", "expected person, grow, builder or detour");
+    }
     const std::size_t added =
         roadmap.addVertex(readPose(v["pose"], file, field + ".pose"),
-                          v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "");
+                          v.contains("label") && v["label"].is_string() ? v["label"].get<std::string>() : "", source);
     if (v.contains("frame")) {
       if (!v["frame"].is_string() || v["frame"].get<std::string>().empty())
         bad(file, field + ".frame", "expected an obstacle's name");

@@ -14,10 +14,24 @@
 
 namespace tangle::object_planning {
 
+/// \brief Where a roadmap vertex came from.
+enum class VertexSource {
+  Unrecorded,  ///< a file written before sources were recorded
+  Person,      ///< a key configuration a person placed (a key file, the viewer)
+  Grow,        ///< on a path GrowRoadmap's planner found between a person's start and goal
+  Builder,     ///< placed by the automatic builder (its problem ends, samples and bridges)
+  Detour,      ///< on a detour or bridge a query planned and kept
+};
+
+/// \brief The word a roadmap file uses for a source ("person", "grow", "builder", "detour",
+///        "unrecorded").
+const char* toString(VertexSource source);
+
 /// \brief A roadmap vertex: an object pose in the reference frame.
 struct RoadmapVertex {
   geometry::Pose pose = geometry::Pose::Identity();
   std::string label;  ///< the key configuration it came from, if any
+  VertexSource source = VertexSource::Unrecorded;
   /// A vertex that belongs to another obstacle's frame than the reference frame (a goal on
   /// the table, the approach above it): that frame's name and the pose in it. A query places
   /// the vertex where that obstacle is in its scene, and checks its edges there. Empty: the
@@ -46,6 +60,7 @@ struct RoadmapProvenance {
   std::string frame;                  ///< name of the reference frame
   double resolution = 0.0;            ///< motion-check resolution its edges were checked at [m]
   double object_radius = 0.0;         ///< weighs rotation in the metric [m]
+  std::string object;                 ///< fingerprint of the object's shape alone (empty in older files)
 };
 
 /// \brief An undirected graph of object poses with incremental connected components.
@@ -53,7 +68,8 @@ class Roadmap {
  public:
   explicit Roadmap(RoadmapProvenance provenance = {});
 
-  std::size_t addVertex(const geometry::Pose& pose, std::string label = {});
+  std::size_t addVertex(const geometry::Pose& pose, std::string label = {},
+                        VertexSource source = VertexSource::Unrecorded);
   /// \brief Attaches a vertex to an obstacle's frame (RoadmapVertex::frame), `local` its pose
   ///        there; an empty frame detaches it.
   void attach(std::size_t v, std::string frame, const geometry::Pose& local);

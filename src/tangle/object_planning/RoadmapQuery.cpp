@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "tangle/object_planning/AutoBuilder.h"
+#include "tangle/object_planning/FitRoadmap.h"
 #include "tangle/object_planning/GrowRoadmap.h"
 #include "tangle/object_planning/Planners.h"
 #include "tangle/util/Format.h"
@@ -53,14 +54,9 @@ const char* toString(QueryStatus status) {
 }
 
 void requireRoadmapFor(const Roadmap& roadmap, const scene::Scene& scene) {
-  const std::string fp = geometryFingerprint(scene, roadmap.provenance().resolution);
-  if (fp != roadmap.provenance().fingerprint)
-    throw std::invalid_argument("the roadmap was validated against other geometry (fingerprint " +
-                                roadmap.provenance().fingerprint + ", this scene's object and fixtures give " + fp +
-                                "): revalidate it (tangle roadmap revalidate) or grow a new one");
-  if (const auto diff = fixtureDifference(roadmap.provenance().fixtures, fixturePoses(scene)); !diff.empty())
-    throw std::invalid_argument("the roadmap is stale for this scene: " + diff +
-                                " (revalidate it with tangle roadmap revalidate, or grow a new one)");
+  if (const auto why = roadmapStaleness(roadmap, scene); !why.empty())
+    throw std::invalid_argument("the roadmap is stale for this scene: " + why +
+                                " (fitRoadmap revalidates it in memory; tangle roadmap revalidate writes it)");
 }
 
 RoadmapQuery::RoadmapQuery(std::shared_ptr<const Roadmap> roadmap, const scene::Scene& scene, ObjectSpaceSettings space)
@@ -306,13 +302,13 @@ std::string RoadmapQuery::grow(const geometry::Pose& start, const geometry::Pose
   for (std::size_t v = 0; v < g.vertices().size(); ++v) {
     if (!vertexValid(v)) continue;
     const auto& x = g.vertices()[v];
-    index[v] = kept->addVertex(x.pose, x.label);
+    index[v] = kept->addVertex(x.pose, x.label, x.source);
     if (!x.frame.empty()) kept->attach(index[v], x.frame, x.local);
   }
   auto chain = [&](std::size_t a, std::size_t b, const std::vector<geometry::Pose>& path) {
     std::size_t previous = index[a];
     for (std::size_t k = 1; k + 1 < path.size(); ++k) {
-      const std::size_t v = kept->addVertex(path[k]);
+      const std::size_t v = kept->addVertex(path[k], {}, VertexSource::Detour);
       kept->addEdge(previous, v, kept->distance(kept->vertices()[previous].pose, path[k]));
       previous = v;
     }

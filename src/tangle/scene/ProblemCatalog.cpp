@@ -1,6 +1,7 @@
 #include "tangle/scene/ProblemCatalog.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <system_error>
@@ -96,6 +97,70 @@ std::vector<ProblemClass> bundledProblemClasses(std::vector<SceneError>* unreada
   return discoverProblemClasses(util::dataDirectory() / "problems", unreadable);
 }
 
+std::vector<std::filesystem::path> problemSearchPath(const std::vector<std::filesystem::path>& extra) {
+  std::vector<std::filesystem::path> path = extra;
+  if (const char* env = std::getenv("TANGLE_PROBLEM_PATH"); env != nullptr) {
+    std::string entries = env;
+    std::size_t start = 0;
+    while (start <= entries.size()) {
+      const std::size_t colon = std::min(entries.find(':', start), entries.size());
+      if (colon > start) path.emplace_back(entries.substr(start, colon - start));
+      start = colon + 1;
+    }
+  }
+  path.push_back(util::dataDirectory() / "problems");
+  return path;
+}
+
+std::vector<ProblemClass> problemClassesOnPath(const std::vector<std::filesystem::path>& extra,
+                                               std::vector<SceneError>* unreadable) {
+  std::vector<ProblemClass> out;
+  std::map<std::string, std::filesystem::path> taken;  // class name -> its folder
+  std::set<std::filesystem::path> folders_seen;
+  for (const auto& entry : problemSearchPath(extra)) {
+    std::error_code ec;
+    const auto folder = std::filesystem::weakly_canonical(entry, ec);
+    if (!folders_seen.insert(ec ? entry : folder).second) continue;  // on the path twice
+    std::vector<ProblemClass> here;
+    if (std::filesystem::is_regular_file(entry / kManifest, ec)) {
+      try {
+        here.push_back(loadProblemClass(entry));
+      } catch (const SceneError& e) {
+        if (unreadable == nullptr) throw;
+        unreadable->push_back(e);
+      }
+    } else {
+      here = discoverProblemClasses(entry, unreadable);
+    }
+    for (auto& c : here) {
+      if (const auto it = taken.find(c.name); it != taken.end()) {
+        SceneError e(c.folder / kManifest, 0, "name",
+                     "class name '" + c.name + "' is taken by " + it->second.string() +
+                         ", earlier on the problem search path: this class is left out (rename it)");
+        if (unreadable == nullptr) throw e;
+        unreadable->push_back(e);
+        continue;
+      }
+      taken.emplace(c.name, c.folder);
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+std::optional<ProblemClass> findClassOfScene(const std::filesystem::path& scene_file,
+                                             const std::vector<ProblemClass>& classes) {
+  if (auto c = classOfScene(scene_file, classes)) return c;
+  const auto folder = std::filesystem::absolute(scene_file).lexically_normal().parent_path();
+  for (const auto& f : {folder, folder.parent_path()}) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(f / kManifest, ec)) continue;
+    auto c = loadProblemClass(f);
+    if (classOfScene(scene_file, {c})) return c;
+  }
+  return std::nullopt;
+}
+
 std::filesystem::path resolveProblemFile(const std::string& arg, const std::vector<ProblemClass>& classes) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(arg, ec)) return arg;
@@ -112,14 +177,14 @@ std::filesystem::path resolveProblemFile(const std::string& arg, const std::vect
   if (hits.size() > 1) {
     std::string which;
     for (const auto* p : hits) which += (which.empty() ? "" : ", ") + p->problem_class + "/" + p->name;
-    throw SceneError(arg, 0, "", "more than one bundled problem has this name: " + which);
+    throw SceneError(arg, 0, "", "more than one problem has this name: " + which + " (name it as class/problem)");
   }
   std::string known;
   for (const auto& c : classes)
     for (const auto& p : c.problems) known += (known.empty() ? "" : ", ") + p.name;
   throw SceneError(arg, 0, "",
-                   "file not found, and not a bundled problem (" + (known.empty() ? std::string("none found") : known) +
-                       "; `tangle problems` lists them)");
+                   "file not found, and not a known problem (" + (known.empty() ? std::string("none found") : known) +
+                       "; `tangle problems` lists them, from the data folder, $TANGLE_PROBLEM_PATH and --problems)");
 }
 
 std::optional<ProblemClass> classOfScene(const std::filesystem::path& scene_file,

@@ -53,6 +53,24 @@ std::vector<ProblemClass> discoverProblemClasses(const std::filesystem::path& pr
 /// \brief The classes under the data folder's `problems/` (`unreadable` as above).
 std::vector<ProblemClass> bundledProblemClasses(std::vector<SceneError>* unreadable = nullptr);
 
+/// \brief Where problem classes are looked for, first to last: `extra` (the CLI's
+///        `--problems DIR`), then each folder of `$TANGLE_PROBLEM_PATH` (colon-separated), then
+///        the data folder's `problems/`. A folder is a class folder itself (it holds a
+///        manifest.yaml) or holds class folders.
+std::vector<std::filesystem::path> problemSearchPath(const std::vector<std::filesystem::path>& extra = {});
+
+/// \brief Every class on problemSearchPath(extra), in path order. A class whose name an
+///        earlier folder's class has is left out, and said in `unreadable` with both folders
+///        (as is a manifest that cannot be read); without `unreadable`, either throws.
+std::vector<ProblemClass> problemClassesOnPath(const std::vector<std::filesystem::path>& extra = {},
+                                               std::vector<SceneError>* unreadable = nullptr);
+
+/// \brief The class of `scene_file` among `classes` (classOfScene), else the class whose
+///        manifest.yaml sits in the scene's folder or the folder above it (a class copied
+///        anywhere); nothing when there is none.
+std::optional<ProblemClass> findClassOfScene(const std::filesystem::path& scene_file,
+                                             const std::vector<ProblemClass>& classes);
+
 /// \brief A problem file's path, a bundled problem's name (`takeout`), or a class-qualified
 ///        name (`ring_card/takeout`). Throws SceneError naming `arg` when it is none of them
 ///        or an unqualified name that two classes share.

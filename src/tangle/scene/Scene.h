@@ -21,6 +21,10 @@ struct ShapeSpec {
   std::string type;                 ///< the file's `type:` (docs/scene-format.md)
   collision::Shape shape;           ///< what the collision layer uses, parameters and all
   std::filesystem::path mesh_file;  ///< set for type mesh
+  /// What loading did to or found in the mesh, for a person: triangles turned to a consistent,
+  /// outward winding, or an open surface (empty when the mesh is closed and was wound right).
+  std::string mesh_note;
+  bool mesh_closed = true;  ///< false: some edge of the mesh is not shared by exactly two triangles
 };
 
 /// \brief A fixed obstacle.

@@ -2,6 +2,7 @@
 #include "tangle/scene/ShapeReader.h"
 
 #include "tangle/geometry/MeshIO.h"
+#include "tangle/geometry/TriangleMesh.h"
 
 namespace tangle::scene {
 namespace {
@@ -77,8 +78,14 @@ ShapeSpec readShape(const YamlField& f) {
       scale = {v[0], v[1], v[2]};
     }
     try {
-      spec.shape =
-          collision::Mesh{std::make_shared<const geometry::TriangleMesh>(geometry::loadMesh(spec.mesh_file, scale))};
+      auto mesh = geometry::loadMesh(spec.mesh_file, scale);
+      // Surface normals (grasp generation, contact) and volumes need triangles wound outward.
+      spec.mesh_note = geometry::orientMesh(mesh).summary();
+      if (const auto check = geometry::checkMesh(mesh); !check.closed) {
+        spec.mesh_closed = false;
+        spec.mesh_note += (spec.mesh_note.empty() ? "" : "; ") + ("not closed: " + check.reason);
+      }
+      spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(std::move(mesh))};
     } catch (const geometry::MeshIOError& e) {
       f.at("file").fail(e.what());
     }
