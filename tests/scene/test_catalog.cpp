@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 #include "../TempDir.h"
 #include "tangle/robot/RobotModel.h"
@@ -147,6 +148,22 @@ TEST(Catalog, ClassesOnTheSearchPathAreFoundByName) {
   ASSERT_TRUE(found.has_value());
   EXPECT_EQ(found->folder, dir / "copied");
   EXPECT_FALSE(scene::findClassOfScene(dir / "nowhere/scene.yaml", classes).has_value());
+  // The command line: listed from TANGLE_PROBLEM_PATH, checked by name from --problems.
+  auto status = [](const std::string& cmd, const std::string& out = "/dev/null") {
+    const int s = std::system((cmd + " > " + out + " 2>/dev/null").c_str());
+    return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  };
+  const std::string cli = TANGLE_CLI;
+  const auto listed = dir / "listed.json";
+  EXPECT_EQ(status("TANGLE_PROBLEM_PATH=" + (dir / "elsewhere").string() + " " + cli + " problems --json",
+                   listed.string()),
+            0);
+  std::ifstream in(listed);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"unique_one\""), std::string::npos) << text.substr(0, 400);
+  EXPECT_EQ(status(cli + " --problems " + (dir / "mine").string() + " scene check hooks/takeout"), 0);
+  EXPECT_EQ(status(cli + " scene check hooks/takeout"), 2);  // not on the path without it
+  EXPECT_EQ(status(cli + " --problems " + (dir / "no_such_folder").string() + " problems"), 2);
 }
 
 TEST(Catalog, ABadManifestNamesItsFile) {
