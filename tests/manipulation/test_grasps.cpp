@@ -189,6 +189,27 @@ TEST(GraspGeneration, RingGraspsHoldTheWireWithTheFingersAlone) {
 }
 
 // An object the hand cannot span: one error naming the object and saying why.
+// The time limit bounds the sampling of pairs too (each sample's ray crosses every triangle):
+// a million samples on the hanger stop where the limit is, and the error says so.
+TEST(GraspGeneration, TheTimeLimitStopsTheSamplingOfPairs) {
+  const auto scene = scene::loadScene(kSource / "problems/coat_hanger/scene.yaml");
+  const auto model =
+      robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");
+  manipulation::GraspGenerationSettings settings;
+  settings.surface_samples = 1000000;
+  settings.time_limit = 0.05;
+  manipulation::GraspGenerationReport report;
+  try {
+    const auto set =
+        manipulation::generateGrasps(scene->object, *model, robot::grippingArms(*model).front(), settings, &report);
+    EXPECT_TRUE(report.stopped_at_time_limit);  // a very fast machine may keep a few
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("before the time limit"), std::string::npos) << e.what();
+  }
+  // The report is written before the error: fewer pairs than samples were drawn.
+  EXPECT_LT(report.pairs, settings.surface_samples);
+}
+
 TEST(GraspGeneration, AnObjectTooBigForTheHandIsAnErrorThatSaysWhy) {
   const auto model =
       robot::RobotModel::load(kSource / "robots/pr2_dual_arm.urdf", kSource / "robots/pr2_dual_arm.srdf");

@@ -155,9 +155,9 @@ TEST(Catalog, ClassesOnTheSearchPathAreFoundByName) {
   };
   const std::string cli = TANGLE_CLI;
   const auto listed = dir / "listed.json";
-  EXPECT_EQ(status("TANGLE_PROBLEM_PATH=" + (dir / "elsewhere").string() + " " + cli + " problems --json",
-                   listed.string()),
-            0);
+  EXPECT_EQ(
+      status("TANGLE_PROBLEM_PATH=" + (dir / "elsewhere").string() + " " + cli + " problems --json", listed.string()),
+      0);
   std::ifstream in(listed);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"unique_one\""), std::string::npos) << text.substr(0, 400);

@@ -71,8 +71,7 @@ MeshDistance::MeshDistance(const TriangleMesh& mesh) : vertices_(mesh.vertices),
       const double angle = len > 0 ? std::acos(std::clamp(e1.dot(e2) / len, -1.0, 1.0)) : 0.0;
       vertex_normal_[tri[k]] += angle * face_normal_[t];
       // Eigen leaves a default-made vector unset: each edge's sum starts at zero explicitly.
-      edge_sum.try_emplace(edgeKey(tri[k], tri[(k + 1) % 3]), Eigen::Vector3d::Zero()).first->second +=
-          face_normal_[t];
+      edge_sum.try_emplace(edgeKey(tri[k], tri[(k + 1) % 3]), Eigen::Vector3d::Zero()).first->second += face_normal_[t];
     }
   }
   for (std::size_t t = 0; t < n; ++t)

@@ -303,12 +303,17 @@ std::optional<std::pair<geometry::Pose, double>> centreOn(const HandDepth& depth
 // normals within the friction cone of the line between them, and a width the hand can close on.
 std::vector<Pair> antipodalPairs(const geometry::TriangleMesh& mesh, const geometry::SurfacePoints& surface,
                                  const HandModel& hand, const GraspGenerationSettings& settings, std::mt19937& rng,
-                                 GraspGenerationReport& report) {
+                                 std::chrono::steady_clock::time_point deadline, GraspGenerationReport& report) {
   const double max_opening = hand.maxOpening();
   const double min_opening = hand.opening(hand.lowestFinger());
   const double cone = std::cos(std::atan(settings.friction_coefficient));
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < settings.surface_samples && !surface.empty(); ++i) {
+    // Each sample's ray crosses every triangle: many samples on a big mesh take a while.
+    if (i % 256 == 255 && std::chrono::steady_clock::now() >= deadline) {
+      report.stopped_at_time_limit = true;
+      break;
+    }
     const auto [p, n] = surface.sample(rng);
     const auto exit = geometry::castRay(mesh, p - 1e-7 * n, -n, 1e-7);
     if (!exit) continue;
@@ -483,7 +488,7 @@ GraspSet generateGrasps(const scene::ManipulatedObject& object, const robot::Rob
   const auto mesh = collision::surfaceMesh(object.shape.shape);
   const geometry::SurfacePoints surface(*mesh, geometry::Pose::Identity());
   std::mt19937 rng(settings.seed);
-  const std::vector<Pair> pairs = antipodalPairs(*mesh, surface, hand, settings, rng, report);
+  const std::vector<Pair> pairs = antipodalPairs(*mesh, surface, hand, settings, rng, deadline, report);
 
   GraspSet set;
   set.object = object.name;

@@ -126,7 +126,7 @@ bool PlanningRun::addGeneratedGrasps() {
                      round == 0 ? "" : format(" (round %zu)", round + 1).c_str()));
     return true;
   } catch (const scene::SceneError& e) {
-    alsoTried(std::string("no more grasps: ") + e.what());
+    alsoTried(std::string("no more grasps generated: ") + e.message());
     return false;
   }
 }
