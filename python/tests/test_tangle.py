@@ -173,6 +173,14 @@ def test_level_one_alone(takeout):
     assert np.linalg.norm(path[-1, :3] - takeout.goal[:3]) < 1e-6
 
 
+def test_a_changed_fixture_is_revalidated_with_a_warning():
+    scene = os.path.join(SOURCE, "problems", "ring_card", "changed", "stand_short_5.yaml")
+    with pytest.warns(UserWarning, match="revalidated in memory"):
+        task = tangle.load("takeout", scene=scene)
+    path = tangle.object_path(task, seed=1)
+    assert path.shape[1] == 7 and path.shape[0] > 10
+
+
 def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
     with pytest.raises(tangle.InputError, match="no_such_problem"):
         tangle.load("no_such_problem")

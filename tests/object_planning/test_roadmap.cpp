@@ -229,18 +229,25 @@ TEST(Roadmap, BadFilesGiveOneClearError) {
   EXPECT_THROW((void)loadRoadmap(tempFile("missing.json")), scene::SceneError);
 }
 
+// The scene with its card `thickness` thick and moved `dz` along the world's z (without its stand).
+std::shared_ptr<scene::Scene> withCard(const scene::Scene& scene, double thickness, double dz) {
+  auto out = std::make_shared<scene::Scene>(scene);
+  for (auto& o : out->obstacles)
+    if (o.name == "card") {
+      auto params = std::get<collision::HoledPlate>(o.shape.shape).params;
+      params.thickness = thickness;
+      o.shape.shape = collision::makeHoledPlate(params);
+      o.pose.translation().z() += dz;
+    }
+  return out;
+}
+
 TEST(Roadmap, StaleRoadmapIsRefused) {
   auto roadmap = std::make_shared<const Roadmap>(loadRoadmap(kDir / "roadmap.json"));
   const auto scene = scene::loadScene(kDir / "scene.yaml");
   EXPECT_NO_THROW(RoadmapQuery(roadmap, *scene));
   // Other geometry: a thicker card.
-  auto thick = std::make_shared<scene::Scene>(*scene);
-  for (auto& o : thick->obstacles)
-    if (o.name == "card") {
-      auto params = std::get<collision::HoledPlate>(o.shape.shape).params;
-      params.thickness = 0.005;
-      o.shape.shape = collision::makeHoledPlate(params);
-    }
+  const auto thick = withCard(*scene, 0.005, 0.0);
   try {
     RoadmapQuery q(roadmap, *thick);
     FAIL() << "accepted";
@@ -276,14 +283,7 @@ TEST(Roadmap, AChangedFixtureIsRevalidatedInMemoryAndAnotherObjectRefused) {
   EXPECT_EQ(same.roadmap, stored);  // nothing copied
   EXPECT_EQ(same.note("roadmap.json"), "");
   // The card thicker and moved without its stand: a fixture's shape and pose both changed.
-  auto changed = std::make_shared<scene::Scene>(*scene);
-  for (auto& o : changed->obstacles)
-    if (o.name == "card") {
-      auto params = std::get<collision::HoledPlate>(o.shape.shape).params;
-      params.thickness = 0.012;
-      o.shape.shape = collision::makeHoledPlate(params);
-      o.pose.translation().z() += 0.004;
-    }
+  const auto changed = withCard(*scene, 0.012, 0.004);
   const auto fitted = fitRoadmap(stored, *changed);
   ASSERT_TRUE(fitted.revalidated);
   EXPECT_NE(fitted.roadmap, stored);
