@@ -116,9 +116,31 @@ TEST_F(Stages, ADetourIsAnotherFreePathBetweenTheSameEnds) {
 
 // Grasps whose closed hand presses deeper than the validator allows are left out; when none is
 // left the stage says so (bad input), naming the robot.
-TEST_F(Stages, GraspsThatPressTooDeepAreLeftOutAndNoneLeftIsBadInput) {
+TEST_F(Stages, GraspsThatCloseTooFarStopAtTheObjectAndThoseThatCannotAreLeftOut) {
   EXPECT_FALSE(run()->fitGrasps());
-  for (auto& g : grasps.grasps) g.finger_closed = 0.0;  // pads 2.5 mm into the 5 mm wire
+  // Fingers told to close fully: they stop where the pads press the 5 mm wire, as a real
+  // gripper's do, and the plan made with them (written into it by their new names) validates.
+  for (auto& g : grasps.grasps) g.finger_closed = 0.0;
+  {
+    auto r = run();
+    ASSERT_FALSE(r->fitGrasps());
+    ASSERT_FALSE(r->badStart());
+    const auto path = r->firstObjectPath();
+    ASSERT_TRUE(path.query.success());
+    ASSERT_TRUE(r->searchOn(path));
+    const auto result = r->complete();
+    ASSERT_TRUE(result.success()) << result.reason;
+    EXPECT_TRUE(result.validation.valid())
+        << (result.validation.violations.empty() ? "" : result.validation.violations.front().message);
+    ASSERT_FALSE(result.plan.grasps.empty());
+    for (const auto& g : result.plan.grasps) {
+      EXPECT_TRUE(g.name.ends_with("_stopped")) << g.name;
+      EXPECT_GT(g.finger_closed, 0.0005) << g.name;  // about half the wire less the squeeze
+    }
+  }
+  // Tools pushed 10 cm further along their approach: the palm is in the wire whatever the
+  // fingers do, so no grasp is left, and that is bad input.
+  for (auto& g : grasps.grasps) g.object_T_tool = g.object_T_tool * Eigen::Translation3d(0.10, 0.0, 0.0);
   const auto bad = run()->fitGrasps();
   ASSERT_TRUE(bad.has_value());
   EXPECT_NE(bad->find("no given grasp fits the hand of robot"), std::string::npos) << *bad;

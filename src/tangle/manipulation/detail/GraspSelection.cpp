@@ -66,11 +66,21 @@ std::optional<std::string> PlanningRun::fitGrasps() {
   }
   const double limit = settings_.validation.max_squeeze - settings_.squeeze_margin;
   const std::size_t before = all_.grasps.size();
+  const std::size_t stopped = stopFingersAtTheObject(depths, limit);
   std::erase_if(all_.grasps, [&](const Grasp& g) {
     const double closed = g.finger_closed.value_or(all_.finger_closed);
     return std::any_of(depths.begin(), depths.end(),
                        [&](const HandDepth& d) { return d(g.object_T_tool, closed) > limit; });
   });
+  stopped_.assign(all_.grasps.size(), false);
+  for (std::size_t i = 0; i < all_.grasps.size(); ++i) stopped_[i] = all_.grasps[i].name.ends_with(kStoppedSuffix);
+  if (stopped > 0) {
+    alsoTried(
+        format("%zu of the %zu given grasps close further than the object lets them: their fingers stop where "
+               "both pads press it (named *%s, written into the plan)",
+               stopped, before, kStoppedSuffix));
+    report(then_);
+  }
   if (all_.grasps.size() < before) {
     alsoTried(
         format("%zu of the %zu given grasps left out: the closed hand of %s presses more than %.1f mm into the "
@@ -98,6 +108,37 @@ std::optional<std::string> PlanningRun::fitGrasps() {
   }
   own_grasps_ = all_.grasps.size();
   return std::nullopt;
+}
+
+std::size_t PlanningRun::stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit) {
+  if (depths.empty()) return 0;
+  const double target = std::min(settings_.grasp_generation.squeeze, limit);
+  auto deepest = [&](const Grasp& g, double finger) {
+    double d = 0.0;
+    for (const auto& depth : depths) d = std::max(d, depth(g.object_T_tool, finger));
+    return d;
+  };
+  std::size_t stopped = 0;
+  const std::string start_grasp = settings_.start_hold ? settings_.start_hold->grasp : "";
+  for (auto& g : all_.grasps) {
+    const double closed = all_.closedFor(g);
+    if (g.name == start_grasp || deepest(g, closed) <= limit) continue;
+    // Open from the closed value until the hand presses the target depth at most: where a
+    // real gripper's fingers stop on the object.
+    double lo = closed, hi = all_.finger_open;
+    if (!(hi > lo) || deepest(g, hi) > target) continue;  // the palm or a knuckle is in it: left out below
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (deepest(g, mid) > target ? lo : hi) = mid;
+    }
+    // Both pads on the object, or nothing holds it (the validator's contact check).
+    const auto [left, right] = depths.front().sides(g.object_T_tool, hi);
+    if (left <= 0.0 || right <= 0.0) continue;
+    g.finger_closed = hi;
+    g.name += kStoppedSuffix;
+    ++stopped;
+  }
+  return stopped;
 }
 
 bool PlanningRun::addGeneratedGrasps() {

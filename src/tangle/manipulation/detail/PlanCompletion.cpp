@@ -17,7 +17,7 @@ ManipulationResult PlanningRun::complete() {
   plan.segments = space_->assemble(chain);
   for (std::size_t i = 1; i < chain.size(); ++i) {
     const std::size_t g = chain[i].grasp;
-    if (g < own_grasps_) continue;
+    if (g < own_grasps_ && !(g < stopped_.size() && stopped_[g])) continue;  // the grasp file's, as it is
     const auto& grasp = all_.grasps[g];
     if (std::none_of(plan.grasps.begin(), plan.grasps.end(),
                      [&](const plan::PlanGrasp& x) { return x.name == grasp.name; }))

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/ManipulationPlanner.h"
 #include "tangle/manipulation/detail/HandoverSpace.h"
 #include "tangle/object_planning/RoadmapQuery.h"
@@ -50,9 +51,15 @@ class PlanningRun {
   bool moveToNextPlacement();
 
   // ---- the grasps (GraspSelection.cpp) ----
-  /// \brief Leaves out the given grasps the closed hand presses too deep into the object with,
-  ///        and finds the hold the object starts in; the reason when none is left (bad input).
+  /// \brief Leaves out the given grasps the closed hand presses too deep into the object with
+  ///        (after their fingers are stopped at the object where both pads then press it), and
+  ///        finds the hold the object starts in; the reason when none is left (bad input).
   std::optional<std::string> fitGrasps();
+  /// \brief Grasps that close further than the object lets them get the finger value where
+  ///        the hand presses the generator's squeeze, and a name of their own (kStoppedSuffix);
+  ///        how many. Not the grasp the object starts in (the problem names it).
+  std::size_t stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit);
+  static constexpr const char* kStoppedSuffix = "_stopped";
   /// \brief A batch of grasps generated from the object's shape joins the set; false when none.
   bool addGeneratedGrasps();
 
@@ -113,6 +120,7 @@ class PlanningRun {
   // The grasps: the set's own that fit, then generated ones.
   GraspSet all_;
   std::size_t own_grasps_ = 0, grasp_rounds_ = 0, rounds_done_ = 0;
+  std::vector<bool> stopped_;        // per grasp of all_: its fingers stop at the object (written into the plan)
   std::size_t searched_grasps_ = 0;  // in the last search
   std::optional<std::pair<int, std::size_t>> initial_hold_;
 
