@@ -73,7 +73,7 @@ void serve(const ServeOptions& o) {
   }
   viewer::ViewerServer server(std::move(ctx), settings);
   std::string error;
-  if (!server.bind(error)) throw std::runtime_error(error);
+  if (!server.bind(error)) throw scene::SceneError("--host/--port", 0, "", error);  // bad input: exit 2
   running = &server;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -2,8 +2,12 @@
 // grasp files and robot descriptions that are truncated, malformed, of another version or
 // hold NaN; each is one scene::SceneError naming the file. Through the command line: exit 2,
 // one line, and no output file written. The cases are the table in docs/robustness.md.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -113,6 +117,22 @@ TEST(ChangedFixture, TheStoredRoadmapIsRevalidatedInMemory) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("revalidated in memory against the scene's fixtures: dropped"), std::string::npos) << text;
   EXPECT_EQ(std::filesystem::last_write_time(roadmap), before);
+}
+
+// A port in use is bad input (exit 2), said in one line naming the flags, before serving.
+TEST(BadFlags, ServeOnAPortInUse) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::listen(fd, 1), 0);
+  socklen_t len = sizeof addr;
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  EXPECT_EQ(run("serve --port " + std::to_string(ntohs(addr.sin_port))), 2);
+  ::close(fd);
 }
 
 TEST(BadFiles, PlanFiles) {
