@@ -151,10 +151,23 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
     if (!o.only_class.empty() && c.name != o.only_class) continue;
     std::vector<std::filesystem::path> scenes{std::filesystem::path()};
     scenes.insert(scenes.end(), c.changed_scenes.begin(), c.changed_scenes.end());
+    // One roadmap per scene file: a changed fixture is revalidated (and said) once per scene.
+    std::map<std::filesystem::path, std::shared_ptr<const op::Roadmap>> fitted;
     for (const auto& scene_file : scenes) {
       for (const auto& entry : c.problems) {
-        const auto problem = scene::loadProblem(entry.file, scene_file);
-        auto roadmap = roadmapFor(*problem.scene);
+        const std::string label = scene_file.empty() ? c.scene_file.filename().string()
+                                                     : std::filesystem::relative(scene_file, c.folder).string();
+        scene::Problem problem;
+        try {
+          problem = scene::loadProblem(entry.file, scene_file);
+        } catch (const scene::SceneError& e) {  // the problem does not hold in this scene: a failed row
+          std::printf("%-12s %-26s %-20s %5d/%-3d not posed here: %s\n", c.name.c_str(), label.c_str(),
+                      entry.name.c_str(), 0, o.seeds, e.message().c_str());
+          all += o.seeds;
+          continue;
+        }
+        auto& roadmap = fitted[problem.scene->file];
+        if (!roadmap) roadmap = roadmapFor(*problem.scene);
         op::RoadmapQuery query(roadmap, *problem.scene);
         const geometry::Pose frame = query.fullSpace().frame(), to_frame = frame.inverse(Eigen::Isometry);
         int ok = 0, verified = 0;
@@ -173,8 +186,6 @@ void benchRoadmap(const RoadmapBenchOptions& o) {
         }
         all += o.seeds;
         all_ok += verified;
-        const std::string label = scene_file.empty() ? c.scene_file.filename().string()
-                                                     : std::filesystem::relative(scene_file, c.folder).string();
         std::printf("%-12s %-26s %-20s %5d/%-3d %5d/%-3d %12.2f %12.2f\n", c.name.c_str(), label.c_str(),
                     entry.name.c_str(), ok, o.seeds, verified, o.seeds, median(times),
                     *std::max_element(times.begin(), times.end()));
