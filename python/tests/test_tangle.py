@@ -181,6 +181,19 @@ def test_a_changed_fixture_is_revalidated_with_a_warning():
     assert path.shape[1] == 7 and path.shape[0] > 10
 
 
+def test_a_class_on_the_search_path_is_found_by_name(tmp_path, monkeypatch):
+    import shutil
+    copy = tmp_path / "my_keys"
+    shutil.copytree(os.path.join(SOURCE, "problems", "keychain"), copy)
+    manifest = (copy / "manifest.yaml").read_text().replace("name: keychain", "name: my_keys")
+    (copy / "manifest.yaml").write_text(manifest)
+    monkeypatch.setenv("TANGLE_PROBLEM_PATH", str(tmp_path))
+    task = tangle.load("my_keys/take_off")
+    assert task.name == "take_off"
+    with pytest.raises(tangle.InputError, match="my_keys/take_off"):
+        tangle.load("take_off")  # the bundled keychain has one too
+
+
 def test_bad_input_is_an_input_error_with_the_command_lines_message(tmp_path):
     with pytest.raises(tangle.InputError, match="no_such_problem"):
         tangle.load("no_such_problem")
