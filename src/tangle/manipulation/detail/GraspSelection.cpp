@@ -131,9 +131,12 @@ std::size_t PlanningRun::stopFingersAtTheObject(const std::vector<HandDepth>& de
       const double mid = 0.5 * (lo + hi);
       (deepest(g, mid) > target ? lo : hi) = mid;
     }
-    // Both pads on the object, or nothing holds it (the validator's contact check).
-    const auto [left, right] = depths.front().sides(g.object_T_tool, hi);
-    if (left <= 0.0 || right <= 0.0) continue;
+    // Both pads on the object for every hand, or nothing holds it (the validator's contact check).
+    const bool held = std::all_of(depths.begin(), depths.end(), [&](const HandDepth& d) {
+      const auto pads = d.sides(g.object_T_tool, hi);
+      return pads.first > 0.0 && pads.second > 0.0;
+    });
+    if (!held) continue;
     g.finger_closed = hi;
     g.name += kStoppedSuffix;
     ++stopped;
