@@ -110,6 +110,11 @@ MeshOrientation orientMesh(TriangleMesh& mesh) {
   };
   std::vector<int> piece(mesh.triangles.size(), -1);
   std::vector<bool> flip(mesh.triangles.size(), false);
+  auto wound = [&](std::uint32_t t) {  // triangle t as the walk winds it
+    auto tri = mesh.triangles[t];
+    if (flip[t]) std::swap(tri[1], tri[2]);
+    return tri;
+  };
   std::vector<bool> piece_closed;
   for (std::uint32_t seed = 0; seed < mesh.triangles.size(); ++seed) {
     if (piece[seed] >= 0) continue;
@@ -120,8 +125,7 @@ MeshOrientation orientMesh(TriangleMesh& mesh) {
     while (!stack.empty()) {
       const std::uint32_t t = stack.back();
       stack.pop_back();
-      auto tri = mesh.triangles[t];
-      if (flip[t]) std::swap(tri[1], tri[2]);
+      const auto tri = wound(t);
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
         const auto& shared = on_edge[undirected(a, b)];
@@ -142,11 +146,6 @@ MeshOrientation orientMesh(TriangleMesh& mesh) {
     piece_closed.push_back(closed);
     out.open = out.open || !closed;
   }
-  auto wound = [&](std::uint32_t t) {
-    auto tri = mesh.triangles[t];
-    if (flip[t]) std::swap(tri[1], tri[2]);
-    return tri;
-  };
   // A closed piece faces outward: its volume, wound as found, is positive.
   std::vector<double> six_v(out.components, 0.0);
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {

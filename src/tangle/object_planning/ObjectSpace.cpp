@@ -210,6 +210,12 @@ struct Fnv {
   }
 };
 
+std::string hexOf(const Fnv& f) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
 void addShape(Fnv& f, const scene::ShapeSpec& s) {
   f.add(s.type);
   collision::forEachParameter(
@@ -231,18 +237,14 @@ std::string geometryFingerprint(const scene::Scene& scene, double resolution) {
     f.add(o->name);
     addShape(f, o->shape);
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-  return hex;
+  return hexOf(f);
 }
 
 std::string objectFingerprint(const scene::Scene& scene) {
   Fnv f;
   f.add("tangle-roadmap-object/1");
   addShape(f, scene.object.shape);
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-  return hex;
+  return hexOf(f);
 }
 
 std::vector<FixturePose> fixturePoses(const scene::Scene& scene) {

@@ -80,10 +80,11 @@ ShapeSpec readShape(const YamlField& f) {
     try {
       auto mesh = geometry::loadMesh(spec.mesh_file, scale);
       // Surface normals (grasp generation, contact) and volumes need triangles wound outward.
-      spec.mesh_note = geometry::orientMesh(mesh).summary();
-      if (const auto check = geometry::checkMesh(mesh); !check.closed) {
+      const auto orientation = geometry::orientMesh(mesh);
+      spec.mesh_note = orientation.summary();
+      if (orientation.open) {  // checkMesh names an open edge
         spec.mesh_closed = false;
-        spec.mesh_note += (spec.mesh_note.empty() ? "" : "; ") + ("not closed: " + check.reason);
+        spec.mesh_note += (spec.mesh_note.empty() ? "" : "; ") + ("not closed: " + geometry::checkMesh(mesh).reason);
       }
       spec.shape = collision::Mesh{std::make_shared<const geometry::TriangleMesh>(std::move(mesh))};
     } catch (const geometry::MeshIOError& e) {

@@ -1,6 +1,8 @@
 // The grasps level 2 chooses from: the set's own that the robot's hand can close with (the
 // validator's squeeze limit), the hold the object starts in, and batches generated from the
 // object's shape when those do not do.
+#include <set>
+
 #include "tangle/manipulation/GraspGeneration.h"
 #include "tangle/manipulation/detail/PlanningRun.h"
 #include "tangle/scene/SceneError.h"
@@ -66,19 +68,19 @@ std::optional<std::string> PlanningRun::fitGrasps() {
   }
   const double limit = settings_.validation.max_squeeze - settings_.squeeze_margin;
   const std::size_t before = all_.grasps.size();
-  const std::size_t stopped = stopFingersAtTheObject(depths, limit);
+  const std::set<std::string> stopped = stopFingersAtTheObject(depths, limit);
   std::erase_if(all_.grasps, [&](const Grasp& g) {
     const double closed = g.finger_closed.value_or(all_.finger_closed);
     return std::any_of(depths.begin(), depths.end(),
                        [&](const HandDepth& d) { return d(g.object_T_tool, closed) > limit; });
   });
   stopped_.assign(all_.grasps.size(), false);
-  for (std::size_t i = 0; i < all_.grasps.size(); ++i) stopped_[i] = all_.grasps[i].name.ends_with(kStoppedSuffix);
-  if (stopped > 0) {
+  for (std::size_t i = 0; i < all_.grasps.size(); ++i) stopped_[i] = stopped.contains(all_.grasps[i].name);
+  if (!stopped.empty()) {
     alsoTried(
         format("%zu of the %zu given grasps close further than the object lets them: their fingers stop where "
                "both pads press it (named *%s, written into the plan)",
-               stopped, before, kStoppedSuffix));
+               stopped.size(), before, kStoppedSuffix));
     report(then_);
   }
   if (all_.grasps.size() < before) {
@@ -110,15 +112,15 @@ std::optional<std::string> PlanningRun::fitGrasps() {
   return std::nullopt;
 }
 
-std::size_t PlanningRun::stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit) {
-  if (depths.empty()) return 0;
+std::set<std::string> PlanningRun::stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit) {
+  std::set<std::string> stopped;
+  if (depths.empty()) return stopped;
   const double target = std::min(settings_.grasp_generation.squeeze, limit);
   auto deepest = [&](const Grasp& g, double finger) {
     double d = 0.0;
     for (const auto& depth : depths) d = std::max(d, depth(g.object_T_tool, finger));
     return d;
   };
-  std::size_t stopped = 0;
   const std::string start_grasp = settings_.start_hold ? settings_.start_hold->grasp : "";
   for (auto& g : all_.grasps) {
     const double closed = all_.closedFor(g);
@@ -139,7 +141,7 @@ std::size_t PlanningRun::stopFingersAtTheObject(const std::vector<HandDepth>& de
     if (!held) continue;
     g.finger_closed = hi;
     g.name += kStoppedSuffix;
-    ++stopped;
+    stopped.insert(g.name);
   }
   return stopped;
 }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -57,8 +58,8 @@ class PlanningRun {
   std::optional<std::string> fitGrasps();
   /// \brief Grasps that close further than the object lets them get the finger value where
   ///        the hand presses the generator's squeeze, and a name of their own (kStoppedSuffix);
-  ///        how many. Not the grasp the object starts in (the problem names it).
-  std::size_t stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit);
+  ///        their new names. Not the grasp the object starts in (the problem names it).
+  std::set<std::string> stopFingersAtTheObject(const std::vector<HandDepth>& depths, double limit);
   static constexpr const char* kStoppedSuffix = "_stopped";
   /// \brief A batch of grasps generated from the object's shape joins the set; false when none.
   bool addGeneratedGrasps();
